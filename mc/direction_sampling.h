@@ -1,54 +1,27 @@
 #pragma once
-// Direction sampling without trigonometric functions.
+// Direction sampling from given uniforms, without rejection and without trigonometric calls.
 //
-// Uniform azimuth: (x, y) uniform in the unit disk by rejection from the square; the angle of
-// (x, y) is uniform, and so is twice it: (cos 2psi, sin 2psi) = ((x^2 - y^2), 2xy) / (x^2 + y^2)
-// [vonNeumann1951]. Uniform sphere: Marsaglia's method [Marsaglia1972], (2x sqrt(1 - s),
-// 2y sqrt(1 - s), 1 - 2s) with s = x^2 + y^2. Both are exact; each needs 8/pi = 2.55 uniforms
-// on average.
+// Isotropic: cos theta = 2u - 1 (uniform on [-1, 1], exact for the uniforms of rng.h) and a
+// uniform azimuth (cos phi, sin phi) = UniformAzimuth(v) (uniform_transforms.h); sin theta =
+// sqrt((1 - cos)(1 + cos)) = 2 sqrt(u (1 - u)), free of cancellation at both poles.
 //
 // Rotation to a new direction about the old one uses the branchless orthonormal basis of
 // [Duff2017], which has no singular direction (MCML switches formulas near |uz| = 1).
 //
-// References: [vonNeumann1951] J. von Neumann, "Various techniques used in connection with
-// random digits", NBS Appl. Math. Ser. 12; [Marsaglia1972] G. Marsaglia, Ann. Math. Stat. 43,
-// 645; [Duff2017] T. Duff et al., "Building an orthonormal basis, revisited", JCGT 6(1).
+// References: [Duff2017] T. Duff et al., "Building an orthonormal basis, revisited", JCGT 6(1).
 
 #include <cmath>
 
-#include "mc/rng.h"
+#include "mc/uniform_transforms.h"
 #include "mc/vec3.h"
 
 namespace sssval::mc {
 
-struct Azimuth {
-    double cos_phi, sin_phi;
-};
-
-/// \brief A uniformly distributed azimuth as (cos phi, sin phi).
-inline Azimuth SampleUniformAzimuth(PhotonRng& rng) {
-    for (;;) {
-        const double x = 2.0 * rng.Uniform() - 1.0;
-        const double y = 2.0 * rng.Uniform() - 1.0;
-        const double s = x * x + y * y;
-        if (s <= 1.0) {  // s > 0 always: uniforms are odd multiples of 2^-53, never 1/2
-            const double inv = 1.0 / s;
-            return {(x * x - y * y) * inv, 2.0 * x * y * inv};
-        }
-    }
-}
-
-/// \brief A direction uniformly distributed on the unit sphere (isotropic scattering).
-inline Vec3 SampleUniformSphere(PhotonRng& rng) {
-    for (;;) {
-        const double x = 2.0 * rng.Uniform() - 1.0;
-        const double y = 2.0 * rng.Uniform() - 1.0;
-        const double s = x * x + y * y;
-        if (s <= 1.0) {
-            const double f = 2.0 * std::sqrt(1.0 - s);
-            return {f * x, f * y, 1.0 - 2.0 * s};
-        }
-    }
+/// \brief The isotropic direction of polar uniform `mu_u` in (0, 1) and azimuth `phi`.
+inline Vec3 IsotropicDirection(double mu_u, const Azimuth& phi) {
+    const double cos_theta = 2.0 * mu_u - 1.0;
+    const double sin_theta = 2.0 * std::sqrt(mu_u * (1.0 - mu_u));
+    return {sin_theta * phi.cos_phi, sin_theta * phi.sin_phi, cos_theta};
 }
 
 /// \brief The unit direction at polar angle theta (cos_theta) and azimuth phi about `axis`.

@@ -32,15 +32,15 @@ LayerGeometry::LayerGeometry(const LayerStack& stack)
     }
 }
 
-Interface LayerGeometry::Enter(const Vec3& origin, const Vec3& direction, int region) const {
+Interface LayerGeometry::Enter(double z, double dz, int region) const {
     // From above, a downward ray meets z = 0; from below, an upward ray meets the bottom.
-    if (region == kOutsideTop && direction.z > 0.0) {
-        const double distance = origin.z < 0.0 ? -origin.z / direction.z : 0.0;
+    if (region == kOutsideTop && dz > 0.0) {
+        const double distance = z < 0.0 ? -z / dz : 0.0;
         return {distance, {0.0, 0.0, 1.0}, n_above_, media_.front().n, 0};
     }
     const double bottom = top_.back();
-    if (region == kOutsideBottom && direction.z < 0.0 && bottom < kInfinity) {
-        const double distance = origin.z > bottom ? (bottom - origin.z) / direction.z : 0.0;
+    if (region == kOutsideBottom && dz < 0.0 && bottom < kInfinity) {
+        const double distance = z > bottom ? (bottom - z) / dz : 0.0;
         return {distance, {0.0, 0.0, -1.0}, n_below_, media_.back().n, Regions() - 1};
     }
     return {kInfinity, {0.0, 0.0, 1.0}, 1.0, 1.0, region};

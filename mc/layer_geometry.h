@@ -19,7 +19,7 @@ class LayerGeometry {
     explicit LayerGeometry(const LayerStack& stack);
 
     Interface NextInterface(const Vec3& origin, const Vec3& direction, int region) const {
-        if (region < 0) return Enter(origin, direction, region);
+        if (region < 0) return Enter(origin.z, direction.z, region);
         // Branch-free on the direction: side 1 is the plane below (dz > 0), 0 the one above.
         const double dz = direction.z;
         const int side = dz > 0.0 ? 1 : 0;
@@ -51,7 +51,8 @@ class LayerGeometry {
     int Regions() const { return static_cast<int>(media_.size()); }
 
   private:
-    Interface Enter(const Vec3& origin, const Vec3& direction, int region) const;
+    // By value: a reference to the kernel's position would force it out of registers.
+    Interface Enter(double z, double dz, int region) const;
 
     std::vector<Medium> media_;
     std::vector<double> top_;         ///< top_[i] = z of the top of layer i; top_[L] = bottom

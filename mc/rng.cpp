@@ -13,25 +13,33 @@ inline double ToUniform(std::uint64_t word) {
     return static_cast<double>(static_cast<std::int64_t>((word >> 11) | 1u)) * 0x1p-53;
 }
 
-void PortableBlocks(std::uint64_t seed, std::uint64_t photon, std::uint64_t first_block, int count,
+// Layout of a refill (mc/rng.h): uniform 32 s + 16 h + b is word pair h of block
+// first_block + 16 s + b, for s, h in {0, 1} and b in [0, 16).
+inline int RefillIndex(int block_in_refill, int pair) {
+    return 32 * (block_in_refill / 16) + 16 * pair + block_in_refill % 16;
+}
+
+void PortableBlocks(std::uint64_t seed, std::uint64_t photon, std::uint64_t first_block,
                     double* out) {
     using Philox = r123::Philox4x32;
     const Philox::key_type key = {
         {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
-    for (int j = 0; j < count; ++j) {
+    for (int j = 0; j < PhotonRng::kBlocksPerRefill; ++j) {
         const std::uint64_t block = first_block + static_cast<std::uint64_t>(j);
         const Philox::ctr_type ctr = {
             {static_cast<std::uint32_t>(block), static_cast<std::uint32_t>(block >> 32),
              static_cast<std::uint32_t>(photon), static_cast<std::uint32_t>(photon >> 32)}};
         const Philox::ctr_type w = Philox()(ctr, key);
-        out[2 * j] = ToUniform(w.v[0] | static_cast<std::uint64_t>(w.v[1]) << 32);
-        out[2 * j + 1] = ToUniform(w.v[2] | static_cast<std::uint64_t>(w.v[3]) << 32);
+        out[RefillIndex(j, 0)] = ToUniform(w.v[0] | static_cast<std::uint64_t>(w.v[1]) << 32);
+        out[RefillIndex(j, 1)] = ToUniform(w.v[2] | static_cast<std::uint64_t>(w.v[3]) << 32);
     }
 }
 
-// Philox4x32-10 on 8 counters at once: lane j of c0..c3 holds word 0..3 of block j.
+// Philox4x32-10 on 8 counters at once: lane j of c0..c3 holds word 0..3 of one block.
 // mulhilo(M, c): _mm256_mul_epu32 multiplies the even 32-bit lanes into 64-bit products; the
 // odd lanes are shifted down first; the halves are blended back into 8-lane vectors.
+// Writes blocks first_block + [0, 8) to out[8 * 0 .. ] in the refill layout: out[16 h + b] is
+// word pair h of block b (the caller offsets out to the block's group).
 __attribute__((target("avx2"))) void Avx2Blocks(std::uint64_t seed, std::uint64_t photon,
                                                 std::uint64_t first_block, double* out) {
     const __m256i m0 = _mm256_set1_epi32(static_cast<int>(PHILOX_M4x32_0));
@@ -76,8 +84,8 @@ __attribute__((target("avx2"))) void Avx2Blocks(std::uint64_t seed, std::uint64_
     _mm256_store_si256(reinterpret_cast<__m256i*>(w[2]), c2);
     _mm256_store_si256(reinterpret_cast<__m256i*>(w[3]), c3);
     for (int j = 0; j < 8; ++j) {
-        out[2 * j] = ToUniform(w[0][j] | static_cast<std::uint64_t>(w[1][j]) << 32);
-        out[2 * j + 1] = ToUniform(w[2][j] | static_cast<std::uint64_t>(w[3][j]) << 32);
+        out[j] = ToUniform(w[0][j] | static_cast<std::uint64_t>(w[1][j]) << 32);
+        out[16 + j] = ToUniform(w[2][j] | static_cast<std::uint64_t>(w[3][j]) << 32);
     }
 }
 
@@ -95,16 +103,23 @@ __attribute__((target("avx512f,avx512dq"))) void Avx512Blocks(std::uint64_t seed
     // dependent multiply-blend-xor steps, and a second chain fills its latency.
     const __m512i m0 = _mm512_set1_epi32(static_cast<int>(PHILOX_M4x32_0));
     const __m512i m1 = _mm512_set1_epi32(static_cast<int>(PHILOX_M4x32_1));
-    alignas(64) std::uint32_t lo[2][16], hi[2][16];
-    for (int j = 0; j < 32; ++j) {
-        const std::uint64_t block = first_block + static_cast<std::uint64_t>(j);
-        lo[j / 16][j % 16] = static_cast<std::uint32_t>(block);
-        hi[j / 16][j % 16] = static_cast<std::uint32_t>(block >> 32);
-    }
+    // unpacklo/hi_epi32 pair 32-bit lanes {0,1,4,5,8,9,12,13} / {2,3,6,7,10,11,14,15}
+    // (128-bit lane structure); giving lane l the block lane_block[l] makes their outputs
+    // blocks 0..7 and 8..15 in order, so every result is one contiguous vector store.
+    const __m512i lane_block =
+        _mm512_setr_epi32(0, 1, 8, 9, 2, 3, 10, 11, 4, 5, 12, 13, 6, 7, 14, 15);
     __m512i c0[2], c1[2], c2[2], c3[2];
     for (int s = 0; s < 2; ++s) {
-        c0[s] = _mm512_load_si512(lo[s]);
-        c1[s] = _mm512_load_si512(hi[s]);
+        // 64-bit block numbers first_block + 16 s + lane_block: add to the low word and carry
+        // into the high word where the low word wrapped.
+        const std::uint64_t base = first_block + 16 * static_cast<std::uint64_t>(s);
+        const __m512i base_lo =
+            _mm512_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(base)));
+        const __m512i base_hi =
+            _mm512_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(base >> 32)));
+        c0[s] = _mm512_add_epi32(base_lo, lane_block);
+        const __mmask16 wrapped = _mm512_cmplt_epu32_mask(c0[s], base_lo);
+        c1[s] = _mm512_mask_add_epi32(base_hi, wrapped, base_hi, _mm512_set1_epi32(1));
         c2[s] = _mm512_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(photon)));
         c3[s] = _mm512_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(photon >> 32)));
     }
@@ -133,28 +148,16 @@ __attribute__((target("avx512f,avx512dq"))) void Avx512Blocks(std::uint64_t seed
             c3[s] = lo0;
         }
     }
-    // 64-bit words: unpack pairs (word0, word1) and (word2, word3) of each block; the 128-bit
-    // lane structure of unpack puts blocks in the order {0,1,4,5,8,9,12,13} (lo) and
-    // {2,3,6,7,10,11,14,15} (hi).
     const __m512i one = _mm512_set1_epi64(1);
     const __m512d scale = _mm512_set1_pd(0x1p-53);
     for (int s = 0; s < 2; ++s) {
+        // Word pair 0 of blocks 0..7, 8..15, then word pair 1 of blocks 0..7, 8..15.
         const __m512i words[4] = {
             _mm512_unpacklo_epi32(c0[s], c1[s]), _mm512_unpackhi_epi32(c0[s], c1[s]),
             _mm512_unpacklo_epi32(c2[s], c3[s]), _mm512_unpackhi_epi32(c2[s], c3[s])};
-        alignas(64) double converted[4][8];  // pair0 lo, pair0 hi, pair1 lo, pair1 hi
         for (int v = 0; v < 4; ++v) {
             const __m512i odd = _mm512_or_si512(_mm512_srli_epi64(words[v], 11), one);
-            _mm512_store_pd(converted[v], _mm512_mul_pd(_mm512_cvtepi64_pd(odd), scale));
-        }
-        double* set = out + 32 * s;
-        for (int i = 0; i < 8; ++i) {
-            // Element i of the lo vectors is block 4 (i / 2) + i % 2; of the hi vectors, +2.
-            const int block = 4 * (i / 2) + i % 2;
-            set[2 * block] = converted[0][i];
-            set[2 * block + 1] = converted[2][i];
-            set[2 * (block + 2)] = converted[1][i];
-            set[2 * (block + 2) + 1] = converted[3][i];
+            _mm512_storeu_pd(out + 32 * s + 8 * v, _mm512_mul_pd(_mm512_cvtepi64_pd(odd), scale));
         }
     }
 }
@@ -184,10 +187,12 @@ void PhiloxUniformsVia(PhiloxPath path, std::uint64_t seed, std::uint64_t photon
             Avx512Blocks(seed, photon, first_block, out);
             return;
         case PhiloxPath::kAvx2:
-            for (int i = 0; i < 4; ++i) Avx2Blocks(seed, photon, first_block + 8 * i, out + 16 * i);
+            // Group s of 16 blocks fills out[32 s, 32 s + 32); its halves of 8 start at 8 p.
+            for (int i = 0; i < 4; ++i)
+                Avx2Blocks(seed, photon, first_block + 8 * i, out + 32 * (i / 2) + 8 * (i % 2));
             return;
         case PhiloxPath::kPortable:
-            PortableBlocks(seed, photon, first_block, 32, out);
+            PortableBlocks(seed, photon, first_block, out);
             return;
     }
 }

@@ -82,8 +82,9 @@ void RunPhotons(const LayerGeometry& geometry, const PreparedSource& source, std
                 const TransportControls& controls, std::uint64_t begin, std::uint64_t end,
                 PhotonRecord& record, Tally& tally) {
     for (std::uint64_t photon = begin; photon < end; ++photon) {
-        PhotonRng rng(seed, photon);
-        const Entry entry = SampleSourceEntry(source, rng);
+        PhotonRng source_rng(seed, photon, kSourceStreamBlock);  // draws only for beams
+        const Entry entry = SampleSourceEntry(source, source_rng);
+        EventRng rng(seed, photon);
         const std::uint64_t collisions =
             TracePhoton<kWeighted, kSplit>(geometry, controls, entry, rng, record);
         record.Finish(tally, collisions);

@@ -11,6 +11,9 @@
 // with probability 1 - albedo. Then it scatters by Henyey-Greenstein (exact inversion,
 // henyey_greenstein.h; isotropic for g = 0 without any rotation).
 //
+// Random numbers come per event (event_rng.h): the entry, every collision and every interface
+// hit takes the next event's draws, and uses its aux uniform for its one discrete choice.
+//
 // Interface to the outside (exit or the entry's specular reflection): kSplit sends the
 // Fresnel-transmitted fraction out and keeps the rest reflected; kRandom reflects the whole
 // weight with probability R. Interfaces between two regions always use one random choice (a
@@ -26,11 +29,11 @@
 #include <cstdint>
 
 #include "mc/direction_sampling.h"
+#include "mc/event_rng.h"
 #include "mc/fresnel_boundary.h"
 #include "mc/geometry.h"
 #include "mc/henyey_greenstein.h"
 #include "mc/photon_record.h"
-#include "mc/rng.h"
 #include "mc/source.h"
 
 namespace sssval::mc {
@@ -48,7 +51,7 @@ struct TransportControls {
 /// \return the number of collisions (interaction steps)
 template <bool kWeighted, bool kSplit, Geometry G>
 std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, const Entry& entry,
-                          PhotonRng& rng, PhotonRecord& record) {
+                          EventRng& rng, PhotonRecord& record) {
     Vec3 pos = entry.position;
     Vec3 dir = entry.direction;
     double w = 1.0;
@@ -60,6 +63,7 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
         return 0;
     }
     pos = pos + first.distance * dir;
+    EventDraws draw = rng.Next();  // the entry's event
     {
         const FresnelEvent f = EvaluateFresnel(dir, first.normal, first.n_here, first.n_beyond);
         if constexpr (kSplit) {
@@ -67,7 +71,7 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
             w -= w * f.reflectance;
             if (!(w > 0.0)) return 0;
         } else {
-            if (f.reflectance > 0.0 && rng.Uniform() < f.reflectance) {
+            if (f.reflectance > 0.0 && draw.aux < f.reflectance) {
                 record.Specular(w);
                 return 0;
             }
@@ -87,12 +91,13 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
     double path = 0.0;
     std::uint64_t collisions = 0;
     std::uint64_t steps = 0;
-    double tau = -std::log(rng.Uniform());  // optical depth to the next collision
+    double tau = draw.tau;  // optical depth to the next collision
 
-    // Roulette after any loss of weight; returns false when the photon ends.
+    // Roulette after any loss of weight, with the event's aux uniform; returns false when the
+    // photon ends.
     auto survives_roulette = [&]() {
         if (!(w < controls.roulette_threshold)) return true;
-        if (rng.Uniform() < controls.roulette_survival) {
+        if (draw.aux < controls.roulette_survival) {
             const double boosted = w / controls.roulette_survival;
             record.RouletteGain(boosted - w);
             w = boosted;
@@ -117,28 +122,29 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
             pos = pos + free_path * dir;
             path += free_path;
             ++collisions;
+            draw = rng.Next();
             if constexpr (kWeighted) {
                 const double kept = w * medium.albedo;
                 absorbed += w - kept;
                 w = kept;
                 if (!(w > 0.0)) break;  // a pure absorber takes everything
             } else {
-                if (!(rng.Uniform() < medium.albedo)) {
+                if (!(draw.aux < medium.albedo)) {
                     absorbed += w;
                     break;
                 }
             }
             if (medium.g == 0.0) {
-                dir = SampleUniformSphere(rng);
+                dir = IsotropicDirection(draw.mu_u, draw.azimuth);
             } else {
-                const double cos_theta = SampleHenyeyGreenstein(medium.g, rng.Uniform());
-                dir = RotateAbout(dir, cos_theta, SampleUniformAzimuth(rng));
+                const double cos_theta = SampleHenyeyGreenstein(medium.g, draw.mu_u);
+                dir = RotateAbout(dir, cos_theta, draw.azimuth);
             }
             ++scatters;
             if constexpr (kWeighted) {
                 if (!survives_roulette()) break;
             }
-            tau = -std::log(rng.Uniform());
+            tau = draw.tau;
             continue;
         }
 
@@ -154,6 +160,7 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
             if (tau < 0.0) tau = 0.0;  // rounding when the collision falls on the interface
         }
         const FresnelEvent f = EvaluateFresnel(dir, hit.normal, hit.n_here, hit.n_beyond);
+        draw = rng.Next();
         if (hit.beyond < 0) {
             const bool transmitted = hit.beyond == kOutsideBottom;
             if constexpr (kSplit) {
@@ -166,14 +173,14 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
                 dir = ReflectDirection(dir, hit.normal, f.cos_i);
                 if (!survives_roulette()) break;
             } else {
-                if (f.reflectance > 0.0 && rng.Uniform() < f.reflectance) {
+                if (f.reflectance > 0.0 && draw.aux < f.reflectance) {
                     dir = ReflectDirection(dir, hit.normal, f.cos_i);
                 } else {
                     record.Exit(transmitted, pos.x, pos.y, f.cos_t, w, scatters, path);
                     break;
                 }
             }
-        } else if (f.reflectance > 0.0 && rng.Uniform() < f.reflectance) {
+        } else if (f.reflectance > 0.0 && draw.aux < f.reflectance) {
             dir = ReflectDirection(dir, hit.normal, f.cos_i);
         } else {
             dir = RefractDirection(dir, hit.normal, f);

@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <set>
+#include <vector>
 
 #include "mc/rng.h"
 
@@ -15,19 +16,26 @@ TEST_CASE("PhotonRng uniforms are Random123 u01fixedpt of Philox4x32 words", "[m
     // The stream definition (mc/rng.h): key = seed, counter = (block, photon), two uniforms
     // per block from the 64-bit words word0 | word1 << 32 and word2 | word3 << 32.
     const std::uint64_t seed = 0x0123456789abcdefULL, photon = 0xfedcba9876543210ULL >> 1;
-    PhotonRng rng(seed, photon);
-    for (std::uint64_t block = 0; block < 40; ++block) {
-        const r123::Philox4x32::ctr_type ctr = {{static_cast<std::uint32_t>(block), 0,
-                                                 static_cast<std::uint32_t>(photon),
-                                                 static_cast<std::uint32_t>(photon >> 32)}};
-        const r123::Philox4x32::key_type key = {
-            {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
-        const auto w = r123::Philox4x32()(ctr, key);
-        // Bitwise equality, whichever generator path (AVX2 or portable) this CPU uses.
-        CHECK(rng.Uniform() == r123::u01fixedpt<double>(w.v[0] | std::uint64_t{w.v[1]} << 32));
-        CHECK(rng.Uniform() == r123::u01fixedpt<double>(w.v[2] | std::uint64_t{w.v[3]} << 32));
+    // Refill layout: uniform 32 s + 16 h + b of a refill is pair h of block 16 s + b.
+    for (std::uint64_t first : {std::uint64_t{0}, sssval::mc::kSourceStreamBlock}) {
+        PhotonRng rng(seed, photon, first);
+        std::vector<double> drawn(128);
+        for (double& u : drawn) u = rng.Uniform();
+        CHECK(rng.Draws() == 128);
+        for (std::uint64_t block = 0; block < 64; ++block) {
+            const std::uint64_t counter = first + block;
+            const r123::Philox4x32::ctr_type ctr = {
+                {static_cast<std::uint32_t>(counter), static_cast<std::uint32_t>(counter >> 32),
+                 static_cast<std::uint32_t>(photon), static_cast<std::uint32_t>(photon >> 32)}};
+            const r123::Philox4x32::key_type key = {
+                {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
+            const auto w = r123::Philox4x32()(ctr, key);
+            const std::size_t at = 64 * (block / 32) + 32 * (block % 32 / 16) + block % 16;
+            // Bitwise equality, whichever generator path this CPU uses.
+            CHECK(drawn[at] == r123::u01fixedpt<double>(w.v[0] | std::uint64_t{w.v[1]} << 32));
+            CHECK(drawn[at + 16] == r123::u01fixedpt<double>(w.v[2] | std::uint64_t{w.v[3]} << 32));
+        }
     }
-    CHECK(rng.Draws() == 80);
     INFO("generator in use: " << sssval::mc::PhiloxGenerator());
     // Every generator this CPU can run gives the portable path's bits, also where the block
     // number carries from the low into the high counter word inside one batch of 32.

@@ -8,6 +8,7 @@
 
 #include "core/quadrature.h"
 #include "mc/direction_sampling.h"
+#include "mc/event_rng.h"
 #include "mc/henyey_greenstein.h"
 #include "mc/rng.h"
 #include "tests/support/chi2.h"
@@ -26,6 +27,12 @@ const double kLevel = SidakLevel(0.01, 12);
 // The textbook HG density per unit cos theta, written independently of the header's.
 double TextbookHg(double g, double mu) {
     return 0.5 * (1 - g * g) / std::pow(1 + g * g - 2 * g * mu, 1.5);
+}
+
+// An isotropic direction from the kernel's event draws (vectorized azimuth, event_rng.h).
+Vec3 NextIsotropic(EventRng& events) {
+    const EventDraws d = events.Next();
+    return IsotropicDirection(d.mu_u, d.azimuth);
 }
 
 }  // namespace
@@ -91,10 +98,10 @@ TEST_CASE("HG at g = 0 is exactly isotropic and stable for tiny g", "[mc][hg]") 
 
 TEST_CASE("Uniform sphere directions pass chi-square tests in cos theta and azimuth",
           "[mc][direction]") {
-    PhotonRng rng(5, 5);
+    EventRng events(5, 5);
     std::vector<Vec3> dirs;
     const int n = 300000;
-    for (int i = 0; i < n; ++i) dirs.push_back(SampleUniformSphere(rng));
+    for (int i = 0; i < n; ++i) dirs.push_back(NextIsotropic(events));
     for (const Vec3& d : dirs) REQUIRE(std::abs(Dot(d, d) - 1.0) < 1e-14);
     std::size_t k = 0;
     const auto cos_test =
@@ -112,10 +119,11 @@ TEST_CASE("Uniform sphere directions pass chi-square tests in cos theta and azim
 }
 
 TEST_CASE("Uniform azimuth passes a chi-square test", "[mc][direction]") {
+    // The scalar transform of plain uniforms (the kernel's vectorized one is tested above).
     PhotonRng rng(6, 6);
     const auto result = Chi2TestLine(
         [&] {
-            const Azimuth a = SampleUniformAzimuth(rng);
+            const Azimuth a = UniformAzimuth(rng.Uniform());
             REQUIRE(std::abs(a.cos_phi * a.cos_phi + a.sin_phi * a.sin_phi - 1) < 1e-15);
             return std::atan2(a.sin_phi, a.cos_phi) + std::numbers::pi;
         },
@@ -129,13 +137,14 @@ TEST_CASE("Scattering about an arbitrary axis has the HG angle and a uniform azi
     PhotonRng rng(8, 8);
     // Axes everywhere, including the poles where MCML switches formulas.
     std::vector<Vec3> axes = {{0, 0, 1}, {0, 0, -1}, {1, 0, 0}};
-    for (int i = 0; i < 2000; ++i) axes.push_back(SampleUniformSphere(rng));
+    EventRng events(8, 9);
+    for (int i = 0; i < 2000; ++i) axes.push_back(NextIsotropic(events));
     std::size_t k = 0;
     const auto result = Chi2TestLine(
         [&] {
             const Vec3& axis = axes[k++ % axes.size()];
             const Vec3 d = RotateAbout(axis, SampleHenyeyGreenstein(g, rng.Uniform()),
-                                       SampleUniformAzimuth(rng));
+                                       UniformAzimuth(rng.Uniform()));
             REQUIRE(std::abs(Dot(d, d) - 1.0) < 1e-14);
             return std::clamp(Dot(d, axis), -1.0, 1.0);
         },
@@ -145,7 +154,7 @@ TEST_CASE("Scattering about an arbitrary axis has the HG angle and a uniform azi
     // The azimuth about the z axis of directions scattered from (0,0,1) is uniform.
     const auto azimuth = Chi2TestLine(
         [&] {
-            const Vec3 d = RotateAbout({0, 0, 1}, 0.3, SampleUniformAzimuth(rng));
+            const Vec3 d = RotateAbout({0, 0, 1}, 0.3, UniformAzimuth(rng.Uniform()));
             return std::atan2(d.y, d.x) + std::numbers::pi;
         },
         [](double) { return 0.5 / std::numbers::pi; }, 0.0, 2 * std::numbers::pi, 101, 200000);
