@@ -71,26 +71,32 @@ RowComparison CompareRow(const Pairing& pairing, const OpticalParams& params, co
     try {
         const CombinedProfile profile(pairing, params, options.model_options);
         const double mfp = params.MeanFreePath();
-        auto reflectance = [&](double r) { return profile.Reflectance(r); };
+        // Per entering photon (the models) to per incident photon (the MC).
+        const double scale = mc.entry_transmittance;
+        auto per_incident = [scale](Evaluation e) {
+            e.value *= scale;
+            return e;
+        };
+        auto reflectance = [&](double r) { return per_incident(profile.Reflectance(r)); };
         row.reflectance.bins =
             CompareBins(reflectance, mc.Reflectance(pairing.tally), options.quadrature_rel_tol);
         row.reflectance.metrics = ComputeProfileMetrics(row.reflectance.bins, options.range_mfp,
                                                         mfp, options.max_mc_rel_stderr);
         const McTotal total = mc.ReflectanceTotal(pairing.tally);
         row.reflectance.total =
-            CompareTotal(profile.TotalReflectance(), total.mean, total.std_error);
+            CompareTotal(per_incident(profile.TotalReflectance()), total.mean, total.std_error);
 
         const std::vector<McBin>& tt = mc.Transmittance(pairing.tally);
         if (!params.IsSemiInfinite() && !tt.empty() && ComparesTransmittance(pairing) &&
             !(profile.TotalTransmittance().flags & kNotDefined)) {
             row.has_transmittance = true;
-            auto transmittance = [&](double r) { return profile.Transmittance(r); };
+            auto transmittance = [&](double r) { return per_incident(profile.Transmittance(r)); };
             row.transmittance.bins = CompareBins(transmittance, tt, options.quadrature_rel_tol);
             row.transmittance.metrics = ComputeProfileMetrics(
                 row.transmittance.bins, options.range_mfp, mfp, options.max_mc_rel_stderr);
             const McTotal tt_total = mc.TransmittanceTotal(pairing.tally);
-            row.transmittance.total =
-                CompareTotal(profile.TotalTransmittance(), tt_total.mean, tt_total.std_error);
+            row.transmittance.total = CompareTotal(per_incident(profile.TotalTransmittance()),
+                                                   tt_total.mean, tt_total.std_error);
         }
     } catch (const std::invalid_argument& e) {
         row = RowComparison{};

@@ -35,6 +35,10 @@ struct McTallies {
     /// pencil beam the unscattered part lies in the first bin [0, r_1) only.
     McTotal rd_total, rd_single_total, rd_multiple_total;
     McTotal tt_total, tt_single_total, tt_multiple_total;
+    /// Fraction of the incident light that enters the medium, 1 - F_r(theta_i) (exact Fresnel
+    /// at the source's incidence angle). The MC counts per incident photon; the models describe
+    /// the light that entered, so their values are multiplied by it before comparing.
+    double entry_transmittance = 1.0;
     std::uint64_t photons = 0;
     std::uint64_t seed = 0;
     double wall_seconds = 0.0;  ///< of the run that produced it (not of a cache look-up)

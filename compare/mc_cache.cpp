@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "compare/atomic_file.h"
+#include "core/fresnel.h"
 #include "sssval/version.h"
 
 namespace sssval {
@@ -58,6 +59,13 @@ McTotal Total(const mc::Estimate& e) {
 // two were independent (an approximation: their per-photon covariance is not recorded).
 McTotal Scattered(const mc::Estimate& all, const mc::Estimate& unscattered) {
     return {all.mean - unscattered.mean, std::hypot(all.std_error, unscattered.std_error)};
+}
+
+// 1 - F_r at the first surface for the source's incidence angle: exact, where the MC's
+// R_specular is an estimate in the random-boundary mode.
+double EntryTransmittance(const mc::SimulationConfig& simulation) {
+    const double n_ratio = simulation.stack.n_above / simulation.stack.layers.front().n;
+    return 1.0 - FresnelReflectance(std::cos(simulation.source.polar_angle), n_ratio);
 }
 
 // Runs config and moves its outputs (and key_text as cache_key.json, when given) into dir.
@@ -155,6 +163,7 @@ McTallies McTalliesFromResult(const McResultFile& result, bool from_cache) {
     t.tt_total = Scattered(result.tt, result.tt_unscattered);
     t.tt_single_total = Total(result.tt_single);
     t.tt_multiple_total = Total(result.tt_multiple);
+    t.entry_transmittance = EntryTransmittance(result.config.simulation);
     t.photons = result.photons;
     t.seed = result.seed;
     t.wall_seconds = result.wall_seconds;

@@ -81,7 +81,8 @@ std::string DescribeMedium(const MediumComparison& m) {
 std::string DescribeMc(const McTallies& mc) {
     std::ostringstream out;
     out << mc.photons << " photons, seed " << mc.seed << ", " << Printf("%.3g", mc.wall_seconds)
-        << " s" << (mc.from_cache ? " (reused from the cache: " : " (") << mc.source << ")";
+        << " s" << (mc.from_cache ? " (reused from the cache: " : " (") << mc.source
+        << "), entry transmittance " << Printf("%.6g", mc.entry_transmittance);
     return out.str();
 }
 
@@ -291,6 +292,7 @@ json SummaryJson(std::span<const MediumComparison> media, const ReportContext& c
               {{"photons", m.mc.photons},
                {"seed", m.mc.seed},
                {"wall_seconds", Json(m.mc.wall_seconds)},
+               {"entry_transmittance", Json(m.mc.entry_transmittance)},
                {"source", m.mc.source},
                {"from_cache", m.mc.from_cache},
                {"version", m.mc.version},
@@ -315,6 +317,9 @@ std::string FormatReportMarkdown(std::span<const MediumComparison> media,
         << "Conventions: r in mm, Rd(r) and T(r) in mm^-2 per incident photon, totals "
            "dimensionless; specular reflection excluded, and the MC totals exclude the "
            "unscattered light (a slab's ballistic beam) too, since no model describes it. "
+           "The models describe the light that entered the medium: their values are "
+           "multiplied by the entry transmittance 1 − F_r(θ_i) (exact Fresnel; 0.98299 at "
+           "η = 1.3 and normal incidence), as in MC-versus-diffusion comparisons since MCML. "
            "Each model value is the model's "
            "average over the MC bin's annulus (adaptive quadrature), not a point value. "
            "Errors are (model − MC) / MC. 1 mfp = 1/σ_t'. Metrics over the declared range: "

@@ -304,3 +304,27 @@ TEST_CASE("A semi-infinite-only model is flagged for a slab; a slab model is not
     CHECK(c.rows[5].has_transmittance);
     CHECK_FALSE(c.rows[0].has_transmittance);  // the dipole has no T(r)
 }
+
+TEST_CASE("Models are compared per incident photon: scaled by the entry transmittance",
+          "[metrics]") {
+    // The MC counts per incident photon, the models per photon that entered: halving the
+    // entry transmittance halves every model value and total the comparison reports.
+    McTallies mc;
+    mc.rd = mc.rd_multiple = mc.rd_single = {{0.5, 1.0, 0.01, 0.001}};
+    mc.rd_total = mc.rd_multiple_total = mc.rd_single_total = {0.5, 0.01};
+    CompareOptions options;
+    options.models = {"bd"};
+    options.range_mfp = {0.0, 100.0};
+    const OpticalParams skin1_red = FromReduced(0.032, 0.74, 1.3);
+    const MediumComparison whole = CompareMedium("skin1:R", skin1_red, mc, options);
+    mc.entry_transmittance = 0.5;
+    const MediumComparison half = CompareMedium("skin1:R", skin1_red, mc, options);
+    REQUIRE(whole.rows.size() == half.rows.size());
+    for (size_t i = 0; i < whole.rows.size(); ++i) {
+        CAPTURE(whole.rows[i].pairing.id);
+        CHECK_THAT(half.rows[i].reflectance.total.model,
+                   WithinRel(0.5 * whole.rows[i].reflectance.total.model, 1e-15));
+        CHECK_THAT(half.rows[i].reflectance.bins.front().model,
+                   WithinRel(0.5 * whole.rows[i].reflectance.bins.front().model, 1e-15));
+    }
+}
