@@ -45,7 +45,29 @@ execute_process(COMMAND git rev-parse --short=12 HEAD
 if(NOT git_result EQUAL 0 OR NOT SSSVAL_GIT_REVISION)
     set(SSSVAL_GIT_REVISION "unknown")
 endif()
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/.git/HEAD)
+# .git/HEAD names the branch; logs/HEAD changes with every commit and checkout: either re-runs
+# this configuration so that the revision in the binaries is never stale.
+foreach(git_file ${CMAKE_SOURCE_DIR}/.git/HEAD ${CMAKE_SOURCE_DIR}/.git/logs/HEAD)
+    if(EXISTS ${git_file})
+        set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${git_file})
+    endif()
+endforeach()
+# Hash of every source that determines Monte Carlo results (mc/ and core/), part of the MC
+# cache key (compare/mc_cache.h): a cached result is never reused across a change of the
+# transport code, committed or not. Editing one of these files re-runs this configuration.
+file(GLOB SSSVAL_MC_HASHED_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/mc/*.h ${CMAKE_SOURCE_DIR}/mc/*.cpp
+     ${CMAKE_SOURCE_DIR}/core/*.h ${CMAKE_SOURCE_DIR}/core/*.cpp)
+list(SORT SSSVAL_MC_HASHED_SOURCES)
+set(mc_source_hashes "")
+foreach(source ${SSSVAL_MC_HASHED_SOURCES})
+    file(SHA256 ${source} source_hash)
+    file(RELATIVE_PATH source_name ${CMAKE_SOURCE_DIR} ${source})
+    string(APPEND mc_source_hashes "${source_name} ${source_hash}\n")
+endforeach()
+string(SHA256 SSSVAL_MC_SOURCE_HASH "${mc_source_hashes}")
+string(SUBSTRING ${SSSVAL_MC_SOURCE_HASH} 0 16 SSSVAL_MC_SOURCE_HASH)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSSVAL_MC_HASHED_SOURCES})
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/sssval/version.h @ONLY)
 
 # One library per folder; dependencies flow core <- {diffusion, mc} <- compare.

@@ -102,6 +102,7 @@ std::string McCacheKeyText(const McConfig& config) {
     key["config"] = McConfigToJson(config);
     key["version"] = kVersion;
     key["git"] = kGitRevision;
+    key["mc_sources"] = kMcSourceHash;
     return key.dump(2) + "\n";
 }
 

@@ -3,8 +3,9 @@
 // a gate is instant.
 //
 // Key: the full resolved configuration (McConfigToJson: medium, source, bins, estimator,
-// boundary mode, roulette, stop rule, photon count and seed) together with the program version
-// and git revision (sssval/version.h), as one canonical JSON text. The entry lives in
+// boundary mode, roulette, stop rule, photon count and seed) together with the program version,
+// git revision and a hash of the mc/ and core/ sources (sssval/version.h; so an uncommitted
+// edit of the transport code is a miss too), as one canonical JSON text. The entry lives in
 // CACHE_DIR/<16 hex digits of the FNV-1a 64-bit hash of that text>/ and holds the result files
 // of `sssval mc` (summary.json, rd.csv, tt.csv) plus cache_key.json, the full key text: a hit
 // requires the stored text to equal the key exactly, so a hash collision is a miss, never a

@@ -124,6 +124,22 @@ TEST_CASE("compare runs the MC once, then reuses the cached result", "[cli][comp
     CHECK(CountEntries(s.dir / "cache") == 1);
     CHECK(Rows(summary_b2) == Rows(summary_a));
 
+    // An entry made by other Monte Carlo sources (mc/, core/: another build, or an uncommitted
+    // edit) is a miss, even with the same git revision.
+    for (const auto& entry : fs::directory_iterator(s.dir / "cache")) {
+        auto key = nlohmann::json::parse(ReadFile(entry.path() / "cache_key.json"));
+        REQUIRE(key["mc_sources"].is_string());
+        CHECK(key["mc_sources"].get<std::string>().size() == 16);
+        key["mc_sources"] = "0000000000000000";
+        std::ofstream(entry.path() / "cache_key.json") << key.dump(2) << "\n";
+    }
+    const CliResult rebuilt =
+        Run(s, kMedium + " " + cache + " --out '" + (s.dir / "b3").string() + "'");
+    REQUIRE(rebuilt.status == 0);
+    const auto summary_b3 = nlohmann::json::parse(ReadFile(s.dir / "b3" / "summary.json"));
+    CHECK(summary_b3["media"][0]["mc"]["from_cache"] == false);
+    CHECK(CountEntries(s.dir / "cache") == 1);
+
     // A different seed is a different key: a miss and a second entry.
     const CliResult other =
         Run(s, kMedium + " --seed 2 " + cache + " --out '" + (s.dir / "c").string() + "'");
