@@ -12,7 +12,8 @@ PACKAGES := cmake g++ make pkg-config libembree-dev libeigen3-dev libopenexr-dev
 	libcli11-dev nlohmann-json3-dev libtinyobjloader-dev librandom123-dev libcerf-dev \
 	libtbb-dev libbenchmark-dev libpng-dev gnuplot-nox libopenmpi-dev openmpi-bin
 
-.PHONY: all deps configure build demo docs-figures test test-fast bench format format-check clean
+.PHONY: all deps configure build demo docs-figures model-errors test test-fast bench format format-check \
+	clean
 
 all: build
 
@@ -47,6 +48,11 @@ demo: build
 # The README's two comparison plots (docs/compare_*_skin1_R.png), from the demo's MC cache.
 docs-figures: build
 	@bash scripts/docs_figures.sh $(BUILD_DIR)
+
+# data/model_errors.json, the error table behind `sssval profile --model auto` (a sweep with fresh
+# Monte Carlo, about 1.5 minutes of CPU; see data/README.md).
+model-errors: build
+	@bash scripts/model_errors.sh $(BUILD_DIR)
 
 # The whole suite: fast and slow labels.
 test: build

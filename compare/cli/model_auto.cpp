@@ -19,7 +19,9 @@ namespace fs = std::filesystem;
 constexpr const char* kDefaultTable = "data/model_errors.json";
 
 // The default table: in the working directory (the source tree, where make runs), else in the
-// source tree above a build directory holding the executable.
+// nearest ancestor of the executable's directory that has one (the source tree of any build
+// directory inside it, e.g. build/sssval -> data/model_errors.json). A build directory outside
+// the source tree needs --error-table.
 std::string FindDefaultTable() {
     if (fs::exists(kDefaultTable)) return kDefaultTable;
     std::error_code error;
@@ -37,7 +39,8 @@ void ModelAutoOptions::AddTo(CLI::App& command) {
     const char* group = "Model selection (--model auto)";
     options_.push_back(command
                            .add_option("--max-error", max_error_,
-                                       "with --model auto: the largest validated error accepted")
+                                       "with --model auto: the largest validated error accepted "
+                                       "(required; no default)")
                            ->type_name("E")
                            ->group(group));
     std::string keys;
@@ -56,7 +59,9 @@ void ModelAutoOptions::AddTo(CLI::App& command) {
     options_.push_back(command
                            .add_option("--error-table", table_,
                                        std::string("sweep error table (default ") + kDefaultTable +
-                                           ", made by sssval sweep --error-table)")
+                                           " in the working directory, else in the source "
+                                           "tree above the executable; made by make "
+                                           "model-errors or sssval sweep --error-table)")
                            ->type_name("FILE")
                            ->group(group));
 }
@@ -81,6 +86,10 @@ std::vector<const ModelInfo*> ModelAutoOptions::Resolve(std::span<const NamedMed
         throw UsageError(DescribeBadValue("--light", light_, "must be total or multiple"));
     request.light = light_;
     const std::string path = table_.empty() ? FindDefaultTable() : table_;
+    if (table_.empty() && !fs::exists(path))
+        throw UsageError(std::string("--error-table: not given, and the default ") + kDefaultTable +
+                         " is neither in the working directory nor above the executable "
+                         "(scripts/model_errors.sh makes it)");
     const ErrorTable table = LoadErrorTable(path);  // JsonInputError names file and line
 
     std::vector<std::string> chosen;
@@ -96,6 +105,8 @@ std::vector<const ModelInfo*> ModelAutoOptions::Resolve(std::span<const NamedMed
             if (selection.closest && selection.closest->worst_error)
                 failures += " (closest: " + selection.closest->row + ", " +
                             FormatNumber(*selection.closest->worst_error) + ")";
+            else if (!selection.validated_region)
+                failures += " (not validated here: " + selection.region_note + ")";
             continue;
         }
         provenance_.push_back(medium.label + " -> " + selection.chosen->row + " (worst " + metric_ +

@@ -10,8 +10,9 @@
 //                          2 pi r Rd over the table's range, 0.1-20 mfp)
 //   --light total|multiple which light the profile must describe (default total: rows compared
 //                          against all scattering orders, e.g. "bd+ss")
-//   --error-table FILE     the table (default data/model_errors.json, looked up in the working
-//                          directory, then next to the executable's parent directory)
+//   --error-table FILE     the table (default data/model_errors.json: in the working directory,
+//                          else in the nearest ancestor of the executable's directory holding
+//                          one, i.e. the source tree of a build directory inside it)
 
 #include <CLI/CLI.hpp>
 #include <span>

@@ -1,6 +1,13 @@
 // `sssval profile`: evaluates diffusion models at given radii and writes CSV (DESIGN.md,
 // issue 2 section 3).
 //
+// Models: a list, all, or auto (issue 4 section 3, compare/cli/model_auto.h): with
+// `--model auto --max-error E` each medium gets the cheapest report row whose validated error
+// (from the sweep error table, default data/model_errors.json) is <= E; the choice and its
+// evidence go to stderr and into the provenance block, and the columns are the union of the
+// chosen rows' models (a row "bd+ss" is the sum of the bd and ss columns). When no row
+// qualifies for a medium, nothing is written and the exit status is 1, naming the closest row.
+//
 // Output: a provenance block of "# key: value" lines (program, version, git revision, every
 // resolved option, every medium with exact numbers), then the header row
 //   r[,medium],<model>...[,t_<model>...],<model>_flags...[,t_<model>_flags...]
@@ -17,6 +24,7 @@
 #include <stdexcept>
 
 #include "compare/cli/medium_options.h"
+#include "compare/cli/model_auto.h"
 #include "compare/cli/output.h"
 #include "compare/cli/parse.h"
 #include "compare/cli/subcommands.h"
@@ -45,6 +53,7 @@ struct ProfileSettings {
     std::string quadrature_tol = FormatNumber(ModelOptions{}.quadrature_rel_tol);
     std::string out;
     CLI::Option* out_option = nullptr;
+    ModelAutoOptions model_auto;
 };
 
 std::vector<const ModelInfo*> ResolveModels(const std::string& text) {
@@ -179,6 +188,15 @@ void WriteProvenance(std::ostream& out, const ProfileSettings& s,
     std::string names;
     for (const ModelInfo* m : models) names += (names.empty() ? "" : ",") + std::string(m->name);
     WriteProvenanceLine(out, "models", names);
+    if (s.models == "auto") {
+        // Which row each medium got, and why; the row's profile is the sum of its columns.
+        const std::vector<std::string>& lines = s.model_auto.ProvenanceLines();
+        for (size_t i = 0; i < lines.size(); ++i)
+            WriteProvenanceLine(out, "model_auto[" + std::to_string(i) + "]", lines[i]);
+        WriteProvenanceLine(out, "model_auto.use",
+                            "a chosen row M+ss is the sum of the M and ss columns; M@total and "
+                            "burley are one column");
+    }
     for (const ModelInfo* m : models)
         WriteProvenanceLine(out, "model[" + std::string(m->name) + "]",
                             std::string(m->title) + "; light: " + ToString(m->part) + "; slabs: " +
@@ -209,8 +227,13 @@ void WriteProvenance(std::ostream& out, const ProfileSettings& s,
                         "empty value cell is a quantity the model does not define");
 }
 
-int RunProfile(const ProfileSettings& s) {
-    const std::vector<const ModelInfo*> models = ResolveModels(s.models);
+int RunProfile(ProfileSettings& s) {
+    const bool automatic = s.models == "auto";
+    std::vector<const ModelInfo*> models;
+    if (!automatic) {
+        s.model_auto.RejectUnused();
+        models = ResolveModels(s.models);
+    }
     const std::vector<NamedMedium> media = s.medium.Resolve();
     const std::vector<double> radii = ResolveRadii(s);
     const ModelOptions options = ResolveModelOptions(s);
@@ -220,6 +243,8 @@ int RunProfile(const ProfileSettings& s) {
         for (const NamedMedium& m : media)
             if (m.params.IsSemiInfinite())
                 throw UsageError("--transmittance: needs a slab; give a finite --thickness");
+    // Last of the checks: it prints each medium's choice, so bad input must be found first.
+    if (automatic) models = s.model_auto.Resolve(media);
 
     std::ostringstream csv;
     WriteProvenance(csv, s, models, radii, options, media);
@@ -291,12 +316,15 @@ Action AddProfileCommand(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "profile",
         "Evaluate diffusion models at given radii; CSV to stdout or --out FILE.\n"
-        "Example: sssval profile --model dipole,bd,qd --material skin1:R --r 0.1,1,3 --total");
+        "Example: sssval profile --model dipole,bd,qd --material skin1:R --r 0.1,1,3 --total\n"
+        "         sssval profile --model auto --max-error 0.15 --material skin1 --r 0.1,1,3");
     auto s = std::make_shared<ProfileSettings>();
     std::string known;
     for (const ModelInfo& info : AllModels())
         known += (known.empty() ? "" : ", ") + std::string(info.name);
-    sub->add_option("--model", s->models, "models, comma-separated, or all: " + known)
+    sub->add_option("--model", s->models,
+                    "models, comma-separated, or all: " + known +
+                        "; or auto: per medium the cheapest validated model (needs --max-error)")
         ->capture_default_str()
         ->type_name("LIST");
     s->r_list_option = sub->add_option("--r", s->r_list,
@@ -321,6 +349,7 @@ Action AddProfileCommand(CLI::App& app) {
         sub->add_flag("--log", s->log_spacing, "geometric spacing of the range (default: even)")
             ->group("Radii"),
     };
+    s->model_auto.AddTo(*sub);
     s->medium.AddTo(*sub);
     sub->add_flag("--transmittance", s->transmittance,
                   "add t_<model> columns: T(r) at the bottom of a slab (default: off)");

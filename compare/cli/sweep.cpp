@@ -79,7 +79,7 @@ std::string CommandLine(const CLI::App& command) {
     for (const CLI::Option* option : command.get_options()) {
         if (option->count() == 0 || option->get_name() == "--help") continue;
         const std::string name = option->get_name(false, true);
-        if (option->get_type_size() == 0) {
+        if (option->get_items_expected_max() == 0) {  // a flag: its name alone
             line += " " + name;
             continue;
         }

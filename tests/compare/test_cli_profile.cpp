@@ -2,7 +2,8 @@
 // CSV parsed back and compared with the library called directly (bitwise: the CLI prints
 // shortest round-trip numbers) and with published values (FORMULAS 10.4, 10.6); bad input
 // from issue 2 section 6 must exit with status 2, print exactly one line on stderr naming the
-// option and the value, and leave no output file behind.
+// option and the value, and leave no output file behind. `--model auto` is run against a
+// hand-written error table (the selection rule) and against the shipped data/model_errors.json.
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -18,6 +19,7 @@
 #include <vector>
 
 #include "diffusion/profile.h"
+#include "tests/compare/cli_run.h"
 
 using namespace sssval;
 using Catch::Matchers::Contains;
@@ -297,12 +299,14 @@ TEST_CASE("CLI profile: radius ranges, --out and --help") {
             current.clear();
         }
     }
-    for (const char* option :
-         {"--model", "--r",           "--r-min",        "--r-max",         "--bins",
-          "--log",   "--mua",         "--mus",          "--sigma-s-prime", "--g",
-          "--eta",   "--material",    "--thickness",    "--eta-below",     "--transmittance",
-          "--total", "--moments",     "--qd-ratio",     "--qd-schedule",   "--qd-nu-min",
-          "--poles", "--pbd-samples", "--no-pbd-kappa", "--quad-tol",      "--out"}) {
+    for (const char* option : {"--model",         "--r",           "--r-min",         "--r-max",
+                               "--bins",          "--log",         "--mua",           "--mus",
+                               "--sigma-s-prime", "--g",           "--eta",           "--material",
+                               "--thickness",     "--eta-below",   "--transmittance", "--total",
+                               "--moments",       "--qd-ratio",    "--qd-schedule",   "--qd-nu-min",
+                               "--poles",         "--pbd-samples", "--no-pbd-kappa",  "--quad-tol",
+                               "--out",           "--max-error",   "--error-metric",  "--light",
+                               "--error-table"}) {
         CAPTURE(option);
         REQUIRE(blocks.count(option) == 1);
         const std::string& block = blocks.at(option);
@@ -408,4 +412,168 @@ TEST_CASE("CLI profile: bad input exits 2 with one line naming the option and va
     CHECK(r.status == 2);
     CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     CHECK_THAT(r.err, Contains("--out") && Contains("no_such_dir"));
+}
+
+namespace {
+
+namespace cli_run = sssval::test;
+
+// Two rows compared against the MC total at albedo 0.9 and 0.99 (g = 0, eta = 1.3,
+// semi-infinite): a cheap one (dipole@total, l1 0.08 / 0.12) and an expensive one (bd+ss,
+// l1 0.01 / 0.03). Synthetic numbers: these tests are about the CLI's use of the rule.
+const char* const kAutoTable = R"({
+  "_provenance": {"generated_by": "hand-written for test_cli_profile"},
+  "range_mfp": [0.1, 20],
+  "cases": [
+    {"albedo": 0.9, "g": 0, "eta": 1.3, "thickness_mfp": "inf", "photons": 1000, "seed": 1,
+     "rows": {
+       "dipole@total": {"tally": "total", "ns_per_eval": 10, "precompute_us": 0.1,
+                        "metrics": {"l1": 0.08}},
+       "bd+ss": {"tally": "total", "ns_per_eval": 100, "precompute_us": 1,
+                 "metrics": {"l1": 0.01}}}},
+    {"albedo": 0.99, "g": 0, "eta": 1.3, "thickness_mfp": "inf", "photons": 1000, "seed": 1,
+     "rows": {
+       "dipole@total": {"tally": "total", "ns_per_eval": 12, "precompute_us": 0.1,
+                        "metrics": {"l1": 0.12}},
+       "bd+ss": {"tally": "total", "ns_per_eval": 90, "precompute_us": 1,
+                 "metrics": {"l1": 0.03}}}}
+  ]
+})";
+
+// A medium with albedo 0.95 (between the table's grid points), eta 1.3, semi-infinite.
+std::vector<std::string> AutoArgs(const std::string& table, const std::string& max_error) {
+    return {"profile",       "--model", "auto",  "--max-error", max_error,
+            "--error-table", table,     "--mua", "0.05",        "--mus",
+            "0.95",          "--eta",   "1.3",   "--r",         "0.5,2"};
+}
+
+std::string WriteAutoTable(const cli_run::ScratchDir& scratch) {
+    const std::string path = scratch / "errors.json";
+    std::ofstream(path) << kAutoTable;
+    return path;
+}
+
+}  // namespace
+
+TEST_CASE("CLI profile --model auto: cheaper row when both qualify, accurate one otherwise",
+          "[auto]") {
+    cli_run::ScratchDir scratch("profile-auto");
+    const std::string table = WriteAutoTable(scratch);
+
+    // E = 0.2: both rows qualify (worst l1 0.12 and 0.03); the cheap dipole@total wins.
+    const auto cheap = cli_run::RunSssval(scratch, AutoArgs(table, "0.2"));
+    INFO(cheap.err);
+    REQUIRE(cheap.status == 0);
+    CHECK_THAT(cheap.err, Contains("chosen: dipole@total"));
+    CHECK_THAT(cheap.err, Contains("evidence: ") && Contains("albedo=0.99"));
+    const Csv cheap_csv = ParseCsv(cheap.out);
+    CHECK(cheap_csv.header == std::vector<std::string>{"r", "dipole", "dipole_flags"});
+    CHECK(cheap_csv.Provenance("models") == "dipole");
+    CHECK_THAT(cheap_csv.Provenance("model_auto[0]"),
+               Contains("custom -> dipole@total") && Contains("0.12 <= 0.2") && Contains(table));
+    REQUIRE(cheap_csv.rows.size() == 2);
+    CHECK(Number(cheap_csv.rows[0].at("dipole")) > 0);
+
+    // E = 0.05: only bd+ss qualifies; its columns are bd and ss, and the rejection is shown.
+    const auto accurate = cli_run::RunSssval(scratch, AutoArgs(table, "0.05"));
+    INFO(accurate.err);
+    REQUIRE(accurate.status == 0);
+    CHECK_THAT(accurate.err, Contains("chosen: bd+ss"));
+    CHECK_THAT(accurate.err, Contains("rejected: dipole@total (l1 0.12 > 0.05"));
+    const Csv accurate_csv = ParseCsv(accurate.out);
+    CHECK(accurate_csv.header == std::vector<std::string>{"r", "bd", "ss", "bd_flags", "ss_flags"});
+    CHECK_THAT(accurate_csv.Provenance("model_auto[0]"),
+               Contains("custom -> bd+ss") && Contains("0.03 <= 0.05"));
+    CHECK(!accurate_csv.Provenance("model_auto.use").empty());
+    for (const auto& row : accurate_csv.rows) CHECK(Number(row.at("bd")) > 0);
+
+    // E = 0.01: nothing qualifies: exit 1, the closest row named, nothing written.
+    const std::string out = scratch / "none.csv";
+    std::vector<std::string> none = AutoArgs(table, "0.01");
+    none.insert(none.end(), {"--out", out});
+    const auto failed = cli_run::RunSssval(scratch, none);
+    CHECK(failed.status == 1);
+    CHECK(failed.out.empty());
+    CHECK_THAT(failed.err, Contains("no model qualifies; closest: bd+ss"));
+    CHECK_THAT(failed.err, Contains("error: custom: no model has a validated l1 <= 0.01") &&
+                               Contains("(closest: bd+ss, 0.03)"));
+    CHECK(!fs::exists(out));
+
+    // A medium off the table's grid (eta 1.5, the table has 1.3 only) is not validated: exit 1,
+    // saying why.
+    std::vector<std::string> off_grid = AutoArgs(table, "0.2");
+    off_grid[off_grid.size() - 3] = "1.5";  // the --eta value
+    const auto outside = cli_run::RunSssval(scratch, off_grid);
+    CHECK(outside.status == 1);
+    CHECK(outside.out.empty());
+    CHECK_THAT(outside.err, Contains("not validated here: eta = 1.5 is outside the sweep grid"));
+}
+
+TEST_CASE("CLI profile --model auto: bad options exit 2 naming the option", "[auto]") {
+    cli_run::ScratchDir scratch("profile-auto-bad");
+    const std::string table = WriteAutoTable(scratch);
+    const std::string medium_and_out[] = {"--material", "skin1:R", "--out", scratch / "x.csv"};
+    struct Bad {
+        std::vector<std::string> args;
+        std::vector<std::string> named;
+    };
+    const std::vector<Bad> cases = {
+        {{"--model", "auto"}, {"--max-error", "required"}},
+        {{"--model", "auto", "--max-error", "nan"}, {"--max-error", "nan"}},
+        {{"--model", "auto", "--max-error", "-0.1"}, {"--max-error", "-0.1"}},
+        {{"--model", "auto", "--max-error", ""}, {"--max-error", "''"}},
+        {{"--model", "bd", "--max-error", "0.1"}, {"--max-error", "only with --model auto"}},
+        {{"--max-error", "0.1"}, {"--max-error", "only with --model auto"}},  // --model all
+        {{"--model", "bd", "--error-table", table}, {"--error-table", "only with --model auto"}},
+        {{"--model", "auto", "--max-error", "0.1", "--error-metric", "l7"},
+         {"--error-metric", "l7"}},
+        {{"--model", "auto", "--max-error", "0.1", "--light", "some"}, {"--light", "some"}},
+        {{"--model", "auto", "--max-error", "0.1", "--error-table", scratch / "missing.json"},
+         {"missing.json"}},
+    };
+    for (const Bad& bad : cases) {
+        std::vector<std::string> args = {"profile"};
+        args.insert(args.end(), bad.args.begin(), bad.args.end());
+        args.insert(args.end(), std::begin(medium_and_out), std::end(medium_and_out));
+        std::string shown;
+        for (const std::string& a : args) shown += "[" + a + "] ";
+        CAPTURE(shown);
+        const auto r = cli_run::RunSssval(scratch, args);
+        CAPTURE(r.err);
+        CHECK(r.status == 2);
+        CHECK(r.out.empty());
+        CHECK(cli_run::LineCount(r.err) == 1);
+        for (const std::string& word : bad.named) CHECK_THAT(r.err, Contains(word));
+        CHECK(!fs::exists(scratch / "x.csv"));
+    }
+}
+
+// The shipped table (data/model_errors.json, made by scripts/model_errors.sh): skin1 in all
+// three channels with a generous bound gets a model each, with finite values. It runs from a
+// scratch directory, so the table is found by the rule for a build directory inside the source
+// tree (model_auto.h); for a build directory elsewhere the table is passed explicitly.
+TEST_CASE("CLI profile --model auto with the shipped error table", "[auto]") {
+    cli_run::ScratchDir scratch("profile-auto-shipped");
+    const fs::path source = fs::weakly_canonical(SSSVAL_SOURCE_DIR);
+    const fs::path binary = fs::weakly_canonical(SSSVAL_BINARY_DIR);
+    const bool inside =
+        std::mismatch(source.begin(), source.end(), binary.begin(), binary.end()).first ==
+        source.end();
+    std::vector<std::string> args = {"profile",    "--model", "auto", "--max-error", "0.5",
+                                     "--material", "skin1",   "--r",  "0.1,1,3",     "--total"};
+    if (!inside) args.insert(args.end(), {"--error-table", (source / "data/model_errors.json")});
+    const auto r = cli_run::RunSssval(scratch, args);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.err, Contains("model_errors.json"));
+    const Csv csv = ParseCsv(r.out);
+    REQUIRE(csv.header.size() >= 3);
+    REQUIRE(csv.rows.size() == 3 * 4);  // three channels, three radii and the totals
+    for (int channel = 0; channel < 3; ++channel)
+        CHECK_THAT(csv.Provenance("model_auto[" + std::to_string(channel) + "]"),
+                   Contains("skin1:") && Contains("->") && Contains("model_errors.json"));
+    for (const auto& row : csv.rows)
+        for (const auto& [column, cell] : row)
+            if (column != "r" && column != "medium" && column.find("_flags") == std::string::npos)
+                CHECK(Number(cell) >= 0);  // Number() requires a finite value
 }

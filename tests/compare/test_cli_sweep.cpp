@@ -64,6 +64,9 @@ TEST_CASE("sweep writes one CSV row per case and row, independent of --jobs", "[
     REQUIRE(rows.size() == 1 + 2 * sssval::MakePairings(models).size());
     CHECK_THAT(rows[0], Catch::StartsWith("case,albedo,g,eta,thickness_mm"));
     CHECK_THAT(ReadWhole(scratch / "two/sweep.csv"), Catch::Contains("# command: sssval sweep"));
+    // The recorded command runs as written: a flag appears by its name alone.
+    CHECK_THAT(ReadWhole(scratch / "two/sweep.csv"), Catch::Contains(" --quiet"));
+    CHECK_THAT(ReadWhole(scratch / "two/sweep.csv"), !Catch::Contains("--quiet true"));
 
     // Plots: albedo varies, so 4 metrics x 2 MC tallies, for the one combination of the rest.
     int pngs = 0;
