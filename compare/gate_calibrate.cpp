@@ -7,17 +7,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "core/format.h"
 #include "sssval/version.h"
 
 namespace sssval {
 namespace {
-
-std::string Short(double v) {
-    std::ostringstream out;
-    out.precision(4);
-    out << v;
-    return out.str();
-}
 
 // One object member per line at the top level, each case and check on one line.
 std::string Layout(const nlohmann::ordered_json& spec) {
@@ -140,13 +134,14 @@ std::string CalibratedSpecText(const std::string& original_text,
         std::string measured;
         for (double m : c.measured) {
             if (!measured.empty()) measured += ", ";
-            measured += Short(m);
+            measured += FormatSignificant(m, 4);
         }
         checks[i]["bound"] = c.bound;
         checks[i]["_calibration"] = "seeds " + seeds + ": " + measured;
     }
-    spec["_calibrated"] = "bound = " + Short(calibration.margin) + " x max + " +
-                          Short(calibration.spread) + " x sd of |metric| over MC seeds " + seeds +
+    spec["_calibrated"] = "bound = " + FormatSignificant(calibration.margin, 4) + " x max + " +
+                          FormatSignificant(calibration.spread, 4) +
+                          " x sd of |metric| over MC seeds " + seeds +
                           ", rounded up to 2 digits (sssval gate --calibrate, sssval " + kVersion +
                           ", git " + kGitRevision + ")";
     return Layout(spec);

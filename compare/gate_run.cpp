@@ -9,17 +9,11 @@
 
 #include "compare/pairing.h"
 #include "compare/parallel_for.h"
+#include "core/format.h"
 #include "sssval/version.h"
 
 namespace sssval {
 namespace {
-
-std::string Short(double v) {
-    std::ostringstream out;
-    out.precision(4);
-    out << v;
-    return out.str();
-}
 
 const RangeMetrics& Band(const ProfileMetrics& m, GateBand band) {
     switch (band) {
@@ -46,8 +40,8 @@ const Pairing* FindRow(const std::string& id) {
 
 std::string GateCheckResult::Message() const {
     if (!measured) return "not evaluated: " + error;
-    return "measured " + Short(*measured) + (passed ? " <= " : " > ") + "bound " +
-           Short(check.bound);
+    return "measured " + FormatSignificant(*measured, 4) + (passed ? " <= " : " > ") + "bound " +
+           FormatSignificant(check.bound, 4);
 }
 
 std::vector<std::string> ModelsForCase(const GateSpec& spec, std::size_t index) {
@@ -97,8 +91,9 @@ GateCheckResult EvaluateCheck(const GateCheck& check, const GateCase& gate_case,
             return result;
         }
         result.measured = std::abs(*q.total.rel_error);
-        result.evidence = "model total " + Short(q.total.model) + ", MC " + Short(q.total.mc) +
-                          " +- " + Short(q.total.mc_stderr);
+        result.evidence = "model total " + FormatSignificant(q.total.model, 4) + ", MC " +
+                          FormatSignificant(q.total.mc, 4) + " +- " +
+                          FormatSignificant(q.total.mc_stderr, 4);
     } else {
         const ProfileMetrics metrics = ComputeProfileMetrics(
             q.bins, check.r_range_mfp, comparison.MeanFreePath(), gate_case.mc.max_mc_rel_stderr);
@@ -126,17 +121,18 @@ GateCheckResult EvaluateCheck(const GateCheck& check, const GateCase& gate_case,
         }
         std::ostringstream evidence;
         evidence << m.bins << " bins (" << m.resolved_bins << " resolved) in ["
-                 << Short(m.covered_lo) << ", " << Short(m.covered_hi) << ") mm";
+                 << FormatSignificant(m.covered_lo, 4) << ", " << FormatSignificant(m.covered_hi, 4)
+                 << ") mm";
         if (check.metric == GateMetric::kMaxRelError && value)
-            evidence << ", max at r = " << Short(m.r_at_max) << " mm";
+            evidence << ", max at r = " << FormatSignificant(m.r_at_max, 4) << " mm";
         if (check.metric == GateMetric::kL1 && m.mc_noise_l1)
-            evidence << ", MC noise floor of l1 " << Short(*m.mc_noise_l1);
+            evidence << ", MC noise floor of l1 " << FormatSignificant(*m.mc_noise_l1, 4);
         result.evidence = evidence.str();
         if (!value) {
             result.error = m.bins == 0 ? "no MC bin in the range"
                            : check.metric == GateMetric::kMaxRelError
                                ? "no resolved MC bin in the range (relative standard error <= " +
-                                     Short(gate_case.mc.max_mc_rel_stderr) + ")"
+                                     FormatSignificant(gate_case.mc.max_mc_rel_stderr, 4) + ")"
                                : "the MC tally is 0 or has no error estimate in the range";
             return result;
         }
@@ -200,8 +196,8 @@ std::string FormatGateTable(const GateSpec& spec, const GateResult& result) {
         std::snprintf(line, sizeof line, "%-*s  %-*s  %10s  %10s  %s%s\n",
                       static_cast<int>(case_width), r.case_id.c_str(),
                       static_cast<int>(check_width), r.check.Title().c_str(),
-                      r.measured ? Short(*r.measured).c_str() : "-", Short(r.check.bound).c_str(),
-                      verdict.c_str(), flags.c_str());
+                      r.measured ? FormatSignificant(*r.measured, 4).c_str() : "-",
+                      FormatSignificant(r.check.bound, 4).c_str(), verdict.c_str(), flags.c_str());
         out << line;
     }
     const std::size_t passed = result.checks.size() - static_cast<std::size_t>(result.failed) -
@@ -209,7 +205,7 @@ std::string FormatGateTable(const GateSpec& spec, const GateResult& result) {
     out << spec.name << ": " << passed << "/" << result.checks.size() << " checks passed";
     if (result.failed) out << ", " << result.failed << " failed";
     if (result.errors) out << ", " << result.errors << " not evaluated";
-    out << " (" << Short(result.seconds) << " s)\n";
+    out << " (" << FormatSignificant(result.seconds, 4) << " s)\n";
     return out.str();
 }
 
@@ -230,7 +226,7 @@ JUnitSuite GateJUnitSuite(const GateSpec& spec, const GateResult& result) {
     for (const GateCheckResult& r : result.checks) {
         JUnitTestCase t;
         t.classname = "sssval.gate." + r.case_id;
-        t.name = r.check.Title() + " <= " + Short(r.check.bound);
+        t.name = r.check.Title() + " <= " + FormatSignificant(r.check.bound, 4);
         t.seconds = r.seconds;
         t.outcome = !r.measured ? JUnitTestCase::Outcome::kError
                     : r.passed  ? JUnitTestCase::Outcome::kPassed

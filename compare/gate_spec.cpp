@@ -8,17 +8,11 @@
 
 #include "compare/json_locate.h"
 #include "compare/pairing.h"
+#include "core/format.h"
 #include "core/materials.h"
 
 namespace sssval {
 namespace {
-
-std::string Short(double v) {
-    std::ostringstream out;
-    out.precision(6);
-    out << v;
-    return out.str();
-}
 
 // Keys shared by "defaults" and each case.
 #define SSSVAL_GATE_MC_KEYS                                                                       \
@@ -55,14 +49,14 @@ class SpecReader {
         if (!v.is_array() || v.size() != 2) doc_.Fail(at, "must be an array [min, max]");
         const RadialRange range{doc_.Number(at / 0), doc_.Number(at / 1)};
         if (!(range.min >= 0 && range.max > range.min))
-            doc_.Fail(at, "must satisfy 0 <= min < max, got [" + Short(range.min) + ", " +
-                              Short(range.max) + "]");
+            doc_.Fail(at, "must satisfy 0 <= min < max, got [" + FormatSignificant(range.min, 6) +
+                              ", " + FormatSignificant(range.max, 6) + "]");
         return range;
     }
 
     double Positive(const JsonPointer& at) const {
         const double x = doc_.Number(at);
-        if (!(x > 0)) doc_.Fail(at, "must be > 0, got " + Short(x));
+        if (!(x > 0)) doc_.Fail(at, "must be > 0, got " + FormatSignificant(x, 6));
         return x;
     }
 
@@ -73,7 +67,8 @@ class SpecReader {
         }
         if (doc_.Has(at / "target_rel_error")) {
             const double e = Positive(at / "target_rel_error");
-            if (e >= 1) doc_.Fail(at / "target_rel_error", "must be < 1, got " + Short(e));
+            if (e >= 1)
+                doc_.Fail(at / "target_rel_error", "must be < 1, got " + FormatSignificant(e, 6));
             mc.target_rel_error = e;
         }
         if (doc_.Has(at / "target_range_mfp"))
@@ -93,8 +88,8 @@ class SpecReader {
         if (doc_.Has(at / "r_max_mfp")) mc.r_max_mfp = Positive(at / "r_max_mfp");
         if (mc.log_bins && mc.r_min_mfp >= mc.r_max_mfp)
             doc_.Fail(doc_.Has(at / "r_min_mfp") ? at / "r_min_mfp" : at / "r_max_mfp",
-                      "needs r_min_mfp < r_max_mfp, got " + Short(mc.r_min_mfp) + " and " +
-                          Short(mc.r_max_mfp));
+                      "needs r_min_mfp < r_max_mfp, got " + FormatSignificant(mc.r_min_mfp, 6) +
+                          " and " + FormatSignificant(mc.r_max_mfp, 6));
         if (doc_.Has(at / "max_mc_rel_stderr"))
             mc.max_mc_rel_stderr = Positive(at / "max_mc_rel_stderr");
         return mc;
@@ -139,18 +134,18 @@ class SpecReader {
                 p.g = doc_.Number(at / "g");
             }
             p.eta = doc_.Number(at / "eta");
-            text << "mua=" << Short(p.sigma_a) << (reduced ? " musp=" : " mus=") << Short(p.sigma_s)
-                 << " g=" << Short(p.g);
+            text << "mua=" << FormatSignificant(p.sigma_a, 6) << (reduced ? " musp=" : " mus=")
+                 << FormatSignificant(p.sigma_s, 6) << " g=" << FormatSignificant(p.g, 6);
         }
         if (doc_.Has(at / "eta") && doc_.Has(at / "material")) p.eta = doc_.Number(at / "eta");
-        text << " eta=" << Short(p.eta);
+        text << " eta=" << FormatSignificant(p.eta, 6);
         if (doc_.Has(at / "thickness")) {
             p.thickness = doc_.NumberOrInfinity(at / "thickness");
-            if (!p.IsSemiInfinite()) text << " d=" << Short(p.thickness) << "mm";
+            if (!p.IsSemiInfinite()) text << " d=" << FormatSignificant(p.thickness, 6) << "mm";
         }
         if (doc_.Has(at / "eta_below")) {
             p.eta_below = doc_.Number(at / "eta_below");
-            text << " eta_below=" << Short(*p.eta_below);
+            text << " eta_below=" << FormatSignificant(*p.eta_below, 6);
         }
         try {
             p.Validate();
@@ -255,11 +250,12 @@ class SpecReader {
         }
         if (doc_.Has(at / "r_range_mfp")) check.r_range_mfp = ReadRange(at / "r_range_mfp");
         if (check.r_range_mfp.min >= found->mc.r_max_mfp)
-            doc_.Fail(at / "r_range_mfp",
-                      "starts beyond the case's r_max_mfp = " + Short(found->mc.r_max_mfp));
+            doc_.Fail(at / "r_range_mfp", "starts beyond the case's r_max_mfp = " +
+                                              FormatSignificant(found->mc.r_max_mfp, 6));
 
         check.bound = doc_.Number(at / "bound");
-        if (check.bound < 0) doc_.Fail(at / "bound", "must be >= 0, got " + Short(check.bound));
+        if (check.bound < 0)
+            doc_.Fail(at / "bound", "must be >= 0, got " + FormatSignificant(check.bound, 6));
         return check;
     }
 
@@ -309,8 +305,8 @@ const char* ToString(GateQuantity quantity) {
 std::string GateCheck::Title() const {
     std::string title = model + " " + ToString(quantity) + " " + ToString(metric);
     if (metric != GateMetric::kTotalRelError)
-        title += std::string(" ") + ToString(band) + " [" + Short(r_range_mfp.min) + "," +
-                 Short(r_range_mfp.max) + ") mfp";
+        title += std::string(" ") + ToString(band) + " [" + FormatSignificant(r_range_mfp.min, 6) +
+                 "," + FormatSignificant(r_range_mfp.max, 6) + ") mfp";
     return title;
 }
 

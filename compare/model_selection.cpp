@@ -8,17 +8,10 @@
 
 #include "compare/json_locate.h"
 #include "compare/pairing.h"
+#include "core/format.h"
 
 namespace sssval {
 namespace {
-
-std::string Short(double v) {
-    if (std::isinf(v)) return "inf";
-    std::ostringstream out;
-    out.precision(4);
-    out << v;
-    return out.str();
-}
 
 const char* const kBaseMetrics[] = {"total_rel_error", "integral_rel_error", "l1", "l2",
                                     "max_rel_error"};
@@ -39,14 +32,16 @@ std::vector<double> Bracket(double x, std::vector<double> grid, const char* name
     for (std::size_t i = 0; i + 1 < grid.size(); ++i)
         if (grid[i] < x && x < grid[i + 1]) return {grid[i], grid[i + 1]};
     std::string values;
-    for (double v : grid) values += (values.empty() ? "" : ", ") + Short(v);
-    reason = std::string(name) + " = " + Short(x) + " is outside the sweep grid {" + values + "}";
+    for (double v : grid) values += (values.empty() ? "" : ", ") + FormatSignificant(v, 4);
+    reason = std::string(name) + " = " + FormatSignificant(x, 4) + " is outside the sweep grid {" +
+             values + "}";
     return {};
 }
 
 std::string CaseLabel(const ErrorTableCase& c) {
-    return "albedo=" + Short(c.albedo) + " g=" + Short(c.g) + " eta=" + Short(c.eta) +
-           " d=" + Short(c.thickness_mfp) + " mfp";
+    return "albedo=" + FormatSignificant(c.albedo, 4) + " g=" + FormatSignificant(c.g, 4) +
+           " eta=" + FormatSignificant(c.eta, 4) + " d=" + FormatSignificant(c.thickness_mfp, 4) +
+           " mfp";
 }
 
 const Pairing* FindPairing(const std::vector<Pairing>& rows, const std::string& id) {
@@ -180,32 +175,34 @@ std::vector<std::string> Selection::ChosenModels() const {
 
 std::string Selection::Describe() const {
     std::ostringstream out;
-    out << "model auto: " << request.metric << " <= " << Short(request.max_error) << " over ["
-        << Short(range_mfp.min) << ", " << Short(range_mfp.max) << ") mfp, " << request.light
-        << " light, for " << medium_coordinates << "\n";
+    out << "model auto: " << request.metric << " <= " << FormatSignificant(request.max_error, 4)
+        << " over [" << FormatSignificant(range_mfp.min, 4) << ", "
+        << FormatSignificant(range_mfp.max, 4) << ") mfp, " << request.light << " light, for "
+        << medium_coordinates << "\n";
     if (!validated_region) {
         out << "  not validated here: " << region_note << "\n";
     }
     if (chosen) {
         out << "  chosen: " << chosen->row << " (worst " << request.metric << " "
-            << Short(*chosen->worst_error) << " over " << evidence.size() << " sweep case"
-            << (evidence.size() == 1 ? "" : "s") << ", " << Short(chosen->ns_per_eval)
-            << " ns/eval)\n";
+            << FormatSignificant(*chosen->worst_error, 4) << " over " << evidence.size()
+            << " sweep case" << (evidence.size() == 1 ? "" : "s") << ", "
+            << FormatSignificant(chosen->ns_per_eval, 4) << " ns/eval)\n";
     } else {
         out << "  no model qualifies";
         if (closest && closest->worst_error)
             out << "; closest: " << closest->row << " (worst " << request.metric << " "
-                << Short(*closest->worst_error) << " > " << Short(request.max_error) << ", "
-                << Short(closest->ns_per_eval) << " ns/eval)";
+                << FormatSignificant(*closest->worst_error, 4) << " > "
+                << FormatSignificant(request.max_error, 4) << ", "
+                << FormatSignificant(closest->ns_per_eval, 4) << " ns/eval)";
         out << "\n";
     }
     for (const SelectionCandidate& c : candidates) {
         if (chosen && c.row == chosen->row) break;  // only the cheaper ones were rejected
         out << "  rejected: " << c.row << " ("
-            << (c.worst_error ? request.metric + " " + Short(*c.worst_error) + " > " +
-                                    Short(request.max_error)
+            << (c.worst_error ? request.metric + " " + FormatSignificant(*c.worst_error, 4) +
+                                    " > " + FormatSignificant(request.max_error, 4)
                               : c.note)
-            << ", " << Short(c.ns_per_eval) << " ns/eval)\n";
+            << ", " << FormatSignificant(c.ns_per_eval, 4) << " ns/eval)\n";
     }
     for (const std::string& e : evidence) out << "  evidence: " << e << "\n";
     return out.str();
@@ -227,8 +224,9 @@ Selection SelectModel(const ErrorTable& table, const OpticalParams& medium,
     s.range_mfp = table.range_mfp;
     const double sigma_t = medium.SigmaT();
     const double x[4] = {medium.Albedo(), medium.g, medium.eta, medium.thickness * sigma_t};
-    s.medium_coordinates = "albedo=" + Short(x[0]) + " g=" + Short(x[1]) + " eta=" + Short(x[2]) +
-                           " d=" + Short(x[3]) + " mfp";
+    s.medium_coordinates =
+        "albedo=" + FormatSignificant(x[0], 4) + " g=" + FormatSignificant(x[1], 4) +
+        " eta=" + FormatSignificant(x[2], 4) + " d=" + FormatSignificant(x[3], 4) + " mfp";
 
     // Bracket each coordinate on the grid, then collect the corner cases.
     std::vector<double> grids[4];

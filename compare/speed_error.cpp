@@ -12,16 +12,10 @@
 #include "compare/mc_run.h"
 #include "compare/model_selection.h"
 #include "compare/sweep.h"
+#include "core/format.h"
 
 namespace sssval {
 namespace {
-
-std::string Short(double v) {
-    std::ostringstream out;
-    out.precision(4);
-    out << v;
-    return out.str();
-}
 
 // Relative L1 distance between an MC run's Rd(r) and the reference over the bins whose
 // midpoint lies in range, with the reference's expected noise contribution removed in
@@ -219,8 +213,9 @@ std::string FormatSpeedErrorTable(const SpeedErrorResult& result) {
     std::stable_sort(rows.begin(), rows.end(), [](const RowSpeedError* a, const RowSpeedError* b) {
         return a->mean_ns_per_eval < b->mean_ns_per_eval;
     });
-    out << "Models: " << result.options.metric << " over [" << Short(result.options.range_mfp.min)
-        << ", " << Short(result.options.range_mfp.max) << ") mfp on " << result.media.size()
+    out << "Models: " << result.options.metric << " over ["
+        << FormatSignificant(result.options.range_mfp.min, 4) << ", "
+        << FormatSignificant(result.options.range_mfp.max, 4) << ") mfp on " << result.media.size()
         << " media (";
     for (std::size_t m = 0; m < result.media.size(); ++m)
         out << (m ? ", " : "") << result.media[m].label;
@@ -236,33 +231,37 @@ std::string FormatSpeedErrorTable(const SpeedErrorResult& result) {
         }
         std::snprintf(line, sizeof line, "%s %-16s %-9s %12s %14s %12s %12s\n",
                       r->pareto ? " *" : "  ", r->row.c_str(), r->tally.c_str(),
-                      Short(r->mean_ns_per_eval).c_str(), Short(r->mean_precompute_us).c_str(),
-                      r->worst_error ? Short(*r->worst_error).c_str() : "-",
-                      r->mean_error ? Short(*r->mean_error).c_str() : "-");
+                      FormatSignificant(r->mean_ns_per_eval, 4).c_str(),
+                      FormatSignificant(r->mean_precompute_us, 4).c_str(),
+                      r->worst_error ? FormatSignificant(*r->worst_error, 4).c_str() : "-",
+                      r->mean_error ? FormatSignificant(*r->mean_error, 4).c_str() : "-");
         out << line;
     }
     const McConvergence& mc = result.mc;
-    out << "Monte Carlo on " << mc.label << " (" << Short(mc.photons_per_second)
+    out << "Monte Carlo on " << mc.label << " (" << FormatSignificant(mc.photons_per_second, 4)
         << " photons/s):\n";
     std::snprintf(line, sizeof line, "  %12s %10s %18s %18s\n", "photons", "wall s",
                   "rel stderr(Rd)", "L1 vs reference");
     out << line;
     for (const McConvergencePoint& p : mc.points) {
         std::snprintf(line, sizeof line, "  %12llu %10s %18s %18s\n",
-                      static_cast<unsigned long long>(p.photons), Short(p.wall_seconds).c_str(),
-                      Short(p.rel_stderr_total).c_str(),
-                      p.l1_vs_reference ? Short(*p.l1_vs_reference).c_str() : "-");
+                      static_cast<unsigned long long>(p.photons),
+                      FormatSignificant(p.wall_seconds, 4).c_str(),
+                      FormatSignificant(p.rel_stderr_total, 4).c_str(),
+                      p.l1_vs_reference ? FormatSignificant(*p.l1_vs_reference, 4).c_str() : "-");
         out << line;
     }
-    out << "  rel stderr of total Rd = " << Short(mc.total_half.c) << " / sqrt(N) (free fit: N^-"
-        << Short(mc.total_free.p) << "); for " << Short(mc.target_error) << ": "
-        << Short(mc.photons_for_target_total) << " photons, " << Short(mc.seconds_for_target_total)
-        << " s\n";
+    out << "  rel stderr of total Rd = " << FormatSignificant(mc.total_half.c, 4)
+        << " / sqrt(N) (free fit: N^-" << FormatSignificant(mc.total_free.p, 4) << "); for "
+        << FormatSignificant(mc.target_error, 4) << ": "
+        << FormatSignificant(mc.photons_for_target_total, 4) << " photons, "
+        << FormatSignificant(mc.seconds_for_target_total, 4) << " s\n";
     if (mc.has_l1)
-        out << "  L1 of Rd(r) = " << Short(mc.l1_half.c) << " / sqrt(N) (free fit: N^-"
-            << Short(mc.l1_free.p) << "); for " << Short(mc.target_error) << ": "
-            << Short(mc.photons_for_target_l1) << " photons, " << Short(mc.seconds_for_target_l1)
-            << " s\n";
+        out << "  L1 of Rd(r) = " << FormatSignificant(mc.l1_half.c, 4)
+            << " / sqrt(N) (free fit: N^-" << FormatSignificant(mc.l1_free.p, 4) << "); for "
+            << FormatSignificant(mc.target_error, 4) << ": "
+            << FormatSignificant(mc.photons_for_target_l1, 4) << " photons, "
+            << FormatSignificant(mc.seconds_for_target_l1, 4) << " s\n";
     return out.str();
 }
 
@@ -373,7 +372,8 @@ std::vector<std::string> WriteSpeedErrorPlots(const SpeedErrorResult& result,
         plot.log_x = plot.log_y = true;
         PlotSeries total{"rel. standard error of total Rd", {}, {}, "linespoints", 7};
         PlotSeries l1{"L1 distance of Rd(r) from the reference", {}, {}, "linespoints", 5};
-        PlotSeries fit{"fit " + Short(mc.total_half.c) + " / sqrt(N)", {}, {}, "lines", -1};
+        PlotSeries fit{
+            "fit " + FormatSignificant(mc.total_half.c, 4) + " / sqrt(N)", {}, {}, "lines", -1};
         for (const McConvergencePoint& p : mc.points) {
             const double x = by_time ? p.wall_seconds : static_cast<double>(p.photons);
             total.x.push_back(x);

@@ -14,24 +14,17 @@
 
 #include "compare/line_plot.h"
 #include "compare/parallel_for.h"
+#include "core/format.h"
 
 namespace sssval {
 namespace {
-
-std::string Short(double v) {
-    if (std::isinf(v)) return "inf";
-    std::ostringstream out;
-    out.precision(6);
-    out << v;
-    return out.str();
-}
 
 // Shortest text that reads back as the same double ("inf" for infinity): CSV values are exact.
 std::string FormatExact(double v) {
     if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
     std::array<char, 32> buffer{};
     const auto [end, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), v);
-    return ec == std::errc() ? std::string(buffer.data(), end) : Short(v);
+    return ec == std::errc() ? std::string(buffer.data(), end) : FormatSignificant(v, 6);
 }
 
 double SecondsSince(std::chrono::steady_clock::time_point start) {
@@ -64,11 +57,12 @@ std::vector<SweepCase> ExpandGrid(const SweepGrid& grid) {
     require(grid.eta, "eta");
     require(grid.thickness, "thickness");
     if (!(grid.sigma_t > 0) || std::isinf(grid.sigma_t))
-        throw std::invalid_argument("sigma_t = " + Short(grid.sigma_t) +
+        throw std::invalid_argument("sigma_t = " + FormatSignificant(grid.sigma_t, 6) +
                                     ": must be finite and > 0");
     for (double a : grid.albedo)
         if (!(a > 0 && a <= 1))
-            throw std::invalid_argument("albedo = " + Short(a) + ": must be in (0, 1]");
+            throw std::invalid_argument("albedo = " + FormatSignificant(a, 6) +
+                                        ": must be in (0, 1]");
     std::vector<SweepCase> cases;
     for (double d : grid.thickness)
         for (double eta : grid.eta)
@@ -86,8 +80,9 @@ std::vector<SweepCase> ExpandGrid(const SweepGrid& grid) {
                     c.params.eta = eta;
                     c.params.thickness = d;
                     c.params.Validate();  // names g, eta or thickness
-                    c.label = "albedo=" + Short(a) + " g=" + Short(g) + " eta=" + Short(eta) +
-                              " d=" + Short(d);
+                    c.label = "albedo=" + FormatSignificant(a, 6) +
+                              " g=" + FormatSignificant(g, 6) +
+                              " eta=" + FormatSignificant(eta, 6) + " d=" + FormatSignificant(d, 6);
                     cases.push_back(std::move(c));
                 }
     return cases;
@@ -273,7 +268,7 @@ std::vector<std::string> WriteSweepPlots(const SweepResult& result, const std::s
             for (int b = 0; b < 4; ++b)
                 if (b != a)
                     label += std::string(label.empty() ? "" : " ") + axes[b].name + "=" +
-                             Short(c.sweep_case.*axes[b].member);
+                             FormatSignificant(c.sweep_case.*axes[b].member, 6);
             const auto it = std::find(group_labels.begin(), group_labels.end(), label);
             if (it == group_labels.end()) {
                 if (static_cast<int>(groups.size()) >= max_combinations) continue;
@@ -292,13 +287,13 @@ std::vector<std::string> WriteSweepPlots(const SweepResult& result, const std::s
                     LinePlot plot;
                     plot.title = std::string(metric.key) + " vs " + axes[a].name + ", rows vs MC " +
                                  ToString(tally) + " light; " + group_labels[gi] + "; range " +
-                                 Short(result.options.range_mfp.min) + "-" +
-                                 Short(result.options.range_mfp.max) + " mfp";
+                                 FormatSignificant(result.options.range_mfp.min, 6) + "-" +
+                                 FormatSignificant(result.options.range_mfp.max, 6) + " mfp";
                     // High albedos crowd at 1: plot 1 - albedo on a log axis instead.
-                    plot.x_label =
-                        albedo   ? "1 - single-scattering albedo (log scale)"
-                        : a == 3 ? "thickness (mm, sigma_t = " + Short(result.grid.sigma_t) + "/mm)"
-                                 : axes[a].name;
+                    plot.x_label = albedo   ? "1 - single-scattering albedo (log scale)"
+                                   : a == 3 ? "thickness (mm, sigma_t = " +
+                                                  FormatSignificant(result.grid.sigma_t, 6) + "/mm)"
+                                            : axes[a].name;
                     plot.log_x = albedo || a == 3;
                     plot.y_label = metric.label;
                     plot.log_y = true;
@@ -339,8 +334,9 @@ std::string FormatSweepTable(const SweepResult& result) {
     std::ostringstream out;
     char line[256];
     for (const SweepCaseResult& c : result.cases) {
-        out << c.sweep_case.label << " (alpha'=" << Short(c.sweep_case.params.AlbedoReduced())
-            << ", MC " << c.comparison.mc.photons << " photons"
+        out << c.sweep_case.label
+            << " (alpha'=" << FormatSignificant(c.sweep_case.params.AlbedoReduced(), 6) << ", MC "
+            << c.comparison.mc.photons << " photons"
             << (c.comparison.mc.from_cache ? ", cached" : "") << ")\n";
         std::snprintf(line, sizeof line, "  %-16s %-9s %12s %12s %12s %12s\n", "row", "vs MC",
                       "|total err|", "l1", "near l1", "far l1");
@@ -353,7 +349,7 @@ std::string FormatSweepTable(const SweepResult& result) {
             const auto v = MetricValues(row.reflectance);
             auto cell = [&](const char* key) {
                 const auto it = v.find(key);
-                return it == v.end() ? std::string("-") : Short(it->second);
+                return it == v.end() ? std::string("-") : FormatSignificant(it->second, 6);
             };
             std::snprintf(line, sizeof line, "  %-16s %-9s %12s %12s %12s %12s\n",
                           row.pairing.id.c_str(), ToString(row.pairing.tally),

@@ -6,15 +6,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "core/format.h"
+
 namespace sssval {
 namespace {
-
-std::string Format(double v) {
-    std::ostringstream out;
-    out.precision(17);
-    out << v;
-    return out.str();
-}
 
 constexpr int kMaxIterations = 200;
 
@@ -23,9 +18,10 @@ constexpr int kMaxIterations = 200;
 OpticalParams ArtistMedium(double alpha_prime, double mean_free_path,
                            const ArtistSurface& surface) {
     if (!(alpha_prime >= 0.0 && alpha_prime <= 1.0))
-        throw std::invalid_argument("alpha' = " + Format(alpha_prime) + ": must be in [0, 1]");
+        throw std::invalid_argument("alpha' = " + FormatSignificant(alpha_prime, 17) +
+                                    ": must be in [0, 1]");
     if (!(std::isfinite(mean_free_path) && mean_free_path > 0.0))
-        throw std::invalid_argument("mean free path = " + Format(mean_free_path) +
+        throw std::invalid_argument("mean free path = " + FormatSignificant(mean_free_path, 17) +
                                     ": must be finite and > 0 (mm)");
     OpticalParams p;
     const double sigma_t_prime = 1.0 / mean_free_path;
@@ -55,7 +51,8 @@ ArtistSolution InvertArtistTarget(std::string_view model, const ArtistTarget& ta
         return solution;
     };
     if (!(target.albedo > 0.0 && target.albedo < 1.0))
-        return no_solution("albedo = " + Format(target.albedo) + ": must be in (0, 1)");
+        return no_solution("albedo = " + FormatSignificant(target.albedo, 17) +
+                           ": must be in (0, 1)");
 
     unsigned last_flags = kValid;
     auto total_at = [&](double alpha) {
@@ -71,11 +68,13 @@ ArtistSolution InvertArtistTarget(std::string_view model, const ArtistTarget& ta
     double a = 0.0, fa = total_at(a) - target.albedo;
     double b = 1.0, fb = total_at(b) - target.albedo;
     if (fa > 0.0)
-        return no_solution("albedo = " + Format(target.albedo) + " is below the model's total " +
-                           Format(fa + target.albedo) + " at alpha' = 0");
+        return no_solution("albedo = " + FormatSignificant(target.albedo, 17) +
+                           " is below the model's total " +
+                           FormatSignificant(fa + target.albedo, 17) + " at alpha' = 0");
     if (fb < 0.0)
-        return no_solution("albedo = " + Format(target.albedo) +
-                           " exceeds the model's largest total " + Format(fb + target.albedo) +
+        return no_solution("albedo = " + FormatSignificant(target.albedo, 17) +
+                           " exceeds the model's largest total " +
+                           FormatSignificant(fb + target.albedo, 17) +
                            " (alpha' = 1, no absorption)");
 
     // Brent's method (Brent 1973, "zeroin"): inverse quadratic interpolation or secant steps,
