@@ -15,6 +15,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/quadrature.h"
+
 namespace sssval {
 
 /// Result of an image series: the sum, the number of pairs k = 1..pairs used, and whether it can
@@ -68,11 +70,12 @@ ImageSeriesSum SumImagePairs(const Term& term, const ImageSeriesControl& control
     constexpr double kTermRounding = 4e-16;  // relative rounding of one pair term
     ImageSeriesSum sum;
     const double first = term(0);
-    double total = first, compensation = 0.0, magnitude = std::abs(first);
-    auto add = [&](double t) {  // Neumaier: pair terms alternate in size over many decades
-        const double s = total + t;
-        compensation += std::abs(total) >= std::abs(t) ? (total - s) + t : (t - s) + total;
-        total = s;
+    // Compensated (Neumaier): pair terms alternate in size over many decades.
+    CompensatedSum total;
+    total.Add(first);
+    double magnitude = std::abs(first);
+    auto add = [&](double t) {
+        total.Add(t);
         magnitude += std::abs(t);
     };
     bool capped = false;
@@ -90,7 +93,7 @@ ImageSeriesSum SumImagePairs(const Term& term, const ImageSeriesControl& control
             const double tail = std::abs(t) * std::fmin(0.5 * k + 1.0, geometric);
             last_tail = tail;
             // Small: below the tolerance, or below the rounding floor of the terms already summed.
-            const bool small = tail <= control.rel_tol * std::abs(total + compensation) ||
+            const bool small = tail <= control.rel_tol * std::abs(total.Value()) ||
                                tail <= 0.1 * kTermRounding * magnitude;
             // Two in a row: one alone may sit at a sign change of the pair term.
             small_in_a_row = small ? small_in_a_row + 1 : 0;
@@ -99,7 +102,7 @@ ImageSeriesSum SumImagePairs(const Term& term, const ImageSeriesControl& control
         capped = k > control.max_pairs;
         sum.pairs = capped ? control.max_pairs : k;
     }
-    sum.value = total + compensation;
+    sum.value = total.Value();
     sum.magnitude = magnitude;
     sum.error = kTermRounding * magnitude + (capped ? last_tail : 0.0);
     sum.converged = !capped && kTermRounding * magnitude <= 1e-8 * std::abs(sum.value);
