@@ -9,10 +9,9 @@
 //
 // Each block gives four 32-bit words, i.e. two 64-bit words ("pairs") w = word[2h] |
 // word[2h+1] << 32 (h = 0, 1), each turned into a uniform by r123::u01fixedpt<double>:
-// (1 | (w >> 11)) * 2^-53,
-// one of the 2^52 odd multiples of 2^-53 in (0, 1), equally likely. u is never 0 nor 1, so
-// log(u) and log(1 - u) are always finite; -log(u) <= 53 ln 2 = 36.7 (the exponential tail
-// beyond, probability 2^-53, is not sampled: a bias below 1e-16).
+// (1 | (w >> 11)) * 2^-53, one of the 2^52 odd multiples of 2^-53 in (0, 1), equally likely.
+// u is never 0 nor 1, so log(u) and log(1 - u) are always finite; -log(u) <= 53 ln 2 = 36.7
+// (the exponential tail beyond, probability 2^-53, is not sampled: a bias below 1e-16).
 //
 // Blocks are generated kBlocksPerRefill = 32 at a time, with AVX-512 or AVX2 when the CPU has
 // them (2 x 16 or 8 counters in parallel, mc/rng.cpp) and portable code otherwise: all three give
