@@ -50,7 +50,7 @@ docs-figures: build
 	@bash scripts/docs_figures.sh $(BUILD_DIR)
 
 # data/model_errors.json, the error table behind `sssval profile --model auto` (a sweep with fresh
-# Monte Carlo, about 1.5 minutes of CPU; see data/README.md).
+# Monte Carlo, about 6 minutes of CPU; see data/README.md).
 model-errors: build
 	@bash scripts/model_errors.sh $(BUILD_DIR)
 
