@@ -91,14 +91,14 @@ void BM_Giovanelli(benchmark::State& state) {
 }
 
 // Rendering case in every mode on one thread: arg 1 = estimator (0 weighted, 1 analog),
-// arg 2 = boundary (0 split, 1 random), arg 3 = roulette (0 default 0.2/0.5, 1 MCML 1e-4/0.1).
+// arg 2 = boundary (0 split, 1 random), arg 3 = roulette (0 default 0.3/0.6, 1 MCML 1e-4/0.1).
 void BM_RenderingModes(benchmark::State& state) {
     SimulationConfig c = RenderingCase();
     c.estimator = state.range(1) == 0 ? Estimator::kWeighted : Estimator::kAnalog;
     c.boundary = state.range(2) == 0 ? BoundaryMode::kSplit : BoundaryMode::kRandom;
     if (state.range(3) == 1) c.roulette = {1e-4, 0.1};
     state.SetLabel(std::string(ToString(c.estimator)) + "/" + ToString(c.boundary) + "/roulette " +
-                   (state.range(3) == 1 ? "1e-4,0.1" : "0.2,0.5"));
+                   (state.range(3) == 1 ? "1e-4,0.1" : "0.3,0.6"));
     Run(state, c, 100'000);
 }
 

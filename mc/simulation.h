@@ -40,12 +40,13 @@ std::optional<BoundaryMode> ParseBoundaryMode(std::string_view name);
 
 /// Russian roulette of low-weight photons [Wang1995]: a photon of weight w < threshold
 /// survives with probability `survival` and weight w / survival, else it ends. Unbiased for
-/// any setting. MCML plays it at 1e-4 with survival 0.1; the default 0.2 / 0.5 ends the long,
-/// low-weight tails of high-albedo media twice as early for almost no variance (mc/README.md:
-/// 1.8x the efficiency on the rendering case, equal per-bin errors).
+/// any setting. MCML plays it at 1e-4 with survival 0.1; the default 0.3 / 0.6 ends the long,
+/// low-weight tails of high-albedo media early: on the rendering case 2x the efficiency of
+/// MCML's setting and 5 % above 0.2 / 0.5, at a per-photon variance 5 % below MCML's
+/// (mc/README.md, "Defaults and why").
 struct Roulette {
-    double threshold = 0.2;  ///< weight below which roulette is played, in [0, survival]
-    double survival = 0.5;   ///< survival probability, in (0, 1]
+    double threshold = 0.3;  ///< weight below which roulette is played, in [0, survival]
+    double survival = 0.6;   ///< survival probability, in (0, 1]
 };
 
 /// Defaults: weighted estimator with Fresnel splitting, the most efficient combination

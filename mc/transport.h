@@ -38,11 +38,12 @@
 
 namespace sssval::mc {
 
-/// The knobs of the kernel that are not physics.
+/// The knobs of the kernel that are not physics (set from SimulationConfig, simulation.h,
+/// which holds the defaults).
 struct TransportControls {
-    double roulette_threshold = 0.2;
-    double roulette_survival = 0.5;
-    std::uint64_t max_steps = 100'000'000;  ///< collisions + interface hits
+    double roulette_threshold;
+    double roulette_survival;
+    std::uint64_t max_steps;  ///< collisions + interface hits
 };
 
 /// \brief Traces one photon entering along `entry` from outside (region kOutsideTop).
