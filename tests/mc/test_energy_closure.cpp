@@ -47,6 +47,17 @@ std::vector<Scene> Scenes() {
     stack.source = {SourceKind::kFlatBeam, 0.0, 0.5};
     stack.tallies.radial = {4.0, 40};
     scenes.push_back({"three-layer stack with a flat beam", stack});
+
+    // Hard case: strongly forward scattering (g = 0.99, ~100 collisions per transport mean free
+    // path) in a medium of lower index than the ambient above it (eta = 0.7), oblique entry
+    // refracted away from the normal, over a denser substrate.
+    SimulationConfig forward;
+    forward.stack.n_above = 1.43;
+    forward.stack.n_below = 1.5;
+    forward.stack.layers = {Layer{0.05, 10.0, 0.99, 1.0, 1.5}};
+    forward.source = {SourceKind::kPencil, 0.3, 0.0};
+    forward.tallies.radial = {5.0, 25};
+    scenes.push_back({"g = 0.99 slab, eta = 0.7, oblique entry", forward});
     return scenes;
 }
 
