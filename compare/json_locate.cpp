@@ -6,15 +6,10 @@
 #include <sstream>
 #include <vector>
 
+#include "core/format.h"
+
 namespace sssval {
 namespace {
-
-std::string ShortNumber(double v) {
-    std::ostringstream out;
-    out.precision(10);
-    out << v;
-    return out.str();
-}
 
 const char* TypeName(const nlohmann::json& v) {
     if (v.is_boolean()) return "a boolean";
@@ -257,7 +252,7 @@ double JsonDocument::Number(const JsonPointer& pointer) const {
     if (!v.is_number()) Fail(pointer, std::string("must be a number, got ") + TypeName(v));
     const double x = v.get<double>();
     // nlohmann accepts no NaN literal, but a huge literal like 1e999 parses to inf.
-    if (!std::isfinite(x)) Fail(pointer, "must be finite, got " + ShortNumber(x));
+    if (!std::isfinite(x)) Fail(pointer, "must be finite, got " + FormatSignificant(x, 10));
     return x;
 }
 
@@ -278,7 +273,7 @@ std::uint64_t JsonDocument::Unsigned(const JsonPointer& pointer) const {
     const double x = Number(pointer);
     // 2^63: larger counts are rejected here rather than wrapped.
     if (x < 0 || x != std::floor(x) || x >= 9.2233720368547758e18)
-        Fail(pointer, "must be a non-negative integer, got " + ShortNumber(x));
+        Fail(pointer, "must be a non-negative integer, got " + FormatSignificant(x, 10));
     return static_cast<std::uint64_t>(x);
 }
 

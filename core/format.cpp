@@ -1,6 +1,7 @@
 #include "core/format.h"
 
 #include <sstream>
+#include <stdexcept>
 
 namespace sssval {
 
@@ -9,6 +10,10 @@ std::string FormatSignificant(double v, int digits) {
     out.precision(digits);
     out << v;
     return out.str();
+}
+
+void RejectValue(const std::string& field, double value, const std::string& requirement) {
+    throw std::invalid_argument(field + " = " + FormatSignificant(value, 17) + ": " + requirement);
 }
 
 }  // namespace sssval

@@ -9,4 +9,9 @@ namespace sssval {
 /// "inf"); digits = 17 reads back as the same double.
 std::string FormatSignificant(double v, int digits);
 
+/// \brief Throws std::invalid_argument("<field> = <value>: <requirement>"), the value with 17
+/// significant digits: the one message format of every Validate() and option check.
+[[noreturn]] void RejectValue(const std::string& field, double value,
+                              const std::string& requirement);
+
 }  // namespace sssval

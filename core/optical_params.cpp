@@ -7,29 +7,20 @@
 #include "core/format.h"
 
 namespace sssval {
-namespace {
-
-[[noreturn]] void Reject(const char* name, double value, const char* requirement) {
-    throw std::invalid_argument(std::string(name) + " = " + FormatSignificant(value, 17) + ": " +
-                                requirement);
-}
-
-}  // namespace
-
 void OpticalParams::Validate() const {
     if (!std::isfinite(sigma_a) || sigma_a < 0)
-        Reject("sigma_a", sigma_a, "must be finite and >= 0");
+        RejectValue("sigma_a", sigma_a, "must be finite and >= 0");
     if (!std::isfinite(sigma_s) || sigma_s < 0)
-        Reject("sigma_s", sigma_s, "must be finite and >= 0");
-    if (!std::isfinite(g) || std::abs(g) >= 1) Reject("g", g, "must satisfy |g| < 1");
-    if (!std::isfinite(eta) || eta <= 0) Reject("eta", eta, "must be finite and > 0");
+        RejectValue("sigma_s", sigma_s, "must be finite and >= 0");
+    if (!std::isfinite(g) || std::abs(g) >= 1) RejectValue("g", g, "must satisfy |g| < 1");
+    if (!std::isfinite(eta) || eta <= 0) RejectValue("eta", eta, "must be finite and > 0");
     if (std::isnan(thickness) || thickness <= 0)
-        Reject("thickness", thickness, "must be > 0 (or inf for a semi-infinite medium)");
+        RejectValue("thickness", thickness, "must be > 0 (or inf for a semi-infinite medium)");
     if (eta_below && (!std::isfinite(*eta_below) || *eta_below <= 0))
-        Reject("eta_below", *eta_below, "must be finite and > 0");
+        RejectValue("eta_below", *eta_below, "must be finite and > 0");
     if (!(SigmaTReduced() > 0))
-        Reject("sigma_a + (1-g) sigma_s", SigmaTReduced(),
-               "must be > 0 (the medium must interact)");
+        RejectValue("sigma_a + (1-g) sigma_s", SigmaTReduced(),
+                    "must be > 0 (the medium must interact)");
 }
 
 std::string OpticalParams::Describe() const {

@@ -3,9 +3,9 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
+#include "core/format.h"
 #include "diffusion/better_dipole.h"
 #include "diffusion/point_source.h"
 
@@ -17,15 +17,9 @@ double BurleySearchlightScale(double albedo) {
 }
 
 BurleyCoeffs DeriveBurley(double albedo, double mean_free_path) {
-    auto reject = [](const char* name, double value, const char* requirement) {
-        std::ostringstream out;
-        out.precision(17);
-        out << name << " = " << value << ": " << requirement;
-        throw std::invalid_argument(out.str());
-    };
-    if (!(albedo >= 0.0 && albedo <= 1.0)) reject("albedo", albedo, "must be in [0, 1]");
+    if (!(albedo >= 0.0 && albedo <= 1.0)) RejectValue("albedo", albedo, "must be in [0, 1]");
     if (!(mean_free_path > 0.0 && std::isfinite(mean_free_path)))
-        reject("mean_free_path", mean_free_path, "must be finite and > 0 (mm)");
+        RejectValue("mean_free_path", mean_free_path, "must be finite and > 0 (mm)");
     BurleyCoeffs c;
     c.albedo = albedo;
     c.mean_free_path = mean_free_path;

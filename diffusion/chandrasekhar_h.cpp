@@ -3,21 +3,17 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "core/format.h"
 #include "core/quadrature.h"
 
 namespace sssval {
 namespace {
 
 void CheckUnitInterval(const char* name, double value) {
-    if (value >= 0.0 && value <= 1.0) return;
-    std::ostringstream out;
-    out.precision(17);
-    out << name << " = " << value << ": must be in [0, 1]";
-    throw std::invalid_argument(out.str());
+    if (!(value >= 0.0 && value <= 1.0)) RejectValue(name, value, "must be in [0, 1]");
 }
 
 // 1 - theta cot theta for theta in (0, pi/2]. Near 0 the direct form cancels (it is ~ theta^2/3),

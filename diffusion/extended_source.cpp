@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/format.h"
 #include "core/quadrature.h"
 #include "diffusion/image_series.h"
 #include "diffusion/point_source.h"
@@ -280,12 +281,8 @@ std::unique_ptr<Profile> MakeExtendedSourceProfile(const OpticalParams& params,
         out << "poles = " << options.poles << ": must be >= 0, or -1 for automatic";
         throw std::invalid_argument(out.str());
     }
-    if (!(options.quadrature_rel_tol > 0.0 && options.quadrature_rel_tol < 1.0)) {
-        std::ostringstream out;
-        out.precision(17);
-        out << "quadrature_rel_tol = " << options.quadrature_rel_tol << ": must be in (0, 1)";
-        throw std::invalid_argument(out.str());
-    }
+    if (!(options.quadrature_rel_tol > 0.0 && options.quadrature_rel_tol < 1.0))
+        RejectValue("quadrature_rel_tol", options.quadrature_rel_tol, "must be in (0, 1)");
     return std::make_unique<ExtendedSourceProfile>(params, options);
 }
 

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
+#include "core/format.h"
 #include "core/special_functions.h"
 #include "diffusion/point_source.h"
 
@@ -26,13 +26,6 @@ constexpr double kImageTail = 1e-12;
 constexpr double kZeroAbsorptionTail = 1e-8;
 // Thesis ch. 5 stopping threshold on w_R(i) w_i.
 constexpr double kThesisEpsilon = 1e-6;
-
-[[noreturn]] void RejectOption(const char* name, double value, const char* requirement) {
-    std::ostringstream out;
-    out.precision(17);
-    out << name << " = " << value << ": " << requirement;
-    throw std::invalid_argument(out.str());
-}
 
 // One endpoint z of the depth integral for offset m (FORMULAS 5.5):
 //   t = e^{m sigma + sigma^2 nu / 2} erfc(a*),     a* = (m + sigma nu + z) / sqrt(2 nu)
@@ -224,7 +217,7 @@ class QuantizedDiffusionProfile final : public Profile {
 }  // namespace
 
 double QuantizationBias(double s) {
-    if (!(s > 1.0) || !std::isfinite(s)) RejectOption("qd_ratio", s, "must be finite and > 1");
+    if (!(s > 1.0) || !std::isfinite(s)) RejectValue("qd_ratio", s, "must be finite and > 1");
     // A bucket [tau, s tau] of a 1/tau integrand holds ln s; QD puts w_i = (s-1) tau at
     // variance D (1+s) tau, i.e. the value of 1/tau' at tau' = (1+s) tau / 2.
     return 2.0 * (s - 1.0) / ((s + 1.0) * std::log(s));
@@ -258,11 +251,11 @@ QdSourceWeights ComputeQdSourceWeights(double nu, double z1, double z2, double m
 QuantizedDiffusion PrepareQuantizedDiffusion(const OpticalParams& params,
                                              const ModelOptions& options, double r_min) {
     if (!(options.qd_ratio > 1.0) || !std::isfinite(options.qd_ratio))
-        RejectOption("qd_ratio", options.qd_ratio, "must be finite and > 1");
+        RejectValue("qd_ratio", options.qd_ratio, "must be finite and > 1");
     if (!(options.qd_nu_min >= 0.0) || !std::isfinite(options.qd_nu_min))
-        RejectOption("qd_nu_min", options.qd_nu_min, "must be finite and >= 0 (0 = default)");
-    if (options.poles < -1) RejectOption("poles", options.poles, "must be >= 0, or -1 (automatic)");
-    if (!(r_min >= 0.0) || !std::isfinite(r_min)) RejectOption("r_min", r_min, "must be >= 0");
+        RejectValue("qd_nu_min", options.qd_nu_min, "must be finite and >= 0 (0 = default)");
+    if (options.poles < -1) RejectValue("poles", options.poles, "must be >= 0, or -1 (automatic)");
+    if (!(r_min >= 0.0) || !std::isfinite(r_min)) RejectValue("r_min", r_min, "must be >= 0");
 
     QuantizedDiffusion qd;
     qd.coeffs = DeriveGrosjean(params, options.moments);
@@ -271,7 +264,7 @@ QuantizedDiffusion PrepareQuantizedDiffusion(const OpticalParams& params,
     const GrosjeanCoeffs& c = qd.coeffs;
     if (options.qd_schedule == QdSchedule::kThesisPeak) {
         if (!(c.sigma_a > 0.0))
-            RejectOption(
+            RejectValue(
                 "sigma_a", c.sigma_a,
                 "the thesis-peak QD schedule needs sigma_a > 0 (nu_peak = 2 D_G / sigma_a)");
         BuildThesisSchedule(qd, options);

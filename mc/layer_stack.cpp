@@ -4,38 +4,35 @@
 #include <stdexcept>
 #include <string>
 
-#include "mc/validation.h"
+#include "core/format.h"
 
 namespace sssval::mc {
 
-using detail::Reject;
-using detail::RequireFinite;
-
 void LayerStack::Validate() const {
     if (!std::isfinite(n_above) || n_above <= 0)
-        Reject("n_above", n_above, "must be finite and > 0");
+        RejectValue("n_above", n_above, "must be finite and > 0");
     if (layers.empty()) throw std::invalid_argument("layers: must hold at least one layer");
     for (std::size_t i = 0; i < layers.size(); ++i) {
         const Layer& layer = layers[i];
         const std::string name = "layers[" + std::to_string(i) + "].";
-        RequireFinite(name + "mua", layer.mua);
-        if (layer.mua < 0) Reject(name + "mua", layer.mua, "must be >= 0");
-        RequireFinite(name + "mus", layer.mus);
-        if (layer.mus < 0) Reject(name + "mus", layer.mus, "must be >= 0");
+        if (!std::isfinite(layer.mua)) RejectValue(name + "mua", layer.mua, "must be finite");
+        if (layer.mua < 0) RejectValue(name + "mua", layer.mua, "must be >= 0");
+        if (!std::isfinite(layer.mus)) RejectValue(name + "mus", layer.mus, "must be finite");
+        if (layer.mus < 0) RejectValue(name + "mus", layer.mus, "must be >= 0");
         if (!std::isfinite(layer.g) || std::abs(layer.g) >= 1)
-            Reject(name + "g", layer.g, "must satisfy |g| < 1");
+            RejectValue(name + "g", layer.g, "must satisfy |g| < 1");
         if (!std::isfinite(layer.n) || layer.n <= 0)
-            Reject(name + "n", layer.n, "must be finite and > 0");
+            RejectValue(name + "n", layer.n, "must be finite and > 0");
         const bool last = i + 1 == layers.size();
         if (std::isnan(layer.thickness) || layer.thickness <= 0)
-            Reject(name + "thickness", layer.thickness, "must be > 0");
+            RejectValue(name + "thickness", layer.thickness, "must be > 0");
         if (!last && std::isinf(layer.thickness))
-            Reject(name + "thickness", layer.thickness,
-                   "must be finite (only the last layer may be semi-infinite)");
+            RejectValue(name + "thickness", layer.thickness,
+                        "must be finite (only the last layer may be semi-infinite)");
     }
     // n_below matters only under a finite stack, but a NaN is rejected anywhere.
     if (!std::isfinite(n_below) || n_below <= 0)
-        Reject("n_below", n_below, "must be finite and > 0");
+        RejectValue("n_below", n_below, "must be finite and > 0");
 }
 
 double LayerStack::TopOf(int layer) const {

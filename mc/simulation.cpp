@@ -10,10 +10,10 @@
 #include <thread>
 #include <vector>
 
+#include "core/format.h"
 #include "mc/layer_geometry.h"
 #include "mc/photon_record.h"
 #include "mc/transport.h"
-#include "mc/validation.h"
 
 namespace sssval::mc {
 
@@ -56,12 +56,11 @@ void SimulationConfig::Validate() const {
     source.Validate();
     tallies.Validate();
     if (!std::isfinite(roulette.survival) || roulette.survival <= 0 || roulette.survival > 1)
-        detail::Reject("roulette.survival", roulette.survival, "must be in (0, 1]");
+        RejectValue("roulette.survival", roulette.survival, "must be in (0, 1]");
     // threshold <= survival keeps every boosted weight w / survival below 1 (tally.h bound).
     if (!std::isfinite(roulette.threshold) || roulette.threshold < 0 ||
         roulette.threshold > roulette.survival)
-        detail::Reject("roulette.threshold", roulette.threshold,
-                       "must be in [0, roulette.survival]");
+        RejectValue("roulette.threshold", roulette.threshold, "must be in [0, roulette.survival]");
     if (max_steps == 0) throw std::invalid_argument("max_steps = 0: must be >= 1");
 }
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "mc/validation.h"
+#include "core/format.h"
 
 namespace sssval::mc {
 
@@ -28,11 +28,11 @@ std::optional<SourceKind> ParseSourceKind(std::string_view name) {
 
 void Source::Validate() const {
     if (!std::isfinite(polar_angle) || polar_angle < 0 || polar_angle >= 0.5 * std::numbers::pi)
-        detail::Reject("source.polar_angle", polar_angle, "must be in [0, pi/2) radians");
+        RejectValue("source.polar_angle", polar_angle, "must be in [0, pi/2) radians");
     if (!std::isfinite(radius) || radius < 0)
-        detail::Reject("source.radius", radius, "must be finite and >= 0 (mm)");
+        RejectValue("source.radius", radius, "must be finite and >= 0 (mm)");
     if (kind != SourceKind::kPencil && radius <= 0)
-        detail::Reject("source.radius", radius, "must be > 0 for a Gaussian or flat beam");
+        RejectValue("source.radius", radius, "must be > 0 for a Gaussian or flat beam");
 }
 
 PreparedSource::PreparedSource(const Source& s)

@@ -6,11 +6,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "mc/validation.h"
+#include "core/format.h"
 
 namespace sssval::mc {
-
-using detail::Reject;
 
 // ---- CellSums ------------------------------------------------------------------------------
 
@@ -163,7 +161,8 @@ void CheckCount(const char* field, int value, int min, int max) {
 }
 
 void CheckExtent(const char* field, double value) {
-    if (!std::isfinite(value) || value <= 0) Reject(field, value, "must be finite and > 0 (mm)");
+    if (!std::isfinite(value) || value <= 0)
+        RejectValue(field, value, "must be finite and > 0 (mm)");
 }
 
 }  // namespace
@@ -172,7 +171,8 @@ void TallyOptions::Validate() const {
     CheckExtent("tallies.radial.r_max", radial.r_max);
     CheckCount("tallies.radial.bins", radial.bins, radial.log_spacing ? 2 : 1, kMaxBins);
     if (!std::isfinite(radial.r_min) || radial.r_min < 0 || radial.r_min >= radial.r_max)
-        Reject("tallies.radial.r_min", radial.r_min, "must be in [0, r_max) (0 = r_max / 1000)");
+        RejectValue("tallies.radial.r_min", radial.r_min,
+                    "must be in [0, r_max) (0 = r_max / 1000)");
     CheckCount("tallies.angle_bins", angle_bins, 0, 100'000);
     if (static_cast<double>(angle_bins) * radial.bins > kMaxBins)
         throw std::invalid_argument("tallies.angle_bins = " + std::to_string(angle_bins) +
@@ -216,7 +216,7 @@ void Tally::AddPhoton(const double* x, const int* touched, int touched_count,
         // Far beyond anything roulette can produce (tally.h); also stops a NaN from reaching
         // the integer conversion.
         if (!(std::abs(v) < CellSums::kMaxContribution))
-            throw std::logic_error("Tally: per-photon contribution " + detail::FormatValue(v) +
+            throw std::logic_error("Tally: per-photon contribution " + FormatSignificant(v, 17) +
                                    " outside (-2^40, 2^40) in cell " + std::to_string(cell));
         cells_[static_cast<std::size_t>(cell)].Add(v);
     }
