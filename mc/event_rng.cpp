@@ -29,14 +29,6 @@ void TransformPortable(double* u, double* sin_phi) {
     TransformEventUniforms(u, sin_phi);
 }
 
-using Transform = void (*)(double*, double*);
-
-Transform BestTransform() {
-    if (PhiloxPathAvailable(PhiloxPath::kAvx512)) return TransformAvx512;
-    if (PhiloxPathAvailable(PhiloxPath::kAvx2)) return TransformAvx2;
-    return TransformPortable;
-}
-
 }  // namespace
 
 void TransformEventUniformsVia(PhiloxPath path, double* u, double* sin_phi) {
@@ -54,9 +46,9 @@ void TransformEventUniformsVia(PhiloxPath path, double* u, double* sin_phi) {
 }
 
 void EventRng::Refill() {
-    static const Transform transform = BestTransform();
+    static const PhiloxPath best = BestPhiloxPath();
     PhiloxUniforms(seed_, photon_, refills_ * PhotonRng::kBlocksPerRefill, u_);
-    transform(u_, sin_phi_);
+    TransformEventUniformsVia(best, u_, sin_phi_);
     ++refills_;
     next_ = 0;
 }

@@ -203,11 +203,13 @@ bool PhiloxPathAvailable(PhiloxPath path) {
     return true;
 }
 
+PhiloxPath BestPhiloxPath() {
+    return kHasAvx512 ? PhiloxPath::kAvx512 : kHasAvx2 ? PhiloxPath::kAvx2 : PhiloxPath::kPortable;
+}
+
 void PhiloxUniforms(std::uint64_t seed, std::uint64_t photon, std::uint64_t first_block,
                     double* out) {
-    static const PhiloxPath best = kHasAvx512 ? PhiloxPath::kAvx512
-                                   : kHasAvx2 ? PhiloxPath::kAvx2
-                                              : PhiloxPath::kPortable;
+    static const PhiloxPath best = BestPhiloxPath();
     PhiloxUniformsVia(best, seed, photon, first_block, out);
 }
 
@@ -218,7 +220,15 @@ void PhotonRng::Refill() {
 }
 
 const char* PhiloxGenerator() {
-    return kHasAvx512 ? "avx512" : (kHasAvx2 ? "avx2" : "portable");
+    switch (BestPhiloxPath()) {
+        case PhiloxPath::kAvx512:
+            return "avx512";
+        case PhiloxPath::kAvx2:
+            return "avx2";
+        case PhiloxPath::kPortable:
+            break;
+    }
+    return "portable";
 }
 
 }  // namespace sssval::mc

@@ -73,6 +73,10 @@ enum class PhiloxPath { kPortable, kAvx2, kAvx512 };
 /// \brief Whether this CPU can run `path` (kPortable always).
 bool PhiloxPathAvailable(PhiloxPath path);
 
+/// \brief The fastest path this CPU can run (the one PhiloxUniforms uses; so do the event
+/// transforms of event_rng.h).
+PhiloxPath BestPhiloxPath();
+
 /// \brief The 64 uniforms of blocks [first_block, first_block + 32) by one given path (for
 /// tests); `path` must be available.
 void PhiloxUniformsVia(PhiloxPath path, std::uint64_t seed, std::uint64_t photon,
