@@ -53,7 +53,7 @@ foreach(git_file ${CMAKE_SOURCE_DIR}/.git/HEAD ${CMAKE_SOURCE_DIR}/.git/logs/HEA
     endif()
 endforeach()
 # Hash of every source that determines Monte Carlo results (mc/ and core/), part of the MC
-# cache key (compare/mc_cache.h): a cached result is never reused across a change of the
+# cache key (mc/run/cache.h): a cached result is never reused across a change of the
 # transport code, committed or not. Editing one of these files re-runs this configuration.
 file(GLOB SSSVAL_MC_HASHED_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/mc/*.h ${CMAKE_SOURCE_DIR}/mc/*.cpp
@@ -70,11 +70,13 @@ string(SUBSTRING ${SSSVAL_MC_SOURCE_HASH} 0 16 SSSVAL_MC_SOURCE_HASH)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSSVAL_MC_HASHED_SOURCES})
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/sssval/version.h @ONLY)
 
-# One library per folder; dependencies flow core <- {diffusion, mc} <- compare.
+# One library per folder; dependencies flow one way:
+# core <- {diffusion, mc <- mc/run} <- compare <- cli.
 add_subdirectory(core)
 add_subdirectory(diffusion)
 add_subdirectory(mc)
 add_subdirectory(compare)
+add_subdirectory(cli)
 
 if(SSSVAL_BUILD_TESTS)
     enable_testing()

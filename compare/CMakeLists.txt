@@ -1,20 +1,5 @@
-# compare: metrics, reports, gates and the sssval CLI. The only folder that sees both mc and diffusion.
+# compare: metrics, pairings, reports, plots, gates, sweeps, speed against error. The only
+# folder below the CLI that sees both the MC and the diffusion models.
 file(GLOB SSSVAL_COMPARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(SSSVAL_COMPARE_SOURCES)
-    add_library(sssval_compare STATIC ${SSSVAL_COMPARE_SOURCES})
-    target_link_libraries(sssval_compare PUBLIC sssval_diffusion sssval_mc nlohmann_json::nlohmann_json)
-else()
-    add_library(sssval_compare INTERFACE)
-    target_link_libraries(sssval_compare INTERFACE sssval_diffusion sssval_mc nlohmann_json::nlohmann_json)
-endif()
-
-# The CLI: one subcommand per file in compare/cli/.
-file(GLOB SSSVAL_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-list(FILTER SSSVAL_CLI_SOURCES EXCLUDE REGEX "/main\\.cpp$")
-if(SSSVAL_CLI_SOURCES)
-    add_library(sssval_cli STATIC ${SSSVAL_CLI_SOURCES})
-    target_link_libraries(sssval_cli PUBLIC sssval_compare CLI11::CLI11)
-    add_executable(sssval cli/main.cpp)
-    target_link_libraries(sssval PRIVATE sssval_cli)
-    set_target_properties(sssval PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-endif()
+add_library(sssval_compare STATIC ${SSSVAL_COMPARE_SOURCES})
+target_link_libraries(sssval_compare PUBLIC sssval_diffusion sssval_mc_run nlohmann_json::nlohmann_json)

@@ -21,7 +21,7 @@ struct McTotal {
     double std_error = 0.0;
 };
 
-/// What a comparison needs from one Monte Carlo run (see McTalliesFromResult in mc_cache.h).
+/// What a comparison needs from one Monte Carlo run (see McTalliesFromResult in mc_tallies.h).
 struct McTallies {
     std::vector<McBin> rd;           ///< Rd(r), all orders (mm^-2)
     std::vector<McBin> rd_single;    ///< exactly one scattering event

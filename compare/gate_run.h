@@ -1,7 +1,7 @@
 #pragma once
 // Evaluating a gate spec (compare/gate_spec.h): one Monte Carlo reference per case (supplied by
 // the caller, normally from the MC cache), the comparison of the rows the checks name, and one
-// pass/fail verdict per check. The CLI (compare/cli/gate.cpp) prints the table and writes the
+// pass/fail verdict per check. The CLI (cli/gate.cpp) prints the table and writes the
 // JUnit XML; this file holds the rules, so tests can drive them with synthetic tallies.
 //
 // A check passes when its metric is defined and |metric| <= bound. A metric that cannot be

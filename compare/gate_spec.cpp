@@ -6,9 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "compare/json_locate.h"
 #include "compare/pairing.h"
 #include "core/format.h"
+#include "core/json_locate.h"
 #include "core/materials.h"
 
 namespace sssval {

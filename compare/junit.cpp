@@ -3,7 +3,7 @@
 #include <ctime>
 #include <sstream>
 
-#include "compare/atomic_file.h"
+#include "core/atomic_file.h"
 
 namespace sssval {
 namespace {

@@ -7,8 +7,9 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "compare/mc_cache.h"
+#include "compare/mc_tallies.h"
 #include "compare/report.h"
+#include "mc/run/cache.h"
 
 namespace sssval {
 

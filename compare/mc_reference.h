@@ -9,7 +9,7 @@
 // log_bins is false, so a gate and a compare of the same medium share cached runs. A
 // fixed-count run simulates
 // `photons`; a target run stops once every bin whose centre lies in target_range_mfp has a
-// relative standard error <= target_rel_error, or at max_photons (compare/mc_run.h). Pencil
+// relative standard error <= target_rel_error, or at max_photons (mc/run/run_loop.h). Pencil
 // beam at normal incidence, weighted estimator, and the MC's default boundary mode.
 
 #include <cstdint>
@@ -18,9 +18,9 @@
 #include <string>
 
 #include "compare/comparison.h"
-#include "compare/mc_config.h"
 #include "compare/metrics.h"
 #include "core/optical_params.h"
+#include "mc/run/config.h"
 
 namespace sssval {
 
@@ -57,7 +57,7 @@ struct McReferenceControl {
 using McReferenceProvider = std::function<McTallies(
     const OpticalParams& medium, const McReferenceSettings& settings, const std::string& label)>;
 
-/// \brief The provider backed by the MC cache (compare/mc_cache.h): a configuration that ran
+/// \brief The provider backed by the MC cache (mc/run/cache.h): a configuration that ran
 ///        before is read back; otherwise it runs and is stored (unless use_cache is false).
 McReferenceProvider CachedMcReferences(const McReferenceControl& control);
 

@@ -9,10 +9,10 @@
 #include <stdexcept>
 
 #include "compare/line_plot.h"
-#include "compare/mc_run.h"
 #include "compare/model_selection.h"
 #include "compare/sweep.h"
 #include "core/format.h"
+#include "mc/run/run_loop.h"
 
 namespace sssval {
 namespace {

@@ -1,5 +1,7 @@
-# core: what both mc/ and diffusion/ need (optical parameters, Fresnel, special functions, quadrature).
+# core: what mc/ and diffusion/ both need (optical parameters, Fresnel, special functions,
+# quadrature) and the file contracts every reader and writer shares (atomic files, JSON inputs
+# with line numbers).
 file(GLOB SSSVAL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sssval_core STATIC ${SSSVAL_CORE_SOURCES})
 target_include_directories(sssval_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(sssval_core PUBLIC PkgConfig::CERF)
+target_link_libraries(sssval_core PUBLIC PkgConfig::CERF nlohmann_json::nlohmann_json)

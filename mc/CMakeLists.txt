@@ -14,3 +14,7 @@ if(SSSVAL_MC_SOURCES)
 else()
     target_link_libraries(sssval_mc INTERFACE sssval_core)
 endif()
+
+# mc/run: the run layer over the kernel (configuration files, the run loop with stop rules,
+# progress, checkpoints and signals, output writers and readers, the result cache).
+add_subdirectory(run)

@@ -42,8 +42,9 @@ endfunction()
 sssval_add_test_folder(core sssval_core)
 sssval_add_test_folder(diffusion sssval_diffusion)
 sssval_add_test_folder(mc sssval_mc sssval_diffusion)
-sssval_add_test_folder(compare sssval_cli)
-# The compare tests drive the built CLI: build it first so they never test a stale binary.
-if(TARGET sssval AND TARGET tests_compare)
-    add_dependencies(tests_compare sssval)
+sssval_add_test_folder(compare sssval_compare)
+sssval_add_test_folder(cli sssval_cli)
+# The CLI tests drive the built binary: build it first so they never test a stale one.
+if(TARGET sssval AND TARGET tests_cli)
+    add_dependencies(tests_cli sssval)
 endif()

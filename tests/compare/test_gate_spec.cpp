@@ -3,7 +3,7 @@
 #include <string>
 
 #include "compare/gate_spec.h"
-#include "compare/json_locate.h"
+#include "core/json_locate.h"
 
 using Catch::Contains;
 using sssval::GateSpec;

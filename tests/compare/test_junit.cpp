@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "compare/junit.h"
-#include "tests/compare/xml_reader.h"
+#include "tests/support/xml_reader.h"
 
 using sssval::JUnitSuite;
 using sssval::JUnitTestCase;

@@ -1,0 +1,120 @@
+#include "cli/parse.h"
+
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <system_error>
+
+namespace sssval::cli {
+namespace {
+
+bool IsInfinitySpelling(std::string_view text) {
+    auto lower = [](std::string_view s) {
+        std::string out(s);
+        for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        return out;
+    };
+    const std::string t = lower(text);
+    return t == "inf" || t == "infinity";
+}
+
+// Drops one leading '+' ("+1" is a number); a sign after it ("+-1", "++1") is left for the
+// parser to see and is then rejected, since the result would not start with a digit or '-'.
+std::string_view WithoutPlus(std::string_view text) {
+    if (text.empty() || text.front() != '+') return text;
+    text.remove_prefix(1);
+    if (!text.empty() && (text.front() == '-' || text.front() == '+')) return "+";
+    return text;
+}
+
+}  // namespace
+
+std::string DescribeBadValue(std::string_view option, std::string_view text,
+                             std::string_view reason) {
+    std::string message(option);
+    message += " '";
+    // Control characters would break the one-line message: show them as '?'.
+    for (char c : text) message += std::iscntrl(static_cast<unsigned char>(c)) ? '?' : c;
+    message += "': ";
+    message += reason;
+    return message;
+}
+
+double ParseNumber(std::string_view option, std::string_view text, Infinity infinity) {
+    if (text.empty())
+        throw UsageError(DescribeBadValue(option, text, "empty value, expected a number"));
+    const std::string_view digits = WithoutPlus(text);
+    if (digits.empty()) throw UsageError(DescribeBadValue(option, text, "not a number"));
+    if (IsInfinitySpelling(digits)) {
+        if (infinity == Infinity::kAllowed) return std::numeric_limits<double>::infinity();
+        throw UsageError(DescribeBadValue(option, text, "must be a finite number"));
+    }
+    double value = 0.0;
+    const char* end = digits.data() + digits.size();
+    // std::from_chars: locale-independent, no whitespace skipping, no hex without a format flag.
+    const auto [ptr, ec] = std::from_chars(digits.data(), end, value);
+    if (ec == std::errc::result_out_of_range)
+        throw UsageError(DescribeBadValue(option, text, "out of the range of a double"));
+    if (ec != std::errc() || ptr != end)
+        throw UsageError(DescribeBadValue(option, text, "not a number"));
+    if (std::isnan(value)) throw UsageError(DescribeBadValue(option, text, "not a number (NaN)"));
+    if (std::isinf(value)) {  // "-inf" and friends: never a meaningful input
+        throw UsageError(DescribeBadValue(option, text, "must be a finite number"));
+    }
+    return value;
+}
+
+long long ParseInteger(std::string_view option, std::string_view text, long long min,
+                       long long max) {
+    if (text.empty())
+        throw UsageError(DescribeBadValue(option, text, "empty value, expected an integer"));
+    const std::string_view digits = WithoutPlus(text);
+    long long value = 0;
+    const char* end = digits.data() + digits.size();
+    const auto [ptr, ec] = std::from_chars(digits.data(), end, value);
+    if (ec == std::errc() && ptr == end && !digits.empty() && value >= min && value <= max)
+        return value;
+    if (ec == std::errc::result_out_of_range ||
+        (ec == std::errc() && ptr == end && !digits.empty()))
+        throw UsageError(DescribeBadValue(
+            option, text,
+            "must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]"));
+    throw UsageError(DescribeBadValue(option, text, "not an integer"));
+}
+
+std::vector<std::string> SplitList(std::string_view option, std::string_view text) {
+    if (text.empty()) throw UsageError(DescribeBadValue(option, text, "empty list"));
+    std::vector<std::string> items;
+    size_t start = 0;
+    while (true) {
+        const size_t comma = text.find(',', start);
+        const std::string_view item = text.substr(
+            start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+        if (item.empty())
+            throw UsageError(DescribeBadValue(option, text, "empty element in the list"));
+        items.emplace_back(item);
+        if (comma == std::string_view::npos) break;
+        start = comma + 1;
+    }
+    return items;
+}
+
+std::vector<double> ParseNumberList(std::string_view option, std::string_view text) {
+    std::vector<double> values;
+    for (const std::string& item : SplitList(option, text))
+        values.push_back(ParseNumber(option, item));
+    return values;
+}
+
+std::string FormatNumber(double value) {
+    if (std::isnan(value)) return "nan";
+    if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+    std::array<char, 32> buffer{};
+    // Shortest representation that round-trips (C++17 to_chars without a precision).
+    const auto [ptr, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+    return ec == std::errc() ? std::string(buffer.data(), ptr) : std::string("nan");
+}
+
+}  // namespace sssval::cli

@@ -1,0 +1,48 @@
+#pragma once
+// Strict parsing and exact formatting of numbers for the sssval command line.
+//
+// Every option value is taken as text and parsed here rather than by CLI11, so that malformed
+// input ("1.2.3", "", "nan", "1e5x", "inf" where a finite value is needed) is rejected with
+// one message naming the option and the value (DESIGN.md, exit status 2), and so that what is
+// printed reads back as the same double (shortest round-trip form).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cli/subcommands.h"
+
+namespace sssval::cli {
+
+/// Whether a parsed number may be +infinity (spelled "inf" or "infinity", any case).
+enum class Infinity { kRejected, kAllowed };
+
+/// \brief Parses a decimal floating-point number, whole text, no surrounding space.
+/// \param option the option name for the message, e.g. "--mua"
+/// \param text the value as given; a leading '+' is accepted
+/// \throws UsageError "--mua '1.2.3': not a number" (empty, junk, NaN, out of range, or
+///         infinite when not allowed; -inf is never allowed)
+double ParseNumber(std::string_view option, std::string_view text,
+                   Infinity infinity = Infinity::kRejected);
+
+/// \brief Parses a whole decimal integer in [min, max].
+/// \throws UsageError naming the option and the value
+long long ParseInteger(std::string_view option, std::string_view text, long long min,
+                       long long max);
+
+/// \brief Splits "a,b,c" at commas; an empty list or an empty element is an error.
+/// \throws UsageError naming the option and the whole value
+std::vector<std::string> SplitList(std::string_view option, std::string_view text);
+
+/// \brief Comma-separated finite numbers, each parsed with ParseNumber.
+std::vector<double> ParseNumberList(std::string_view option, std::string_view text);
+
+/// \brief Shortest text that reads back as exactly the same double; "inf" / "-inf" for the
+///        infinities (a NaN, which no sssval output may contain, formats as "nan").
+std::string FormatNumber(double value);
+
+/// \brief The message of a UsageError about one option value: "--opt 'value': reason".
+std::string DescribeBadValue(std::string_view option, std::string_view text,
+                             std::string_view reason);
+
+}  // namespace sssval::cli

@@ -1,0 +1,69 @@
+// The tallies a comparison needs, from an MC result read back; see mc_tallies.h.
+#include "compare/mc_tallies.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "core/fresnel.h"
+
+namespace sssval {
+namespace {
+
+McTotal Total(const mc::Estimate& e) {
+    return {e.mean, e.std_error};
+}
+
+// The total of the light that scattered at least once: no model describes the unscattered
+// part (for a slab, the ballistic beam reflected at the bottom or transmitted, at r = 0),
+// just as none describes the specular reflection. The standard errors are combined as if the
+// two were independent (an approximation: their per-photon covariance is not recorded).
+McTotal Scattered(const mc::Estimate& all, const mc::Estimate& unscattered) {
+    return {all.mean - unscattered.mean, std::hypot(all.std_error, unscattered.std_error)};
+}
+
+// 1 - F_r at the first surface for the source's incidence angle: exact, where the MC's
+// R_specular is an estimate in the random-boundary mode.
+double EntryTransmittance(const mc::SimulationConfig& simulation) {
+    const double n_ratio = simulation.stack.n_above / simulation.stack.layers.front().n;
+    return 1.0 - FresnelReflectance(std::cos(simulation.source.polar_angle), n_ratio);
+}
+
+}  // namespace
+
+McTallies McTalliesFromResult(const McResultFile& result, bool from_cache) {
+    McTallies t;
+    auto bins = [](const std::vector<McRadialBin>& in, std::vector<McBin>& total,
+                   std::vector<McBin>& single, std::vector<McBin>& multiple) {
+        for (const McRadialBin& b : in) {
+            total.push_back({b.r_lo, b.r_hi, b.total.mean, b.total.std_error});
+            single.push_back({b.r_lo, b.r_hi, b.single.mean, b.single.std_error});
+            multiple.push_back({b.r_lo, b.r_hi, b.multiple.mean, b.multiple.std_error});
+        }
+    };
+    bins(result.rd_bins, t.rd, t.rd_single, t.rd_multiple);
+    bins(result.tt_bins, t.tt, t.tt_single, t.tt_multiple);
+    t.rd_total = Scattered(result.rd, result.rd_unscattered);
+    t.rd_single_total = Total(result.rd_single);
+    t.rd_multiple_total = Total(result.rd_multiple);
+    t.tt_total = Scattered(result.tt, result.tt_unscattered);
+    t.tt_single_total = Total(result.tt_single);
+    t.tt_multiple_total = Total(result.tt_multiple);
+    t.entry_transmittance = EntryTransmittance(result.config.simulation);
+    t.photons = result.photons;
+    t.seed = result.seed;
+    t.wall_seconds = result.wall_seconds;
+    t.config = nlohmann::json::parse(McConfigToJson(result.config).dump());
+    const nlohmann::json& s = result.summary;
+    t.version = (s.contains("version") && s["version"].is_string() ? s["version"].get<std::string>()
+                                                                   : std::string("?")) +
+                " (git " +
+                (s.contains("git") && s["git"].is_string() ? s["git"].get<std::string>()
+                                                           : std::string("?")) +
+                ")";
+    t.source = result.dir;
+    t.from_cache = from_cache;
+    return t;
+}
+
+}  // namespace sssval

@@ -1,0 +1,297 @@
+#include "core/json_locate.h"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include "core/format.h"
+
+namespace sssval {
+namespace {
+
+const char* TypeName(const nlohmann::json& v) {
+    if (v.is_boolean()) return "a boolean";
+    if (v.is_number()) return "a number";
+    if (v.is_string()) return "a string";
+    if (v.is_array()) return "an array";
+    if (v.is_object()) return "an object";
+    return "null";
+}
+
+// Recursive-descent scan of a JSON text that nlohmann::json has already accepted, so the scan
+// only needs to find token boundaries, not to validate.
+class Scanner {
+  public:
+    Scanner(std::string_view text, std::unordered_map<std::string, int>& lines)
+        : text_(text), lines_(lines) {}
+
+    void Run() {
+        JsonPointer root;
+        SkipSpace();
+        Value(root, 0);
+    }
+
+  private:
+    // Deeper documents are legal JSON but nothing sssval reads nests this far; stop recording
+    // rather than risk the stack.
+    static constexpr int kMaxDepth = 256;
+
+    void SkipSpace() {
+        while (pos_ < text_.size()) {
+            const char c = text_[pos_];
+            if (c == '\n') {
+                ++line_;
+            } else if (c != ' ' && c != '\t' && c != '\r') {
+                return;
+            }
+            ++pos_;
+        }
+    }
+
+    // Returns the raw token of a string, quotes included.
+    std::string_view StringToken() {
+        const std::size_t start = pos_++;
+        while (pos_ < text_.size() && text_[pos_] != '"') pos_ += text_[pos_] == '\\' ? 2 : 1;
+        ++pos_;
+        return text_.substr(start, pos_ - start);
+    }
+
+    void Value(const JsonPointer& here, int depth) {
+        if (pos_ >= text_.size() || depth > kMaxDepth) {
+            pos_ = text_.size();
+            return;
+        }
+        const char c = text_[pos_];
+        if (c == '{') {
+            Object(here, depth);
+        } else if (c == '[') {
+            Array(here, depth);
+        } else if (c == '"') {
+            StringToken();
+        } else {
+            while (pos_ < text_.size() &&
+                   std::string_view(",]} \t\r\n").find(text_[pos_]) == std::string_view::npos)
+                ++pos_;
+        }
+    }
+
+    void Object(const JsonPointer& here, int depth) {
+        ++pos_;  // '{'
+        SkipSpace();
+        std::unordered_map<std::string, int> seen;
+        while (pos_ < text_.size() && text_[pos_] != '}') {
+            const int key_line = line_;
+            // The token is valid JSON; let nlohmann decode its escapes.
+            const std::string key = nlohmann::json::parse(StringToken()).get<std::string>();
+            const JsonPointer member = here / key;
+            if (!seen.emplace(key, key_line).second)
+                throw JsonInputError(std::to_string(key_line) + ": key '" + DisplayPath(member) +
+                                     "': duplicate key (first on line " +
+                                     std::to_string(seen[key]) + ")");
+            lines_[member.to_string()] = key_line;
+            SkipSpace();
+            ++pos_;  // ':'
+            SkipSpace();
+            Value(member, depth + 1);
+            SkipSpace();
+            if (pos_ < text_.size() && text_[pos_] == ',') ++pos_;
+            SkipSpace();
+        }
+        ++pos_;  // '}'
+    }
+
+    void Array(const JsonPointer& here, int depth) {
+        ++pos_;  // '['
+        SkipSpace();
+        for (std::size_t index = 0; pos_ < text_.size() && text_[pos_] != ']'; ++index) {
+            const JsonPointer element = here / index;
+            lines_[element.to_string()] = line_;
+            Value(element, depth + 1);
+            SkipSpace();
+            if (pos_ < text_.size() && text_[pos_] == ',') ++pos_;
+            SkipSpace();
+        }
+        ++pos_;  // ']'
+    }
+
+    std::string_view text_;
+    std::unordered_map<std::string, int>& lines_;
+    std::size_t pos_ = 0;
+    int line_ = 1;
+};
+
+}  // namespace
+
+int LineOfOffset(std::string_view text, std::size_t offset) {
+    if (offset > text.size()) offset = text.size();
+    int line = 1;
+    for (std::size_t i = 0; i < offset; ++i)
+        if (text[i] == '\n') ++line;
+    return line;
+}
+
+std::string DisplayPath(const JsonPointer& pointer) {
+    if (pointer.empty()) return "(top level)";
+    // Rebuild from the root: array indices are the tokens whose parent is an array; without
+    // the document we print all-digit tokens as indices, which is what sssval files use.
+    std::string out;
+    JsonPointer p = pointer;
+    std::vector<std::string> tokens;
+    while (!p.empty()) {
+        tokens.push_back(p.back());
+        p.pop_back();
+    }
+    for (auto it = tokens.rbegin(); it != tokens.rend(); ++it) {
+        const bool index = !it->empty() && it->find_first_not_of("0123456789") == std::string::npos;
+        if (index) {
+            out += "[" + *it + "]";
+        } else {
+            if (!out.empty()) out += '.';
+            out += *it;
+        }
+    }
+    return out;
+}
+
+JsonLocator::JsonLocator(std::string_view text) {
+    Scanner(text, lines_).Run();
+}
+
+int JsonLocator::Line(const JsonPointer& pointer) const {
+    JsonPointer p = pointer;
+    while (!p.empty()) {
+        const auto it = lines_.find(p.to_string());
+        if (it != lines_.end()) return it->second;
+        p.pop_back();
+    }
+    return 1;
+}
+
+JsonDocument JsonDocument::Load(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw JsonInputError(path + ": cannot read the file");
+    std::ostringstream content;
+    content << in.rdbuf();
+    if (in.bad()) throw JsonInputError(path + ": cannot read the file");
+    return Parse(content.str(), path);
+}
+
+JsonDocument JsonDocument::Parse(std::string text, std::string name) {
+    nlohmann::json root;
+    try {
+        root = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        // e.byte is the 1-based offset of the offending character.
+        const std::size_t offset = e.byte > 0 ? e.byte - 1 : 0;
+        std::string what = e.what();
+        // Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 5: ".
+        const std::size_t colon = what.find(": ");
+        if (colon != std::string::npos) what = what.substr(colon + 2);
+        throw JsonInputError(name + ":" + std::to_string(LineOfOffset(text, offset)) +
+                             ": malformed JSON: " + what);
+    } catch (const nlohmann::json::out_of_range& e) {
+        // A number literal beyond the range of a double ("1e999"): nlohmann reports the token
+        // but not its offset, so find the token's first occurrence.
+        std::string what = e.what();
+        const std::size_t open = what.find('\'');
+        const std::size_t close = what.rfind('\'');
+        std::size_t offset = 0;
+        if (open != std::string::npos && close > open) {
+            const std::size_t at = text.find(what.substr(open + 1, close - open - 1));
+            if (at != std::string::npos) offset = at;
+        }
+        const std::size_t colon = what.find("] ");
+        if (colon != std::string::npos) what = what.substr(colon + 2);
+        throw JsonInputError(name + ":" + std::to_string(LineOfOffset(text, offset)) +
+                             ": malformed JSON: " + what + " (not a finite double)");
+    }
+    try {
+        JsonLocator locator(text);
+        return JsonDocument(std::move(root), std::move(locator), std::move(name));
+    } catch (const JsonInputError& e) {
+        throw JsonInputError(name + ":" + e.what());
+    }
+}
+
+void JsonDocument::Fail(const JsonPointer& pointer, const std::string& problem) const {
+    throw JsonInputError(name_ + ":" + std::to_string(Line(pointer)) + ": key '" +
+                         DisplayPath(pointer) + "': " + problem);
+}
+
+const nlohmann::json& JsonDocument::At(const JsonPointer& pointer) const {
+    if (!root_.contains(pointer)) Fail(pointer, "missing required key");
+    return root_.at(pointer);
+}
+
+void JsonDocument::CheckObject(const JsonPointer& pointer,
+                               std::initializer_list<std::string_view> allowed) const {
+    const nlohmann::json& v = At(pointer);
+    if (!v.is_object()) Fail(pointer, std::string("must be an object, got ") + TypeName(v));
+    for (const auto& [key, value] : v.items()) {
+        if (!key.empty() && key[0] == '_') continue;  // comment member
+        bool known = false;
+        for (std::string_view a : allowed) known = known || a == key;
+        if (known) continue;
+        std::string list;
+        for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        Fail(pointer / key, "unknown key (allowed here: " + list + ")");
+    }
+}
+
+std::size_t JsonDocument::ArraySize(const JsonPointer& pointer) const {
+    const nlohmann::json& v = At(pointer);
+    if (!v.is_array()) Fail(pointer, std::string("must be an array, got ") + TypeName(v));
+    if (v.empty()) Fail(pointer, "must not be empty");
+    return v.size();
+}
+
+double JsonDocument::Number(const JsonPointer& pointer) const {
+    const nlohmann::json& v = At(pointer);
+    if (!v.is_number()) Fail(pointer, std::string("must be a number, got ") + TypeName(v));
+    const double x = v.get<double>();
+    // nlohmann accepts no NaN literal, but a huge literal like 1e999 parses to inf.
+    if (!std::isfinite(x)) Fail(pointer, "must be finite, got " + FormatSignificant(x, 10));
+    return x;
+}
+
+double JsonDocument::NumberOrInfinity(const JsonPointer& pointer) const {
+    const nlohmann::json& v = At(pointer);
+    if (v.is_string()) {
+        const std::string s = v.get<std::string>();
+        if (s == "inf" || s == "infinity") return std::numeric_limits<double>::infinity();
+        Fail(pointer, "must be a number or \"inf\", got \"" + s + "\"");
+    }
+    return Number(pointer);
+}
+
+std::uint64_t JsonDocument::Unsigned(const JsonPointer& pointer) const {
+    const nlohmann::json& v = At(pointer);
+    if (v.is_number_unsigned()) return v.get<std::uint64_t>();
+    if (v.is_number_integer()) Fail(pointer, "must be >= 0, got " + v.dump());
+    const double x = Number(pointer);
+    // 2^63: larger counts are rejected here rather than wrapped.
+    if (x < 0 || x != std::floor(x) || x >= 9.2233720368547758e18)
+        Fail(pointer, "must be a non-negative integer, got " + FormatSignificant(x, 10));
+    return static_cast<std::uint64_t>(x);
+}
+
+std::string JsonDocument::String(const JsonPointer& pointer) const {
+    const nlohmann::json& v = At(pointer);
+    if (!v.is_string()) Fail(pointer, std::string("must be a string, got ") + TypeName(v));
+    return v.get<std::string>();
+}
+
+bool JsonDocument::Bool(const JsonPointer& pointer) const {
+    const nlohmann::json& v = At(pointer);
+    if (!v.is_boolean()) Fail(pointer, std::string("must be true or false, got ") + TypeName(v));
+    return v.get<bool>();
+}
+
+std::optional<double> JsonDocument::OptionalNumber(const JsonPointer& pointer) const {
+    if (!Has(pointer)) return std::nullopt;
+    return Number(pointer);
+}
+
+}  // namespace sssval

@@ -1,0 +1,167 @@
+// Reader of an `sssval mc` result directory (output.h, LoadMcResult).
+#include <charconv>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string_view>
+
+#include "mc/run/output.h"
+
+namespace sssval {
+namespace {
+
+[[noreturn]] void FailAt(const std::string& file, int line, const std::string& problem) {
+    throw JsonInputError(file + ":" + std::to_string(line) + ": " + problem);
+}
+
+mc::Estimate ReadEstimate(const JsonDocument& doc, const std::string& key) {
+    const JsonPointer p = JsonPointer("/" + key);
+    return {doc.Number(p / "mean"), doc.Number(p / "stderr")};
+}
+
+bool ParseDouble(std::string_view text, double& value) {
+    if (text.empty()) return false;
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+    return result.ec == std::errc() && result.ptr == text.data() + text.size();
+}
+
+// One radial CSV: "# key: value" provenance lines, the header row, then rows of 9 numbers.
+struct RadialCsv {
+    std::map<std::string, std::string> provenance;
+    std::map<std::string, int> provenance_line;
+    std::vector<McRadialBin> bins;
+};
+
+RadialCsv ReadRadialCsv(const std::string& path, const std::string& q) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw JsonInputError(path + ": cannot read the file");
+    const std::string header = "r_lo,r_hi,r," + q + "," + q + "_stderr," + q + "_single," + q +
+                               "_single_stderr," + q + "_multiple," + q + "_multiple_stderr";
+    RadialCsv csv;
+    std::string text;
+    int line = 0;
+    bool seen_header = false;
+    while (std::getline(in, text)) {
+        ++line;
+        if (!text.empty() && text.back() == '\r') text.pop_back();
+        if (!seen_header) {
+            if (text.rfind("# ", 0) == 0) {
+                const std::size_t colon = text.find(": ");
+                if (colon == std::string::npos)
+                    FailAt(path, line, "provenance line without \"key: value\"");
+                const std::string key = text.substr(2, colon - 2);
+                csv.provenance[key] = text.substr(colon + 2);
+                csv.provenance_line[key] = line;
+                continue;
+            }
+            if (text != header)
+                FailAt(path, line,
+                       "expected the header row \"" + header + "\", got \"" + text + "\"");
+            seen_header = true;
+            continue;
+        }
+        double v[9];
+        std::string_view rest = text;
+        for (int i = 0; i < 9; ++i) {
+            const std::size_t comma = i < 8 ? rest.find(',') : std::string_view::npos;
+            if (i < 8 && comma == std::string_view::npos)
+                FailAt(path, line, "expected 9 comma-separated numbers");
+            const std::string_view cell = rest.substr(0, comma);
+            if (!ParseDouble(cell, v[i]))
+                FailAt(path, line,
+                       "column " + std::to_string(i + 1) + ": not a number: \"" +
+                           std::string(cell) + "\"");
+            if (i < 8) rest.remove_prefix(comma + 1);
+        }
+        if (!(v[0] >= 0 && v[1] > v[0]))
+            FailAt(path, line, "bin edges must satisfy 0 <= r_lo < r_hi");
+        if (!csv.bins.empty() && v[0] != csv.bins.back().r_hi)
+            FailAt(path, line, "r_lo does not continue the previous bin's r_hi");
+        csv.bins.push_back({v[0], v[1], v[2], {v[3], v[4]}, {v[5], v[6]}, {v[7], v[8]}});
+    }
+    if (!seen_header) FailAt(path, line, "no header row \"" + header + "\"");
+    if (csv.bins.empty()) FailAt(path, line, "no data rows");
+    return csv;
+}
+
+// The CSV must come from the same run as summary.json.
+void CheckSameRun(const std::string& path, const RadialCsv& csv, const McResultFile& result) {
+    auto check = [&](const std::string& key, const std::string& expected) {
+        const auto it = csv.provenance.find(key);
+        if (it == csv.provenance.end())
+            FailAt(path, 1, "missing provenance line \"# " + key + ":\"");
+        if (it->second != expected)
+            FailAt(path, csv.provenance_line.at(key),
+                   key + " " + it->second + " differs from summary.json (" + expected +
+                       "): files of different runs");
+    };
+    check("seed", std::to_string(result.seed));
+    check("photons", std::to_string(result.photons));
+    const std::size_t bins = static_cast<std::size_t>(result.config.simulation.tallies.radial.bins);
+    if (csv.bins.size() != bins)
+        FailAt(
+            path, 1,
+            std::to_string(csv.bins.size()) + " bins, but the config has " + std::to_string(bins));
+}
+
+}  // namespace
+
+McResultFile LoadMcResult(const std::string& dir) {
+    McResultFile result;
+    result.dir = dir;
+    const JsonDocument doc = JsonDocument::Load(dir + "/summary.json");
+    result.summary = doc.Root();
+    ReadMcConfig(doc, JsonPointer("/config"), result.config);
+    try {
+        ValidateMcConfig(result.config);
+    } catch (const std::invalid_argument& e) {
+        doc.Fail(JsonPointer("/config"), e.what());
+    }
+    result.medium = SingleMediumOf(result.config.simulation.stack);
+    result.photons = doc.Unsigned(JsonPointer("/photons"));
+    result.seed = doc.Unsigned(JsonPointer("/seed"));
+    result.events = doc.Unsigned(JsonPointer("/events"));
+    result.wall_seconds = doc.Number(JsonPointer("/wall_seconds"));
+    if (result.seed != result.config.simulation.seed)
+        doc.Fail(JsonPointer("/seed"), "differs from config.seed");
+    result.partial = doc.Has(JsonPointer("/partial")) && doc.Bool(JsonPointer("/partial"));
+    if (doc.Has(JsonPointer("/stop/reason")))
+        result.stop_reason = doc.String(JsonPointer("/stop/reason"));
+    result.rd = ReadEstimate(doc, "Rd");
+    result.rd_single = ReadEstimate(doc, "Rd_single");
+    result.rd_multiple = ReadEstimate(doc, "Rd_multiple");
+    result.r_specular = ReadEstimate(doc, "R_specular");
+    result.tt = ReadEstimate(doc, "Tt");
+    result.absorbed = ReadEstimate(doc, "A");
+    // Keys beyond DESIGN.md's list are read when present (files of this version have them).
+    auto optional = [&](const char* key, mc::Estimate& e) {
+        if (doc.Has(JsonPointer(std::string("/") + key))) e = ReadEstimate(doc, key);
+    };
+    optional("Rd_unscattered", result.rd_unscattered);
+    optional("Rd_overflow", result.rd_overflow);
+    optional("Tt_unscattered", result.tt_unscattered);
+    optional("Tt_single", result.tt_single);
+    optional("Tt_multiple", result.tt_multiple);
+    optional("Tt_overflow", result.tt_overflow);
+    if (doc.Has(JsonPointer("/A_layers"))) {
+        const JsonPointer p("/A_layers");
+        const std::size_t n = doc.ArraySize(p);
+        for (std::size_t i = 0; i < n; ++i)
+            result.absorbed_per_layer.push_back(
+                {doc.Number(p / i / "mean"), doc.Number(p / i / "stderr")});
+    }
+
+    const std::string rd_path = dir + "/rd.csv";
+    RadialCsv rd = ReadRadialCsv(rd_path, "rd");
+    CheckSameRun(rd_path, rd, result);
+    result.rd_bins = std::move(rd.bins);
+    if (result.IsSlab()) {
+        const std::string tt_path = dir + "/tt.csv";
+        RadialCsv tt = ReadRadialCsv(tt_path, "tt");
+        CheckSameRun(tt_path, tt, result);
+        result.tt_bins = std::move(tt.bins);
+    }
+    return result;
+}
+
+}  // namespace sssval

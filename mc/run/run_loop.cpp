@@ -1,0 +1,335 @@
+// Run orchestration for `sssval mc` (run_loop.h): stopping, progress, checkpoints, signals.
+#include "mc/run/run_loop.h"
+
+#include <atomic>
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+
+#include "core/atomic_file.h"
+#include "mc/results.h"
+#include "mc/simulation.h"
+#include "sssval/version.h"
+
+namespace sssval {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr std::uint64_t kFirstCheckChunks = 8;
+constexpr double kProgressRefreshSeconds = 0.25;
+// In target mode the worst error shown is refreshed by ending a Simulate call this often.
+constexpr double kErrorRefreshSeconds = 2.0;
+
+// The signal handler only records the signal (async-signal-safe); the run loop polls it
+// between chunks. A second signal while the first is pending restores the default action
+// and re-raises it: a user pressing Ctrl-C twice gets an immediate stop without outputs.
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+
+extern "C" void OnStopSignal(int signal) {
+    if (g_signal.exchange(signal) != 0) {
+        std::signal(signal, SIG_DFL);
+        std::raise(signal);
+    }
+}
+
+class SignalGuard {
+  public:
+    explicit SignalGuard(bool active) : active_(active) {
+        if (!active_) return;
+        g_signal = 0;
+        struct sigaction action = {};
+        action.sa_handler = &OnStopSignal;
+        sigemptyset(&action.sa_mask);
+        sigaction(SIGINT, &action, &old_int_);
+        sigaction(SIGTERM, &action, &old_term_);
+    }
+    ~SignalGuard() {
+        if (!active_) return;
+        sigaction(SIGINT, &old_int_, nullptr);
+        sigaction(SIGTERM, &old_term_, nullptr);
+    }
+    SignalGuard(const SignalGuard&) = delete;
+    SignalGuard& operator=(const SignalGuard&) = delete;
+
+  private:
+    bool active_;
+    struct sigaction old_int_ = {}, old_term_ = {};
+};
+
+double Seconds(Clock::duration d) {
+    return std::chrono::duration<double>(d).count();
+}
+
+std::string Human(double x) {
+    char buffer[32];
+    if (x >= 1e9)
+        std::snprintf(buffer, sizeof buffer, "%.3gG", x / 1e9);
+    else if (x >= 1e6)
+        std::snprintf(buffer, sizeof buffer, "%.3gM", x / 1e6);
+    else if (x >= 1e3)
+        std::snprintf(buffer, sizeof buffer, "%.3gk", x / 1e3);
+    else
+        std::snprintf(buffer, sizeof buffer, "%.3g", x);
+    return buffer;
+}
+
+std::string Duration(double seconds) {
+    if (!std::isfinite(seconds)) return "?";
+    char buffer[32];
+    if (seconds < 120)
+        std::snprintf(buffer, sizeof buffer, "%.0fs", seconds);
+    else if (seconds < 7200)
+        std::snprintf(buffer, sizeof buffer, "%.0fmin", seconds / 60);
+    else
+        std::snprintf(buffer, sizeof buffer, "%.1fh", seconds / 3600);
+    return buffer;
+}
+
+// The stderr progress line, rewritten in place with '\r'.
+class ProgressLine {
+  public:
+    ProgressLine(const McConfig& config, bool on, std::uint64_t start_photons)
+        : config_(config), on_(on), start_photons_(start_photons), start_(Clock::now()) {}
+
+    void Show(std::uint64_t done, std::optional<double> worst, bool force = false) {
+        if (!on_) return;
+        const Clock::time_point now = Clock::now();
+        if (!force && Seconds(now - last_) < kProgressRefreshSeconds) return;
+        last_ = now;
+        const double elapsed = Seconds(now - start_);
+        const double rate = elapsed > 0 ? static_cast<double>(done - start_photons_) / elapsed : 0;
+        const std::uint64_t total = config_.ResolvedPhotons();
+        double remaining = static_cast<double>(total - done);
+        const McStopRule& stop = config_.stop;
+        if (stop.target_rel_error && worst && std::isfinite(*worst)) {
+            // Relative errors fall as 1/sqrt(N): photons needed ~ done (worst / target)^2.
+            const double needed =
+                static_cast<double>(done) * std::pow(*worst / *stop.target_rel_error, 2);
+            remaining = std::min(remaining, std::max(0.0, needed - static_cast<double>(done)));
+        } else if (stop.target_rel_error) {
+            remaining = std::numeric_limits<double>::infinity();
+        }
+        double eta = rate > 0 ? remaining / rate : std::numeric_limits<double>::infinity();
+        if (stop.time_limit_seconds)
+            eta = std::min(eta, std::max(0.0, *stop.time_limit_seconds - elapsed));
+        std::string line = "sssval mc: " + Human(static_cast<double>(done)) + " photons";
+        if (!stop.target_rel_error) line += " of " + Human(static_cast<double>(total));
+        line += ", " + Human(rate) + "/s, ETA " + Duration(eta);
+        if (worst) {
+            char buffer[96];
+            std::snprintf(
+                buffer, sizeof buffer, ", worst rel. error in [%g, %g] mm: %.3g", stop.r_range_lo,
+                std::min(stop.r_range_hi, config_.simulation.tallies.radial.r_max), *worst);
+            line += buffer;
+            if (stop.target_rel_error) {
+                std::snprintf(buffer, sizeof buffer, " (target %g)", *stop.target_rel_error);
+                line += buffer;
+            }
+        }
+        std::fprintf(stderr, "\r%-*s", static_cast<int>(width_), line.c_str());
+        width_ = std::max(width_, line.size());
+        std::fflush(stderr);
+        shown_ = true;
+    }
+    void Finish() {
+        if (on_ && shown_) std::fputc('\n', stderr);
+    }
+
+  private:
+    const McConfig& config_;
+    bool on_;
+    std::uint64_t start_photons_;
+    Clock::time_point start_, last_{};
+    std::size_t width_ = 0;
+    bool shown_ = false;
+};
+
+}  // namespace
+
+std::uint64_t McNextCheck(std::uint64_t done) {
+    std::uint64_t chunks = kFirstCheckChunks;
+    const std::uint64_t max_chunks = mc::kMaxPhotons / mc::kChunkPhotons;
+    while (chunks * mc::kChunkPhotons <= done) {
+        chunks += std::max(kFirstCheckChunks, chunks / 8);
+        if (chunks >= max_chunks) return mc::kMaxPhotons - 1;
+    }
+    return chunks * mc::kChunkPhotons;
+}
+
+bool McIsCheckPoint(std::uint64_t done) {
+    return done > 0 && McNextCheck(done - 1) == done;
+}
+
+std::optional<double> McWorstRelativeError(const mc::Results& results, const McStopRule& stop) {
+    std::optional<double> worst;
+    for (std::size_t i = 0; i < results.rd.size(); ++i) {
+        if (!(results.r_lo[i] < stop.r_range_hi && results.r_hi[i] > stop.r_range_lo)) continue;
+        const mc::Estimate& e = results.rd[i];
+        const double rel =
+            e.mean > 0 ? e.std_error / e.mean : std::numeric_limits<double>::infinity();
+        worst = std::max(worst.value_or(0.0), rel);
+    }
+    return worst;
+}
+
+bool McRangeHasBins(const McConfig& config) {
+    const std::vector<double> edges = config.simulation.tallies.radial.Edges();
+    for (std::size_t i = 0; i + 1 < edges.size(); ++i)
+        if (edges[i] < config.stop.r_range_hi && edges[i + 1] > config.stop.r_range_lo) return true;
+    return false;
+}
+
+McRunRecord MakeMcRecord(const McConfig& config, const McRunState& state, McStopReason reason) {
+    McRunRecord record;
+    record.config = config;
+    record.results = mc::Summarize(state.tally, config.simulation);
+    record.wall_seconds = state.wall_seconds;
+    record.stop_reason = reason;
+    if (config.stop.target_rel_error)
+        record.worst_rel_error = McWorstRelativeError(record.results, config.stop);
+    return record;
+}
+
+McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl& control) {
+    const SignalGuard signals(control.handle_signals);
+    const mc::TallyLayout layout = mc::LayoutFor(
+        config.simulation.tallies, static_cast<int>(config.simulation.stack.layers.size()));
+    if (state.tally.photons() == 0) state.tally = mc::Tally(layout);
+    const McStopRule& stop = config.stop;
+    const std::uint64_t total = config.ResolvedPhotons();
+    const Clock::time_point start = Clock::now();
+    const double wall_before = state.wall_seconds;
+    Clock::time_point next_checkpoint =
+        start + std::chrono::duration_cast<Clock::duration>(
+                    std::chrono::duration<double>(control.checkpoint_every));
+    const bool periodic = control.checkpoint_every > 0 && !control.checkpoint_path.empty();
+    const bool show_error =
+        stop.target_rel_error || stop.r_range_lo > 0 || std::isfinite(stop.r_range_hi);
+    ProgressLine progress(config, control.progress, state.tally.photons());
+
+    auto worst_now = [&]() -> std::optional<double> {
+        if (state.tally.photons() == 0) return std::nullopt;
+        return McWorstRelativeError(mc::Summarize(state.tally, config.simulation), stop);
+    };
+    auto time_up = [&] {
+        return stop.time_limit_seconds && Seconds(Clock::now() - start) >= *stop.time_limit_seconds;
+    };
+    auto target_met = [&] {
+        const std::optional<double> worst = worst_now();
+        return worst && *worst <= *stop.target_rel_error;
+    };
+
+    McStopReason reason = McStopReason::kPhotons;
+    std::optional<double> worst = show_error ? worst_now() : std::nullopt;
+    bool finished = state.tally.photons() >= total;
+    // A resumed run that had stopped exactly at a check point re-checks it: an uninterrupted
+    // run would have stopped there if the target was met.
+    if (!finished && stop.target_rel_error && McIsCheckPoint(state.tally.photons()) &&
+        target_met()) {
+        reason = McStopReason::kTargetReached;
+        finished = true;
+    }
+    while (!finished) {
+        if (g_signal != 0) {
+            reason = McStopReason::kInterrupted;
+            break;
+        }
+        if (time_up()) {
+            reason = McStopReason::kTimeLimit;
+            break;
+        }
+        const std::uint64_t done = state.tally.photons();
+        const std::uint64_t until =
+            stop.target_rel_error ? std::min(McNextCheck(done), total) : total;
+        const Clock::time_point segment_start = Clock::now();
+        bool checkpoint_due = false;
+        auto keep_going = [&](std::uint64_t segment_done) {
+            progress.Show(done + segment_done, worst);
+            if (g_signal != 0 || time_up()) return false;
+            const Clock::time_point now = Clock::now();
+            if (periodic && now >= next_checkpoint) {
+                checkpoint_due = true;
+                return false;
+            }
+            return !(control.progress && show_error &&
+                     Seconds(now - segment_start) >= kErrorRefreshSeconds);
+        };
+        state.tally.Merge(
+            mc::Simulate(config.simulation, done, until - done, control.threads, keep_going));
+        state.wall_seconds = wall_before + Seconds(Clock::now() - start);
+        if (show_error) worst = worst_now();
+        progress.Show(state.tally.photons(), worst, true);
+        if (stop.target_rel_error && state.tally.photons() == until && target_met()) {
+            reason = McStopReason::kTargetReached;
+            break;
+        }
+        if (state.tally.photons() >= total) break;
+        if (checkpoint_due) {
+            WriteMcCheckpoint(control.checkpoint_path, config, state);
+            next_checkpoint =
+                Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                   std::chrono::duration<double>(control.checkpoint_every));
+        }
+    }
+    progress.Finish();
+    state.wall_seconds = wall_before + Seconds(Clock::now() - start);
+    McRunOutcome outcome;
+    if (reason == McStopReason::kInterrupted) outcome.signal = g_signal;
+    if (!control.checkpoint_path.empty() && state.tally.photons() > 0)
+        WriteMcCheckpoint(control.checkpoint_path, config, state);
+    if (state.tally.photons() > 0) outcome.record = MakeMcRecord(config, state, reason);
+    outcome.state = std::move(state);
+    return outcome;
+}
+
+void WriteMcCheckpoint(const std::string& path, const McConfig& config, const McRunState& state) {
+    nlohmann::ordered_json checkpoint;
+    checkpoint["format"] = "sssval-mc-checkpoint";
+    checkpoint["format_version"] = 1;
+    checkpoint["version"] = kVersion;
+    checkpoint["git"] = kGitRevision;
+    checkpoint["config"] = McConfigToJson(config);
+    checkpoint["photons"] = state.tally.photons();
+    checkpoint["wall_seconds"] = state.wall_seconds;
+    checkpoint["tally"] = state.tally.ToJson();
+    WriteFileAtomically(path, checkpoint.dump() + "\n");
+}
+
+McCheckpoint LoadMcCheckpoint(const std::string& path) {
+    const JsonDocument doc = JsonDocument::Load(path);
+    doc.CheckObject(JsonPointer(""), {"format", "format_version", "version", "git", "config",
+                                      "photons", "wall_seconds", "tally"});
+    if (doc.String(JsonPointer("/format")) != "sssval-mc-checkpoint")
+        doc.Fail(JsonPointer("/format"), "not an sssval mc checkpoint");
+    if (doc.Unsigned(JsonPointer("/format_version")) != 1)
+        doc.Fail(JsonPointer("/format_version"), "unsupported version (this program reads 1)");
+    McCheckpoint checkpoint;
+    checkpoint.git = doc.String(JsonPointer("/git"));
+    ReadMcConfig(doc, JsonPointer("/config"), checkpoint.config);
+    try {
+        ValidateMcConfig(checkpoint.config);
+    } catch (const std::invalid_argument& e) {
+        doc.Fail(JsonPointer("/config"), e.what());
+    }
+    try {
+        checkpoint.state.tally = mc::Tally::FromJson(doc.At(JsonPointer("/tally")));
+    } catch (const std::invalid_argument& e) {
+        doc.Fail(JsonPointer("/tally"), e.what());
+    }
+    const mc::SimulationConfig& sim = checkpoint.config.simulation;
+    if (!(checkpoint.state.tally.layout() ==
+          mc::LayoutFor(sim.tallies, static_cast<int>(sim.stack.layers.size()))))
+        doc.Fail(JsonPointer("/tally"), "its bins and layers do not match the configuration");
+    if (doc.Unsigned(JsonPointer("/photons")) != checkpoint.state.tally.photons())
+        doc.Fail(JsonPointer("/photons"), "differs from the tally's photon count");
+    checkpoint.state.wall_seconds = doc.Number(JsonPointer("/wall_seconds"));
+    return checkpoint;
+}
+
+}  // namespace sssval

@@ -1,0 +1,87 @@
+#pragma once
+// Running an MC configuration to its stop rule, with progress, checkpoints and signals
+// (issue 3 section 3).
+//
+// Determinism. The tally of photons [0, N) is bitwise the same however the run is cut into
+// Simulate calls (mc/tally.h: exact fixed-point sums), so stopping for a checkpoint, a
+// progress refresh, a signal or a resume never changes a result. The target error is checked
+// only at fixed photon counts (McCheckSchedule), so where a target run stops depends only on
+// the configuration, never on timing or thread count. Only a time limit or a signal depends on
+// timing; they stop at a chunk boundary (mc::kChunkPhotons), and the outputs of the photons
+// done are still those of a run asked for exactly that many photons.
+//
+// Checkpoint file (JSON, written atomically):
+//   {"format": "sssval-mc-checkpoint", "format_version": 1, "version": ..., "git": ...,
+//    "config": <McConfigToJson>, "photons": N, "wall_seconds": t, "tally": <Tally::ToJson>}
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "mc/run/config.h"
+#include "mc/run/output.h"
+#include "mc/tally.h"
+
+namespace sssval {
+
+/// How to run (none of it changes the results).
+struct McRunControl {
+    int threads = 0;                ///< worker threads, 0 = all cores
+    bool progress = false;          ///< a progress line on stderr (photons, rate, ETA, error)
+    double checkpoint_every = 0.0;  ///< seconds between checkpoints; 0 = only the final one
+    std::string checkpoint_path;    ///< where checkpoints go; empty = no checkpoints
+    bool handle_signals = true;     ///< SIGINT/SIGTERM stop the run (a second one aborts)
+};
+
+/// A run so far: the exact tally of photons [0, tally.photons()) and the wall time spent.
+struct McRunState {
+    mc::Tally tally;
+    double wall_seconds = 0.0;  ///< over every invocation of this run
+};
+
+/// What RunMc returns: the state to checkpoint and the record to write.
+struct McRunOutcome {
+    McRunState state;
+    McRunRecord record;  ///< valid when state.tally.photons() > 0
+    int signal = 0;      ///< the signal that stopped the run, or 0
+};
+
+/// \brief The fixed photon counts at which a target error is checked: multiples of
+///        mc::kChunkPhotons growing by about 12.5% per step from 8 chunks.
+/// \return the smallest such count > done
+std::uint64_t McNextCheck(std::uint64_t done);
+/// \brief Whether done is one of those counts.
+bool McIsCheckPoint(std::uint64_t done);
+
+/// \brief Largest relative standard error of Rd(r) over the bins that overlap the stop rule's
+///        r range (r_lo < b and r_hi > a; an empty bin counts as infinite relative error).
+/// \return nullopt when no bin overlaps the range
+std::optional<double> McWorstRelativeError(const mc::Results& results, const McStopRule& stop);
+/// \brief Whether any radial bin of the configuration overlaps its stop rule's r range.
+bool McRangeHasBins(const McConfig& config);
+
+/// \brief Continues a run (an empty state starts one) until the photon count, the target
+///        error, the time limit or a signal stops it. Writes checkpoints as control says,
+///        including a final one.
+/// \param config validated (ValidateMcConfig)
+McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl& control);
+
+/// \brief Writes a checkpoint atomically.
+/// \throw std::runtime_error naming the file when it cannot be written
+void WriteMcCheckpoint(const std::string& path, const McConfig& config, const McRunState& state);
+
+/// A checkpoint read back.
+struct McCheckpoint {
+    McConfig config;
+    McRunState state;
+    std::string git;  ///< the revision that wrote it
+};
+
+/// \brief Reads a checkpoint; the tally must match the configuration's layout.
+/// \throw JsonInputError "FILE:LINE: problem"
+McCheckpoint LoadMcCheckpoint(const std::string& path);
+
+/// \brief Summarizes a state into the record the writers need (photons > 0).
+McRunRecord MakeMcRecord(const McConfig& config, const McRunState& state, McStopReason reason);
+
+}  // namespace sssval
