@@ -1,0 +1,119 @@
+#pragma once
+// What a scene is: a camera, lights and objects (RENDERING.md sections 1-2). Plain values,
+// resolved and validated by the scene reader (scene_file.h): every coefficient is in mm^-1,
+// every length in mm, every colour an RGB triple of three independent channels. Both
+// renderers (render/) read a Scene; neither parses anything.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mc/vec3.h"
+
+namespace sssval::scene {
+
+using mc::Vec3;
+using Rgb = std::array<double, 3>;  ///< per channel R, G, B
+
+enum class Projection { kPinhole, kOrthographic };
+
+struct Camera {
+    Projection projection = Projection::kPinhole;
+    Vec3 position{0.0, 0.0, 10.0};
+    Vec3 look_at{0.0, 0.0, 0.0};
+    Vec3 up{0.0, 1.0, 0.0};
+    double fov_deg = 40.0;     ///< pinhole: vertical field of view (degrees), in (0, 180)
+    double view_width = 10.0;  ///< orthographic: width of the view (mm), > 0
+    int width = 256;           ///< pixels, >= 1
+    int height = 256;          ///< pixels, >= 1
+};
+
+/// The environment: radiance arriving from infinitely far in every direction.
+struct Environment {
+    enum class Kind { kNone, kConstant, kLatLong };
+    Kind kind = Kind::kNone;
+    Rgb radiance{0.0, 0.0, 0.0};  ///< constant: radiance (W sr^-1 mm^-2)
+    std::string path;             ///< lat-long: an EXR image (resolved relative to the scene file)
+    double scale = 1.0;           ///< lat-long: radiance multiplier
+    double rotation_deg = 0.0;    ///< lat-long: rotation about the up axis (+y)
+    /// Only the hemisphere dot(direction to the light, up) > 0 emits (a sky over a ground):
+    /// the slab-reciprocity test (RENDERING.md section 2, identity 2).
+    bool upper_hemisphere_only = false;
+    Vec3 up{0.0, 1.0, 0.0};
+};
+
+/// Lights other than the environment. Area lights emit radiance uniformly from one side
+/// (quad, disc: the side the normal points to) or outward (sphere); delta lights (point,
+/// directional) only the diffusion pipeline can use (RENDERING.md section 2).
+struct Light {
+    enum class Kind { kSphere, kQuad, kDisc, kPoint, kDirectional };
+    Kind kind = Kind::kSphere;
+    Rgb radiance{0.0, 0.0, 0.0};     ///< area lights: emitted radiance
+    Rgb intensity{0.0, 0.0, 0.0};    ///< point: W sr^-1
+    Rgb irradiance{0.0, 0.0, 0.0};   ///< directional: W mm^-2 on a surface facing the light
+    Vec3 position;                   ///< sphere and disc centre, point position, quad corner
+    double radius = 0.0;             ///< sphere, disc
+    Vec3 edge_u, edge_v;             ///< quad: corner + s edge_u + t edge_v, s, t in [0, 1]
+    Vec3 normal{0.0, -1.0, 0.0};     ///< disc: emitting side; quad: normalize(edge_u x edge_v)
+    Vec3 direction{0.0, -1.0, 0.0};  ///< directional: the direction the light travels
+    bool IsDelta() const { return kind == Kind::kPoint || kind == Kind::kDirectional; }
+};
+
+/// A procedural shape or a mesh file, before its transform (procedural.h builds it).
+struct Shape {
+    enum class Kind { kMeshFile, kSphere, kBox, kCylinder, kTorus, kDisc };
+    Kind kind = Kind::kSphere;
+    std::string path;            ///< mesh file (OBJ), resolved relative to the scene file
+    double radius = 1.0;         ///< sphere, cylinder, disc; torus: major radius (mm)
+    double minor_radius = 0.25;  ///< torus: tube radius (mm)
+    double height = 1.0;         ///< cylinder: length along +-y/2; disc: thickness (mm)
+    Vec3 size{1.0, 1.0, 1.0};    ///< box: full extents along x, y, z (mm), centred
+    int resolution = 0;          ///< tessellation (0 = the shape's default)
+};
+
+/// Object placement: scale, then rotate about x, then y, then z (degrees), then translate.
+struct Transform {
+    Vec3 scale{1.0, 1.0, 1.0};
+    Vec3 rotate_deg{0.0, 0.0, 0.0};
+    Vec3 translate{0.0, 0.0, 0.0};
+};
+
+/// A homogeneous translucent medium behind a smooth dielectric boundary (per channel).
+struct TranslucentMaterial {
+    Rgb mua{0.0, 0.0, 0.0};  ///< mm^-1, >= 0
+    Rgb mus{0.0, 0.0, 0.0};  ///< mm^-1, >= 0
+    Rgb g{0.0, 0.0, 0.0};    ///< |g| < 1
+    double eta = 1.3;        ///< n_object / n_outside (outside is n = 1), > 0
+    std::string origin;      ///< how it was given: "coefficients", "preset skin1", "artist ..."
+};
+
+/// An opaque Lambertian reflector (floors, walls).
+struct LambertMaterial {
+    Rgb albedo{0.5, 0.5, 0.5};  ///< in [0, 1]
+};
+
+struct Object {
+    std::string name;
+    Shape shape;
+    Transform transform;
+    std::optional<TranslucentMaterial> translucent;  ///< exactly one of the two is set
+    std::optional<LambertMaterial> lambert;
+};
+
+struct Scene {
+    std::string name;    ///< built-in name or file path
+    std::string source;  ///< the resolved scene as JSON text (provenance, cache keys)
+    Camera camera;
+    Environment environment;
+    std::vector<Light> lights;
+    std::vector<Object> objects;
+
+    bool HasDeltaLights() const {
+        for (const Light& l : lights)
+            if (l.IsDelta()) return true;
+        return false;
+    }
+};
+
+}  // namespace sssval::scene
