@@ -34,10 +34,12 @@ PhotonRecord::PhotonRecord(const TallyLayout& layout, const TallyOptions& option
     touched_.reserve(64);
 }
 
-void PhotonRecord::Exit(bool transmitted, double x, double y, double cos_exit, double w,
-                        int scatters, double path) {
+void PhotonRecord::Exit(bool transmitted, const Vec3& pos, double cos_exit, double w, int scatters,
+                        double path) {
     const int part = ScatterClass(scatters);  // 0 unscattered, 1 single, 2 multiple
-    const int bin = radial_.Bin(std::sqrt(x * x + y * y));
+    const double x = pos.x, y = pos.y;
+    const double r = euclidean_ ? Length(pos - center_) : std::sqrt(x * x + y * y);
+    const int bin = radial_.Bin(r);
     if (transmitted) {
         Add(kTtTotal, w);
         Add(kTtUnscattered + part, w);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mc/tally.h"
+#include "mc/vec3.h"
 
 namespace sssval::mc {
 
@@ -58,10 +59,18 @@ class PhotonRecord {
 
     /// \brief A weight w leaving the medium.
     /// \param transmitted false: through the top (reflectance), true: the bottom
-    /// \param x, y exit point (mm) \param cos_exit cosine of the exit direction to the normal
+    /// \param pos exit point (mm); x, y are the lateral coordinates of the xy tally
+    /// \param cos_exit cosine of the exit direction to the normal
     /// \param scatters scattering events so far \param path path length in the medium (mm)
-    void Exit(bool transmitted, double x, double y, double cos_exit, double w, int scatters,
+    void Exit(bool transmitted, const Vec3& pos, double cos_exit, double w, int scatters,
               double path);
+
+    /// \brief Bin exits by their Euclidean distance from `center` (curved geometry: distance
+    /// from the entry point) instead of the lateral distance sqrt(x^2 + y^2) of flat layers.
+    void MeasureRadiusFrom(const Vec3& center) {
+        euclidean_ = true;
+        center_ = center;
+    }
 
     /// \brief Adds the photon to `tally` and clears the scratch for the next photon.
     void Finish(Tally& tally, std::uint64_t collisions);
@@ -84,6 +93,8 @@ class PhotonRecord {
     std::vector<int> touched_;
     std::vector<double> absorbed_;
     double specular_ = 0.0, roulette_ = 0.0, lost_ = 0.0;
+    bool euclidean_ = false;
+    Vec3 center_;
 };
 
 }  // namespace sssval::mc

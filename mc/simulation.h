@@ -68,6 +68,9 @@ struct SimulationConfig {
     /// \brief Throws std::invalid_argument naming the field ("stack.layers[0].g",
     /// "tallies.radial.bins", "source.polar_angle", "roulette.survival", ...).
     void Validate() const;
+    /// \brief Validate() without the stack: for a run in another geometry
+    /// (simulate_geometry.h).
+    void ValidateTransport() const;
 };
 
 /// Photons are handed to threads in chunks of this many consecutive indices; an early stop

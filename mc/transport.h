@@ -50,9 +50,12 @@ struct TransportControls {
 /// \tparam kWeighted implicit absorption (true) or analog absorption (false)
 /// \tparam kSplit deterministic Fresnel splitting at exits (true) or one random choice
 /// \return the number of collisions (interaction steps)
-template <bool kWeighted, bool kSplit, Geometry G>
+/// \tparam Record PhotonRecord, or any type with its Specular, Absorbed, RouletteGain, Lost
+///         and Exit members; one that also has ExitDirection(incident, normal, fresnel) is told
+///         the refraction at every exit (a renderer continues the path outside).
+template <bool kWeighted, bool kSplit, Geometry G, class Record = PhotonRecord>
 std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, const Entry& entry,
-                          EventRng& rng, PhotonRecord& record) {
+                          EventRng& rng, Record& record) {
     Vec3 pos = entry.position;
     Vec3 dir = entry.direction;
     double w = 1.0;
@@ -167,7 +170,9 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
             if constexpr (kSplit) {
                 const double out = w - w * f.reflectance;
                 if (out > 0.0) {
-                    record.Exit(transmitted, pos.x, pos.y, f.cos_t, out, scatters, path);
+                    if constexpr (requires { record.ExitDirection(dir, hit.normal, f); })
+                        record.ExitDirection(dir, hit.normal, f);
+                    record.Exit(transmitted, pos, f.cos_t, out, scatters, path);
                 }
                 w -= out;
                 if (!(w > 0.0)) break;
@@ -177,7 +182,9 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
                 if (f.reflectance > 0.0 && draw.aux < f.reflectance) {
                     dir = ReflectDirection(dir, hit.normal, f.cos_i);
                 } else {
-                    record.Exit(transmitted, pos.x, pos.y, f.cos_t, w, scatters, path);
+                    if constexpr (requires { record.ExitDirection(dir, hit.normal, f); })
+                        record.ExitDirection(dir, hit.normal, f);
+                    record.Exit(transmitted, pos, f.cos_t, w, scatters, path);
                     break;
                 }
             }

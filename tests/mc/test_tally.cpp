@@ -146,9 +146,9 @@ TEST_CASE("Summarize divides binned weight by the annulus area", "[mc][tally]") 
     Tally t(layout);
     PhotonRecord record(layout, c.tallies);
     // Two photons: weight 0.5 exits at r = 1.5 (bin 1), 1.0 exits at r = 3 (overflow).
-    record.Exit(false, 1.5, 0.0, 1.0, 0.5, 3, 2.0);
+    record.Exit(false, {1.5, 0.0, 0.0}, 1.0, 0.5, 3, 2.0);
     record.Finish(t, 3);
-    record.Exit(false, 0.0, 3.0, 1.0, 1.0, 1, 2.0);
+    record.Exit(false, {0.0, 3.0, 0.0}, 1.0, 1.0, 1, 2.0);
     record.Finish(t, 1);
     const Results r = Summarize(t, c);
     CHECK(r.rd[1].mean == Approx(0.25 / (std::numbers::pi * (4.0 - 1.0))).epsilon(1e-15));
@@ -162,4 +162,22 @@ TEST_CASE("Summarize divides binned weight by the annulus area", "[mc][tally]") 
     SimulationConfig other = c;
     other.tallies.radial.bins = 3;
     CHECK_THROWS_AS(Summarize(t, other), std::invalid_argument);
+}
+
+TEST_CASE("MeasureRadiusFrom bins exits by Euclidean distance from the centre", "[mc][tally]") {
+    SimulationConfig c;
+    c.stack.layers = {Layer{0.1, 1.0, 0.0, 1.0, sssval::kInfinity}};
+    c.tallies.radial = {4.0, 4};
+    const TallyLayout layout = LayoutFor(c.tallies, 1);
+    Tally lateral(layout), euclidean(layout);
+    PhotonRecord flat(layout, c.tallies), curved(layout, c.tallies);
+    curved.MeasureRadiusFrom({0.0, 0.0, 1.0});
+    // Exit at (0, 1.5, 3): lateral distance 1.5 (bin 1); from (0, 0, 1) it is 2.5 (bin 2).
+    flat.Exit(false, {0.0, 1.5, 3.0}, 1.0, 1.0, 2, 1.0);
+    flat.Finish(lateral, 2);
+    curved.Exit(false, {0.0, 1.5, 3.0}, 1.0, 1.0, 2, 1.0);
+    curved.Finish(euclidean, 2);
+    CHECK(lateral.Cell(layout.ArrayIndex(kRdR, 1)).Sum() == 1.0);
+    CHECK(euclidean.Cell(layout.ArrayIndex(kRdR, 2)).Sum() == 1.0);
+    CHECK(euclidean.Cell(layout.ArrayIndex(kRdR, 1)).Sum() == 0.0);
 }

@@ -1,0 +1,139 @@
+#pragma once
+// The deterministic parallel driver over any Geometry: photons [first, first + count) of a
+// configuration traced through `geometry` instead of the configuration's layer stack.
+// Simulate() (simulation.h) is this driver on the plane-parallel LayerGeometry; a mesh geometry
+// (scene/) uses it directly.
+//
+// Reproducibility (simulation.h): photon i draws only from its own Philox streams keyed by
+// (seed, i), and tallies are exact fixed-point sums, so the result depends only on the
+// geometry, the configuration and the photon range, never on threads, chunking or merge order.
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "mc/event_rng.h"
+#include "mc/geometry.h"
+#include "mc/photon_record.h"
+#include "mc/simulation.h"
+#include "mc/source.h"
+#include "mc/tally.h"
+#include "mc/transport.h"
+
+namespace sssval::mc {
+
+/// A geometry whose radial tallies measure the Euclidean distance from a point (the entry
+/// point on a curved surface) rather than the lateral distance of flat layers.
+template <class G>
+concept HasRadialCenter = requires(const G& geometry) {
+    { geometry.RadialCenter() } -> std::same_as<Vec3>;
+};
+
+/// \brief Throws std::invalid_argument unless [first_photon, first_photon + count) is a valid
+/// photon range (1 <= count, end < 2^63) and threads >= 0.
+void ValidatePhotonRange(std::uint64_t first_photon, std::uint64_t count, int threads);
+
+namespace detail {
+
+template <bool kWeighted, bool kSplit, Geometry G>
+void RunPhotonChunk(const G& geometry, const PreparedSource& source, std::uint64_t seed,
+                    const TransportControls& controls, std::uint64_t begin, std::uint64_t end,
+                    PhotonRecord& record, Tally& tally) {
+    for (std::uint64_t photon = begin; photon < end; ++photon) {
+        PhotonRng source_rng(seed, photon, kSourceStreamBlock);  // draws only for beams
+        const Entry entry = SampleSourceEntry(source, source_rng);
+        EventRng rng(seed, photon);
+        const std::uint64_t collisions =
+            TracePhoton<kWeighted, kSplit>(geometry, controls, entry, rng, record);
+        record.Finish(tally, collisions);
+    }
+}
+
+}  // namespace detail
+
+/// \brief Simulates photons [first_photon, first_photon + count) of `config` in `geometry`.
+///
+/// Every field of config is used except config.stack, which the geometry replaces (it is not
+/// validated here; the caller validates the geometry it built). Arguments and the early stop
+/// through keep_going are those of Simulate (simulation.h).
+template <Geometry G>
+Tally SimulateGeometry(const G& geometry, const SimulationConfig& config,
+                       std::uint64_t first_photon, std::uint64_t count, int threads,
+                       const std::function<bool(std::uint64_t done)>& keep_going = {}) {
+    config.ValidateTransport();
+    ValidatePhotonRange(first_photon, count, threads);
+
+    const PreparedSource source(config.source);
+    const TallyLayout layout = LayoutFor(config.tallies, geometry.Regions());
+    const TransportControls controls{config.roulette.threshold, config.roulette.survival,
+                                     config.max_steps};
+    using Runner =
+        void (*)(const G&, const PreparedSource&, std::uint64_t, const TransportControls&,
+                 std::uint64_t, std::uint64_t, PhotonRecord&, Tally&);
+    const bool weighted = config.estimator == Estimator::kWeighted;
+    const bool split = config.boundary == BoundaryMode::kSplit;
+    const Runner run = weighted ? (split ? detail::RunPhotonChunk<true, true, G>
+                                         : detail::RunPhotonChunk<true, false, G>)
+                                : (split ? detail::RunPhotonChunk<false, true, G>
+                                         : detail::RunPhotonChunk<false, false, G>);
+
+    const std::uint64_t chunks = (count + kChunkPhotons - 1) / kChunkPhotons;
+    unsigned workers = threads > 0 ? static_cast<unsigned>(threads)
+                                   : std::max(1u, std::thread::hardware_concurrency());
+    workers = static_cast<unsigned>(std::min<std::uint64_t>(workers, chunks));
+
+    // Chunks are handed out in increasing order and every chunk handed out is finished, so
+    // after a stop the finished chunks are exactly [0, next_chunk): a contiguous prefix.
+    std::atomic<std::uint64_t> next_chunk{0};
+    std::atomic<std::uint64_t> done{0};
+    std::atomic<bool> stop{false};
+    std::vector<Tally> tallies(workers, Tally(layout));
+    std::vector<std::exception_ptr> errors(workers);
+
+    using Clock = std::chrono::steady_clock;
+    auto last_report = Clock::now();
+    auto work = [&](unsigned id, bool reports) {
+        try {
+            PhotonRecord record(layout, config.tallies);
+            if constexpr (HasRadialCenter<G>) record.MeasureRadiusFrom(geometry.RadialCenter());
+            while (!stop.load(std::memory_order_relaxed)) {
+                const std::uint64_t chunk = next_chunk.fetch_add(1);
+                if (chunk >= chunks) break;
+                const std::uint64_t begin = first_photon + chunk * kChunkPhotons;
+                const std::uint64_t end = std::min(begin + kChunkPhotons, first_photon + count);
+                run(geometry, source, config.seed, controls, begin, end, record, tallies[id]);
+                done.fetch_add(end - begin);
+                if (reports && keep_going &&
+                    Clock::now() - last_report > std::chrono::milliseconds(100)) {
+                    last_report = Clock::now();
+                    if (!keep_going(done.load())) stop.store(true);
+                }
+            }
+        } catch (...) {
+            errors[id] = std::current_exception();
+            stop.store(true);
+        }
+    };
+
+    // The calling thread is worker 0 and the only one that calls keep_going.
+    std::vector<std::thread> pool;
+    for (unsigned id = 1; id < workers; ++id) pool.emplace_back(work, id, false);
+    work(0, true);
+    for (std::thread& t : pool) t.join();
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+
+    Tally total(layout);
+    for (const Tally& t : tallies) total.Merge(t);  // exact: order does not matter
+    if (keep_going) keep_going(total.photons());
+    return total;
+}
+
+}  // namespace sssval::mc
