@@ -28,5 +28,12 @@ inline double Dot(const Vec3& a, const Vec3& b) {
 inline double Length(const Vec3& a) {
     return std::sqrt(Dot(a, a));
 }
+inline Vec3 Cross(const Vec3& a, const Vec3& b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+/// a / |a|; the caller guarantees a != 0.
+inline Vec3 Normalized(const Vec3& a) {
+    return (1.0 / Length(a)) * a;
+}
 
 }  // namespace sssval::mc
