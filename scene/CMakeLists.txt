@@ -1,0 +1,8 @@
+# scene: the scene description (scene.h), its JSON reader and built-in scenes (scene_file.h),
+# meshes and geometry. Depends on diffusion (the artist inversion of scene materials), mc and core.
+file(GLOB SSSVAL_SCENE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(sssval_scene STATIC ${SSSVAL_SCENE_SOURCES})
+target_link_libraries(sssval_scene PUBLIC sssval_diffusion sssval_mc sssval_core)
+# Built-in scenes live in data/scenes/ of the source tree; the environment variable
+# SSSVAL_DATA_DIR overrides this default at run time (scene_file.h).
+target_compile_definitions(sssval_scene PRIVATE SSSVAL_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
