@@ -76,6 +76,7 @@ add_subdirectory(core)
 add_subdirectory(diffusion)
 add_subdirectory(mc)
 add_subdirectory(scene)
+add_subdirectory(render)
 add_subdirectory(compare)
 add_subdirectory(cli)
 
