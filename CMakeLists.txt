@@ -75,6 +75,7 @@ configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/sssval/version.h
 add_subdirectory(core)
 add_subdirectory(diffusion)
 add_subdirectory(mc)
+add_subdirectory(scene)
 add_subdirectory(compare)
 add_subdirectory(cli)
 

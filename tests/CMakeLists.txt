@@ -42,6 +42,7 @@ endfunction()
 sssval_add_test_folder(core sssval_core)
 sssval_add_test_folder(diffusion sssval_diffusion)
 sssval_add_test_folder(mc sssval_mc sssval_diffusion)
+sssval_add_test_folder(scene sssval_scene)
 sssval_add_test_folder(compare sssval_compare)
 sssval_add_test_folder(cli sssval_cli)
 # The CLI tests drive the built binary: build it first so they never test a stale one.

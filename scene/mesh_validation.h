@@ -1,0 +1,31 @@
+#pragma once
+// The closed-mesh contract of a translucent object (RENDERING.md section 1): a mesh that is not
+// closed has no inside, and one wound inconsistently has no outward normal. Checked in time
+// linear in the mesh size (one hash of the directed edges).
+
+#include "scene/triangle_mesh.h"
+
+namespace sssval::scene {
+
+/// Twice the area below which a triangle counts as degenerate, relative to the square of its
+/// longest edge (i.e. the sine of its largest angle times its shorter edge ratio): a sliver this
+/// thin has no reliable normal in double precision.
+inline constexpr double kDegenerateRelativeArea = 1e-12;
+
+/// \brief Checks, in this order: at least one triangle; every vertex finite; every index in
+///        range; no degenerate triangle (a repeated index, or twice its area <=
+///        kDegenerateRelativeArea x its longest edge squared); every directed edge (a, b) used by
+///        exactly one triangle (a second use is a duplicated triangle, a non-manifold edge or a
+///        flipped neighbour) and its reverse (b, a) by exactly one other (closed, 2-manifold,
+///        consistently oriented); signed volume > 0 (outward, counter-clockwise seen from
+///        outside). Vertices and triangles are numbered from 0 in the messages.
+/// \throw std::invalid_argument "<mesh name>: <what>: <where>", one line, naming the first bad
+///        triangle or edge, e.g. "bunny.obj: open mesh: edge (12, 40) of triangle 7 has no
+///        opposite triangle"
+void ValidateClosedMesh(const TriangleMesh& mesh);
+
+/// \brief The signed volume of a closed mesh (mm^3), positive when outward oriented: the sum of
+/// the tetrahedra (o, a, b, c) / 6 over the triangles, o the first vertex [divergence theorem].
+double SignedVolume(const TriangleMesh& mesh);
+
+}  // namespace sssval::scene

@@ -1,0 +1,44 @@
+#pragma once
+// Shapes as closed triangle meshes (RENDERING.md section 1): every procedural mesh is watertight
+// (vertices shared between neighbouring triangles, never duplicated along a seam), consistently
+// wound counter-clockwise seen from outside, with positive signed volume, so that it passes
+// ValidateClosedMesh (mesh_validation.h). Mesh files go through the OBJ loader (obj_loader.h)
+// and are validated by whoever needs a closed mesh, not here.
+//
+// Shapes, before their transform (all centred on the origin; scene.h's Shape):
+//   sphere    radius; an icosahedron whose faces are cut into n x n triangles (n = resolution,
+//             default 22: 20 n^2 = 9,680 triangles, the vertices projected onto the sphere; the
+//             largest distance of a flat triangle from the sphere is then about 2e-4 radius)
+//   box       size (full extents along x, y, z); 12 triangles (resolution unused: flat faces
+//             are exact with two triangles each)
+//   cylinder  radius, height along y in [-height/2, height/2], both ends capped; n = resolution
+//             segments around (default 128: 4 n = 512 triangles)
+//   disc      a thin capped cylinder of thickness `height` along y (same tessellation)
+//   torus     major radius `radius` in the x-z plane, tube radius `minor_radius` (< radius);
+//             n = resolution segments around y (default 96) and n / 2 around the tube
+//             (96 x 48 x 2 = 9,216 triangles)
+//
+// The transform (scene.h's Transform) is applied to the vertices as
+//   p' = T + Rz Ry Rx (S p),  i.e. scale, then rotate about x, then y, then z (degrees,
+// right-handed), then translate. A mirroring scale (an odd number of negative factors) flips
+// the winding of every triangle so that the mesh stays outward oriented.
+
+#include "scene/scene.h"
+#include "scene/triangle_mesh.h"
+
+namespace sssval::scene {
+
+/// Default tessellations (Shape::resolution = 0 selects them).
+inline constexpr int kDefaultSphereResolution = 22;
+inline constexpr int kDefaultCylinderResolution = 128;
+inline constexpr int kDefaultTorusResolution = 96;
+
+/// \brief The shape's mesh, transformed into scene coordinates.
+/// \throw std::invalid_argument naming the field ("shape.radius = -1: must be finite and > 0",
+///        "transform.scale.x = 0: ...") or the mesh file (obj_loader.h's messages)
+TriangleMesh BuildShape(const Shape& shape, const Transform& transform);
+
+/// \brief The point p moved by `transform` (scale, rotate x, y, z, translate).
+Vec3 ApplyTransform(const Transform& transform, const Vec3& p);
+
+}  // namespace sssval::scene

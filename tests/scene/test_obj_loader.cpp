@@ -1,0 +1,82 @@
+// LoadObj (scene/obj_loader.h): triangulated faces of every group, and one-line errors naming
+// the file for every bad input (missing, too large, too many triangles, bad indices, no faces).
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "scene/mesh_validation.h"
+#include "scene/obj_loader.h"
+
+using namespace sssval::scene;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+
+namespace {
+
+// A file in a per-process temporary directory, removed with it at exit of the test.
+struct TempObj {
+    explicit TempObj(const std::string& name, const std::string& text) {
+        const auto dir = std::filesystem::temp_directory_path() /
+                         ("sssval_obj_test_" + std::to_string(::getpid()));
+        std::filesystem::create_directories(dir);
+        path = (dir / name).string();
+        std::ofstream(path) << text;
+    }
+    ~TempObj() { std::filesystem::remove(path); }
+    std::string path;
+};
+
+// A unit cube with quad faces, in two groups, counter-clockwise from outside.
+const char* kCube =
+    "# cube\n"
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "g bottom_and_sides\n"
+    "f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\n"
+    "g rest\n"
+    "f 4 1 5 8\nf 5 6 7 8\n";
+
+}  // namespace
+
+TEST_CASE("an OBJ cube with quads in two groups becomes 12 triangles, closed", "[scene]") {
+    const TempObj file("cube.obj", kCube);
+    const TriangleMesh m = LoadObj(file.path);
+    CHECK(m.name == file.path);
+    CHECK(m.vertices.size() == 8u);
+    CHECK(m.triangles.size() == 12u);
+    CHECK_NOTHROW(ValidateClosedMesh(m));
+    CHECK(SignedVolume(m) == Approx(1.0).epsilon(1e-15));
+}
+
+TEST_CASE("negative (relative) OBJ indices are resolved", "[scene]") {
+    const TempObj file("rel.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf -3 -2 -1\n");
+    const TriangleMesh m = LoadObj(file.path);
+    REQUIRE(m.triangles.size() == 1u);
+    CHECK(m.triangles[0] == std::array<std::uint32_t, 3>{0, 1, 2});
+}
+
+TEST_CASE("bad OBJ input is one line naming the file", "[scene]") {
+    CHECK_THROWS_WITH(LoadObj("/nonexistent/dir/m.obj"), "/nonexistent/dir/m.obj: no such file");
+    {
+        const TempObj file("big.obj", kCube);
+        ObjLimits limits;
+        limits.max_file_bytes = 10;
+        CHECK_THROWS_WITH(
+            LoadObj(file.path, limits),
+            StartsWith(file.path + ": ") && Contains("bytes, above the limit of 10 bytes"));
+        limits = {};
+        limits.max_triangles = 11;
+        CHECK_THROWS_WITH(LoadObj(file.path, limits),
+                          file.path + ": 12 triangles, above the limit of 11 triangles");
+    }
+    {
+        const TempObj file("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
+        CHECK_THROWS_WITH(LoadObj(file.path), file.path + ": triangle 1 refers to vertex 7 of 3");
+    }
+    {
+        const TempObj file("none.obj", "hello world\nthis is not an OBJ file\n");
+        CHECK_THROWS_WITH(LoadObj(file.path), file.path + ": no triangles");
+    }
+}
