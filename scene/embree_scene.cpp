@@ -13,10 +13,6 @@ namespace sssval::scene {
 
 namespace {
 
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
 // The context Embree hands back to the filter: Embree's own context first (standard layout), so
 // the pointer Embree passes is also a pointer to this struct.
 struct FilterContext {

@@ -14,10 +14,6 @@ namespace sssval::scene {
 
 namespace {
 
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
 std::string Edge(std::uint32_t a, std::uint32_t b) {
     return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
 }

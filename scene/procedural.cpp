@@ -20,14 +20,6 @@ namespace {
 
 using Index = std::uint32_t;
 
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
-Vec3 Normalized(const Vec3& v) {
-    return (1.0 / Length(v)) * v;
-}
-
 void RequirePositive(const char* field, double v) {
     if (!std::isfinite(v) || !(v > 0.0)) RejectValue(field, v, "must be finite and > 0");
 }

@@ -47,10 +47,6 @@ std::string Show(double x) {
     return text;
 }
 
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
 // What a colour channel or vector component must satisfy.
 enum class Range {
     kAny,          // finite

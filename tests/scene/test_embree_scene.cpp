@@ -16,10 +16,6 @@ using sssval::kInfinity;
 
 namespace {
 
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
 TriangleMesh Make(Shape::Kind kind, int resolution = 0, const Transform& t = {}) {
     Shape s;
     s.kind = kind;
