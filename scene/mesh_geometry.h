@@ -1,0 +1,68 @@
+#pragma once
+// One closed triangle mesh holding a homogeneous medium, as a geometry of the MC transport
+// kernel (mc/geometry.h, mc/transport.h): the kernel's photons then run inside any validated
+// mesh with exactly the physics of the plane-parallel code.
+//
+// Regions: 0 is the inside of the mesh; outside, a photon has left for good. Which outside
+// port it is tallied in is chosen by the exit face's outward normal n against the given "up"
+// vector (pointing to where the light comes from): dot(n, up) >= 0 -> mc::kOutsideTop (the
+// reflectance, Rd), else mc::kOutsideBottom (the transmittance, Tt). For a box lit from above
+// this is exactly the slab's split; its side faces (dot = 0) count as the top.
+// Interface normals point into the region beyond, as mc/geometry.h says: the outward normal
+// when leaving, the inward one when entering. The exit point's x and y are what the kernel
+// tallies as the radial position (mc::PhotonRecord::Exit): put the entry point on the z axis
+// and up along -z to compare with the layer geometry.
+//
+// Queries go to EmbreeScene (embree_scene.h, its self-intersection rule): an inside photon asks
+// for faces it leaves through (Facing::kLeaving), one outside for faces it enters
+// (Facing::kEntering), so a photon reflected or refracted at a face never finds that face
+// again. NextInterfaceWithin hands the free path to Embree as tfar (enlarged by the float
+// slack; the double distance decides), so a collision step inside costs one short ray query.
+// Distances are double on the double mesh.
+//
+// Thread safety: every member is const after construction; any number of threads may trace
+// photons through one MeshGeometry at once.
+
+#include "mc/geometry.h"
+#include "scene/embree_scene.h"
+#include "scene/triangle_mesh.h"
+
+namespace sssval::scene {
+
+class MeshGeometry {
+  public:
+    /// \brief The medium `medium` (its mua, mus, g and absolute index n; mut, inv_mut and albedo
+    /// are derived here) inside `mesh`, surrounded by index n_outside.
+    /// \param up unit-free direction towards the light's side (normalized here)
+    /// \throw std::invalid_argument for a mesh that is not closed and outward (the message of
+    ///        ValidateClosedMesh, naming the mesh and the first bad edge or triangle), or a bad
+    ///        value ("medium.g = 1: must be in (-1, 1)", "up = (0, 0, 0): must be a nonzero
+    ///        finite vector", "n_outside = 0: must be finite and > 0")
+    MeshGeometry(const TriangleMesh& mesh, const mc::Medium& medium, const Vec3& up,
+                 double n_outside = 1.0);
+
+    mc::Interface NextInterface(const Vec3& origin, const Vec3& direction, int region) const {
+        return NextInterfaceWithin(origin, direction, region, kInfinity);
+    }
+
+    /// \brief As NextInterface, but {kInfinity, ...} when no face is reached within
+    /// max_distance (the free path).
+    mc::Interface NextInterfaceWithin(const Vec3& origin, const Vec3& direction, int region,
+                                      double max_distance) const;
+
+    const mc::Medium& MediumOf(int /*region*/) const { return medium_; }
+    int Regions() const { return 1; }
+
+    const EmbreeScene& Scene() const { return scene_; }
+    const Vec3& Up() const { return up_; }
+
+  private:
+    EmbreeScene scene_;
+    mc::Medium medium_;
+    Vec3 up_;
+    double n_outside_;
+};
+
+static_assert(mc::Geometry<MeshGeometry>);
+
+}  // namespace sssval::scene
