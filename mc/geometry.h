@@ -12,6 +12,7 @@
 
 #include <concepts>
 
+#include "core/optical_params.h"
 #include "mc/vec3.h"
 
 namespace sssval::mc {
@@ -29,6 +30,20 @@ struct Medium {
     double g = 0.0;        ///< Henyey-Greenstein mean cosine
     double n = 1.0;        ///< absolute refractive index
 };
+
+/// \brief The Medium of coefficients mua, mus (mm^-1), HG g and absolute index n, with its
+/// derived quantities (no validation: the caller validates).
+inline Medium MakeMedium(double mua, double mus, double g, double n) {
+    Medium m;
+    m.mua = mua;
+    m.mus = mus;
+    m.mut = mua + mus;
+    m.inv_mut = m.mut > 0.0 ? 1.0 / m.mut : kInfinity;
+    m.albedo = m.mut > 0.0 ? mus / m.mut : 0.0;
+    m.g = g;
+    m.n = n;
+    return m;
+}
 
 /// The interface a ray reaches first.
 struct Interface {

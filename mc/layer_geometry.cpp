@@ -10,15 +10,7 @@ LayerGeometry::LayerGeometry(const LayerStack& stack)
     double z = 0.0;
     for (int i = 0; i < count; ++i) {
         const Layer& layer = stack.layers[static_cast<std::size_t>(i)];
-        Medium m;
-        m.mua = layer.mua;
-        m.mus = layer.mus;
-        m.mut = layer.mua + layer.mus;
-        m.inv_mut = m.mut > 0.0 ? 1.0 / m.mut : kInfinity;
-        m.albedo = m.mut > 0.0 ? layer.mus / m.mut : 0.0;
-        m.g = layer.g;
-        m.n = layer.n;
-        media_.push_back(m);
+        media_.push_back(MakeMedium(layer.mua, layer.mus, layer.g, layer.n));
         top_.push_back(z);
         z += layer.thickness;  // kInfinity for a semi-infinite last layer
     }

@@ -1,0 +1,63 @@
+#pragma once
+// The area emitters of a scene (sphere, quad, disc; RENDERING.md section 2): found by rays
+// (a path that escapes towards a light) and sampled for next-event estimation from opaque
+// surfaces. Intersections are analytic, in double; lights are not in the Embree scene.
+//
+// Emission: a sphere emits its radiance outward from every point; a quad and a disc from the
+// side their normal points to (quad normal = normalize(edge_u x edge_v)), none from the back.
+//
+// Sampling, for a shading point x (pdfs in solid angle at x):
+//   sphere  uniform in the cone of directions that sees it, pdf 1 / (2 pi (1 - cos theta_max))
+//           [pbrt-v4 Sphere::Sample(ctx)]; x inside the sphere: no sample
+//   quad    uniform in area, pdf d^2 / (A cos theta_l)
+//   disc    uniform in area (concentric map), pdf d^2 / (A cos theta_l)
+// One light is chosen uniformly per sample (probability 1 / number of lights).
+
+#include <optional>
+#include <vector>
+
+#include "mc/vec3.h"
+#include "scene/scene.h"
+
+namespace sssval::render {
+
+using mc::Vec3;
+
+struct LightHit {
+    double distance;      ///< along the ray (mm)
+    int light;            ///< index into the scene's area lights
+    scene::Rgb radiance;  ///< emitted towards the ray's origin (zero from a back face)
+};
+
+struct LightSample {
+    Vec3 direction;   ///< unit, from the shading point towards the light
+    double distance;  ///< to the sampled point (mm)
+    double pdf;       ///< solid angle, including the choice of the light
+    scene::Rgb radiance;
+};
+
+class AreaLights {
+  public:
+    /// \brief The scene's area lights (delta lights are skipped: the caller refuses them).
+    explicit AreaLights(const std::vector<scene::Light>& lights);
+
+    bool Empty() const { return lights_.empty(); }
+    int Count() const { return static_cast<int>(lights_.size()); }
+
+    /// \brief The nearest light along the ray within max_distance, if any.
+    std::optional<LightHit> Intersect(const Vec3& origin, const Vec3& direction,
+                                      double max_distance) const;
+
+    /// \brief A direction from x towards a light; `choice`, u1, u2 uniform in [0, 1).
+    std::optional<LightSample> Sample(const Vec3& x, double choice, double u1, double u2) const;
+
+  private:
+    struct Emitter {
+        scene::Light light;
+        Vec3 normal;  ///< quad, disc: emitting side (unit)
+        double area = 0.0;
+    };
+    std::vector<Emitter> lights_;
+};
+
+}  // namespace sssval::render

@@ -1,0 +1,370 @@
+#include "render/mc_renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <numbers>
+#include <stdexcept>
+#include <thread>
+
+#include "mc/event_rng.h"
+#include "mc/fresnel_boundary.h"
+#include "mc/rng.h"
+#include "mc/transport.h"
+#include "render/sampling.h"
+
+namespace sssval::render {
+namespace {
+
+constexpr double kInvPi = 1.0 / std::numbers::pi;
+using scene::Facing;
+
+// What one medium visit of the kernel ended with (the kernel's record interface).
+struct WalkRecord {
+    bool reflected = false;  // Fresnel reflection at the entry: the path stays outside
+    bool exited = false;
+    Vec3 exit_point, exit_direction, exit_normal;
+    double weight = 0.0;
+    int scatters = 0;
+    double absorbed = 0.0;
+
+    void Specular(double) { reflected = true; }
+    double& Absorbed(int) { return absorbed; }
+    void RouletteGain(double) {}
+    void Lost(double) {}
+    void ExitDirection(const Vec3& d, const Vec3& n, const mc::FresnelEvent& f) {
+        exit_direction = mc::RefractDirection(d, n, f);
+        exit_normal = n;
+    }
+    void Exit(bool, const Vec3& pos, double, double w, int scatters_so_far, double) {
+        exited = true;
+        exit_point = pos;
+        weight = w;
+        scatters = scatters_so_far;
+    }
+};
+
+enum class FirstHit { kNothing, kTranslucent, kOpaque };
+
+// The per-sample values of one path, all channels.
+struct SampleValues {
+    double radiance[kRadianceAovs][3] = {};
+    double geometry[5] = {};  // mask, normal x, y, z, depth
+};
+
+struct PathCounters {
+    std::uint64_t rays = 0, steps = 0, lost = 0;
+};
+
+class PathTracer {
+  public:
+    PathTracer(const RenderScene& scene, const McRenderOptions& options)
+        : scene_(scene),
+          options_(options),
+          controls_{options.roulette.threshold, options.roulette.survival, options.max_steps} {}
+
+    void Sample(int px, int py, std::uint64_t path_id, SampleValues& out,
+                PathCounters& counters) const {
+        for (int c = 0; c < 3; ++c) TraceChannel(px, py, path_id, c, out, counters);
+    }
+
+  private:
+    void TraceChannel(int px, int py, std::uint64_t path_id, int c, SampleValues& out,
+                      PathCounters& counters) const {
+        mc::PhotonRng outside(options_.seed, path_id, mc::kSourceStreamBlock);
+        mc::EventRng walk(options_.seed, path_id);
+        const double jitter_x = outside.Uniform(), jitter_y = outside.Uniform();
+        const Ray camera_ray = scene_.Camera().Generate(px, py, jitter_x, jitter_y);
+        Vec3 o = camera_ray.origin, d = camera_ray.direction;
+        double throughput = 1.0;
+        FirstHit first = FirstHit::kNothing;
+        bool visited = false, front = false, count_lights = true;
+        int scatters = 0;
+
+        auto add = [&](double value) {
+            out.radiance[kBeauty][c] += value;
+            if (first == FirstHit::kOpaque) {
+                out.radiance[kOpaque][c] += value;
+            } else if (first == FirstHit::kTranslucent) {
+                if (!visited) {
+                    out.radiance[kSurface][c] += value;
+                } else if (scatters == 0) {
+                    out.radiance[kUnscattered][c] += value;
+                } else {
+                    out.radiance[kSubsurface][c] += value;
+                    out.radiance[scatters == 1 ? kSingle : kMultiple][c] += value;
+                    out.radiance[front ? kFront : kBack][c] += value;
+                }
+            }
+        };
+
+        for (int vertex = 0;; ++vertex) {
+            if (vertex == kMaxBounces) {
+                ++counters.lost;
+                return;
+            }
+            ++counters.rays;
+            const scene::SurfaceHit hit =
+                scene_.Surfaces().Intersect(o, d, kInfinity, Facing::kEntering);
+            const std::optional<LightHit> light =
+                scene_.Lights().Intersect(o, d, hit.Found() ? hit.distance : kInfinity);
+            if (light) {
+                if (count_lights) add(throughput * light->radiance[c]);
+                return;
+            }
+            if (!hit.Found()) {
+                add(throughput * scene_.Environment().Radiance(d)[c]);
+                return;
+            }
+            const Vec3 x = o + hit.distance * d;
+            const TranslucentObject* object = scene_.Translucent(hit.object);
+            if (vertex == 0) {
+                first = object ? FirstHit::kTranslucent : FirstHit::kOpaque;
+                if (c == 0) {
+                    out.geometry[0] = object ? 1.0 : 0.0;
+                    out.geometry[1] = hit.normal.x;
+                    out.geometry[2] = hit.normal.y;
+                    out.geometry[3] = hit.normal.z;
+                    out.geometry[4] = hit.distance;
+                }
+            }
+            if (object) {
+                // The medium visit is the MC kernel's (random Fresnel choices: one path).
+                WalkRecord record;
+                counters.steps += mc::TracePhoton<true, false>(object->channels[c], controls_,
+                                                               mc::Entry{o, d}, walk, record);
+                if (record.reflected) {
+                    o = x;
+                    d = mc::ReflectDirection(d, -hit.normal, -Dot(d, hit.normal));
+                    count_lights = true;
+                    continue;
+                }
+                if (!record.exited) return;  // absorbed (roulette), or the step cap
+                visited = true;
+                scatters += record.scatters;
+                throughput *= record.weight;
+                front = scene_.Camera().IsFront(record.exit_point, record.exit_normal);
+                o = record.exit_point;
+                d = record.exit_direction;
+                count_lights = true;
+                continue;
+            }
+            // An opaque Lambert surface: next-event estimation to one area light, then a
+            // cosine-weighted bounce.
+            const scene::Rgb& albedo = scene_.Scene().objects[hit.object].lambert->albedo;
+            const double choice = outside.Uniform(), u1 = outside.Uniform(), u2 = outside.Uniform();
+            if (const auto sample = scene_.Lights().Sample(x, choice, u1, u2)) {
+                const double cos_x = Dot(sample->direction, hit.normal);
+                if (cos_x > 0.0 && sample->radiance[c] > 0.0) {
+                    ++counters.rays;
+                    if (!scene_.Surfaces().Occluded(x, sample->direction,
+                                                    sample->distance * (1.0 - 1e-9), Facing::kAny,
+                                                    hit.normal))
+                        add(throughput * albedo[c] * kInvPi * cos_x * sample->radiance[c] /
+                            sample->pdf);
+                }
+            }
+            throughput *= albedo[c];
+            const double b1 = outside.Uniform(), b2 = outside.Uniform(), r = outside.Uniform();
+            if (vertex + 1 >= kMinBounces) {
+                const double survive = std::min(0.95, throughput);
+                if (!(r < survive)) return;
+                throughput /= survive;
+            }
+            if (!(throughput > 0.0)) return;
+            o = x;
+            d = CosineHemisphere(hit.normal, b1, b2);
+            count_lights = false;  // area lights were sampled at this vertex
+        }
+    }
+
+    const RenderScene& scene_;
+    McRenderOptions options_;
+    mc::TransportControls controls_;
+};
+
+}  // namespace
+
+const char* AovName(RadianceAov aov) {
+    static constexpr const char* kNames[kRadianceAovs] = {"beauty", "surface",  "subsurface",
+                                                          "single", "multiple", "unscattered",
+                                                          "front",  "back",     "opaque"};
+    return kNames[aov];
+}
+
+McRenderSums::McRenderSums(int w, int h)
+    : width(w),
+      height(h),
+      sum(static_cast<std::size_t>(w) * h * kRadianceAovs * 3, 0.0),
+      sum2(sum.size(), 0.0),
+      geometry(static_cast<std::size_t>(w) * h * 5, 0.0) {}
+
+bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std::uint64_t count,
+                  McRenderSums& sums, const std::function<bool(int rows_done)>& keep_going) {
+    if (scene.Scene().HasDeltaLights())
+        throw std::invalid_argument(
+            "the scene has point or directional lights, which no camera path through a smooth "
+            "dielectric can reach (RENDERING.md section 2): use --method diffusion, or area "
+            "lights");
+    if (count == 0 || sums.samples + count > kMaxSpp || sums.samples + count < count)
+        throw std::invalid_argument("samples per pixel: must be in [1, 2^32] in all");
+    const int width = scene.Camera().Width(), height = scene.Camera().Height();
+    if (sums.width != width || sums.height != height)
+        throw std::invalid_argument("render sums: size differs from the camera's");
+    if (options.threads < 0) throw std::invalid_argument("threads: must be >= 0");
+
+    // The pass works on copies and replaces the sums only when it completes.
+    std::vector<double> sum = sums.sum, sum2 = sums.sum2, geometry = sums.geometry;
+    const PathTracer tracer(scene, options);
+    const std::uint64_t first_sample = sums.samples;
+
+    unsigned workers = options.threads > 0 ? static_cast<unsigned>(options.threads)
+                                           : std::max(1u, std::thread::hardware_concurrency());
+    workers = std::min<unsigned>(workers, static_cast<unsigned>(height));
+    std::atomic<int> next_row{0}, rows_done{0};
+    std::atomic<bool> stop{false};
+    std::vector<PathCounters> counters(workers);
+    std::vector<std::exception_ptr> errors(workers);
+    using Clock = std::chrono::steady_clock;
+    auto last_report = Clock::now();
+
+    auto work = [&](unsigned id, bool reports) {
+        try {
+            while (!stop.load(std::memory_order_relaxed)) {
+                const int y = next_row.fetch_add(1);
+                if (y >= height) break;
+                for (int x = 0; x < width; ++x) {
+                    const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
+                    for (std::uint64_t s = first_sample; s < first_sample + count; ++s) {
+                        SampleValues v;
+                        tracer.Sample(x, y, (static_cast<std::uint64_t>(pixel) << 32) | s, v,
+                                      counters[id]);
+                        for (int a = 0; a < kRadianceAovs; ++a)
+                            for (int c = 0; c < 3; ++c) {
+                                const double value = v.radiance[a][c];
+                                sum[sums.Index(pixel, a, c)] += value;
+                                sum2[sums.Index(pixel, a, c)] += value * value;
+                            }
+                        for (int k = 0; k < 5; ++k) geometry[pixel * 5 + k] += v.geometry[k];
+                    }
+                }
+                rows_done.fetch_add(1);
+                if (reports && keep_going &&
+                    Clock::now() - last_report > std::chrono::milliseconds(100)) {
+                    last_report = Clock::now();
+                    if (!keep_going(rows_done.load())) stop.store(true);
+                }
+            }
+        } catch (...) {
+            errors[id] = std::current_exception();
+            stop.store(true);
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned id = 1; id < workers; ++id) pool.emplace_back(work, id, false);
+    work(0, true);
+    for (std::thread& t : pool) t.join();
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+    if (rows_done.load() < height) return false;
+
+    sums.sum.swap(sum);
+    sums.sum2.swap(sum2);
+    sums.geometry.swap(geometry);
+    sums.samples += count;
+    sums.paths += count * static_cast<std::uint64_t>(width) * height * 3;
+    for (const PathCounters& k : counters) {
+        sums.rays += k.rays;
+        sums.steps += k.steps;
+        sums.lost_paths += k.lost;
+    }
+    if (keep_going) keep_going(height);
+    return true;
+}
+
+namespace {
+
+// Mean and standard error of the mean from the sums of n values and of their squares.
+void MeanAndError(double s1, double s2, double n, double& mean, double& error) {
+    mean = s1 / n;
+    const double variance = n > 1.0 ? std::max(0.0, (s2 - s1 * mean) / (n - 1.0)) : 0.0;
+    error = std::sqrt(variance / n);
+}
+
+}  // namespace
+
+AovImage McRenderImage(const McRenderSums& sums) {
+    AovImage image(sums.width, sums.height);
+    for (int a = 0; a < kRadianceAovs; ++a) image.AddLayer(AovName(static_cast<RadianceAov>(a)));
+    image.AddLayer("mask", false);
+    image.AddLayer("normal", false);
+    image.AddLayer("depth", false);
+    const double n = static_cast<double>(sums.samples);
+    if (sums.samples == 0) return image;
+    for (int y = 0; y < sums.height; ++y)
+        for (int x = 0; x < sums.width; ++x) {
+            const std::size_t pixel = static_cast<std::size_t>(y) * sums.width + x;
+            for (int a = 0; a < kRadianceAovs; ++a) {
+                RgbF mean{}, error{};
+                for (int c = 0; c < 3; ++c) {
+                    double m, e;
+                    MeanAndError(sums.sum[sums.Index(pixel, a, c)],
+                                 sums.sum2[sums.Index(pixel, a, c)], n, m, e);
+                    mean[c] = static_cast<float>(m);
+                    error[c] = static_cast<float>(e);
+                }
+                image.SetMean(AovName(static_cast<RadianceAov>(a)), x, y, mean);
+                image.SetStdError(AovName(static_cast<RadianceAov>(a)), x, y, error);
+            }
+            const double* g = &sums.geometry[pixel * 5];
+            const float mask = static_cast<float>(g[0] / n);
+            image.SetMean("mask", x, y, {mask, mask, mask});
+            image.SetMean("normal", x, y,
+                          {static_cast<float>(g[1] / n), static_cast<float>(g[2] / n),
+                           static_cast<float>(g[3] / n)});
+            const float depth = static_cast<float>(g[4] / n);
+            image.SetMean("depth", x, y, {depth, depth, depth});
+        }
+    return image;
+}
+
+AovMean MaskedMean(const McRenderSums& sums, RadianceAov aov) {
+    AovMean result;
+    const std::size_t pixels = static_cast<std::size_t>(sums.width) * sums.height;
+    const double n = static_cast<double>(sums.samples);
+    std::size_t covered = 0;
+    for (std::size_t p = 0; p < pixels; ++p)
+        if (sums.geometry[p * 5] > 0.0) ++covered;
+    const bool all = covered == 0;
+    const double count = static_cast<double>(all ? pixels : covered);
+    if (sums.samples == 0) return result;
+    for (int c = 0; c < 3; ++c) {
+        double mean = 0.0, variance = 0.0;
+        for (std::size_t p = 0; p < pixels; ++p) {
+            if (!all && !(sums.geometry[p * 5] > 0.0)) continue;
+            double m, e;
+            MeanAndError(sums.sum[sums.Index(p, aov, c)], sums.sum2[sums.Index(p, aov, c)], n, m,
+                         e);
+            mean += m;
+            variance += e * e;
+        }
+        result.mean[static_cast<std::size_t>(c)] = mean / count;
+        result.std_error[static_cast<std::size_t>(c)] = std::sqrt(variance) / count;
+    }
+    return result;
+}
+
+double MaskedRelativeError(const McRenderSums& sums) {
+    const AovMean m = MaskedMean(sums, kBeauty);
+    double worst = 0.0;
+    for (int c = 0; c < 3; ++c) {
+        const double mean = m.mean[static_cast<std::size_t>(c)];
+        const double rel = mean > 0.0 ? m.std_error[static_cast<std::size_t>(c)] / mean : kInfinity;
+        worst = std::max(worst, rel);
+    }
+    return worst;
+}
+
+}  // namespace sssval::render

@@ -1,0 +1,122 @@
+#pragma once
+// The Monte Carlo ground-truth renderer (`sssval render --method mc`, RENDERING.md section 2):
+// a volumetric path tracer from the camera whose random walk inside translucent objects is the
+// MC kernel itself (mc/transport.h, TracePhoton on the object's mesh geometry): free flights
+// tau = -ln u, Henyey-Greenstein scattering, the weighted estimator with Russian roulette,
+// exact Fresnel reflection and refraction with total internal reflection.
+//
+// A camera path, per colour channel (the three channels use the same random numbers, as the
+// plane-parallel MC does, so colour noise is correlated but each channel is unbiased):
+//   - meets a translucent object: the kernel decides reflection (probability F_r) or
+//     refraction, walks inside and leaves through the boundary with its weight; the path goes
+//     on outside from the exit point, in the refracted direction;
+//   - meets an opaque Lambert surface: next-event estimation towards one area light (shadow
+//     ray), then a cosine-sampled bounce with weight albedo; area lights found by a bounce from
+//     a Lambert surface are not counted again (they were sampled);
+//   - meets an area light or escapes to the environment: adds its radiance times the weight.
+// Russian roulette ends long opaque bounce chains after kMinBounces (survival = max throughput,
+// at most 0.95); a path reaching kMaxBounces outside vertices ends (its light is lost, counted
+// in the summary).
+//
+// Radiance AOVs, each per pixel with its standard error from per-sample second moments:
+//   beauty       everything
+//   surface      first meets a translucent surface and never visits a medium (Fresnel reflection)
+//   subsurface   first meets a translucent surface and visited a medium, scattered >= 1 time:
+//                = single (exactly 1 scattering event on the whole path) + multiple (>= 2)
+//   unscattered  first meets a translucent surface, visited a medium, never scattered
+//                (light refracted straight through; not in RENDERING.md's list, and needed for
+//                beauty = surface + subsurface + unscattered + opaque + background)
+//   front, back  the subsurface light split by where the path last left a medium towards the
+//                light (in the forward sense: where the light entered), by the camera's
+//                front/back rule (camera_model.h): front + back = subsurface
+//   opaque       first meets an opaque surface
+// and per pixel (no error): mask (fraction of samples whose first hit is translucent), normal
+// (mean first-hit normal, outward) and depth (mean first-hit distance; 0 where nothing is hit).
+//
+// Determinism: sample s of pixel p draws from Philox streams keyed by (seed, p 2^32 + s) only
+// (the kernel's event stream, and the outside stream from block 2^63), and each pixel's samples
+// are summed in order by one thread, so an image is bitwise the same for any thread count and
+// for any split of the samples into passes (a resumed run equals the uninterrupted one).
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "mc/simulation.h"
+#include "render/image.h"
+#include "render/render_scene.h"
+
+namespace sssval::render {
+
+enum RadianceAov : int {
+    kBeauty,
+    kSurface,
+    kSubsurface,
+    kSingle,
+    kMultiple,
+    kUnscattered,
+    kFront,
+    kBack,
+    kOpaque,
+    kRadianceAovs
+};
+
+/// \brief "beauty", "surface", ... (the EXR layer names).
+const char* AovName(RadianceAov aov);
+
+inline constexpr int kMinBounces = 4;
+inline constexpr int kMaxBounces = 256;
+/// Largest samples per pixel (the low 32 bits of a path's stream key).
+inline constexpr std::uint64_t kMaxSpp = std::uint64_t{1} << 32;
+
+struct McRenderOptions {
+    std::uint64_t seed = 1;
+    int threads = 0;                        ///< 0 = all cores
+    mc::Roulette roulette;                  ///< inside media, as `sssval mc`
+    std::uint64_t max_steps = 100'000'000;  ///< per medium visit, as `sssval mc`
+};
+
+/// The exact running sums of a render: per pixel, per radiance AOV and channel, the sum of the
+/// per-sample values and of their squares (double, in sample order), and the sums of the
+/// geometric AOVs. Deterministic for a given scene, seed and sample count.
+struct McRenderSums {
+    int width = 0, height = 0;
+    std::uint64_t samples = 0;      ///< per pixel
+    std::vector<double> sum, sum2;  ///< [(pixel * kRadianceAovs + aov) * 3 + channel]
+    std::vector<double> geometry;   ///< [pixel * 5 + k]: mask, normal x, y, z, depth
+    std::uint64_t paths = 0, rays = 0, steps = 0, lost_paths = 0;
+
+    McRenderSums() = default;
+    McRenderSums(int w, int h);
+    std::size_t Index(std::size_t pixel, int aov, int channel) const {
+        return (pixel * kRadianceAovs + static_cast<std::size_t>(aov)) * 3 +
+               static_cast<std::size_t>(channel);
+    }
+};
+
+/// \brief Adds samples [sums.samples, sums.samples + count) of every pixel to `sums`.
+/// \param keep_going called about every 0.1 s with the rows finished; false stops at the end of
+///        the rows in progress and returns false (the sums are then unchanged: a pass is all or
+///        nothing, so a stopped pass loses only itself)
+/// \return true when the pass completed
+/// \throw std::invalid_argument for a scene with delta lights, or too many samples
+bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std::uint64_t count,
+                  McRenderSums& sums, const std::function<bool(int rows_done)>& keep_going = {});
+
+/// \brief The image of the sums: means and standard errors of every radiance AOV, and the
+///        geometric AOVs.
+AovImage McRenderImage(const McRenderSums& sums);
+
+/// \brief Image mean of one radiance AOV over the pixels of mask > 0 (all pixels when the mask
+///        is empty), with its standard error (pixels treated as independent), per channel.
+struct AovMean {
+    std::array<double, 3> mean{}, std_error{};
+};
+AovMean MaskedMean(const McRenderSums& sums, RadianceAov aov);
+
+/// \brief Largest relative standard error of the masked mean of beauty over the channels.
+double MaskedRelativeError(const McRenderSums& sums);
+
+}  // namespace sssval::render

@@ -1,0 +1,78 @@
+#pragma once
+// A scene made ready to trace (both renderers): every object's mesh built and, for translucent
+// objects, validated closed (RENDERING.md section 1: an open mesh has no inside); one Embree
+// scene of all objects for the rays between surfaces; per translucent object the mesh geometry
+// of the MC kernel (scene/mesh_geometry.h) and its medium per colour channel; the area lights,
+// the environment and the camera.
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "mc/geometry.h"
+#include "render/area_lights.h"
+#include "render/camera_model.h"
+#include "render/environment_map.h"
+#include "scene/embree_scene.h"
+#include "scene/mesh_geometry.h"
+#include "scene/scene.h"
+
+namespace sssval::render {
+
+/// One channel of a translucent object as an mc::Geometry: the object's mesh geometry with the
+/// channel's coefficients (the boundary, and so the index of refraction, is shared).
+class ChannelGeometry {
+  public:
+    ChannelGeometry(const scene::MeshGeometry& mesh, const mc::Medium& medium)
+        : mesh_(&mesh), medium_(medium) {}
+    mc::Interface NextInterface(const Vec3& origin, const Vec3& direction, int region) const {
+        return mesh_->NextInterface(origin, direction, region);
+    }
+    mc::Interface NextInterfaceWithin(const Vec3& origin, const Vec3& direction, int region,
+                                      double max_distance) const {
+        return mesh_->NextInterfaceWithin(origin, direction, region, max_distance);
+    }
+    const mc::Medium& MediumOf(int /*region*/) const { return medium_; }
+    int Regions() const { return 1; }
+
+  private:
+    const scene::MeshGeometry* mesh_;
+    mc::Medium medium_;
+};
+static_assert(mc::Geometry<ChannelGeometry>);
+
+/// A translucent object ready for the random walk.
+struct TranslucentObject {
+    std::unique_ptr<scene::MeshGeometry> mesh;
+    std::array<ChannelGeometry, 3> channels;  ///< R, G, B
+};
+
+class RenderScene {
+  public:
+    /// \brief Builds and validates everything; the scene's delta lights are kept for the
+    ///        diffusion pipeline (the MC renderer refuses them before calling this).
+    /// \throw std::invalid_argument naming the object and the problem (an open mesh names the
+    ///        file and the first bad edge), or a bad camera
+    explicit RenderScene(const scene::Scene& scene);
+
+    const scene::Scene& Scene() const { return scene_; }
+    const scene::EmbreeScene& Surfaces() const { return surfaces_; }
+    const CameraModel& Camera() const { return camera_; }
+    const AreaLights& Lights() const { return lights_; }
+    const EnvironmentMap& Environment() const { return environment_; }
+    /// The translucent object `object` (an index of Scene().objects), or nullptr for an
+    /// opaque one.
+    const TranslucentObject* Translucent(int object) const {
+        return translucent_[static_cast<std::size_t>(object)].get();
+    }
+
+  private:
+    scene::Scene scene_;
+    scene::EmbreeScene surfaces_;
+    CameraModel camera_;
+    AreaLights lights_;
+    EnvironmentMap environment_;
+    std::vector<std::unique_ptr<TranslucentObject>> translucent_;
+};
+
+}  // namespace sssval::render
