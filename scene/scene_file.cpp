@@ -1,6 +1,7 @@
 #include "scene/scene_file.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -651,6 +652,19 @@ std::string CanonicalSceneJson(const Scene& scene) {
     j["objects"] = ordered_json::array();
     for (const Object& o : scene.objects) j["objects"].push_back(ObjectJson(o));
     return j.dump();
+}
+
+std::string SourceHash(std::string_view text) {
+    // FNV-1a, 64 bit (Fowler, Noll, Vo): offset basis and prime of the published definition.
+    std::uint64_t hash = 14695981039346656037ull;
+    for (const char c : text) {
+        hash ^= static_cast<unsigned char>(c);
+        hash *= 1099511628211ull;
+    }
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string out(16, '0');
+    for (int i = 15; i >= 0; --i, hash >>= 4) out[static_cast<std::size_t>(i)] = kHex[hash & 15];
+    return out;
 }
 
 }  // namespace sssval::scene

@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "scene/scene.h"
@@ -68,5 +69,9 @@ Scene ReadScene(const std::string& file_or_name);
 ///        round-trip form): what Scene::source holds. Independent of formatting, comments and
 ///        of how a material was given; ParseScene of this text gives the same scene.
 std::string CanonicalSceneJson(const Scene& scene);
+
+/// \brief 16 lower-case hex digits of the FNV-1a 64-bit hash of text (the scene hash of
+///        provenance headers: SourceHash(scene.source); the same hash as the MC cache's keys).
+std::string SourceHash(std::string_view text);
 
 }  // namespace sssval::scene

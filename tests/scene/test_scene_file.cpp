@@ -361,6 +361,24 @@ TEST_CASE("The canonical JSON is the scene: it parses back to the same values", 
           scene.source);
 }
 
+TEST_CASE("A preset and its coefficients written out have the same source", "[scene]") {
+    const std::string preset = Edit(R"("preset": "skin1")", R"("preset": "SKIN1")");
+    const std::string written = Edit(R"("preset": "skin1")",
+                                     R"("mua": [0.032, 0.17, 0.48], "mus": [0.74, 0.88, 1.01])");
+    const Scene a = ParseScene(preset, "scene.json");
+    const Scene b = ParseScene(written, "scene.json");
+    CHECK(a.source == b.source);
+    CHECK(SourceHash(a.source) == SourceHash(b.source));
+    CHECK(a.objects[1].translucent->origin != b.objects[1].translucent->origin);
+}
+
+TEST_CASE("SourceHash is FNV-1a 64", "[scene]") {
+    // Published FNV-1a 64-bit test vectors (Fowler, Noll, Vo).
+    CHECK(SourceHash("") == "cbf29ce484222325");
+    CHECK(SourceHash("a") == "af63dc4c8601ec8c");
+    CHECK(SourceHash("foobar") == "85944171f73967e8");
+}
+
 TEST_CASE("Every built-in scene parses, and every data/scenes file is listed", "[scene]") {
     const std::vector<BuiltInScene> builtins = BuiltInScenes();
     REQUIRE(builtins.size() >= 5);
