@@ -27,8 +27,9 @@ constexpr std::string_view kStdErrorSuffix = "_stderr";
 constexpr const char* kUnprefixedLayer = "rgb";
 
 // Attributes OpenEXR defines itself: required header attributes, and those of multi-part,
-// deep and tiled files ("version" is the deep-data version, an int), which a string of the
-// same name would corrupt for other readers.
+// deep and tiled files ("version" is the deep-data version, an int): OpenEXRCore 3.1 reports
+// "(EXR_ERR_ATTR_TYPE_MISMATCH) attribute 'version': Invalid type 'string'" on reading a file
+// with a string of that name, so provenance uses other names (e.g. "sssval_version").
 constexpr std::string_view kReservedAttributes[] = {"channels",
                                                     "compression",
                                                     "dataWindow",

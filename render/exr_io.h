@@ -11,7 +11,8 @@
 
 namespace sssval::render {
 
-/// Provenance: header string attributes (program, version, git, scene hash, method, seed, spp...).
+/// Provenance: header string attributes (program, sssval_version, git, scene_hash, method,
+/// seed, spp, ...). "version" itself is OpenEXR's (an int in deep files): use another name.
 using ExrAttributes = std::map<std::string, std::string>;
 
 /// \brief Writes the image atomically (a temporary file in the same directory, then rename(2)):
