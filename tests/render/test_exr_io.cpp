@@ -72,7 +72,69 @@ std::string ErrorOf(const std::string& path) {
     return "";
 }
 
+// Replaces the value of the header attribute (name, type) in an EXR file's bytes, fixing its
+// size field. The header's total length must stay the same (the scanline offset table after
+// it holds absolute file offsets), so callers pair a shorter value with a longer one.
+void ReplaceAttribute(std::string& bytes, const std::string& name, const std::string& type,
+                      const std::string& value) {
+    const std::string key = name + '\0' + type + '\0';
+    const std::size_t at = bytes.find(key);
+    REQUIRE(at != std::string::npos);
+    std::int32_t size = 0;
+    std::memcpy(&size, bytes.data() + at + key.size(), 4);
+    const auto new_size = static_cast<std::int32_t>(value.size());
+    std::memcpy(bytes.data() + at + key.size(), &new_size, 4);
+    bytes.replace(at + key.size() + 4, static_cast<std::size_t>(size), value);
+}
+
+// One chlist entry: name, pixel type FLOAT (2), pLinear 0, 3 reserved bytes, sampling 1, 1.
+std::string ChannelEntry(const std::string& name) {
+    std::string entry = name + '\0';
+    const std::int32_t fields[] = {2, 0, 1, 1};
+    entry.append(reinterpret_cast<const char*>(&fields[0]), 4);
+    entry.append(reinterpret_cast<const char*>(&fields[1]), 4);  // pLinear + reserved
+    entry.append(reinterpret_cast<const char*>(&fields[2]), 8);
+    return entry;
+}
+
 }  // namespace
+
+TEST_CASE("EXR reading: plain R, G, B channels are layer 'rgb'; data windows may be offset",
+          "[exr]") {
+    const fs::path dir = Scratch("plain");
+    AovImage image(7, 5);
+    image.AddLayer("q", false);  // channels q.B, q.G, q.R (OpenEXR sorts them)
+    for (std::size_t k = 0; k < image.Layer("q").mean.size(); ++k)
+        image.Layer("q").mean[k] = Value(k, 1);
+    const std::string path = (dir / "q.exr").string();
+    WriteExr(path, image, {{"pad", "0123456789"}});
+    std::string bytes = ReadBytes(path);
+    // Rename the channels to B, G, R (2 bytes shorter each) and lengthen "pad" by 6.
+    ReplaceAttribute(bytes, "channels", "chlist",
+                     ChannelEntry("B") + ChannelEntry("G") + ChannelEntry("R") + '\0');
+    ReplaceAttribute(bytes, "pad", "string", "0123456789abcdef");
+    const std::string plain = (dir / "plain.exr").string();
+    WriteBytes(plain, bytes);
+    const ExrFile back = ReadExr(plain);
+    REQUIRE(back.image.Layers().size() == 1);
+    CHECK(back.image.Layers()[0].name == "rgb");
+    CHECK_FALSE(back.image.Layers()[0].HasStdError());
+    CHECK(BitwiseEqual(back.image.Layer("rgb").mean, image.Layer("q").mean));
+    CHECK(back.attributes.at("pad") == "0123456789abcdef");
+
+    // The same pixels with the data window moved to x = 3..9 (each chunk records its y, so
+    // only x can move by patching): read from the window's origin.
+    std::string shifted = ReadBytes(path);
+    const std::int32_t window[] = {3, 0, 9, 4};
+    ReplaceAttribute(shifted, "dataWindow", "box2i",
+                     std::string(reinterpret_cast<const char*>(window), sizeof window));
+    const std::string moved = (dir / "moved.exr").string();
+    WriteBytes(moved, shifted);
+    const ExrFile offset = ReadExr(moved);
+    CHECK(offset.image.Width() == 7);
+    CHECK(offset.image.Height() == 5);
+    CHECK(BitwiseEqual(offset.image.Layer("q").mean, image.Layer("q").mean));
+}
 
 TEST_CASE("EXR round trip: every layer bitwise, every attribute", "[exr]") {
     const fs::path dir = Scratch("round_trip");
