@@ -363,8 +363,8 @@ TEST_CASE("The canonical JSON is the scene: it parses back to the same values", 
 
 TEST_CASE("A preset and its coefficients written out have the same source", "[scene]") {
     const std::string preset = Edit(R"("preset": "skin1")", R"("preset": "SKIN1")");
-    const std::string written = Edit(R"("preset": "skin1")",
-                                     R"("mua": [0.032, 0.17, 0.48], "mus": [0.74, 0.88, 1.01])");
+    const std::string written =
+        Edit(R"("preset": "skin1")", R"("mua": [0.032, 0.17, 0.48], "mus": [0.74, 0.88, 1.01])");
     const Scene a = ParseScene(preset, "scene.json");
     const Scene b = ParseScene(written, "scene.json");
     CHECK(a.source == b.source);
@@ -449,4 +449,33 @@ TEST_CASE("SSSVAL_DATA_DIR overrides the data directory", "[scene]") {
                       StartsWith("/nonexistent-sssval-data/scenes/furnace.json: cannot read"));
     ::unsetenv("SSSVAL_DATA_DIR");
     CHECK(DataDirectory() == before);
+}
+
+TEST_CASE("Damaged scenes fail with a located message, never otherwise", "[scene]") {
+    // Every single-character deletion and a digit written over every character: each either
+    // parses or throws JsonInputError naming the file (a deterministic stand-in for fuzzing).
+    const std::string valid = kValid;
+    int accepted = 0, rejected = 0;
+    for (std::size_t i = 0; i < valid.size(); ++i) {
+        for (int variant = 0; variant < 2; ++variant) {
+            std::string text = valid;
+            if (variant == 0) {
+                text.erase(i, 1);
+            } else {
+                text[i] = '7';
+            }
+            try {
+                ParseScene(text, "damaged.json");
+                ++accepted;
+            } catch (const sssval::JsonInputError& e) {
+                ++rejected;
+                const std::string message = e.what();
+                if (message.rfind("damaged.json:", 0) != 0 ||
+                    message.find('\n') != std::string::npos)
+                    FAIL_CHECK("position " << i << ": " << message);
+            }
+        }
+    }
+    CHECK(accepted > 0);  // e.g. a digit changed inside a number
+    CHECK(rejected > accepted);
 }
