@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
     add(&AddGateCommand);
     add(&AddSweepCommand);
     add(&AddBenchCommand);
+    add(&AddRenderCommand);
 
     try {
         app.parse(argc, argv);

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "core/atomic_file.h"
+#include "core/stop_signals.h"
 #include "mc/results.h"
 #include "mc/simulation.h"
 #include "sssval/version.h"
@@ -24,43 +25,6 @@ constexpr std::uint64_t kFirstCheckChunks = 8;
 constexpr double kProgressRefreshSeconds = 0.25;
 // In target mode the worst error shown is refreshed by ending a Simulate call this often.
 constexpr double kErrorRefreshSeconds = 2.0;
-
-// The signal handler only records the signal (async-signal-safe); the run loop polls it
-// between chunks. A second signal while the first is pending restores the default action
-// and re-raises it: a user pressing Ctrl-C twice gets an immediate stop without outputs.
-std::atomic<int> g_signal{0};
-static_assert(std::atomic<int>::is_always_lock_free);
-
-extern "C" void OnStopSignal(int signal) {
-    if (g_signal.exchange(signal) != 0) {
-        std::signal(signal, SIG_DFL);
-        std::raise(signal);
-    }
-}
-
-class SignalGuard {
-  public:
-    explicit SignalGuard(bool active) : active_(active) {
-        if (!active_) return;
-        g_signal = 0;
-        struct sigaction action = {};
-        action.sa_handler = &OnStopSignal;
-        sigemptyset(&action.sa_mask);
-        sigaction(SIGINT, &action, &old_int_);
-        sigaction(SIGTERM, &action, &old_term_);
-    }
-    ~SignalGuard() {
-        if (!active_) return;
-        sigaction(SIGINT, &old_int_, nullptr);
-        sigaction(SIGTERM, &old_term_, nullptr);
-    }
-    SignalGuard(const SignalGuard&) = delete;
-    SignalGuard& operator=(const SignalGuard&) = delete;
-
-  private:
-    bool active_;
-    struct sigaction old_int_ = {}, old_term_ = {};
-};
 
 double Seconds(Clock::duration d) {
     return std::chrono::duration<double>(d).count();
@@ -197,7 +161,7 @@ McRunRecord MakeMcRecord(const McConfig& config, const McRunState& state, McStop
 }
 
 McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl& control) {
-    const SignalGuard signals(control.handle_signals);
+    const StopSignals signals(control.handle_signals);
     const mc::TallyLayout layout = mc::LayoutFor(
         config.simulation.tallies, static_cast<int>(config.simulation.stack.layers.size()));
     if (state.tally.photons() == 0) state.tally = mc::Tally(layout);
@@ -236,7 +200,7 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
         finished = true;
     }
     while (!finished) {
-        if (g_signal != 0) {
+        if (StopSignalReceived() != 0) {
             reason = McStopReason::kInterrupted;
             break;
         }
@@ -251,7 +215,7 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
         bool checkpoint_due = false;
         auto keep_going = [&](std::uint64_t segment_done) {
             progress.Show(done + segment_done, worst);
-            if (g_signal != 0 || time_up()) return false;
+            if (StopSignalReceived() != 0 || time_up()) return false;
             const Clock::time_point now = Clock::now();
             if (periodic && now >= next_checkpoint) {
                 checkpoint_due = true;
@@ -280,7 +244,7 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
     progress.Finish();
     state.wall_seconds = wall_before + Seconds(Clock::now() - start);
     McRunOutcome outcome;
-    if (reason == McStopReason::kInterrupted) outcome.signal = g_signal;
+    if (reason == McStopReason::kInterrupted) outcome.signal = StopSignalReceived();
     if (!control.checkpoint_path.empty() && state.tally.photons() > 0)
         WriteMcCheckpoint(control.checkpoint_path, config, state);
     if (state.tally.photons() > 0) outcome.record = MakeMcRecord(config, state, reason);

@@ -1,0 +1,199 @@
+// `sssval render --method mc`: the Monte Carlo ground-truth render (render/mc_renderer.h) of a
+// scene, to a sample count or a target error, with checkpoints and --resume.
+//
+// Writes DIR/render.exr (every AOV with its standard error, provenance attributes),
+// DIR/beauty.png (exposure 0: v clamped to [0, 1], sRGB; render/png_io.h), DIR/summary.json
+// (method, spp, wall time, rays, steps, and each radiance AOV's image mean over the object mask
+// with its standard error) and DIR/checkpoint.bin (the exact sums, for --resume).
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli/output.h"
+#include "cli/parse.h"
+#include "cli/render.h"
+#include "cli/subcommands.h"
+#include "render/exr_io.h"
+#include "render/mc_render_run.h"
+#include "render/png_io.h"
+#include "scene/scene_file.h"
+#include "sssval/version.h"
+
+namespace sssval::cli {
+
+struct RenderMcSettings {
+    std::string spp, target, time_limit, seed, threads, checkpoint_every, resume;
+};
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr const char* kCheckpointFile = "checkpoint.bin";
+
+struct Plan {
+    scene::Scene scene;
+    render::McRenderOptions options;
+    render::McRenderStop stop;
+    render::McRenderSums start;
+    double start_wall = 0.0;
+    std::string out;
+};
+
+nlohmann::ordered_json Triple(const std::array<double, 3>& v) {
+    return nlohmann::ordered_json::array({v[0], v[1], v[2]});
+}
+
+void WriteOutputs(const Plan& plan, const render::McRenderOutcome& outcome) {
+    const render::AovImage image = render::McRenderImage(outcome.sums);
+    const std::string hash = scene::SourceHash(plan.scene.source);
+    const render::ExrAttributes attributes = {{"program", "sssval render"},
+                                              {"sssval_version", kVersion},
+                                              {"git", kGitRevision},
+                                              {"scene", plan.scene.name},
+                                              {"scene_hash", hash},
+                                              {"method", "mc"},
+                                              {"seed", std::to_string(plan.options.seed)},
+                                              {"spp", std::to_string(outcome.sums.samples)}};
+    render::WriteExr((fs::path(plan.out) / "render.exr").string(), image, attributes);
+    render::WritePng((fs::path(plan.out) / "beauty.png").string(), image.Layer("beauty").mean,
+                     image.Width(), image.Height(), 0.0);
+    nlohmann::ordered_json summary;
+    summary["method"] = "mc";
+    summary["scene"] = plan.scene.name;
+    summary["scene_hash"] = hash;
+    summary["width"] = outcome.sums.width;
+    summary["height"] = outcome.sums.height;
+    summary["spp"] = outcome.sums.samples;
+    summary["seed"] = plan.options.seed;
+    summary["wall_seconds"] = outcome.wall_seconds;
+    summary["paths"] = outcome.sums.paths;
+    summary["rays"] = outcome.sums.rays;
+    summary["steps"] = outcome.sums.steps;
+    summary["lost_paths"] = outcome.sums.lost_paths;
+    summary["partial"] = outcome.stop_reason == "interrupted";
+    summary["stop"] = {{"reason", outcome.stop_reason},
+                       {"target_rel_error", plan.stop.target_rel_error},
+                       {"worst_rel_error", outcome.worst_rel_error}};
+    summary["aovs_over"] = "pixels with mask > 0 (all pixels when none)";
+    nlohmann::ordered_json aovs;
+    for (int a = 0; a < render::kRadianceAovs; ++a) {
+        const auto aov = static_cast<render::RadianceAov>(a);
+        const render::AovMean m = render::MaskedMean(outcome.sums, aov);
+        aovs[render::AovName(aov)] = {{"mean", Triple(m.mean)}, {"stderr", Triple(m.std_error)}};
+    }
+    summary["aovs"] = aovs;
+    summary["version"] = kVersion;
+    summary["git"] = kGitRevision;
+    summary["scene_source"] = nlohmann::ordered_json::parse(plan.scene.source);
+    WriteFileAtomically("--out", (fs::path(plan.out) / "summary.json").string(),
+                        summary.dump(2) + "\n");
+}
+
+std::uint64_t ParseCount(const std::string& option, const std::string& text) {
+    return static_cast<std::uint64_t>(ParseInteger(option, text, 1, 1ll << 32));
+}
+
+}  // namespace
+
+std::shared_ptr<RenderMcSettings> AddRenderMcOptions(CLI::App& render) {
+    auto s = std::make_shared<RenderMcSettings>();
+    render.add_option("--spp", s->spp,
+                      "mc: samples per pixel (with --target-rel-error: the most it may take) "
+                      "[default 16; 2^32 with a target]");
+    render.add_option("--target-rel-error", s->target,
+                      "mc: stop when the beauty's mean over the mask has this relative standard "
+                      "error (checked at 4, 8, 16, ... spp)");
+    render.add_option("--time-limit", s->time_limit, "mc: stop after this many seconds");
+    render.add_option("--seed", s->seed, "mc: Philox seed [default 1]");
+    render.add_option("--threads", s->threads, "mc: worker threads, 0 = all cores [default 0]");
+    render.add_option("--checkpoint-every", s->checkpoint_every,
+                      "mc: write DIR/checkpoint.bin this often (seconds) [default: at the end]");
+    render.add_option("--resume", s->resume,
+                      "mc: continue the render in DIR (--spp, --target-rel-error, --time-limit, "
+                      "--threads, --out may change)");
+    return s;
+}
+
+int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
+    Plan plan;
+    plan.out = common.out;
+    nlohmann::json header;
+    if (!s.resume.empty()) {
+        const std::string path = (fs::path(s.resume) / kCheckpointFile).string();
+        const render::McRenderCheckpoint c = render::ReadMcRenderCheckpoint(path);
+        plan.scene = scene::ParseScene(c.header.at("scene_source").get<std::string>(),
+                                       c.header.at("scene").get<std::string>());
+        plan.scene.name = c.header.at("scene").get<std::string>();
+        plan.options.seed = c.header.at("seed").get<std::uint64_t>();
+        plan.start = c.sums;
+        plan.start_wall = c.wall_seconds;
+        if (!common.scene.empty() || !common.width.empty() || !common.height.empty() ||
+            !s.seed.empty())
+            throw UsageError("--resume: the scene, size and seed are the checkpoint's");
+        if (common.out == "render_out") plan.out = s.resume;
+    } else {
+        plan.scene = LoadRenderScene(common);
+        if (!s.seed.empty())
+            plan.options.seed =
+                static_cast<std::uint64_t>(ParseInteger("--seed", s.seed, 0, 1ll << 62));
+    }
+    if (plan.scene.HasDeltaLights())
+        throw UsageError(
+            "--method mc: the scene has a point or directional light, which no camera path "
+            "through a smooth dielectric can reach (pbrt-v4, Mitsuba 3 and Cycles also return "
+            "zero): use an area light (a distant sphere for a sun) or --method diffusion");
+    if (!s.threads.empty())
+        plan.options.threads = static_cast<int>(ParseInteger("--threads", s.threads, 0, 4096));
+    if (!s.target.empty()) {
+        plan.stop.target_rel_error = ParseNumber("--target-rel-error", s.target);
+        if (!(plan.stop.target_rel_error > 0.0 && plan.stop.target_rel_error < 1.0))
+            throw UsageError(DescribeBadValue("--target-rel-error", s.target, "must be in (0, 1)"));
+        plan.stop.spp = std::uint64_t{1} << 32;
+    }
+    if (!s.spp.empty()) plan.stop.spp = ParseCount("--spp", s.spp);
+    if (!s.time_limit.empty()) {
+        plan.stop.time_limit = ParseNumber("--time-limit", s.time_limit);
+        if (!(plan.stop.time_limit > 0.0))
+            throw UsageError(DescribeBadValue("--time-limit", s.time_limit, "must be > 0"));
+    }
+    render::McRenderControl control;
+    control.progress = !common.quiet;
+    if (!s.checkpoint_every.empty()) {
+        control.checkpoint_every = ParseNumber("--checkpoint-every", s.checkpoint_every);
+        if (!(control.checkpoint_every > 0.0))
+            throw UsageError(
+                DescribeBadValue("--checkpoint-every", s.checkpoint_every, "must be > 0"));
+    }
+    if (plan.start.width == 0) {
+        plan.start = render::McRenderSums(plan.scene.camera.width, plan.scene.camera.height);
+    }
+    if (plan.start.samples > plan.stop.spp)
+        throw UsageError("--spp " + std::to_string(plan.stop.spp) + ": the checkpoint has " +
+                         std::to_string(plan.start.samples) + " already");
+    const render::RenderScene prepared(plan.scene);  // validates meshes before any output
+    PrepareRenderOut(plan.out);
+    control.checkpoint_path = (fs::path(plan.out) / kCheckpointFile).string();
+
+    header["scene"] = plan.scene.name;
+    header["scene_source"] = plan.scene.source;
+    header["seed"] = plan.options.seed;
+    header["version"] = kVersion;
+    header["git"] = kGitRevision;
+    const render::McRenderOutcome outcome = render::RunMcRender(
+        prepared, plan.options, plan.stop, plan.start, plan.start_wall, control, header);
+    if (outcome.sums.samples == 0) {
+        std::fprintf(stderr, "sssval: render: stopped before the first pass; nothing written\n");
+        return outcome.signal ? 128 + outcome.signal : 1;
+    }
+    WriteOutputs(plan, outcome);
+    if (!common.quiet) {
+        const render::AovMean m = render::MaskedMean(outcome.sums, render::kBeauty);
+        std::printf("beauty (mask mean) %.6g %.6g %.6g +- %.2g %.2g %.2g; %llu spp, %.3g s\n",
+                    m.mean[0], m.mean[1], m.mean[2], m.std_error[0], m.std_error[1], m.std_error[2],
+                    static_cast<unsigned long long>(outcome.sums.samples), outcome.wall_seconds);
+    }
+    if (outcome.stop_reason == "interrupted") return 128 + outcome.signal;
+    return 0;
+}
+
+}  // namespace sssval::cli

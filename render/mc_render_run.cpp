@@ -1,0 +1,220 @@
+#include "render/mc_render_run.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/atomic_file.h"
+#include "core/stop_signals.h"
+
+namespace sssval::render {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr char kMagic[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '1'};
+constexpr std::uint64_t kLongestPass = 16;
+/// Most bytes a checkpoint header may have (a bound on what a foreign file can make us read).
+constexpr std::uint64_t kMaxHeaderBytes = std::uint64_t{1} << 26;
+
+double Seconds(Clock::duration d) {
+    return std::chrono::duration<double>(d).count();
+}
+
+// The end of the pass that starts after `done` samples (see the header's schedule).
+std::uint64_t PassEnd(std::uint64_t done, std::uint64_t goal) {
+    const std::uint64_t step = done == 0 ? 1 : std::min(done, kLongestPass);
+    return std::min(goal, done + step);
+}
+
+bool IsPowerOfTwo(std::uint64_t n) {
+    return n != 0 && (n & (n - 1)) == 0;
+}
+
+std::uint64_t Fnv1a(const std::string& bytes) {
+    std::uint64_t hash = 14695981039346656037ull;
+    for (unsigned char c : bytes) {
+        hash ^= c;
+        hash *= 1099511628211ull;
+    }
+    return hash;
+}
+
+void AppendU64(std::string& out, std::uint64_t v) {
+    for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
+}
+
+std::uint64_t ReadU64(const std::string& in, std::size_t& at) {
+    if (at + 8 > in.size()) throw std::invalid_argument("truncated");
+    std::uint64_t v = 0;
+    for (int i = 0; i < 8; ++i)
+        v |= static_cast<std::uint64_t>(static_cast<unsigned char>(in[at + i])) << (8 * i);
+    at += 8;
+    return v;
+}
+
+void AppendDoubles(std::string& out, const std::vector<double>& values) {
+    AppendU64(out, values.size());
+    for (double v : values) {
+        std::uint64_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        AppendU64(out, bits);
+    }
+}
+
+std::vector<double> ReadDoubles(const std::string& in, std::size_t& at, std::size_t expected) {
+    const std::uint64_t n = ReadU64(in, at);
+    if (n != expected) throw std::invalid_argument("array sizes disagree with the header");
+    std::vector<double> values(n);
+    for (double& v : values) {
+        const std::uint64_t bits = ReadU64(in, at);
+        std::memcpy(&v, &bits, sizeof v);
+        if (!std::isfinite(v)) throw std::invalid_argument("a sum is not finite");
+    }
+    return values;
+}
+
+class ProgressLine {
+  public:
+    ProgressLine(bool on, const McRenderStop& stop) : on_(on && isatty(2)), stop_(stop) {}
+    void Show(std::uint64_t samples, int rows, int height, double seconds, double error) {
+        if (!on_) return;
+        std::fprintf(stderr, "\rrender: %llu/%llu spp, row %d/%d, %.1f s, rel. error %.3g   ",
+                     static_cast<unsigned long long>(samples),
+                     static_cast<unsigned long long>(stop_.spp), rows, height, seconds, error);
+        std::fflush(stderr);
+    }
+    ~ProgressLine() {
+        if (on_) std::fprintf(stderr, "\n");
+    }
+
+  private:
+    bool on_;
+    McRenderStop stop_;
+};
+
+}  // namespace
+
+McRenderOutcome RunMcRender(const RenderScene& scene, const McRenderOptions& options,
+                            const McRenderStop& stop, McRenderSums start, double start_wall,
+                            const McRenderControl& control, const nlohmann::json& header) {
+    const StopSignals signals(control.handle_signals);
+    McRenderOutcome out;
+    out.sums = std::move(start);
+    const auto begin = Clock::now();
+    auto last_checkpoint = begin;
+    auto wall = [&] { return start_wall + Seconds(Clock::now() - begin); };
+    auto checkpoint = [&] {
+        if (!control.checkpoint_path.empty())
+            WriteMcRenderCheckpoint(control.checkpoint_path, header, out.sums, wall());
+        last_checkpoint = Clock::now();
+    };
+    ProgressLine progress(control.progress, stop);
+    const bool target = stop.target_rel_error > 0.0;
+    out.stop_reason = "spp";
+    while (out.sums.samples < stop.spp) {
+        if (StopSignalReceived() != 0) {
+            out.stop_reason = "interrupted";
+            break;
+        }
+        if (stop.time_limit > 0.0 && Seconds(Clock::now() - begin) >= stop.time_limit) {
+            out.stop_reason = "time_limit";
+            break;
+        }
+        const std::uint64_t end = PassEnd(out.sums.samples, stop.spp);
+        const double error = out.sums.samples > 0 ? MaskedRelativeError(out.sums) : kInfinity;
+        const bool done =
+            RenderMcPass(scene, options, end - out.sums.samples, out.sums, [&](int rows) {
+                progress.Show(out.sums.samples, rows, out.sums.height, wall(), error);
+                return StopSignalReceived() == 0;
+            });
+        if (!done) {
+            out.stop_reason = "interrupted";
+            break;
+        }
+        if (target && out.sums.samples >= 4 && IsPowerOfTwo(out.sums.samples) &&
+            MaskedRelativeError(out.sums) <= stop.target_rel_error) {
+            out.stop_reason = "target_rel_error";
+            break;
+        }
+        if (control.checkpoint_every > 0.0 &&
+            Seconds(Clock::now() - last_checkpoint) >= control.checkpoint_every)
+            checkpoint();
+    }
+    out.signal = StopSignalReceived();
+    out.wall_seconds = wall();
+    out.worst_rel_error = out.sums.samples > 0 ? MaskedRelativeError(out.sums) : kInfinity;
+    if (out.sums.samples > 0) checkpoint();
+    return out;
+}
+
+void WriteMcRenderCheckpoint(const std::string& path, const nlohmann::json& header,
+                             const McRenderSums& sums, double wall_seconds) {
+    nlohmann::json h = header;
+    h["width"] = sums.width;
+    h["height"] = sums.height;
+    h["samples"] = sums.samples;
+    h["wall_seconds"] = wall_seconds;
+    h["paths"] = sums.paths;
+    h["rays"] = sums.rays;
+    h["steps"] = sums.steps;
+    h["lost_paths"] = sums.lost_paths;
+    const std::string text = h.dump();
+    std::string bytes(kMagic, sizeof kMagic);
+    AppendU64(bytes, text.size());
+    bytes += text;
+    AppendDoubles(bytes, sums.sum);
+    AppendDoubles(bytes, sums.sum2);
+    AppendDoubles(bytes, sums.geometry);
+    AppendU64(bytes, Fnv1a(bytes));
+    WriteFileAtomically(path, bytes);
+}
+
+McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::invalid_argument(path + ": cannot read the checkpoint");
+    std::ostringstream buffer;
+    buffer << in.rdbuf();
+    const std::string bytes = buffer.str();
+    try {
+        if (bytes.size() < sizeof kMagic + 16 || bytes.compare(0, sizeof kMagic, kMagic, 8) != 0)
+            throw std::invalid_argument("not an sssval render checkpoint");
+        std::size_t digest_at = bytes.size() - 8;
+        if (ReadU64(bytes, digest_at) != Fnv1a(bytes.substr(0, bytes.size() - 8)))
+            throw std::invalid_argument("digest mismatch: the file was altered or is incomplete");
+        std::size_t at = sizeof kMagic;
+        const std::uint64_t header_size = ReadU64(bytes, at);
+        if (header_size > kMaxHeaderBytes || at + header_size > bytes.size())
+            throw std::invalid_argument("header size out of range");
+        McRenderCheckpoint c;
+        c.header = nlohmann::json::parse(bytes.substr(at, header_size));
+        at += header_size;
+        const int w = c.header.at("width").get<int>(), h = c.header.at("height").get<int>();
+        if (w < 1 || h < 1 || w > kMaxImageDimension || h > kMaxImageDimension)
+            throw std::invalid_argument("image size out of range");
+        c.sums = McRenderSums(w, h);
+        c.sums.sum = ReadDoubles(bytes, at, c.sums.sum.size());
+        c.sums.sum2 = ReadDoubles(bytes, at, c.sums.sum2.size());
+        c.sums.geometry = ReadDoubles(bytes, at, c.sums.geometry.size());
+        if (at != bytes.size() - 8) throw std::invalid_argument("trailing bytes");
+        c.sums.samples = c.header.at("samples").get<std::uint64_t>();
+        c.sums.paths = c.header.at("paths").get<std::uint64_t>();
+        c.sums.rays = c.header.at("rays").get<std::uint64_t>();
+        c.sums.steps = c.header.at("steps").get<std::uint64_t>();
+        c.sums.lost_paths = c.header.at("lost_paths").get<std::uint64_t>();
+        c.wall_seconds = c.header.at("wall_seconds").get<double>();
+        return c;
+    } catch (const nlohmann::json::exception& e) {
+        throw std::invalid_argument(path + ": bad checkpoint header: " + e.what());
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(path + ": " + e.what());
+    }
+}
+
+}  // namespace sssval::render
