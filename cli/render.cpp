@@ -25,6 +25,7 @@ scene::Scene LoadRenderScene(const RenderCommon& common) {
         s.camera.width = static_cast<int>(ParseInteger("--width", common.width, 1, max));
     if (!common.height.empty())
         s.camera.height = static_cast<int>(ParseInteger("--height", common.height, 1, max));
+    s.source = scene::CanonicalSceneJson(s);  // provenance and checkpoints hold the size used
     return s;
 }
 

@@ -1,0 +1,143 @@
+// `sssval render --method mc` end to end: outputs, resume, and bad input (exit 2, one line,
+// nothing written).
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "render/exr_io.h"
+#include "tests/cli/cli_run.h"
+
+using namespace sssval;
+using sssval::test::RunSssval;
+using sssval::test::ScratchDir;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void WriteText(const std::string& path, const std::string& text) {
+    std::ofstream(path) << text;
+}
+
+// A scene file with one translucent object given by `shape` and optional extra lights.
+std::string OneObjectScene(const std::string& shape, const std::string& lights = "[]") {
+    return R"({"camera": {"type": "pinhole", "position": [0, 0, 20], "look_at": [0, 0, 0],
+                          "up": [0, 1, 0], "fov_deg": 30, "width": 4, "height": 4},
+               "environment": {"type": "constant", "radiance": 1},
+               "lights": )" +
+           lights + R"(,
+               "objects": [{"name": "thing", "shape": )" +
+           shape + R"(,
+                            "material": {"type": "translucent", "mua": 0.1, "mus": 1, "g": 0,
+                                         "eta": 1.3}}]})";
+}
+
+}  // namespace
+
+TEST_CASE("render --method mc writes render.exr, beauty.png and summary.json", "[cli][render]") {
+    ScratchDir scratch("render-out");
+    const auto run = RunSssval(scratch, {"render", "furnace", "--spp", "2", "--width", "8",
+                                         "--height", "6", "--out", "out", "--quiet"});
+    REQUIRE(run.status == 0);
+    const render::ExrFile exr = render::ReadExr(scratch / "out/render.exr");
+    CHECK(exr.image.Width() == 8);
+    CHECK(exr.image.Height() == 6);
+    for (const char* layer : {"beauty", "surface", "subsurface", "single", "multiple", "front",
+                              "back", "opaque", "unscattered"}) {
+        INFO(layer);
+        REQUIRE(exr.image.HasLayer(layer));
+        CHECK(exr.image.Layer(layer).HasStdError());
+    }
+    for (const char* layer : {"mask", "normal", "depth"}) CHECK(exr.image.HasLayer(layer));
+    CHECK(exr.attributes.at("method") == "mc");
+    CHECK(exr.attributes.at("spp") == "2");
+    CHECK(fs::file_size(scratch / "out/beauty.png") > 0);
+    const auto summary =
+        nlohmann::json::parse(sssval::test::ReadWhole(scratch / "out/summary.json"));
+    CHECK(summary["method"] == "mc");
+    CHECK(summary["spp"] == 2);
+    CHECK(summary["partial"] == false);
+    // The white furnace: the beauty is exactly the environment's radiance.
+    for (int c = 0; c < 3; ++c)
+        CHECK(summary["aovs"]["beauty"]["mean"][c].get<double>() == Approx(1.0));
+}
+
+TEST_CASE("render --resume continues to the same image as one uninterrupted render",
+          "[cli][render]") {
+    ScratchDir scratch("render-resume");
+    const std::vector<std::string> common = {"--width", "6", "--height", "6", "--quiet"};
+    auto args = [&](std::vector<std::string> a) {
+        a.insert(a.end(), common.begin(), common.end());
+        return a;
+    };
+    REQUIRE(RunSssval(scratch, args({"render", "skin-sphere", "--spp", "5", "--out", "whole"}))
+                .status == 0);
+    REQUIRE(
+        RunSssval(scratch, args({"render", "skin-sphere", "--spp", "3", "--out", "part"})).status ==
+        0);
+    const auto resumed =
+        RunSssval(scratch, {"render", "--resume", "part", "--spp", "5", "--quiet"});
+    REQUIRE(resumed.status == 0);
+    const render::ExrFile a = render::ReadExr(scratch / "whole/render.exr");
+    const render::ExrFile b = render::ReadExr(scratch / "part/render.exr");
+    for (const render::AovLayer& layer : a.image.Layers()) {
+        INFO(layer.name);
+        CHECK(layer.mean == b.image.Layer(layer.name).mean);
+        CHECK(layer.std_error == b.image.Layer(layer.name).std_error);
+    }
+}
+
+TEST_CASE("render rejects bad input with exit 2, one line and nothing written", "[cli][render]") {
+    ScratchDir scratch("render-bad");
+    // A box with its top face missing: no inside, so no medium.
+    WriteText(scratch / "open.obj",
+              "v -1 -1 -1\nv 1 -1 -1\nv 1 1 -1\nv -1 1 -1\nv -1 -1 1\nv 1 -1 1\nv 1 1 1\n"
+              "v -1 1 1\nf 1 3 2\nf 1 4 3\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\n"
+              "f 3 8 7\nf 4 1 5\nf 4 5 8\n");
+    WriteText(scratch / "open.json", OneObjectScene(R"({"type": "mesh", "path": "open.obj"})"));
+    WriteText(scratch / "point.json",
+              OneObjectScene(R"({"type": "sphere", "radius": 2})",
+                             R"([{"type": "point", "position": [0, 5, 0], "intensity": 1}])"));
+    WriteText(scratch / "a_file", "x");
+    struct Case {
+        std::vector<std::string> args;
+        std::string message;
+    };
+    const std::vector<Case> cases = {
+        {{"render", "no-such-scene"}, "no-such-scene"},
+        {{"render", "furnace", "--spp", "0"}, "--spp"},
+        {{"render", "furnace", "--spp", "1e3x"}, "--spp"},
+        {{"render", "furnace", "--width", "0"}, "--width"},
+        {{"render", "furnace", "--method", "raytrace"}, "--method"},
+        {{"render", "furnace", "--target-rel-error", "2"}, "--target-rel-error"},
+        {{"render", "point.json"}, "point or directional"},
+        {{"render", "open.json"}, "open.obj"},
+        {{"render", "furnace", "--out", "a_file/sub"}, "--out"},
+        {{"render", "--resume", "nowhere"}, "checkpoint"},
+    };
+    for (const Case& c : cases) {
+        std::vector<std::string> args = c.args;
+        if (std::find(args.begin(), args.end(), "--out") == args.end()) {
+            args.push_back("--out");
+            args.push_back("out");
+        }
+        const auto run = RunSssval(scratch, args);
+        INFO(args[1] << " ... -> " << run.err);
+        CHECK(run.status == 2);
+        CHECK(run.err.find(c.message) != std::string::npos);
+        CHECK(sssval::test::LineCount(run.err) == 1);
+        CHECK(!fs::exists(scratch / "out"));
+    }
+    // The open mesh's message names the first bad edge.
+    const auto open = RunSssval(scratch, {"render", "open.json", "--out", "out"});
+    CHECK(open.err.find("edge") != std::string::npos);
+}
+
+TEST_CASE("render --list-scenes names every built-in scene", "[cli][render]") {
+    ScratchDir scratch("render-list");
+    const auto run = RunSssval(scratch, {"render", "--list-scenes"});
+    REQUIRE(run.status == 0);
+    for (const char* name : {"skin-sphere", "backlit-disc", "marble-cube", "furnace"})
+        CHECK(run.out.find(name) != std::string::npos);
+}

@@ -1,0 +1,210 @@
+// The MC renderer against references that are not its own output (RENDERING.md section 2):
+// the white furnace, slab reciprocity with the plane-parallel MC, the single-scattering AOV
+// against quadrature, determinism, and scale invariance.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "core/fresnel.h"
+#include "core/quadrature.h"
+#include "mc/results.h"
+#include "mc/simulation.h"
+#include "tests/render/render_test_scenes.h"
+#include "tests/support/tolerances.h"
+
+using namespace sssval;
+using namespace sssval::render;
+using render::test::Medium;
+using render::test::Num;
+using render::test::Render;
+
+namespace {
+
+scene::Scene Scene(const std::string& json) {
+    return scene::ParseScene(json, "test-scene.json");
+}
+
+// A sphere of radius r at the origin, in a constant environment, seen by an orthographic camera
+// along -z over a view of width `view`.
+std::string SphereScene(double radius, const std::string& material, double view, int pixels,
+                        double environment = 1.0) {
+    return R"({"camera": {"type": "orthographic", "position": [0, 0, )" + Num(4 * radius) +
+           R"(], "look_at": [0, 0, 0], "up": [0, 1, 0], "view_width": )" + Num(view) +
+           R"(, "width": )" + std::to_string(pixels) + R"(, "height": )" + std::to_string(pixels) +
+           R"(},
+      "environment": {"type": "constant", "radiance": )" +
+           Num(environment) + R"(},
+      "objects": [{"name": "ball", "shape": {"type": "sphere", "radius": )" +
+           Num(radius) + R"(}, "material": )" + material + "}]}";
+}
+
+}  // namespace
+
+TEST_CASE("White furnace: an albedo-1 object in a constant environment renders L everywhere",
+          "[render][mc]") {
+    // RENDERING.md identity 1. With albedo 1 the weighted walk never loses weight (w stays 1,
+    // below no roulette threshold) and every path that enters leaves again, so each sample is
+    // exactly L: the check is exact, not statistical.
+    const double eta = GENERATE(1.0, 1.5);
+    const double radiance = 0.75;
+    const RenderScene scene(Scene(SphereScene(2.0, Medium(0.0, 3.0, 0.9, eta), 5.0, 12, radiance)));
+    const McRenderSums sums = Render(scene, 4);
+    const AovImage image = McRenderImage(sums);
+    CHECK(sums.lost_paths == 0);
+    for (int y = 0; y < image.Height(); ++y)
+        for (int x = 0; x < image.Width(); ++x)
+            for (int c = 0; c < 3; ++c)
+                REQUIRE(image.Mean("beauty", x, y)[static_cast<std::size_t>(c)] ==
+                        Approx(radiance).epsilon(1e-6));
+    // Light really went through the medium: most of the sphere's pixels are multiple scattering.
+    const AovMean multiple = MaskedMean(sums, kMultiple);
+    CHECK(multiple.mean[0] > 0.3 * radiance);
+    CHECK(sums.steps > 1000);
+}
+
+TEST_CASE("The AOVs add up: beauty = surface + subsurface + unscattered + opaque + background",
+          "[render][mc]") {
+    const RenderScene scene(Scene(SphereScene(2.0, Medium(0.2, 2.0, 0.5, 1.4), 3.0, 8)));
+    const McRenderSums sums = Render(scene, 8);
+    const std::size_t pixels = 64;
+    for (std::size_t p = 0; p < pixels; ++p)
+        for (int c = 0; c < 3; ++c) {
+            auto v = [&](int aov) { return sums.sum[sums.Index(p, aov, c)]; };
+            const double covered = sums.geometry[p * 5] > 0.0 ? 1.0 : 0.0;
+            if (covered == 0.0) continue;  // background pixels see the environment directly
+            CHECK(v(kSubsurface) == Approx(v(kSingle) + v(kMultiple)).epsilon(1e-12));
+            CHECK(v(kSubsurface) == Approx(v(kFront) + v(kBack)).epsilon(1e-12));
+        }
+    const AovMean beauty = MaskedMean(sums, kBeauty), surface = MaskedMean(sums, kSurface);
+    // The Fresnel reflection of a constant environment at eta 1.4 over the visible disc: between
+    // the normal-incidence value and 1.
+    CHECK(surface.mean[0] > FresnelReflectance(1.0, 1.0 / 1.4) * 0.9);
+    CHECK(beauty.mean[0] > surface.mean[0]);
+}
+
+TEST_CASE("Slab reciprocity: the render of a wide slab equals L (R_specular + Rd) of the layer MC",
+          "[render][mc]") {
+    // RENDERING.md identity 2: an orthographic camera at polar angle theta sees a box 200 mm
+    // (about 190 mfp and 34 diffusion lengths) wide, 4 mm thick, under a sky of radiance 1 over
+    // the upper hemisphere: by Helmholtz reciprocity the pixel radiance is R_specular(theta) +
+    // Rd(theta) of `sssval mc --incidence-angle theta` for the same slab. Two independent Monte
+    // Carlo codes, traced in opposite directions; |difference| <= 4 combined sigma (two-sided
+    // 6e-5 false-failure rate per case, 2e-4 for the three angles).
+    const double theta_deg = GENERATE(0.0, 45.0, 75.0);
+    const double theta = theta_deg * std::numbers::pi / 180.0;
+    const double mua = 0.05, mus = 1.0, g = 0.5, eta = 1.4, thickness = 4.0;
+    const double d = 50.0;
+    const std::string json =
+        R"({"camera": {"type": "orthographic", "position": [0, )" + Num(2.0 + d * std::cos(theta)) +
+        ", " + Num(d * std::sin(theta)) +
+        R"(], "look_at": [0, 2, 0], "up": [1, 0, 0], "view_width": 0.5, "width": 2, "height": 2},
+      "environment": {"type": "constant", "radiance": 1, "upper_hemisphere_only": true,
+                      "up": [0, 1, 0]},
+      "objects": [{"name": "slab", "shape": {"type": "box", "size": [200, 4, 200]},
+                   "material": )" +
+        Medium(mua, mus, g, eta) + "}]}";
+const RenderScene scene(Scene(json));
+    const McRenderSums sums = Render(scene, 6000);
+    const AovMean rendered = MaskedMean(sums, kBeauty);
+
+    mc::SimulationConfig config;
+    config.stack.layers = {mc::Layer{mua, mus, g, eta, thickness}};
+    config.source.polar_angle = theta;
+    config.seed = 7;
+    const mc::Results mc = mc::Summarize(mc::Simulate(config, 0, 200000, 0), config);
+    const double expected = mc.r_specular.mean + mc.rd_total.mean;
+    const double sigma = std::hypot(mc.r_specular.std_error, mc.rd_total.std_error);
+    INFO("theta " << theta_deg << ": render " << rendered.mean[0] << " +- " << rendered.std_error[0]
+                  << ", layer MC " << expected << " +- " << sigma);
+    CHECK(std::abs(rendered.mean[0] - expected) <= 4.0 * std::hypot(rendered.std_error[0], sigma));
+}
+
+TEST_CASE("The single AOV of an index-matched sphere equals first-order transport by quadrature",
+          "[render][mc]") {
+    // RENDERING.md identity 4. Camera ray along the axis of a sphere of radius R (eta 1, so no
+    // refraction and no Fresnel), constant environment L = 1. Light scattered exactly once at
+    // depth t (axial coordinate z = t - R) towards direction cosine mu to the axis leaves after
+    // s(z, mu) = -z mu + sqrt(R^2 - z^2 (1 - mu^2)):
+    //   L_1 = integral_0^2R sigma_s e^(-sigma_t t) integral_-1^1 2 pi p_HG(mu) e^(-sigma_t s) dmu
+    //   dt.
+    // The tessellated sphere (9,680 flat triangles) is within 2e-4 R of the true one. 4 sigma.
+    const double R = 2.0, mua = 0.4, mus = 0.6, g = 0.5;
+    const double mut = mua + mus;
+    const RenderScene scene(Scene(SphereScene(R, Medium(mua, mus, g, 1.0), 0.02, 1)));
+    const McRenderSums sums = Render(scene, 400000);
+    const AovMean single = MaskedMean(sums, kSingle);
+    auto hg = [g](double mu) {
+        return (1 - g * g) / (4 * std::numbers::pi * std::pow(1 + g * g - 2 * g * mu, 1.5));
+    };
+    const double expected =
+        Integrate(
+            [&](double t) {
+                const double z = t - R;
+                const double inner =
+                    Integrate(
+                        [&](double mu) {
+                            const double s = -z * mu + std::sqrt(R * R - z * z * (1 - mu * mu));
+                            return 2 * std::numbers::pi * hg(mu) * std::exp(-mut * s);
+                        },
+                        -1.0, 1.0, 1e-12)
+                        .value;
+                return mus * std::exp(-mut * t) * inner;
+            },
+            0.0, 2 * R, 1e-10)
+            .value;
+    INFO("single: render " << single.mean[0] << " +- " << single.std_error[0] << ", quadrature "
+                           << expected);
+    CHECK(std::abs(single.mean[0] - expected) <= 4.0 * single.std_error[0]);
+    CHECK(single.std_error[0] < 0.01 * expected);  // the test has the power to see 4 % errors
+}
+
+TEST_CASE("Renders are bitwise the same for any thread count and any split into passes",
+          "[render][mc]") {
+    const RenderScene scene(Scene(SphereScene(2.0, Medium(0.05, 2.0, 0.8, 1.3), 5.0, 9)));
+    const McRenderSums one = Render(scene, 6, 3, 1);
+    const McRenderSums two = Render(scene, 6, 3, 2);
+    McRenderSums split(9, 9);
+    McRenderOptions options;
+    options.seed = 3;
+    options.threads = 3;
+    RenderMcPass(scene, options, 1, split);
+    RenderMcPass(scene, options, 5, split);
+    CHECK(one.sum == two.sum);
+    CHECK(one.sum2 == two.sum2);
+    CHECK(one.geometry == two.geometry);
+    CHECK(one.sum == split.sum);
+    CHECK(one.sum2 == split.sum2);
+    CHECK(one.steps == split.steps);
+    const McRenderSums other_seed = Render(scene, 6, 4, 2);
+    CHECK(other_seed.sum != one.sum);
+}
+
+TEST_CASE("Scale invariance: the scene scaled by s with coefficients / s renders the same image",
+          "[render][mc]") {
+    // The same random numbers drive both renders, so the two means differ only where rounding
+    // flips a decision: far below one standard error (a units bug would not be).
+    const McRenderSums base =
+        Render(RenderScene(Scene(SphereScene(2.0, Medium(0.05, 2.0, 0.8, 1.3), 5.0, 6))), 32);
+    const AovMean reference = MaskedMean(base, kBeauty);
+    for (double s : {1e-3, 1e3}) {
+        const RenderScene scaled(
+            Scene(SphereScene(2.0 * s, Medium(0.05 / s, 2.0 / s, 0.8, 1.3), 5.0 * s, 6)));
+        const AovMean m = MaskedMean(Render(scaled, 32), kBeauty);
+        INFO("scale " << s << ": " << m.mean[0] << " vs " << reference.mean[0]);
+        CHECK(std::abs(m.mean[0] - reference.mean[0]) <= 0.5 * reference.std_error[0]);
+    }
+}
+
+TEST_CASE("A scene with a point or directional light is refused by the MC renderer",
+          "[render][mc]") {
+    scene::Scene s = Scene(SphereScene(2.0, Medium(0.05, 2.0, 0.8, 1.3), 5.0, 4));
+    scene::Light point;
+    point.kind = scene::Light::Kind::kPoint;
+    point.position = {0, 10, 0};
+    point.intensity = {1, 1, 1};
+    s.lights.push_back(point);
+    const RenderScene scene(s);
+    McRenderSums sums(4, 4);
+    CHECK_THROWS_WITH(RenderMcPass(scene, McRenderOptions{}, 1, sums),
+                      Catch::Contains("point or directional"));
+}
