@@ -24,6 +24,7 @@
 #include "mc/run/config.h"
 #include "mc/run/output.h"
 #include "mc/run/run_loop.h"
+#include "scene/mesh_run.h"
 #include "sssval/version.h"
 
 namespace sssval::cli {
@@ -41,16 +42,17 @@ struct McSettings {
     MediumOptions medium;
     Value config, photons, seed, threads, r_max, bins, r_min, log_bins_flag, estimator, boundary,
         source, beam_radius, incidence_angle, angle_bins, xy_bins, xy_half_width, path_bins,
-        path_max, target, r_range, time_limit, out, checkpoint_every, resume;
+        path_max, target, r_range, time_limit, out, checkpoint_every, resume, mesh, entry,
+        entry_direction;
     bool log_bins = false;
     bool quiet = false;
 
     // Options that change the physics or the tallies, which a resumed run must keep.
     std::vector<const Value*> Fixed() const {
-        return {&config,  &seed,          &r_max,           &bins,
-                &r_min,   &log_bins_flag, &estimator,       &boundary,
-                &source,  &beam_radius,   &incidence_angle, &angle_bins,
-                &xy_bins, &xy_half_width, &path_bins,       &path_max};
+        return {&config,          &seed,       &r_max,    &bins,           &r_min,
+                &log_bins_flag,   &estimator,  &boundary, &source,         &beam_radius,
+                &incidence_angle, &angle_bins, &xy_bins,  &xy_half_width,  &path_bins,
+                &path_max,        &mesh,       &entry,    &entry_direction};
     }
 };
 
@@ -231,6 +233,28 @@ void PrintResult(const McRunRecord& record, const std::string& dir) {
     std::printf("  results in %s/\n", dir.c_str());
 }
 
+// --mesh FILE --entry X,Y,Z --entry-direction DX,DY,DZ: the run's geometry (scene/mesh_run.h).
+void ApplyMeshFlags(const McSettings& s, McConfig& config) {
+    if (!s.mesh.Given()) {
+        if (s.entry.Given() || s.entry_direction.Given())
+            throw UsageError("--entry, --entry-direction: need --mesh");
+        return;
+    }
+    if (!s.entry.Given() || !s.entry_direction.Given())
+        throw UsageError("--mesh: needs --entry X,Y,Z and --entry-direction DX,DY,DZ");
+    auto triple = [](const Value& v) {
+        const std::vector<double> x = ParseNumberList(v.option->get_name(), v.text);
+        if (x.size() != 3)
+            throw UsageError(DescribeBadValue(v.option->get_name(), v.text, "must be X,Y,Z"));
+        return nlohmann::ordered_json::array({x[0], x[1], x[2]});
+    };
+    std::error_code error;
+    const fs::path path = fs::absolute(s.mesh.text, error);
+    config.geometry = {{"shape", {{"type", "mesh"}, {"path", path.string()}}},
+                       {"entry", triple(s.entry)},
+                       {"direction", triple(s.entry_direction)}};
+}
+
 int RunMcCommand(const McSettings& s) {
     McConfig config;
     McRunState state;
@@ -262,9 +286,18 @@ int RunMcCommand(const McSettings& s) {
                          checkpoint.git.c_str(), kGitRevision);
     } else {
         config = ResolveConfig(s);
+        ApplyMeshFlags(s, config);
     }
     ValidateMcConfig(config);
     McRunControl control;
+    if (!config.geometry.is_null()) {
+        auto mesh = std::make_shared<const scene::MeshRun>(config.geometry, config.simulation);
+        control.simulate = [mesh, simulation = config.simulation](
+                               std::uint64_t first, std::uint64_t count, int threads,
+                               const std::function<bool(std::uint64_t)>& keep_going) {
+            return mesh->Simulate(simulation, first, count, threads, keep_going);
+        };
+    }
     control.threads = s.threads.Given()
                           ? static_cast<int>(ParseInteger("--threads", s.threads.text, 0, 4096))
                           : 0;
@@ -355,6 +388,15 @@ Action AddMcCommand(CLI::App& app) {
         "continue the run in DIR from DIR/checkpoint.json (with --photons, --target-rel-error, "
         "--r-range, --time-limit, --threads, --out allowed)",
         "none", "DIR", "Run");
+    add("--mesh", s->mesh,
+        "run in a closed triangle mesh (OBJ) instead of layers: the medium flags give its "
+        "medium; Rd(r) by distance from the entry point (a config file's \"geometry\" takes "
+        "procedural shapes too)",
+        "none", "FILE", "Physics");
+    add("--entry", s->entry, "with --mesh: the beam's entry point on the surface (mm)", "none",
+        "X,Y,Z", "Physics");
+    add("--entry-direction", s->entry_direction,
+        "with --mesh: the beam's direction (into the mesh)", "none", "DX,DY,DZ", "Physics");
     add("--out", s->out, "output directory (created if missing)", "mc_out", "DIR", "Output");
     s->out.text = "mc_out";
     sub->add_flag("--quiet", s->quiet,

@@ -93,6 +93,13 @@ class SceneReader {
         return scene;
     }
 
+    PlacedShape ReadPlaced(const JsonPointer& at) const {
+        PlacedShape placed;
+        placed.shape = ReadShape(at / "shape");
+        if (doc_.Has(at / "transform")) placed.transform = ReadTransform(at / "transform");
+        return placed;
+    }
+
   private:
     // ---- typed values ------------------------------------------------------------------
 
@@ -564,13 +571,17 @@ ordered_json ShapeJson(const Shape& s) {
     return j;
 }
 
+ordered_json TransformJson(const Transform& t) {
+    return {{"scale", VectorJson(t.scale)},
+            {"rotate_deg", VectorJson(t.rotate_deg)},
+            {"translate", VectorJson(t.translate)}};
+}
+
 ordered_json ObjectJson(const Object& o) {
     ordered_json j;
     j["name"] = o.name;
     j["shape"] = ShapeJson(o.shape);
-    j["transform"] = {{"scale", VectorJson(o.transform.scale)},
-                      {"rotate_deg", VectorJson(o.transform.rotate_deg)},
-                      {"translate", VectorJson(o.transform.translate)}};
+    j["transform"] = TransformJson(o.transform);
     ordered_json m;
     if (o.translucent) {
         const TranslucentMaterial& t = *o.translucent;
@@ -609,6 +620,14 @@ std::string DataDirectory() {
     const char* env = std::getenv("SSSVAL_DATA_DIR");
     if (env != nullptr && env[0] != '\0') return env;
     return SSSVAL_DATA_DIR;
+}
+
+PlacedShape ReadPlacedShape(const JsonDocument& doc, const JsonPointer& at) {
+    return SceneReader(doc, fs::path(doc.Name()).parent_path(), false).ReadPlaced(at);
+}
+
+nlohmann::ordered_json PlacedShapeJson(const PlacedShape& placed) {
+    return {{"shape", ShapeJson(placed.shape)}, {"transform", TransformJson(placed.transform)}};
 }
 
 Scene ParseScene(std::string text, const std::string& name) {

@@ -17,10 +17,12 @@
 // Relative paths (meshes, environment maps) resolve against the scene file's directory.
 
 #include <cstddef>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/json_locate.h"
 #include "scene/scene.h"
 
 namespace sssval::scene {
@@ -69,6 +71,22 @@ Scene ReadScene(const std::string& file_or_name);
 ///        round-trip form): what Scene::source holds. Independent of formatting, comments and
 ///        of how a material was given; ParseScene of this text gives the same scene.
 std::string CanonicalSceneJson(const Scene& scene);
+
+/// A shape and its transform, as an object of a scene file has them.
+struct PlacedShape {
+    Shape shape;
+    Transform transform;
+};
+
+/// \brief The "shape" and (optional) "transform" members of the object at `at` of a JSON
+///        document, by the scene-file schema (other members are the caller's to check):
+///        geometry given outside a scene (an MC run on a
+///        mesh, scene/mesh_run.h). Relative mesh paths resolve against the document's name.
+/// \throw JsonInputError "NAME:LINE: key '...': PROBLEM"
+PlacedShape ReadPlacedShape(const JsonDocument& doc, const JsonPointer& at);
+
+/// \brief {"shape": ..., "transform": ...} in canonical form (ReadPlacedShape reads it back).
+nlohmann::ordered_json PlacedShapeJson(const PlacedShape& placed);
 
 /// \brief 16 lower-case hex digits of the FNV-1a 64-bit hash of text (the scene hash of
 ///        provenance headers: SourceHash(scene.source); the same hash as the MC cache's keys).

@@ -23,12 +23,19 @@ class Reader {
 
     void Read(McConfig& config) {
         doc_.CheckObject(at_, {"layers", "n_above", "n_below", "source", "tallies", "estimator",
-                               "boundary", "roulette", "max_steps", "photons", "seed", "stop"});
+                               "boundary", "roulette", "max_steps", "photons", "seed", "stop",
+                               "geometry"});
         mc::SimulationConfig& sim = config.simulation;
         if (Has("layers")) ReadLayers(sim.stack);
         if (Has("n_above")) sim.stack.n_above = Index(Key("n_above"));
         if (Has("n_below")) sim.stack.n_below = Index(Key("n_below"));
         if (Has("source")) ReadSource(sim.source);
+        if (Has("geometry")) {
+            // An object whose keys the mesh reader (scene/mesh_run.h) checks.
+            const nlohmann::json& geometry = doc_.At(Key("geometry"));
+            if (!geometry.is_object()) doc_.Fail(Key("geometry"), "must be an object");
+            config.geometry = nlohmann::ordered_json::parse(geometry.dump());
+        }
         if (Has("tallies")) ReadTallies(sim.tallies);
         if (Has("estimator")) {
             const std::string name = doc_.String(Key("estimator"));
@@ -256,6 +263,7 @@ nlohmann::ordered_json McConfigToJson(const McConfig& config) {
     if (config.stop.time_limit_seconds)
         stop["time_limit_seconds"] = *config.stop.time_limit_seconds;
     out["stop"] = stop;
+    if (!config.geometry.is_null()) out["geometry"] = config.geometry;
     return out;
 }
 
@@ -278,6 +286,8 @@ std::optional<OpticalParams> SingleMediumOf(const mc::LayerStack& stack) {
 
 void ValidateMcConfig(const McConfig& config) {
     config.simulation.Validate();
+    if (!config.geometry.is_null() && config.simulation.stack.layers.size() != 1)
+        throw std::invalid_argument("geometry: a mesh holds one medium: give exactly one layer");
     // A photon in a semi-infinite layer that neither scatters nor absorbs never ends.
     const mc::LayerStack& stack = config.simulation.stack;
     if (stack.IsSemiInfinite() && !(stack.layers.back().Mut() > 0)) {

@@ -22,8 +22,10 @@
 //     "estimator": "weighted" | "analog", "boundary": "split" | "random",
 //     "roulette": {"threshold": 1e-4, "survival": 0.1}, "max_steps": 100000000,
 //     "photons": 1000000, "seed": 1,
-//     "stop": {"target_rel_error": 0.01, "r_range": [0.1, 5], "time_limit_seconds": 600}
-//   }
+//     "stop": {"target_rel_error": 0.01, "r_range": [0.1, 5], "time_limit_seconds": 600},
+//     "geometry": {...}                a triangle mesh instead of the layers' planes: an
+//   }                                  object read by scene/mesh_run.h (the layer gives the
+//                                      medium); mc/run keeps it as it is
 // The defaults are those of mc::SimulationConfig (mc/simulation.h, mc/tally.h) and of
 // McConfig below. Numbers are written back in shortest round-trip form, so McConfigToJson
 // followed by ReadMcConfig reproduces the configuration bit for bit.
@@ -59,6 +61,9 @@ struct McConfig {
     /// without a target, no limit (mc::kMaxPhotons - 1) with one (see ResolvedPhotons).
     std::optional<std::uint64_t> photons;
     McStopRule stop;
+    /// A mesh geometry instead of the planes of the stack (scene/mesh_run.h reads it; here it
+    /// is only carried into the echo, checkpoints and cache keys). Null: the layers.
+    nlohmann::ordered_json geometry;
 
     std::uint64_t ResolvedPhotons() const;
 };

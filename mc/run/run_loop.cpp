@@ -161,6 +161,9 @@ McRunRecord MakeMcRecord(const McConfig& config, const McRunState& state, McStop
 }
 
 McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl& control) {
+    if (!config.geometry.is_null() && !control.simulate)
+        throw std::invalid_argument(
+            "geometry: a mesh geometry runs only through `sssval mc` (not through a cache)");
     const StopSignals signals(control.handle_signals);
     const mc::TallyLayout layout = mc::LayoutFor(
         config.simulation.tallies, static_cast<int>(config.simulation.stack.layers.size()));
@@ -224,8 +227,10 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
             return !(control.progress && show_error &&
                      Seconds(now - segment_start) >= kErrorRefreshSeconds);
         };
-        state.tally.Merge(
-            mc::Simulate(config.simulation, done, until - done, control.threads, keep_going));
+        state.tally.Merge(control.simulate
+                              ? control.simulate(done, until - done, control.threads, keep_going)
+                              : mc::Simulate(config.simulation, done, until - done,
+                                             control.threads, keep_going));
         state.wall_seconds = wall_before + Seconds(Clock::now() - start);
         if (show_error) worst = worst_now();
         progress.Show(state.tally.photons(), worst, true);

@@ -15,6 +15,7 @@
 //    "config": <McConfigToJson>, "photons": N, "wall_seconds": t, "tally": <Tally::ToJson>}
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -31,6 +32,12 @@ struct McRunControl {
     double checkpoint_every = 0.0;  ///< seconds between checkpoints; 0 = only the final one
     std::string checkpoint_path;    ///< where checkpoints go; empty = no checkpoints
     bool handle_signals = true;     ///< SIGINT/SIGTERM stop the run (a second one aborts)
+    /// Simulates photons [first, first + count) as mc::Simulate does, in the configuration's
+    /// mesh geometry (McConfig::geometry; scene/mesh_run.h builds it). Empty: mc::Simulate on
+    /// the layers, and a configuration with a geometry is refused.
+    std::function<mc::Tally(std::uint64_t first, std::uint64_t count, int threads,
+                            const std::function<bool(std::uint64_t)>& keep_going)>
+        simulate;
 };
 
 /// A run so far: the exact tally of photons [0, tally.photons()) and the wall time spent.

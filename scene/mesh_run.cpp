@@ -1,0 +1,92 @@
+#include "scene/mesh_run.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/format.h"
+#include "core/json_locate.h"
+#include "mc/simulate_geometry.h"
+#include "scene/procedural.h"
+#include "scene/scene_file.h"
+
+namespace sssval::scene {
+
+// The mesh geometry in the entry frame, with the entry point as the radial centre.
+class EntryFrameGeometry {
+  public:
+    EntryFrameGeometry(const TriangleMesh& m, const mc::Medium& medium, double n_outside)
+        : mesh(m, medium, Vec3{0.0, 0.0, -1.0}, n_outside) {}
+    MeshGeometry mesh;
+    mc::Interface NextInterface(const Vec3& o, const Vec3& d, int region) const {
+        return mesh.NextInterface(o, d, region);
+    }
+    mc::Interface NextInterfaceWithin(const Vec3& o, const Vec3& d, int region,
+                                      double max_distance) const {
+        return mesh.NextInterfaceWithin(o, d, region, max_distance);
+    }
+    const mc::Medium& MediumOf(int region) const { return mesh.MediumOf(region); }
+    int Regions() const { return 1; }
+    Vec3 RadialCenter() const { return {0.0, 0.0, 0.0}; }
+};
+static_assert(mc::Geometry<EntryFrameGeometry>);
+
+namespace {
+
+Vec3 Triple(const JsonDocument& doc, const JsonPointer& p) {
+    if (doc.ArraySize(p) != 3) doc.Fail(p, "must be [x, y, z]");
+    return {doc.Number(p / 0), doc.Number(p / 1), doc.Number(p / 2)};
+}
+
+// An orthonormal basis (s, t, d) with s x t = d [Duff et al. 2017], as render/sampling.h.
+void Frame(const Vec3& d, Vec3& s, Vec3& t) {
+    const double sign = std::copysign(1.0, d.z);
+    const double a = -1.0 / (sign + d.z);
+    const double b = d.x * d.y * a;
+    s = {1.0 + sign * d.x * d.x * a, sign * b, -sign * d.x};
+    t = {b, sign + d.y * d.y * a, -d.y};
+}
+
+}  // namespace
+
+MeshRun::MeshRun(const nlohmann::ordered_json& geometry, const mc::SimulationConfig& simulation) {
+    const JsonDocument doc = JsonDocument::Parse(geometry.dump(2), "geometry");
+    const JsonPointer root;
+    doc.CheckObject(root, {"shape", "transform", "entry", "direction"});
+    const PlacedShape placed = ReadPlacedShape(doc, root);
+    const Vec3 entry = Triple(doc, root / "entry");
+    const Vec3 direction = Triple(doc, root / "direction");
+    if (!(Length(direction) > 0.0)) doc.Fail(root / "direction", "must not be zero");
+    const Vec3 d = Normalized(direction);
+    Vec3 s, t;
+    Frame(d, s, t);
+
+    TriangleMesh mesh = BuildShape(placed.shape, placed.transform);
+    for (Vec3& v : mesh.vertices) {
+        const Vec3 q = v - entry;
+        v = {Dot(q, s), Dot(q, t), Dot(q, d)};
+    }
+    if (simulation.stack.layers.size() != 1)
+        throw std::invalid_argument("geometry: a mesh holds one medium: give exactly one layer");
+    const mc::Layer& layer = simulation.stack.layers[0];
+    frame_ = std::make_shared<const EntryFrameGeometry>(
+        mesh, mc::MakeMedium(layer.mua, layer.mus, layer.g, layer.n), simulation.stack.n_above);
+
+    // The entry point must lie on a face the beam enters.
+    const mc::Interface first =
+        frame_->mesh.NextInterface({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, mc::kOutsideTop);
+    if (first.distance == kInfinity)
+        doc.Fail(root / "direction", "the beam from the entry point misses the mesh");
+    const double tolerance = 1e-9 * frame_->mesh.Scene().SceneScale();
+    if (first.distance > tolerance)
+        doc.Fail(root / "entry", "not on the mesh surface: the beam meets it " +
+                                     FormatSignificant(first.distance, 6) +
+                                     " mm further along the direction");
+}
+
+mc::Tally MeshRun::Simulate(const mc::SimulationConfig& config, std::uint64_t first,
+                            std::uint64_t count, int threads,
+                            const std::function<bool(std::uint64_t)>& keep_going) const {
+    return mc::SimulateGeometry(*frame_, config, first, count, threads, keep_going);
+}
+
+}  // namespace sssval::scene
