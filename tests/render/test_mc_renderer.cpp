@@ -208,3 +208,28 @@ TEST_CASE("A scene with a point or directional light is refused by the MC render
     CHECK_THROWS_WITH(RenderMcPass(scene, McRenderOptions{}, 1, sums),
                       Catch::Contains("point or directional"));
 }
+
+TEST_CASE("relMSE against a long reference falls as 1/spp", "[render][mc][slow]") {
+    // RENDERING.md identity 5. relMSE = mean (t - r)^2 / (r^2 + 1e-2) over 1024 pixels of the
+    // skin sphere at 4, 16 and 64 spp against an independent 2048-spp reference; the log-log
+    // slope is -1 within 0.1. The reference's own noise adds 64/2048 = 3 % at the last point
+    // (a slope shift of -0.01); each relMSE has ~4 % noise over 1024 pixels (slope +-0.03).
+    scene::Scene s = scene::ReadScene("skin-sphere");
+    s.camera.width = s.camera.height = 32;
+    const RenderScene scene(s);
+    const AovImage reference = McRenderImage(Render(scene, 2048, 99));
+    std::vector<double> log_spp, log_relmse;
+    for (std::uint64_t spp : {4, 16, 64}) {
+        const AovImage test = McRenderImage(Render(scene, spp, 1));
+        const auto& t = test.Layer("beauty").mean;
+        const auto& r = reference.Layer("beauty").mean;
+        double sum = 0.0;
+        for (std::size_t i = 0; i < t.size(); ++i)
+            sum += (t[i] - r[i]) * double(t[i] - r[i]) / (double(r[i]) * r[i] + 1e-2);
+        log_spp.push_back(std::log(double(spp)));
+        log_relmse.push_back(std::log(sum / t.size()));
+    }
+    const double slope = (log_relmse[2] - log_relmse[0]) / (log_spp[2] - log_spp[0]);
+    INFO("slope " << slope);
+    CHECK(std::abs(slope + 1.0) <= 0.1);
+}
