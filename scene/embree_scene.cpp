@@ -212,8 +212,19 @@ EmbreeScene::RayQuery EmbreeScene::Prepare(const Vec3& origin, const Vec3& direc
     return q;
 }
 
+namespace {
+
+// A NaN or infinite ray is not a ray (and can stall Embree's traversal): it hits nothing.
+bool Finite(const Vec3& o, const Vec3& d) {
+    return std::isfinite(o.x) && std::isfinite(o.y) && std::isfinite(o.z) && std::isfinite(d.x) &&
+           std::isfinite(d.y) && std::isfinite(d.z);
+}
+
+}  // namespace
+
 SurfaceHit EmbreeScene::Intersect(const Vec3& origin, const Vec3& direction, double max_distance,
                                   Facing facing, const Vec3& offset_normal) const {
+    if (!Finite(origin, direction)) return {};
     RayQuery q = Prepare(origin, direction, max_distance, facing, offset_normal);
     rtcIntersect1(scene_, &q.context.base, &q.rayhit);
     SurfaceHit hit;
@@ -233,6 +244,7 @@ SurfaceHit EmbreeScene::Intersect(const Vec3& origin, const Vec3& direction, dou
 
 bool EmbreeScene::Occluded(const Vec3& origin, const Vec3& direction, double max_distance,
                            Facing facing, const Vec3& offset_normal) const {
+    if (!Finite(origin, direction)) return false;
     RayQuery q = Prepare(origin, direction, max_distance, facing, offset_normal);
     // For occlusion the float tfar is the bound itself (plus the backing-up of an entering
     // ray): no slack beyond the light.

@@ -80,7 +80,8 @@ class EmbreeScene {
     /// \brief Builds the acceleration structure; queries are valid afterwards.
     void Commit();
 
-    /// \brief The first surface along origin + t direction, 0 <= t <= max_distance (mm).
+    /// \brief The first surface along origin + t direction, 0 <= t <= max_distance (mm); none
+    /// for a non-finite origin or direction.
     /// \param direction unit vector \param offset_normal for Facing::kAny only: the surface
     ///        normal at the origin pointing to the side the ray leaves to (zero: no offset)
     SurfaceHit Intersect(const Vec3& origin, const Vec3& direction, double max_distance,

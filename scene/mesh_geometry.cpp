@@ -36,12 +36,24 @@ Vec3 UnitUp(const Vec3& up) {
 
 }  // namespace
 
+namespace {
+
+const TriangleMesh& Validated(const TriangleMesh& mesh) {
+    ValidateClosedMesh(mesh);
+    return mesh;
+}
+
+}  // namespace
+
 MeshGeometry::MeshGeometry(const TriangleMesh& mesh, const mc::Medium& medium, const Vec3& up,
-                           double n_outside)
-    : medium_(Derived(medium)), up_(UnitUp(up)), n_outside_(n_outside) {
+                           double n_outside, bool use_clearance)
+    : clearance_(Validated(mesh)),
+      use_clearance_(use_clearance),
+      medium_(Derived(medium)),
+      up_(UnitUp(up)),
+      n_outside_(n_outside) {
     if (!std::isfinite(n_outside) || !(n_outside > 0.0))
         RejectValue("n_outside", n_outside, "must be finite and > 0");
-    ValidateClosedMesh(mesh);
     scene_.AddMesh(mesh);
     scene_.Commit();
 }
@@ -53,6 +65,9 @@ mc::Interface MeshGeometry::NextInterfaceWithin(const Vec3& origin, const Vec3& 
         if (!hit.Found()) return {kInfinity, {0.0, 0.0, 1.0}, n_outside_, n_outside_, region};
         return {hit.distance, -hit.normal, n_outside_, medium_.n, 0};
     }
+    // No face within the free path: the query's own answer, without the query.
+    if (use_clearance_ && clearance_.SegmentIsClear(origin, direction, max_distance))
+        return {kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
     const SurfaceHit hit = scene_.Intersect(origin, direction, max_distance, Facing::kLeaving);
     if (!hit.Found()) return {kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
     const int beyond = Dot(hit.normal, up_) >= 0.0 ? mc::kOutsideTop : mc::kOutsideBottom;

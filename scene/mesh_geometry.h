@@ -17,13 +17,17 @@
 // for faces it leaves through (Facing::kLeaving), one outside for faces it enters
 // (Facing::kEntering), so a photon reflected or refracted at a face never finds that face
 // again. NextInterfaceWithin hands the free path to Embree as tfar (enlarged by the float
-// slack; the double distance decides), so a collision step inside costs one short ray query.
+// slack; the double distance decides), so a collision step costs at most one short ray query;
+// and none when the free path ends before the nearest face could be reached, by a conservative
+// distance field (clearance_grid.h): the common step deep inside costs a table lookup. The
+// shortcut is exact (it answers what the query would), so results do not depend on it.
 // Distances are double on the double mesh.
 //
 // Thread safety: every member is const after construction; any number of threads may trace
 // photons through one MeshGeometry at once.
 
 #include "mc/geometry.h"
+#include "scene/clearance_grid.h"
 #include "scene/embree_scene.h"
 #include "scene/triangle_mesh.h"
 
@@ -34,12 +38,13 @@ class MeshGeometry {
     /// \brief The medium `medium` (its mua, mus, g and absolute index n; mut, inv_mut and albedo
     /// are derived here) inside `mesh`, surrounded by index n_outside.
     /// \param up unit-free direction towards the light's side (normalized here)
+    /// \param use_clearance false: always ask Embree (for tests of the shortcut)
     /// \throw std::invalid_argument for a mesh that is not closed and outward (the message of
     ///        ValidateClosedMesh, naming the mesh and the first bad edge or triangle), or a bad
     ///        value ("medium.g = 1: must be in (-1, 1)", "up = (0, 0, 0): must be a nonzero
     ///        finite vector", "n_outside = 0: must be finite and > 0")
     MeshGeometry(const TriangleMesh& mesh, const mc::Medium& medium, const Vec3& up,
-                 double n_outside = 1.0);
+                 double n_outside = 1.0, bool use_clearance = true);
 
     mc::Interface NextInterface(const Vec3& origin, const Vec3& direction, int region) const {
         return NextInterfaceWithin(origin, direction, region, kInfinity);
@@ -58,6 +63,8 @@ class MeshGeometry {
 
   private:
     EmbreeScene scene_;
+    ClearanceGrid clearance_;
+    bool use_clearance_;
     mc::Medium medium_;
     Vec3 up_;
     double n_outside_;

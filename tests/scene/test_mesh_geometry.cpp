@@ -179,3 +179,32 @@ TEST_CASE("same seed: the mesh box retraces the layer slab's photons bit for bit
         CHECK(test::RunKernel(box, config, 0, 5000) == test::RunKernel(layers, config, 0, 5000));
     }
 }
+
+TEST_CASE("the clearance shortcut changes nothing: same tally with and without it", "[scene]") {
+    // A sphere of 5 mfp (the rendering medium), photons entering at its top: the shortcut must
+    // only skip queries whose answer is "no face within the free path".
+    mc::SimulationConfig config;
+    config.stack.layers = {mc::Layer{0.01, 0.99, 0.0, 1.3, kInfinity}};
+    config.tallies.radial = {5.0, 50};
+    Shape s;
+    s.kind = Shape::Kind::kSphere;
+    s.radius = 5.0;
+    Transform t;
+    t.translate = {0.0, 0.0, 5.0};
+    const TriangleMesh sphere = BuildShape(s, t);
+    const mc::Medium medium = MakeMedium(0.01, 0.99, 0.0, 1.3);
+    const MeshGeometry fast(sphere, medium, kUp, 1.0, true);
+    const MeshGeometry plain(sphere, medium, kUp, 1.0, false);
+    const mc::Tally a = test::RunKernel(fast, config, 0, 3000);
+    const mc::Tally b = test::RunKernel(plain, config, 0, 3000);
+    CHECK(a == b);
+    CHECK(a.events() > 30000u);  // the photons did walk inside
+}
+
+TEST_CASE("non-finite rays hit nothing", "[scene]") {
+    const MeshGeometry g(SlabBox(10.0, 2.0), MakeMedium(0.1, 1.0, 0.0, 1.4), kUp);
+    const double nan = std::nan("");
+    CHECK(g.NextInterface({nan, 0.0, 1.0}, {0.0, 0.0, 1.0}, 0).distance == kInfinity);
+    CHECK(g.NextInterface({0.0, 0.0, 1.0}, {nan, 0.0, 1.0}, 0).distance == kInfinity);
+    CHECK_FALSE(g.Scene().Occluded({0.0, 0.0, 1.0}, {0.0, nan, 1.0}, 1.0, Facing::kAny));
+}

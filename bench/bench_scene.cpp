@@ -1,0 +1,99 @@
+// Transport in a triangle mesh against the plane-parallel kernel (issue 8 goal: >= 30 % of its
+// volumetric steps per second per core): the rendering medium (albedo 0.99, g = 0, eta = 1.3,
+// mu_t = 1 / mm, Rd(r) in 2000 bins of 0.01 mm), a pencil beam at normal incidence, one thread,
+//   - BM_PlaneParallel: the semi-infinite layer geometry (mc/layer_geometry.h);
+//   - BM_MeshSphere/R: a sphere of radius R mm (R mfp) of 9,680 triangles (the default
+//     icosphere), MeshGeometry (scene/mesh_geometry.h), the beam entering at its top.
+// Both run the same kernel loop (mc/transport.h's TracePhoton, weighted, Fresnel split).
+//
+// Run: build-dir/bench/bench_scene --benchmark_repetitions=3
+// --benchmark_report_aggregates_only=true Counters: steps_per_cpu_s = collisions per second of
+// process CPU time (one core, robust on a shared machine); photons_per_cpu_s likewise.
+#include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <ctime>
+
+#include "mc/layer_geometry.h"
+#include "mc/photon_record.h"
+#include "mc/simulation.h"
+#include "mc/transport.h"
+#include "scene/mesh_geometry.h"
+#include "scene/procedural.h"
+
+using namespace sssval;
+using namespace sssval::mc;
+
+namespace {
+
+double ProcessCpuSeconds() {
+    timespec t;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+SimulationConfig RenderingCase() {
+    SimulationConfig c;
+    c.stack.layers = {Layer{0.01, 0.99, 0.0, 1.3, kInfinity}};
+    c.tallies.radial = {20.0, 2000};
+    c.Validate();
+    return c;
+}
+
+template <class G>
+void Run(benchmark::State& state, const G& geometry, const SimulationConfig& config,
+         std::uint64_t photons) {
+    const PreparedSource source(config.source);
+    const TallyLayout layout = LayoutFor(config.tallies, geometry.Regions());
+    const TransportControls controls{config.roulette.threshold, config.roulette.survival,
+                                     config.max_steps};
+    double cpu_seconds = 0.0;
+    std::uint64_t events = 0, traced = 0;
+    for (auto _ : state) {
+        PhotonRecord record(layout, config.tallies);
+        Tally tally(layout);
+        const double start = ProcessCpuSeconds();
+        for (std::uint64_t photon = 0; photon < photons; ++photon) {
+            PhotonRng source_rng(config.seed, photon, kSourceStreamBlock);
+            const Entry entry = SampleSourceEntry(source, source_rng);
+            EventRng rng(config.seed, photon);
+            record.Finish(tally, TracePhoton<true, true>(geometry, controls, entry, rng, record));
+        }
+        cpu_seconds += ProcessCpuSeconds() - start;
+        events += tally.events();
+        traced += photons;
+        benchmark::DoNotOptimize(tally);
+    }
+    state.counters["steps_per_cpu_s"] = static_cast<double>(events) / cpu_seconds;
+    state.counters["photons_per_cpu_s"] = static_cast<double>(traced) / cpu_seconds;
+    state.counters["steps_per_photon"] = static_cast<double>(events) / static_cast<double>(traced);
+}
+
+void BM_PlaneParallel(benchmark::State& state) {
+    const SimulationConfig config = RenderingCase();
+    const LayerGeometry geometry(config.stack);
+    Run(state, geometry, config, 20'000);
+}
+
+void BM_MeshSphere(benchmark::State& state) {
+    const SimulationConfig config = RenderingCase();
+    const double radius = static_cast<double>(state.range(0));
+    scene::Shape sphere;
+    sphere.kind = scene::Shape::Kind::kSphere;
+    sphere.radius = radius;
+    scene::Transform place;
+    place.translate = {0.0, 0.0, radius};  // the top of the sphere at the origin, up = -z
+    Medium medium;
+    medium.mua = 0.01;
+    medium.mus = 0.99;
+    medium.n = 1.3;
+    const scene::MeshGeometry geometry(scene::BuildShape(sphere, place), medium, {0.0, 0.0, -1.0});
+    Run(state, geometry, config, 20'000);
+}
+
+}  // namespace
+
+BENCHMARK(BM_PlaneParallel)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeshSphere)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();
