@@ -5,7 +5,7 @@ foreach(source IN LISTS SSSVAL_BENCH_SOURCES)
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
     target_link_libraries(${name} PRIVATE sssval_compare benchmark::benchmark)
-    if(name STREQUAL "bench_scene")
+    if(name STREQUAL "bench_scene" OR name STREQUAL "study_curvature")
         target_link_libraries(${name} PRIVATE sssval_scene)  # meshes and Embree
     endif()
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
