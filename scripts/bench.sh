@@ -14,7 +14,7 @@ results="$bench_dir/results"
 mkdir -p "$results"
 
 found=0
-for program in "$bench_dir"/*; do
+for program in "$bench_dir"/bench_*; do  # study_* programs print tables, not benchmarks
     [ -f "$program" ] && [ -x "$program" ] || continue
     found=1
     name=$(basename "$program")
