@@ -12,8 +12,8 @@ PACKAGES := cmake g++ make pkg-config libembree-dev libeigen3-dev libopenexr-dev
 	libcli11-dev nlohmann-json3-dev libtinyobjloader-dev librandom123-dev libcerf-dev \
 	libtbb-dev libbenchmark-dev libpng-dev gnuplot-nox libopenmpi-dev openmpi-bin
 
-.PHONY: all deps configure build demo docs-figures model-errors test test-fast bench format format-check \
-	clean
+.PHONY: all deps configure build demo docs-figures model-errors test test-fast test-sanitize bench \
+	format format-check clean
 
 all: build
 
@@ -60,6 +60,17 @@ test: build
 
 test-fast: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -L fast
+
+# The fast tests again under AddressSanitizer + UndefinedBehaviorSanitizer, in their own build
+# directory (any report fails the run: -fno-sanitize-recover=all, halt_on_error).
+SANITIZE_BUILD_DIR ?= build-asan
+test-sanitize:
+	$(MAKE) BUILD_DIR=$(SANITIZE_BUILD_DIR) \
+	  CMAKE_FLAGS="-DSSSVAL_SANITIZE=ON -DSSSVAL_BUILD_BENCH=OFF $(CMAKE_FLAGS)" build
+	cd $(SANITIZE_BUILD_DIR) && \
+	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_string_checks=1 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) -L fast
 
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)

@@ -162,7 +162,7 @@ GateResult RunGate(const GateSpec& spec, const McReferenceProvider& provider,
         CompareOptions options;
         options.models = ModelsForCase(spec, i);
         options.max_mc_rel_stderr = c.mc.max_mc_rel_stderr;
-        result.cases[i].gate_case = &c;
+        result.cases[i].gate_case = c;
         result.cases[i].comparison = CompareMedium(c.id, c.medium, references[i], options);
     });
     for (const GateCheck& check : spec.checks) {
@@ -219,8 +219,8 @@ JUnitSuite GateJUnitSuite(const GateSpec& spec, const GateResult& result) {
     for (const GateCaseResult& c : result.cases) {
         const McTallies& mc = c.comparison.mc;
         suite.properties.emplace_back(
-            "case." + c.gate_case->id,
-            c.gate_case->medium_label + "; MC " + std::to_string(mc.photons) + " photons, seed " +
+            "case." + c.gate_case.id,
+            c.gate_case.medium_label + "; MC " + std::to_string(mc.photons) + " photons, seed " +
                 std::to_string(mc.seed) + (mc.from_cache ? ", from cache " : ", run ") + mc.source);
     }
     for (const GateCheckResult& r : result.checks) {

@@ -36,9 +36,10 @@ struct GateCheckResult {
     std::string Message() const;
 };
 
-/// The Monte Carlo reference and the comparison of one case.
+/// The Monte Carlo reference and the comparison of one case. The result owns a copy of its
+/// case: a GateResult may outlive the spec it was computed from (issue 14, point 1).
 struct GateCaseResult {
-    const GateCase* gate_case = nullptr;
+    GateCase gate_case;
     MediumComparison comparison;
 };
 

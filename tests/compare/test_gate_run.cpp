@@ -3,6 +3,7 @@
 // the "dipole" row has an exact value, and a bound just above or below it must pass or fail.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <type_traits>
 
 #include "compare/gate_calibrate.h"
 #include "compare/gate_run.h"
@@ -133,4 +134,30 @@ TEST_CASE("calibration sets bound = margin x max + spread x sd, rounded up", "[g
     CHECK(again.checks[0].bound == 0.12);
     CHECK(again.checks[2].bound == sssval::RoundUpTwoDigits(1.25 * kTotalError));
     CHECK(Run(text).Passed());  // a calibrated spec passes by construction
+}
+
+TEST_CASE("a gate result owns its cases and outlives the spec it came from", "[gate]") {
+    // Issue 14, point 1: GateCaseResult held a raw pointer into the spec, so a result used after
+    // its spec died read freed memory (a heap-use-after-free under `make test-sanitize`).
+    static_assert(std::is_same_v<decltype(sssval::GateCaseResult::gate_case), sssval::GateCase>,
+                  "a result must own a copy of its case, not point into the spec");
+    sssval::GateResult result;
+    {
+        const sssval::GateSpec spec = sssval::ParseGateSpec(Spec(1, 1, 1), "temporary.json");
+        result = sssval::RunGate(
+            spec, [](const sssval::OpticalParams& medium, const sssval::McReferenceSettings&,
+                     const std::string&) { return SyntheticTallies(medium); });
+    }
+    // Overwrite the freed heap with another spec whose case has a different id.
+    std::string other_text = Spec(1, 1, 1);
+    for (std::size_t at; (at = other_text.find("\"skin\"")) != std::string::npos;)
+        other_text.replace(at, 6, "\"OTHER\"");
+    const sssval::GateSpec other = sssval::ParseGateSpec(other_text, "other.json");
+    REQUIRE(result.cases.size() == 1);
+    CHECK(result.cases[0].gate_case.id == "skin");
+    CHECK(result.cases[0].gate_case.medium_label == "skin1:R eta=1.3");
+    const auto suite = sssval::GateJUnitSuite(other, result);
+    bool found = false;
+    for (const auto& [key, value] : suite.properties) found = found || key == "case.skin";
+    CHECK(found);
 }
