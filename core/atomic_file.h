@@ -12,4 +12,10 @@ namespace sssval {
 /// \throw std::runtime_error "cannot write PATH: reason"; the temporary file is removed
 void WriteFileAtomically(const std::string& path, std::string_view text);
 
+/// \brief Removes the temporaries WriteFileAtomically left in dir when its process was killed
+///        between creating and renaming them: files "NAME.tmp.<pid>.<n>" whose process no
+///        longer runs (a live process may still be writing its own). Errors are ignored.
+/// \return the number of files removed
+int RemoveStaleTemporaries(const std::string& dir);
+
 }  // namespace sssval

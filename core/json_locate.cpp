@@ -1,9 +1,7 @@
 #include "core/json_locate.h"
 
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 #include "core/format.h"
@@ -83,8 +81,12 @@ class Scanner {
         std::unordered_map<std::string, int> seen;
         while (pos_ < text_.size() && text_[pos_] != '}') {
             const int key_line = line_;
-            // The token is valid JSON; let nlohmann decode its escapes.
-            const std::string key = nlohmann::json::parse(StringToken()).get<std::string>();
+            // The token is valid JSON; let nlohmann decode its escapes (only when it has any:
+            // a parser per key made large files slow, issue 14 point 2).
+            const std::string_view token = StringToken();
+            const std::string key = token.find('\\') == std::string_view::npos
+                                        ? std::string(token.substr(1, token.size() - 2))
+                                        : nlohmann::json::parse(token).get<std::string>();
             const JsonPointer member = here / key;
             if (!seen.emplace(key, key_line).second)
                 throw JsonInputError(std::to_string(key_line) + ": key '" + DisplayPath(member) +
@@ -169,16 +171,36 @@ int JsonLocator::Line(const JsonPointer& pointer) const {
     return 1;
 }
 
-JsonDocument JsonDocument::Load(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw JsonInputError(path + ": cannot read the file");
-    std::ostringstream content;
-    content << in.rdbuf();
-    if (in.bad()) throw JsonInputError(path + ": cannot read the file");
-    return Parse(content.str(), path);
+void CheckJsonDepth(std::string_view text, const std::string& name, int max_depth) {
+    int depth = 0;
+    bool in_string = false;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        const char c = text[i];
+        if (in_string) {
+            if (c == '\\')
+                ++i;  // the escaped character cannot end the string
+            else if (c == '"')
+                in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > max_depth)
+                throw JsonInputError(EscapeForMessage(name) + ":" +
+                                     std::to_string(LineOfOffset(text, i)) +
+                                     ": nesting deeper than " + std::to_string(max_depth) +
+                                     " levels (the nesting-depth limit)");
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
 }
 
-JsonDocument JsonDocument::Parse(std::string text, std::string name) {
+JsonDocument JsonDocument::Load(const std::string& path, const JsonLimits& limits) {
+    return Parse(ReadFileBounded(path, limits.max_bytes, limits.kind), path, limits.max_depth);
+}
+
+JsonDocument JsonDocument::Parse(std::string text, std::string name, int max_depth) {
+    CheckJsonDepth(text, name, max_depth);
     nlohmann::json root;
     try {
         root = nlohmann::json::parse(text);
@@ -189,8 +211,8 @@ JsonDocument JsonDocument::Parse(std::string text, std::string name) {
         // Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 5: ".
         const std::size_t colon = what.find(": ");
         if (colon != std::string::npos) what = what.substr(colon + 2);
-        throw JsonInputError(name + ":" + std::to_string(LineOfOffset(text, offset)) +
-                             ": malformed JSON: " + what);
+        throw JsonInputError(EscapeForMessage(
+            name + ":" + std::to_string(LineOfOffset(text, offset)) + ": malformed JSON: " + what));
     } catch (const nlohmann::json::out_of_range& e) {
         // A number literal beyond the range of a double ("1e999"): nlohmann reports the token
         // but not its offset, so find the token's first occurrence.
@@ -204,20 +226,22 @@ JsonDocument JsonDocument::Parse(std::string text, std::string name) {
         }
         const std::size_t colon = what.find("] ");
         if (colon != std::string::npos) what = what.substr(colon + 2);
-        throw JsonInputError(name + ":" + std::to_string(LineOfOffset(text, offset)) +
-                             ": malformed JSON: " + what + " (not a finite double)");
+        throw JsonInputError(
+            EscapeForMessage(name + ":" + std::to_string(LineOfOffset(text, offset)) +
+                             ": malformed JSON: " + what + " (not a finite double)"));
     }
     try {
         JsonLocator locator(text);
         return JsonDocument(std::move(root), std::move(locator), std::move(name));
     } catch (const JsonInputError& e) {
-        throw JsonInputError(name + ":" + e.what());
+        throw JsonInputError(EscapeForMessage(name + ":" + e.what()));
     }
 }
 
 void JsonDocument::Fail(const JsonPointer& pointer, const std::string& problem) const {
-    throw JsonInputError(name_ + ":" + std::to_string(Line(pointer)) + ": key '" +
-                         DisplayPath(pointer) + "': " + problem);
+    // Keys and echoed values may hold control characters: never write them raw to a terminal.
+    throw JsonInputError(EscapeForMessage(name_ + ":" + std::to_string(Line(pointer)) + ": key '" +
+                                          DisplayPath(pointer) + "': " + problem));
 }
 
 const nlohmann::json& JsonDocument::At(const JsonPointer& pointer) const {

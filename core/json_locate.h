@@ -23,6 +23,8 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "core/bounded_read.h"
+
 namespace sssval {
 
 using JsonPointer = nlohmann::json::json_pointer;
@@ -55,14 +57,30 @@ class JsonLocator {
     std::unordered_map<std::string, int> lines_;  ///< pointer.to_string() -> line
 };
 
+/// Limits of a JSON input (issue 14, point 2): no sssval file nests deeper than 8 levels, so
+/// 64 is ample, and it keeps every recursive walk (nlohmann's copy and our locator) far from
+/// the stack's end. The size limit guards memory and time.
+struct JsonLimits {
+    std::uint64_t max_bytes = 64 * kMiB;
+    int max_depth = 64;
+    std::string_view kind = "JSON";  ///< what the file is, for messages ("MC config", ...)
+};
+
+/// \brief Fails unless every '[' / '{' of text (outside strings) nests at most max_depth deep;
+///        a linear, non-recursive scan, run before any recursive parse.
+/// \throw JsonInputError "NAME:LINE: nesting deeper than MAX levels (the nesting-depth limit)"
+void CheckJsonDepth(std::string_view text, const std::string& name, int max_depth);
+
 /// A parsed JSON input file with typed accessors whose errors name the key and its line.
 class JsonDocument {
   public:
-    /// \brief Reads and parses a file.
-    /// \throw JsonInputError "FILE: cannot read" or "FILE:LINE: malformed JSON: ..."
-    static JsonDocument Load(const std::string& path);
+    /// \brief Reads (ReadFileBounded: a regular file within limits.max_bytes) and parses a file.
+    /// \throw InputLimitError for a missing, unreadable, non-regular or too large file;
+    ///        JsonInputError "FILE:LINE: malformed JSON: ..." or for the depth limit
+    static JsonDocument Load(const std::string& path, const JsonLimits& limits = {});
     /// \brief Parses a text; name stands in for the file name in messages.
-    static JsonDocument Parse(std::string text, std::string name);
+    static JsonDocument Parse(std::string text, std::string name,
+                              int max_depth = JsonLimits{}.max_depth);
 
     const nlohmann::json& Root() const { return root_; }
     const std::string& Name() const { return name_; }

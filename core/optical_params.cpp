@@ -18,6 +18,14 @@ void OpticalParams::Validate() const {
         RejectValue("thickness", thickness, "must be > 0 (or inf for a semi-infinite medium)");
     if (eta_below && (!std::isfinite(*eta_below) || *eta_below <= 0))
         RejectValue("eta_below", *eta_below, "must be finite and > 0");
+    if (sigma_a + sigma_s > kMaxCoefficient)
+        RejectValue("sigma_a + sigma_s", sigma_a + sigma_s,
+                    "must be <= " + FormatSignificant(kMaxCoefficient, 6) +
+                        " mm^-1 (a mean free path of 1 nm; the documented range)");
+    if (eta < kMinIndex || eta > kMaxIndex)
+        RejectValue("eta", eta, "must lie in [1e-3, 1e3] (the documented range)");
+    if (eta_below && (*eta_below < kMinIndex || *eta_below > kMaxIndex))
+        RejectValue("eta_below", *eta_below, "must lie in [1e-3, 1e3] (the documented range)");
     if (!(SigmaTReduced() > 0))
         RejectValue("sigma_a + (1-g) sigma_s", SigmaTReduced(),
                     "must be > 0 (the medium must interact)");
