@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "core/format.h"
 
@@ -12,6 +13,10 @@ void LayerStack::Validate() const {
     if (!std::isfinite(n_above) || n_above <= 0)
         RejectValue("n_above", n_above, "must be finite and > 0");
     if (layers.empty()) throw std::invalid_argument("layers: must hold at least one layer");
+    if (layers.size() > kMaxLayers)
+        throw std::invalid_argument("layers: " + std::to_string(layers.size()) +
+                                    " layers exceed the layer-count limit of " +
+                                    std::to_string(kMaxLayers));
     for (std::size_t i = 0; i < layers.size(); ++i) {
         const Layer& layer = layers[i];
         const std::string name = "layers[" + std::to_string(i) + "].";
@@ -23,6 +28,13 @@ void LayerStack::Validate() const {
             RejectValue(name + "g", layer.g, "must satisfy |g| < 1");
         if (!std::isfinite(layer.n) || layer.n <= 0)
             RejectValue(name + "n", layer.n, "must be finite and > 0");
+        // Derived quantities of the kernel (issue 14, point 5; core/optical_params.h): mu_t
+        // and the refractive index ratios stay finite and in the documented range.
+        if (layer.Mut() > kMaxCoefficient)
+            RejectValue(name + "mua + " + name + "mus", layer.Mut(),
+                        "must be <= 1e6 mm^-1 (a mean free path of 1 nm; the documented range)");
+        if (layer.n < kMinIndex || layer.n > kMaxIndex)
+            RejectValue(name + "n", layer.n, "must lie in [1e-3, 1e3] (the documented range)");
         const bool last = i + 1 == layers.size();
         if (std::isnan(layer.thickness) || layer.thickness <= 0)
             RejectValue(name + "thickness", layer.thickness, "must be > 0");
@@ -33,6 +45,19 @@ void LayerStack::Validate() const {
     // n_below matters only under a finite stack, but a NaN is rejected anywhere.
     if (!std::isfinite(n_below) || n_below <= 0)
         RejectValue("n_below", n_below, "must be finite and > 0");
+    for (const auto& [field, n] : {std::pair{"n_above", n_above}, std::pair{"n_below", n_below}})
+        if (n < kMinIndex || n > kMaxIndex)
+            RejectValue(field, n, "must lie in [1e-3, 1e3] (the documented range)");
+    // The depth of every interface must be finite: finite layers adding up to inf would make
+    // the bottom unreachable without saying so.
+    double depth = 0.0;
+    for (std::size_t i = 0; i + 1 < layers.size() || (i < layers.size() && !IsSemiInfinite());
+         ++i) {
+        depth += layers[i].thickness;
+        if (!std::isfinite(depth))
+            RejectValue("layers[" + std::to_string(i) + "].thickness", layers[i].thickness,
+                        "makes the depth of the stack overflow to inf");
+    }
 }
 
 double LayerStack::TopOf(int layer) const {

@@ -6,11 +6,16 @@
 // References: [Wang1995] L. Wang, S. L. Jacques, L. Zheng, "MCML - Monte Carlo modeling of
 // light transport in multi-layered tissues", Comput. Methods Programs Biomed. 47 (1995) 131.
 
+#include <cstddef>
 #include <vector>
 
 #include "core/optical_params.h"
 
 namespace sssval::mc {
+
+/// The layer-count limit (issue 14, point 2): far beyond any tissue model, and it keeps the
+/// per-layer tallies (absorption per layer in every photon record) within memory.
+inline constexpr std::size_t kMaxLayers = 100'000;
 
 /// One homogeneous layer.
 struct Layer {
@@ -31,8 +36,8 @@ struct LayerStack {
     std::vector<Layer> layers;
 
     /// \brief Throws std::invalid_argument naming the field, e.g. "layers[1].thickness = -1:
-    /// must be > 0", for: zero layers, NaN anywhere, n <= 0, |g| >= 1, mua or mus < 0 or
-    /// infinite, thickness <= 0, or infinite on a layer that is not the last one.
+    /// must be > 0", for: zero or more than kMaxLayers layers, NaN anywhere, n <= 0, |g| >= 1, mua
+    /// or mus < 0 or infinite, thickness <= 0, or infinite on a layer that is not the last one.
     void Validate() const;
 
     /// z of the top of layer i (mm); z_top(layers.size()) is the bottom of the stack.

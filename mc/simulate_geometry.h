@@ -21,6 +21,7 @@
 
 #include "mc/event_rng.h"
 #include "mc/geometry.h"
+#include "mc/photon_abort.h"
 #include "mc/photon_record.h"
 #include "mc/simulation.h"
 #include "mc/source.h"
@@ -123,12 +124,15 @@ Tally SimulateGeometry(const G& geometry, const SimulationConfig& config,
     };
 
     // The calling thread is worker 0 and the only one that calls keep_going.
+    const std::uint64_t aborted_before = AbortedPhotons();
     std::vector<std::thread> pool;
     for (unsigned id = 1; id < workers; ++id) pool.emplace_back(work, id, false);
     work(0, true);
     for (std::thread& t : pool) t.join();
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
+    if (aborted_before != AbortedPhotons())
+        throw PhotonsAborted("photons abandoned on a stop request; the range has no tally");
 
     Tally total(layout);
     for (const Tally& t : tallies) total.Merge(t);  // exact: order does not matter

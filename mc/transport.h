@@ -33,6 +33,7 @@
 #include "mc/fresnel_boundary.h"
 #include "mc/geometry.h"
 #include "mc/henyey_greenstein.h"
+#include "mc/photon_abort.h"
 #include "mc/photon_record.h"
 #include "mc/source.h"
 
@@ -113,6 +114,13 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
 
     for (;;) {
         if (++steps > controls.max_steps) {
+            record.Lost(w);
+            break;
+        }
+        // A stop request reaches a long photon within kAbortPollSteps steps (photon_abort.h).
+        if ((steps & (kAbortPollSteps - 1)) == 0 && steps >= kAbortGraceSteps &&
+            PhotonAbortRequested()) {
+            CountAbortedPhoton();
             record.Lost(w);
             break;
         }
