@@ -95,8 +95,7 @@ RadialRange ResolveRange(const std::string& text) {
 McConfig MakeMcConfig(const CompareSettings& s, const OpticalParams& medium) {
     McConfig config;
     SetSingleMedium(medium, config.simulation);
-    config.photons = static_cast<std::uint64_t>(
-        ParseInteger("--photons", s.photons, 1, static_cast<long long>(mc::kMaxPhotons - 1)));
+    config.photons = ParsePhotonCount("--photons", s.photons);
     config.simulation.seed = static_cast<std::uint64_t>(
         ParseInteger("--seed", s.seed, 0, std::numeric_limits<long long>::max()));
     const double mfp = medium.MeanFreePath();
@@ -222,13 +221,13 @@ int RunCompare(const CompareSettings& s) {
         plan = PlanRuns(s);
     else
         refs = LoadReferences(s);
-    std::error_code error;
-    fs::create_directories(s.out, error);
-    if (error || !fs::is_directory(s.out))
-        throw UsageError(DescribeBadValue(
-            "--out", s.out, "cannot create the directory" + (error ? ": " + error.message() : "")));
+    // Every output location is checked before the Monte Carlo (issue 14, point 6).
+    OutputDirectory out_dir("--out", s.out);
+    std::optional<OutputDirectory> cache_dir;
+    if (s.mc_dirs.empty() && !s.no_cache) cache_dir.emplace("--cache-dir", s.cache_dir);
 
     if (s.mc_dirs.empty()) refs = RunReferences(s, plan);
+    if (cache_dir) cache_dir->Keep();
     std::vector<MediumComparison> media;
     for (const Reference& ref : refs)
         media.push_back(CompareMedium(ref.label, ref.params, ref.tallies, options));
@@ -253,6 +252,7 @@ int RunCompare(const CompareSettings& s) {
                         SummaryJson(media, context).dump(2) + "\n");
     WriteFileAtomically("--out", (out / "report.md").string(),
                         FormatReportMarkdown(media, context));
+    out_dir.Keep();
 
     const std::string table = FormatErrorTable(media);
     std::fwrite(table.data(), 1, table.size(), stdout);

@@ -13,6 +13,7 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@
 #include "compare/gate_spec.h"
 #include "compare/junit.h"
 #include "compare/mc_reference.h"
+#include "core/bounded_read.h"
 #include "mc/run/cache.h"
 
 namespace sssval::cli {
@@ -77,10 +79,8 @@ int Calibrate(const GateSettings& s, const GateSpec& spec, const McReferenceProv
                      s.calibrate.c_str());
         return 1;
     }
-    std::ifstream in(s.spec, std::ios::binary);
-    std::ostringstream text;
-    text << in.rdbuf();
-    WriteFileAtomically("--calibrate", s.calibrate, CalibratedSpecText(text.str(), calibration));
+    const std::string text = ReadFileBounded(s.spec, kGateSpecLimits.max_bytes, "gate spec");
+    WriteFileAtomically("--calibrate", s.calibrate, CalibratedSpecText(text, calibration));
     std::printf("Wrote %s (%zu checks, margin %s, seeds %s, %.1f s)\n", s.calibrate.c_str(),
                 spec.checks.size(), FormatNumber(margin).c_str(), s.seeds.c_str(),
                 calibration.seconds);
@@ -89,18 +89,13 @@ int Calibrate(const GateSettings& s, const GateSpec& spec, const McReferenceProv
 
 int RunGateCommand(const GateSettings& s) {
     // Options first, so a typo costs no Monte Carlo time.
-    if (!s.junit.empty()) {
-        const fs::path parent = fs::absolute(s.junit).parent_path();
-        if (!fs::is_directory(parent))
-            throw UsageError(DescribeBadValue("--junit", s.junit, "its directory does not exist"));
-        if (fs::is_directory(s.junit))
-            throw UsageError(DescribeBadValue("--junit", s.junit, "is a directory"));
-    }
-    if (!s.calibrate.empty() && !fs::is_directory(fs::absolute(s.calibrate).parent_path()))
-        throw UsageError(
-            DescribeBadValue("--calibrate", s.calibrate, "its directory does not exist"));
+    // Every output location is checked before any Monte Carlo (issue 14, point 6).
+    if (!s.junit.empty()) CheckOutputFile("--junit", s.junit);
+    if (!s.calibrate.empty()) CheckOutputFile("--calibrate", s.calibrate);
     if (s.cache_dir.empty())
         throw UsageError(DescribeBadValue("--cache-dir", s.cache_dir, "empty directory name"));
+    std::optional<OutputDirectory> cache_dir;
+    if (!s.no_cache) cache_dir.emplace("--cache-dir", s.cache_dir);
     McReferenceControl control;
     control.threads = static_cast<int>(ParseInteger("--threads", s.threads, 0, 4096));
     control.cache_dir = s.cache_dir;
@@ -111,8 +106,13 @@ int RunGateCommand(const GateSettings& s) {
     auto progress = [&](const std::string& line) {
         if (!s.quiet) std::fprintf(stderr, "sssval gate: %s\n", line.c_str());
     };
-    if (!s.calibrate.empty()) return Calibrate(s, spec, CachedMcReferences(control), progress);
+    if (!s.calibrate.empty()) {
+        const int status = Calibrate(s, spec, CachedMcReferences(control), progress);
+        if (cache_dir) cache_dir->Keep();
+        return status;
+    }
     const GateResult result = RunGate(spec, CachedMcReferences(control), progress);
+    if (cache_dir) cache_dir->Keep();
 
     const std::string table = FormatGateTable(spec, result);
     std::fwrite(table.data(), 1, table.size(), stdout);

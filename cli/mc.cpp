@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "cli/medium_options.h"
+#include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
 #include "core/atomic_file.h"
@@ -54,29 +55,6 @@ struct McSettings {
     }
 };
 
-std::uint64_t ParsePhotons(const std::string& text) {
-    const std::string option = "--photons";
-    const char* reason = "must be an integer in [1, 2^63)";
-    std::uint64_t n = 0;
-    const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
-    if (digits) {
-        const auto result = std::from_chars(text.data(), text.data() + text.size(), n);
-        if (result.ec != std::errc()) throw UsageError(DescribeBadValue(option, text, reason));
-    } else {
-        // "1e6" and the like; beyond 2^53 a double is not exact, so such counts need digits.
-        const double x = ParseNumber(option, text);
-        if (!(x >= 1 && x == std::floor(x) && x <= 0x1p53))
-            throw UsageError(
-                DescribeBadValue(option, text,
-                                 x > 0x1p53 && x < 0x1p63 && x == std::floor(x)
-                                     ? "write counts beyond 2^53 as an integer in [1, 2^63)"
-                                     : reason));
-        n = static_cast<std::uint64_t>(x);
-    }
-    if (n == 0 || n >= mc::kMaxPhotons) throw UsageError(DescribeBadValue(option, text, reason));
-    return n;
-}
-
 double Positive(const Value& v, const std::string& name, const char* what) {
     const double x = ParseNumber(name, v.text);
     if (!(x > 0)) throw UsageError(DescribeBadValue(name, v.text, what));
@@ -95,7 +73,7 @@ int Count(const Value& v, const std::string& name, long long min) {
 
 // The stop rule from the flags (on top of the file's or the checkpoint's).
 void ApplyStopFlags(const McSettings& s, McConfig& config) {
-    if (s.photons.Given()) config.photons = ParsePhotons(s.photons.text);
+    if (s.photons.Given()) config.photons = ParsePhotonCount("--photons", s.photons.text);
     if (s.target.Given())
         config.stop.target_rel_error = Positive(s.target, "--target-rel-error", "must be > 0");
     if (s.r_range.Given()) {
@@ -113,7 +91,9 @@ void ApplyStopFlags(const McSettings& s, McConfig& config) {
 
 McConfig ResolveConfig(const McSettings& s) {
     McConfig config;
-    if (s.config.Given()) ReadMcConfig(JsonDocument::Load(s.config.text), JsonPointer(""), config);
+    if (s.config.Given())
+        ReadMcConfig(JsonDocument::Load(s.config.text, kMcConfigFileLimits), JsonPointer(""),
+                     config);
     mc::SimulationConfig& sim = config.simulation;
     if (s.medium.AnyGiven()) {
         SetSingleMedium(s.medium.ResolveSingle().params, sim);
@@ -185,33 +165,6 @@ McConfig ResolveConfig(const McSettings& s) {
     return config;
 }
 
-// Creates the output directory (and missing parents) and checks that files can be written
-// there. Returns the directories it created, deepest first, so that they can be removed again.
-std::vector<fs::path> PrepareOutputDirectory(const std::string& dir) {
-    std::vector<fs::path> created;
-    std::error_code ec;
-    for (fs::path p = fs::path(dir).lexically_normal(); !p.empty() && !fs::exists(p, ec);
-         p = p.parent_path()) {
-        created.push_back(p);
-        if (p == p.parent_path()) break;
-    }
-    auto fail = [&](const std::string& reason) {
-        for (const fs::path& p : created) fs::remove(p, ec);
-        throw UsageError(DescribeBadValue("--out", dir, reason));
-    };
-    fs::create_directories(dir, ec);
-    if (ec) fail("cannot create the directory: " + ec.message());
-    if (!fs::is_directory(dir, ec)) fail("not a directory");
-    const std::string probe = dir + "/.sssval-write-probe";
-    try {
-        WriteFileAtomically(probe, "");
-    } catch (const std::runtime_error&) {
-        fail("the directory is not writable");
-    }
-    fs::remove(probe, ec);
-    return created;
-}
-
 void PrintResult(const McRunRecord& record, const std::string& dir) {
     const mc::Results& r = record.results;
     auto pm = [](const mc::Estimate& e) {
@@ -276,21 +229,14 @@ int RunMcCommand(const McSettings& s) {
     control.progress = !s.quiet && ::isatty(2) == 1;
     control.checkpoint_path = out + "/checkpoint.json";
 
-    const std::vector<fs::path> created = PrepareOutputDirectory(out);
-    auto remove_created = [&] {
-        std::error_code ec;
-        for (const fs::path& p : created) fs::remove(p, ec);  // only empty directories go
-    };
-    McRunOutcome outcome;
-    try {
-        outcome = RunMc(config, std::move(state), control);
-        if (outcome.state.tally.photons() > 0) WriteMcOutputs(out, outcome.record);
-    } catch (...) {
-        remove_created();
-        throw;
+    // Removed again (if still empty) on every way out that writes nothing.
+    OutputDirectory out_dir("--out", out);
+    McRunOutcome outcome = RunMc(config, std::move(state), control);
+    if (outcome.state.tally.photons() > 0) {
+        WriteMcOutputs(out, outcome.record);
+        out_dir.Keep();
     }
     if (outcome.state.tally.photons() == 0) {
-        remove_created();
         std::fprintf(stderr,
                      "sssval mc: interrupted before any photon was done; nothing written\n");
         return 128 + outcome.signal;

@@ -1,11 +1,14 @@
 #include "cli/parse.h"
 
+#include <algorithm>
 #include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
 #include <limits>
 #include <system_error>
+
+#include "mc/simulation.h"
 
 namespace sssval::cli {
 namespace {
@@ -115,6 +118,52 @@ std::string FormatNumber(double value) {
     // Shortest representation that round-trips (C++17 to_chars without a precision).
     const auto [ptr, ec] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
     return ec == std::errc() ? std::string(buffer.data(), ptr) : std::string("nan");
+}
+
+std::uint64_t ParsePhotonCount(std::string_view option, const std::string& text) {
+    const char* reason = "must be an integer in [1, 2^63)";
+    std::uint64_t n = 0;
+    const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+    if (digits) {
+        const auto result = std::from_chars(text.data(), text.data() + text.size(), n);
+        if (result.ec != std::errc()) throw UsageError(DescribeBadValue(option, text, reason));
+    } else {
+        // "1e6" and the like; beyond 2^53 a double is not exact, so such counts need digits.
+        const double x = ParseNumber(option, text);
+        if (!(x >= 1 && x == std::floor(x) && x <= 0x1p53))
+            throw UsageError(
+                DescribeBadValue(option, text,
+                                 x > 0x1p53 && x < 0x1p63 && x == std::floor(x)
+                                     ? "write counts beyond 2^53 as an integer in [1, 2^63)"
+                                     : reason));
+        n = static_cast<std::uint64_t>(x);
+    }
+    if (n == 0 || n >= mc::kMaxPhotons) throw UsageError(DescribeBadValue(option, text, reason));
+    return n;
+}
+
+std::string NearestWord(std::string_view word, const std::vector<std::string>& candidates) {
+    // Levenshtein distance by the two-row dynamic programme (Wagner-Fischer).
+    auto distance = [&](const std::string& other) {
+        std::vector<std::size_t> previous(other.size() + 1), current(other.size() + 1);
+        for (std::size_t j = 0; j <= other.size(); ++j) previous[j] = j;
+        for (std::size_t i = 1; i <= word.size(); ++i) {
+            current[0] = i;
+            for (std::size_t j = 1; j <= other.size(); ++j)
+                current[j] = std::min({previous[j] + 1, current[j - 1] + 1,
+                                       previous[j - 1] + (word[i - 1] != other[j - 1])});
+            std::swap(previous, current);
+        }
+        return previous[other.size()];
+    };
+    std::string best = candidates.front();
+    std::size_t best_distance = distance(best);
+    for (const std::string& c : candidates)
+        if (const std::size_t d = distance(c); d < best_distance) {
+            best = c;
+            best_distance = d;
+        }
+    return best;
 }
 
 }  // namespace sssval::cli

@@ -6,6 +6,7 @@
 // one message naming the option and the value (DESIGN.md, exit status 2), and so that what is
 // printed reads back as the same double (shortest round-trip form).
 
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,6 +41,15 @@ std::vector<double> ParseNumberList(std::string_view option, std::string_view te
 /// \brief Shortest text that reads back as exactly the same double; "inf" / "-inf" for the
 ///        infinities (a NaN, which no sssval output may contain, formats as "nan").
 std::string FormatNumber(double value);
+
+/// \brief The word of candidates nearest to word by edit distance (Levenshtein), for
+///        "did you mean" hints; candidates must not be empty.
+std::string NearestWord(std::string_view word, const std::vector<std::string>& candidates);
+
+/// \brief A photon count: digits, or a number like "1e6" with an integral value up to 2^53
+///        (every subcommand that takes --photons reads it this way).
+/// \throws UsageError "OPTION 'TEXT': must be an integer in [1, 2^63)"
+std::uint64_t ParsePhotonCount(std::string_view option, const std::string& text);
 
 /// \brief The message of a UsageError about one option value: "--opt 'value': reason".
 std::string DescribeBadValue(std::string_view option, std::string_view text,

@@ -105,9 +105,11 @@ std::vector<double> ResolveRadii(const ProfileSettings& s) {
         throw UsageError(
             DescribeBadValue("--r-max", s.r_max, "must be >= --r-min (" + s.r_min + ")"));
     const long long bins = ParseInteger("--bins", s.bins, 1, kMaxRadii);
+    // The empty range is the fault of --r-max (its default is 10 mm), not of --bins.
     if (bins > 1 && r_max == r_min)
-        throw UsageError(
-            DescribeBadValue("--bins", s.bins, "needs --r-max > --r-min for more than one radius"));
+        throw UsageError(DescribeBadValue(
+            "--r-max", s.r_max,
+            "must be > --r-min (" + s.r_min + ") for --bins " + s.bins + " radii"));
     if (s.log_spacing && r_min <= 0)
         throw UsageError(DescribeBadValue("--r-min", s.r_min, "must be > 0 with --log"));
     std::vector<double> radii(static_cast<size_t>(bins));

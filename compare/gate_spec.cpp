@@ -10,6 +10,7 @@
 #include "core/format.h"
 #include "core/json_locate.h"
 #include "core/materials.h"
+#include "mc/simulation.h"
 
 namespace sssval {
 namespace {
@@ -63,7 +64,9 @@ class SpecReader {
     McReferenceSettings ReadMc(const JsonPointer& at, McReferenceSettings mc) const {
         if (doc_.Has(at / "photons")) {
             mc.photons = doc_.Unsigned(at / "photons");
-            if (mc.photons == 0) doc_.Fail(at / "photons", "must be >= 1");
+            // The MC's own range, checked here so that the message names FILE:LINE and key.
+            if (mc.photons == 0 || mc.photons >= mc::kMaxPhotons)
+                doc_.Fail(at / "photons", "must be in [1, 2^63)");
         }
         if (doc_.Has(at / "target_rel_error")) {
             const double e = Positive(at / "target_rel_error");
@@ -75,7 +78,8 @@ class SpecReader {
             mc.target_range_mfp = ReadRange(at / "target_range_mfp");
         if (doc_.Has(at / "max_photons")) {
             mc.max_photons = doc_.Unsigned(at / "max_photons");
-            if (mc.max_photons == 0) doc_.Fail(at / "max_photons", "must be >= 1");
+            if (mc.max_photons == 0 || mc.max_photons >= mc::kMaxPhotons)
+                doc_.Fail(at / "max_photons", "must be in [1, 2^63)");
         }
         if (doc_.Has(at / "seed")) mc.seed = doc_.Unsigned(at / "seed");
         if (doc_.Has(at / "bins")) {
@@ -311,7 +315,7 @@ std::string GateCheck::Title() const {
 }
 
 GateSpec LoadGateSpec(const std::string& path) {
-    const JsonDocument doc = JsonDocument::Load(path);
+    const JsonDocument doc = JsonDocument::Load(path, kGateSpecLimits);
     return SpecReader(doc).Read(path);
 }
 

@@ -84,6 +84,9 @@ const char* ToString(GateQuantity quantity);
 ///        negative bounds, invalid media, duplicate case ids and checks naming no case
 GateSpec LoadGateSpec(const std::string& path);
 
+/// Limits of a gate spec file (issue 14, point 2): a spec of 10^4 checks is under 2 MiB.
+inline constexpr JsonLimits kGateSpecLimits{16 * kMiB, 64, "gate spec"};
+
 /// \brief The same for a text; name stands in for the file name in messages.
 GateSpec ParseGateSpec(std::string text, std::string name);
 

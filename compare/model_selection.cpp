@@ -133,7 +133,8 @@ ErrorTable ParseErrorTable(std::string text, std::string name) {
 }
 
 ErrorTable LoadErrorTable(const std::string& path) {
-    return ReadErrorTable(JsonDocument::Load(path));
+    // The shipped table is 1.5 MB; 64 MiB allows any sweep (issue 14, point 2).
+    return ReadErrorTable(JsonDocument::Load(path, {64 * kMiB, 64, "model error table"}));
 }
 
 nlohmann::json ErrorTableToJson(const ErrorTable& table) {

@@ -12,7 +12,10 @@
 // wrong result. The thread count is not in the key: results are bitwise identical for any.
 //
 // Entries are written into a temporary directory next to the entry and renamed into place,
-// so an interrupted run leaves no entry that could be mistaken for a result. A run that did
+// so an interrupted run leaves no entry that could be mistaken for a result. Concurrent
+// processes may fill one entry (issue 14, point 8): the first rename wins, the others find
+// its complete entry and discard their copies; a published entry is never removed while
+// another process may read it (a damaged one is renamed aside first, atomically). A run that did
 // not complete (interrupted, or cut by a time limit, which depends on timing) is not cached.
 
 #include <optional>

@@ -64,6 +64,9 @@ class Reader {
     double Index(const JsonPointer& p) const {
         const double n = doc_.Number(p);
         if (!(n > 0)) doc_.Fail(p, "refractive index must be > 0, got " + Show(n));
+        if (n < kMinIndex || n > kMaxIndex)
+            doc_.Fail(p, "refractive index must lie in [1e-3, 1e3] (the documented range), got " +
+                             Show(n));
         return n;
     }
     double NonNegative(const JsonPointer& p) const {
@@ -87,6 +90,9 @@ class Reader {
     void ReadLayers(mc::LayerStack& stack) const {
         const JsonPointer p = Key("layers");
         const std::size_t count = doc_.ArraySize(p);  // fails on zero layers
+        if (count > mc::kMaxLayers)
+            doc_.Fail(p, std::to_string(count) + " layers exceed the layer-count limit of " +
+                             std::to_string(mc::kMaxLayers));
         stack.layers.assign(count, mc::Layer{});
         for (std::size_t i = 0; i < count; ++i) {
             const JsonPointer lp = p / i;
@@ -94,6 +100,10 @@ class Reader {
             mc::Layer& layer = stack.layers[i];
             layer.mua = NonNegative(lp / "mua");
             layer.mus = NonNegative(lp / "mus");
+            if (layer.Mut() > kMaxCoefficient)  // the documented range, core/optical_params.h
+                doc_.Fail(lp, "mua + mus = " + Show(layer.Mut()) +
+                                  " mm^-1 exceeds the documented range (<= 1e6 mm^-1, a mean "
+                                  "free path of 1 nm)");
             if (doc_.Has(lp / "g")) {
                 layer.g = doc_.Number(lp / "g");
                 // No silent clamping: |g| = 1 is a delta function, not a phase function here.
@@ -216,12 +226,17 @@ nlohmann::ordered_json McConfigToJson(const McConfig& config) {
     using json = nlohmann::ordered_json;
     const mc::SimulationConfig& sim = config.simulation;
     json layers = json::array();
-    for (const mc::Layer& layer : sim.stack.layers)
-        layers.push_back({{"mua", layer.mua},
-                          {"mus", layer.mus},
-                          {"g", layer.g},
-                          {"n", layer.n},
-                          {"thickness", Exact(layer.thickness)}});
+    layers.get_ref<json::array_t&>().reserve(sim.stack.layers.size());
+    for (const mc::Layer& layer : sim.stack.layers) {
+        // Member by member: an initializer list copies every value once more, which made
+        // 10^5 layers slow (issue 14, point 2).
+        json& out = layers.emplace_back(json::object());
+        out["mua"] = layer.mua;
+        out["mus"] = layer.mus;
+        out["g"] = layer.g;
+        out["n"] = layer.n;
+        out["thickness"] = Exact(layer.thickness);
+    }
     const mc::RadialBins& radial = sim.tallies.radial;
     json out = {
         {"layers", layers},

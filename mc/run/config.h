@@ -39,6 +39,10 @@
 
 namespace sssval {
 
+/// Limits of an MC config file (issue 14, point 2): 16 MiB holds kMaxLayers layers many times
+/// over; no configuration nests deeper than 4 levels.
+inline constexpr JsonLimits kMcConfigFileLimits{16 * kMiB, 64, "MC config"};
+
 /// Photons simulated when neither the command line nor the file says, and no target is set.
 inline constexpr std::uint64_t kDefaultMcPhotons = 1'000'000;
 

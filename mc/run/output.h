@@ -21,6 +21,7 @@
 // R_specular; "Rd" includes the light beyond r_max ("Rd_overflow"), which is never binned.
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -97,5 +98,16 @@ struct McResultFile {
 /// \throw JsonInputError (a std::invalid_argument) "FILE:LINE: problem" naming the file and
 ///        line of the first problem
 McResultFile LoadMcResult(const std::string& dir);
+
+/// The texts of a result directory's files, for ParseMcResult.
+struct McResultTexts {
+    std::string summary_json, rd_csv, tt_csv;
+};
+
+/// \brief LoadMcResult on texts already read (dir names the files in messages); the entry
+///        point of the fuzz target (fuzz/). tt.csv comes from read_tt_csv when given, else
+///        from texts.tt_csv, and is used only for a slab.
+McResultFile ParseMcResult(const std::string& dir, const McResultTexts& texts,
+                           const std::function<std::string()>& read_tt_csv = {});
 
 }  // namespace sssval

@@ -1,22 +1,38 @@
 // Reader of an `sssval mc` result directory (output.h, LoadMcResult).
 #include <charconv>
-#include <fstream>
+#include <cmath>
 #include <map>
-#include <sstream>
 #include <string_view>
 
+#include "core/bounded_read.h"
+#include "core/format.h"
 #include "mc/run/output.h"
 
 namespace sssval {
 namespace {
 
+// Limits of the files of a result directory (issue 14, point 2). summary.json grows with the
+// layer count (A_layers: about 60 bytes per layer, kMaxLayers layers); a CSV row is under 250
+// bytes and a radial tally has at most 10^7 bins (config.cpp, kMaxBins).
+constexpr JsonLimits kSummaryLimits{64 * kMiB, 64, "summary.json"};
+constexpr std::uint64_t kMaxRadialCsvBytes = 4096 * kMiB;
+
 [[noreturn]] void FailAt(const std::string& file, int line, const std::string& problem) {
     throw JsonInputError(file + ":" + std::to_string(line) + ": " + problem);
 }
 
+// A mean and standard error of a fraction of the incident power: both finite and >= 0
+// (issue 14, point 3: a value read back is checked like a value typed in).
+mc::Estimate ReadEstimateAt(const JsonDocument& doc, const JsonPointer& p) {
+    mc::Estimate e{doc.Number(p / "mean"), doc.Number(p / "stderr")};
+    if (e.mean < 0) doc.Fail(p / "mean", "must be >= 0, got " + FormatSignificant(e.mean, 17));
+    if (e.std_error < 0)
+        doc.Fail(p / "stderr", "must be >= 0, got " + FormatSignificant(e.std_error, 17));
+    return e;
+}
+
 mc::Estimate ReadEstimate(const JsonDocument& doc, const std::string& key) {
-    const JsonPointer p = JsonPointer("/" + key);
-    return {doc.Number(p / "mean"), doc.Number(p / "stderr")};
+    return ReadEstimateAt(doc, JsonPointer("/" + key));
 }
 
 bool ParseDouble(std::string_view text, double& value) {
@@ -32,16 +48,26 @@ struct RadialCsv {
     std::vector<McRadialBin> bins;
 };
 
-RadialCsv ReadRadialCsv(const std::string& path, const std::string& q) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw JsonInputError(path + ": cannot read the file");
+RadialCsv ReadRadialCsv(const std::string& path, const std::string& content, const std::string& q) {
+    const std::string columns[9] = {"r_lo",
+                                    "r_hi",
+                                    "r",
+                                    q,
+                                    q + "_stderr",
+                                    q + "_single",
+                                    q + "_single_stderr",
+                                    q + "_multiple",
+                                    q + "_multiple_stderr"};
     const std::string header = "r_lo,r_hi,r," + q + "," + q + "_stderr," + q + "_single," + q +
                                "_single_stderr," + q + "_multiple," + q + "_multiple_stderr";
     RadialCsv csv;
-    std::string text;
     int line = 0;
     bool seen_header = false;
-    while (std::getline(in, text)) {
+    for (std::size_t start = 0; start < content.size();) {
+        std::size_t end = content.find('\n', start);
+        if (end == std::string::npos) end = content.size();
+        std::string text = content.substr(start, end - start);
+        start = end + 1;
         ++line;
         if (!text.empty() && text.back() == '\r') text.pop_back();
         if (!seen_header) {
@@ -67,14 +93,19 @@ RadialCsv ReadRadialCsv(const std::string& path, const std::string& q) {
             if (i < 8 && comma == std::string_view::npos)
                 FailAt(path, line, "expected 9 comma-separated numbers");
             const std::string_view cell = rest.substr(0, comma);
+            const std::string column = "column " + std::to_string(i + 1) + " (" + columns[i] + ")";
             if (!ParseDouble(cell, v[i]))
+                FailAt(path, line, column + ": not a number: \"" + std::string(cell) + "\"");
+            // from_chars accepts "nan" and "inf"; radii and tallied power are finite and >= 0.
+            if (!(std::isfinite(v[i]) && v[i] >= 0))
                 FailAt(path, line,
-                       "column " + std::to_string(i + 1) + ": not a number: \"" +
-                           std::string(cell) + "\"");
+                       column + ": must be finite and >= 0, got \"" + std::string(cell) + "\"");
             if (i < 8) rest.remove_prefix(comma + 1);
         }
         if (!(v[0] >= 0 && v[1] > v[0]))
             FailAt(path, line, "bin edges must satisfy 0 <= r_lo < r_hi");
+        if (!(v[2] >= v[0] && v[2] <= v[1]))
+            FailAt(path, line, "column 3 (r): must lie in [r_lo, r_hi]");
         if (!csv.bins.empty() && v[0] != csv.bins.back().r_hi)
             FailAt(path, line, "r_lo does not continue the previous bin's r_hi");
         csv.bins.push_back({v[0], v[1], v[2], {v[3], v[4]}, {v[5], v[6]}, {v[7], v[8]}});
@@ -107,9 +138,21 @@ void CheckSameRun(const std::string& path, const RadialCsv& csv, const McResultF
 }  // namespace
 
 McResultFile LoadMcResult(const std::string& dir) {
+    McResultTexts texts;
+    texts.summary_json =
+        ReadFileBounded(dir + "/summary.json", kSummaryLimits.max_bytes, kSummaryLimits.kind);
+    texts.rd_csv = ReadFileBounded(dir + "/rd.csv", kMaxRadialCsvBytes, "rd.csv");
+    // tt.csv is read only for slabs; ParseMcResult asks for it through this callback.
+    return ParseMcResult(
+        dir, texts, [&] { return ReadFileBounded(dir + "/tt.csv", kMaxRadialCsvBytes, "tt.csv"); });
+}
+
+McResultFile ParseMcResult(const std::string& dir, const McResultTexts& texts,
+                           const std::function<std::string()>& read_tt_csv) {
     McResultFile result;
     result.dir = dir;
-    const JsonDocument doc = JsonDocument::Load(dir + "/summary.json");
+    const JsonDocument doc =
+        JsonDocument::Parse(texts.summary_json, dir + "/summary.json", kSummaryLimits.max_depth);
     result.summary = doc.Root();
     ReadMcConfig(doc, JsonPointer("/config"), result.config);
     try {
@@ -147,17 +190,16 @@ McResultFile LoadMcResult(const std::string& dir) {
         const JsonPointer p("/A_layers");
         const std::size_t n = doc.ArraySize(p);
         for (std::size_t i = 0; i < n; ++i)
-            result.absorbed_per_layer.push_back(
-                {doc.Number(p / i / "mean"), doc.Number(p / i / "stderr")});
+            result.absorbed_per_layer.push_back(ReadEstimateAt(doc, p / i));
     }
 
     const std::string rd_path = dir + "/rd.csv";
-    RadialCsv rd = ReadRadialCsv(rd_path, "rd");
+    RadialCsv rd = ReadRadialCsv(rd_path, texts.rd_csv, "rd");
     CheckSameRun(rd_path, rd, result);
     result.rd_bins = std::move(rd.bins);
     if (result.IsSlab()) {
         const std::string tt_path = dir + "/tt.csv";
-        RadialCsv tt = ReadRadialCsv(tt_path, "tt");
+        RadialCsv tt = ReadRadialCsv(tt_path, read_tt_csv ? read_tt_csv() : texts.tt_csv, "tt");
         CheckSameRun(tt_path, tt, result);
         result.tt_bins = std::move(tt.bins);
     }

@@ -1,16 +1,21 @@
 // Run orchestration for `sssval mc` (run_loop.h): stopping, progress, checkpoints, signals.
 #include "mc/run/run_loop.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <cinttypes>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
 #include "core/atomic_file.h"
+#include "core/sha256.h"
+#include "mc/photon_abort.h"
 #include "mc/results.h"
 #include "mc/simulation.h"
 #include "sssval/version.h"
@@ -25,17 +30,23 @@ constexpr double kProgressRefreshSeconds = 0.25;
 // In target mode the worst error shown is refreshed by ending a Simulate call this often.
 constexpr double kErrorRefreshSeconds = 2.0;
 
-// The signal handler only records the signal (async-signal-safe); the run loop polls it
-// between chunks. A second signal while the first is pending restores the default action
-// and re-raises it: a user pressing Ctrl-C twice gets an immediate stop without outputs.
+// The signal handler only records the signal and asks long photons to end (both
+// async-signal-safe); the run loop polls it between chunks, and a photon past
+// mc::kAbortGraceSteps steps ends within mc::kAbortPollSteps more (mc/photon_abort.h), so a
+// stop takes bounded time. A second signal while the first is pending exits at once with a
+// message and status 128 + signal, without outputs (issue 14, point 5).
 std::atomic<int> g_signal{0};
 static_assert(std::atomic<int>::is_always_lock_free);
 
 extern "C" void OnStopSignal(int signal) {
     if (g_signal.exchange(signal) != 0) {
-        std::signal(signal, SIG_DFL);
-        std::raise(signal);
+        static const char kMessage[] =
+            "\nsssval: second signal: stopping now, without writing outputs\n";
+        // write(2) and _exit(2) are async-signal-safe; fprintf and exit are not.
+        [[maybe_unused]] const ssize_t ignored = ::write(2, kMessage, sizeof kMessage - 1);
+        ::_exit(128 + signal);
     }
+    mc::RequestPhotonAbort();
 }
 
 class SignalGuard {
@@ -43,6 +54,7 @@ class SignalGuard {
     explicit SignalGuard(bool active) : active_(active) {
         if (!active_) return;
         g_signal = 0;
+        mc::ResetPhotonAbort();
         struct sigaction action = {};
         action.sa_handler = &OnStopSignal;
         sigemptyset(&action.sa_mask);
@@ -198,6 +210,13 @@ McRunRecord MakeMcRecord(const McConfig& config, const McRunState& state, McStop
 
 McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl& control) {
     const SignalGuard signals(control.handle_signals);
+    // A kill between writing a checkpoint's temporary and renaming it leaves the temporary
+    // behind (issue 14, point 4): the next run in that directory removes it.
+    if (!control.checkpoint_path.empty()) {
+        const std::filesystem::path parent =
+            std::filesystem::path(control.checkpoint_path).parent_path();
+        RemoveStaleTemporaries(parent.empty() ? "." : parent.string());
+    }
     const mc::TallyLayout layout = mc::LayoutFor(
         config.simulation.tallies, static_cast<int>(config.simulation.stack.layers.size()));
     if (state.tally.photons() == 0) state.tally = mc::Tally(layout);
@@ -260,8 +279,15 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
             return !(control.progress && show_error &&
                      Seconds(now - segment_start) >= kErrorRefreshSeconds);
         };
-        state.tally.Merge(
-            mc::Simulate(config.simulation, done, until - done, control.threads, keep_going));
+        try {
+            state.tally.Merge(
+                mc::Simulate(config.simulation, done, until - done, control.threads, keep_going));
+        } catch (const mc::PhotonsAborted&) {
+            // A signal cut photons short: this segment has no valid tally. The state stays at
+            // the last complete one (what the checkpoint and the partial outputs hold).
+            reason = McStopReason::kInterrupted;
+            break;
+        }
         state.wall_seconds = wall_before + Seconds(Clock::now() - start);
         if (show_error) worst = worst_now();
         progress.Show(state.tally.photons(), worst, true);
@@ -288,27 +314,66 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
     return outcome;
 }
 
+namespace {
+
+constexpr int kCheckpointFormatVersion = 2;
+
+// The integrity digest of a checkpoint (issue 14, point 4): SHA-256 over the canonical text of
+// everything the checkpoint holds. The reader recomputes it from the values it parsed (the
+// configuration and tally serializations round-trip exactly), so any altered value, and any
+// checkpoint assembled from two runs, gives a different digest.
+// config_text and tally_text are McConfigToJson(config).dump() and Tally::ToJson().dump().
+std::string CheckpointDigest(const std::string& version, const std::string& git,
+                             const std::string& config_text, const McRunState& state,
+                             const std::string& tally_text) {
+    Sha256 hash;
+    for (const std::string& part :
+         {std::string("sssval-mc-checkpoint"), std::to_string(kCheckpointFormatVersion), version,
+          git, config_text, std::to_string(state.tally.photons()),
+          nlohmann::json(state.wall_seconds).dump(), tally_text}) {
+        // Length-prefixed, so that no two different field lists give the same byte stream.
+        hash.Update(std::to_string(part.size()) + ":");
+        hash.Update(part);
+    }
+    return hash.HexDigest();
+}
+
+}  // namespace
+
 void WriteMcCheckpoint(const std::string& path, const McConfig& config, const McRunState& state) {
     nlohmann::ordered_json checkpoint;
     checkpoint["format"] = "sssval-mc-checkpoint";
-    checkpoint["format_version"] = 1;
+    checkpoint["format_version"] = kCheckpointFormatVersion;
     checkpoint["version"] = kVersion;
     checkpoint["git"] = kGitRevision;
     checkpoint["config"] = McConfigToJson(config);
     checkpoint["photons"] = state.tally.photons();
     checkpoint["wall_seconds"] = state.wall_seconds;
     checkpoint["tally"] = state.tally.ToJson();
+    checkpoint["sha256"] = CheckpointDigest(kVersion, kGitRevision, checkpoint["config"].dump(),
+                                            state, checkpoint["tally"].dump());
     WriteFileAtomically(path, checkpoint.dump() + "\n");
 }
 
 McCheckpoint LoadMcCheckpoint(const std::string& path) {
-    const JsonDocument doc = JsonDocument::Load(path);
-    doc.CheckObject(JsonPointer(""), {"format", "format_version", "version", "git", "config",
-                                      "photons", "wall_seconds", "tally"});
-    if (doc.String(JsonPointer("/format")) != "sssval-mc-checkpoint")
+    return ParseMcCheckpoint(
+        ReadFileBounded(path, kMcCheckpointLimits.max_bytes, kMcCheckpointLimits.kind), path);
+}
+
+McCheckpoint ParseMcCheckpoint(std::string text, const std::string& name) {
+    const JsonDocument doc =
+        JsonDocument::Parse(std::move(text), name, kMcCheckpointLimits.max_depth);
+    if (!doc.Root().is_object() || !doc.Has(JsonPointer("/format")) ||
+        !doc.Root()["format"].is_string() ||
+        doc.String(JsonPointer("/format")) != "sssval-mc-checkpoint")
         doc.Fail(JsonPointer("/format"), "not an sssval mc checkpoint");
-    if (doc.Unsigned(JsonPointer("/format_version")) != 1)
-        doc.Fail(JsonPointer("/format_version"), "unsupported version (this program reads 1)");
+    if (doc.Unsigned(JsonPointer("/format_version")) != kCheckpointFormatVersion)
+        doc.Fail(JsonPointer("/format_version"),
+                 "unsupported version (this program reads " +
+                     std::to_string(kCheckpointFormatVersion) +
+                     ", with an integrity digest; start the run again)");
+    doc.CheckObject(JsonPointer(""), {"format", "format_version", "version", "git", "config",
+                                      "photons", "wall_seconds", "tally", "sha256"});
     McCheckpoint checkpoint;
     checkpoint.git = doc.String(JsonPointer("/git"));
     ReadMcConfig(doc, JsonPointer("/config"), checkpoint.config);
@@ -329,6 +394,19 @@ McCheckpoint LoadMcCheckpoint(const std::string& path) {
     if (doc.Unsigned(JsonPointer("/photons")) != checkpoint.state.tally.photons())
         doc.Fail(JsonPointer("/photons"), "differs from the tally's photon count");
     checkpoint.state.wall_seconds = doc.Number(JsonPointer("/wall_seconds"));
+    if (!(checkpoint.state.wall_seconds >= 0))
+        doc.Fail(JsonPointer("/wall_seconds"), "must be >= 0");
+    // Cross-checks of the counts the digest also covers, for a clearer message.
+    if (checkpoint.state.tally.photons() > checkpoint.config.ResolvedPhotons())
+        doc.Fail(JsonPointer("/photons"), "exceeds config.photons");
+    const std::string digest =
+        CheckpointDigest(doc.String(JsonPointer("/version")), checkpoint.git,
+                         McConfigToJson(checkpoint.config).dump(), checkpoint.state,
+                         checkpoint.state.tally.ToJson().dump());
+    if (doc.String(JsonPointer("/sha256")) != digest)
+        doc.Fail(JsonPointer("/sha256"),
+                 "integrity digest mismatch: the checkpoint was altered or assembled from "
+                 "different runs; refusing to resume it");
     return checkpoint;
 }
 

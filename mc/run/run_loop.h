@@ -11,8 +11,12 @@
 // done are still those of a run asked for exactly that many photons.
 //
 // Checkpoint file (JSON, written atomically):
-//   {"format": "sssval-mc-checkpoint", "format_version": 1, "version": ..., "git": ...,
-//    "config": <McConfigToJson>, "photons": N, "wall_seconds": t, "tally": <Tally::ToJson>}
+//   {"format": "sssval-mc-checkpoint", "format_version": 2, "version": ..., "git": ...,
+//    "config": <McConfigToJson>, "photons": N, "wall_seconds": t, "tally": <Tally::ToJson>,
+//    "sha256": <digest>}
+// The digest is SHA-256 over the length-prefixed canonical texts of every other field
+// (issue 14, point 4); LoadMcCheckpoint recomputes it from the parsed values and refuses a
+// checkpoint whose digest differs (altered by hand, or pieced together from two runs).
 
 #include <cstdint>
 #include <optional>
@@ -77,9 +81,16 @@ struct McCheckpoint {
     std::string git;  ///< the revision that wrote it
 };
 
+/// Limits of a checkpoint file (issue 14, point 2): two 16-hex-digit sums per tally cell;
+/// 1 GiB holds tens of millions of cells.
+inline constexpr JsonLimits kMcCheckpointLimits{1024 * kMiB, 64, "checkpoint"};
+
 /// \brief Reads a checkpoint; the tally must match the configuration's layout.
 /// \throw JsonInputError "FILE:LINE: problem"
 McCheckpoint LoadMcCheckpoint(const std::string& path);
+/// \brief Reads a checkpoint from its text (name stands for the file in messages); the entry
+///        point of LoadMcCheckpoint and of the fuzz target (fuzz/).
+McCheckpoint ParseMcCheckpoint(std::string text, const std::string& name);
 
 /// \brief Summarizes a state into the record the writers need (photons > 0).
 McRunRecord MakeMcRecord(const McConfig& config, const McRunState& state, McStopReason reason);
