@@ -15,6 +15,7 @@ option(SSSVAL_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(SSSVAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SSSVAL_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SSSVAL_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SSSVAL_FUZZ "Build the libFuzzer targets (clang only; `make fuzz`)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SSSVAL_WERROR)
@@ -26,6 +27,16 @@ endif()
 add_compile_options(-fno-fast-math -ffp-contract=off)
 if(SSSVAL_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SSSVAL_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "SSSVAL_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+    endif()
+    # Coverage for libFuzzer in every library; the fuzz_* programs add the fuzzer runtime.
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                        -fno-sanitize-recover=all)
     add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -77,6 +88,7 @@ add_subdirectory(diffusion)
 add_subdirectory(mc)
 add_subdirectory(compare)
 add_subdirectory(cli)
+add_subdirectory(fuzz)
 
 if(SSSVAL_BUILD_TESTS)
     enable_testing()

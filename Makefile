@@ -12,8 +12,8 @@ PACKAGES := cmake g++ make pkg-config libembree-dev libeigen3-dev libopenexr-dev
 	libcli11-dev nlohmann-json3-dev libtinyobjloader-dev librandom123-dev libcerf-dev \
 	libtbb-dev libbenchmark-dev libpng-dev gnuplot-nox libopenmpi-dev openmpi-bin
 
-.PHONY: all deps configure build demo docs-figures model-errors test test-fast test-sanitize bench \
-	format format-check clean
+.PHONY: all deps configure build demo docs-figures model-errors test test-fast test-sanitize fuzz \
+	bench format format-check clean
 
 all: build
 
@@ -71,6 +71,17 @@ test-sanitize:
 	  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_string_checks=1 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS) -L fast
+
+# libFuzzer over every parser (fuzz/fuzz_target.h), FUZZ_SECONDS per target, in its own clang
+# build directory (the gcc build is untouched). The corpora also run in every `make test`
+# (tests/fuzz, through the normal build).
+FUZZ_BUILD_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
+	  -DSSSVAL_FUZZ=ON -DSSSVAL_BUILD_TESTS=OFF -DSSSVAL_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target fuzz_targets
+	@bash scripts/fuzz.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS)
 
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)

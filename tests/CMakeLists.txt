@@ -44,6 +44,7 @@ sssval_add_test_folder(diffusion sssval_diffusion)
 sssval_add_test_folder(mc sssval_mc sssval_diffusion)
 sssval_add_test_folder(compare sssval_compare)
 sssval_add_test_folder(cli sssval_cli)
+sssval_add_test_folder(fuzz sssval_fuzz_targets)
 # The CLI tests drive the built binary: build it first so they never test a stale one.
 if(TARGET sssval AND TARGET tests_cli)
     add_dependencies(tests_cli sssval)
