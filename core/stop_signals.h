@@ -1,9 +1,10 @@
 #pragma once
 // SIGINT and SIGTERM as a request to stop a long run cleanly (DESIGN.md: an interrupted run
-// loses nothing and resumes). While a StopSignals guard lives, the handler only records the
-// signal (async-signal-safe) and the run polls StopSignalReceived() at its own safe points;
-// a second signal while the first is pending restores the default action and re-raises it, so
-// pressing Ctrl-C twice stops at once, without outputs.
+// loses nothing and resumes). While a StopSignals guard lives, the first signal is only
+// recorded (and an optional async-signal-safe hook is called, e.g. to end photons in flight:
+// mc/photon_abort.h); the run polls StopSignalReceived() at its own safe points. A second
+// signal while the first is pending exits at once with a message on stderr and status
+// 128 + signal, without outputs (issue 14, point 5).
 
 #include <csignal>
 
@@ -12,7 +13,9 @@ namespace sssval {
 class StopSignals {
   public:
     /// \param active false: a no-op guard (signals keep their current handling)
-    explicit StopSignals(bool active);
+    /// \param on_first_signal called from the handler on the first signal; must be
+    ///        async-signal-safe (nullptr: none)
+    explicit StopSignals(bool active, void (*on_first_signal)() = nullptr);
     ~StopSignals();
     StopSignals(const StopSignals&) = delete;
     StopSignals& operator=(const StopSignals&) = delete;

@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/stop_signals.h"
+#include "mc/photon_abort.h"
 
 namespace sssval::render {
 namespace {
@@ -104,7 +105,8 @@ class ProgressLine {
 McRenderOutcome RunMcRender(const RenderScene& scene, const McRenderOptions& options,
                             const McRenderStop& stop, McRenderSums start, double start_wall,
                             const McRenderControl& control, const nlohmann::json& header) {
-    const StopSignals signals(control.handle_signals);
+    mc::ResetPhotonAbort();
+    const StopSignals signals(control.handle_signals, &mc::RequestPhotonAbort);
     McRenderOutcome out;
     out.sums = std::move(start);
     const auto begin = Clock::now();

@@ -11,6 +11,7 @@
 
 #include "mc/event_rng.h"
 #include "mc/fresnel_boundary.h"
+#include "mc/photon_abort.h"
 #include "mc/rng.h"
 #include "mc/transport.h"
 #include "render/sampling.h"
@@ -219,6 +220,7 @@ bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std:
     std::vector<double> sum = sums.sum, sum2 = sums.sum2, geometry = sums.geometry;
     const PathTracer tracer(scene, options);
     const std::uint64_t first_sample = sums.samples;
+    const std::uint64_t aborted_before = mc::AbortedPhotons();
 
     unsigned workers = options.threads > 0 ? static_cast<unsigned>(options.threads)
                                            : std::max(1u, std::thread::hardware_concurrency());
@@ -268,7 +270,8 @@ bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std:
     for (std::thread& t : pool) t.join();
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
-    if (rows_done.load() < height) return false;
+    // A photon cut short by a stop request (mc/photon_abort.h) would bias the pass: drop it.
+    if (rows_done.load() < height || mc::AbortedPhotons() > aborted_before) return false;
 
     sums.sum.swap(sum);
     sums.sum2.swap(sum2);
