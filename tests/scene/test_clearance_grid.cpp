@@ -11,13 +11,6 @@
 
 using namespace sssval::scene;
 
-namespace {
-
-Vec3 Cross(const Vec3& a, const Vec3& b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-
-}  // namespace
 
 TEST_CASE("clearance is a lower bound within a few cells of the exact distance", "[scene]") {
     Shape s;
