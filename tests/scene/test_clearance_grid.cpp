@@ -11,9 +11,6 @@
 
 using namespace sssval::scene;
 
-namespace {
-
-}  // namespace
 
 TEST_CASE("clearance is a lower bound within a few cells of the exact distance", "[scene]") {
     Shape s;
