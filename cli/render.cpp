@@ -55,6 +55,8 @@ Action AddRenderCommand(CLI::App& app) {
     sub->add_option("--width", common->width, "Image width (pixels); default: the scene's");
     sub->add_option("--height", common->height, "Image height (pixels); default: the scene's");
     sub->add_option("--out", common->out, "Output directory")->default_val("render_out");
+    sub->add_option("--seed", common->seed, "Philox seed [default 1]");
+    sub->add_option("--threads", common->threads, "Worker threads, 0 = all cores [default 0]");
     sub->add_flag("--quiet", common->quiet, "No progress line and no result lines");
     sub->add_flag("--list-scenes", *list, "List the built-in scenes and exit");
     auto mc = AddRenderMcOptions(*sub);

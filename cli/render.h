@@ -17,6 +17,8 @@ struct RenderCommon {
     std::string method;  ///< "mc" or "diffusion"
     std::string out = "render_out";
     std::string width, height;  ///< empty: the scene's
+    std::string seed;           ///< empty: 1
+    std::string threads;        ///< empty: 0 (all cores)
     bool quiet = false;
 };
 

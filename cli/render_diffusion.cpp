@@ -1,18 +1,213 @@
-// `sssval render --method diffusion`: the thesis's diffusion shading pipeline (issue 9, not
-// built yet): the option is refused with exit 2 until render/ has the pipeline.
+// `sssval render --method diffusion`: the thesis's diffusion shading pipeline
+// (render/diffusion_renderer.h, RENDERING.md section 3) on a scene file or a built-in scene.
+//
+// Every translucent object gets the physical configuration of its material
+// (render/swiss_material.h PhysicalMaterial: one top layer of weight 1 with the object's
+// coefficients, front and back weights 1, single scattering, no diffuse layer, no lobes), with
+// the model of --model (default bd, the better dipole).
+//
+// Writes DIR/render.exr (every AOV, provenance attributes), DIR/beauty.png (exposure 0: v clamped
+// to [0, 1], sRGB), DIR/summary.json (the stage times, points, nodes visited per translucent
+// sample, profile evaluations, and each radiance AOV's image mean over the object mask in the
+// MC render's `aovs` block; "stderr" is 0: the pipeline's error is numerical, not statistical,
+// apart from the irradiance sampling).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "cli/output.h"
+#include "cli/parse.h"
 #include "cli/render.h"
 #include "cli/subcommands.h"
+#include "diffusion/profile.h"
+#include "render/diffusion_renderer.h"
+#include "render/exr_io.h"
+#include "render/png_io.h"
+#include "scene/scene_file.h"
+#include "sssval/version.h"
 
 namespace sssval::cli {
 
-struct RenderDiffusionSettings {};
+struct RenderDiffusionSettings {
+    std::string model, max_solid_angle, sample_spacing, profile_eval, irradiance_samples,
+        pixel_samples;
+};
 
-std::shared_ptr<RenderDiffusionSettings> AddRenderDiffusionOptions(CLI::App&) {
-    return std::make_shared<RenderDiffusionSettings>();
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Defaults, chosen by measurement (README "Diffusion pipeline: speed against error").
+constexpr double kDefaultMaxSolidAngle = 0.05;
+constexpr double kDefaultSpacingMfp = 0.25;
+
+nlohmann::ordered_json Triple(const std::array<double, 3>& v) {
+    return nlohmann::ordered_json::array({v[0], v[1], v[2]});
 }
 
-int RunRenderDiffusion(const RenderCommon&, const RenderDiffusionSettings&) {
-    throw UsageError("--method diffusion: the diffusion pipeline is not part of this build yet");
+render::DiffusionRenderOptions ParseOptions(const RenderCommon& common,
+                                            const RenderDiffusionSettings& s, std::string& model) {
+    render::DiffusionRenderOptions o;
+    o.max_solid_angle = kDefaultMaxSolidAngle;
+    o.subsurface.spacing_mfp = kDefaultSpacingMfp;
+    model = s.model.empty() ? "bd" : s.model;
+    const ModelInfo* info = FindModel(model);
+    if (!info || info->part == LightPart::kSingle) {
+        std::string names;
+        for (const ModelInfo& m : AllModels())
+            if (m.part != LightPart::kSingle)
+                names += (names.empty() ? "" : ", ") + std::string(m.name);
+        throw UsageError(DescribeBadValue("--model", model, "must be one of " + names));
+    }
+    if (!s.max_solid_angle.empty()) {
+        o.max_solid_angle = ParseNumber("--max-solid-angle", s.max_solid_angle);
+        if (!(o.max_solid_angle >= 0.0))
+            throw UsageError(
+                DescribeBadValue("--max-solid-angle", s.max_solid_angle, "must be >= 0"));
+    }
+    if (!s.sample_spacing.empty()) {
+        o.subsurface.spacing_mfp = ParseNumber("--sample-spacing", s.sample_spacing);
+        if (!(o.subsurface.spacing_mfp > 0.0))
+            throw UsageError(DescribeBadValue("--sample-spacing", s.sample_spacing, "must be > 0"));
+    }
+    if (!s.profile_eval.empty()) {
+        if (s.profile_eval == "direct")
+            o.subsurface.eval = render::ProfileEval::kDirect;
+        else if (s.profile_eval != "table")
+            throw UsageError(
+                DescribeBadValue("--profile-eval", s.profile_eval, "must be direct or table"));
+    }
+    if (!s.irradiance_samples.empty())
+        o.subsurface.irradiance_samples = static_cast<int>(
+            ParseInteger("--irradiance-samples", s.irradiance_samples, 1, 1 << 20));
+    if (!s.pixel_samples.empty())
+        o.pixel_samples =
+            static_cast<int>(ParseInteger("--pixel-samples", s.pixel_samples, 1, 1 << 16));
+    if (!common.seed.empty())
+        o.subsurface.seed =
+            static_cast<std::uint64_t>(ParseInteger("--seed", common.seed, 0, 1ll << 62));
+    if (!common.threads.empty())
+        o.subsurface.threads = static_cast<int>(ParseInteger("--threads", common.threads, 0, 4096));
+    return o;
+}
+
+void WriteOutputs(const std::string& out, const scene::Scene& scene, const std::string& model,
+                  const render::DiffusionRenderOptions& o, const render::DiffusionRender& r,
+                  double wall) {
+    const std::string hash = scene::SourceHash(scene.source);
+    const render::ExrAttributes attributes = {{"program", "sssval render"},
+                                              {"sssval_version", kVersion},
+                                              {"git", kGitRevision},
+                                              {"scene", scene.name},
+                                              {"scene_hash", hash},
+                                              {"method", "diffusion"},
+                                              {"model", model},
+                                              {"seed", std::to_string(o.subsurface.seed)},
+                                              {"spp", std::to_string(o.pixel_samples)}};
+    render::WriteExr((fs::path(out) / "render.exr").string(), r.image, attributes);
+    render::WritePng((fs::path(out) / "beauty.png").string(), r.image.Layer("beauty").mean,
+                     r.image.Width(), r.image.Height(), 0.0);
+    const render::DiffusionRenderStats& st = r.stats;
+    nlohmann::ordered_json summary;
+    summary["method"] = "diffusion";
+    summary["scene"] = scene.name;
+    summary["scene_hash"] = hash;
+    summary["width"] = r.image.Width();
+    summary["height"] = r.image.Height();
+    summary["spp"] = o.pixel_samples;
+    summary["seed"] = o.subsurface.seed;
+    summary["wall_seconds"] = wall;
+    summary["configuration"] = {{"model", model},
+                                {"material", "physical (one layer of weight 1, single scattering)"},
+                                {"max_solid_angle", o.max_solid_angle},
+                                {"sample_spacing_mfp", o.subsurface.spacing_mfp},
+                                {"profile_eval", render::ToString(o.subsurface.eval)},
+                                {"irradiance_samples", o.subsurface.irradiance_samples},
+                                {"table_nodes_per_decade", render::kNodesPerDecade}};
+    summary["stages_seconds"] = {{"illumination_map", st.map_seconds},
+                                 {"tree", st.tree_seconds},
+                                 {"profile_tables", st.profile_seconds},
+                                 {"shading", st.shading_seconds}};
+    const double per = st.translucent_samples > 0 ? 1.0 / st.translucent_samples : 0.0;
+    summary["points"] = st.points;
+    summary["tree_nodes"] = st.tree_nodes;
+    summary["translucent_samples"] = st.translucent_samples;
+    summary["nodes_visited"] = st.nodes_visited;
+    summary["nodes_visited_per_sample"] = st.nodes_visited * per;
+    summary["nodes_visited_per_pixel"] =
+        static_cast<double>(st.nodes_visited) / (r.image.Width() * r.image.Height());
+    summary["profile_evaluations"] = st.profile_evaluations;
+    summary["rays"] = st.rays;
+    summary["aovs_over"] = "pixels with mask > 0 (all pixels when none)";
+    nlohmann::ordered_json aovs;
+    for (int a = 0; a < render::kDiffusionAovs; ++a)
+        aovs[render::DiffusionAovName(a)] = {{"mean", Triple(r.masked_mean[a])},
+                                             {"stderr", Triple({0.0, 0.0, 0.0})}};
+    summary["aovs"] = aovs;
+    summary["version"] = kVersion;
+    summary["git"] = kGitRevision;
+    summary["scene_source"] = nlohmann::ordered_json::parse(scene.source);
+    WriteFileAtomically("--out", (fs::path(out) / "summary.json").string(), summary.dump(2) + "\n");
+}
+
+}  // namespace
+
+std::shared_ptr<RenderDiffusionSettings> AddRenderDiffusionOptions(CLI::App& render) {
+    auto s = std::make_shared<RenderDiffusionSettings>();
+    render.add_option("--model", s->model,
+                      "diffusion: the profile model of every layer (dipole, bd, qd, multipole, "
+                      "pbd, burley, ext) [default bd]");
+    render.add_option("--max-solid-angle", s->max_solid_angle,
+                      "diffusion: octree criterion epsilon (A / d^2), 0 = brute force "
+                      "[default 0.05]");
+    render.add_option("--sample-spacing", s->sample_spacing,
+                      "diffusion: illumination-map spacing in mean free paths of the top layer "
+                      "[default 0.25]");
+    render.add_option("--profile-eval", s->profile_eval,
+                      "diffusion: direct or table (one radial table per layer) [default table]");
+    render.add_option("--irradiance-samples", s->irradiance_samples,
+                      "diffusion: area-light and environment samples per irradiance estimate "
+                      "[default 64]");
+    render.add_option("--pixel-samples", s->pixel_samples,
+                      "diffusion: jittered camera samples per pixel [default 4]");
+    return s;
+}
+
+int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings& s) {
+    std::string model;
+    render::DiffusionRenderOptions options = ParseOptions(common, s, model);
+    const scene::Scene scene = LoadRenderScene(common);
+    std::vector<std::optional<render::SwissMaterial>> materials;
+    for (const scene::Object& object : scene.objects) {
+        if (object.translucent)
+            materials.emplace_back(render::PhysicalMaterial(*object.translucent, model));
+        else
+            materials.emplace_back();
+    }
+    const render::RenderScene prepared(scene);  // validates meshes before any output
+    PrepareRenderOut(common.out);
+    const bool progress = !common.quiet && isatty(2);
+    const int height = prepared.Camera().Height();
+    if (progress)
+        options.progress = [height](int rows) {
+            std::fprintf(stderr, "\rrender: diffusion, row %d/%d   ", rows, height);
+            std::fflush(stderr);
+        };
+    const auto begin = std::chrono::steady_clock::now();
+    const render::DiffusionRender r = render::RenderDiffusion(prepared, materials, options);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    if (progress) std::fprintf(stderr, "\n");
+    WriteOutputs(common.out, scene, model, options, r, wall);
+    if (!common.quiet) {
+        const auto& m = r.masked_mean[render::kDiffBeauty];
+        std::printf("beauty (mask mean) %.6g %.6g %.6g; %llu points, %.3g s\n", m[0], m[1], m[2],
+                    static_cast<unsigned long long>(r.stats.points), wall);
+    }
+    return 0;
 }
 
 }  // namespace sssval::cli

@@ -22,7 +22,7 @@
 namespace sssval::cli {
 
 struct RenderMcSettings {
-    std::string spp, target, time_limit, seed, threads, checkpoint_every, resume;
+    std::string spp, target, time_limit, checkpoint_every, resume;
 };
 
 namespace {
@@ -104,8 +104,6 @@ std::shared_ptr<RenderMcSettings> AddRenderMcOptions(CLI::App& render) {
                       "mc: stop when the beauty's mean over the mask has this relative standard "
                       "error (checked at 4, 8, 16, ... spp)");
     render.add_option("--time-limit", s->time_limit, "mc: stop after this many seconds");
-    render.add_option("--seed", s->seed, "mc: Philox seed [default 1]");
-    render.add_option("--threads", s->threads, "mc: worker threads, 0 = all cores [default 0]");
     render.add_option("--checkpoint-every", s->checkpoint_every,
                       "mc: write DIR/checkpoint.bin this often (seconds) [default: at the end]");
     render.add_option("--resume", s->resume,
@@ -128,22 +126,22 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
         plan.start = c.sums;
         plan.start_wall = c.wall_seconds;
         if (!common.scene.empty() || !common.width.empty() || !common.height.empty() ||
-            !s.seed.empty())
+            !common.seed.empty())
             throw UsageError("--resume: the scene, size and seed are the checkpoint's");
         if (common.out == "render_out") plan.out = s.resume;
     } else {
         plan.scene = LoadRenderScene(common);
-        if (!s.seed.empty())
+        if (!common.seed.empty())
             plan.options.seed =
-                static_cast<std::uint64_t>(ParseInteger("--seed", s.seed, 0, 1ll << 62));
+                static_cast<std::uint64_t>(ParseInteger("--seed", common.seed, 0, 1ll << 62));
     }
     if (plan.scene.HasDeltaLights())
         throw UsageError(
             "--method mc: the scene has a point or directional light, which no camera path "
             "through a smooth dielectric can reach (pbrt-v4, Mitsuba 3 and Cycles also return "
             "zero): use an area light (a distant sphere for a sun) or --method diffusion");
-    if (!s.threads.empty())
-        plan.options.threads = static_cast<int>(ParseInteger("--threads", s.threads, 0, 4096));
+    if (!common.threads.empty())
+        plan.options.threads = static_cast<int>(ParseInteger("--threads", common.threads, 0, 4096));
     if (!s.target.empty()) {
         plan.stop.target_rel_error = ParseNumber("--target-rel-error", s.target);
         if (!(plan.stop.target_rel_error > 0.0 && plan.stop.target_rel_error < 1.0))

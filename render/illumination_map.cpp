@@ -1,0 +1,91 @@
+#include "render/illumination_map.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "render/parallel_rows.h"
+#include "render/surface_irradiance.h"
+
+namespace sssval::render {
+namespace {
+
+// R2 sequence constants: 1 / phi_2 and 1 / phi_2^2, phi_2 the plastic number [Roberts 2018].
+constexpr double kR2A = 0.7548776662466927;
+constexpr double kR2B = 0.5698402909980532;
+/// Block of the per-triangle rotation streams (far from the irradiance streams' blocks).
+constexpr std::uint64_t kPlacementBlock = std::uint64_t{1} << 62;
+
+double Fraction(double v) {
+    return v - std::floor(v);
+}
+
+}  // namespace
+
+IlluminationMap BuildIlluminationMap(const RenderScene& scene, int object,
+                                     const IlluminationMapOptions& options) {
+    if (!(options.spacing > 0.0) || !std::isfinite(options.spacing))
+        throw std::invalid_argument("--sample-spacing: must give a spacing > 0");
+    const TranslucentObject* translucent = scene.Translucent(object);
+    if (!translucent)
+        throw std::invalid_argument("illumination map: the object is not translucent");
+    const double eta = scene.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
+    const scene::TriangleMesh& mesh = scene.Surfaces().Mesh(object);
+
+    IlluminationMap map;
+    std::vector<double> cumulative(mesh.triangles.size() + 1, 0.0);
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto& tri = mesh.triangles[t];
+        const Vec3 e1 = mesh.vertices[tri[1]] - mesh.vertices[tri[0]];
+        const Vec3 e2 = mesh.vertices[tri[2]] - mesh.vertices[tri[0]];
+        cumulative[t + 1] = cumulative[t] + 0.5 * Length(Cross(e1, e2));
+    }
+    map.total_area = cumulative.back();
+    const double wanted = std::ceil(map.total_area / (options.spacing * options.spacing));
+    if (!(wanted <= static_cast<double>(options.max_points)))
+        throw std::invalid_argument("--sample-spacing: " + std::to_string(wanted) +
+                                    " points would exceed the limit of " +
+                                    std::to_string(options.max_points));
+    const std::uint64_t n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(wanted));
+    const double a = map.total_area / static_cast<double>(n);
+
+    // Positions and normals, serially (cheap); triangle order fixes the point order.
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+        const auto first = static_cast<std::uint64_t>(std::llround(cumulative[t] / a));
+        const auto last = static_cast<std::uint64_t>(std::llround(cumulative[t + 1] / a));
+        if (last <= first) continue;
+        mc::PhotonRng rotation(options.seed, t, kPlacementBlock);
+        const double r1 = rotation.Uniform(), r2 = rotation.Uniform();
+        const auto& tri = mesh.triangles[t];
+        const Vec3 &v0 = mesh.vertices[tri[0]], &v1 = mesh.vertices[tri[1]],
+                   &v2 = mesh.vertices[tri[2]];
+        const Vec3 normal = scene.Surfaces().Normal(object, static_cast<std::uint32_t>(t));
+        for (std::uint64_t k = 0; k < last - first; ++k) {
+            const double u1 = Fraction(r1 + kR2A * static_cast<double>(k + 1));
+            const double u2 = Fraction(r2 + kR2B * static_cast<double>(k + 1));
+            const double s = std::sqrt(u1);
+            const double b0 = 1.0 - s, b1 = u2 * s;
+            IlluminationPoint p;
+            p.position = b0 * v0 + b1 * v1 + (1.0 - b0 - b1) * v2;
+            p.normal = normal;
+            p.area = a;
+            p.front = scene.Camera().IsFront(p.position, normal);
+            map.points.push_back(p);
+        }
+    }
+
+    // Irradiance, in parallel: point i draws only from stream (seed, i).
+    const unsigned workers = Workers(options.threads, map.points.size());
+    std::vector<std::uint64_t> rays(workers, 0);
+    ParallelItems(map.points.size(), workers, [&](unsigned id, std::size_t i) {
+        IlluminationPoint& p = map.points[i];
+        mc::PhotonRng rng(options.seed, i, 0);
+        const SurfaceIrradiance e = IrradianceAt(scene, p.position, p.normal, eta,
+                                                 options.irradiance_samples, rng, rays[id]);
+        p.irradiance = e.transmitted;
+    });
+    for (std::uint64_t r : rays) map.rays += r;
+    return map;
+}
+
+}  // namespace sssval::render

@@ -1,0 +1,180 @@
+#include "render/subsurface_exitance.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "core/fresnel.h"
+#include "diffusion/profile.h"
+#include "diffusion/single_scattering.h"
+
+namespace sssval::render {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// Relative tolerance of the single-scattering quadrature at the table nodes.
+constexpr double kSingleRelTol = 1e-9;
+
+}  // namespace
+
+double ExitantRadianceFactor(double cos_o, double eta) {
+    const double fdr_ext = 2.0 * FresnelMoment1(1.0 / eta);
+    return (1.0 - FresnelReflectance(cos_o, 1.0 / eta)) / (std::numbers::pi * (1.0 - fdr_ext));
+}
+
+SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
+                                       const SwissMaterial& material,
+                                       const SubsurfaceOptions& options)
+    : material_(material) {
+    std::vector<ProfileSet::Function> functions, single;
+    double min_mfp = kInfinity, top_mfp = kInfinity;
+    for (int l = 0; l < kSssLayers; ++l) {
+        SssLayer& layer = material_.layers[l];
+        if (layer.weight == 0.0) continue;
+        active_.push_back(l);
+        const std::string label = std::string("layer '") + LayerName(l) + "': ";
+        const ModelInfo* info = FindModel(layer.model);
+        if (!info) throw std::invalid_argument(label + "unknown model '" + layer.model + "'");
+        for (int c = 0; c < 3; ++c) {
+            OpticalParams p = layer.channels[c];
+            p.eta = material_.eta;
+            p.thickness = kInfinity;
+            p.eta_below.reset();
+            std::shared_ptr<const Profile> profile;
+            try {
+                profile = MakeProfile(layer.model, p);
+            } catch (const std::invalid_argument& e) {
+                throw std::invalid_argument(label + e.what());
+            }
+            functions.push_back([profile](double r) { return profile->Reflectance(r).value; });
+            min_mfp = std::min(min_mfp, p.MeanFreePath());
+            if (l == kTop) top_mfp = std::min(top_mfp, p.MeanFreePath());
+            if (l == kTop && material_.single_scattering && info->part != LightPart::kTotal)
+                single.push_back(
+                    [p](double r) { return RdSingleScatteringExact(p, r, kSingleRelTol).value; });
+        }
+    }
+    if (active_.empty()) throw std::invalid_argument("material: no SSS layer has a weight");
+    if (!std::isfinite(top_mfp)) top_mfp = min_mfp;  // no top layer: the first one present
+    single_ = !single.empty();
+    spacing_mm_ = options.spacing_mfp * top_mfp;
+
+    auto t = Clock::now();
+    IlluminationMapOptions map_options;
+    map_options.spacing = spacing_mm_;
+    map_options.irradiance_samples = options.irradiance_samples;
+    map_options.seed = options.seed;
+    map_options.threads = options.threads;
+    map_ = BuildIlluminationMap(scene, object, map_options);
+    map_seconds_ = Since(t);
+
+    t = Clock::now();
+    tree_ = std::make_unique<IrradianceOctree>(map_.points);
+    tree_seconds_ = Since(t);
+
+    // The range: a thousandth of the smallest mean free path to the object's diagonal.
+    const scene::TriangleMesh& mesh = scene.Surfaces().Mesh(object);
+    Vec3 lo = mesh.vertices.front(), hi = lo;
+    for (const Vec3& v : mesh.vertices) {
+        lo = {std::min(lo.x, v.x), std::min(lo.y, v.y), std::min(lo.z, v.z)};
+        hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
+    }
+    const double r_min = 1e-5 * min_mfp;
+    const double sample_radius =
+        map_.points.empty() ? 0.0 : std::sqrt(map_.points.front().area / std::numbers::pi);
+    const double r_max = std::max(1.01 * Length(hi - lo), 10.0 * r_min);
+    t = Clock::now();
+    profiles_ = std::make_unique<ProfileSet>(std::move(functions), r_min, r_max, options.eval,
+                                             sample_radius);
+    if (single_)
+        single_profiles_ = std::make_unique<ProfileSet>(std::move(single), r_min, r_max,
+                                                        ProfileEval::kTable, sample_radius);
+    near_radius_ = kNearFieldRadii * sample_radius;
+    near_mass_.resize(profiles_->Size());
+    if (near_radius_ > 0.0) profiles_->Mass(near_radius_, near_mass_.data());
+    if (single_) {
+        single_near_mass_.resize(3);
+        if (near_radius_ > 0.0) single_profiles_->Mass(near_radius_, single_near_mass_.data());
+    }
+    profile_seconds_ = Since(t);
+}
+
+Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon) const {
+    Exitance e;
+    const std::size_t k = profiles_->Size();
+    // Far and near (within rho) sums kept apart; the near ones are renormalised at the end.
+    struct Sums {
+        std::array<std::array<double, 3>, kSssLayers> front{}, back{};
+        std::array<double, 3> single_front{}, single_back{};
+    } near;
+    double near_weight[3 * kSssLayers] = {}, single_near_weight[3] = {};
+    double rd[3 * kSssLayers];
+    double ss[3];
+    std::uint64_t evaluations = 0;
+    // Adds one side's sums at distance d to that side's exitance.
+    auto add = [&](double d, const std::array<double, 3>& sum, bool front, double area,
+                   bool count_area) {
+        ++evaluations;
+        double w = 0.0;
+        if (d < near_radius_) {
+            const double u = 1.0 - (d / near_radius_) * (d / near_radius_);
+            w = u * u;
+        }
+        profiles_->Kernel(d, rd);
+        for (std::size_t a = 0; a < active_.size(); ++a) {
+            const int l = active_[a];
+            auto& far = front ? e.front[l] : e.back[l];
+            auto& close = front ? near.front[l] : near.back[l];
+            for (int c = 0; c < 3; ++c) {
+                far[c] += (1.0 - w) * rd[3 * a + c] * sum[c];
+                close[c] += w * rd[3 * a + c] * sum[c];
+            }
+        }
+        if (w > 0.0 && count_area)
+            for (std::size_t j = 0; j < k; ++j) near_weight[j] += w * rd[j] * area;
+        if (single_) {
+            single_profiles_->Kernel(d, ss);
+            auto& far = front ? e.single_front : e.single_back;
+            auto& close = front ? near.single_front : near.single_back;
+            for (int c = 0; c < 3; ++c) {
+                far[c] += (1.0 - w) * ss[c] * sum[c];
+                close[c] += w * ss[c] * sum[c];
+            }
+            if (w > 0.0 && count_area)
+                for (int c = 0; c < 3; ++c) single_near_weight[c] += w * ss[c] * area;
+        }
+    };
+    e.nodes_visited = tree_->Traverse(x_o, epsilon, [&](const ClusterSum& s) {
+        // The area counts once per cluster (both sides share it): with the front side, or the
+        // back side when there is no front.
+        if (s.has_front) add(s.front_distance, s.front, true, s.area, true);
+        if (s.has_back) add(s.back_distance, s.back, false, s.area, !s.has_front);
+    });
+    e.profile_evaluations = evaluations * (k + (single_ ? 3 : 0));
+    for (std::size_t a = 0; a < active_.size(); ++a) {
+        const int l = active_[a];
+        for (int c = 0; c < 3; ++c) {
+            const std::size_t j = 3 * a + c;
+            const double f = near_weight[j] > 0.0 ? near_mass_[j] / near_weight[j] : 1.0;
+            e.front[l][c] += f * near.front[l][c];
+            e.back[l][c] += f * near.back[l][c];
+        }
+    }
+    if (single_)
+        for (int c = 0; c < 3; ++c) {
+            const double f =
+                single_near_weight[c] > 0.0 ? single_near_mass_[c] / single_near_weight[c] : 1.0;
+            e.single_front[c] += f * near.single_front[c];
+            e.single_back[c] += f * near.single_back[c];
+        }
+    return e;
+}
+
+}  // namespace sssval::render

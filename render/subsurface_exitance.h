@@ -1,0 +1,97 @@
+#pragma once
+// The subsurface light of one translucent object for the diffusion pipeline (RENDERING.md
+// section 3): its illumination map, the irradiance octree over it, and the radial profiles of
+// its S(wi)SS layers, prepared once; then the multiply scattered exitance at any surface point
+//   M(x_o) = sum_i Rd(|x_o - x_i|) E_t(x_i) A_i          (per layer, channel, front/back tag)
+// with Rd(d) A_i the mean of Rd over an annulus of area A_i at d (the sample kernel K of
+// profile_table.h: each point stands for its area, so singular near fields integrate right),
+// by one octree traversal (irradiance_octree.h), and the single-scattering exitance of the top
+// layer the same way from the exact first-order radial profile, always tabulated
+// (profile_table.h; RdSingleScatteringExact per evaluation would cost an adaptive quadrature).
+//
+// Near-field renormalisation: the points within rho = kNearFieldRadii R of x_o (R = sqrt(A_i /
+// pi)) carry most of a peaked profile's weight (single scattering: ~40 % within R at 0.25 mfp),
+// and how many of them fall how close is an accident of the point set (measured on the flat box
+// without it: single scattering +-35 %, qd +-5 %). So each point's weight K A is split by the
+// smooth window w(d) = (1 - d^2 / rho^2)^2 (d < rho): (1 - w) K A stays as it is, and the
+// windowed parts are rescaled together to the exact windowed mass of the profile,
+//   W = int_0^rho w(r) K(r) 2 pi r dr:   contribution  W (sum w K A E_t) / (sum w K A)
+// (K, not Rd: the sum of w K A estimates the integral of w K).
+// This assumes the surface within rho (a fraction of a mean free path) is smooth and flat; on a
+// closed mesh an edge within rho still has area on both sides. The smooth window keeps a point
+// crossing rho from changing the result by a step. Without a point within rho the sum is left
+// as it is.
+//
+// Rd(r) is the library's radiant exitance per unit power entering the medium, already through
+// the exit boundary, so E_t (not E) multiplies it. A layer whose model describes the total
+// reflected light (burley, LightPart::kTotal) already holds single scattering: the top layer's
+// single term is then off. Layers are semi-infinite (a layer thickness is not supported yet).
+// Profile flags (kNearFieldUnreliable, ...) are not acted on: the render uses the values.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "render/illumination_map.h"
+#include "render/irradiance_octree.h"
+#include "render/profile_table.h"
+#include "render/swiss_material.h"
+
+namespace sssval::render {
+
+/// \brief Exit lobe of RENDERING.md section 3: radiance per unit exitance,
+///        (1 - F_r(cos theta_o; 1/eta)) / (pi (1 - F_dr,ext(eta))), F_dr,ext = 2 C1(1/eta).
+double ExitantRadianceFactor(double cos_o, double eta);
+
+/// Exitance (W mm^-2) at a point, per channel.
+struct Exitance {
+    std::array<std::array<double, 3>, kSssLayers> front{}, back{};  ///< per layer
+    std::array<double, 3> single_front{}, single_back{};            ///< top layer's profile
+    std::uint64_t nodes_visited = 0;
+    std::uint64_t profile_evaluations = 0;
+};
+
+/// The near-field radius rho in sample radii R (see above).
+inline constexpr double kNearFieldRadii = 4.0;
+
+struct SubsurfaceOptions {
+    double spacing_mfp = 0.25;  ///< illumination-map spacing in mean free paths of the top layer
+    int irradiance_samples = 64;
+    ProfileEval eval = ProfileEval::kTable;
+    std::uint64_t seed = 1;
+    int threads = 0;
+};
+
+class SubsurfaceExitance {
+  public:
+    /// \throw std::invalid_argument naming the layer and the problem (unknown model, bad
+    ///        coefficients, no layer on), or the spacing
+    SubsurfaceExitance(const RenderScene& scene, int object, const SwissMaterial& material,
+                       const SubsurfaceOptions& options);
+
+    Exitance At(const Vec3& x_o, double epsilon) const;
+
+    const IlluminationMap& Map() const { return map_; }
+    const IrradianceOctree& Tree() const { return *tree_; }
+    const SwissMaterial& Material() const { return material_; }
+    double SpacingMm() const { return spacing_mm_; }
+    double MapSeconds() const { return map_seconds_; }
+    double TreeSeconds() const { return tree_seconds_; }
+    double ProfileSeconds() const { return profile_seconds_; }
+
+  private:
+    SwissMaterial material_;
+    std::vector<int> active_;  ///< layers with weight != 0, in order
+    bool single_ = false;
+    double spacing_mm_ = 0.0;
+    IlluminationMap map_;
+    std::unique_ptr<IrradianceOctree> tree_;
+    std::unique_ptr<ProfileSet> profiles_;  ///< active layer a, channel c at 3 a + c
+    std::unique_ptr<ProfileSet> single_profiles_;
+    double near_radius_ = 0.0;                          ///< rho (mm); 0 = no renormalisation
+    std::vector<double> near_mass_, single_near_mass_;  ///< W per profile
+    double map_seconds_ = 0.0, tree_seconds_ = 0.0, profile_seconds_ = 0.0;
+};
+
+}  // namespace sssval::render

@@ -1,0 +1,80 @@
+#include "render/surface_irradiance.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "core/fresnel.h"
+#include "render/sampling.h"
+
+namespace sssval::render {
+namespace {
+
+using scene::Facing;
+
+// Adds L cos and L (1 - F_r) cos, each times `scale`, for light arriving from direction w.
+void Accumulate(SurfaceIrradiance& e, const scene::Rgb& radiance, double cos_theta, double eta,
+                double scale) {
+    const double transmit = 1.0 - FresnelReflectance(cos_theta, 1.0 / eta);
+    for (int c = 0; c < 3; ++c) {
+        e.surface[c] += scale * radiance[c];
+        e.transmitted[c] += scale * radiance[c] * transmit;
+    }
+}
+
+bool Visible(const RenderScene& scene, const Vec3& x, const Vec3& n, const Vec3& w, double distance,
+             std::uint64_t& rays) {
+    ++rays;
+    return !scene.Surfaces().Occluded(x, w, distance, Facing::kAny, n);
+}
+
+}  // namespace
+
+SurfaceIrradiance IrradianceAt(const RenderScene& scene, const Vec3& x, const Vec3& n, double eta,
+                               int samples, mc::PhotonRng& rng, std::uint64_t& rays) {
+    SurfaceIrradiance e;
+    for (const scene::Light& light : scene.Scene().lights) {
+        if (light.kind == scene::Light::Kind::kPoint) {
+            const Vec3 to = light.position - x;
+            const double d2 = Dot(to, to);
+            const double d = std::sqrt(d2);
+            const Vec3 w = (1.0 / d) * to;
+            const double cos_theta = Dot(w, n);
+            if (cos_theta > 0.0 && Visible(scene, x, n, w, d * (1.0 - 1e-9), rays))
+                Accumulate(e, light.intensity, cos_theta, eta, cos_theta / d2);
+        } else if (light.kind == scene::Light::Kind::kDirectional) {
+            const Vec3 w = -Normalized(light.direction);
+            const double cos_theta = Dot(w, n);
+            if (cos_theta > 0.0 && Visible(scene, x, n, w, kInfinity, rays))
+                Accumulate(e, light.irradiance, cos_theta, eta, cos_theta);
+        }
+    }
+    const double per_sample = 1.0 / samples;
+    if (!scene.Lights().Empty()) {
+        for (int s = 0; s < samples; ++s) {
+            const double choice = rng.Uniform(), u1 = rng.Uniform(), u2 = rng.Uniform();
+            const auto sample = scene.Lights().Sample(x, choice, u1, u2);
+            if (!sample) continue;
+            const double cos_theta = Dot(sample->direction, n);
+            if (!(cos_theta > 0.0)) continue;
+            if (!Visible(scene, x, n, sample->direction, sample->distance * (1.0 - 1e-9), rays))
+                continue;
+            Accumulate(e, sample->radiance, cos_theta, eta, per_sample * cos_theta / sample->pdf);
+        }
+    }
+    if (!scene.Environment().IsBlack()) {
+        for (int s = 0; s < samples; ++s) {
+            const double u1 = rng.Uniform(), u2 = rng.Uniform();
+            const Vec3 w = CosineHemisphere(n, u1, u2);
+            const double cos_theta = Dot(w, n);
+            if (!(cos_theta > 0.0)) continue;
+            // An area light in the way hides the environment; its own light is sampled above.
+            if (scene.Lights().Intersect(x, w, kInfinity)) continue;
+            if (!Visible(scene, x, n, w, kInfinity, rays)) continue;
+            Accumulate(e, scene.Environment().Radiance(w), cos_theta, eta,
+                       per_sample * std::numbers::pi);
+        }
+    }
+    return e;
+}
+
+}  // namespace sssval::render

@@ -1,0 +1,35 @@
+#pragma once
+// Irradiance at a point of a surface from every light of a scene (RENDERING.md section 3,
+// "Illumination map"), for the diffusion pipeline: both the surface irradiance
+//   E(x)   = integral over the outside hemisphere of L(x, w) cos theta dw
+// and the transmitted irradiance through a smooth dielectric of relative index eta,
+//   E_t(x) = integral of L(x, w) (1 - F_r(cos theta; 1/eta)) cos theta dw
+// (exact unpolarized Fresnel at entry, core/fresnel.h; light arrives from n = 1 onto eta).
+//
+// Each light once:
+//   point        I / d^2 cos theta, exactly, with one shadow ray
+//   directional  E_perp cos theta, exactly, with one shadow ray (to infinity)
+//   area lights  `samples` light samples (AreaLights::Sample, pdf in solid angle), shadow rays
+//   environment  `samples` cosine-weighted directions (pdf cos / pi), each occluded by any
+//                surface and by any area light (whose light the light samples count), so
+//                the estimate of a sample is pi L (1 - F_r) for E_t and pi L for E.
+// Random numbers come from the caller's Philox stream: deterministic for a given key.
+
+#include "mc/rng.h"
+#include "render/render_scene.h"
+
+namespace sssval::render {
+
+struct SurfaceIrradiance {
+    scene::Rgb surface{0.0, 0.0, 0.0};      ///< E (W mm^-2)
+    scene::Rgb transmitted{0.0, 0.0, 0.0};  ///< E_t (W mm^-2), 0 <= E_t <= E
+};
+
+/// \brief E and E_t at x (outward unit normal n) of a surface with relative index eta
+///        (eta = 1 gives E_t = E).
+/// \param samples area-light and environment samples each, >= 1
+/// \param rays incremented by the rays traced
+SurfaceIrradiance IrradianceAt(const RenderScene& scene, const Vec3& x, const Vec3& n, double eta,
+                               int samples, mc::PhotonRng& rng, std::uint64_t& rays);
+
+}  // namespace sssval::render

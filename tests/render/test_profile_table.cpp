@@ -1,0 +1,85 @@
+// The radial profile table against direct evaluation (render/profile_table.h): exact at the
+// nodes, and within the stated interpolation error between them.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "diffusion/profile.h"
+#include "diffusion/single_scattering.h"
+#include "render/profile_table.h"
+
+namespace sssval::render {
+namespace {
+
+struct Medium {
+    double sigma_a, sigma_s, eta;
+};
+
+double WorstMidpointError(const ProfileSet::Function& f, double r_min, double r_max) {
+    const ProfileSet table({f}, r_min, r_max, ProfileEval::kTable);
+    const double step = std::log(r_max / r_min) / static_cast<double>(table.GridNodes() - 1);
+    double worst = 0.0;
+    for (std::size_t j = 0; j + 1 < table.GridNodes(); j += 3) {
+        const double r = r_min * std::exp((static_cast<double>(j) + 0.5) * step);
+        double v;
+        table.Evaluate(r, &v);
+        const double exact = f(r);
+        worst = std::max(worst, std::abs(v - exact) / std::abs(exact));
+    }
+    return worst;
+}
+
+}  // namespace
+
+TEST_CASE("profile table: within the stated error of direct evaluation between nodes",
+          "[profile_table]") {
+    // The stated bounds (profile_table.h): 1e-5 relative (QD 5e-4), r in [1e-3, 60] mfp.
+    const Medium media[] = {{0.5, 0.5, 1.3}, {0.01, 0.99, 1.4}, {0.001, 0.999, 1.5}};
+    const char* models[] = {"dipole", "bd", "qd", "pbd", "burley"};
+    for (const Medium& m : media) {
+        OpticalParams p;
+        p.sigma_a = m.sigma_a;
+        p.sigma_s = m.sigma_s;
+        p.eta = m.eta;
+        for (const char* model : models) {
+            std::shared_ptr<const Profile> profile = MakeProfile(model, p);
+            const double err = WorstMidpointError(
+                [profile](double r) { return profile->Reflectance(r).value; }, 1e-3, 60.0);
+            INFO(model << " sigma_a " << m.sigma_a << " eta " << m.eta << ": " << err);
+            // QD's finite sum of Gaussians bends its far tail at high absorption: 3.2e-4 there.
+            CHECK(err < (std::string(model) == "qd" ? 5e-4 : 1e-5));
+        }
+    }
+}
+
+TEST_CASE("profile table: the exact single-scattering profile", "[profile_table]") {
+    OpticalParams p;
+    p.sigma_a = 0.05;
+    p.sigma_s = 0.95;
+    p.eta = 1.3;
+    const double err = WorstMidpointError(
+        [p](double r) { return RdSingleScatteringExact(p, r, 1e-10).value; }, 1e-3, 60.0);
+    INFO(err);
+    CHECK(err < 2e-5);
+}
+
+TEST_CASE("profile table: exact at the nodes, held below r_min, direct above r_max",
+          "[profile_table]") {
+    auto f = [](double r) { return std::exp(-r) / r; };
+    const ProfileSet table({f}, 0.01, 10.0, ProfileEval::kTable);
+    const ProfileSet direct({f}, 0.01, 10.0, ProfileEval::kDirect);
+    double v, d;
+    table.Evaluate(0.001, &v);
+    CHECK(v == f(0.01));
+    table.Evaluate(20.0, &v);
+    CHECK(v == f(20.0));
+    direct.Evaluate(1.234, &d);
+    CHECK(d == f(1.234));
+    const double node = 0.01 * std::exp(10 * std::log(1000.0) / (table.GridNodes() - 1));
+    table.Evaluate(node, &v);
+    CHECK(v == Approx(f(node)).epsilon(1e-13));
+    CHECK_THROWS_AS(ProfileSet({f}, 0.0, 1.0, ProfileEval::kTable), std::invalid_argument);
+}
+
+}  // namespace sssval::render
