@@ -1,16 +1,17 @@
 // `sssval render --method diffusion`: the thesis's diffusion shading pipeline
 // (render/diffusion_renderer.h, RENDERING.md section 3) on a scene file or a built-in scene.
 //
-// Every translucent object gets the physical configuration of its material
+// An object with an S(wi)SS material in the scene file (data/scenes/README.md) renders with it;
+// every other translucent object gets the physical configuration of its medium
 // (render/swiss_material.h PhysicalMaterial: one top layer of weight 1 with the object's
-// coefficients, front and back weights 1, single scattering, no diffuse layer, no lobes), with
-// the model of --model (default bd, the better dipole).
+// coefficients, front and back weights 1, single scattering, no diffuse layer, no lobes) with
+// the model bd (the better dipole). --model overrides the model of every layer of every object.
 //
-// Writes DIR/render.exr (every AOV, provenance attributes), DIR/beauty.png (exposure 0: v clamped
-// to [0, 1], sRGB), DIR/summary.json (the stage times, points, nodes visited per translucent
-// sample, profile evaluations, and each radiance AOV's image mean over the object mask in the
-// MC render's `aovs` block; "stderr" is 0: the pipeline's error is numerical, not statistical,
-// apart from the irradiance sampling).
+// Writes DIR/render.exr (every AOV, provenance attributes), DIR/beauty.png, DIR/sss_front.png and
+// DIR/sss_back.png (exposure 0: v clamped to [0, 1], sRGB), DIR/summary.json (the stage times,
+// points, nodes visited per translucent sample, profile evaluations, and each radiance AOV's image
+// mean over the object mask in the MC render's `aovs` block; "stderr" is 0: the pipeline's error is
+// numerical, not statistical, apart from the irradiance sampling).
 #include <unistd.h>
 
 #include <chrono>
@@ -53,7 +54,7 @@ render::DiffusionRenderOptions ParseOptions(const RenderCommon& common,
     render::DiffusionRenderOptions o;
     o.max_solid_angle = kDefaultMaxSolidAngle;
     o.subsurface.spacing_mfp = kDefaultSpacingMfp;
-    model = s.model.empty() ? "bd" : s.model;
+    model = s.model.empty() ? "bd" : s.model;  // "bd" for the physical configurations
     const ModelInfo* info = FindModel(model);
     if (!info || info->part == LightPart::kSingle) {
         std::string names;
@@ -95,8 +96,8 @@ render::DiffusionRenderOptions ParseOptions(const RenderCommon& common,
 }
 
 void WriteOutputs(const std::string& out, const scene::Scene& scene, const std::string& model,
-                  const render::DiffusionRenderOptions& o, const render::DiffusionRender& r,
-                  double wall) {
+                  bool swiss, const render::DiffusionRenderOptions& o,
+                  const render::DiffusionRender& r, double wall) {
     const std::string hash = scene::SourceHash(scene.source);
     const render::ExrAttributes attributes = {{"program", "sssval render"},
                                               {"sssval_version", kVersion},
@@ -108,8 +109,9 @@ void WriteOutputs(const std::string& out, const scene::Scene& scene, const std::
                                               {"seed", std::to_string(o.subsurface.seed)},
                                               {"spp", std::to_string(o.pixel_samples)}};
     render::WriteExr((fs::path(out) / "render.exr").string(), r.image, attributes);
-    render::WritePng((fs::path(out) / "beauty.png").string(), r.image.Layer("beauty").mean,
-                     r.image.Width(), r.image.Height(), 0.0);
+    for (const char* layer : {"beauty", "sss_front", "sss_back"})
+        render::WritePng((fs::path(out) / (std::string(layer) + ".png")).string(),
+                         r.image.Layer(layer).mean, r.image.Width(), r.image.Height(), 0.0);
     const render::DiffusionRenderStats& st = r.stats;
     nlohmann::ordered_json summary;
     summary["method"] = "diffusion";
@@ -121,7 +123,9 @@ void WriteOutputs(const std::string& out, const scene::Scene& scene, const std::
     summary["seed"] = o.subsurface.seed;
     summary["wall_seconds"] = wall;
     summary["configuration"] = {{"model", model},
-                                {"material", "physical (one layer of weight 1, single scattering)"},
+                                {"material", swiss ? "S(wi)SS from the scene file"
+                                                   : "physical (one layer of weight 1, single "
+                                                     "scattering)"},
                                 {"max_solid_angle", o.max_solid_angle},
                                 {"sample_spacing_mfp", o.subsurface.spacing_mfp},
                                 {"profile_eval", render::ToString(o.subsurface.eval)},
@@ -181,11 +185,19 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
     render::DiffusionRenderOptions options = ParseOptions(common, s, model);
     const scene::Scene scene = LoadRenderScene(common);
     std::vector<std::optional<render::SwissMaterial>> materials;
+    bool any_swiss = false;
     for (const scene::Object& object : scene.objects) {
-        if (object.translucent)
-            materials.emplace_back(render::PhysicalMaterial(*object.translucent, model));
-        else
+        if (!object.translucent) {
             materials.emplace_back();
+            continue;
+        }
+        render::SwissMaterial m = object.swiss
+                                      ? render::FromSpec(*object.swiss, object.translucent->eta)
+                                      : render::PhysicalMaterial(*object.translucent, model);
+        if (!s.model.empty())
+            for (render::SssLayer& layer : m.layers) layer.model = model;
+        any_swiss = any_swiss || object.swiss.has_value();
+        materials.push_back(m);
     }
     const render::RenderScene prepared(scene);  // validates meshes before any output
     PrepareRenderOut(common.out);
@@ -201,7 +213,8 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     if (progress) std::fprintf(stderr, "\n");
-    WriteOutputs(common.out, scene, model, options, r, wall);
+    WriteOutputs(common.out, scene, s.model.empty() && any_swiss ? "per layer" : model, any_swiss,
+                 options, r, wall);
     if (!common.quiet) {
         const auto& m = r.masked_mean[render::kDiffBeauty];
         std::printf("beauty (mask mean) %.6g %.6g %.6g; %llu points, %.3g s\n", m[0], m[1], m[2],

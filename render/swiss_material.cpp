@@ -30,6 +30,37 @@ SwissMaterial PhysicalMaterial(const scene::TranslucentMaterial& m, const std::s
     return s;
 }
 
+SwissMaterial FromSpec(const scene::SwissSpec& spec, double eta) {
+    SwissMaterial s;
+    s.eta = eta;
+    for (int l = 0; l < kSssLayers; ++l) {
+        const scene::SwissLayerSpec& in = spec.layers[l];
+        SssLayer& out = s.layers[l];
+        out.weight = in.weight;
+        out.front_weight = in.front_weight;
+        out.back_weight = in.back_weight;
+        out.model = in.model;
+        for (int c = 0; c < 3; ++c) {
+            out.channels[c].sigma_a = in.mua[c];
+            out.channels[c].sigma_s = in.mus[c];
+            out.channels[c].g = in.g[c];
+            out.channels[c].eta = eta;
+        }
+    }
+    s.single_scattering = spec.single_scattering;
+    s.diffuse_color = spec.diffuse_color;
+    s.diffuse_weight = spec.diffuse_weight;
+    s.blend = spec.blend_add ? Blend::kAdd : Blend::kScreen;
+    for (int k = 0; k < 2; ++k) {
+        s.lobes[k].color = spec.lobes[k].color;
+        s.lobes[k].weight = spec.lobes[k].weight;
+        s.lobes[k].exponent = spec.lobes[k].exponent;
+        s.lobes[k].ior = spec.lobes[k].ior;
+    }
+    s.layering = spec.additive ? Layering::kAdditive : Layering::kLayered;
+    return s;
+}
+
 double Screen(double a, double b) {
     if (a < 1.0 && b < 1.0) return a + b - a * b;
     return std::max(a, b);

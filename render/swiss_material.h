@@ -59,6 +59,10 @@ struct SwissMaterial {
     Layering layering = Layering::kLayered;
 };
 
+/// \brief The material of a scene file's S(wi)SS spec (scene/swiss_spec.h) on a boundary of
+///        relative index eta (the spec's ior).
+SwissMaterial FromSpec(const scene::SwissSpec& spec, double eta);
+
 /// \brief The physical configuration of a translucent material (see the file comment).
 SwissMaterial PhysicalMaterial(const scene::TranslucentMaterial& material,
                                const std::string& model);

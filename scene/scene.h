@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mc/vec3.h"
+#include "scene/swiss_spec.h"
 
 namespace sssval::scene {
 
@@ -99,6 +100,9 @@ struct Object {
     Transform transform;
     std::optional<TranslucentMaterial> translucent;  ///< exactly one of the two is set
     std::optional<LambertMaterial> lambert;
+    /// The S(wi)SS material (swiss_spec.h) when the scene gives one; `translucent` then holds
+    /// its top layer's medium (what the MC renders).
+    std::optional<SwissSpec> swiss;
 };
 
 struct Scene {

@@ -14,6 +14,7 @@
 #include "core/materials.h"
 #include "diffusion/artist_inversion.h"
 #include "diffusion/profile.h"
+#include "scene/swiss_file.h"
 
 #ifndef SSSVAL_DATA_DIR
 #error "SSSVAL_DATA_DIR must be defined by the build (scene/CMakeLists.txt)"
@@ -38,6 +39,9 @@ constexpr BuiltInEntry kBuiltIns[] = {
     {"marble-cube", "a marble cube (10 mm) on a Lambert floor under a quad light"},
     {"furnace", "white furnace: albedo-1 sphere, g 0.9, eta 1.5, constant environment 1"},
     {"furnace-eta1", "white furnace at eta 1: albedo-1 sphere, g 0.9, constant environment 1"},
+    {"swiss-sphere",
+     "the skin sphere with a three-layer S(wi)SS material (qd top, dipole middle and bottom), "
+     "a diffuse layer and two Phong lobes, under a sphere light"},
 };
 
 // Shortest round-trip form, integers without a trailing ".0" ("got 1", "got 0.25").
@@ -375,7 +379,13 @@ class SceneReader {
 
     void ReadMaterial(const JsonPointer& p, Object& object) const {
         doc_.At(p);
-        const std::string type = Type(p, "translucent, lambert");
+        const std::string type = Type(p, "translucent, lambert, swiss");
+        if (type == "swiss") {
+            TranslucentMaterial physical;
+            object.swiss = ReadSwissMaterial(doc_, p, physical);
+            object.translucent = physical;
+            return;
+        }
         if (type == "lambert") {
             doc_.CheckObject(p, {"type", "albedo"});
             object.lambert = LambertMaterial{Color(p / "albedo", Range::kUnit)};
@@ -564,6 +574,34 @@ ordered_json ShapeJson(const Shape& s) {
     return j;
 }
 
+ordered_json SwissJson(const SwissSpec& s, double eta) {
+    ordered_json m;
+    m["type"] = "swiss";
+    m["ior"] = eta;
+    static constexpr const char* kLayers[] = {"top", "middle", "bottom"};
+    for (std::size_t l = 0; l < 3; ++l) {
+        const SwissLayerSpec& layer = s.layers[l];
+        m[kLayers[l]] = {{"model", layer.model},
+                         {"weight", layer.weight},
+                         {"front_weight", layer.front_weight},
+                         {"back_weight", layer.back_weight},
+                         {"mua", layer.mua},
+                         {"mus", layer.mus},
+                         {"g", layer.g}};
+    }
+    m["single_scattering"] = s.single_scattering;
+    m["diffuse"] = {{"color", s.diffuse_color}, {"weight", s.diffuse_weight}};
+    m["blend"] = s.blend_add ? "add" : "screen";
+    m["specular"] = ordered_json::array();
+    for (const PhongSpec& lobe : s.lobes)
+        m["specular"].push_back({{"color", lobe.color},
+                                 {"weight", lobe.weight},
+                                 {"exponent", lobe.exponent},
+                                 {"ior", lobe.ior}});
+    m["layering"] = s.additive ? "additive" : "layered";
+    return m;
+}
+
 ordered_json ObjectJson(const Object& o) {
     ordered_json j;
     j["name"] = o.name;
@@ -572,7 +610,9 @@ ordered_json ObjectJson(const Object& o) {
                       {"rotate_deg", VectorJson(o.transform.rotate_deg)},
                       {"translate", VectorJson(o.transform.translate)}};
     ordered_json m;
-    if (o.translucent) {
+    if (o.swiss) {
+        m = SwissJson(*o.swiss, o.translucent->eta);
+    } else if (o.translucent) {
         const TranslucentMaterial& t = *o.translucent;
         m["type"] = "translucent";
         m["mua"] = t.mua;

@@ -120,7 +120,7 @@ const BadCase kBadCases[] = {
      "number"},
     {"\"type\": \"translucent\",\n        \"mua\"", "\"type\": \"glass\",\n        \"mua\"",
      "dir/scene.json:31: key 'objects[0].material.type': unknown type \"glass\" (use "
-     "translucent, lambert)"},
+     "translucent, lambert, swiss)"},
     // Coefficients out of range.
     {"\"mua\": [0.01, 0.02, 0.03]", "\"mua\": [0.01, -0.02, 0.03]",
      "dir/scene.json:32: key 'objects[0].material.mua[1]': must be >= 0, got -0.02"},

@@ -1,0 +1,41 @@
+#pragma once
+// The S(wi)SS material of a scene file (thesis section 5.3; RENDERING.md section 3), as plain
+// values: what the scene reader (swiss_file.h) produces and the diffusion pipeline
+// (render/swiss_material.h) consumes. Its top layer's medium is also the object's physical
+// medium (Object::translucent), which is what the MC renderer renders.
+
+#include <array>
+#include <string>
+
+#include "mc/vec3.h"
+
+namespace sssval::scene {
+
+using SwissRgb = std::array<double, 3>;
+
+struct SwissLayerSpec {
+    double weight = 0.0;  ///< 0: the layer is off (an absent layer)
+    double front_weight = 1.0;
+    double back_weight = 1.0;
+    std::string model = "bd";  ///< a diffusion/ registry name
+    SwissRgb mua{0.0, 0.0, 0.0}, mus{0.0, 0.0, 0.0}, g{0.0, 0.0, 0.0};  ///< mm^-1, mm^-1, HG g
+};
+
+struct PhongSpec {
+    SwissRgb color{1.0, 1.0, 1.0};
+    double weight = 0.0;  ///< 0: the lobe is off
+    double exponent = 1.0;
+    double ior = 1.5;
+};
+
+struct SwissSpec {
+    std::array<SwissLayerSpec, 3> layers{};  ///< top, middle, bottom
+    bool single_scattering = true;
+    SwissRgb diffuse_color{1.0, 1.0, 1.0};
+    double diffuse_weight = 0.0;
+    bool blend_add = false;  ///< false: screen (the default)
+    std::array<PhongSpec, 2> lobes{};
+    bool additive = false;  ///< false: layered (the default)
+};
+
+}  // namespace sssval::scene
