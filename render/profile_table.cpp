@@ -127,11 +127,17 @@ double ProfileSet::DiscMean(std::size_t k, double d) const {
             x = std::max(x, y);
         }
     }
-    // The arc part on [|R - d|, R + d] in 4 pieces (the arc angle has square-root ends).
-    for (int i = 0; i < 4; ++i)
-        sum.Add(
-            quadrature_detail::Kronrod15(arc, a + (b - a) * i / 4.0, a + (b - a) * (i + 1) / 4.0)
-                .value);
+    // The arc part on [|R - d|, R + d], with r = a + (b - a) (1 - cos t) / 2, t in [0, pi]:
+    // the arc angle's square-root ends become smooth in t. Pieces in t refine towards t = 0
+    // (r -> 0 when d = R, where a 1/r profile times r varies fastest).
+    auto arc_t = [&arc, a, b](double t) {
+        const double r = a + 0.5 * (b - a) * (1.0 - std::cos(t));
+        return arc(r) * 0.5 * (b - a) * std::sin(t);
+    };
+    const double pi = std::numbers::pi;
+    const double cuts[] = {0.0, pi / 256, pi / 64, pi / 16, pi / 4, pi / 2, 3 * pi / 4, pi};
+    for (std::size_t i = 0; i + 1 < std::size(cuts); ++i)
+        sum.Add(quadrature_detail::Kronrod15(arc_t, cuts[i], cuts[i + 1]).value);
     return sum.Value() / (std::numbers::pi * r2);
 }
 

@@ -34,7 +34,11 @@
 // difference ~ R^2 laplacian(Rd) / (8 Rd), below 1e-3 there for R <= 0.2 mfp); below R / 100 it
 // is held at its value at R / 100 (it changes like (d / R)^2). Table mode tabulates ln K on its
 // own log grid [R / 100, 8 R] (kNodesPerDecade per decade, the same monotone cubic); direct mode
-// integrates each time. R = 0 gives the point kernel K(d) = Rd(d).
+// integrates each time. R = 0 gives the point kernel K(d) = Rd(d). Table against direct
+// (tests/render/test_profile_table.cpp, R = 0.25 mfp spacing): below 2e-4 relative for the
+// dipole; for single scattering 4.2e-3 at d = R, where the disc's rim crosses the profile's
+// 1/r peak (a kink in K the cubic rounds), and 7.6e-4 near 32 R. In a whole image the two
+// modes agree to 1e-6 (README).
 
 #include <cstdint>
 #include <functional>

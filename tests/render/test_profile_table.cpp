@@ -83,3 +83,59 @@ TEST_CASE("profile table: exact at the nodes, held below r_min, direct above r_m
 }
 
 }  // namespace sssval::render
+
+namespace sssval::render {
+
+TEST_CASE("sample kernel: the disc mean, tabulated against direct, and its limits",
+          "[profile_table]") {
+    OpticalParams p;
+    p.sigma_a = 0.1;
+    p.sigma_s = 0.9;
+    p.eta = 1.3;
+    std::shared_ptr<const Profile> dipole = MakeProfile("dipole", p);
+    auto f = [dipole](double r) { return dipole->Reflectance(r).value; };
+    auto ss = [p](double r) { return RdSingleScatteringExact(p, r, 1e-10).value; };
+    const double radius = 0.14;  // a 0.25 mfp spacing
+    const ProfileSet table({f, ss}, 1e-5, 60.0, ProfileEval::kTable, radius);
+    const ProfileSet direct({f, ss}, 1e-5, 60.0, ProfileEval::kDirect, radius);
+    double worst = 0.0;
+    for (double d : {0.0, 0.002, 0.05, 0.1, 0.14, 0.2, 0.5, 1.0, 3.0, 4.4}) {
+        double t[2], e[2];
+        table.Kernel(d, t);
+        direct.Kernel(d, e);
+        for (int k = 0; k < 2; ++k) {
+            UNSCOPED_INFO("d " << d << " k " << k << ": " << t[k] << " vs " << e[k]);
+            worst = std::max(worst, std::abs(t[k] / e[k] - 1.0));
+        }
+    }
+    INFO(worst);
+    // Measured: below 2e-4 for the dipole; single scattering 4.2e-3 at d = R (where the disc's
+    // rim crosses the profile's 1/r peak, a kink in K that the cubic rounds) and 7.6e-4 near
+    // 32 R; 5e-3 bounds it.
+    CHECK(worst < 5e-3);
+    // At d = 0 the kernel is the mean over the disc, Phi(R) / (pi R^2).
+    double k0[2], mass[2];
+    direct.Kernel(0.0, k0);
+    // Mass(rho) is windowed; the plain disc mass by its own quadrature:
+    const double disc = [&] {
+        double sum = 0.0;
+        const int n = 200000;
+        for (int i = 0; i < n; ++i) {
+            const double r = radius * (i + 0.5) / n;
+            sum += f(r) * 2.0 * 3.141592653589793 * r * radius / n;
+        }
+        return sum / (3.141592653589793 * radius * radius);
+    }();
+    // (The kernel is held at d = R / 100 below it: (d / R)^2 ~ 1e-4 times the profile's
+    // curvature, 3e-6 here.)
+    CHECK(k0[0] == Approx(disc).epsilon(1e-5));
+    // Far away it is the profile itself.
+    double far[2], rd[2];
+    table.Kernel(40.0 * radius, far);
+    table.Evaluate(40.0 * radius, rd);
+    CHECK(far[0] == rd[0]);
+    table.Mass(0.5, mass);
+    CHECK(mass[0] > 0.0);
+}
+
+}  // namespace sssval::render
