@@ -28,6 +28,9 @@ add_compile_options(-fno-fast-math -ffp-contract=off)
 if(SSSVAL_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
     add_link_options(-fsanitize=address,undefined)
+    # GCC 12 reports false -Wmaybe-uninitialized inside libstdc++'s std::function and std::regex
+    # when instrumented (Catch2's main): keep the warning, do not fail the sanitizer build on it.
+    add_compile_options(-Wno-error=maybe-uninitialized)
 endif()
 
 if(SSSVAL_FUZZ)
