@@ -1,5 +1,9 @@
 #include "fuzz/fuzz_target.h"
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 namespace sssval::fuzz {
@@ -7,6 +11,16 @@ namespace sssval::fuzz {
 std::vector<FuzzTarget>& Targets() {
     static std::vector<FuzzTarget> targets;  // constructed on first use, before registrars run
     return targets;
+}
+
+std::string FuzzInputFile(std::string_view data, std::string_view suffix) {
+    const std::filesystem::path path =
+        std::filesystem::temp_directory_path() /
+        ("sssval_fuzz_" + std::to_string(getpid()) + std::string(suffix));
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(data.data(), static_cast<std::streamsize>(data.size()));
+    if (!out.flush()) throw std::runtime_error("cannot write the fuzz input " + path.string());
+    return path.string();
 }
 
 bool RunOne(const FuzzTarget& target, std::string_view data) {

@@ -38,6 +38,12 @@ struct Registrar {
     Registrar(const char* name, FuzzFunction run) { Targets().push_back({name, run}); }
 };
 
+/// \brief For parsers that read a path (OBJ, EXR, checkpoints): data written to a file of this
+///        process (in the temporary directory, named with the pid and suffix, so parallel
+///        fuzzers do not share it), overwritten by the next call with the same suffix.
+/// \return the file's path
+std::string FuzzInputFile(std::string_view data, std::string_view suffix);
+
 /// \brief Runs target on data under the contract above.
 /// \return true when the target accepted the input, false when it refused it with
 ///         std::invalid_argument; any other exception propagates (a finding)

@@ -7,11 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "core/atomic_file.h"
+#include "core/bounded_read.h"
+#include "core/sha256.h"
 #include "core/stop_signals.h"
 #include "mc/photon_abort.h"
 
@@ -19,7 +20,11 @@ namespace sssval::render {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr char kMagic[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '1'};
+// Format 2: a SHA-256 digest (core/sha256.h) of everything before it, as 64 hex digits at the
+// end of the file, like the MC checkpoint's; format 1 had a 64-bit FNV-1a digest.
+constexpr char kMagic[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '2'};
+constexpr char kMagicFormat1[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '1'};
+constexpr std::size_t kDigestChars = 64;
 constexpr std::uint64_t kLongestPass = 16;
 /// Most bytes a checkpoint header may have (a bound on what a foreign file can make us read).
 constexpr std::uint64_t kMaxHeaderBytes = std::uint64_t{1} << 26;
@@ -38,14 +43,16 @@ bool IsPowerOfTwo(std::uint64_t n) {
     return n != 0 && (n & (n - 1)) == 0;
 }
 
-std::uint64_t Fnv1a(const std::string& bytes) {
-    std::uint64_t hash = 14695981039346656037ull;
-    for (unsigned char c : bytes) {
-        hash ^= c;
-        hash *= 1099511628211ull;
-    }
-    return hash;
+std::string Sha256Hex(std::string_view bytes) {
+    Sha256 sha;
+    sha.Update(bytes);
+    return sha.HexDigest();
 }
+
+// No legitimate checkpoint is larger: the header limit plus the sums of the largest image.
+constexpr std::uint64_t kMaxCheckpointBytes =
+    sizeof kMagic + 8 + kMaxHeaderBytes + kDigestChars +
+    std::uint64_t{kMaxImageDimension} * kMaxImageDimension * (2 * kRadianceAovs * 3 + 5) * 8;
 
 void AppendU64(std::string& out, std::uint64_t v) {
     for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>((v >> (8 * i)) & 0xff));
@@ -174,21 +181,21 @@ void WriteMcRenderCheckpoint(const std::string& path, const nlohmann::json& head
     AppendDoubles(bytes, sums.sum);
     AppendDoubles(bytes, sums.sum2);
     AppendDoubles(bytes, sums.geometry);
-    AppendU64(bytes, Fnv1a(bytes));
+    bytes += Sha256Hex(bytes);
     WriteFileAtomically(path, bytes);
 }
 
 McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::invalid_argument(path + ": cannot read the checkpoint");
-    std::ostringstream buffer;
-    buffer << in.rdbuf();
-    const std::string bytes = buffer.str();
+    const std::string bytes = ReadFileBounded(path, kMaxCheckpointBytes, "render checkpoint");
     try {
-        if (bytes.size() < sizeof kMagic + 16 || bytes.compare(0, sizeof kMagic, kMagic, 8) != 0)
+        if (bytes.size() >= sizeof kMagic && bytes.compare(0, sizeof kMagic, kMagicFormat1, 8) == 0)
+            throw std::invalid_argument(
+                "a checkpoint of an older sssval (format 1): render again without --resume");
+        if (bytes.size() < sizeof kMagic + 8 + kDigestChars ||
+            bytes.compare(0, sizeof kMagic, kMagic, 8) != 0)
             throw std::invalid_argument("not an sssval render checkpoint");
-        std::size_t digest_at = bytes.size() - 8;
-        if (ReadU64(bytes, digest_at) != Fnv1a(bytes.substr(0, bytes.size() - 8)))
+        const std::string_view body(bytes.data(), bytes.size() - kDigestChars);
+        if (bytes.compare(body.size(), kDigestChars, Sha256Hex(body)) != 0)
             throw std::invalid_argument("digest mismatch: the file was altered or is incomplete");
         std::size_t at = sizeof kMagic;
         const std::uint64_t header_size = ReadU64(bytes, at);
@@ -200,11 +207,18 @@ McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path) {
         const int w = c.header.at("width").get<int>(), h = c.header.at("height").get<int>();
         if (w < 1 || h < 1 || w > kMaxImageDimension || h > kMaxImageDimension)
             throw std::invalid_argument("image size out of range");
+        // Sizes are checked against the file before the sums are allocated: three arrays,
+        // each a count and then its values (AppendDoubles).
+        const std::uint64_t pixels =
+            std::uint64_t{static_cast<unsigned>(w)} * static_cast<unsigned>(h);
+        const std::uint64_t values = pixels * (2 * kRadianceAovs * 3 + 5);
+        if ((values + 3) * 8 != body.size() - at)
+            throw std::invalid_argument("the sums' size disagrees with the header's image size");
         c.sums = McRenderSums(w, h);
         c.sums.sum = ReadDoubles(bytes, at, c.sums.sum.size());
         c.sums.sum2 = ReadDoubles(bytes, at, c.sums.sum2.size());
         c.sums.geometry = ReadDoubles(bytes, at, c.sums.geometry.size());
-        if (at != bytes.size() - 8) throw std::invalid_argument("trailing bytes");
+        if (at != body.size()) throw std::invalid_argument("trailing bytes");
         c.sums.samples = c.header.at("samples").get<std::uint64_t>();
         c.sums.paths = c.header.at("paths").get<std::uint64_t>();
         c.sums.rays = c.header.at("rays").get<std::uint64_t>();

@@ -10,29 +10,15 @@
 #include <string>
 
 #include "render/exr_io.h"
+#include "tests/render/render_test_files.h"
 
 using Catch::Contains;
 using Catch::StartsWith;
 using namespace sssval::render;
 namespace fs = std::filesystem;
+using namespace sssval::render::test;
 
 namespace {
-
-fs::path Scratch(const std::string& name) {
-    const fs::path dir = fs::path(SSSVAL_BINARY_DIR) / "test_render" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-std::string ReadBytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-void WriteBytes(const fs::path& path, const std::string& bytes) {
-    std::ofstream(path, std::ios::binary) << bytes;
-}
 
 // Values that a lossy or half-float path would change: denormals, -0, huge, tiny, irrational.
 float Value(std::size_t k, int salt) {

@@ -103,7 +103,7 @@ TEST_CASE("Slab reciprocity: the render of a wide slab equals L (R_specular + Rd
       "objects": [{"name": "slab", "shape": {"type": "box", "size": [200, 4, 200]},
                    "material": )" +
         Medium(mua, mus, g, eta) + "}]}";
-const RenderScene scene(Scene(json));
+    const RenderScene scene(Scene(json));
     const McRenderSums sums = Render(scene, 6000);
     const AovMean rendered = MaskedMean(sums, kBeauty);
 

@@ -8,22 +8,13 @@
 #include <vector>
 
 #include "render/png_io.h"
+#include "tests/render/render_test_files.h"
 
 using Catch::Contains;
 using Catch::StartsWith;
 using namespace sssval::render;
 namespace fs = std::filesystem;
-
-namespace {
-
-fs::path Scratch(const std::string& name) {
-    const fs::path dir = fs::path(SSSVAL_BINARY_DIR) / "test_render" / name;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
-
-}  // namespace
+using namespace sssval::render::test;
 
 TEST_CASE("The tone map is exposure, clamp and the sRGB curve", "[png]") {
     // Expected bytes from the sRGB definition evaluated by hand:

@@ -1,0 +1,97 @@
+// The MC renderer's checkpoint file: a bitwise round trip, and one clear "PATH: ..." refusal for
+// an altered, truncated, foreign or older file, or one whose header claims an image its sums
+// do not hold (checked before anything of that size is allocated).
+#include <catch2/catch.hpp>
+#include <string>
+
+#include "render/mc_render_run.h"
+#include "tests/render/render_test_files.h"
+
+using Catch::Contains;
+using namespace sssval::render;
+using namespace sssval::render::test;
+
+namespace {
+
+McRenderSums SmallSums() {
+    McRenderSums sums(3, 2);
+    for (std::size_t i = 0; i < sums.sum.size(); ++i) {
+        sums.sum[i] = 0.1 * static_cast<double>(i) + 1e-300;
+        sums.sum2[i] = sums.sum[i] * sums.sum[i];
+    }
+    for (std::size_t i = 0; i < sums.geometry.size(); ++i) sums.geometry[i] = -0.5 * i;
+    sums.samples = 7;
+    sums.paths = 11;
+    sums.rays = 13;
+    sums.steps = 17;
+    sums.lost_paths = 1;
+    return sums;
+}
+
+std::string Refusal(const std::string& path) {
+    try {
+        (void)ReadMcRenderCheckpoint(path);
+    } catch (const std::invalid_argument& e) {
+        return e.what();
+    }
+    return "accepted";
+}
+
+}  // namespace
+
+TEST_CASE("A render checkpoint reads back bitwise", "[checkpoint]") {
+    const auto dir = Scratch("checkpoint");
+    const std::string path = (dir / "checkpoint.bin").string();
+    const McRenderSums sums = SmallSums();
+    WriteMcRenderCheckpoint(path, {{"scene", "test"}, {"seed", 3}}, sums, 2.5);
+    const McRenderCheckpoint back = ReadMcRenderCheckpoint(path);
+    CHECK(back.sums.width == 3);
+    CHECK(back.sums.height == 2);
+    CHECK(back.sums.sum == sums.sum);
+    CHECK(back.sums.sum2 == sums.sum2);
+    CHECK(back.sums.geometry == sums.geometry);
+    CHECK(back.sums.samples == 7);
+    CHECK(back.sums.lost_paths == 1);
+    CHECK(back.wall_seconds == 2.5);
+    CHECK(back.header.at("scene") == "test");
+}
+
+TEST_CASE("An altered, truncated, foreign or older render checkpoint is refused", "[checkpoint]") {
+    const auto dir = Scratch("checkpoint_bad");
+    const std::string good = (dir / "good.bin").string();
+    WriteMcRenderCheckpoint(good, {{"seed", 3}}, SmallSums(), 1.0);
+    const std::string bytes = ReadBytes(good);
+    const std::string path = (dir / "bad.bin").string();
+
+    std::string flipped = bytes;
+    flipped[bytes.size() / 2] ^= 0x01;
+    WriteBytes(path, flipped);
+    CHECK_THAT(Refusal(path), Contains(path) && Contains("digest mismatch"));
+
+    WriteBytes(path, bytes.substr(0, bytes.size() - 100));
+    CHECK_THAT(Refusal(path), Contains("digest mismatch"));
+
+    WriteBytes(path, "{\"not\": \"a checkpoint\"}");
+    CHECK_THAT(Refusal(path), Contains("not an sssval render checkpoint"));
+
+    std::string format1 = bytes;
+    format1[7] = '1';
+    WriteBytes(path, format1);
+    CHECK_THAT(Refusal(path), Contains("older sssval"));
+
+    CHECK_THAT(Refusal((dir / "missing.bin").string()), Contains("missing.bin"));
+    CHECK_THAT(Refusal(dir.string()), Contains("directory"));
+}
+
+TEST_CASE("A checkpoint claiming a larger image than its sums hold is refused before allocating",
+          "[checkpoint]") {
+    const auto dir = Scratch("checkpoint_size");
+    const std::string path = (dir / "huge.bin").string();
+    // A consistent digest over a header that says 16384 x 16384 (about 80 GB of sums) but
+    // holds none: only the size check stands between this file and the allocation.
+    McRenderSums empty;
+    empty.width = 16384;
+    empty.height = 16384;
+    WriteMcRenderCheckpoint(path, {{"seed", 1}}, empty, 0.0);
+    CHECK_THAT(Refusal(path), Contains("disagrees with the header's image size"));
+}
