@@ -36,4 +36,15 @@ inline Vec3 Normalized(const Vec3& a) {
     return (1.0 / Length(a)) * a;
 }
 
+/// \brief s, t such that (s, t, n) is a right-handed orthonormal basis, for unit n, without a
+/// branch on a threshold [Duff et al. 2017, "Building an orthonormal basis, revisited", JCGT
+/// 6(1), listing 3].
+inline void OrthonormalBasis(const mc::Vec3& n, mc::Vec3& s, mc::Vec3& t) {
+    const double sign = std::copysign(1.0, n.z);
+    const double a = -1.0 / (sign + n.z);
+    const double b = n.x * n.y * a;
+    s = {1.0 + sign * n.x * n.x * a, sign * b, -sign * n.x};
+    t = {b, sign + n.y * n.y * a, -n.y};
+}
+
 }  // namespace sssval::mc

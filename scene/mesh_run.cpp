@@ -37,15 +37,6 @@ Vec3 Triple(const JsonDocument& doc, const JsonPointer& p) {
     return {doc.Number(p / 0), doc.Number(p / 1), doc.Number(p / 2)};
 }
 
-// An orthonormal basis (s, t, d) with s x t = d [Duff et al. 2017], as render/sampling.h.
-void Frame(const Vec3& d, Vec3& s, Vec3& t) {
-    const double sign = std::copysign(1.0, d.z);
-    const double a = -1.0 / (sign + d.z);
-    const double b = d.x * d.y * a;
-    s = {1.0 + sign * d.x * d.x * a, sign * b, -sign * d.x};
-    t = {b, sign + d.y * d.y * a, -d.y};
-}
-
 }  // namespace
 
 MeshRun::MeshRun(const nlohmann::ordered_json& geometry, const mc::SimulationConfig& simulation) {
@@ -58,7 +49,7 @@ MeshRun::MeshRun(const nlohmann::ordered_json& geometry, const mc::SimulationCon
     if (!(Length(direction) > 0.0)) doc.Fail(root / "direction", "must not be zero");
     const Vec3 d = Normalized(direction);
     Vec3 s, t;
-    Frame(d, s, t);
+    mc::OrthonormalBasis(d, s, t);
 
     TriangleMesh mesh = BuildShape(placed.shape, placed.transform);
     for (Vec3& v : mesh.vertices) {

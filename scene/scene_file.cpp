@@ -10,6 +10,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/fnv1a.h"
 #include "core/json_locate.h"
 #include "core/materials.h"
 #include "diffusion/artist_inversion.h"
@@ -710,16 +711,7 @@ std::string CanonicalSceneJson(const Scene& scene) {
 }
 
 std::string SourceHash(std::string_view text) {
-    // FNV-1a, 64 bit (Fowler, Noll, Vo): offset basis and prime of the published definition.
-    std::uint64_t hash = 14695981039346656037ull;
-    for (const char c : text) {
-        hash ^= static_cast<unsigned char>(c);
-        hash *= 1099511628211ull;
-    }
-    static constexpr char kHex[] = "0123456789abcdef";
-    std::string out(16, '0');
-    for (int i = 15; i >= 0; --i, hash >>= 4) out[static_cast<std::size_t>(i)] = kHex[hash & 15];
-    return out;
+    return Fnv1a64Hex(text);
 }
 
 }  // namespace sssval::scene

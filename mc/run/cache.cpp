@@ -12,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/bounded_read.h"
+#include "core/fnv1a.h"
 #include "sssval/version.h"
 
 namespace sssval {
@@ -20,16 +21,6 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kKeyFile = "cache_key.json";
-
-// FNV-1a, 64 bits (offset basis 14695981039346656037, prime 1099511628211).
-std::uint64_t Fnv1a64(const std::string& text) {
-    std::uint64_t hash = 14695981039346656037ull;
-    for (unsigned char c : text) {
-        hash ^= c;
-        hash *= 1099511628211ull;
-    }
-    return hash;
-}
 
 // The key text of an entry, or "" when it cannot be read (a miss).
 std::string ReadKeyText(const fs::path& path) {
@@ -118,10 +109,7 @@ std::string McCacheKeyText(const McConfig& config) {
 }
 
 std::string McCacheKey(const McConfig& config) {
-    char hex[17];
-    std::snprintf(hex, sizeof hex, "%016llx",
-                  static_cast<unsigned long long>(Fnv1a64(McCacheKeyText(config))));
-    return hex;
+    return Fnv1a64Hex(McCacheKeyText(config));
 }
 
 McResultFile RunMcIntoDir(const McConfig& config, const std::string& dir,
