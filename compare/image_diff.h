@@ -1,0 +1,202 @@
+#pragma once
+// Error metrics between a reference image and a test image, layer by layer (issue 10 section 1,
+// RENDERING.md section 4): the library behind `sssval imgdiff` and `sssval validate-render`.
+//
+// For a pair (reference layer r, test layer t, or a sum of test layers) over a set of pixels P
+// (the crop, and the crop inside the mask), per channel c in {r, g, b}, for the Rec.709
+// luminance Y = 0.2126 R + 0.7152 G + 0.0722 B (ITU-R BT.709 on linear values), and for "rgb"
+// (the three channels pooled, 3 |P| values), with d = t - r:
+//   mean_reference, mean_test          means over P;
+//   bias_percent = 100 (mean_test - mean_reference) / mean_reference   (absent when it is 0);
+//   mae   = mean |d|;            rmse  = sqrt(mean d^2);
+//   relmse = mean d^2 / (r^2 + eps)              (eps default 1e-2, printed with every number);
+//   mrse   = mean d^2 / (r + 0.01)^2             (pbrt's MRSE; its fixed 0.01, not eps);
+//   smape  = mean |d| / (|t| + |r| + 0.01);  mape = mean |d| / (|r| + eps);
+//   relative error e = d / (|r| + eps) per value: p50, p95, p99 and max of |e|
+//   (nearest-rank percentiles: the value of rank ceil(p n / 100) of the n sorted |e|).
+// With standard errors (the reference's "<aov>_stderr", the test's when it has them; 0 when
+// not): z = d / sqrt(s_t^2 + s_r^2) per value; values with s_t = s_r = 0 have no z and are
+// counted separately (equal or different), never as NaN and never in the fractions below.
+// The Sidak-corrected acceptance test (Mitsuba 3's render tests): per-image alpha (default
+// 0.01) over the N values with a z, per-value alpha_p = 1 - (1 - alpha)^(1/N), a value accepts
+// when |z| <= z_c = Phi^-1(1 - alpha_p / 2), and the pair passes when at least 99.75 % of the
+// values accept. Why this rule and not "no value beyond z_c": the strict rule fails on one
+// firefly or one pixel whose standard error is itself badly estimated at a finite sample
+// count, which a correct render has; the 99.75 % rule keeps the false-failure rate below alpha
+// for N >= 400 (it needs ceil(0.0025 N) rejections, each of probability alpha_p ~ alpha / N)
+// while a bias of a few standard errors rejects most values. Both outcomes are reported.
+// Standard errors of derived values: a sum of test layers has s = sqrt(sum s_i^2) (independent
+// estimators); the luminance has s_Y = sum_c w_c s_c (the bound for fully correlated channels,
+// which the MC renderer's channels are: the same paths carry all three); "rgb" pools the three
+// channels' z.
+// The reference's noise floor: when the reference has layers "<aov>_half0" and "<aov>_half1"
+// (two independent half-sample estimates), the same metrics of half1 against half0. A perfect
+// test against the full reference would score about a quarter of the halves' relmse (the
+// difference of two halves has 4 times the variance of the full estimate).
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "render/image.h"
+
+namespace sssval {
+
+/// A reference layer and the test layers whose sum is compared with it ("subsurface=sss+single").
+struct ImageLayerPair {
+    std::string reference;          ///< a layer of the reference image
+    std::vector<std::string> test;  ///< layers of the test image, summed; not empty
+    /// \brief "reference" when test == {reference}, else "reference=a+b" (file names use
+    ///        PairFileName).
+    std::string Label() const;
+};
+
+/// \brief Parses "--layers": "beauty" (the same layer in both), "ref=a+b" (a sum of test
+///        layers), comma-separated.
+/// \throw std::invalid_argument "--layers 'TEXT': reason" for an empty or malformed list or a
+///        name that is not a valid layer name
+std::vector<ImageLayerPair> ParseImageLayerPairs(std::string_view text);
+
+/// A pixel rectangle [x0, x1) x [y0, y1), top-left origin.
+struct PixelRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int Width() const { return x1 - x0; }
+    int Height() const { return y1 - y0; }
+};
+
+/// \brief Parses "--crop x0,y0,x1,y1" (integers, half-open); checked against the image size by
+///        DiffImages.
+/// \throw std::invalid_argument "--crop 'TEXT': reason"
+PixelRect ParseCrop(std::string_view text);
+
+struct ImageDiffOptions {
+    /// Pairs to compare; empty = every layer both images have that is an estimate in the
+    /// reference (has "_stderr"; all common layers when the reference has no estimate),
+    /// except the "_half0"/"_half1" layers of the noise floor.
+    std::vector<ImageLayerPair> pairs;
+    std::optional<std::string> mask;  ///< a reference layer; a pixel with any channel != 0 is in
+    std::optional<PixelRect> crop;    ///< default: the whole image
+    double eps = 1e-2;                ///< of relmse, mape and the relative error; > 0
+    double alpha = 0.01;              ///< per-image significance of the Sidak test, in (0, 1)
+    double min_accepted_fraction = 0.9975;  ///< Mitsuba 3's pass rule, in (0, 1]
+};
+
+/// Outcome of the z statistics over one set of values.
+struct ZTestResult {
+    std::size_t values = 0;            ///< values with a z (s_t or s_r > 0): N
+    std::size_t undefined_equal = 0;   ///< s_t = s_r = 0 and t == r: no z, consistent
+    std::size_t undefined_differ = 0;  ///< s_t = s_r = 0 and t != r: no z, reported only
+    double fraction_above_3 = 0.0;     ///< of the N values with |z| > 3 (0 when N = 0)
+    double max_abs_z = 0.0;
+    double alpha = 0.01;                ///< per-image
+    double alpha_per_value = 0.0;       ///< 1 - (1 - alpha)^(1/N)
+    double z_threshold = 0.0;           ///< Phi^-1(1 - alpha_per_value / 2)
+    std::size_t accepted = 0;           ///< values with |z| <= z_threshold
+    double accepted_fraction = 1.0;     ///< accepted / N (1 when N = 0)
+    bool passed = true;                 ///< accepted_fraction >= min_accepted_fraction
+    bool none_beyond_threshold = true;  ///< the strict Sidak rule, for reference
+};
+
+/// The metrics of one channel over one region (definitions in the file comment).
+struct ErrorMetrics {
+    std::size_t values = 0;  ///< pixels (or 3 x pixels for "rgb"); the others are 0 when 0
+    double mean_reference = 0.0, mean_test = 0.0;
+    std::optional<double> bias_percent;  ///< absent when mean_reference == 0
+    double mae = 0.0, rmse = 0.0, relmse = 0.0, mrse = 0.0, smape = 0.0, mape = 0.0;
+    double p50 = 0.0, p95 = 0.0, p99 = 0.0, max = 0.0;  ///< of |relative error|
+    std::optional<ZTestResult> z;  ///< present when either image has standard errors
+};
+
+/// One channel ("r", "g", "b", "y" luminance, "rgb" pooled) of a pair.
+struct ChannelDiff {
+    std::string channel;
+    ErrorMetrics all;                             ///< every pixel of the crop
+    std::optional<ErrorMetrics> in_mask;          ///< the crop's pixels inside the mask
+    std::optional<ErrorMetrics> noise_floor_all;  ///< half1 against half0
+    std::optional<ErrorMetrics> noise_floor_in_mask;
+};
+
+/// Channel names in the order of PairDiff::channels.
+inline constexpr const char* kImageDiffChannels[5] = {"r", "g", "b", "y", "rgb"};
+
+/// The comparison of one pair, with per-pixel error maps over the crop (width x height x 3,
+/// row-major from the crop's top-left, finite everywhere).
+struct PairDiff {
+    ImageLayerPair pair;
+    std::vector<ChannelDiff> channels;    ///< kImageDiffChannels, in order
+    std::vector<float> reference, test;   ///< the compared values (test: the sum)
+    std::vector<float> abs_error;         ///< |t - r|
+    std::vector<float> rel_error;         ///< |t - r| / (|r| + eps)
+    std::vector<float> signed_rel_error;  ///< (t - r) / (|r| + eps)
+    bool has_z = false;                   ///< standard errors on either side
+    std::vector<float> z;                 ///< (t - r) / sqrt(s_t^2 + s_r^2); 0 where undefined
+    std::vector<float> z_defined;         ///< 1 where z is defined, 0 where s_t = s_r = 0
+    bool has_noise_floor = false;
+};
+
+struct ImageDiffResult {
+    ImageDiffOptions options;     ///< as given, with the pairs resolved and the crop filled in
+    int width = 0, height = 0;    ///< of the crop
+    std::size_t mask_pixels = 0;  ///< pixels of the crop inside the mask (0 without a mask)
+    std::vector<PairDiff> pairs;
+};
+
+/// \brief Compares test with reference. Checks everything before computing: sizes equal,
+///        every layer present (the message lists the layers there are), the crop inside the
+///        image and not empty, the mask present, every used value finite.
+/// \throw std::invalid_argument with one line: "reference and test differ in size (WxH, WxH)",
+///        "test: no layer 'x' (layers: ...)", "--crop 'x0,y0,x1,y1': outside the 64x64 image",
+///        "reference: layer 'beauty' pixel (x, y) channel G is not finite (nan)", bad options
+ImageDiffResult DiffImages(const render::AovImage& reference, const render::AovImage& test,
+                           const ImageDiffOptions& options);
+
+/// \brief The pair's name in file and EXR layer names: the reference layer, or
+///        "reference_vs_a_b" for a sum ("subsurface_vs_sss_single").
+std::string PairFileName(const ImageLayerPair& pair);
+
+/// Presentation of the PNG strips.
+struct ImageStripOptions {
+    double rel_range = 0.5;  ///< signed relative error mapped over [-rel_range, +rel_range]
+    double z_range = 5.0;    ///< |z| mapped over [0, z_range]
+    /// Stops applied to reference AND test (one shared exposure); absent = automatic:
+    /// -log2 of the 99th percentile (nearest rank) of the reference's values of all pairs'
+    /// crops, 0 when that is not positive.
+    std::optional<double> exposure;
+};
+
+/// \brief The shared exposure the strips use (the options' or the automatic one).
+double StripExposure(const ImageDiffResult& result, const ImageStripOptions& strip);
+
+/// Where the inputs came from, for the metrics files.
+struct ImageDiffSources {
+    std::string reference_path, test_path;
+};
+
+/// \brief Writes into dir (which must exist), each file atomically: metrics.json,
+///        metrics.csv (tidy: layer,channel,region,metric,value), errors.exr (layers
+///        "<pair>_abs", "<pair>_rel", "<pair>_signed_rel", "<pair>_z", "<pair>_z_defined"),
+///        and strip_<pair>.png per pair: reference | test | signed relative error | |z|.
+/// \throw std::runtime_error "cannot write PATH: reason"
+void WriteImageDiffOutputs(const std::string& dir, const ImageDiffResult& result,
+                           const ImageStripOptions& strip, const ImageDiffSources& sources);
+
+/// Bounds for exit status 1; each applies to every pair's "rgb" metrics over the mask when
+/// there is one, else over all pixels.
+struct ImageDiffGates {
+    std::optional<double> max_relmse;
+    std::optional<double> max_bias_percent;  ///< on |bias_percent|
+    std::optional<double> max_p95;           ///< on p95 of |relative error|
+    std::optional<double> max_z3_fraction;   ///< on fraction_above_3 (needs standard errors)
+};
+
+/// \brief One line per exceeded bound, naming the pair, metric, value and bound (empty = pass).
+///        A z bound on a pair without standard errors is a failure too ("no standard errors").
+std::vector<std::string> CheckImageDiffGates(const ImageDiffResult& result,
+                                             const ImageDiffGates& gates);
+
+/// \brief The one-line stdout summary: per pair relmse (eps), bias %, p95, |z|>3 fraction.
+std::string ImageDiffSummaryLine(const ImageDiffResult& result);
+
+}  // namespace sssval
