@@ -134,6 +134,9 @@ struct PairDiff {
     std::vector<float> z;                 ///< (t - r) / sqrt(s_t^2 + s_r^2); 0 where undefined
     std::vector<float> z_defined;         ///< 1 where z is defined, 0 where s_t = s_r = 0
     bool has_noise_floor = false;
+    /// Per pixel (width x height) for the strip's false-colour panels: the luminance's signed
+    /// relative error (Y_t - Y_r) / (|Y_r| + eps) and z (0 where undefined), with z_defined.
+    std::vector<float> luminance_signed_rel, luminance_z, luminance_z_defined;
 };
 
 struct ImageDiffResult {

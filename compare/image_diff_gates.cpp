@@ -1,0 +1,83 @@
+// Gates and the one-line summary of an image comparison (compare/image_diff.h): both read
+// each pair's "rgb" metrics over the mask when there is one, else over all pixels.
+#include <cmath>
+#include <cstdio>
+
+#include "compare/image_diff.h"
+
+namespace sssval {
+
+namespace {
+
+std::string Format(double v, const char* format = "%.4g") {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, format, v);
+    return buffer;
+}
+
+const ChannelDiff& Pooled(const PairDiff& p) {
+    return p.channels.back();
+}  // "rgb"
+
+const ErrorMetrics& GatedMetrics(const PairDiff& p) {
+    const ChannelDiff& c = Pooled(p);
+    return c.in_mask ? *c.in_mask : c.all;
+}
+
+}  // namespace
+
+std::vector<std::string> CheckImageDiffGates(const ImageDiffResult& result,
+                                             const ImageDiffGates& gates) {
+    std::vector<std::string> failures;
+    const std::string region = result.options.mask ? " (rgb, in mask)" : " (rgb, all pixels)";
+    for (const PairDiff& p : result.pairs) {
+        const ErrorMetrics& m = GatedMetrics(p);
+        const std::string who = p.pair.Label() + region + ": ";
+        if (gates.max_relmse && m.relmse > *gates.max_relmse)
+            failures.push_back(who + "relmse " + Format(m.relmse) + " (eps " +
+                               Format(result.options.eps) + ") > --max-relmse " +
+                               Format(*gates.max_relmse));
+        if (gates.max_bias_percent) {
+            if (!m.bias_percent)
+                failures.push_back(who + "bias undefined (mean reference 0), --max-bias " +
+                                   Format(*gates.max_bias_percent));
+            else if (std::abs(*m.bias_percent) > *gates.max_bias_percent)
+                failures.push_back(who + "|bias| " + Format(std::abs(*m.bias_percent)) +
+                                   " % > --max-bias " + Format(*gates.max_bias_percent) + " %");
+        }
+        if (gates.max_p95 && m.p95 > *gates.max_p95)
+            failures.push_back(who + "p95 |rel err| " + Format(m.p95) + " (eps " +
+                               Format(result.options.eps) + ") > --max-p95 " +
+                               Format(*gates.max_p95));
+        if (gates.max_z3_fraction) {
+            if (!m.z)
+                failures.push_back(who + "no standard errors for --max-z3-fraction");
+            else if (m.z->fraction_above_3 > *gates.max_z3_fraction)
+                failures.push_back(who + "fraction |z| > 3 " + Format(m.z->fraction_above_3) +
+                                   " > --max-z3-fraction " + Format(*gates.max_z3_fraction));
+        }
+    }
+    return failures;
+}
+
+std::string ImageDiffSummaryLine(const ImageDiffResult& result) {
+    std::string line = "imgdiff " + std::to_string(result.width) + "x" +
+                       std::to_string(result.height) + ", eps " + Format(result.options.eps);
+    line += result.options.mask ? ", in mask '" + *result.options.mask + "' (" +
+                                      std::to_string(result.mask_pixels) + " px)"
+                                : ", all pixels";
+    for (const PairDiff& p : result.pairs) {
+        const ErrorMetrics& m = GatedMetrics(p);
+        line += "; " + p.pair.Label() + ": relmse " + Format(m.relmse) + ", bias " +
+                (m.bias_percent ? Format(*m.bias_percent, "%+.3g") + " %" : "n/a") +
+                ", p95 |rel err| " + Format(m.p95);
+        if (m.z)
+            line += ", |z|>3 " + Format(100.0 * m.z->fraction_above_3, "%.3g") + " %, sidak " +
+                    (m.z->passed ? "pass" : "FAIL") + " (" +
+                    Format(100.0 * m.z->accepted_fraction, "%.4g") + " % accept, alpha " +
+                    Format(m.z->alpha) + ")";
+    }
+    return line;
+}
+
+}  // namespace sssval

@@ -1,0 +1,262 @@
+// The files of an image comparison (compare/image_diff.h): metrics.json, metrics.csv,
+// errors.exr and one PNG strip per pair, each written atomically.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "compare/image_diff.h"
+#include "core/atomic_file.h"
+#include "render/exr_io.h"
+#include "render/image_strip.h"
+#include "render/png_io.h"
+#include "sssval/version.h"
+
+namespace sssval {
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+constexpr const char* kLuminanceDefinition =
+    "Rec.709 luminance Y = 0.2126 R + 0.7152 G + 0.0722 B of linear values";
+constexpr const char* kZRule =
+    "Sidak: alpha_per_value = 1 - (1 - alpha)^(1/N) over the N values with a z; a value accepts "
+    "when |z| <= Phi^-1(1 - alpha_per_value / 2); pass when >= min_accepted_fraction accept "
+    "(Mitsuba 3's rule); values with s_t = s_r = 0 have no z and are counted apart";
+
+std::string Format(double v, const char* format = "%.4g") {
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, format, v);
+    return buffer;
+}
+
+// Every metric as (name, value), in a fixed order; bias_percent only when defined.
+std::vector<std::pair<std::string, double>> MetricList(const ErrorMetrics& m) {
+    std::vector<std::pair<std::string, double>> out = {{"values", static_cast<double>(m.values)},
+                                                       {"mean_reference", m.mean_reference},
+                                                       {"mean_test", m.mean_test}};
+    if (m.bias_percent) out.emplace_back("bias_percent", *m.bias_percent);
+    for (auto [name, v] : {std::pair<const char*, double>{"mae", m.mae},
+                           {"rmse", m.rmse},
+                           {"relmse", m.relmse},
+                           {"mrse", m.mrse},
+                           {"smape", m.smape},
+                           {"mape", m.mape},
+                           {"p50_abs_rel_error", m.p50},
+                           {"p95_abs_rel_error", m.p95},
+                           {"p99_abs_rel_error", m.p99},
+                           {"max_abs_rel_error", m.max}})
+        out.emplace_back(name, v);
+    if (m.z) {
+        const ZTestResult& z = *m.z;
+        for (auto [name, v] : {std::pair<const char*, double>{"z_values", double(z.values)},
+                               {"z_undefined_equal", double(z.undefined_equal)},
+                               {"z_undefined_differ", double(z.undefined_differ)},
+                               {"z_fraction_above_3", z.fraction_above_3},
+                               {"z_max_abs", z.max_abs_z},
+                               {"z_alpha", z.alpha},
+                               {"z_alpha_per_value", z.alpha_per_value},
+                               {"z_threshold", z.z_threshold},
+                               {"z_accepted", double(z.accepted)},
+                               {"z_accepted_fraction", z.accepted_fraction},
+                               {"z_passed", z.passed ? 1.0 : 0.0},
+                               {"z_none_beyond_threshold", z.none_beyond_threshold ? 1.0 : 0.0}})
+            out.emplace_back(name, v);
+    }
+    return out;
+}
+
+ordered_json MetricsJson(const ErrorMetrics& m) {
+    ordered_json j;
+    for (const auto& [name, v] : MetricList(m)) {
+        if (name == "z_passed" || name == "z_none_beyond_threshold")
+            j[name] = v != 0;
+        else
+            j[name] = v;
+    }
+    if (!m.bias_percent) j["bias_percent"] = nullptr;
+    return j;
+}
+
+// The regions of a channel present in the result, with their names in the files.
+std::vector<std::pair<std::string, const ErrorMetrics*>> Regions(const ChannelDiff& c) {
+    std::vector<std::pair<std::string, const ErrorMetrics*>> out = {{"all", &c.all}};
+    if (c.in_mask) out.emplace_back("mask", &*c.in_mask);
+    if (c.noise_floor_all) out.emplace_back("noise_floor_all", &*c.noise_floor_all);
+    if (c.noise_floor_in_mask) out.emplace_back("noise_floor_mask", &*c.noise_floor_in_mask);
+    return out;
+}
+
+std::string MetricsJsonText(const ImageDiffResult& result, const ImageStripOptions& strip,
+                            const ImageDiffSources& sources) {
+    const PixelRect crop = *result.options.crop;
+    ordered_json j;
+    j["program"] = "sssval imgdiff";
+    j["version"] = kVersion;
+    j["git"] = kGitRevision;
+    j["reference"] = sources.reference_path;
+    j["test"] = sources.test_path;
+    j["crop"] = {crop.x0, crop.y0, crop.x1, crop.y1};
+    j["width"] = result.width;
+    j["height"] = result.height;
+    j["mask"] = result.options.mask ? ordered_json(*result.options.mask) : ordered_json(nullptr);
+    j["mask_pixels"] = result.mask_pixels;
+    j["eps"] = result.options.eps;
+    j["definitions"] = {
+        {"luminance", kLuminanceDefinition},
+        {"relmse", "mean (t - r)^2 / (r^2 + eps)"},
+        {"mrse", "mean (t - r)^2 / (r + 0.01)^2 (pbrt)"},
+        {"smape", "mean |t - r| / (|t| + |r| + 0.01)"},
+        {"mape", "mean |t - r| / (|r| + eps)"},
+        {"rel_error", "(t - r) / (|r| + eps); percentiles of its absolute value, nearest rank"},
+        {"bias_percent", "100 (mean t - mean r) / mean r"},
+        {"z",
+         "(t - r) / sqrt(s_t^2 + s_r^2); s_Y = sum w_c s_c; sums of test layers: s in "
+         "quadrature"},
+        {"noise_floor", "the same metrics of <aov>_half1 against <aov>_half0 of the reference"}};
+    j["z_test"] = {{"alpha", result.options.alpha},
+                   {"min_accepted_fraction", result.options.min_accepted_fraction},
+                   {"rule", kZRule}};
+    j["strip"] = {{"exposure", StripExposure(result, strip)},
+                  {"exposure_source", strip.exposure ? "--exposure"
+                                                     : "automatic: -log2 of the reference's 99th "
+                                                       "percentile value"},
+                  {"rel_range", strip.rel_range},
+                  {"z_range", strip.z_range}};
+    ordered_json pairs = ordered_json::array();
+    for (const PairDiff& p : result.pairs) {
+        ordered_json pj;
+        pj["pair"] = p.pair.Label();
+        pj["reference_layer"] = p.pair.reference;
+        pj["test_layers"] = p.pair.test;
+        pj["strip"] = "strip_" + PairFileName(p.pair) + ".png";
+        pj["has_z"] = p.has_z;
+        pj["has_noise_floor"] = p.has_noise_floor;
+        ordered_json channels;
+        for (const ChannelDiff& c : p.channels) {
+            ordered_json cj;
+            for (const auto& [region, m] : Regions(c)) cj[region] = MetricsJson(*m);
+            channels[c.channel] = cj;
+        }
+        pj["channels"] = channels;
+        pairs.push_back(pj);
+    }
+    j["pairs"] = pairs;
+    return j.dump(2) + "\n";
+}
+
+std::string MetricsCsvText(const ImageDiffResult& result) {
+    std::ostringstream out;
+    out << "layer,channel,region,metric,value,eps\n";
+    const std::string eps = Format(result.options.eps, "%.17g");
+    for (const PairDiff& p : result.pairs)
+        for (const ChannelDiff& c : p.channels)
+            for (const auto& [region, m] : Regions(c))
+                for (const auto& [name, v] : MetricList(*m))
+                    out << PairFileName(p.pair) << ',' << c.channel << ',' << region << ',' << name
+                        << ',' << Format(v, "%.17g") << ',' << eps << '\n';
+    return out.str();
+}
+
+render::AovImage ErrorImage(const ImageDiffResult& result) {
+    render::AovImage image(result.width, result.height);
+    for (const PairDiff& p : result.pairs) {
+        const std::string name = PairFileName(p.pair);
+        image.AddLayer(name + "_abs", false).mean = p.abs_error;
+        image.AddLayer(name + "_rel", false).mean = p.rel_error;
+        image.AddLayer(name + "_signed_rel", false).mean = p.signed_rel_error;
+        if (p.has_z) {
+            image.AddLayer(name + "_z", false).mean = p.z;
+            image.AddLayer(name + "_z_defined", false).mean = p.z_defined;
+        }
+    }
+    return image;
+}
+
+render::Canvas Strip(const PairDiff& p, const ImageDiffResult& result,
+                     const ImageStripOptions& strip, double exposure) {
+    using render::StripPanel;
+    const int w = result.width, h = result.height;
+    const std::string top = Format(std::exp2(-exposure), "%.3g");
+    std::vector<StripPanel> panels;
+    panels.push_back({"reference", w, h, render::ToneMapPixels(p.reference, exposure),
+                      render::ToneMapBar(exposure), "0", "", top});
+    panels.push_back({"test", w, h, render::ToneMapPixels(p.test, exposure),
+                      render::ToneMapBar(exposure), "0", "", top});
+    const std::size_t n = p.luminance_signed_rel.size();
+    StripPanel rel{"signed rel err of y", w, h, std::vector<render::Rgb8>(n), {}, "", "0", ""};
+    const std::string range = Format(100.0 * strip.rel_range, "%.3g");
+    rel.bar_low = "-" + range + "%";
+    rel.bar_high = "+" + range + "%";
+    for (std::size_t i = 0; i < n; ++i)
+        rel.pixels[i] = render::SignedErrorColour(p.luminance_signed_rel[i], strip.rel_range);
+    for (int i = 0; i < 64; ++i) rel.bar.push_back(render::DivergingColour(i / 63.0));
+    panels.push_back(std::move(rel));
+    StripPanel z{"|z| of y (grey: none)",
+                 w,
+                 h,
+                 std::vector<render::Rgb8>(n, {128, 128, 128}),
+                 {},
+                 "0",
+                 "",
+                 Format(strip.z_range, "%.3g")};
+    if (!p.has_z) z.title = "|z|: no stderr";
+    for (std::size_t i = 0; i < n && p.has_z; ++i)
+        if (p.luminance_z_defined[i] != 0)
+            z.pixels[i] = render::MagnitudeColour(std::abs(p.luminance_z[i]), strip.z_range);
+    for (int i = 0; i < 64; ++i) z.bar.push_back(render::ViridisColour(i / 63.0));
+    panels.push_back(std::move(z));
+    const std::string caption = p.pair.Label() + "   exposure " + Format(exposure, "%.3g") +
+                                " stops (shared)   eps " + Format(result.options.eps, "%.3g") +
+                                "   rel err = (t - r) / (|r| + eps)";
+    return render::ComposeStrip(panels, caption);
+}
+
+}  // namespace
+
+double StripExposure(const ImageDiffResult& result, const ImageStripOptions& strip) {
+    if (strip.exposure) return *strip.exposure;
+    std::vector<float> values;
+    for (const PairDiff& p : result.pairs)
+        values.insert(values.end(), p.reference.begin(), p.reference.end());
+    if (values.empty()) return 0.0;
+    const std::size_t rank = std::max<std::size_t>(1, (99 * values.size() + 99) / 100);
+    std::nth_element(values.begin(), values.begin() + static_cast<long>(rank - 1), values.end());
+    const double p99 = values[rank - 1];
+    return p99 > 0 ? -std::log2(p99) : 0.0;
+}
+
+void WriteImageDiffOutputs(const std::string& dir, const ImageDiffResult& result,
+                           const ImageStripOptions& strip, const ImageDiffSources& sources) {
+    if (!(strip.rel_range > 0 && std::isfinite(strip.rel_range)))
+        throw std::invalid_argument("--rel-range: must be a finite number > 0");
+    if (!(strip.z_range > 0 && std::isfinite(strip.z_range)))
+        throw std::invalid_argument("z range: must be a finite number > 0");
+    const double exposure = StripExposure(result, strip);
+    // Compose everything in memory first so that a failure leaves no partial set of files.
+    const std::string json = MetricsJsonText(result, strip, sources);
+    const std::string csv = MetricsCsvText(result);
+    const render::AovImage errors = ErrorImage(result);
+    std::vector<std::pair<std::string, render::Canvas>> strips;
+    for (const PairDiff& p : result.pairs)
+        strips.emplace_back("strip_" + PairFileName(p.pair) + ".png",
+                            Strip(p, result, strip, exposure));
+    const fs::path out(dir);
+    render::WriteExr((out / "errors.exr").string(), errors,
+                     {{"program", "sssval imgdiff"},
+                      {"sssval_version", kVersion},
+                      {"git", kGitRevision},
+                      {"reference_file", sources.reference_path},
+                      {"test_file", sources.test_path},
+                      {"eps", Format(result.options.eps, "%.17g")}});
+    for (const auto& [name, canvas] : strips)
+        render::WritePngRgba8((out / name).string(), canvas.rgba, canvas.width, canvas.height);
+    WriteFileAtomically((out / "metrics.csv").string(), csv);
+    WriteFileAtomically((out / "metrics.json").string(), json);  // last: marks a complete set
+}
+
+}  // namespace sssval
