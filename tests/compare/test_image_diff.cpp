@@ -151,8 +151,7 @@ TEST_CASE("a test layer sum is compared with one reference layer", "[image_diff]
     CHECK(result.pairs[0].pair.Label() == "subsurface=sss+single");
 }
 
-TEST_CASE("the default pairing takes the reference's estimates present in both",
-          "[image_diff]") {
+TEST_CASE("the default pairing takes the reference's estimates present in both", "[image_diff]") {
     AovImage ref(2, 2), test(2, 2);
     auto one = [](int, int, int) { return 1.0; };
     Fill(ref, "beauty", one, true, one);
@@ -170,11 +169,14 @@ TEST_CASE("the default pairing takes the reference's estimates present in both",
 
 TEST_CASE("the noise floor compares the reference's two halves", "[image_diff]") {
     AovImage ref(4, 2), test(4, 2);
-    Fill(ref, "beauty", [](int, int, int) { return 1.0; }, true, [](int, int, int) { return 0.01; });
-    Fill(ref, "beauty_half0", [](int, int, int) { return 0.99; }, true,
-         [](int, int, int) { return 0.02; });
-    Fill(ref, "beauty_half1", [](int, int, int) { return 1.01; }, true,
-         [](int, int, int) { return 0.02; });
+    Fill(
+        ref, "beauty", [](int, int, int) { return 1.0; }, true, [](int, int, int) { return 0.01; });
+    Fill(
+        ref, "beauty_half0", [](int, int, int) { return 0.99; }, true,
+        [](int, int, int) { return 0.02; });
+    Fill(
+        ref, "beauty_half1", [](int, int, int) { return 1.01; }, true,
+        [](int, int, int) { return 0.02; });
     Fill(test, "beauty", [](int, int, int) { return 1.0; });
     const ImageDiffResult result = DiffImages(ref, test, {});
     const ChannelDiff& c = Channel(result.pairs[0], "r");
@@ -189,8 +191,8 @@ TEST_CASE("the noise floor compares the reference's two halves", "[image_diff]")
 TEST_CASE("the Sidak threshold matches the normal quantile", "[image_diff]") {
     // One value: alpha_p = alpha = 0.01, z_c = Phi^-1(0.995) = 2.5758293035489004.
     AovImage ref(1, 1), test(1, 1);
-    Fill(ref, "beauty", [](int, int, int) { return 1.0; }, true,
-         [](int, int, int) { return 0.1; });
+    Fill(
+        ref, "beauty", [](int, int, int) { return 1.0; }, true, [](int, int, int) { return 0.1; });
     Fill(test, "beauty", [](int, int, int) { return 1.25; });
     const ImageDiffResult result = DiffImages(ref, test, {});
     const ZTestResult& z = *Channel(result.pairs[0], "r").all.z;
@@ -210,8 +212,9 @@ TEST_CASE("the Sidak threshold matches the normal quantile", "[image_diff]") {
 TEST_CASE("values without any standard error have no z and are counted apart", "[image_diff]") {
     // stderr 0.1 in column 0, 0 elsewhere; test differs in column 2 only.
     AovImage ref(3, 1), test(3, 1);
-    Fill(ref, "beauty", [](int, int, int) { return 1.0; }, true,
-         [](int x, int, int) { return x == 0 ? 0.1 : 0.0; });
+    Fill(
+        ref, "beauty", [](int, int, int) { return 1.0; }, true,
+        [](int x, int, int) { return x == 0 ? 0.1 : 0.0; });
     Fill(test, "beauty", [](int x, int, int) { return x == 2 ? 2.0 : 1.0; });
     const ImageDiffResult result = DiffImages(ref, test, {});
     const ZTestResult& z = *Channel(result.pairs[0], "r").all.z;
@@ -252,9 +255,8 @@ TEST_CASE("gates name the metric and the value", "[image_diff]") {
 TEST_CASE("bad input is one clear invalid_argument", "[image_diff]") {
     AovImage ref(4, 4), test(4, 4), small(2, 4);
     Fill(ref, "beauty", [](int, int, int) { return 1.0; });
-    Fill(test, "beauty", [](int x, int y, int c) {
-        return x == 3 && y == 2 && c == 1 ? std::nan("") : 1.0;
-    });
+    Fill(test, "beauty",
+         [](int x, int y, int c) { return x == 3 && y == 2 && c == 1 ? std::nan("") : 1.0; });
     Fill(small, "beauty", [](int, int, int) { return 1.0; });
     CHECK_THROWS_WITH(DiffImages(ref, small, {}), Contains("differ in size (4x4 and 2x4)"));
     CHECK_THROWS_WITH(DiffImages(ref, test, {}),

@@ -74,7 +74,8 @@ TEST_CASE("a noisy copy with the stated standard error passes the Sidak test", "
     const double sd = std::sqrt(p3 * (1 - p3) / 12288.0);
     CHECK(std::abs(z.fraction_above_3 - p3) < 5 * sd);
     // Per channel too (N = 4096; 11 rejections needed for a failure, expected 0.01).
-    for (int c = 0; c < 4; ++c) CHECK(result.pairs[0].channels[static_cast<std::size_t>(c)].all.z->passed);
+    for (int c = 0; c < 4; ++c)
+        CHECK(result.pairs[0].channels[static_cast<std::size_t>(c)].all.z->passed);
     // The bias is zero within its standard error: the sd of the mean difference relative to
     // the mean is 0.01 rms(r) / (mean(r) sqrt(N)) = 0.01 * 1.05 / 111 = 0.0095 %; 5 sd = 0.05 %
     // (false-failure rate 6e-7).
