@@ -1,0 +1,146 @@
+// `sssval imgdiff REFERENCE.exr TEST.exr --out DIR`: error metrics and error maps of a test
+// render against a reference render (compare/image_diff.h has the definitions), with gates.
+//
+// Every input is checked (files, sizes, layers, crop, mask, finite values, option values)
+// before DIR is touched; then DIR gets metrics.json, metrics.csv, errors.exr and one strip
+// PNG per layer pair, each written atomically, and stdout one summary line. Exit 1 when a
+// --max-* bound is exceeded (one line per bound on stderr), 2 for bad input.
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/output.h"
+#include "cli/parse.h"
+#include "cli/subcommands.h"
+#include "compare/image_diff.h"
+#include "render/exr_io.h"
+
+namespace sssval::cli {
+
+namespace {
+
+struct ImgdiffSettings {
+    std::string reference, test, out = "imgdiff_out";
+    std::string layers, mask, crop, eps, alpha, rel_range, exposure;
+    std::string max_relmse, max_bias, max_p95, max_z3_fraction;
+    std::vector<std::string> halves;
+};
+
+// Adds the layers of two independent half estimates (e.g. two MC renders with different seeds)
+// to the reference as "<aov>_half0" / "<aov>_half1", the layout DiffImages reads the noise
+// floor from.
+void AddHalves(render::AovImage& reference, const std::vector<std::string>& paths) {
+    const render::ExrFile a = render::ReadExr(paths[0]);
+    const render::ExrFile b = render::ReadExr(paths[1]);
+    for (const render::ExrFile* half : {&a, &b})
+        if (half->image.Width() != reference.Width() || half->image.Height() != reference.Height())
+            throw UsageError("--reference-halves: '" + paths[half == &a ? 0 : 1] +
+                             "' is not the reference's size (" + std::to_string(reference.Width()) +
+                             "x" + std::to_string(reference.Height()) + ")");
+    const std::vector<render::AovLayer> layers = reference.Layers();
+    for (const render::AovLayer& layer : layers) {
+        if (!a.image.HasLayer(layer.name) || !b.image.HasLayer(layer.name)) continue;
+        int k = 0;
+        for (const render::ExrFile* half : {&a, &b}) {
+            const std::string name = layer.name + "_half" + std::to_string(k++);
+            if (reference.HasLayer(name))
+                throw UsageError("--reference-halves: the reference already has layer '" + name +
+                                 "'");
+            const render::AovLayer& source = half->image.Layer(layer.name);
+            render::AovLayer& added = reference.AddLayer(name, source.HasStdError());
+            added.mean = source.mean;
+            added.std_error = source.std_error;
+        }
+    }
+}
+
+std::optional<double> OptionalNumber(const char* option, const std::string& text) {
+    if (text.empty()) return std::nullopt;
+    return ParseNumber(option, text);
+}
+
+double PositiveNumber(const char* option, const std::string& text, double fallback) {
+    if (text.empty()) return fallback;
+    const double v = ParseNumber(option, text);
+    if (!(v > 0)) throw UsageError(DescribeBadValue(option, text, "must be > 0"));
+    return v;
+}
+
+std::optional<double> Bound(const char* option, const std::string& text) {
+    const std::optional<double> v = OptionalNumber(option, text);
+    if (v && *v < 0) throw UsageError(DescribeBadValue(option, text, "must be >= 0"));
+    return v;
+}
+
+int RunImgdiff(const ImgdiffSettings& s) {
+    ImageDiffOptions options;
+    if (!s.layers.empty()) options.pairs = ParseImageLayerPairs(s.layers);
+    if (!s.mask.empty()) options.mask = s.mask;
+    if (!s.crop.empty()) options.crop = ParseCrop(s.crop);
+    options.eps = PositiveNumber("--eps", s.eps, options.eps);
+    if (!s.alpha.empty()) {
+        options.alpha = ParseNumber("--alpha", s.alpha);
+        if (!(options.alpha > 0 && options.alpha < 1))
+            throw UsageError(DescribeBadValue("--alpha", s.alpha, "must be in (0, 1)"));
+    }
+    ImageStripOptions strip;
+    strip.rel_range = PositiveNumber("--rel-range", s.rel_range, strip.rel_range);
+    strip.exposure = OptionalNumber("--exposure", s.exposure);
+    ImageDiffGates gates;
+    gates.max_relmse = Bound("--max-relmse", s.max_relmse);
+    gates.max_bias_percent = Bound("--max-bias", s.max_bias);
+    gates.max_p95 = Bound("--max-p95", s.max_p95);
+    gates.max_z3_fraction = Bound("--max-z3-fraction", s.max_z3_fraction);
+
+    // Inputs first: nothing is written when one is bad.
+    render::ExrFile reference = render::ReadExr(s.reference);
+    const render::ExrFile test = render::ReadExr(s.test);
+    if (!s.halves.empty()) AddHalves(reference.image, s.halves);
+    const ImageDiffResult result = DiffImages(reference.image, test.image, options);
+
+    OutputDirectory out_dir("--out", s.out);
+    WriteImageDiffOutputs(s.out, result, strip, {s.reference, s.test});
+    out_dir.Keep();
+    std::printf("%s\n", ImageDiffSummaryLine(result).c_str());
+    const std::vector<std::string> failures = CheckImageDiffGates(result, gates);
+    for (const std::string& f : failures)
+        std::fprintf(stderr, "sssval imgdiff: FAIL %s\n", f.c_str());
+    return failures.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+Action AddImgdiffCommand(CLI::App& app) {
+    auto s = std::make_shared<ImgdiffSettings>();
+    CLI::App* sub = app.add_subcommand(
+        "imgdiff", "Error metrics, error maps and gates of a test EXR against a reference EXR");
+    sub->add_option("reference", s->reference, "Reference EXR (e.g. the MC render.exr)")
+        ->required();
+    sub->add_option("test", s->test, "Test EXR (e.g. a diffusion render.exr)")->required();
+    sub->add_option("--out", s->out, "Output directory")->default_val("imgdiff_out");
+    sub->add_option("--layers", s->layers,
+                    "Layer pairs: 'beauty' or 'ref=test[+test...]', comma-separated; default: "
+                    "every common layer that is an estimate in the reference");
+    sub->add_option("--mask", s->mask, "Reference layer; pixels with a nonzero channel are in");
+    sub->add_option("--crop", s->crop, "x0,y0,x1,y1 (pixels, half-open)");
+    sub->add_option("--eps", s->eps, "eps of relmse, mape and relative errors [default 0.01]");
+    sub->add_option("--alpha", s->alpha, "Per-image alpha of the Sidak z test [default 0.01]");
+    sub->add_option("--rel-range", s->rel_range,
+                    "Signed relative error colour range, fraction [default 0.5 = +-50 %]");
+    sub->add_option("--exposure", s->exposure,
+                    "Strip exposure in stops for reference and test [default: -log2 of the "
+                    "reference's 99th percentile]");
+    sub->add_option("--reference-halves", s->halves,
+                    "Two independent half estimates of the reference (A.exr B.exr, e.g. MC "
+                    "renders with other seeds): the reference's noise floor")
+        ->expected(2);
+    sub->add_option("--max-relmse", s->max_relmse, "Gate: rgb relmse bound (exit 1 above)");
+    sub->add_option("--max-bias", s->max_bias, "Gate: |bias| bound in percent");
+    sub->add_option("--max-p95", s->max_p95, "Gate: p95 of |relative error| bound (fraction)");
+    sub->add_option("--max-z3-fraction", s->max_z3_fraction, "Gate: fraction of |z| > 3 bound");
+    return [s]() { return RunImgdiff(*s); };
+}
+
+}  // namespace sssval::cli
