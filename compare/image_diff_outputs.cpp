@@ -2,6 +2,7 @@
 // errors.exr and one PNG strip per pair, each written atomically.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -75,6 +76,9 @@ ordered_json MetricsJson(const ErrorMetrics& m) {
     for (const auto& [name, v] : MetricList(m)) {
         if (name == "z_passed" || name == "z_none_beyond_threshold")
             j[name] = v != 0;
+        else if (name == "values" || name == "z_values" || name == "z_undefined_equal" ||
+                 name == "z_undefined_differ" || name == "z_accepted")
+            j[name] = static_cast<std::uint64_t>(v);  // counts: exact below 2^53
         else
             j[name] = v;
     }
@@ -227,7 +231,7 @@ double StripExposure(const ImageDiffResult& result, const ImageStripOptions& str
     const std::size_t rank = std::max<std::size_t>(1, (99 * values.size() + 99) / 100);
     std::nth_element(values.begin(), values.begin() + static_cast<long>(rank - 1), values.end());
     const double p99 = values[rank - 1];
-    return p99 > 0 ? -std::log2(p99) : 0.0;
+    return p99 > 0 ? 0.0 - std::log2(p99) : 0.0;  // 0.0 - x: never "-0" in a caption
 }
 
 void WriteImageDiffOutputs(const std::string& dir, const ImageDiffResult& result,
