@@ -25,6 +25,9 @@
 // count, which a correct render has; the 99.75 % rule keeps the false-failure rate below alpha
 // for N >= 400 (it needs ceil(0.0025 N) rejections, each of probability alpha_p ~ alpha / N)
 // while a bias of a few standard errors rejects most values. Both outcomes are reported.
+// The correction assumes independent values; for correlated Gaussian z (the channels of one
+// pixel, pooled in "rgb") Sidak's inequality (Sidak 1967) makes the two-sided test
+// conservative, not wrong.
 // Standard errors of derived values: a sum of test layers has s = sqrt(sum s_i^2) (independent
 // estimators); the luminance has s_Y = sum_c w_c s_c (the bound for fully correlated channels,
 // which the MC renderer's channels are: the same paths carry all three); "rgb" pools the three
