@@ -1,8 +1,8 @@
 // `sssval imgdiff`: the outputs of a passing comparison, gates giving exit 1, and bad input
 // giving exit 2 with one line and no output directory.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
