@@ -16,6 +16,7 @@ option(SSSVAL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(SSSVAL_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(SSSVAL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SSSVAL_FUZZ "Build the libFuzzer targets (clang only; `make fuzz`)" OFF)
+option(SSSVAL_BUILD_PYTHON "Build the Python module (python/) when pybind11 is found" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SSSVAL_WERROR)
@@ -50,6 +51,23 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 find_package(Threads REQUIRED)
+
+# The Python module (python/, issue 12) links the static libraries into a shared object, so they
+# are built position-independent whenever it is built. Not in the sanitizer or fuzz builds (an
+# instrumented module would need the sanitizer runtime preloaded into python3). The Debian
+# interpreter is preferred: its python3-numpy and python3-pytest are the ones the tests need.
+if(SSSVAL_BUILD_PYTHON AND NOT SSSVAL_SANITIZE AND NOT SSSVAL_FUZZ)
+    if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+        set(Python_EXECUTABLE /usr/bin/python3)
+    endif()
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 2.6 CONFIG QUIET)
+    if(pybind11_FOUND)
+        set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    else()
+        message(STATUS "pybind11 not found: the Python module is not built")
+    endif()
+endif()
 
 # Version and git revision for provenance headers in every output file.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -94,6 +112,9 @@ add_subdirectory(render)
 add_subdirectory(compare)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
+if(pybind11_FOUND)
+    add_subdirectory(python)
+endif()
 
 if(SSSVAL_BUILD_TESTS)
     enable_testing()

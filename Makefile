@@ -10,9 +10,10 @@ CMAKE_FLAGS ?=
 
 PACKAGES := cmake g++ make pkg-config libembree-dev libeigen3-dev libopenexr-dev catch2 \
 	libcli11-dev nlohmann-json3-dev libtinyobjloader-dev librandom123-dev libcerf-dev \
-	libtbb-dev libbenchmark-dev libpng-dev gnuplot-nox libopenmpi-dev openmpi-bin
+	libtbb-dev libbenchmark-dev libpng-dev gnuplot-nox libopenmpi-dev openmpi-bin \
+	pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 
-.PHONY: all deps configure build demo docs-figures model-errors test test-fast test-sanitize fuzz \
+.PHONY: all deps configure build python demo docs-figures model-errors test test-fast test-sanitize fuzz \
 	bench format format-check clean
 
 all: build
@@ -40,6 +41,10 @@ configure: deps $(BUILD_DIR)/CMakeCache.txt
 
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The Python module alone: build/python/sssval*.so (import with PYTHONPATH=build/python).
+python: configure
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target sssval_python
 
 # The main job on a built-in default.
 demo: build

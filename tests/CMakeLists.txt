@@ -51,3 +51,13 @@ sssval_add_test_folder(fuzz sssval_fuzz_targets)
 if(TARGET sssval AND TARGET tests_cli)
     add_dependencies(tests_cli sssval)
 endif()
+
+# The Python module's pytest suite (tests/python, python/): it drives the module and, for the
+# bitwise comparisons, the CLI (both part of the normal build).
+if(TARGET sssval_python)
+    add_test(NAME python_fast
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties(python_fast PROPERTIES LABELS fast
+        ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SSSVAL_CLI=${CMAKE_BINARY_DIR}/sssval;MPLBACKEND=Agg")
+endif()

@@ -207,6 +207,10 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
         return worst && *worst <= *stop.target_rel_error;
     };
 
+    auto interrupted = [&] {
+        return StopSignalReceived() != 0 || (control.stop_requested && control.stop_requested());
+    };
+
     McStopReason reason = McStopReason::kPhotons;
     std::optional<double> worst = show_error ? worst_now() : std::nullopt;
     bool finished = state.tally.photons() >= total;
@@ -218,7 +222,7 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
         finished = true;
     }
     while (!finished) {
-        if (StopSignalReceived() != 0) {
+        if (interrupted()) {
             reason = McStopReason::kInterrupted;
             break;
         }
@@ -233,7 +237,7 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
         bool checkpoint_due = false;
         auto keep_going = [&](std::uint64_t segment_done) {
             progress.Show(done + segment_done, worst);
-            if (StopSignalReceived() != 0 || time_up()) return false;
+            if (interrupted() || time_up()) return false;
             const Clock::time_point now = Clock::now();
             if (periodic && now >= next_checkpoint) {
                 checkpoint_due = true;

@@ -42,6 +42,11 @@ struct McRunControl {
     std::function<mc::Tally(std::uint64_t first, std::uint64_t count, int threads,
                             const std::function<bool(std::uint64_t)>& keep_going)>
         simulate;
+    /// Polled with the stop signals at every safe point (on the calling thread, about every
+    /// 0.1 s; must keep returning true once it has): true stops the run as a signal does
+    /// (stop reason interrupted, partial outputs; McRunOutcome::signal stays 0). For hosts
+    /// with their own interrupt handling, e.g. the Python module's KeyboardInterrupt. Empty: none.
+    std::function<bool()> stop_requested;
 };
 
 /// A run so far: the exact tally of photons [0, tally.photons()) and the wall time spent.

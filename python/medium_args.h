@@ -1,0 +1,26 @@
+#pragma once
+// The medium keywords of sssval.profile and sssval.total (mua, mus, sigma_s_prime, g, eta,
+// thickness, eta_below, material), resolved exactly as the CLI's medium options
+// (cli/medium_options.h): the numbers are handed to MediumOptions in their shortest
+// round-trip text, so the medium is bit for bit the CLI's and every error is the CLI's line.
+
+#include <optional>
+#include <string>
+
+#include "cli/medium_options.h"
+
+namespace sssval::python {
+
+/// One medium's keyword values; nullopt = the keyword was not given.
+struct MediumArgs {
+    std::optional<double> mua, mus, sigma_s_prime, g, eta, thickness, eta_below;
+    std::optional<std::string> material;
+
+    bool operator==(const MediumArgs&) const = default;
+};
+
+/// \brief The medium the CLI would build from `--mua X --mus Y ...` with these values.
+/// \throws cli::UsageError with the CLI's message (ValueError in Python)
+cli::NamedMedium ResolveMedium(const MediumArgs& args);
+
+}  // namespace sssval::python

@@ -1,0 +1,112 @@
+"""sssval.mc and sssval.load_mc against `sssval mc`: bitwise the same totals and profiles for
+the same configuration, seed and photon count, whatever the thread counts."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+import sssval
+from conftest import cli_error, read_csv_rows, read_json, run_cli
+
+PHOTONS = 20000
+TOTALS = {"rd": "Rd", "rd_single": "Rd_single", "rd_multiple": "Rd_multiple",
+          "r_specular": "R_specular", "tt": "Tt", "tt_single": "Tt_single",
+          "tt_multiple": "Tt_multiple", "absorbed": "A"}
+
+
+def assert_same_as_summary(result, summary_dir):
+    summary = read_json(os.path.join(summary_dir, "summary.json"))
+    assert result.photons == summary["photons"] == PHOTONS
+    assert result.seed == summary["seed"] and result.events == summary["events"]
+    for attribute, key in TOTALS.items():
+        mean, stderr = getattr(result, attribute)
+        assert (mean, stderr) == (summary[key]["mean"], summary[key]["stderr"]), attribute
+    with open(os.path.join(summary_dir, "rd.csv")) as f:
+        rows = read_csv_rows(f.read())
+    profile = result.rd_profile
+    assert len(rows) == len(profile["rd"]) > 0
+    for column, values in profile.items():
+        assert np.array_equal(values, np.array([float(row[column]) for row in rows])), column
+    assert result.rd_profile["rd"].sum() > 0
+
+
+def test_medium_keywords_equal_cli_flags_bitwise(tmp_path):
+    out = tmp_path / "cli"
+    run_cli("mc", "--mua", "0.1", "--mus", "10", "--g", "0.8", "--eta", "1.4", "--photons",
+            PHOTONS, "--seed", 7, "--threads", 1, "--bins", 50, "--r-max", 4, "--out", out,
+            "--quiet")
+    for threads in (1, 2):
+        result = sssval.mc(mua=0.1, mus=10.0, g=0.8, eta=1.4, photons=PHOTONS, seed=7,
+                           threads=threads, bins=50, r_max=4.0)
+        assert not result.partial and result.stop_reason == "photons"
+        assert_same_as_summary(result, out)
+    # The scattering-order split adds up (rd = single + multiple + unscattered, per bin too).
+    p = result.rd_profile
+    assert np.allclose(p["rd_single"] + p["rd_multiple"], p["rd"], rtol=1e-12, atol=0)
+
+
+def test_layers_equal_cli_config_file_bitwise(tmp_path):
+    config = {"layers": [{"mua": 0.05, "mus": 5.0, "g": 0.9, "n": 1.4, "thickness": 0.7},
+                         {"mua": 0.2, "mus": 2.0, "g": 0.5, "n": 1.33, "thickness": 1.5}],
+              "n_above": 1.0, "n_below": 1.2,
+              "tallies": {"r_max": 3.0, "bins": 30, "log_bins": True, "r_min": 0.01}}
+    path = tmp_path / "stack.json"
+    path.write_text(json.dumps(config))
+    out = tmp_path / "cli"
+    run_cli("mc", "--config", path, "--photons", PHOTONS, "--seed", 3, "--threads", 2, "--out",
+            out, "--quiet")
+    result = sssval.mc(layers=config["layers"], n_above=1.0, n_below=1.2, r_max=3.0, bins=30,
+                       log_bins=True, r_min=0.01, photons=PHOTONS, seed=3, threads=1)
+    assert_same_as_summary(result, out)
+    assert result.is_slab and result.tt_profile is not None
+    assert len(result.absorbed_per_layer) == 2
+    # The same through config=: the whole --config object.
+    again = sssval.mc(config=config, photons=PHOTONS, seed=3, threads=2)
+    assert again.rd == result.rd and again.tt == result.tt
+    # Energy balance: everything is reflected, transmitted or absorbed (within roulette noise).
+    total = result.rd[0] + result.r_specular[0] + result.tt[0] + result.absorbed[0]
+    assert abs(total - 1.0) < 1e-2
+
+
+def test_load_mc_reads_what_the_run_wrote(tmp_path):
+    out = tmp_path / "run"
+    result = sssval.mc(mua=0.1, mus=1.0, photons=PHOTONS, seed=5, threads=2, out=str(out),
+                       xy_bins=8, xy_half_width=2.0)
+    for name in ("summary.json", "rd.csv", "checkpoint.json", "rd_xy.csv"):
+        assert (out / name).is_file(), name
+    loaded = sssval.load_mc(str(out))
+    assert loaded.rd == result.rd and loaded.photons == PHOTONS and loaded.dir == str(out)
+    for column in result.rd_profile:
+        assert np.array_equal(loaded.rd_profile[column], result.rd_profile[column])
+    assert result.rd_xy["rd"].shape == (8, 8) and loaded.rd_xy is None
+    assert result.config["photons"] == PHOTONS and loaded.summary["seed"] == 5
+    # The echoed configuration re-runs to the same result.
+    assert sssval.mc(config=loaded.config, threads=1).rd == result.rd
+    with pytest.raises(ValueError, match="summary.json"):
+        sssval.load_mc(str(tmp_path / "missing"))
+
+
+@pytest.mark.parametrize("cli_args,keywords", [
+    (["--mua", "-1", "--mus", "1"], dict(mua=-1.0, mus=1.0)),
+    (["--mua", "0.1"], dict(mua=0.1)),
+    (["--mua", "0.1", "--mus", "1", "--g", "2"], dict(mua=0.1, mus=1.0, g=2.0)),
+    (["--material", "skin1"], dict(material="skin1")),
+    (["--material", "skin1:R", "--threads", "-1"], dict(material="skin1:R", threads=-1)),
+])
+def test_errors_are_value_errors_with_the_cli_message(tmp_path, cli_args, keywords):
+    line = cli_error("mc", *cli_args, "--photons", 100, "--out", tmp_path / "x", "--quiet")
+    with pytest.raises(ValueError) as error:
+        sssval.mc(photons=100, **keywords)
+    assert line.endswith(str(error.value)), (line, str(error.value))
+
+
+def test_config_errors_name_the_key():
+    with pytest.raises(ValueError, match=r"layers\[0\]\.g"):
+        sssval.mc(layers=[{"mua": 0.1, "mus": 1.0, "g": 1.5}], photons=100)
+    with pytest.raises(ValueError, match="bins"):
+        sssval.mc(mua=0.1, mus=1.0, bins=-3, photons=100)
+    with pytest.raises(TypeError, match="did you mean 'photons'"):
+        sssval.mc(mua=0.1, mus=1.0, photon=100)
+    with pytest.raises(ValueError, match="not both"):
+        sssval.mc(mua=0.1, mus=1.0, layers=[{"mua": 0.1, "mus": 1.0}], photons=100)
