@@ -55,7 +55,7 @@ def draw(rows, result, out_png):
     profile = result.rd_profile
     mid = 0.5 * (profile["r_lo"] + profile["r_hi"])
     in_range = (mid >= lo) & (mid < hi)
-    fig, axes = plt.subplots(1, 3, figsize=(15, 5.2), sharey=True)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.6))
     for panel, ax in enumerate(axes):
         mean, stderr = ((profile["rd_multiple"], profile["rd_multiple_stderr"]) if panel == 2
                         else (profile["rd"], profile["rd_stderr"]))
@@ -71,18 +71,21 @@ def draw(rows, result, out_png):
             bins = row["bins_detail"]
             row_mid = 0.5 * (bins["r_lo"] + bins["r_hi"])
             keep = (row_mid >= lo) & (row_mid < hi)
+            model = row["models"][0]
+            # As the CLI's plot: the semi-infinite multipole (= the dipole) dashed, ss dotted.
+            style = {"multipole": "--", "ss": ":"}.get(model, "-")
             ax.plot(row_mid[keep], 100.0 * bins["rel_error"][keep], marker="o", ms=2, lw=1.5,
-                    color=COLOURS.get(row["models"][0], "#555555"),
-                    ls="--" if row["models"][0] == "multipole" else "-", label=row["row"])
+                    color=COLOURS.get(model, "#555555"), ls=style, label=row["row"])
         for edge in (1.0, 5.0):  # the near / mid / far band edges (compare/metrics.h)
             ax.axvline(edge * mfp, color="#888888", ls=":", lw=1)
         ax.set_xscale("log")
-        ax.set_ylim(-60, 60)
+        low, high = ax.get_ylim()  # autoscaled, clamped to +-60 % as the CLI's plot
+        ax.set_ylim(max(low, -60), min(high, 60))
         ax.set_title(PANELS[panel], fontsize=10)
         ax.set_xlabel("r (mm)")
         ax.grid(True, alpha=0.4)
-        ax.legend(fontsize=7, ncol=3, loc="lower center")
-    axes[0].set_ylabel("(model - MC) / MC (%)")
+        ax.set_ylabel("(model - MC) / MC (%)")
+        ax.legend(fontsize=7, ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.14))
     fig.suptitle(f"skin1:R, eta = {ETA}, semi-infinite (1 mfp = {mfp:.4g} mm); "
                  f"MC {result.photons} photons", fontsize=10)
     fig.tight_layout()
