@@ -50,6 +50,18 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 find_package(Threads REQUIRED)
+# MPI (dist/): `mpirun -np N sssval ...` spreads runs over processes, bitwise the one-process
+# result. On by default when an MPI C++ library is found; off, every binary is one process.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+    set(sssval_mpi_default ON)
+else()
+    set(sssval_mpi_default OFF)
+endif()
+option(SSSVAL_MPI "Build with MPI (dist/): runs spread over mpirun's processes" ${sssval_mpi_default})
+if(SSSVAL_MPI AND NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "SSSVAL_MPI=ON but no MPI C++ library found (libopenmpi-dev)")
+endif()
 
 # Version and git revision for provenance headers in every output file.
 execute_process(COMMAND git rev-parse --short=12 HEAD
@@ -92,6 +104,7 @@ add_subdirectory(mc)
 add_subdirectory(scene)
 add_subdirectory(render)
 add_subdirectory(compare)
+add_subdirectory(dist)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
 

@@ -20,6 +20,7 @@
 
 #include "cli/output.h"
 #include "cli/parse.h"
+#include "cli/processes.h"
 #include "cli/subcommands.h"
 #include "compare/gate_calibrate.h"
 #include "compare/gate_run.h"
@@ -60,6 +61,7 @@ int Calibrate(const GateSettings& s, const GateSpec& spec, const McReferenceProv
     if (!(spread >= 0)) throw UsageError(DescribeBadValue("--spread", s.spread, "must be >= 0"));
     const GateCalibration calibration =
         CalibrateGate(spec, provider, seeds, margin, spread, progress);
+    if (!Processes().IsRoot()) return calibration.Complete() ? 0 : 1;  // rank 0 alone writes
     for (std::size_t i = 0; i < spec.checks.size(); ++i) {
         const CheckCalibration& c = calibration.checks[i];
         std::string measured;
@@ -100,11 +102,15 @@ int RunGateCommand(const GateSettings& s) {
     control.threads = static_cast<int>(ParseInteger("--threads", s.threads, 0, 4096));
     control.cache_dir = s.cache_dir;
     control.use_cache = !s.no_cache;
-    control.progress = !s.quiet && isatty(STDERR_FILENO);
+    // Under mpirun (cli/processes.h) every case's MC is spread over the processes, each
+    // process evaluates the same checks, and rank 0 alone prints and writes.
+    const bool root = Processes().IsRoot();
+    control.processes = &Processes();
+    control.progress = root && !s.quiet && isatty(STDERR_FILENO);
 
     const GateSpec spec = LoadGateSpec(s.spec);  // JsonInputError -> exit 2
     auto progress = [&](const std::string& line) {
-        if (!s.quiet) std::fprintf(stderr, "sssval gate: %s\n", line.c_str());
+        if (root && !s.quiet) std::fprintf(stderr, "sssval gate: %s\n", line.c_str());
     };
     if (!s.calibrate.empty()) {
         const int status = Calibrate(s, spec, CachedMcReferences(control), progress);
@@ -113,6 +119,7 @@ int RunGateCommand(const GateSettings& s) {
     }
     const GateResult result = RunGate(spec, CachedMcReferences(control), progress);
     if (cache_dir) cache_dir->Keep();
+    if (!root) return result.Passed() ? 0 : 1;
 
     const std::string table = FormatGateTable(spec, result);
     std::fwrite(table.data(), 1, table.size(), stdout);

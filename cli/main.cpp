@@ -5,12 +5,25 @@
 #include <vector>
 
 #include "cli/parse.h"
+#include "cli/processes.h"
 #include "cli/subcommands.h"
 #include "core/bounded_read.h"
+#include "dist/mpi_context.h"
 #include "sssval/version.h"
 
 int main(int argc, char** argv) {
     using namespace sssval::cli;
+    // Under mpirun every process runs this main (dist/mpi_context.h); rank 0 alone prints:
+    // the others' stdout is discarded, and their errors, the same as rank 0's for bad input,
+    // are not printed again (a failure of one process alone is, as RankFailure).
+    const sssval::dist::MpiContext processes(argc, argv);
+    SetProcesses(processes);
+    const bool root = processes.IsRoot();
+    if (!root && std::freopen("/dev/null", "w", stdout) == nullptr) return 1;
+    auto report = [root](const char* prefix, const char* what) {
+        if (root)
+            std::fprintf(stderr, "sssval: %s%s\n", prefix, sssval::EscapeForMessage(what).c_str());
+    };
     CLI::App app{"sssval: Monte Carlo ground truth and analytic subsurface-scattering profiles"};
     app.set_version_flag("--version",
                          std::string(sssval::kVersion) + " (" + sssval::kGitRevision + ")");
@@ -39,10 +52,11 @@ int main(int argc, char** argv) {
         if (std::find(names.begin(), names.end(), word) == names.end()) {
             std::string list;
             for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-            std::fprintf(stderr,
-                         "sssval: unknown subcommand '%s' (did you mean '%s'? one of: %s)\n",
-                         sssval::EscapeForMessage(word).c_str(), NearestWord(word, names).c_str(),
-                         list.c_str());
+            if (root)
+                std::fprintf(stderr,
+                             "sssval: unknown subcommand '%s' (did you mean '%s'? one of: %s)\n",
+                             sssval::EscapeForMessage(word).c_str(),
+                             NearestWord(word, names).c_str(), list.c_str());
             return 2;
         }
     }
@@ -55,20 +69,27 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        std::fprintf(stderr, "sssval: %s\n", sssval::EscapeForMessage(e.what()).c_str());
+        report("", e.what());
         return 2;
     }
     try {
         for (auto& [sub, action] : commands)
             if (sub->parsed()) return action();
+    } catch (const sssval::RankFailure& e) {
+        // This process alone failed (the others know): printed here, whatever the rank.
+        std::fprintf(stderr, "sssval: %s%s\n", e.exit_status() == 2 ? "" : "error: ",
+                     sssval::EscapeForMessage(e.what()).c_str());
+        return e.exit_status();
+    } catch (const sssval::OtherRankFailed& e) {
+        return e.exit_status();  // that process printed the message
     } catch (const UsageError& e) {
-        std::fprintf(stderr, "sssval: %s\n", sssval::EscapeForMessage(e.what()).c_str());
+        report("", e.what());
         return 2;
     } catch (const std::invalid_argument& e) {
-        std::fprintf(stderr, "sssval: %s\n", sssval::EscapeForMessage(e.what()).c_str());
+        report("", e.what());
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "sssval: error: %s\n", sssval::EscapeForMessage(e.what()).c_str());
+        report("error: ", e.what());
         return 1;
     }
     return 2;

@@ -15,11 +15,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "cli/medium_options.h"
 #include "cli/output.h"
 #include "cli/parse.h"
+#include "cli/processes.h"
 #include "cli/subcommands.h"
 #include "core/atomic_file.h"
 #include "mc/run/config.h"
@@ -259,15 +261,28 @@ int RunMcCommand(const McSettings& s) {
             Positive(s.checkpoint_every, "--checkpoint-every", "must be > 0 seconds");
     if (config.stop.target_rel_error && !McRangeHasBins(config))
         throw UsageError("--r-range: no radial bin lies in the range");
-    control.progress = !s.quiet && ::isatty(2) == 1;
-    control.checkpoint_path = out + "/checkpoint.json";
+    // Under mpirun (cli/processes.h) the processes share the photons; rank 0 alone creates the
+    // output directory, shows progress and writes.
+    const ProcessGroup& processes = Processes();
+    control.processes = &processes;
+    const bool root = processes.IsRoot();
+    control.progress = root && !s.quiet && ::isatty(2) == 1;
+    control.checkpoint_path = root ? out + "/checkpoint.json" : "";
 
     // Removed again (if still empty) on every way out that writes nothing.
-    OutputDirectory out_dir("--out", out);
+    std::optional<OutputDirectory> out_dir;
+    std::exception_ptr setup_error;
+    try {
+        if (root) out_dir.emplace("--out", out);
+    } catch (...) {
+        setup_error = std::current_exception();
+    }
+    AgreeOnFailure(processes, setup_error, 2);
     McRunOutcome outcome = RunMc(config, std::move(state), control);
+    if (!root) return outcome.signal != 0 ? 128 + outcome.signal : 0;
     if (outcome.state.tally.photons() > 0) {
         WriteMcOutputs(out, outcome.record);
-        out_dir.Keep();
+        out_dir->Keep();
     }
     if (outcome.state.tally.photons() == 0) {
         std::fprintf(stderr,

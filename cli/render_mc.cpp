@@ -6,11 +6,13 @@
 // (method, spp, wall time, rays, steps, and each radiance AOV's image mean over the object mask
 // with its standard error) and DIR/checkpoint.bin (the exact sums, for --resume).
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "cli/output.h"
 #include "cli/parse.h"
+#include "cli/processes.h"
 #include "cli/render.h"
 #include "cli/subcommands.h"
 #include "render/exr_io.h"
@@ -154,8 +156,13 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
         if (!(plan.stop.time_limit > 0.0))
             throw UsageError(DescribeBadValue("--time-limit", s.time_limit, "must be > 0"));
     }
+    // Under mpirun (cli/processes.h) the processes share the rows of every pass; rank 0 alone
+    // creates the output directory, shows progress and writes.
+    const ProcessGroup& processes = Processes();
+    const bool root = processes.IsRoot();
     render::McRenderControl control;
-    control.progress = !common.quiet;
+    control.processes = &processes;
+    control.progress = root && !common.quiet;
     if (!s.checkpoint_every.empty()) {
         control.checkpoint_every = ParseNumber("--checkpoint-every", s.checkpoint_every);
         if (!(control.checkpoint_every > 0.0))
@@ -169,8 +176,14 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
         throw UsageError("--spp " + std::to_string(plan.stop.spp) + ": the checkpoint has " +
                          std::to_string(plan.start.samples) + " already");
     const render::RenderScene prepared(plan.scene);  // validates meshes before any output
-    PrepareRenderOut(plan.out);
-    control.checkpoint_path = (fs::path(plan.out) / kCheckpointFile).string();
+    std::exception_ptr setup_error;
+    try {
+        if (root) PrepareRenderOut(plan.out);
+    } catch (...) {
+        setup_error = std::current_exception();
+    }
+    AgreeOnFailure(processes, setup_error, 2);
+    if (root) control.checkpoint_path = (fs::path(plan.out) / kCheckpointFile).string();
 
     header["scene"] = plan.scene.name;
     header["scene_source"] = plan.scene.source;
@@ -179,6 +192,7 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
     header["git"] = kGitRevision;
     const render::McRenderOutcome outcome = render::RunMcRender(
         prepared, plan.options, plan.stop, plan.start, plan.start_wall, control, header);
+    if (!root) return outcome.stop_reason == "interrupted" ? 128 + outcome.signal : 0;
     if (outcome.sums.samples == 0) {
         std::fprintf(stderr, "sssval: render: stopped before the first pass; nothing written\n");
         return outcome.signal ? 128 + outcome.signal : 1;

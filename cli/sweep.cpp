@@ -20,6 +20,7 @@
 
 #include "cli/output.h"
 #include "cli/parse.h"
+#include "cli/processes.h"
 #include "cli/subcommands.h"
 #include "compare/junit.h"
 #include "mc/run/cache.h"
@@ -158,7 +159,11 @@ int RunSweepCommand(const SweepSettings& s) {
     control.threads = static_cast<int>(ParseInteger("--threads", s.threads, 0, 4096));
     control.cache_dir = s.cache_dir;
     control.use_cache = !s.no_cache;
-    control.progress = !s.quiet && isatty(STDERR_FILENO);
+    // Under mpirun (cli/processes.h) every case's MC is spread over the processes, each
+    // process makes the same comparisons, and rank 0 alone prints and writes.
+    const bool root = Processes().IsRoot();
+    control.processes = &Processes();
+    control.progress = root && !s.quiet && isatty(STDERR_FILENO);
     if (s.cache_dir.empty())
         throw UsageError(DescribeBadValue("--cache-dir", s.cache_dir, "empty directory name"));
     std::error_code error;
@@ -171,9 +176,10 @@ int RunSweepCommand(const SweepSettings& s) {
             DescribeBadValue("--error-table", s.error_table, "its directory does not exist"));
 
     auto progress = [&](const std::string& line) {
-        if (!s.quiet) std::fprintf(stderr, "sssval sweep: %s\n", line.c_str());
+        if (root && !s.quiet) std::fprintf(stderr, "sssval sweep: %s\n", line.c_str());
     };
     const SweepResult result = RunSweep(grid, options, CachedMcReferences(control), progress);
+    if (!root) return 0;
 
     const std::string command = CommandLine(*s.command);
     std::vector<std::string> provenance = {

@@ -3,12 +3,18 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include "compare/mc_tallies.h"
 #include "compare/report.h"
+#include "core/atomic_file.h"
 #include "mc/run/cache.h"
 
 namespace sssval {
@@ -39,14 +45,90 @@ McConfig MakeReferenceConfig(const OpticalParams& medium, const McReferenceSetti
     return config;
 }
 
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh temporary directory, removed with this object.
+struct TemporaryDir {
+    fs::path dir;
+    TemporaryDir() {
+        static std::atomic<unsigned> counter{0};
+        dir = fs::temp_directory_path() /
+              ("sssval_mc_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+    }
+    ~TemporaryDir() {
+        std::error_code ignored;
+        fs::remove_all(dir, ignored);
+    }
+    TemporaryDir(const TemporaryDir&) = delete;
+    TemporaryDir& operator=(const TemporaryDir&) = delete;
+};
+
+// A result directory's files as one JSON object {name: text}, and back into a directory.
+std::string PackFiles(const std::string& dir) {
+    nlohmann::json files = nlohmann::json::object();
+    for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+        if (!entry.is_regular_file()) continue;
+        std::ifstream in(entry.path(), std::ios::binary);
+        std::ostringstream text;
+        text << in.rdbuf();
+        files[entry.path().filename().string()] = text.str();
+    }
+    return files.dump();
+}
+
+void UnpackFiles(const std::string& packed, const fs::path& dir) {
+    fs::create_directories(dir);
+    for (const auto& [name, text] : nlohmann::json::parse(packed).items())
+        WriteFileAtomically((dir / name).string(), text.get<std::string>());
+}
+
+// A reference over several processes (McReferenceControl::processes): rank 0 looks the
+// configuration up once and tells the others. A hit is sent as rank 0's files; a miss runs on
+// every process together (the run is bitwise that of one process), rank 0 storing it in the
+// cache, the others reading their identical outputs from a temporary directory.
+McTallies DistributedReference(const McConfig& config, const McReferenceControl& control,
+                               const McRunControl& run, const std::string& label) {
+    const ProcessGroup& group = *control.processes;
+    const std::string cache_dir =
+        control.cache_dir.empty() ? kDefaultMcCacheDir : control.cache_dir;
+    std::optional<CachedMcResult> hit;
+    if (group.IsRoot() && control.use_cache) hit = LookUpMc(config, cache_dir);
+    std::array<std::uint64_t, 1> found = {hit ? 1u : 0u};
+    group.Max(found);
+    const TemporaryDir mine;
+    if (found[0] != 0) {
+        std::string packed = group.IsRoot() ? PackFiles(hit->dir) : std::string();
+        group.Broadcast(packed);
+        if (group.IsRoot()) return McTalliesFromResult(hit->result, true);
+        UnpackFiles(packed, mine.dir);
+        return McTalliesFromResult(LoadMcResult(mine.dir.string()), true);
+    }
+    if (group.IsRoot() && control.use_cache)
+        return McTalliesFromResult(RunIntoMcCache(config, cache_dir, run).result, false);
+    if (group.IsRoot() && !control.fresh_dir.empty()) {
+        fs::create_directories(control.fresh_dir);
+        const std::string dir = (fs::path(control.fresh_dir) / ("mc_" + Slug(label))).string();
+        return McTalliesFromResult(RunMcIntoDir(config, dir, run), false);
+    }
+    McTallies tallies = McTalliesFromResult(RunMcIntoDir(config, mine.dir.string(), run), false);
+    tallies.source = "(not cached)";
+    return tallies;
+}
+
+}  // namespace
+
 McReferenceProvider CachedMcReferences(const McReferenceControl& control) {
     return [control](const OpticalParams& medium, const McReferenceSettings& settings,
                      const std::string& label) {
-        namespace fs = std::filesystem;
         const McConfig config = MakeReferenceConfig(medium, settings);
         McRunControl run;
         run.threads = control.threads;
         run.progress = control.progress;
+        run.processes = control.processes;
+        if (control.processes != nullptr && control.processes->Size() > 1)
+            return DistributedReference(config, control, run, label);
         if (control.use_cache) {
             const CachedMcResult cached = RunOrLoadMc(
                 config, control.cache_dir.empty() ? kDefaultMcCacheDir : control.cache_dir, run);

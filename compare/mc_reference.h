@@ -20,6 +20,7 @@
 #include "compare/comparison.h"
 #include "compare/metrics.h"
 #include "core/optical_params.h"
+#include "core/process_group.h"
 #include "mc/run/config.h"
 
 namespace sssval {
@@ -51,6 +52,10 @@ struct McReferenceControl {
     std::string fresh_dir;
     int threads = 0;        ///< MC worker threads, 0 = all cores
     bool progress = false;  ///< MC progress line on stderr
+    /// The processes each MC run is spread over (MPI ranks; null or one: this process). Every
+    /// process must ask for the same references in the same order; rank 0 alone reads and
+    /// writes the cache and sends a hit to the others, and a run's files are rank 0's.
+    const ProcessGroup* processes = nullptr;
 };
 
 /// Supplies the MC tallies of a medium; label names it in messages.

@@ -22,6 +22,10 @@
 #include <string>
 #include <vector>
 
+namespace sssval {
+class ProcessGroup;
+}
+
 namespace sssval::mc {
 
 /// Radial bins of Rd(r) and T(r). Linear: edges i * r_max / bins. Logarithmic: [0, r_min),
@@ -159,6 +163,9 @@ class Tally {
                    std::uint64_t collisions);
 
   private:
+    // Sums every accumulator over processes (mc/tally_reduce.h), whatever cells the layout has.
+    friend void SumTallyOverProcesses(Tally& tally, const ProcessGroup& group);
+
     TallyLayout layout_;
     std::uint64_t photons_ = 0;
     std::uint64_t events_ = 0;

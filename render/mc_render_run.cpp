@@ -3,10 +3,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -36,6 +38,43 @@ std::uint64_t PassEnd(std::uint64_t done, std::uint64_t goal) {
 
 bool IsPowerOfTwo(std::uint64_t n) {
     return n != 0 && (n & (n - 1)) == 0;
+}
+
+// The sums of a pass rendered by several processes, each its own rows (RowShare by rank),
+// made whole on every process. Each value of a pixel comes from the one process that rendered
+// the pixel's row: it travels as its bit pattern, the others add zeros, so the integer sum is
+// that pattern exactly (the doubles are never added across processes). `before` is the sums
+// before the pass (the counters are summed as increments over it).
+void CombinePass(const ProcessGroup& group, const McRenderSums& before, McRenderSums& sums) {
+    const RowShare rows{group.Rank(), group.Size()};
+    const std::size_t width = static_cast<std::size_t>(sums.width);
+    std::vector<std::uint64_t> words;
+    words.reserve(sums.sum.size() + sums.sum2.size() + sums.geometry.size() + 3);
+    auto add = [&](const std::vector<double>& values) {
+        const std::size_t per_pixel =
+            values.size() / (width * static_cast<std::size_t>(sums.height));
+        for (std::size_t i = 0; i < values.size(); ++i) {
+            const int y = static_cast<int>(i / per_pixel / width);
+            std::uint64_t bits = 0;
+            if (rows.Has(y)) std::memcpy(&bits, &values[i], sizeof bits);
+            words.push_back(bits);
+        }
+    };
+    add(sums.sum);
+    add(sums.sum2);
+    add(sums.geometry);
+    words.push_back(sums.rays - before.rays);
+    words.push_back(sums.steps - before.steps);
+    words.push_back(sums.lost_paths - before.lost_paths);
+    words.push_back(sums.paths - before.paths);
+    group.SumExact(words);
+    std::size_t k = 0;
+    for (std::vector<double>* values : {&sums.sum, &sums.sum2, &sums.geometry})
+        for (double& v : *values) std::memcpy(&v, &words[k++], sizeof v);
+    sums.rays = before.rays + words[k++];
+    sums.steps = before.steps + words[k++];
+    sums.lost_paths = before.lost_paths + words[k++];
+    sums.paths = before.paths + words[k++];
 }
 
 std::uint64_t Fnv1a(const std::string& bytes) {
@@ -120,23 +159,58 @@ McRenderOutcome RunMcRender(const RenderScene& scene, const McRenderOptions& opt
     ProgressLine progress(control.progress, stop);
     const bool target = stop.target_rel_error > 0.0;
     out.stop_reason = "spp";
+    const ProcessGroup& group = control.processes ? *control.processes : SingleProcess();
+    const bool distributed = group.Size() > 1;
     while (out.sums.samples < stop.spp) {
-        if (StopSignalReceived() != 0) {
+        // Under several processes rank 0 decides the time limit and the checkpoint, and a
+        // signal to any process stops all: one maximum before each pass.
+        std::array<std::uint64_t, 3> decision = {
+            static_cast<std::uint64_t>(StopSignalReceived()),
+            group.IsRoot() && stop.time_limit > 0.0 &&
+                Seconds(Clock::now() - begin) >= stop.time_limit,
+            group.IsRoot() && control.checkpoint_every > 0.0 &&
+                Seconds(Clock::now() - last_checkpoint) >= control.checkpoint_every};
+        group.Max(decision);
+        if (decision[0] != 0) {
             out.stop_reason = "interrupted";
             break;
         }
-        if (stop.time_limit > 0.0 && Seconds(Clock::now() - begin) >= stop.time_limit) {
+        if (decision[1] != 0) {
             out.stop_reason = "time_limit";
             break;
         }
+        if (decision[2] != 0 && out.sums.samples > 0) checkpoint();
         const std::uint64_t end = PassEnd(out.sums.samples, stop.spp);
         const double error = out.sums.samples > 0 ? MaskedRelativeError(out.sums) : kInfinity;
-        const bool done =
-            RenderMcPass(scene, options, end - out.sums.samples, out.sums, [&](int rows) {
-                progress.Show(out.sums.samples, rows, out.sums.height, wall(), error);
-                return StopSignalReceived() == 0;
-            });
-        if (!done) {
+        auto keep_going = [&](int rows) {
+            progress.Show(out.sums.samples, rows, out.sums.height, wall(), error);
+            return StopSignalReceived() == 0;
+        };
+        if (distributed) {
+            // A pass is all or nothing on every process: each renders its rows, then all agree
+            // (a failure or a stop anywhere ends the render at the previous pass).
+            const McRenderSums before = out.sums;
+            std::array<std::uint64_t, 1> stopped = {0};
+            std::exception_ptr error_here;
+            int exit_status = 1;
+            try {
+                stopped[0] = !RenderMcPass(scene, options, end - out.sums.samples, out.sums,
+                                           keep_going, RowShare{group.Rank(), group.Size()});
+            } catch (const std::invalid_argument&) {
+                error_here = std::current_exception();
+                exit_status = 2;
+            } catch (...) {
+                error_here = std::current_exception();
+            }
+            AgreeOnFailure(group, error_here, exit_status);
+            group.Max(stopped);
+            if (stopped[0] != 0) {
+                out.sums = before;
+                out.stop_reason = "interrupted";
+                break;
+            }
+            CombinePass(group, before, out.sums);
+        } else if (!RenderMcPass(scene, options, end - out.sums.samples, out.sums, keep_going)) {
             out.stop_reason = "interrupted";
             break;
         }
@@ -145,11 +219,10 @@ McRenderOutcome RunMcRender(const RenderScene& scene, const McRenderOptions& opt
             out.stop_reason = "target_rel_error";
             break;
         }
-        if (control.checkpoint_every > 0.0 &&
-            Seconds(Clock::now() - last_checkpoint) >= control.checkpoint_every)
-            checkpoint();
     }
-    out.signal = StopSignalReceived();
+    std::array<std::uint64_t, 1> signal = {static_cast<std::uint64_t>(StopSignalReceived())};
+    group.Max(signal);
+    out.signal = static_cast<int>(signal[0]);
     out.wall_seconds = wall();
     out.worst_rel_error = out.sums.samples > 0 ? MaskedRelativeError(out.sums) : kInfinity;
     if (out.sums.samples > 0) checkpoint();

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/process_group.h"
 #include "render/mc_renderer.h"
 
 namespace sssval::render {
@@ -28,6 +29,10 @@ struct McRenderStop {
 };
 
 struct McRenderControl {
+    /// The processes the render is spread over (MPI ranks): each renders interleaved rows of
+    /// every pass (RowShare) and the passes are combined exactly, so that the image is bitwise
+    /// the one-process image; rank 0 alone writes checkpoints. Null or one process: this one.
+    const ProcessGroup* processes = nullptr;
     bool progress = false;          ///< a progress line on stderr
     double checkpoint_every = 0.0;  ///< seconds; 0 = at the end only
     std::string checkpoint_path;    ///< empty = no checkpoints

@@ -203,7 +203,8 @@ McRenderSums::McRenderSums(int w, int h)
       geometry(static_cast<std::size_t>(w) * h * 5, 0.0) {}
 
 bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std::uint64_t count,
-                  McRenderSums& sums, const std::function<bool(int rows_done)>& keep_going) {
+                  McRenderSums& sums, const std::function<bool(int rows_done)>& keep_going,
+                  const RowShare& rows) {
     if (scene.Scene().HasDeltaLights())
         throw std::invalid_argument(
             "the scene has point or directional lights, which no camera path through a smooth "
@@ -215,6 +216,10 @@ bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std:
     if (sums.width != width || sums.height != height)
         throw std::invalid_argument("render sums: size differs from the camera's");
     if (options.threads < 0) throw std::invalid_argument("threads: must be >= 0");
+    if (rows.stride < 1 || rows.offset < 0 || rows.offset >= rows.stride)
+        throw std::invalid_argument("row share: offset must be in [0, stride)");
+    // This process's rows: offset, offset + stride, ...
+    const int share_rows = rows.offset < height ? (height - 1 - rows.offset) / rows.stride + 1 : 0;
 
     // The pass works on copies and replaces the sums only when it completes.
     std::vector<double> sum = sums.sum, sum2 = sums.sum2, geometry = sums.geometry;
@@ -224,7 +229,7 @@ bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std:
 
     unsigned workers = options.threads > 0 ? static_cast<unsigned>(options.threads)
                                            : std::max(1u, std::thread::hardware_concurrency());
-    workers = std::min<unsigned>(workers, static_cast<unsigned>(height));
+    workers = std::min<unsigned>(workers, static_cast<unsigned>(std::max(1, share_rows)));
     std::atomic<int> next_row{0}, rows_done{0};
     std::atomic<bool> stop{false};
     std::vector<PathCounters> counters(workers);
@@ -235,8 +240,9 @@ bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std:
     auto work = [&](unsigned id, bool reports) {
         try {
             while (!stop.load(std::memory_order_relaxed)) {
-                const int y = next_row.fetch_add(1);
-                if (y >= height) break;
+                const int row = next_row.fetch_add(1);
+                if (row >= share_rows) break;
+                const int y = rows.offset + row * rows.stride;
                 for (int x = 0; x < width; ++x) {
                     const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
                     for (std::uint64_t s = first_sample; s < first_sample + count; ++s) {
@@ -271,19 +277,19 @@ bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std:
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
     // A photon cut short by a stop request (mc/photon_abort.h) would bias the pass: drop it.
-    if (rows_done.load() < height || mc::AbortedPhotons() > aborted_before) return false;
+    if (rows_done.load() < share_rows || mc::AbortedPhotons() > aborted_before) return false;
 
     sums.sum.swap(sum);
     sums.sum2.swap(sum2);
     sums.geometry.swap(geometry);
     sums.samples += count;
-    sums.paths += count * static_cast<std::uint64_t>(width) * height * 3;
+    sums.paths += count * static_cast<std::uint64_t>(width) * share_rows * 3;
     for (const PathCounters& k : counters) {
         sums.rays += k.rays;
         sums.steps += k.steps;
         sums.lost_paths += k.lost;
     }
-    if (keep_going) keep_going(height);
+    if (keep_going) keep_going(share_rows);
     return true;
 }
 

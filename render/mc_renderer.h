@@ -96,14 +96,25 @@ struct McRenderSums {
     }
 };
 
-/// \brief Adds samples [sums.samples, sums.samples + count) of every pixel to `sums`.
+/// The rows one process renders in a pass spread over processes (render/mc_render_run.h):
+/// rows y with y % stride == offset, interleaved so that every process gets a like share of
+/// the object. The default is every row.
+struct RowShare {
+    int offset = 0;
+    int stride = 1;
+    bool Has(int y) const { return y % stride == offset; }
+};
+
+/// \brief Adds samples [sums.samples, sums.samples + count) of every pixel of `rows` to `sums`
+///        (the other pixels' sums are unchanged; the counters count `rows` only).
 /// \param keep_going called about every 0.1 s with the rows finished; false stops at the end of
 ///        the rows in progress and returns false (the sums are then unchanged: a pass is all or
 ///        nothing, so a stopped pass loses only itself)
 /// \return true when the pass completed
 /// \throw std::invalid_argument for a scene with delta lights, or too many samples
 bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std::uint64_t count,
-                  McRenderSums& sums, const std::function<bool(int rows_done)>& keep_going = {});
+                  McRenderSums& sums, const std::function<bool(int rows_done)>& keep_going = {},
+                  const RowShare& rows = {});
 
 /// \brief The image of the sums: means and standard errors of every radiance AOV, and the
 ///        geometric AOVs.

@@ -28,4 +28,7 @@ if [ "$found" = 0 ]; then
     echo "bench.sh: no benchmark programs in $bench_dir" >&2
     exit 2
 fi
+# MPI scaling 1 -> 2 processes (a script: it times whole runs under mpirun).
+echo "== mpi_scaling"
+bash "$(dirname "$0")/../bench/mpi_scaling.sh" "$build_dir"
 echo "JSON results in $results/"

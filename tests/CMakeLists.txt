@@ -51,3 +51,30 @@ sssval_add_test_folder(fuzz sssval_fuzz_targets)
 if(TARGET sssval AND TARGET tests_cli)
     add_dependencies(tests_cli sssval)
 endif()
+
+# MPI (dist/): the built binary under `mpirun -np 2 --oversubscribe` (tests/mpi). CI runs as
+# root, which OpenMPI refuses without the two variables below; skipped (77) without mpirun.
+if(SSSVAL_MPI AND TARGET sssval)
+    file(GLOB mpi_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+    add_executable(tests_mpi ${mpi_sources})
+    target_link_libraries(tests_mpi PRIVATE sssval_test_support sssval_render)
+    set(mpiexec "${MPIEXEC_EXECUTABLE}")
+    if(NOT mpiexec)
+        set(mpiexec mpirun)
+    endif()
+    target_compile_definitions(tests_mpi PRIVATE SSSVAL_CLI="${CMAKE_BINARY_DIR}/sssval"
+                               SSSVAL_MPIEXEC="${mpiexec}")
+    add_dependencies(tests_mpi sssval)
+    foreach(half fast slow)
+        if(half STREQUAL fast)
+            set(filter "~[slow]")
+        else()
+            set(filter "[slow]")
+        endif()
+        add_test(NAME mpi_${half}
+                 COMMAND sh -c "[ -x \"$1\" ] || exit 77; shift; exec \"$@\""
+                         sh "${mpiexec}" $<TARGET_FILE:tests_mpi> "${filter}" --order decl)
+        set_tests_properties(mpi_${half} PROPERTIES LABELS ${half} SKIP_RETURN_CODE 77
+                             ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    endforeach()
+endif()

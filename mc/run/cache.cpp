@@ -147,6 +147,14 @@ CachedMcResult RunOrLoadMc(const McConfig& config, const std::string& cache_dir,
         throw std::invalid_argument(
             "a run cut by a time limit depends on timing and cannot be cached");
     if (std::optional<CachedMcResult> hit = LookUpMc(config, cache_dir)) return std::move(*hit);
+    return RunIntoMcCache(config, cache_dir, control);
+}
+
+CachedMcResult RunIntoMcCache(const McConfig& config, const std::string& cache_dir,
+                              const McRunControl& control) {
+    if (config.stop.time_limit_seconds)
+        throw std::invalid_argument(
+            "a run cut by a time limit depends on timing and cannot be cached");
     std::error_code error;
     fs::create_directories(cache_dir, error);
     if (error)

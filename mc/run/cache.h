@@ -53,6 +53,13 @@ McResultFile RunMcIntoDir(const McConfig& config, const std::string& dir,
 /// \brief The cached result of config, if the cache holds a complete one (hit = true).
 std::optional<CachedMcResult> LookUpMc(const McConfig& config, const std::string& cache_dir);
 
+/// \brief RunOrLoadMc without the look-up: runs config and stores it into the cache. For runs
+///        over several processes (mc/run/distributed_run.h), where rank 0 decides hit or miss
+///        once for all: a second look-up on rank 0 alone could find an entry another program
+///        just stored and leave the other processes waiting for a run that never starts.
+CachedMcResult RunIntoMcCache(const McConfig& config, const std::string& cache_dir,
+                              const McRunControl& control);
+
 /// \brief The cached result of config, or a fresh run stored into the cache.
 /// \param cache_dir created when missing
 /// \throw as RunMcIntoDir; a corrupt entry is re-run, not an error

@@ -18,6 +18,7 @@
 #include "core/stop_signals.h"
 #include "mc/photon_abort.h"
 #include "mc/results.h"
+#include "mc/run/distributed_run.h"
 #include "mc/simulation.h"
 #include "sssval/version.h"
 
@@ -169,6 +170,8 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
     if (!config.geometry.is_null() && !control.simulate)
         throw std::invalid_argument(
             "geometry: a mesh geometry runs only through `sssval mc` (not through a cache)");
+    if (control.processes != nullptr && control.processes->Size() > 1)
+        return RunMcDistributed(config, std::move(state), control);
     // A signal also asks photons in flight to end (mc/photon_abort.h): a stop takes bounded
     // time even inside one very long photon.
     mc::ResetPhotonAbort();

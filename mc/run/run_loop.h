@@ -23,6 +23,7 @@
 #include <optional>
 #include <string>
 
+#include "core/process_group.h"
 #include "mc/run/config.h"
 #include "mc/run/output.h"
 #include "mc/tally.h"
@@ -42,6 +43,9 @@ struct McRunControl {
     std::function<mc::Tally(std::uint64_t first, std::uint64_t count, int threads,
                             const std::function<bool(std::uint64_t)>& keep_going)>
         simulate;
+    /// The processes the run is spread over (MPI ranks, mc/run/distributed_run.h); null or one
+    /// process: this process alone. Never changes the results.
+    const ProcessGroup* processes = nullptr;
 };
 
 /// A run so far: the exact tally of photons [0, tally.photons()) and the wall time spent.

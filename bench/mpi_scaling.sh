@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# MPI scaling of `sssval mc` (dist/, mc/run/distributed_run.h): the wall time of one fixed run
+# (same seed, same photons, one thread per process) on 1 process and under `mpirun -np 2`, and
+# the speedup. The outputs of the two runs must be bitwise equal (checked here too). Prints the
+# machine's load average before and after: on a shared machine the speedup is only as good as
+# the two cores are free. Writes BUILD_DIR/bench/results/mpi_scaling.json.
+# Usage: bench/mpi_scaling.sh [BUILD_DIR] [PHOTONS]   (scripts/bench.sh runs it)
+set -euo pipefail
+
+build_dir=${1:-build}
+photons=${2:-2000000}
+sssval="$build_dir/sssval"
+mpirun=$(command -v mpirun || true)
+if [ -z "$mpirun" ]; then
+    echo "mpi_scaling: no mpirun; skipped"
+    exit 0
+fi
+# OpenMPI refuses to run as root unless told (CI and containers run as root).
+if [ "$(id -u)" = 0 ]; then
+    export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+fi
+results="$build_dir/bench/results"
+mkdir -p "$results"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# The semi-infinite skin-like case of bench_mc: albedo 0.99, so photons are long.
+run=(mc --mua 0.01 --mus 0.99 --g 0.8 --eta 1.4 --photons "$photons" --seed 3 --threads 1
+     --quiet)
+
+seconds() {  # wall seconds of a command
+    local start end
+    start=$(date +%s.%N)
+    "$@" >/dev/null
+    end=$(date +%s.%N)
+    echo "$end - $start" | bc -l
+}
+
+load_before=$(cut -d' ' -f1-3 /proc/loadavg)
+# mpirun's own start-up is part of what a user waits for, so it is in the 2-process time; it
+# is also measured alone (`mpirun -np 2 true`) to show how much of the time it is.
+t_start=$(seconds "$mpirun" -q --oversubscribe -np 2 true)
+t1=$(seconds "$sssval" "${run[@]}" --out "$work/one")
+t2=$(seconds "$mpirun" -q --oversubscribe -np 2 "$sssval" "${run[@]}" --out "$work/two")
+load_after=$(cut -d' ' -f1-3 /proc/loadavg)
+same=true
+for f in rd.csv; do cmp -s "$work/one/$f" "$work/two/$f" || same=false; done
+speedup=$(echo "$t1 / $t2" | bc -l)
+printf 'mpi_scaling: %s photons, 1 thread per process\n' "$photons"
+printf '  1 process   %8.2f s\n' "$t1"
+printf '  2 processes %8.2f s (mpirun start-up alone %.2f s)\n' "$t2" "$t_start"
+printf '  speedup     %8.2f x (goal >= 1.9); outputs bitwise equal: %s\n' "$speedup" "$same"
+printf '  load average before %s, after %s (2 cores)\n' "$load_before" "$load_after"
+cat >"$results/mpi_scaling.json.tmp" <<JSON
+{"photons": $photons, "seconds_1_process": $t1, "seconds_2_processes": $t2,
+ "mpirun_startup_seconds": $t_start, "speedup": $speedup, "bitwise_equal": $same,
+ "load_before": "$load_before", "load_after": "$load_after"}
+JSON
+mv "$results/mpi_scaling.json.tmp" "$results/mpi_scaling.json"
+[ "$same" = true ]

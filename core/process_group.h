@@ -1,0 +1,72 @@
+#pragma once
+// The processes one run is spread over (MPI ranks under mpirun or srun), as the libraries see
+// them. An interface, so that mc/run, render and compare never include mpi.h: dist/ implements
+// it with MPI (dist/mpi_context.h); SingleProcess() is the trivial group of this process alone.
+//
+// Determinism: only exact integer sums, maxima and copies cross processes, so whatever is
+// reduced (fixed-point tallies, mc/tally.h) is bitwise the same for any number of processes.
+
+#include <cstdint>
+#include <exception>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sssval {
+
+class ProcessGroup {
+  public:
+    virtual ~ProcessGroup() = default;
+    virtual int Rank() const = 0;  ///< 0 .. Size() - 1; rank 0 writes outputs
+    virtual int Size() const = 0;
+    bool IsRoot() const { return Rank() == 0; }
+
+    /// \brief Element-wise integer sum over every process, the result on every process. Exact
+    ///        modulo 2^64: callers keep the sums below 2^64 (mc/tally_reduce.h splits limbs).
+    virtual void SumExact(std::span<std::uint64_t> values) const = 0;
+    /// \brief Element-wise maximum over every process, the result on every process.
+    virtual void Max(std::span<std::uint64_t> values) const = 0;
+    /// \brief Rank 0's `bytes` to every process.
+    virtual void Broadcast(std::string& bytes) const = 0;
+    /// \brief Every process's `bytes`, in rank order, on rank 0 (empty elsewhere).
+    virtual std::vector<std::string> GatherToRoot(const std::string& bytes) const = 0;
+};
+
+/// \brief This process alone (Size() == 1): sums, maxima and copies are the identity.
+const ProcessGroup& SingleProcess();
+
+/// Thrown on the one process whose work failed, after every process learnt of the failure:
+/// the command line prints it on that process (whatever its rank), once.
+class RankFailure : public std::runtime_error {
+  public:
+    RankFailure(int rank, const std::string& what, int exit_status)
+        : std::runtime_error("rank " + std::to_string(rank) + ": " + what),
+          exit_status_(exit_status) {}
+    int exit_status() const { return exit_status_; }
+
+  private:
+    int exit_status_;
+};
+
+/// Thrown on every other process when one failed (RankFailure there): nothing to print here.
+class OtherRankFailed : public std::runtime_error {
+  public:
+    explicit OtherRankFailed(int exit_status)
+        : std::runtime_error("another process failed"), exit_status_(exit_status) {}
+    int exit_status() const { return exit_status_; }
+
+  private:
+    int exit_status_;
+};
+
+/// \brief A collective check after a step that may fail on some processes only (rank 0
+///        creating the output directory, one process's share of a batch): when any process
+///        failed, the lowest failing rank rethrows its error (as RankFailure when it is not
+///        rank 0, so that it is printed there) and every other process throws OtherRankFailed.
+///        Every process of the group must call it.
+/// \param error this process's failure of the step, or null
+/// \param exit_status what this process's failure exits with (2 bad input, 1 otherwise)
+void AgreeOnFailure(const ProcessGroup& group, const std::exception_ptr& error, int exit_status);
+
+}  // namespace sssval

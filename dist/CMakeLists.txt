@@ -1,0 +1,9 @@
+# dist: the processes of a run under an MPI launcher (mpi_context.h), the only target that links
+# MPI. Without MPI (SSSVAL_MPI=OFF) the same interface, one process (mpi_context_stub.cpp).
+if(SSSVAL_MPI)
+    add_library(sssval_dist STATIC mpi_context.cpp)
+    target_link_libraries(sssval_dist PUBLIC sssval_core PRIVATE MPI::MPI_CXX)
+else()
+    add_library(sssval_dist STATIC mpi_context_stub.cpp)
+    target_link_libraries(sssval_dist PUBLIC sssval_core)
+endif()

@@ -1,0 +1,176 @@
+// `mpirun -np N sssval mc ...` (dist/, mc/run/distributed_run.h) through the built binary: the
+// outputs are bitwise those of one process for any rank and thread count; a target-error stop
+// happens at the same photon count; a run cut under 2 ranks resumes under 1 (and the reverse)
+// to the uninterrupted result; bad input gives exit status 2 and one line, not one per rank;
+// SIGINT to mpirun checkpoints.
+//
+// ctest runs this with OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM) set (CI runs as root) and skips it
+// (status 77) where mpirun is missing (tests/CMakeLists.txt).
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "tests/mpi/mpi_run.h"
+
+using namespace sssval::test;
+
+namespace {
+
+pid_t StartMpi(const Scratch& scratch, int processes, std::vector<std::string> args) {
+    args.insert(args.begin(), "mc");
+    return Start(scratch, processes, args);
+}
+
+CliResult RunMpi(const Scratch& scratch, int processes, const std::vector<std::string>& args) {
+    return WaitMc(scratch, StartMpi(scratch, processes, args));
+}
+
+std::vector<std::string> With(std::vector<std::string> args, const std::vector<std::string>& more) {
+    args.insert(args.end(), more.begin(), more.end());
+    return args;
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+    return nlohmann::json::parse(ReadText(path));
+}
+
+// Every output file of run a equals b's byte for byte, but for the wall time (summary.json)
+// and the checkpoint, whose tally (the exact sums) must be equal.
+void CheckSameOutputs(const std::string& a, const std::string& b) {
+    int files = 0;
+    for (const fs::directory_entry& entry : fs::directory_iterator(a)) {
+        const std::string name = entry.path().filename().string();
+        INFO(name);
+        REQUIRE(fs::exists(b + "/" + name));
+        if (name == "checkpoint.json") {
+            CHECK(ReadJson(a + "/" + name)["tally"] == ReadJson(b + "/" + name)["tally"]);
+        } else {
+            CHECK(WithoutLinesContaining(ReadText(entry.path()), "\"wall_seconds\"") ==
+                  WithoutLinesContaining(ReadText(b + "/" + name), "\"wall_seconds\""));
+        }
+        ++files;
+    }
+    CHECK(files >= 4);  // summary, rd, tt, checkpoint at least
+}
+
+// A slab with every optional tally, so that every cell kind is summed over ranks; 100000
+// photons end in a short chunk.
+const std::vector<std::string> kSlab = {
+    "--mua",           "0.1", "--mus",       "0.9", "--g",          "0.5", "--eta",     "1.4",
+    "--thickness",     "3",   "--bins",      "30",  "--angle-bins", "4",   "--xy-bins", "8",
+    "--xy-half-width", "2",   "--path-bins", "10",  "--path-max",   "20",  "--seed",    "5",
+    "--quiet"};
+
+}  // namespace
+
+TEST_CASE("mpirun: 1 process = 2 ranks = 2 ranks x 2 threads, bitwise", "[mpi]") {
+    Scratch scratch;
+    const CliResult one = RunMc(
+        scratch, With(kSlab, {"--photons", "100000", "--threads", "1", "--out", scratch / "one"}));
+    INFO(one.err);
+    REQUIRE(one.status == 0);
+    const CliResult two =
+        RunMpi(scratch, 2,
+               With(kSlab, {"--photons", "100000", "--threads", "1", "--out", scratch / "two"}));
+    INFO(two.err);
+    REQUIRE(two.status == 0);
+    CHECK(two.err.empty());
+    CheckSameOutputs(scratch / "one", scratch / "two");
+    const CliResult two_by_two = RunMpi(
+        scratch, 2,
+        With(kSlab, {"--photons", "100000", "--threads", "2", "--out", scratch / "twobytwo"}));
+    INFO(two_by_two.err);
+    REQUIRE(two_by_two.status == 0);
+    CheckSameOutputs(scratch / "one", scratch / "twobytwo");
+    CHECK(ReadJson(scratch / "two/summary.json")["photons"] == 100000);
+}
+
+TEST_CASE("mpirun: a target error stops at the photon count of one process", "[mpi]") {
+    Scratch scratch;
+    const std::vector<std::string> run = {"--mua",
+                                          "0.1",
+                                          "--mus",
+                                          "0.9",
+                                          "--eta",
+                                          "1.3",
+                                          "--bins",
+                                          "20",
+                                          "--r-max",
+                                          "2",
+                                          "--target-rel-error",
+                                          "0.05",
+                                          "--r-range",
+                                          "0.2,1",
+                                          "--photons",
+                                          "100000000",
+                                          "--quiet"};
+    REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "one"})).status == 0);
+    const CliResult two = RunMpi(scratch, 2, With(run, {"--out", scratch / "two"}));
+    INFO(two.err);
+    REQUIRE(two.status == 0);
+    const nlohmann::json summary = ReadJson(scratch / "two/summary.json");
+    CHECK(summary["stop"]["reason"] == "target_rel_error");
+    CHECK(summary["photons"] == ReadJson(scratch / "one/summary.json")["photons"]);
+    CheckSameOutputs(scratch / "one", scratch / "two");
+}
+
+TEST_CASE("mpirun: a run cut under 2 ranks resumes under 1, and the reverse, bitwise", "[mpi]") {
+    Scratch scratch;
+    REQUIRE(
+        RunMc(scratch, With(kSlab, {"--photons", "100000", "--out", scratch / "full"})).status ==
+        0);
+    // A photon budget cut: 40960 photons under 2 ranks, continued to 100000 by one process.
+    CliResult r = RunMpi(scratch, 2, With(kSlab, {"--photons", "40960", "--out", scratch / "a"}));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(ReadJson(scratch / "a/checkpoint.json")["photons"] == 40960);
+    r = RunMc(scratch, {"--resume", scratch / "a", "--photons", "100000", "--quiet"});
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CheckSameOutputs(scratch / "full", scratch / "a");
+    // One process first, 2 ranks after.
+    REQUIRE(RunMc(scratch, With(kSlab, {"--photons", "12345", "--out", scratch / "b"})).status ==
+            0);
+    r = RunMpi(scratch, 2, {"--resume", scratch / "b", "--photons", "100000", "--quiet"});
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CheckSameOutputs(scratch / "full", scratch / "b");
+}
+
+TEST_CASE("mpirun: bad input exits 2 with one line, not one per rank, and writes nothing",
+          "[mpi]") {
+    Scratch scratch;
+    CliResult r = RunMpi(scratch, 2, {"--mua", "-1", "--mus", "1", "--out", scratch / "bad"});
+    CHECK(r.status == 2);
+    CHECK(CountLines(r.err) == 1);
+    CHECK(r.err.find("--mua") != std::string::npos);
+    CHECK_FALSE(fs::exists(scratch / "bad"));
+    // Found by rank 0 alone (it alone creates the output directory): still one line, exit 2.
+    WriteText(scratch / "file", "not a directory");
+    r = RunMpi(scratch, 2, {"--mua", "0.1", "--mus", "1", "--out", scratch / "file"});
+    CHECK(r.status == 2);
+    CHECK(CountLines(r.err) == 1);
+    CHECK(r.err.find("--out") != std::string::npos);
+}
+
+TEST_CASE("mpirun: SIGINT to mpirun checkpoints; resumed by one process, bitwise", "[mpi][slow]") {
+    Scratch scratch;
+    const std::vector<std::string> run = {"--mua",   "0.1",       "--mus",  "0.9",    "--eta",
+                                          "1.4",     "--bins",    "30",     "--seed", "11",
+                                          "--quiet", "--photons", "3000000"};
+    REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
+    const std::string cut = scratch / "cut";
+    const pid_t pid = StartMpi(
+        scratch, 2, With(run, {"--threads", "1", "--checkpoint-every", "0.05", "--out", cut}));
+    REQUIRE(WaitForFile(cut + "/checkpoint.json", std::chrono::seconds(60)));
+    ::kill(pid, SIGINT);
+    const CliResult interrupted = WaitMc(scratch, pid);
+    INFO(interrupted.err);
+    CHECK(interrupted.status != 0);
+    const std::uint64_t done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
+    CHECK(done > 0);
+    CHECK(done < 3000000);
+    const CliResult resumed = RunMc(scratch, {"--resume", cut, "--quiet"});
+    INFO(resumed.err);
+    REQUIRE(resumed.status == 0);
+    CheckSameOutputs(scratch / "full", cut);
+}
