@@ -7,7 +7,6 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -65,23 +64,35 @@ struct TemporaryDir {
     TemporaryDir& operator=(const TemporaryDir&) = delete;
 };
 
-// A result directory's files as one JSON object {name: text}, and back into a directory.
+// A result directory's files packed into one byte string ("name\0size\0bytes" per file), and
+// unpacked into another directory.
 std::string PackFiles(const std::string& dir) {
-    nlohmann::json files = nlohmann::json::object();
+    std::string packed;
     for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
         if (!entry.is_regular_file()) continue;
         std::ifstream in(entry.path(), std::ios::binary);
         std::ostringstream text;
         text << in.rdbuf();
-        files[entry.path().filename().string()] = text.str();
+        const std::string bytes = text.str();
+        packed += entry.path().filename().string() + '\0' + std::to_string(bytes.size()) + '\0';
+        packed += bytes;
     }
-    return files.dump();
+    return packed;
 }
 
 void UnpackFiles(const std::string& packed, const fs::path& dir) {
     fs::create_directories(dir);
-    for (const auto& [name, text] : nlohmann::json::parse(packed).items())
-        WriteFileAtomically((dir / name).string(), text.get<std::string>());
+    std::size_t at = 0;
+    while (at < packed.size()) {
+        const std::size_t name_end = packed.find('\0', at);
+        const std::size_t size_end = packed.find('\0', name_end + 1);
+        if (name_end == std::string::npos || size_end == std::string::npos)
+            throw std::runtime_error("MC reference: malformed result sent by rank 0");
+        const std::string name = packed.substr(at, name_end - at);
+        const std::size_t size = std::stoull(packed.substr(name_end + 1, size_end - name_end - 1));
+        WriteFileAtomically((dir / name).string(), packed.substr(size_end + 1, size));
+        at = size_end + 1 + size;
+    }
 }
 
 // A reference over several processes (McReferenceControl::processes): rank 0 looks the
@@ -127,8 +138,23 @@ McReferenceProvider CachedMcReferences(const McReferenceControl& control) {
         run.threads = control.threads;
         run.progress = control.progress;
         run.processes = control.processes;
-        if (control.processes != nullptr && control.processes->Size() > 1)
-            return DistributedReference(config, control, run, label);
+        if (control.processes != nullptr && control.processes->Size() > 1) {
+            // A failure on one process (a file it cannot write) must not leave the others
+            // waiting in the next reference's collectives: all agree, then all end.
+            std::optional<McTallies> tallies;
+            std::exception_ptr error;
+            try {
+                tallies = DistributedReference(config, control, run, label);
+            } catch (const OtherRankFailed&) {
+                throw;
+            } catch (const RankFailure&) {
+                throw;
+            } catch (...) {
+                error = std::current_exception();
+            }
+            AgreeOnFailure(*control.processes, error, 1);
+            return std::move(*tallies);
+        }
         if (control.use_cache) {
             const CachedMcResult cached = RunOrLoadMc(
                 config, control.cache_dir.empty() ? kDefaultMcCacheDir : control.cache_dir, run);

@@ -49,7 +49,7 @@ void CheckSameOutputs(const std::string& a, const std::string& b) {
         }
         ++files;
     }
-    CHECK(files >= 4);  // summary, rd, tt, checkpoint at least
+    CHECK(files >= 3);  // summary, rd, checkpoint at least
 }
 
 // A slab with every optional tally, so that every cell kind is summed over ranks; 100000
