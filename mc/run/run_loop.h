@@ -23,6 +23,7 @@
 #include <optional>
 #include <string>
 
+#include "core/process_group.h"
 #include "mc/run/config.h"
 #include "mc/run/output.h"
 #include "mc/tally.h"
@@ -47,6 +48,9 @@ struct McRunControl {
     /// (stop reason interrupted, partial outputs; McRunOutcome::signal stays 0). For hosts
     /// with their own interrupt handling, e.g. the Python module's KeyboardInterrupt. Empty: none.
     std::function<bool()> stop_requested;
+    /// The processes the run is spread over (MPI ranks, mc/run/distributed_run.h); null or one
+    /// process: this process alone. Never changes the results.
+    const ProcessGroup* processes = nullptr;
 };
 
 /// A run so far: the exact tally of photons [0, tally.photons()) and the wall time spent.
