@@ -44,16 +44,18 @@ struct McSettings {
     Value config, photons, seed, threads, r_max, bins, r_min, log_bins_flag, estimator, boundary,
         source, beam_radius, incidence_angle, angle_bins, xy_bins, xy_half_width, path_bins,
         path_max, target, r_range, time_limit, out, checkpoint_every, resume, mesh, entry,
-        entry_direction;
+        entry_direction, z_bins, dz, alpha_bins, mci;
     bool log_bins = false;
     bool quiet = false;
 
     // Options that change the physics or the tallies, which a resumed run must keep.
     std::vector<const Value*> Fixed() const {
-        return {&config,          &seed,       &r_max,    &bins,           &r_min,
-                &log_bins_flag,   &estimator,  &boundary, &source,         &beam_radius,
-                &incidence_angle, &angle_bins, &xy_bins,  &xy_half_width,  &path_bins,
-                &path_max,        &mesh,       &entry,    &entry_direction};
+        return {&config,  &seed,          &r_max,           &bins,
+                &r_min,   &log_bins_flag, &estimator,       &boundary,
+                &source,  &beam_radius,   &incidence_angle, &angle_bins,
+                &xy_bins, &xy_half_width, &path_bins,       &path_max,
+                &mesh,    &entry,         &entry_direction, &z_bins,
+                &dz,      &alpha_bins};
     }
 };
 
@@ -163,6 +165,11 @@ McConfig ResolveConfig(const McSettings& s) {
     if (s.path_bins.Given()) sim.tallies.path_bins = Count(s.path_bins, "--path-bins", 0);
     if (s.path_max.Given())
         sim.tallies.path_max = Positive(s.path_max, "--path-max", "must be > 0 (mm)");
+    if (s.z_bins.Given()) sim.tallies.z_bins = Count(s.z_bins, "--z-bins", 0);
+    if (s.dz.Given()) sim.tallies.dz = Positive(s.dz, "--dz", "must be > 0 (mm)");
+    if (sim.tallies.z_bins > 0 && !(sim.tallies.dz > 0))
+        throw UsageError("--z-bins (tallies.z_bins): needs --dz > 0 (mm)");
+    if (s.alpha_bins.Given()) sim.tallies.alpha_bins = Count(s.alpha_bins, "--alpha-bins", 0);
     ApplyStopFlags(s, config);
     return config;
 }
@@ -367,6 +374,14 @@ Action AddMcCommand(CLI::App& app) {
     add("--path-bins", s->path_bins, "bins of path length for Rd by path (0 = off)", "0", "N",
         "Tallies");
     add("--path-max", s->path_max, "largest path length binned (mm)", "none", "MM", "Tallies");
+    add("--z-bins", s->z_bins,
+        "bins of depth for absorption A(z) and A(r, z) (a_z.csv, a_rz.csv; 0 = off)", "0", "N",
+        "Tallies");
+    add("--dz", s->dz, "depth bin width of --z-bins (mm)", "none", "MM", "Tallies");
+    add("--alpha-bins", s->alpha_bins,
+        "bins of exit angle alpha in [0, 90] degrees for Rd(alpha), Tt(alpha), Rd(r, alpha), "
+        "Tt(r, alpha) (rd_alpha.csv, ...; 0 = off)",
+        "0", "N", "Tallies");
     add("--estimator", s->estimator, "weighted (implicit absorption + Russian roulette) or analog",
         mc::ToString(defaults.estimator), "weighted|analog", "Physics");
     add("--boundary", s->boundary,

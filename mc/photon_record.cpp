@@ -31,6 +31,9 @@ PhotonRecord::PhotonRecord(const TallyLayout& layout, const TallyOptions& option
     if (options.angle_bins > 0) inv_angle_width_ = options.angle_bins / (0.5 * std::numbers::pi);
     if (options.xy_bins > 0) inv_xy_width_ = options.xy_bins / (2.0 * options.xy_half_width);
     if (options.path_bins > 0) inv_path_width_ = options.path_bins / options.path_max;
+    if (options.z_bins > 0) inv_dz_ = 1.0 / options.dz;
+    // MCML's da = pi / (2 na) [Wang1995, mcmlio.c ReadNzNrNa]; ia = floor(alpha / da).
+    if (options.alpha_bins > 0) inv_alpha_width_ = options.alpha_bins / (0.5 * std::numbers::pi);
     touched_.reserve(64);
 }
 
@@ -38,8 +41,15 @@ void PhotonRecord::Exit(bool transmitted, const Vec3& pos, double cos_exit, doub
                         double path) {
     const int part = ScatterClass(scatters);  // 0 unscattered, 1 single, 2 multiple
     const double x = pos.x, y = pos.y;
-    const double r = euclidean_ ? Length(pos - center_) : std::sqrt(x * x + y * y);
-    const int bin = radial_.Bin(r);
+    const int bin = radial_.Bin(Radius(pos));
+    if (layout_.alpha_bins > 0) {
+        // The exit angle outside, binned as MCML's RecordR / RecordT do (the last bin also
+        // takes alpha = pi/2 exactly); r beyond r_max goes to the overflow row.
+        const double alpha = std::acos(std::clamp(cos_exit, 0.0, 1.0));
+        const int ia = std::min(static_cast<int>(alpha * inv_alpha_width_), layout_.alpha_bins - 1);
+        Add(layout_.AlphaIndex(transmitted, ia), w);
+        Add(layout_.RadialAlphaIndex(transmitted, bin < 0 ? layout_.radial_bins : bin, ia), w);
+    }
     if (transmitted) {
         Add(kTtTotal, w);
         Add(kTtUnscattered + part, w);

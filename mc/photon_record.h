@@ -5,6 +5,7 @@
 // proportional to what the photon did, not to the number of bins; nothing is allocated per
 // photon once the lists have grown to their working size.
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -52,6 +53,18 @@ class PhotonRecord {
     void Specular(double w) { specular_ += w; }
     /// Absorbed weight in region `region` (accumulated by the caller per collision).
     double& Absorbed(int region) { return absorbed_[region]; }
+    /// \brief Weight dw absorbed at `pos` (the A(z), A(r, z) tallies, TallyOptions::z_bins).
+    /// The kernel calls it only when those tallies are on (TracePhoton's kAbsorptionAt), on
+    /// top of Absorbed(region), which keeps the per-layer and total absorption.
+    void AbsorbAt(const Vec3& pos, double dw) {
+        const double fz = pos.z * inv_dz_;
+        // z < 0 cannot happen inside flat layers; a mesh's z can be anything: clamp to 0.
+        const int iz = fz < layout_.z_bins ? (fz > 0 ? static_cast<int>(fz) : 0) : layout_.z_bins;
+        const int bin = radial_.Bin(Radius(pos));
+        const int ir = bin < 0 ? layout_.radial_bins : bin;
+        Add(layout_.DepthIndex(iz), dw);
+        Add(layout_.RadialDepthIndex(ir, iz), dw);
+    }
     /// Net weight created by roulette (+ survival boost, - termination).
     void RouletteGain(double dw) { roulette_ += dw; }
     /// Weight of a photon stopped by the step cap.
@@ -76,6 +89,9 @@ class PhotonRecord {
     void Finish(Tally& tally, std::uint64_t collisions);
 
   private:
+    double Radius(const Vec3& pos) const {
+        return euclidean_ ? Length(pos - center_) : std::sqrt(pos.x * pos.x + pos.y * pos.y);
+    }
     void Add(int cell, double v) {
         if (!flag_[cell]) {
             flag_[cell] = 1;
@@ -88,6 +104,7 @@ class PhotonRecord {
     RadialBinner radial_;
     TallyOptions options_;
     double inv_angle_width_ = 0.0, inv_xy_width_ = 0.0, inv_path_width_ = 0.0;
+    double inv_dz_ = 0.0, inv_alpha_width_ = 0.0;
     std::vector<double> x_;
     std::vector<unsigned char> flag_;
     std::vector<int> touched_;

@@ -108,6 +108,54 @@ Results Summarize(const Tally& tally, const SimulationConfig& config) {
         for (int i = 0; i < options.path_bins; ++i)
             r.rd_path.push_back(Scaled(CellEstimate(tally, layout.PathIndex(i)), 1.0 / width));
     }
+    if (options.z_bins > 0) {
+        const int nz = options.z_bins;
+        for (int i = 0; i <= nz; ++i) r.z_edges.push_back(options.dz * i);
+        for (int iz = 0; iz < nz; ++iz)
+            r.a_z.push_back(Scaled(CellEstimate(tally, layout.DepthIndex(iz)), 1.0 / options.dz));
+        r.a_z_overflow = CellEstimate(tally, layout.DepthIndex(nz));
+        for (int b = 0; b < bins; ++b) {
+            // Annulus volume pi (r_hi^2 - r_lo^2) dz: exact for any bin edges.
+            const double per_volume = 1.0 / (std::numbers::pi * (edges[b + 1] - edges[b]) *
+                                             (edges[b + 1] + edges[b]) * options.dz);
+            std::vector<Estimate> row;
+            for (int iz = 0; iz < nz; ++iz)
+                row.push_back(
+                    Scaled(CellEstimate(tally, layout.RadialDepthIndex(b, iz)), per_volume));
+            r.a_rz.push_back(std::move(row));
+        }
+        for (int iz = 0; iz < nz; ++iz)
+            r.a_rz_r_overflow.push_back(CellEstimate(tally, layout.RadialDepthIndex(bins, iz)));
+    }
+    if (options.alpha_bins > 0) {
+        const int na = options.alpha_bins;
+        std::vector<double> per_sr;
+        for (int i = 0; i <= na; ++i) r.alpha_edges.push_back(0.5 * std::numbers::pi * i / na);
+        r.alpha_edges[na] = 0.5 * std::numbers::pi;
+        for (int ia = 0; ia < na; ++ia)  // exact solid angle of the cone shell
+            per_sr.push_back(1.0 /
+                             (2.0 * std::numbers::pi *
+                              (std::cos(r.alpha_edges[ia]) - std::cos(r.alpha_edges[ia + 1]))));
+        for (int ia = 0; ia < na; ++ia) {
+            r.rd_alpha.push_back(
+                Scaled(CellEstimate(tally, layout.AlphaIndex(false, ia)), per_sr[ia]));
+            r.tt_alpha.push_back(
+                Scaled(CellEstimate(tally, layout.AlphaIndex(true, ia)), per_sr[ia]));
+        }
+        for (int b = 0; b < bins; ++b) {
+            const double per_area =
+                1.0 / (std::numbers::pi * (edges[b + 1] - edges[b]) * (edges[b + 1] + edges[b]));
+            std::vector<Estimate> rd_row, tt_row;
+            for (int ia = 0; ia < na; ++ia) {
+                rd_row.push_back(Scaled(CellEstimate(tally, layout.RadialAlphaIndex(false, b, ia)),
+                                        per_area * per_sr[ia]));
+                tt_row.push_back(Scaled(CellEstimate(tally, layout.RadialAlphaIndex(true, b, ia)),
+                                        per_area * per_sr[ia]));
+            }
+            r.rd_r_alpha.push_back(std::move(rd_row));
+            r.tt_r_alpha.push_back(std::move(tt_row));
+        }
+    }
     return r;
 }
 

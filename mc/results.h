@@ -45,6 +45,22 @@ struct Results {
     std::vector<std::vector<Estimate>> rd_xy;     ///< [iy][ix], mm^-2
     std::vector<double> path_edges;               ///< path_bins + 1 edges (mm)
     std::vector<Estimate> rd_path;                ///< per mm of path length in the medium
+
+    // Absorption by depth (TallyOptions::z_bins; empty when off).
+    std::vector<double> z_edges;  ///< z_bins + 1 edges (mm)
+    std::vector<Estimate> a_z;    ///< A(z) per mm of depth, z in [0, z_bins dz)
+    Estimate a_z_overflow;        ///< fraction absorbed at z >= z_bins dz (not binned)
+    /// A(r, z) per unit volume (mm^-3) [radial bin][z bin], r < r_max, z < z_bins dz; the
+    /// absorption beyond either edge is in a_z_overflow and a_rz_r_overflow.
+    std::vector<std::vector<Estimate>> a_rz;
+    std::vector<Estimate> a_rz_r_overflow;  ///< [z bin] fraction absorbed at r >= r_max (no area)
+
+    // By exit angle alpha outside (TallyOptions::alpha_bins; empty when off).
+    std::vector<double> alpha_edges;  ///< alpha_bins + 1 edges (radians), [0, pi/2]
+    std::vector<Estimate> rd_alpha;   ///< Rd(alpha) per sr (all radii)
+    std::vector<Estimate> tt_alpha;   ///< Tt(alpha) per sr (all radii)
+    /// [radial bin][alpha bin] per mm^2 per sr, r < r_max (the light beyond is in rd_alpha).
+    std::vector<std::vector<Estimate>> rd_r_alpha, tt_r_alpha;
 };
 
 /// \brief Means and standard errors of everything in `tally`; the bins come from `config`,

@@ -43,7 +43,7 @@ void ValidatePhotonRange(std::uint64_t first_photon, std::uint64_t count, int th
 
 namespace detail {
 
-template <bool kWeighted, bool kSplit, Geometry G>
+template <bool kWeighted, bool kSplit, bool kAbsorptionAt, Geometry G>
 void RunPhotonChunk(const G& geometry, const PreparedSource& source, std::uint64_t seed,
                     const TransportControls& controls, std::uint64_t begin, std::uint64_t end,
                     PhotonRecord& record, Tally& tally) {
@@ -52,7 +52,8 @@ void RunPhotonChunk(const G& geometry, const PreparedSource& source, std::uint64
         const Entry entry = SampleSourceEntry(source, source_rng);
         EventRng rng(seed, photon);
         const std::uint64_t collisions =
-            TracePhoton<kWeighted, kSplit>(geometry, controls, entry, rng, record);
+            TracePhoton<kWeighted, kSplit, G, PhotonRecord, kAbsorptionAt>(geometry, controls,
+                                                                           entry, rng, record);
         record.Finish(tally, collisions);
     }
 }
@@ -80,10 +81,17 @@ Tally SimulateGeometry(const G& geometry, const SimulationConfig& config,
                  std::uint64_t, std::uint64_t, PhotonRecord&, Tally&);
     const bool weighted = config.estimator == Estimator::kWeighted;
     const bool split = config.boundary == BoundaryMode::kSplit;
-    const Runner run = weighted ? (split ? detail::RunPhotonChunk<true, true, G>
-                                         : detail::RunPhotonChunk<true, false, G>)
-                                : (split ? detail::RunPhotonChunk<false, true, G>
-                                         : detail::RunPhotonChunk<false, false, G>);
+    // The absorption-position tallies get their own instantiations of the kernel, so that
+    // runs without them do not pay for them (TracePhoton's kAbsorptionAt).
+    const Runner run = config.tallies.z_bins > 0
+                           ? (weighted ? (split ? detail::RunPhotonChunk<true, true, true, G>
+                                                : detail::RunPhotonChunk<true, false, true, G>)
+                                       : (split ? detail::RunPhotonChunk<false, true, true, G>
+                                                : detail::RunPhotonChunk<false, false, true, G>))
+                           : (weighted ? (split ? detail::RunPhotonChunk<true, true, false, G>
+                                                : detail::RunPhotonChunk<true, false, false, G>)
+                                       : (split ? detail::RunPhotonChunk<false, true, false, G>
+                                                : detail::RunPhotonChunk<false, false, false, G>));
 
     const std::uint64_t chunks = (count + kChunkPhotons - 1) / kChunkPhotons;
     unsigned workers = threads > 0 ? static_cast<unsigned>(threads)

@@ -181,6 +181,17 @@ void TallyOptions::Validate() const {
     if (xy_bins > 0) CheckExtent("tallies.xy_half_width", xy_half_width);
     CheckCount("tallies.path_bins", path_bins, 0, kMaxBins);
     if (path_bins > 0) CheckExtent("tallies.path_max", path_max);
+    CheckCount("tallies.z_bins", z_bins, 0, kMaxBins);
+    if (z_bins > 0) {
+        CheckExtent("tallies.dz", dz);
+        if ((radial.bins + 1.0) * (z_bins + 1.0) > kMaxBins)
+            throw std::invalid_argument("tallies.z_bins = " + std::to_string(z_bins) +
+                                        ": (z_bins + 1) * (radial bins + 1) must be <= 10000000");
+    }
+    CheckCount("tallies.alpha_bins", alpha_bins, 0, 100'000);
+    if ((radial.bins + 1.0) * alpha_bins > kMaxBins)
+        throw std::invalid_argument("tallies.alpha_bins = " + std::to_string(alpha_bins) +
+                                    ": alpha_bins * (radial bins + 1) must be <= 10000000");
 }
 
 TallyLayout LayoutFor(const TallyOptions& options, int layers) {
@@ -190,6 +201,8 @@ TallyLayout LayoutFor(const TallyOptions& options, int layers) {
     layout.angle_bins = options.angle_bins;
     layout.xy_bins = options.xy_bins;
     layout.path_bins = options.path_bins;
+    layout.z_bins = options.z_bins;
+    layout.alpha_bins = options.alpha_bins;
     return layout;
 }
 
@@ -298,6 +311,9 @@ nlohmann::json Tally::ToJson() const {
                       {"angle_bins", layout_.angle_bins},
                       {"xy_bins", layout_.xy_bins},
                       {"path_bins", layout_.path_bins}};
+    // Written only when on, so the checkpoints of runs without them keep their text.
+    if (layout_.z_bins > 0) json["layout"]["z_bins"] = layout_.z_bins;
+    if (layout_.alpha_bins > 0) json["layout"]["alpha_bins"] = layout_.alpha_bins;
     json["photons"] = photons_;
     json["events"] = events_;
     nlohmann::json sums = nlohmann::json::array();
@@ -322,9 +338,12 @@ Tally Tally::FromJson(const nlohmann::json& json) {
     layout.angle_bins = Count(l, "angle_bins", 0);
     layout.xy_bins = Count(l, "xy_bins", 0);
     layout.path_bins = Count(l, "path_bins", 0);
+    if (l.contains("z_bins")) layout.z_bins = Count(l, "z_bins", 1);
+    if (l.contains("alpha_bins")) layout.alpha_bins = Count(l, "alpha_bins", 1);
     if (static_cast<double>(layout.radial_bins) * (kArrayCells + layout.angle_bins) +
             static_cast<double>(layout.xy_bins) * layout.xy_bins + layout.path_bins +
-            layout.layers >
+            layout.layers + (layout.radial_bins + 2.0) * (layout.z_bins + 1.0) +
+            2.0 * (layout.radial_bins + 2.0) * layout.alpha_bins >
         1e8)
         throw std::invalid_argument("tally.layout: too many cells");
     Tally tally(layout);

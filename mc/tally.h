@@ -52,6 +52,17 @@ struct TallyOptions {
     /// binned.
     int path_bins = 0;
     double path_max = 0.0;  ///< mm, > 0 when path_bins > 0
+    /// Absorption by depth A(z) and by radius and depth A(r, z) (MCML's A_z, A_rz): z_bins
+    /// bins of width dz from the top surface, plus one overflow bin for z >= z_bins * dz; A(r, z)
+    /// uses the radial bins plus one overflow row for r >= r_max. The weighted estimator
+    /// tallies each collision's deposit w (1 - albedo) where it happens, the analog one the
+    /// absorbed photon's position, so the bins sum to A exactly (up to double rounding).
+    int z_bins = 0;
+    double dz = 0.0;  ///< mm, > 0 when z_bins > 0
+    /// Rd and Tt by exit angle alpha (MCML's Rd_a, Tt_a, Rd_ra, Tt_ra): alpha_bins uniform
+    /// bins of the polar angle of the exit direction outside, alpha in [0, pi/2] (MCML's da =
+    /// pi / (2 na)); the (r, alpha) arrays have one overflow row for r >= r_max.
+    int alpha_bins = 0;
 
     /// \brief Throws std::invalid_argument naming "tallies.radial.bins" and so on.
     void Validate() const;
@@ -112,6 +123,8 @@ struct TallyLayout {
     int angle_bins = 0;
     int xy_bins = 0;
     int path_bins = 0;
+    int z_bins = 0;      ///< A(z): z_bins + 1 cells (the last is z overflow)
+    int alpha_bins = 0;  ///< Rd(alpha), Tt(alpha), Rd(r, alpha), Tt(r, alpha)
 
     bool operator==(const TallyLayout&) const = default;
 
@@ -125,12 +138,31 @@ struct TallyLayout {
     }
     int XyIndex(int ix, int iy) const { return AngleEnd() + iy * xy_bins + ix; }
     int PathIndex(int bin) const { return XyEnd() + bin; }
-    int Cells() const { return XyEnd() + path_bins; }
+    /// iz in [0, z_bins]; z_bins is the overflow bin.
+    int DepthIndex(int iz) const { return PathEnd() + iz; }
+    /// ir in [0, radial_bins] (radial_bins: r >= r_max), iz in [0, z_bins].
+    int RadialDepthIndex(int ir, int iz) const { return DepthEnd() + ir * (z_bins + 1) + iz; }
+    /// transmitted: Tt, else Rd; ia in [0, alpha_bins).
+    int AlphaIndex(bool transmitted, int ia) const {
+        return RadialDepthEnd() + (transmitted ? alpha_bins : 0) + ia;
+    }
+    /// ir in [0, radial_bins] (radial_bins: r >= r_max), ia in [0, alpha_bins).
+    int RadialAlphaIndex(bool transmitted, int ir, int ia) const {
+        return AlphaEnd() + (transmitted ? (radial_bins + 1) * alpha_bins : 0) + ir * alpha_bins +
+               ia;
+    }
+    int Cells() const { return AlphaEnd() + 2 * (radial_bins + 1) * alpha_bins; }
 
   private:
     int ArrayEnd() const { return kScalarCells + layers + kArrayCells * radial_bins; }
     int AngleEnd() const { return ArrayEnd() + radial_bins * angle_bins; }
     int XyEnd() const { return AngleEnd() + xy_bins * xy_bins; }
+    int PathEnd() const { return XyEnd() + path_bins; }
+    int DepthEnd() const { return PathEnd() + (z_bins > 0 ? z_bins + 1 : 0); }
+    int RadialDepthEnd() const {
+        return DepthEnd() + (z_bins > 0 ? (radial_bins + 1) * (z_bins + 1) : 0);
+    }
+    int AlphaEnd() const { return RadialDepthEnd() + 2 * alpha_bins; }
 };
 
 class Tally {

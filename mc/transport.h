@@ -54,7 +54,11 @@ struct TransportControls {
 /// \tparam Record PhotonRecord, or any type with its Specular, Absorbed, RouletteGain, Lost
 ///         and Exit members; one that also has ExitDirection(incident, normal, fresnel) is told
 ///         the refraction at every exit (a renderer continues the path outside).
-template <bool kWeighted, bool kSplit, Geometry G, class Record = PhotonRecord>
+/// \tparam kAbsorptionAt also report every absorption with its position to
+///         record.AbsorbAt(pos, dw) (the A(z), A(r, z) tallies); false compiles it out, so the
+///         kernel costs nothing when those tallies are off.
+template <bool kWeighted, bool kSplit, Geometry G, class Record = PhotonRecord,
+          bool kAbsorptionAt = false>
 std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, const Entry& entry,
                           EventRng& rng, Record& record) {
     Vec3 pos = entry.position;
@@ -138,11 +142,14 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
             if constexpr (kWeighted) {
                 const double kept = w * medium.albedo;
                 absorbed += w - kept;
+                // MCML's Drop(): the deposit w mu_a / mu_t at the collision [Wang1995 3.5].
+                if constexpr (kAbsorptionAt) record.AbsorbAt(pos, w - kept);
                 w = kept;
                 if (!(w > 0.0)) break;  // a pure absorber takes everything
             } else {
                 if (!(draw.aux < medium.albedo)) {
                     absorbed += w;
+                    if constexpr (kAbsorptionAt) record.AbsorbAt(pos, w);
                     break;
                 }
             }

@@ -22,9 +22,9 @@ class Reader {
     Reader(const JsonDocument& doc, const JsonPointer& at) : doc_(doc), at_(at) {}
 
     void Read(McConfig& config) {
-        doc_.CheckObject(at_, {"layers", "n_above", "n_below", "source", "tallies", "estimator",
-                               "boundary", "roulette", "max_steps", "photons", "seed", "stop",
-                               "geometry"});
+        doc_.CheckObject(
+            at_, {"layers", "n_above", "n_below", "source", "tallies", "estimator", "boundary",
+                  "roulette", "max_steps", "photons", "seed", "stop", "geometry"});
         mc::SimulationConfig& sim = config.simulation;
         if (Has("layers")) ReadLayers(sim.stack);
         if (Has("n_above")) sim.stack.n_above = Index(Key("n_above"));
@@ -152,8 +152,9 @@ class Reader {
 
     void ReadTallies(mc::TallyOptions& tallies) const {
         const JsonPointer p = Key("tallies");
-        doc_.CheckObject(p, {"r_max", "bins", "log_bins", "r_min", "angle_bins", "xy_bins",
-                             "xy_half_width", "path_bins", "path_max"});
+        doc_.CheckObject(
+            p, {"r_max", "bins", "log_bins", "r_min", "angle_bins", "xy_bins", "xy_half_width",
+                "path_bins", "path_max", "z_bins", "dz", "alpha_bins"});
         mc::RadialBins& radial = tallies.radial;
         if (doc_.Has(p / "r_max")) radial.r_max = Positive(p / "r_max");
         if (doc_.Has(p / "bins")) radial.bins = Count(p / "bins", 1);
@@ -172,6 +173,10 @@ class Reader {
         if (doc_.Has(p / "xy_half_width")) tallies.xy_half_width = NonNegative(p / "xy_half_width");
         if (doc_.Has(p / "path_bins")) tallies.path_bins = Count(p / "path_bins", 0);
         if (doc_.Has(p / "path_max")) tallies.path_max = NonNegative(p / "path_max");
+        if (doc_.Has(p / "z_bins")) tallies.z_bins = Count(p / "z_bins", 0);
+        if (doc_.Has(p / "dz")) tallies.dz = NonNegative(p / "dz");
+        if (doc_.Has(p / "alpha_bins")) tallies.alpha_bins = Count(p / "alpha_bins", 0);
+        if (tallies.z_bins > 0 && !(tallies.dz > 0)) doc_.Fail(p / "z_bins", "needs dz > 0 mm");
         if (tallies.xy_bins > 0 && !(tallies.xy_half_width > 0))
             doc_.Fail(p / "xy_bins", "needs xy_half_width > 0 mm");
         if (tallies.path_bins > 0 && !(tallies.path_max > 0))
@@ -270,6 +275,14 @@ nlohmann::ordered_json McConfigToJson(const McConfig& config) {
         {"photons", config.ResolvedPhotons()},
         {"seed", sim.seed},
     };
+    // The absorption-by-depth and exit-angle tallies appear only when on: the echo (and so
+    // the cache key) of a run without them is the text it was before they existed.
+    json& tallies = out["tallies"];
+    if (sim.tallies.z_bins > 0) {
+        tallies["z_bins"] = sim.tallies.z_bins;
+        tallies["dz"] = sim.tallies.dz;
+    }
+    if (sim.tallies.alpha_bins > 0) tallies["alpha_bins"] = sim.tallies.alpha_bins;
     json stop = json::object();
     if (config.stop.target_rel_error) {
         stop["target_rel_error"] = *config.stop.target_rel_error;

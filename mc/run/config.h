@@ -18,7 +18,10 @@
 //                "incidence_angle_deg": 0.0}  polar angle of incidence in the medium above
 //     "tallies": {"r_max": 10, "bins": 200, "log_bins": false, "r_min": 0,
 //                 "angle_bins": 0, "xy_bins": 0, "xy_half_width": 0,
-//                 "path_bins": 0, "path_max": 0},
+//                 "path_bins": 0, "path_max": 0,
+//                 "z_bins": 0, "dz": 0,       A(z), A(r, z): z_bins bins of dz mm (0 = off)
+//                 "alpha_bins": 0},           Rd, Tt by exit angle alpha (0 = off); these
+//                                             three keys are written only when on
 //     "estimator": "weighted" | "analog", "boundary": "split" | "random",
 //     "roulette": {"threshold": 1e-4, "survival": 0.1}, "max_steps": 100000000,
 //     "photons": 1000000, "seed": 1,

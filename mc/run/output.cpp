@@ -141,6 +141,99 @@ std::string PathCsv(const McRunRecord& record) {
     return out.str();
 }
 
+// A(z) per mm of depth (tallies.z_bins).
+std::string DepthCsv(const McRunRecord& record) {
+    const mc::Results& r = record.results;
+    std::ostringstream out;
+    ProvenanceBlock(out, record,
+                    "absorption by depth A(z): power absorbed per mm of depth per unit incident "
+                    "power (mm^-1); sums with A_overflow to A");
+    Provenance(out, "A", Describe(r.absorbed));
+    Provenance(out, "A_overflow",
+               Describe(r.a_z_overflow) +
+                   ", absorbed below z_hi of the last "
+                   "bin, not binned");
+    out << "z_lo,z_hi,a_z,a_z_stderr\n";
+    for (std::size_t i = 0; i < r.a_z.size(); ++i)
+        out << Num(r.z_edges[i]) << ',' << Num(r.z_edges[i + 1]) << ',' << Num(r.a_z[i].mean) << ','
+            << Num(r.a_z[i].std_error) << '\n';
+    return out.str();
+}
+
+// A(r, z) per mm^3 (tallies.z_bins), then the r overflow row as fractions.
+std::string RadialDepthCsv(const McRunRecord& record) {
+    const mc::Results& r = record.results;
+    std::ostringstream out;
+    ProvenanceBlock(out, record,
+                    "absorption A(r, z): power absorbed per unit volume per unit incident power "
+                    "(mm^-3), r the lateral distance from the beam axis");
+    Provenance(out, "beyond r_max",
+               "the rows with r_lo = r_max, r_hi = inf hold the fraction absorbed at r >= "
+               "r_max in each z bin (dimensionless, not per volume)");
+    out << "r_lo,r_hi,z_lo,z_hi,a_rz,a_rz_stderr\n";
+    for (std::size_t i = 0; i < r.a_rz.size(); ++i)
+        for (std::size_t j = 0; j < r.a_rz[i].size(); ++j)
+            out << Num(r.r_lo[i]) << ',' << Num(r.r_hi[i]) << ',' << Num(r.z_edges[j]) << ','
+                << Num(r.z_edges[j + 1]) << ',' << Num(r.a_rz[i][j].mean) << ','
+                << Num(r.a_rz[i][j].std_error) << '\n';
+    const double r_max = r.r_hi.empty() ? 0.0 : r.r_hi.back();
+    for (std::size_t j = 0; j < r.a_rz_r_overflow.size(); ++j)
+        out << Num(r_max) << ",inf," << Num(r.z_edges[j]) << ',' << Num(r.z_edges[j + 1]) << ','
+            << Num(r.a_rz_r_overflow[j].mean) << ',' << Num(r.a_rz_r_overflow[j].std_error) << '\n';
+    return out.str();
+}
+
+// Rd(alpha) or Tt(alpha) per sr (tallies.alpha_bins).
+std::string AlphaCsv(const McRunRecord& record, bool transmission) {
+    const mc::Results& r = record.results;
+    std::ostringstream out;
+    const std::string q = transmission ? "tt" : "rd";
+    ProvenanceBlock(out, record,
+                    std::string(transmission ? "transmittance" : "diffuse reflectance") +
+                        " by exit angle alpha outside the medium, all radii: power per sr per "
+                        "unit incident power (sr^-1); solid angle 2 pi (cos alpha_lo - cos "
+                        "alpha_hi)");
+    out << "alpha_lo,alpha_hi," << q << ',' << q << "_stderr\n";
+    const auto& values = transmission ? r.tt_alpha : r.rd_alpha;
+    for (std::size_t i = 0; i < values.size(); ++i)
+        out << Num(r.alpha_edges[i]) << ',' << Num(r.alpha_edges[i + 1]) << ','
+            << Num(values[i].mean) << ',' << Num(values[i].std_error) << '\n';
+    return out.str();
+}
+
+// Rd(r, alpha) or Tt(r, alpha) per mm^2 per sr (tallies.alpha_bins).
+std::string RadialAlphaCsv(const McRunRecord& record, bool transmission) {
+    const mc::Results& r = record.results;
+    std::ostringstream out;
+    const std::string q = transmission ? "tt" : "rd";
+    ProvenanceBlock(out, record,
+                    std::string(transmission ? "transmittance" : "diffuse reflectance") +
+                        " by radius and exit angle alpha outside: power per mm^2 per sr per "
+                        "unit incident power (mm^-2 sr^-1); the light beyond r_max is only in " +
+                        q + "_alpha.csv");
+    out << "r_lo,r_hi,alpha_lo,alpha_hi," << q << ',' << q << "_stderr\n";
+    const auto& values = transmission ? r.tt_r_alpha : r.rd_r_alpha;
+    for (std::size_t i = 0; i < values.size(); ++i)
+        for (std::size_t j = 0; j < values[i].size(); ++j)
+            out << Num(r.r_lo[i]) << ',' << Num(r.r_hi[i]) << ',' << Num(r.alpha_edges[j]) << ','
+                << Num(r.alpha_edges[j + 1]) << ',' << Num(values[i][j].mean) << ','
+                << Num(values[i][j].std_error) << '\n';
+    return out.str();
+}
+
+std::string RdAlphaCsv(const McRunRecord& record) {
+    return AlphaCsv(record, false);
+}
+std::string TtAlphaCsv(const McRunRecord& record) {
+    return AlphaCsv(record, true);
+}
+std::string RdRadialAlphaCsv(const McRunRecord& record) {
+    return RadialAlphaCsv(record, false);
+}
+std::string TtRadialAlphaCsv(const McRunRecord& record) {
+    return RadialAlphaCsv(record, true);
+}
+
 }  // namespace
 
 const char* ToString(McStopReason reason) {
@@ -183,6 +276,8 @@ nlohmann::ordered_json McSummaryJson(const McRunRecord& record) {
     Json layers = Json::array();
     for (const mc::Estimate& e : r.absorbed_per_layer) layers.push_back(EstimateJson(e));
     s["A_layers"] = layers;
+    if (record.config.simulation.tallies.z_bins > 0)
+        s["A_z_overflow"] = EstimateJson(r.a_z_overflow);
     s["roulette_gain"] = EstimateJson(r.roulette_gain);
     s["lost"] = EstimateJson(r.lost);
     // Energy closure: equals 1 + roulette_gain up to the fixed-point rounding of the tallies.
@@ -234,6 +329,12 @@ void WriteMcOutputs(const std::string& dir, const McRunRecord& record) {
     optional("rd_angle.csv", tallies.angle_bins > 0, &AngleCsv);
     optional("rd_xy.csv", tallies.xy_bins > 0, &XyCsv);
     optional("rd_path.csv", tallies.path_bins > 0, &PathCsv);
+    optional("a_z.csv", tallies.z_bins > 0, &DepthCsv);
+    optional("a_rz.csv", tallies.z_bins > 0, &RadialDepthCsv);
+    optional("rd_alpha.csv", tallies.alpha_bins > 0, &RdAlphaCsv);
+    optional("rd_r_alpha.csv", tallies.alpha_bins > 0, &RdRadialAlphaCsv);
+    optional("tt_alpha.csv", slab && tallies.alpha_bins > 0, &TtAlphaCsv);
+    optional("tt_r_alpha.csv", slab && tallies.alpha_bins > 0, &TtRadialAlphaCsv);
     // Written last: a complete summary.json means the other files are there.
     WriteFileAtomically(dir + "/summary.json", McSummaryJson(record).dump(2) + "\n");
 }

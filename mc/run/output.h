@@ -12,7 +12,9 @@
 //                      r_lo,r_hi,r,rd,rd_stderr,rd_single,rd_single_stderr,rd_multiple,rd_multiple_stderr
 //   DIR/tt.csv        slabs only: the same block, then
 //                      r_lo,r_hi,r,tt,tt_stderr,tt_single,tt_single_stderr,tt_multiple,tt_multiple_stderr
-//   DIR/rd_angle.csv, DIR/rd_xy.csv, DIR/rd_path.csv   only when those tallies are on.
+//   DIR/rd_angle.csv, DIR/rd_xy.csv, DIR/rd_path.csv   only when those tallies are on;
+//   DIR/a_z.csv, DIR/a_rz.csv (z_bins), DIR/rd_alpha.csv, DIR/rd_r_alpha.csv and for slabs
+//   DIR/tt_alpha.csv, DIR/tt_r_alpha.csv (alpha_bins), each value with its *_stderr column.
 //
 // Every number is written in shortest round-trip form (std::to_chars), so the files are
 // bitwise reproducible and read back exactly. The only field that differs between two runs of
