@@ -1,6 +1,7 @@
 // `sssval compare`: Monte Carlo ground truth against the diffusion models (issue 4, section 1).
 //
-// The MC reference is an existing result directory (--mc DIR, from `sssval mc`), or it is run
+// The MC reference is an existing result directory (--mc DIR, from `sssval mc`), an MCML
+// output file (--mco FILE, compare/mc_tallies.h: McoReferenceFromFile), or it is run
 // here for the media given by the medium options, through the MC cache (mc/run/cache.h)
 // unless --no-cache. Each medium is compared against every report row (compare/pairing.h);
 // the outputs go into --out DIR: report.md, errors.csv, summary.json and two PNG plots per
@@ -34,6 +35,7 @@ namespace fs = std::filesystem;
 struct CompareSettings {
     CLI::App* command = nullptr;
     std::vector<std::string> mc_dirs;
+    std::vector<std::string> mco_files;
     MediumOptions medium;
     std::string models = "all";
     std::string r_range = "0.1,20";
@@ -150,6 +152,10 @@ std::vector<Reference> LoadReferences(const CompareSettings& s) {
         if (label.empty()) label = fs::path(dir).lexically_normal().parent_path().filename();
         refs.push_back({label, *result.medium, McTalliesFromResult(result, false)});
     }
+    for (const std::string& file : s.mco_files) {
+        McoReference mco = McoReferenceFromFile(file);
+        refs.push_back({fs::path(file).stem().string(), mco.medium, std::move(mco.tallies)});
+    }
     return refs;
 }
 
@@ -208,25 +214,26 @@ int RunCompare(const CompareSettings& s) {
     if (s.out.empty()) throw UsageError(DescribeBadValue("--out", s.out, "empty directory name"));
     if (s.cache_dir.empty())
         throw UsageError(DescribeBadValue("--cache-dir", s.cache_dir, "empty directory name"));
-    if (!s.mc_dirs.empty() && s.medium.AnyGiven())
-        throw UsageError("--mc: give either --mc DIR or medium options, not both");
-    if (s.mc_dirs.empty() && !s.medium.AnyGiven())
+    const bool given_results = !s.mc_dirs.empty() || !s.mco_files.empty();
+    if (given_results && s.medium.AnyGiven())
+        throw UsageError("--mc: give either --mc DIR (or --mco FILE) or medium options, not both");
+    if (!given_results && !s.medium.AnyGiven())
         throw UsageError(
             "--mc: missing; give --mc DIR, or a medium (--material NAME, or --mua "
             "with --mus)");
     // Everything that can be wrong with the input is found before the output directory exists.
     std::vector<Reference> refs;
     RunPlan plan;
-    if (s.mc_dirs.empty())
+    if (!given_results)
         plan = PlanRuns(s);
     else
         refs = LoadReferences(s);
     // Every output location is checked before the Monte Carlo (issue 14, point 6).
     OutputDirectory out_dir("--out", s.out);
     std::optional<OutputDirectory> cache_dir;
-    if (s.mc_dirs.empty() && !s.no_cache) cache_dir.emplace("--cache-dir", s.cache_dir);
+    if (!given_results && !s.no_cache) cache_dir.emplace("--cache-dir", s.cache_dir);
 
-    if (s.mc_dirs.empty()) refs = RunReferences(s, plan);
+    if (!given_results) refs = RunReferences(s, plan);
     if (cache_dir) cache_dir->Keep();
     std::vector<MediumComparison> media;
     for (const Reference& ref : refs)
@@ -283,6 +290,16 @@ Action AddCompareCommand(CLI::App& app) {
                                       "instead of the medium options")
                           ->type_name("DIR")
                           ->group("Reference");
+    CLI::Option* mco =
+        sub->add_option("--mco", s->mco_files,
+                        "an MCML 1.2 output file (repeatable; one layer): its Rd(r) and totals "
+                        "are the MC reference. MCML writes no standard errors (taken as 0: every "
+                        "bin counts as resolved, no z-scores), no single/multiple split (only "
+                        "the rows against the MC total are compared), and its last r bin holds "
+                        "the light beyond the grid (left out). MCML 1.2's RNG (ran3) has a "
+                        "known bias of order 5e-4 in totals (mc/README.md)")
+            ->type_name("FILE")
+            ->group("Reference");
     s->medium.AddTo(*sub);
     sub->add_option(
            "--models", s->models,
@@ -338,7 +355,10 @@ Action AddCompareCommand(CLI::App& app) {
             ->group("Monte Carlo run"),
     };
     // Options that would change the MC result cannot go with an existing one.
-    for (CLI::Option* option : run_options) mc->excludes(option);
+    for (CLI::Option* option : run_options) {
+        mc->excludes(option);
+        mco->excludes(option);
+    }
     sub->add_option("--threads", s->threads,
                     "worker threads, 0 = all cores (results do not depend on it)")
         ->capture_default_str()

@@ -17,6 +17,7 @@
 #include <memory>
 #include <vector>
 
+#include "cli/mc_mci.h"
 #include "cli/medium_options.h"
 #include "cli/output.h"
 #include "cli/parse.h"
@@ -215,7 +216,51 @@ void ApplyMeshFlags(const McSettings& s, McConfig& config) {
                        {"direction", triple(s.entry_direction)}};
 }
 
+// --mci FILE: the runs of an MCML input file (cli/mc_mci.h); the file gives the medium, the
+// grid and the photon counts, the command line only the seed, the estimator, the boundary
+// mode, the threads and the output directory.
+int RunMciCommand(const McSettings& s) {
+    std::vector<const Value*> fixed = s.Fixed();
+    for (const Value* v :
+         {&s.photons, &s.target, &s.r_range, &s.time_limit, &s.checkpoint_every, &s.resume})
+        fixed.push_back(v);
+    for (const Value* v : fixed) {
+        if (v == &s.seed || v == &s.estimator || v == &s.boundary) continue;
+        if (v->Given())
+            throw UsageError(v->option->get_name() +
+                             ": cannot be combined with --mci (the .mci file gives the media, "
+                             "grid and photon counts)");
+    }
+    if (s.medium.AnyGiven())
+        throw UsageError(
+            "--mci: cannot be combined with medium options (the .mci file gives them)");
+    MciRunOptions options;
+    if (s.out.Given()) options.out_dir = s.out.text;
+    if (s.seed.Given())
+        options.seed = static_cast<std::uint64_t>(
+            ParseInteger("--seed", s.seed.text, 0, std::numeric_limits<long long>::max()));
+    if (s.estimator.Given()) {
+        options.estimator = mc::ParseEstimator(s.estimator.text);
+        if (!options.estimator)
+            throw UsageError(
+                DescribeBadValue("--estimator", s.estimator.text, "use weighted or analog"));
+    }
+    if (s.boundary.Given()) {
+        options.boundary = mc::ParseBoundaryMode(s.boundary.text);
+        if (!options.boundary)
+            throw UsageError(
+                DescribeBadValue("--boundary", s.boundary.text, "use split or random"));
+    }
+    options.threads = s.threads.Given()
+                          ? static_cast<int>(ParseInteger("--threads", s.threads.text, 0, 4096))
+                          : 0;
+    options.quiet = s.quiet;
+    options.progress = !s.quiet && ::isatty(2) == 1;
+    return RunMciFile(s.mci.text, options);
+}
+
 int RunMcCommand(const McSettings& s) {
+    if (s.mci.Given()) return RunMciCommand(s);
     McConfig config;
     McRunState state;
     std::string out = s.out.text;
@@ -341,6 +386,11 @@ Action AddMcCommand(CLI::App& app) {
         "continue the run in DIR from DIR/checkpoint.json (with --photons, --target-rel-error, "
         "--r-range, --time-limit, --threads, --out allowed)",
         "none", "DIR", "Run");
+    add("--mci", s->mci,
+        "run every run of an MCML 1.2 input file (cm, cm^-1 converted to mm) and write each "
+        "run's .mco (MCML's format and units) into --out (default: the working directory, as "
+        "MCML), with sssval's outputs and standard errors in NAME.mco.sssval/",
+        "none", "FILE", "Physics");
     add("--mesh", s->mesh,
         "run in a closed triangle mesh (OBJ) instead of layers: the medium flags give its "
         "medium; Rd(r) by distance from the entry point (a config file's \"geometry\" takes "

@@ -69,6 +69,11 @@ RowComparison CompareRow(const Pairing& pairing, const OpticalParams& params, co
     row.pairing = pairing;
     const auto start = std::chrono::steady_clock::now();
     try {
+        // An MCML .mco reference has only the total (mc_tallies.h, McoReferenceFromFile).
+        if (mc.Reflectance(pairing.tally).empty() && !mc.rd.empty())
+            throw std::invalid_argument(std::string("the MC reference has no ") +
+                                        ToString(pairing.tally) +
+                                        " part (an MCML .mco holds totals only)");
         const CombinedProfile profile(pairing, params, options.model_options);
         const double mfp = params.MeanFreePath();
         // Per entering photon (the models) to per incident photon (the MC).

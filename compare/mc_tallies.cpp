@@ -66,4 +66,52 @@ McTallies McTalliesFromResult(const McResultFile& result, bool from_cache) {
     return t;
 }
 
+McoReference McoReferenceFromFile(const std::string& path) {
+    const McoData d = LoadMco(path);
+    const MciRun& in = d.input;
+    if (in.layers.size() != 1)
+        throw std::invalid_argument(path + ": " + std::to_string(in.layers.size()) +
+                                    " layers; compare needs one homogeneous layer");
+    const MciLayer& l = in.layers[0];
+    McoReference ref;
+    OpticalParams& p = ref.medium;
+    p.sigma_a = l.mua / 10.0;  // cm^-1 -> mm^-1
+    p.sigma_s = l.mus / 10.0;
+    p.g = l.g;
+    p.eta = l.n / in.n_above;
+    const double transport_depth = l.d * (l.mua + l.mus * (1.0 - l.g));
+    if (transport_depth > 1000.0) {
+        p.thickness = kInfinity;
+    } else {
+        p.thickness = l.d * 10.0;
+        p.eta_below = l.n / in.n_below;
+    }
+    try {
+        p.Validate();
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(path + ": the medium of InParm: " + e.what());
+    }
+    McTallies& t = ref.tallies;
+    const double dr = in.dr_cm * 10.0;  // mm
+    for (int ir = 0; ir + 1 < in.nr; ++ir) {
+        t.rd.push_back({ir * dr, (ir + 1) * dr, d.rd_r[ir] / 100.0, 0.0});  // cm^-2 -> mm^-2
+        if (!p.IsSemiInfinite()) t.tt.push_back({ir * dr, (ir + 1) * dr, d.tt_r[ir] / 100.0, 0.0});
+    }
+    t.rd_total = {d.rd, 0.0};
+    if (!p.IsSemiInfinite()) t.tt_total = {d.tt, 0.0};
+    // MCML's launch: normal incidence, Rsp = the Fresnel reflection of the first surface.
+    t.entry_transmittance = 1.0 - FresnelReflectance(1.0, in.n_above / l.n);
+    t.photons = in.photons;
+    t.config = {{"mco", path},
+                {"photons", in.photons},
+                {"dr_cm", in.dr_cm},
+                {"nr", in.nr},
+                {"layer_cm", {{"n", l.n}, {"mua", l.mua}, {"mus", l.mus}, {"g", l.g}, {"d", l.d}}},
+                {"n_above", in.n_above},
+                {"n_below", in.n_below}};
+    t.version = "MCML output " + d.version;
+    t.source = path;
+    return ref;
+}
+
 }  // namespace sssval
