@@ -18,6 +18,7 @@
 #include <optional>
 #include <vector>
 
+#include "cli/mc_mci.h"
 #include "cli/medium_options.h"
 #include "cli/output.h"
 #include "cli/parse.h"
@@ -46,16 +47,18 @@ struct McSettings {
     Value config, photons, seed, threads, r_max, bins, r_min, log_bins_flag, estimator, boundary,
         source, beam_radius, incidence_angle, angle_bins, xy_bins, xy_half_width, path_bins,
         path_max, target, r_range, time_limit, out, checkpoint_every, resume, mesh, entry,
-        entry_direction;
+        entry_direction, z_bins, dz, alpha_bins, mci;
     bool log_bins = false;
     bool quiet = false;
 
     // Options that change the physics or the tallies, which a resumed run must keep.
     std::vector<const Value*> Fixed() const {
-        return {&config,          &seed,       &r_max,    &bins,           &r_min,
-                &log_bins_flag,   &estimator,  &boundary, &source,         &beam_radius,
-                &incidence_angle, &angle_bins, &xy_bins,  &xy_half_width,  &path_bins,
-                &path_max,        &mesh,       &entry,    &entry_direction};
+        return {&config,  &seed,          &r_max,           &bins,
+                &r_min,   &log_bins_flag, &estimator,       &boundary,
+                &source,  &beam_radius,   &incidence_angle, &angle_bins,
+                &xy_bins, &xy_half_width, &path_bins,       &path_max,
+                &mesh,    &entry,         &entry_direction, &z_bins,
+                &dz,      &alpha_bins};
     }
 };
 
@@ -165,6 +168,11 @@ McConfig ResolveConfig(const McSettings& s) {
     if (s.path_bins.Given()) sim.tallies.path_bins = Count(s.path_bins, "--path-bins", 0);
     if (s.path_max.Given())
         sim.tallies.path_max = Positive(s.path_max, "--path-max", "must be > 0 (mm)");
+    if (s.z_bins.Given()) sim.tallies.z_bins = Count(s.z_bins, "--z-bins", 0);
+    if (s.dz.Given()) sim.tallies.dz = Positive(s.dz, "--dz", "must be > 0 (mm)");
+    if (sim.tallies.z_bins > 0 && !(sim.tallies.dz > 0))
+        throw UsageError("--z-bins (tallies.z_bins): needs --dz > 0 (mm)");
+    if (s.alpha_bins.Given()) sim.tallies.alpha_bins = Count(s.alpha_bins, "--alpha-bins", 0);
     ApplyStopFlags(s, config);
     return config;
 }
@@ -210,7 +218,51 @@ void ApplyMeshFlags(const McSettings& s, McConfig& config) {
                        {"direction", triple(s.entry_direction)}};
 }
 
+// --mci FILE: the runs of an MCML input file (cli/mc_mci.h); the file gives the medium, the
+// grid and the photon counts, the command line only the seed, the estimator, the boundary
+// mode, the threads and the output directory.
+int RunMciCommand(const McSettings& s) {
+    std::vector<const Value*> fixed = s.Fixed();
+    for (const Value* v :
+         {&s.photons, &s.target, &s.r_range, &s.time_limit, &s.checkpoint_every, &s.resume})
+        fixed.push_back(v);
+    for (const Value* v : fixed) {
+        if (v == &s.seed || v == &s.estimator || v == &s.boundary) continue;
+        if (v->Given())
+            throw UsageError(v->option->get_name() +
+                             ": cannot be combined with --mci (the .mci file gives the media, "
+                             "grid and photon counts)");
+    }
+    if (s.medium.AnyGiven())
+        throw UsageError(
+            "--mci: cannot be combined with medium options (the .mci file gives them)");
+    MciRunOptions options;
+    if (s.out.Given()) options.out_dir = s.out.text;
+    if (s.seed.Given())
+        options.seed = static_cast<std::uint64_t>(
+            ParseInteger("--seed", s.seed.text, 0, std::numeric_limits<long long>::max()));
+    if (s.estimator.Given()) {
+        options.estimator = mc::ParseEstimator(s.estimator.text);
+        if (!options.estimator)
+            throw UsageError(
+                DescribeBadValue("--estimator", s.estimator.text, "use weighted or analog"));
+    }
+    if (s.boundary.Given()) {
+        options.boundary = mc::ParseBoundaryMode(s.boundary.text);
+        if (!options.boundary)
+            throw UsageError(
+                DescribeBadValue("--boundary", s.boundary.text, "use split or random"));
+    }
+    options.threads = s.threads.Given()
+                          ? static_cast<int>(ParseInteger("--threads", s.threads.text, 0, 4096))
+                          : 0;
+    options.quiet = s.quiet;
+    options.progress = !s.quiet && ::isatty(2) == 1;
+    return RunMciFile(s.mci.text, options);
+}
+
 int RunMcCommand(const McSettings& s) {
+    if (s.mci.Given()) return RunMciCommand(s);
     McConfig config;
     McRunState state;
     std::string out = s.out.text;
@@ -349,6 +401,11 @@ Action AddMcCommand(CLI::App& app) {
         "continue the run in DIR from DIR/checkpoint.json (with --photons, --target-rel-error, "
         "--r-range, --time-limit, --threads, --out allowed)",
         "none", "DIR", "Run");
+    add("--mci", s->mci,
+        "run every run of an MCML 1.2 input file (cm, cm^-1 converted to mm) and write each "
+        "run's .mco (MCML's format and units) into --out (default: the working directory, as "
+        "MCML), with sssval's outputs and standard errors in NAME.mco.sssval/",
+        "none", "FILE", "Physics");
     add("--mesh", s->mesh,
         "run in a closed triangle mesh (OBJ) instead of layers: the medium flags give its "
         "medium; Rd(r) by distance from the entry point (a config file's \"geometry\" takes "
@@ -382,6 +439,14 @@ Action AddMcCommand(CLI::App& app) {
     add("--path-bins", s->path_bins, "bins of path length for Rd by path (0 = off)", "0", "N",
         "Tallies");
     add("--path-max", s->path_max, "largest path length binned (mm)", "none", "MM", "Tallies");
+    add("--z-bins", s->z_bins,
+        "bins of depth for absorption A(z) and A(r, z) (a_z.csv, a_rz.csv; 0 = off)", "0", "N",
+        "Tallies");
+    add("--dz", s->dz, "depth bin width of --z-bins (mm)", "none", "MM", "Tallies");
+    add("--alpha-bins", s->alpha_bins,
+        "bins of exit angle alpha in [0, 90] degrees for Rd(alpha), Tt(alpha), Rd(r, alpha), "
+        "Tt(r, alpha) (rd_alpha.csv, ...; 0 = off)",
+        "0", "N", "Tallies");
     add("--estimator", s->estimator, "weighted (implicit absorption + Russian roulette) or analog",
         mc::ToString(defaults.estimator), "weighted|analog", "Physics");
     add("--boundary", s->boundary,
