@@ -60,6 +60,8 @@ if(TARGET sssval_python)
                      ${CMAKE_CURRENT_SOURCE_DIR}/python)
     set_tests_properties(python_fast PROPERTIES LABELS fast
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SSSVAL_CLI=${CMAKE_BINARY_DIR}/sssval;MPLBACKEND=Agg")
+endif()
+
 # MPI (dist/): the built binary under `mpirun -np 2 --oversubscribe` (tests/mpi). CI runs as
 # root, which OpenMPI refuses without the two variables below; skipped (77) without mpirun.
 if(SSSVAL_MPI AND TARGET sssval)
