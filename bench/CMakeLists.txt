@@ -4,6 +4,12 @@ file(GLOB SSSVAL_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.c
 foreach(source IN LISTS SSSVAL_BENCH_SOURCES)
     get_filename_component(name ${source} NAME_WE)
     add_executable(${name} ${source})
+    if(name STREQUAL "study_reference_total" OR name STREQUAL "study_qd_count")
+        # table generators (issue 13): the MC and the models only, no benchmark library
+        target_link_libraries(${name} PRIVATE sssval_mc sssval_diffusion)
+        set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+        continue()
+    endif()
     target_link_libraries(${name} PRIVATE sssval_compare benchmark::benchmark)
     if(name STREQUAL "bench_scene" OR name STREQUAL "study_curvature")
         target_link_libraries(${name} PRIVATE sssval_scene)  # meshes and Embree

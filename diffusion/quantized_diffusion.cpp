@@ -24,7 +24,10 @@ constexpr double kDecayExponent = 50.0;
 constexpr double kImageTail = 1e-12;
 // Semi-infinite tail held beyond nu_max when absorption cannot end the schedule.
 constexpr double kZeroAbsorptionTail = 1e-8;
-// Thesis ch. 5 stopping threshold on w_R(i) w_i.
+// Thesis ch. 5 stopping threshold on w_R(i) w_i, with w_i read as the bucket's dimensionless
+// share e^{-sigma_a tau_i} - e^{-sigma_a tau_{i+1}} (sigma_a times the mm weight of FORMULAS
+// 5.1) and w_R(i) in mm^-1, lengths in mm: the one reading that gives the thesis's 36 Gaussians
+// for skin1-red (diffusion/README.md, "QD time schedule", lists the readings tried).
 constexpr double kThesisEpsilon = 1e-6;
 
 // One endpoint z of the depth integral for offset m (FORMULAS 5.5):
@@ -157,8 +160,8 @@ void BuildThesisSchedule(QuantizedDiffusion& qd, const ModelOptions& options) {
         const double tau = nu / (c.d_g * (1.0 + s));
         AddGaussian(qd, {tau, s * tau}, options.poles);
         const QdGaussian& g = qd.gaussians.back();
-        // weight_* = alpha' w(i) w_i; the thesis's criterion is on w(i) w_i.
-        if (std::max(g.weight_r, g.weight_t) < kThesisEpsilon * c.alpha_prime) break;
+        // weight_* = alpha' w(i) w_i (w_i in mm); the criterion is on w(i) sigma_a w_i.
+        if (std::max(g.weight_r, g.weight_t) * c.sigma_a < kThesisEpsilon * c.alpha_prime) break;
         nu /= s;
     }
     std::reverse(qd.gaussians.begin(), qd.gaussians.end());

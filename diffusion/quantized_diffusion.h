@@ -97,10 +97,12 @@ struct QuantizedDiffusion {
 /// e^{-50} (D_G pi^2 tau / L^2 >= 50, L the extrapolated thickness).
 /// Schedule QdSchedule::kThesisPeak (thesis ch. 5): nu starts at nu_peak = 2 D_G / sigma_a and
 /// is divided by s per step, tau_i = nu_i / (D_G (1 + s)), until w_R(i) w_i < 1e-6 (for a slab
-/// the larger of w_R, w_T). It drops the tail tau > 2 s / ((1+s) sigma_a) (and has no tau_0 = 0
-/// bucket) and under-predicts the far field, -28 % at r = 10 mm for skin1-red (FORMULAS 5.1);
-/// it is provided to show that, and needs sigma_a > 0. (Skin1-red gives 50 Gaussians here;
-/// the thesis reports 36, so its epsilon may have been applied to a differently scaled weight.)
+/// the larger of w_R, w_T), with w_i the dimensionless e^{-sigma_a tau_i} - e^{-sigma_a
+/// tau_{i+1}} and w_R in mm^-1 (lengths in mm, as the thesis's tables): this reading gives the
+/// thesis's 36 Gaussians for skin1-red (w_i in mm, as FORMULAS 5.1 writes it, gives 50; the
+/// readings tried are in diffusion/README.md). It drops the tail tau > 2 s / ((1+s) sigma_a)
+/// (and has no tau_0 = 0 bucket) and under-predicts the far field, -28 % at r = 10 mm for
+/// skin1-red (FORMULAS 5.1); it is provided to show that, and needs sigma_a > 0.
 ///
 /// Image pairs (slabs, FORMULAS 5.3-5.4): options.poles >= 0 fixes n for every Gaussian;
 /// -1 (automatic) chooses per Gaussian the smallest n whose first omitted pair is

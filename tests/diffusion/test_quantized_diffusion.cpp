@@ -306,6 +306,28 @@ TEST_CASE("Thesis nu_peak schedule under-predicts the far field", "[qd]") {
                     std::invalid_argument);
 }
 
+TEST_CASE("Thesis schedule: 36 Gaussians for skin1-red, as the thesis reports", "[qd]") {
+    // Thesis ch. 5: backward from nu_peak = 2 D_G / sigma_a with ratio phi until
+    // w_R(i) w_i < 1e-6, w_i = e^{-sigma_a tau_i} - e^{-sigma_a tau_{i+1}} (dimensionless) and
+    // w_R in mm^-1. The 36th Gaussian is the first below: w_R w_i = 9.1e-7 there, 1.16e-6 at
+    // the 35th (diffusion/README.md). With w_i in mm (FORMULAS 5.1's form) it would be 50.
+    ModelOptions thesis;
+    thesis.qd_schedule = QdSchedule::kThesisPeak;
+    for (MomentMethod m : {MomentMethod::Exact, MomentMethod::Fit}) {
+        thesis.moments = m;
+        const QuantizedDiffusion qd = PrepareQuantizedDiffusion(Skin1(0), thesis);
+        CHECK(qd.gaussians.size() == 36);
+        // The largest variance is nu_peak itself: D_G (tau + s tau) with tau = nu / (D_G (1+s)).
+        CHECK_THAT(qd.gaussians.back().nu, WithinRel(2.0 * qd.coeffs.d_g / 0.032, 1e-12));
+        // The stopping Gaussian is below the threshold, its predecessor above it.
+        auto criterion = [&](const QdGaussian& g) {
+            return g.weight_r / qd.coeffs.alpha_prime * qd.coeffs.sigma_a;
+        };
+        CHECK(criterion(qd.gaussians[0]) < 1e-6);
+        CHECK(criterion(qd.gaussians[1]) >= 1e-6);
+    }
+}
+
 TEST_CASE("QD is finite and non-negative at weak or no absorption and with many images", "[qd]") {
     // FORMULAS 6.3: exponents m sigma + sigma^2 nu / 2 reach 1e4 at alpha' = 0.999 and beyond;
     // poles = 200 puts images at m ~ 400 L. Every weight and value must stay finite, >= 0.
