@@ -12,6 +12,8 @@
 // of 2 pi r R(r) against ext (500 log-spaced points, trapezoid in ln r), the worst relative
 // error over 0.3-20 mfp, and the total over the range (QD / ext - 1).
 //
+// It first prints the thesis schedule's Gaussian count under the readings of its stopping test.
+//
 // Run: build-dir/bench/study_qd_count
 #include <cmath>
 #include <cstdio>
@@ -47,10 +49,64 @@ Metrics Measure(const QuantizedDiffusion& qd, const std::vector<double>& radii,
     return m;
 }
 
+// The thesis schedule's stopping test under several readings of "w_R(i) w_i < 1e-6"
+// (diffusion/README.md): Gaussians counted up to and including the first that passes.
+void PrintThesisReadings(const char* name, const OpticalParams& p) {
+    const GrosjeanCoeffs c = DeriveGrosjean(p, MomentMethod::Exact);
+    const double s = 0.5 * (1.0 + std::sqrt(5.0)), eps = 1e-6;
+    struct Bucket {
+        double nu, w_r, w_i;
+    };
+    std::vector<Bucket> buckets;
+    double nu = 2.0 * c.d_g / c.sigma_a;
+    for (int k = 0; k < 400; ++k, nu /= s) {
+        const double tau = nu / (c.d_g * (1.0 + s));
+        const double w_i =
+            std::exp(-c.sigma_a * tau) * -std::expm1(-c.sigma_a * (s - 1) * tau) / c.sigma_a;  // mm
+        const double nu_i = c.d_g * (1.0 + s) * tau;
+        const QdSourceWeights real = ComputeQdSourceWeights(nu_i, 0.0, kInfinity, 0.0, c);
+        const QdSourceWeights image =
+            ComputeQdSourceWeights(nu_i, 0.0, kInfinity, 2.0 * c.z_b_top, c);
+        buckets.push_back(
+            {nu_i, c.c_phi_top * (real.phi - image.phi) + c.c_e_top * (real.e + image.e), w_i});
+    }
+    double total = 0.0;
+    for (const Bucket& b : buckets) total += c.alpha_prime * b.w_r * b.w_i;
+    auto count = [&](auto below) {
+        for (std::size_t i = 0; i < buckets.size(); ++i)
+            if (below(buckets[i])) return static_cast<int>(i + 1);
+        return -1;  // never
+    };
+    const double a = c.alpha_prime, pi = 3.141592653589793, st = c.sigma_t_prime;
+    std::printf("%s thesis schedule, Gaussians until the test passes (-1: never):\n", name);
+    std::printf("  w_R w_i (w_i in mm)                 %d\n",
+                count([&](const Bucket& b) { return b.w_r * b.w_i < eps; }));
+    std::printf("  alpha' w_R w_i                      %d\n",
+                count([&](const Bucket& b) { return a * b.w_r * b.w_i < eps; }));
+    std::printf("  alpha' w_R w_i / R_tot              %d\n",
+                count([&](const Bucket& b) { return a * b.w_r * b.w_i / total < eps; }));
+    std::printf("  w_R w_i / (4 pi D_G)                %d\n",
+                count([&](const Bucket& b) { return b.w_r * b.w_i / (4 * pi * c.d_g) < eps; }));
+    std::printf("  alpha' w_R w_i / (2 pi nu)          %d\n",
+                count([&](const Bucket& b) { return a * b.w_r * b.w_i / (2 * pi * b.nu) < eps; }));
+    std::printf("  w_R sigma_a w_i (dimensionless w_i) %d\n",
+                count([&](const Bucket& b) { return b.w_r * c.sigma_a * b.w_i < eps; }));
+    std::printf("  w_i alone (mm)                      %d\n",
+                count([&](const Bucket& b) { return b.w_i < eps; }));
+    std::printf("  w_i alone (mfp)                     %d\n",
+                count([&](const Bucket& b) { return b.w_i * st < eps; }));
+}
+
 }  // namespace
 
 int main() {
     const MeasuredMaterial& skin = FindMaterial("skin1");
+    const char* channel[] = {"skin1 R", "skin1 G", "skin1 B"};
+    for (int ch = 0; ch < 3; ++ch)
+        PrintThesisReadings(channel[ch],
+                            FromReduced(skin.sigma_a[ch], skin.sigma_s_prime[ch], 1.3));
+    const MeasuredMaterial& marble = FindMaterial("marble");
+    PrintThesisReadings("marble R", FromReduced(marble.sigma_a[0], marble.sigma_s_prime[0], 1.5));
     const int counts[] = {10, 15, 20, 25, 30, 36, 40, 45, 50, 60};
     const char* names[] = {"R", "G", "B"};
     for (int ch = 0; ch < 3; ++ch) {

@@ -5,7 +5,7 @@
 // `--model auto --max-error E` each medium gets the cheapest report row whose validated error
 // (from the sweep error table, default data/model_errors.json) is <= E; the choice and its
 // evidence go to stderr and into the provenance block, and the columns are the union of the
-// chosen rows' models (a row "bd+ss" is the sum of the bd and ss columns). When no row
+// chosen rows' models (a row "bd+ss" is the sum of the bd and ss-exact columns). When no row
 // qualifies for a medium, nothing is written and the exit status is 1, naming the closest row.
 //
 // Output: a provenance block of "# key: value" lines (program, version, git revision, every
@@ -195,9 +195,10 @@ void WriteProvenance(std::ostream& out, const ProfileSettings& s,
         const std::vector<std::string>& lines = s.model_auto.ProvenanceLines();
         for (size_t i = 0; i < lines.size(); ++i)
             WriteProvenanceLine(out, "model_auto[" + std::to_string(i) + "]", lines[i]);
-        WriteProvenanceLine(out, "model_auto.use",
-                            "a chosen row M+ss is the sum of the M and ss columns; M@total and "
-                            "burley are one column");
+        WriteProvenanceLine(
+            out, "model_auto.use",
+            "a chosen row M+ss is the sum of the M and ss-exact columns; M@total and "
+            "burley are one column");
     }
     for (const ModelInfo* m : models)
         WriteProvenanceLine(out, "model[" + std::string(m->name) + "]",

@@ -34,10 +34,10 @@ std::vector<Pairing> MakePairings(std::span<const std::string> models) {
                                 {name},
                                 McTally::kMultiple,
                                 "multiple-scattering model vs MC multiply-scattered light"});
-                rows.push_back({name + "+" + kSingleScatteringModel,
+                rows.push_back({name + kSingleScatteringSuffix,
                                 {name, kSingleScatteringModel},
                                 McTally::kTotal,
-                                "model + single-scattering term (ss) vs MC total"});
+                                "model + exact single-scattering term (ss-exact) vs MC total"});
                 rows.push_back({name + "@total",
                                 {name},
                                 McTally::kTotal,

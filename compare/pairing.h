@@ -7,13 +7,15 @@
 // scattering, so each report row pairs a model (or a sum of models) with one part:
 //   - a multiple-scattering model M (dipole, bd, qd, multipole, pbd, ext):
 //       "M"        vs the MC multiply-scattered light;
-//       "M+ss"     M plus the single-scattering term ss vs the MC total;
+//       "M+ss"     M plus the exact single-scattering term (ss-exact: the quadrature the MC's
+//                  single tally is tested against) vs the MC total;
 //       "M@total"  M alone vs the MC total: how the thesis used the classical dipole
 //                  ("dipole@total"), and the same for the others. A diffusion model's
 //                  first-collision source also sends out light that scatters only once, so
 //                  which pairing fits best is an empirical question the report answers;
 //   - a total-light model (burley): vs the MC total;
-//   - the single-scattering term (ss): vs the MC singly-scattered light.
+//   - a single-scattering term (ss, pbrt's 100-sample estimator; ss-exact, the exact
+//     quadrature): vs the MC singly-scattered light.
 // Every row states its pairing in the report.
 //
 // Slabs: T(r) is compared for the rows of one model alone, against the same part of the MC
@@ -43,8 +45,12 @@ struct Pairing {
     std::string description;  ///< one line for the report
 };
 
-/// \brief Name of the single-scattering model in the registry.
-inline constexpr const char* kSingleScatteringModel = "ss";
+/// \brief The single-scattering model the "M+ss" rows add: the exact quadrature. It costs
+///        ~20x pbrt's estimator per R(r) (bench/bench_profiles, README), which the reports
+///        afford; the row keeps the name "M+ss" so gate specs and tables stay comparable.
+inline constexpr const char* kSingleScatteringModel = "ss-exact";
+/// \brief The suffix of the "M+ss" row ids.
+inline constexpr const char* kSingleScatteringSuffix = "+ss";
 
 /// \brief The rows for the given models, in the order given (rules in the file comment).
 /// \param models registry names; unknown names throw std::invalid_argument naming them

@@ -69,8 +69,10 @@ struct RemoveOnExit {
 // One colour per model, the same in every panel and plot.
 const char* ModelColour(const std::string& model) {
     static const std::map<std::string, const char*> kColours = {
-        {"dipole", "#1f77b4"}, {"bd", "#ff7f0e"},     {"qd", "#2ca02c"}, {"multipole", "#d62728"},
-        {"pbd", "#9467bd"},    {"burley", "#8c564b"}, {"ss", "#e377c2"}, {"ext", "#17becf"}};
+        {"dipole", "#1f77b4"},    {"bd", "#ff7f0e"},  {"qd", "#2ca02c"},
+        {"multipole", "#d62728"}, {"pbd", "#9467bd"}, {"burley", "#8c564b"},
+        {"ss", "#e377c2"},        {"ext", "#17becf"}, {"burley-bd", "#bcbd22"},
+        {"ss-exact", "#7f7f7f"}};
     const auto it = kColours.find(model);
     return it == kColours.end() ? "#555555" : it->second;
 }

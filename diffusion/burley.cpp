@@ -8,12 +8,24 @@
 #include "core/format.h"
 #include "diffusion/better_dipole.h"
 #include "diffusion/point_source.h"
+#include "diffusion/reference_total.h"
 
 namespace sssval {
 
 double BurleySearchlightScale(double albedo) {
     const double offset = std::abs(albedo - 0.8);
     return 1.85 - albedo + 7.0 * offset * offset * offset;
+}
+
+double BurleyDiffuseTransmissionScale(double albedo) {
+    const double offset = albedo - 0.8;
+    return 1.9 - albedo + 3.5 * offset * offset;
+}
+
+double BurleyDmfpScale(double albedo) {
+    const double offset = albedo - 0.33;
+    const double square = offset * offset;
+    return 3.5 + 100.0 * square * square;
 }
 
 BurleyCoeffs DeriveBurley(double albedo, double mean_free_path) {
@@ -28,7 +40,14 @@ BurleyCoeffs DeriveBurley(double albedo, double mean_free_path) {
     return c;
 }
 
-BurleyCoeffs DeriveBurley(const OpticalParams& params, MomentMethod moments) {
+BurleyCoeffs DeriveBurley(const OpticalParams& params, BurleyAlbedo albedo, MomentMethod moments) {
+    params.Validate();
+    if (albedo == BurleyAlbedo::kReferenceTotal) {
+        const Evaluation total = ReferenceTotalReflectance(params.AlbedoReduced(), params.eta);
+        BurleyCoeffs c = DeriveBurley(total.value, params.MeanFreePath());
+        c.flags = total.flags;
+        return c;
+    }
     OpticalParams half_space = params;
     half_space.thickness = kInfinity;  // the bottom face plays no part
     const GrosjeanCoeffs grosjean = DeriveGrosjean(half_space, moments);
@@ -49,9 +68,12 @@ namespace {
 
 class BurleyProfile final : public Profile {
   public:
-    BurleyProfile(const OpticalParams& params, const ModelOptions& options)
-        : coeffs_(DeriveBurley(params, options.moments)),
-          flags_(BoundaryFlags(params.eta, options.moments) |
+    BurleyProfile(const OpticalParams& params, const ModelOptions& options, BurleyAlbedo albedo)
+        : coeffs_(DeriveBurley(params, albedo, options.moments)),
+          flags_(coeffs_.flags |
+                 (albedo == BurleyAlbedo::kBetterDipoleTotal
+                      ? BoundaryFlags(params.eta, options.moments)
+                      : kValid) |
                  (params.IsSemiInfinite() ? kValid : kSemiInfiniteOnly)) {}
 
     Evaluation Reflectance(double r) const override {
@@ -70,7 +92,12 @@ class BurleyProfile final : public Profile {
 
 std::unique_ptr<Profile> MakeBurleyProfile(const OpticalParams& params,
                                            const ModelOptions& options) {
-    return std::make_unique<BurleyProfile>(params, options);
+    return std::make_unique<BurleyProfile>(params, options, BurleyAlbedo::kReferenceTotal);
+}
+
+std::unique_ptr<Profile> MakeBurleyBetterDipoleProfile(const OpticalParams& params,
+                                                       const ModelOptions& options) {
+    return std::make_unique<BurleyProfile>(params, options, BurleyAlbedo::kBetterDipoleTotal);
 }
 
 }  // namespace sssval

@@ -1,26 +1,36 @@
 #pragma once
 // Christensen-Burley normalized diffusion [ChristensenBurley2015]: an empirical profile fitted
 // to Monte Carlo of the TOTAL (single + multiple scattering) reflectance of an isotropically
-// scattering half-space under a normally incident "searchlight" beam:
+// scattering half-space (g = 0, mean free path 1):
 //
-//   R(r) = A (e^{-r/d} + e^{-r/(3d)}) / (8 pi d r),   d = l / s,
-//   s = 1.85 - A + 7 |A - 0.8|^3                       (searchlight fit, their eq. for s),
+//   R(r) = A (e^{-r/d} + e^{-r/(3d)}) / (8 pi d r),   d = l / s(A),
 //   int_0^inf R(r) 2 pi r dr = A                       (exactly: A (d + 3d) / (4d)).
 //
-// Inputs and how (sigma_a, sigma_s, g, eta) map to them. The model is parameterized by what an
-// artist measures, the surface albedo A and the mean free path l, not by the coefficients:
+// The memo fits s(A) for three configurations (constants as the memo prints them, and as
+// Cycles' and Unreal's implementations carry them):
+//   searchlight (normal pencil beam), l = mean free path:   s = 1.85 - A + 7 |A - 0.8|^3
+//   diffuse surface transmission, l = mean free path:       s = 1.9 - A + 3.5 (A - 0.8)^2
+//   searchlight, l = diffuse mean free path (dmfp):         s = 3.5 + 100 (A - 0.33)^4
+// sssval's ground truth is a normally incident pencil beam, so its rows use the searchlight,
+// mean-free-path fit; the other two are provided for renderers and tests.
+//
+// Mapping (sigma_a, sigma_s, g, eta) onto (A, l), diffusion/README.md "Burley" gives the evidence:
 //   - l = 1 / sigma_t' = 1 / (sigma_a + (1-g) sigma_s): the fits were made for isotropic
-//     scattering, where sigma_t' = sigma_t; similarity maps an anisotropic medium onto that case.
-//   - A = the better-dipole total reflectance Rd_tot (diffusion/better_dipole.h) of the same
-//     (sigma_a, (1-g) sigma_s, eta) with the same ModelOptions::moments. Burley gives no map from
-//     coefficients to A; the better-dipole total is a closed-form, validated one that includes
-//     the Fresnel boundary through eta, so Burley and the better dipole share the same total and
-//     differ only in shape. Specular reflection is excluded, as everywhere in sssval.
+//     scattering with l = 1/sigma_t; similarity maps an anisotropic medium onto that case.
+//   - "burley": A = the medium's reference total reflectance, the tabulated Monte Carlo R_tot at
+//     its alpha' and eta (diffusion/reference_total.h): A is by definition the total of the
+//     profile that was fitted. The row's total then equals the MC's up to the table's error.
+//   - "burley-bd" (sssval's earlier mapping, kept for comparison): A = the better-dipole total
+//     Rd_tot of the same (sigma_a, (1-g) sigma_s, eta): a multiple-scattering diffusion total,
+//     which misses the single scattering and the better dipole's own error (-8 % to -39 % in
+//     total for skin1).
 // A (and l) may also be given directly with DeriveBurley(A, l).
 // The singular r -> 0 behaviour ~ A / (4 pi d r) is integrable; r = 0 is returned as 0 flagged
 // kNotDefined. A finite slab is evaluated as the half-space and flagged kSemiInfiniteOnly.
 //
-// References: [ChristensenBurley2015], [dEon2012].
+// References: [ChristensenBurley2015], [dEon2012]; Blender Cycles kernel/closure/bssrdf.h
+// (bssrdf_burley_fitting: "diffuse surface transmission, equation (6)"), Unreal Engine
+// BurleyNormalizedSSS.cpp (all three fits with the memo's average errors 5.5 %, 3.9 %, 7.7 %).
 
 #include <memory>
 
@@ -35,17 +45,31 @@ struct BurleyCoeffs {
     double mean_free_path = 0.0;  ///< l (mm) > 0
     double scale = 1.0;           ///< s = 1.85 - A + 7 |A - 0.8|^3 (searchlight), > 0
     double d = 0.0;               ///< shape length d = l / s (mm)
+    unsigned flags = kValid;      ///< flags of the mapping (e.g. eta outside the A table)
+};
+
+/// How a medium's coefficients give the surface albedo A (see the file comment).
+enum class BurleyAlbedo {
+    kReferenceTotal,     ///< "burley": the tabulated Monte Carlo total R_tot(alpha', eta)
+    kBetterDipoleTotal,  ///< "burley-bd": the better-dipole multiple-scattering total
 };
 
 /// \brief Searchlight scaling factor s(A) = 1.85 - A + 7 |A - 0.8|^3 [ChristensenBurley2015].
 double BurleySearchlightScale(double albedo);
 
+/// \brief Diffuse-surface-transmission scaling factor s(A) = 1.9 - A + 3.5 (A - 0.8)^2.
+double BurleyDiffuseTransmissionScale(double albedo);
+
+/// \brief Searchlight scaling factor for l = the diffuse mean free path: 3.5 + 100 (A - 0.33)^4.
+double BurleyDmfpScale(double albedo);
+
 /// \brief Coefficients from a surface albedo A in [0, 1] and mean free path l > 0 (mm).
 /// \throws std::invalid_argument naming A or l when out of range
 BurleyCoeffs DeriveBurley(double albedo, double mean_free_path);
 
-/// \brief Coefficients of a medium: A = better-dipole Rd_tot, l = 1/sigma_t' (see the header).
-BurleyCoeffs DeriveBurley(const OpticalParams& params, MomentMethod moments);
+/// \brief Coefficients of a medium: l = 1/sigma_t', A by `albedo` (see the file comment);
+///        moments apply to the better-dipole total only.
+BurleyCoeffs DeriveBurley(const OpticalParams& params, BurleyAlbedo albedo, MomentMethod moments);
 
 /// \brief R(r) = A (e^{-r/d} + e^{-r/(3d)}) / (8 pi d r) (mm^-2) for r > 0 (mm).
 double RdBurley(double r, const BurleyCoeffs& c);
@@ -53,8 +77,12 @@ double RdBurley(double r, const BurleyCoeffs& c);
 /// \brief The total int R 2 pi r dr, which is A exactly.
 double RdBurleyTotal(const BurleyCoeffs& c);
 
-/// \brief The "burley" profile (LightPart::kTotal in the registry).
+/// \brief The "burley" profile (LightPart::kTotal in the registry): A = reference total.
 std::unique_ptr<Profile> MakeBurleyProfile(const OpticalParams& params,
                                            const ModelOptions& options);
+
+/// \brief The "burley-bd" profile: A = better-dipole total (sssval's earlier mapping).
+std::unique_ptr<Profile> MakeBurleyBetterDipoleProfile(const OpticalParams& params,
+                                                       const ModelOptions& options);
 
 }  // namespace sssval

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/format.h"
 #include "core/fresnel.h"
 #include "core/quadrature.h"
 #include "diffusion/point_source.h"
@@ -103,6 +104,31 @@ class SingleScatteringProfile final : public Profile {
     double total_ = 0.0;
 };
 
+// The exact first-order profile and total: both by adaptive quadrature (no estimator noise).
+class ExactSingleScatteringProfile final : public Profile {
+  public:
+    ExactSingleScatteringProfile(const OpticalParams& params, const ModelOptions& options)
+        : params_(params),
+          rel_tol_(options.quadrature_rel_tol),
+          flags_(params.IsSemiInfinite() ? kValid : kSemiInfiniteOnly) {
+        params_.thickness = kInfinity;
+        total_ = RdSingleScatteringTotal(params_);
+    }
+    Evaluation Reflectance(double r) const override {
+        CheckRadius(r);
+        Evaluation e = RdSingleScatteringExact(params_, r, rel_tol_);
+        e.flags |= flags_;
+        return e;
+    }
+    Evaluation TotalReflectance() const override { return {total_, flags_}; }
+
+  private:
+    OpticalParams params_;
+    double rel_tol_;
+    unsigned flags_;
+    double total_ = 0.0;
+};
+
 }  // namespace
 
 double HenyeyGreenstein(double cos_theta, double g) {
@@ -170,6 +196,14 @@ std::unique_ptr<Profile> MakeSingleScatteringProfile(const OpticalParams& params
                                                      const ModelOptions& options) {
     params.Validate();
     return std::make_unique<SingleScatteringProfile>(params, options);
+}
+
+std::unique_ptr<Profile> MakeExactSingleScatteringProfile(const OpticalParams& params,
+                                                          const ModelOptions& options) {
+    params.Validate();
+    if (!(options.quadrature_rel_tol > 0.0 && options.quadrature_rel_tol < 1.0))
+        RejectValue("quadrature_rel_tol", options.quadrature_rel_tol, "must be in (0, 1)");
+    return std::make_unique<ExactSingleScatteringProfile>(params, options);
 }
 
 double RefractedPathEstimate(double s_i, double cos_i, double eta) {

@@ -58,6 +58,14 @@ double RdSingleScatteringTotal(const OpticalParams& params);
 std::unique_ptr<Profile> MakeSingleScatteringProfile(const OpticalParams& params,
                                                      const ModelOptions& options);
 
+/// \brief Factory for the registry ("ss-exact", LightPart::kSingle): the exact first-order
+///        profile RdSingleScatteringExact (the quadrature the MC's single-scattering tally is
+///        tested against, tests/mc) at relative tolerance options.quadrature_rel_tol, and the
+///        exact total RdSingleScatteringTotal. r = 0 is {0, kNotDefined} (~ 1/r). Slabs are
+///        treated as a half-space and flagged kSemiInfiniteOnly.
+std::unique_ptr<Profile> MakeExactSingleScatteringProfile(const OpticalParams& params,
+                                                          const ModelOptions& options);
+
 /// A plain 3-vector (directions and normals; need not be normalized, the functions normalize).
 struct Vector3 {
     double x = 0.0, y = 0.0, z = 0.0;

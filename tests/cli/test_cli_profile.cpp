@@ -474,14 +474,15 @@ TEST_CASE("CLI profile --model auto: cheaper row when both qualify, accurate one
     REQUIRE(cheap_csv.rows.size() == 2);
     CHECK(Number(cheap_csv.rows[0].at("dipole")) > 0);
 
-    // E = 0.05: only bd+ss qualifies; its columns are bd and ss, and the rejection is shown.
+    // E = 0.05: only bd+ss qualifies; its columns are bd and ss-exact, and the rejection is shown.
     const auto accurate = cli_run::RunSssval(scratch, AutoArgs(table, "0.05"));
     INFO(accurate.err);
     REQUIRE(accurate.status == 0);
     CHECK_THAT(accurate.err, Contains("chosen: bd+ss"));
     CHECK_THAT(accurate.err, Contains("rejected: dipole@total (l1 0.12 > 0.05"));
     const Csv accurate_csv = ParseCsv(accurate.out);
-    CHECK(accurate_csv.header == std::vector<std::string>{"r", "bd", "ss", "bd_flags", "ss_flags"});
+    CHECK(accurate_csv.header ==
+          std::vector<std::string>{"r", "bd", "ss-exact", "bd_flags", "ss-exact_flags"});
     CHECK_THAT(accurate_csv.Provenance("model_auto[0]"),
                Contains("custom -> bd+ss") && Contains("0.03 <= 0.05"));
     CHECK(!accurate_csv.Provenance("model_auto.use").empty());

@@ -252,7 +252,7 @@ TEST_CASE(
         CHECK(rows[i].tally == expected[i].second);
         CHECK_FALSE(rows[i].description.empty());
     }
-    CHECK(rows[4].models == std::vector<std::string>{"bd", "ss"});
+    CHECK(rows[4].models == std::vector<std::string>{"bd", "ss-exact"});
     CHECK(rows[2].description.find("thesis") != std::string::npos);
     const std::vector<std::string> unknown = {"bd", "nosuchmodel"};
     CHECK_THROWS_WITH(MakePairings(unknown), Catch::Contains("nosuchmodel"));

@@ -71,7 +71,7 @@ TEST_CASE("model auto picks the more accurate row when only it qualifies", "[aut
     REQUIRE(s.chosen.has_value());
     CHECK(s.chosen->row == "bd+ss");
     CHECK(*s.chosen->worst_error == 0.03);
-    CHECK(s.ChosenModels() == std::vector<std::string>{"bd", "ss"});
+    CHECK(s.ChosenModels() == std::vector<std::string>{"bd", "ss-exact"});
     const std::string text = s.Describe();
     CHECK_THAT(text, Catch::Contains("chosen: bd+ss"));
     CHECK_THAT(text, Catch::Contains("rejected: dipole@total (l1 0.12 > 0.05"));

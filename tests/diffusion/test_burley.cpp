@@ -6,6 +6,8 @@
 #include "core/quadrature.h"
 #include "diffusion/better_dipole.h"
 #include "diffusion/burley.h"
+#include "diffusion/profile.h"
+#include "diffusion/reference_total.h"
 
 using namespace sssval;
 using Catch::Matchers::WithinAbs;
@@ -16,6 +18,17 @@ TEST_CASE("Burley searchlight scaling s(A) = 1.85 - A + 7|A - 0.8|^3", "[burley]
     CHECK_THAT(BurleySearchlightScale(0.0), WithinRel(5.434, 1e-15));
     CHECK_THAT(BurleySearchlightScale(0.8), WithinRel(1.05, 1e-15));
     CHECK_THAT(BurleySearchlightScale(1.0), WithinRel(0.906, 1e-15));
+}
+
+TEST_CASE("Burley's other two fits: diffuse transmission and diffuse mean free path", "[burley]") {
+    // 1.9 - A + 3.5 (A - 0.8)^2: 1.9 + 3.5 * 0.64, 1.9 - 0.8, 0.9 + 3.5 * 0.04.
+    CHECK_THAT(BurleyDiffuseTransmissionScale(0.0), WithinRel(4.14, 1e-15));
+    CHECK_THAT(BurleyDiffuseTransmissionScale(0.8), WithinRel(1.1, 1e-15));
+    CHECK_THAT(BurleyDiffuseTransmissionScale(1.0), WithinRel(1.04, 1e-15));
+    // 3.5 + 100 (A - 0.33)^4: 3.5, 3.5 + 100 * 0.67^4 = 23.651121, 3.5 + 100 * 0.33^4.
+    CHECK_THAT(BurleyDmfpScale(0.33), WithinRel(3.5, 1e-15));
+    CHECK_THAT(BurleyDmfpScale(1.0), WithinRel(23.651121, 1e-14));
+    CHECK_THAT(BurleyDmfpScale(0.0), WithinRel(4.685921, 1e-14));
 }
 
 TEST_CASE("Burley profile integrates to A exactly", "[burley]") {
@@ -32,22 +45,58 @@ TEST_CASE("Burley profile integrates to A exactly", "[burley]") {
     }
 }
 
-TEST_CASE("Burley inputs from a medium: A = better-dipole total, l = 1 / sigma_t'", "[burley]") {
+TEST_CASE("burley: A = the tabulated MC total at the medium's eta, l = 1 / sigma_t'", "[burley]") {
+    OpticalParams p;
+    p.sigma_a = 0.032;
+    p.sigma_s = 1.48;
+    p.g = 0.5;  // sigma_s' = 0.74: skin1-R by similarity
+    p.eta = 1.3;
+    for (MomentMethod m : {MomentMethod::Exact, MomentMethod::Fit}) {
+        const BurleyCoeffs c = DeriveBurley(p, BurleyAlbedo::kReferenceTotal, m);
+        CHECK(c.albedo == ReferenceTotalReflectance(0.74 / 0.772, 1.3).value);
+        CHECK_THAT(c.mean_free_path, WithinRel(1.0 / 0.772, 1e-15));
+        CHECK(c.scale == BurleySearchlightScale(c.albedo));
+        CHECK(c.flags == kValid);
+    }
+    // Index-matched, alpha' = 0.9: A is the exact transport total 1 - H(1) sqrt(0.1) =
+    // 0.4149475 up to the table's MC noise and interpolation (<= 2e-3, test_reference_total).
+    const BurleyCoeffs matched = DeriveBurley(FromReduced(0.1, 0.9, 1.0),
+                                              BurleyAlbedo::kReferenceTotal, MomentMethod::Exact);
+    CHECK_THAT(matched.albedo, WithinAbs(0.4149475, 2e-3));
+    // The skin1-R total of the MC table: above the better dipole's multiple-only 0.405, since
+    // it holds single scattering too (measured 0.43...; FORMULAS 10.5 ext 0.425 + ss).
+    CHECK(DeriveBurley(p, BurleyAlbedo::kReferenceTotal, MomentMethod::Exact).albedo >
+          DeriveBurley(p, BurleyAlbedo::kBetterDipoleTotal, MomentMethod::Exact).albedo + 0.01);
+    // Outside the table's eta range: clamped and flagged.
+    p.eta = 2.4;
+    CHECK(DeriveBurley(p, BurleyAlbedo::kReferenceTotal, MomentMethod::Exact).flags &
+          kFitOutOfRange);
+    CHECK(MakeBurleyProfile(p, {})->Reflectance(1.0).flags & kFitOutOfRange);
+}
+
+TEST_CASE("burley-bd: A = better-dipole total, l = 1 / sigma_t'", "[burley]") {
     OpticalParams p;
     p.sigma_a = 0.032;
     p.sigma_s = 1.48;
     p.g = 0.5;  // sigma_s' = 0.74: skin1-R
     p.eta = 1.3;
     for (MomentMethod m : {MomentMethod::Exact, MomentMethod::Fit}) {
-        const BurleyCoeffs c = DeriveBurley(p, m);
+        const BurleyCoeffs c = DeriveBurley(p, BurleyAlbedo::kBetterDipoleTotal, m);
         CHECK(c.albedo == RdBetterDipoleTotal(DeriveGrosjean(FromReduced(0.032, 0.74, 1.3), m)));
         CHECK_THAT(c.mean_free_path, WithinRel(1.0 / 0.772, 1e-15));
     }
     // With the fits this is the FORMULAS 10.4 better-dipole total 0.404969.
-    CHECK_THAT(DeriveBurley(p, MomentMethod::Fit).albedo, WithinAbs(0.404969, 1e-6));
+    CHECK_THAT(DeriveBurley(p, BurleyAlbedo::kBetterDipoleTotal, MomentMethod::Fit).albedo,
+               WithinAbs(0.404969, 1e-6));
     // sigma_a = 0: the better dipole reflects everything, so does Burley.
-    CHECK_THAT(DeriveBurley(FromReduced(0.0, 1.0, 1.3), MomentMethod::Exact).albedo,
+    CHECK_THAT(DeriveBurley(FromReduced(0.0, 1.0, 1.3), BurleyAlbedo::kBetterDipoleTotal,
+                            MomentMethod::Exact)
+                   .albedo,
                WithinAbs(1.0, 1e-14));
+    const auto profile = MakeProfile("burley-bd", p);
+    const BurleyCoeffs c = DeriveBurley(p, BurleyAlbedo::kBetterDipoleTotal, MomentMethod::Exact);
+    CHECK(profile->Reflectance(1.0).value == RdBurley(1.0, c));
+    CHECK(profile->TotalReflectance().value == c.albedo);
 }
 
 TEST_CASE("Burley profile wrapper and input checks", "[burley]") {

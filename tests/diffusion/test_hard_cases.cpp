@@ -285,7 +285,8 @@ TEST_CASE("Hard cases: coarse sweep of every model") {
     SweepResult result;
     Sweep(grid, result);
     Report("hard cases (coarse)", result);
-    CHECK(result.values == 5 * 4 * 4 * 8 * 14);  // every case answered all 14 questions
+    // every case of every registered model answered all 14 questions
+    CHECK(result.values == 5 * 4 * 4 * static_cast<int>(AllModels().size()) * 14);
 }
 
 TEST_CASE("Hard cases: full sweep of every model", "[slow]") {

@@ -145,6 +145,43 @@ TEST_CASE("Single-scattering profile in the registry", "[ss]") {
     CHECK(RdSingleScatteringExact(p, 0.0).flags == kNotDefined);
 }
 
+TEST_CASE("Exact single-scattering profile in the registry (ss-exact)", "[ss]") {
+    const ModelInfo* info = FindModel("ss-exact");
+    REQUIRE(info != nullptr);
+    CHECK(info->part == LightPart::kSingle);
+    for (int channel : {0, 2}) {
+        const OpticalParams p = Skin1(channel);
+        const auto profile = MakeProfile("ss-exact", p);
+        for (double r : {0.01, 0.3, 1.0, 10.0}) {
+            const Evaluation e = profile->Reflectance(r);
+            CHECK(e.value == RdSingleScatteringExact(p, r).value);
+            CHECK(e.flags == kValid);
+        }
+        // The total is the exact 1D closed form, and the profile integrates to it: two
+        // independent quadratures of the same first-order transport (the MC's single tally is
+        // tested against this total in tests/mc/test_single_scattering.cpp).
+        CHECK(profile->TotalReflectance().value == RdSingleScatteringTotal(p));
+        auto rd = [&](double r) { return profile->Reflectance(r).value; };
+        CHECK_THAT(RadialTotal(rd, 1.0 / p.SigmaT()), WithinRel(RdSingleScatteringTotal(p), 1e-7));
+        // pbrt's 100-sample estimator ("ss") is NOT the cause of the ss row's far-band error
+        // against the MC (README: that is the MC's own noise): it is within 1e-3 of the exact
+        // profile from 1 to 20 mfp (measured +3e-4 ... +8e-4) and 0.5 % at 0.1 mfp (+0.46 %).
+        for (double x : {1.0, 3.0, 5.0, 8.0, 12.0, 20.0}) {
+            const double r = x / p.SigmaT();
+            CHECK_THAT(RdSingleScatteringSampled(p, r, 100), WithinRel(rd(r), 1e-3));
+        }
+        CHECK_THAT(RdSingleScatteringSampled(p, 0.1 / p.SigmaT(), 100),
+                   WithinRel(rd(0.1 / p.SigmaT()), 5e-3));
+    }
+    CHECK(MakeProfile("ss-exact", Skin1(0))->Reflectance(0.0).flags & kNotDefined);
+    OpticalParams slab = Skin1(0);
+    slab.thickness = 1.0;
+    CHECK((MakeProfile("ss-exact", slab)->Reflectance(1.0).flags & kSemiInfiniteOnly) != 0);
+    ModelOptions bad;
+    bad.quadrature_rel_tol = 0.0;
+    CHECK_THROWS_AS(MakeProfile("ss-exact", Skin1(0), bad), std::invalid_argument);
+}
+
 TEST_CASE("Jensen S(1): zero at grazing angles and symmetric under path reversal", "[ss]") {
     const OpticalParams p = Medium(0.05, 2.0, 0.6, 1.4);
     SingleScatteringPath path{Direction(0.4, 0.3), kUp, Direction(0.9, 2.0), kUp, 0.7, 0.4};
