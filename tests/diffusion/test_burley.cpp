@@ -64,9 +64,14 @@ TEST_CASE("burley: A = the tabulated MC total at the medium's eta, l = 1 / sigma
                                               BurleyAlbedo::kReferenceTotal, MomentMethod::Exact);
     CHECK_THAT(matched.albedo, WithinAbs(0.4149475, 2e-3));
     // The skin1-R total of the MC table: above the better dipole's multiple-only 0.405, since
-    // it holds single scattering too (measured 0.43...; FORMULAS 10.5 ext 0.425 + ss).
+    // it holds single scattering too (the table gives 0.4397; the MC demo total is 0.4321 /
+    // 0.98299 = 0.4396 per entering photon).
     CHECK(DeriveBurley(p, BurleyAlbedo::kReferenceTotal, MomentMethod::Exact).albedo >
           DeriveBurley(p, BurleyAlbedo::kBetterDipoleTotal, MomentMethod::Exact).albedo + 0.01);
+    // Off the grid at eta = 1.3 (alpha' = 0.95855 lies between nodes): within 1e-3 of that
+    // independent 2e7-photon run (0.43955 +- 8e-5; the table's nodes carry <= 4e-4).
+    CHECK_THAT(DeriveBurley(p, BurleyAlbedo::kReferenceTotal, MomentMethod::Exact).albedo,
+               WithinAbs(0.43955, 1e-3));
     // Outside the table's eta range: clamped and flagged.
     p.eta = 2.4;
     CHECK(DeriveBurley(p, BurleyAlbedo::kReferenceTotal, MomentMethod::Exact).flags &
