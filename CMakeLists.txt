@@ -82,6 +82,22 @@ endforeach()
 string(SHA256 SSSVAL_MC_SOURCE_HASH "${mc_source_hashes}")
 string(SUBSTRING ${SSSVAL_MC_SOURCE_HASH} 0 16 SSSVAL_MC_SOURCE_HASH)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSSVAL_MC_HASHED_SOURCES})
+# Hash of every source that determines a rendered image (the MC hashed sources plus diffusion/,
+# scene/ and render/), part of the render cache key (compare/render_cache.h).
+file(GLOB SSSVAL_RENDER_HASHED_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_SOURCE_DIR}/diffusion/*.h ${CMAKE_SOURCE_DIR}/diffusion/*.cpp
+     ${CMAKE_SOURCE_DIR}/scene/*.h ${CMAKE_SOURCE_DIR}/scene/*.cpp
+     ${CMAKE_SOURCE_DIR}/render/*.h ${CMAKE_SOURCE_DIR}/render/*.cpp)
+list(SORT SSSVAL_RENDER_HASHED_SOURCES)
+set(render_source_hashes "${mc_source_hashes}")
+foreach(source ${SSSVAL_RENDER_HASHED_SOURCES})
+    file(SHA256 ${source} source_hash)
+    file(RELATIVE_PATH source_name ${CMAKE_SOURCE_DIR} ${source})
+    string(APPEND render_source_hashes "${source_name} ${source_hash}\n")
+endforeach()
+string(SHA256 SSSVAL_RENDER_SOURCE_HASH "${render_source_hashes}")
+string(SUBSTRING ${SSSVAL_RENDER_SOURCE_HASH} 0 16 SSSVAL_RENDER_SOURCE_HASH)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSSVAL_RENDER_HASHED_SOURCES})
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/sssval/version.h @ONLY)
 
 # One library per folder; dependencies flow one way:
