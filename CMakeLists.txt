@@ -98,6 +98,8 @@ endforeach()
 string(SHA256 SSSVAL_RENDER_SOURCE_HASH "${render_source_hashes}")
 string(SUBSTRING ${SSSVAL_RENDER_SOURCE_HASH} 0 16 SSSVAL_RENDER_SOURCE_HASH)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSSVAL_RENDER_HASHED_SOURCES})
+configure_file(cmake/render_source_hash.h.in
+               ${CMAKE_BINARY_DIR}/generated/sssval/render_source_hash.h @ONLY)
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/sssval/version.h @ONLY)
 
 # One library per folder; dependencies flow one way:

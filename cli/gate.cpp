@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/gate_images.h"
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
@@ -88,6 +89,9 @@ int Calibrate(const GateSettings& s, const GateSpec& spec, const McReferenceProv
 }
 
 int RunGateCommand(const GateSettings& s) {
+    if (IsImageGateSpecFile(s.spec))  // image gates: cli/gate_images.cpp
+        return RunImageGateCommand({s.spec, s.junit, s.calibrate, s.seeds, s.margin, s.spread,
+                                    s.cache_dir, s.no_cache, s.threads, s.quiet});
     // Options first, so a typo costs no Monte Carlo time.
     // Every output location is checked before any Monte Carlo (issue 14, point 6).
     if (!s.junit.empty()) CheckOutputFile("--junit", s.junit);

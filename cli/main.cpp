@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     add(&AddSweepCommand);
     add(&AddBenchCommand);
     add(&AddRenderCommand);
+    add(&AddValidateRenderCommand);
 
     // An unknown first word is most likely a mistyped subcommand: name it and the nearest one
     // (CLI11 alone says "A subcommand is required").

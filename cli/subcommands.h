@@ -27,6 +27,7 @@ Action AddGateCommand(CLI::App& app);
 Action AddSweepCommand(CLI::App& app);
 Action AddBenchCommand(CLI::App& app);
 Action AddRenderCommand(CLI::App& app);
+Action AddValidateRenderCommand(CLI::App& app);
 
 /// Sub-subcommands of `sssval bench` (cli/bench.cpp lists them).
 Action AddBenchSpeedErrorCommand(CLI::App& bench);

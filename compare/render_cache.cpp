@@ -12,6 +12,7 @@
 #include "core/bounded_read.h"
 #include "render/exr_io.h"
 #include "scene/scene_file.h"
+#include "sssval/render_source_hash.h"
 #include "sssval/version.h"
 
 namespace sssval {
@@ -91,8 +92,8 @@ void Store(const fs::path& entry, const std::string& key_text, const render::Aov
         Publish(tmp, entry, key_text);
     } catch (const std::exception& e) {
         fs::remove_all(tmp, error);
-        throw std::runtime_error("cannot store the render in '" + entry.string() + "': " +
-                                 e.what());
+        throw std::runtime_error("cannot store the render in '" + entry.string() +
+                                 "': " + e.what());
     }
 }
 
@@ -159,7 +160,9 @@ std::string RenderCacheKeyText(const std::string& method, const scene::Scene& sc
     return key.dump(2) + "\n";
 }
 
-std::string RenderCacheKey(const std::string& key_text) { return scene::SourceHash(key_text); }
+std::string RenderCacheKey(const std::string& key_text) {
+    return scene::SourceHash(key_text);
+}
 
 CachedRender RunOrLoadMcRender(const scene::Scene& scene, const render::RenderScene& prepared,
                                const render::McRenderOptions& options,
@@ -210,8 +213,7 @@ CachedRender RunOrLoadMcRender(const scene::Scene& scene, const render::RenderSc
         render::RunMcRender(prepared, options, stop, std::move(start), start_wall, mc, header);
     if (outcome.signal != 0 || outcome.stop_reason == "interrupted")
         throw RenderInterrupted(
-            "Monte Carlo render interrupted at " + std::to_string(outcome.sums.samples) +
-                " spp" +
+            "Monte Carlo render interrupted at " + std::to_string(outcome.sums.samples) + " spp" +
                 (control.use_cache ? "; the same command resumes it from " + mc.checkpoint_path
                                    : std::string()),
             outcome.signal);

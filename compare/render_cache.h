@@ -21,12 +21,11 @@
 // request with the same key resumes from it (bitwise the uninterrupted image) and removes it
 // once the entry is published. A time limit is refused: its image depends on timing.
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "render/diffusion_renderer.h"
 #include "render/image.h"
@@ -72,9 +71,9 @@ struct RenderInterrupted : std::runtime_error {
 
 struct RenderCacheControl {
     std::string cache_dir = kDefaultRenderCacheDir;
-    bool use_cache = true;          ///< false: always render, neither read nor write entries
-    bool progress = false;          ///< the MC's progress line on stderr (when a terminal)
-    double checkpoint_every = 30.0; ///< seconds between MC checkpoints (with a cache)
+    bool use_cache = true;           ///< false: always render, neither read nor write entries
+    bool progress = false;           ///< the MC's progress line on stderr (when a terminal)
+    double checkpoint_every = 30.0;  ///< seconds between MC checkpoints (with a cache)
 };
 
 /// \brief The MC ground truth of the scene through the cache.

@@ -8,9 +8,14 @@
 # rd_skin1_<C>.png and relerr_skin1_<C>.png. The MC results are cached in results/cache, so a
 # second `make demo` reuses them and takes a few seconds.
 #
+# Then the render half: `sssval validate-render backlit-disc` (the MC ground truth against the
+# diffusion pipeline for every model, results/render/report.md and one error strip per model and
+# AOV pair); the MC render is cached in results/cache/render, so a second demo reuses it.
+#
 # Usage: scripts/demo.sh [BUILD_DIR]
 # Environment: DEMO_PHOTONS (photons per channel, default 20000000), DEMO_THREADS (default 0 =
-# all cores). Same photons and seed give the same numbers on any machine and thread count.
+# all cores), DEMO_RENDER_SIZE (pixels per side, default 64), DEMO_RENDER_SPP (MC samples per
+# pixel, default 256). Same photons and seed give the same numbers on any machine and thread count.
 set -euo pipefail
 
 build_dir=${1:-build}
@@ -32,4 +37,21 @@ start=$(date +%s.%N)
     --models all --r-range 0.1,20 --out results --cache-dir results/cache
 end=$(date +%s.%N)
 echo
-awk -v s="$start" -v e="$end" 'BEGIN { printf "sssval demo: done in %.1f s; read results/report.md\n", e - s }'
+awk -v s="$start" -v e="$end" 'BEGIN { printf "sssval demo: profiles done in %.1f s; read results/report.md\n", e - s }'
+
+size=${DEMO_RENDER_SIZE:-64}
+spp=${DEMO_RENDER_SPP:-256}
+echo
+echo "sssval demo: render validation of backlit-disc (skin1 disc, 2 mm thick, lit from behind),"
+echo "  ${size}x${size}, Monte Carlo ground truth at $spp spp (seed 1) against the diffusion"
+echo "  pipeline for every model (physical configuration)."
+echo
+start=$(date +%s.%N)
+"$cli" validate-render backlit-disc --width "$size" --height "$size" --spp "$spp" \
+    --threads "$threads" --out results/render --cache-dir results/cache
+end=$(date +%s.%N)
+echo
+sed -n '/^## Per model/,/^## Front-lit/p' results/render/report.md | sed '$d'
+awk -v s="$start" -v e="$end" 'BEGIN { printf "sssval demo: render validation done in %.1f s; read results/render/report.md\n", e - s }'
+echo "sssval demo: the error strip of bd: results/render/bd/strip_subsurface_vs_sss_single.png"
+echo "  (MC | diffusion | signed relative error, -50 %..+50 % | |z|, 0..5)"

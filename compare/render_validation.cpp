@@ -1,0 +1,414 @@
+// The render validation; see render_validation.h.
+#include "compare/render_validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/atomic_file.h"
+#include "core/format.h"
+#include "diffusion/profile.h"
+#include "render/exr_io.h"
+#include "render/render_scene.h"
+#include "scene/scene_file.h"
+#include "sssval/version.h"
+
+namespace sssval {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kRgbChannel = 4;  // index of "rgb" in kImageDiffChannels
+
+void Report(const std::function<void(const std::string&)>& progress, const std::string& line) {
+    if (progress) progress(line);
+}
+
+std::string Seconds(double s) {
+    return FormatSignificant(s, 3) + " s";
+}
+
+// Per pixel: 1 inside the mask (any channel of the MC's "mask" layer > 0).
+std::vector<char> MaskOf(const render::AovImage& reference) {
+    const render::AovLayer& mask = reference.Layer("mask");
+    std::vector<char> in(reference.PixelCount(), 0);
+    for (std::size_t p = 0; p < in.size(); ++p)
+        in[p] = mask.mean[3 * p] > 0.f || mask.mean[3 * p + 1] > 0.f || mask.mean[3 * p + 2] > 0.f;
+    return in;
+}
+
+// Per pixel: 1 for a mask pixel within kEdgeBandPixels (Chebyshev) of a pixel outside the mask.
+// Pixels beyond the image border do not count as outside: an object may fill the frame.
+std::vector<char> EdgeBand(const std::vector<char>& mask, int width, int height) {
+    std::vector<char> edge(mask.size(), 0);
+    const int k = kEdgeBandPixels;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const std::size_t p = static_cast<std::size_t>(y) * width + x;
+            if (!mask[p]) continue;
+            for (int dy = -k; dy <= k && !edge[p]; ++dy)
+                for (int dx = -k; dx <= k; ++dx) {
+                    const int xx = x + dx, yy = y + dy;
+                    if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
+                    if (!mask[static_cast<std::size_t>(yy) * width + xx]) {
+                        edge[p] = 1;
+                        break;
+                    }
+                }
+        }
+    return edge;
+}
+
+// 100 (sum t - sum r) / sum r over the pixels of a region (R, G, B pooled); absent when the
+// region is empty or its reference sums to 0.
+std::optional<double> RegionBias(const PairDiff& d, const std::vector<char>& mask,
+                                 const std::vector<char>& edge, bool want_edge,
+                                 std::size_t& pixels) {
+    double sum_t = 0.0, sum_r = 0.0;
+    pixels = 0;
+    for (std::size_t p = 0; p < mask.size(); ++p) {
+        if (!mask[p] || (edge[p] != 0) != want_edge) continue;
+        ++pixels;
+        for (int c = 0; c < 3; ++c) {
+            sum_t += d.test[3 * p + c];
+            sum_r += d.reference[3 * p + c];
+        }
+    }
+    if (pixels == 0 || sum_r == 0.0) return std::nullopt;
+    return 100.0 * (sum_t - sum_r) / sum_r;
+}
+
+PairSummary Summarize(const PairDiff& d, const std::vector<char>& mask,
+                      const std::vector<char>& edge) {
+    PairSummary s;
+    s.pair = d.pair.Label();
+    const ChannelDiff& rgb = d.channels.at(kRgbChannel);
+    const ErrorMetrics& m = rgb.in_mask ? *rgb.in_mask : rgb.all;
+    s.relmse = m.relmse;
+    s.bias_percent = m.bias_percent;
+    s.p95 = m.p95;
+    if (m.z) s.fraction_z_above_3 = m.z->fraction_above_3;
+    s.edge_bias_percent = RegionBias(d, mask, edge, true, s.edge_pixels);
+    s.interior_bias_percent = RegionBias(d, mask, edge, false, s.interior_pixels);
+    return s;
+}
+
+double ExpectedRelMse(const render::AovImage& reference, const std::vector<char>& mask,
+                      double eps) {
+    const render::AovLayer& l = reference.Layer("subsurface");
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < mask.size(); ++p) {
+        if (!mask[p]) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double r = l.mean[3 * p + c], s = l.std_error[3 * p + c];
+            sum += s * s / (r * r + eps);
+            ++n;
+        }
+    }
+    return n ? sum / n : 0.0;
+}
+
+std::string Cell(const std::optional<double>& v, int digits = 3) {
+    return v ? FormatSignificant(*v, digits) : "-";
+}
+
+nlohmann::ordered_json Optional(const std::optional<double>& v) {
+    return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json();
+}
+
+const PairSummary* FindPair(const ModelRenderValidation& m, const std::string& label) {
+    for (const PairSummary& p : m.pairs)
+        if (p.pair == label) return &p;
+    return nullptr;
+}
+
+}  // namespace
+
+std::vector<ImageLayerPair> PhysicalAovPairs() {
+    return {{"subsurface", {"sss", "single"}}, {"front", {"sss_front"}}, {"back", {"sss_back"}}};
+}
+
+std::vector<std::string> RenderableModels() {
+    std::vector<std::string> names;
+    for (const ModelInfo& m : AllModels())
+        if (m.part != LightPart::kSingle) names.emplace_back(m.name);
+    return names;
+}
+
+std::string StripPath(const std::string& model, const ImageLayerPair& pair) {
+    return model + "/strip_" + PairFileName(pair) + ".png";
+}
+
+RenderValidation RunRenderValidation(const scene::Scene& scene,
+                                     const RenderValidationOptions& options,
+                                     const std::function<void(const std::string&)>& progress) {
+    const std::vector<std::string> all = RenderableModels();
+    const std::vector<std::string> models = options.models.empty() ? all : options.models;
+    for (const std::string& m : models)
+        if (std::find(all.begin(), all.end(), m) == all.end()) {
+            std::string names;
+            for (const std::string& n : all) names += (names.empty() ? "" : ", ") + n;
+            throw std::invalid_argument("--models '" + m + "': must be one of " + names);
+        }
+    if (std::none_of(scene.objects.begin(), scene.objects.end(),
+                     [](const scene::Object& o) { return o.translucent.has_value(); }))
+        throw std::invalid_argument(scene.name + ": the scene has no translucent object");
+    if (scene.HasDeltaLights())
+        throw std::invalid_argument(
+            scene.name +
+            ": the scene has a point or directional light, which the Monte Carlo renderer cannot "
+            "see through a smooth dielectric: use an area light");
+    const render::RenderScene prepared(scene);
+
+    RenderValidation v;
+    v.scene_name = scene.name;
+    v.scene_hash = scene::SourceHash(scene.source);
+    v.width = scene.camera.width;
+    v.height = scene.camera.height;
+    v.eps = options.eps;
+    v.mc_settings = McRenderSettingsJson(options.mc, options.mc_stop);
+    Report(progress, "mc: ground truth " + std::to_string(v.width) + "x" +
+                         std::to_string(v.height) + " (cache " +
+                         (options.cache.use_cache ? options.cache.cache_dir : "off") + ")");
+    CachedRender mc =
+        RunOrLoadMcRender(scene, prepared, options.mc, options.mc_stop, options.cache);
+    v.reference = std::move(mc.image);
+    v.mc_seconds = mc.wall_seconds;
+    v.mc_spp = mc.meta.value("spp", std::uint64_t{0});
+    v.mc_cache_hit = mc.hit;
+    v.mc_resumed = mc.resumed;
+    Report(progress, std::string("mc: ") +
+                         (mc.hit       ? "cached"
+                          : mc.resumed ? "resumed"
+                                       : "rendered") +
+                         ", " + std::to_string(v.mc_spp) + " spp, " + Seconds(v.mc_seconds));
+    const std::vector<char> mask = MaskOf(v.reference);
+    const std::vector<char> edge = EdgeBand(mask, v.width, v.height);
+    v.mc_expected_relmse = ExpectedRelMse(v.reference, mask, options.eps);
+
+    render::DiffusionRenderOptions diffusion = options.diffusion;
+    diffusion.progress = nullptr;
+    v.diffusion_settings = DiffusionRenderSettingsJson("MODEL", diffusion);
+    ImageDiffOptions diff_options;
+    diff_options.pairs = PhysicalAovPairs();
+    diff_options.mask = "mask";
+    diff_options.eps = options.eps;
+    for (const std::string& model : models) {
+        ModelRenderValidation m;
+        m.model = model;
+        try {
+            CachedRender r =
+                RunOrLoadDiffusionRender(scene, prepared, model, diffusion, options.cache);
+            m.render_seconds = r.wall_seconds;
+            m.cache_hit = r.hit;
+            m.image = std::move(r.image);
+        } catch (const std::invalid_argument& e) {
+            m.error = e.what();  // e.g. a model that rejects the medium
+            Report(progress, model + ": not rendered: " + m.error);
+            v.models.push_back(std::move(m));
+            continue;
+        }
+        m.diff = DiffImages(v.reference, *m.image, diff_options);
+        for (const PairDiff& d : m.diff->pairs) m.pairs.push_back(Summarize(d, mask, edge));
+        Report(progress, model + ": " + (m.cache_hit ? "cached" : "rendered") + ", " +
+                             Seconds(m.render_seconds) + "; " + ImageDiffSummaryLine(*m.diff));
+        v.models.push_back(std::move(m));
+    }
+    return v;
+}
+
+std::string FormatRenderValidationMarkdown(const RenderValidation& v,
+                                           const std::string& command_line) {
+    const std::vector<ImageLayerPair> pairs = PhysicalAovPairs();
+    std::ostringstream md;
+    md << "# Render validation: " << v.scene_name << "\n\n";
+    md << "Monte Carlo ground truth (`" << v.width << "x" << v.height << "`, " << v.mc_spp
+       << " spp, " << Seconds(v.mc_seconds) << (v.mc_cache_hit ? ", from the render cache" : "")
+       << (v.mc_resumed ? ", resumed" : "")
+       << ") against the diffusion pipeline in the physical configuration (one layer of weight 1 "
+          "with the true coefficients, single scattering, no diffuse layer, no Phong lobes), one "
+          "render per model.\n\n";
+    md << "- Produced by: `" << command_line << "` (sssval " << kVersion << ", git " << kGitRevision
+       << ", scene hash " << v.scene_hash << ")\n";
+    md << "- Pairs (MC = diffusion): `subsurface = sss + single` (all light that scattered "
+          "inside), "
+          "`front = sss_front` (entered on the camera's side), `back = sss_back` (entered on the "
+          "far side, back-lit).\n";
+    md << "- Metrics over the MC's object mask, R, G, B pooled: relMSE = mean (t - r)^2 / (r^2 + "
+          "eps), eps = "
+       << FormatSignificant(v.eps, 3)
+       << "; bias % = 100 (mean t - mean r) / mean r; p95 = 95th percentile of |t - r| / (|r| + "
+          "eps); |z|>3 = fraction of values with |t - r| / s_r > 3 (s_r the MC's standard error; "
+          "about 0.0027 for an unbiased test).\n";
+    md << "- Edge / interior bias: the same bias over the mask pixels within " << kEdgeBandPixels
+       << " pixels of the silhouette, and over the rest.\n";
+    md << "- The MC's own expected relMSE of `subsurface` (mean s_r^2 / (r^2 + eps)): "
+       << FormatSignificant(v.mc_expected_relmse, 3)
+       << ". A model's relMSE far above it is model error, not MC noise.\n\n";
+
+    md << "## Per model: `subsurface = sss + single`\n\n";
+    md << "| model | relMSE | bias % | p95 rel err | frac z>3 | edge bias % | interior bias % "
+          "| render time |\n|---|---|---|---|---|---|---|---|\n";
+    for (const ModelRenderValidation& m : v.models) {
+        if (!m.error.empty()) {
+            md << "| " << m.model << " | not rendered: " << m.error << " | | | | | | |\n";
+            continue;
+        }
+        const PairSummary& p = m.pairs.at(0);
+        md << "| " << m.model << " | " << FormatSignificant(p.relmse, 3) << " | "
+           << Cell(p.bias_percent) << " | " << FormatSignificant(p.p95, 3) << " | "
+           << Cell(p.fraction_z_above_3) << " | " << Cell(p.edge_bias_percent) << " | "
+           << Cell(p.interior_bias_percent) << " | " << Seconds(m.render_seconds)
+           << (m.cache_hit ? " (cached)" : "") << " |\n";
+    }
+    md << "\n## Front-lit and back-lit parts\n\n";
+    md << "| model | front relMSE | front bias % | front p95 | back relMSE | back bias % | back "
+          "p95 |\n|---|---|---|---|---|---|---|\n";
+    for (const ModelRenderValidation& m : v.models) {
+        if (!m.error.empty()) continue;
+        md << "| " << m.model;
+        for (const char* label : {"front=sss_front", "back=sss_back"}) {
+            const PairSummary* p = FindPair(m, label);
+            if (!p) {
+                md << " | - | - | -";
+                continue;
+            }
+            md << " | " << FormatSignificant(p->relmse, 3) << " | " << Cell(p->bias_percent)
+               << " | " << FormatSignificant(p->p95, 3);
+        }
+        md << " |\n";
+    }
+    md << "\n(The back part of a front-lit scene is tiny: its relative errors are large on "
+          "values near zero.)\n";
+
+    md << "\n## Speed against error\n\n";
+    md << "Render wall time against relMSE of `subsurface`; a method is on the Pareto front "
+          "when no other is both faster and more accurate. The MC's relMSE is its expected one "
+          "(its own noise).\n\n";
+    md << "| method | render time | relMSE | Pareto |\n|---|---|---|---|\n";
+    struct Point {
+        std::string name;
+        double seconds, relmse;
+    };
+    std::vector<Point> points{{"mc (ground truth)", v.mc_seconds, v.mc_expected_relmse}};
+    for (const ModelRenderValidation& m : v.models)
+        if (m.error.empty()) points.push_back({m.model, m.render_seconds, m.pairs.at(0).relmse});
+    std::sort(points.begin(), points.end(),
+              [](const Point& a, const Point& b) { return a.seconds < b.seconds; });
+    for (const Point& p : points) {
+        const bool dominated = std::any_of(points.begin(), points.end(), [&](const Point& q) {
+            return q.seconds <= p.seconds && q.relmse <= p.relmse &&
+                   (q.seconds < p.seconds || q.relmse < p.relmse);
+        });
+        md << "| " << p.name << " | " << Seconds(p.seconds) << " | "
+           << FormatSignificant(p.relmse, 3) << " | " << (dominated ? "" : "yes") << " |\n";
+    }
+
+    md << "\n## Strips\n\n";
+    md << "Each strip: MC reference | diffusion test | signed relative error (t - r) / (|r| + eps) "
+          "on a diverging map over -50 %..+50 % (blue: the model too dark, red: too bright) | |z| "
+          "over 0..5. Reference and test share one exposure.\n\n";
+    for (const ModelRenderValidation& m : v.models) {
+        if (!m.error.empty()) continue;
+        md << "- " << m.model << ":";
+        for (const ImageLayerPair& pair : pairs)
+            md << " [" << pair.Label() << "](" << StripPath(m.model, pair) << ")";
+        md << "\n";
+    }
+    for (const ModelRenderValidation& m : v.models)
+        if (m.error.empty()) {
+            md << "\n![" << m.model << ": subsurface](" << StripPath(m.model, pairs[0]) << ")\n";
+            break;
+        }
+    return md.str();
+}
+
+nlohmann::ordered_json RenderValidationJson(const RenderValidation& v,
+                                            const std::string& command_line) {
+    nlohmann::ordered_json j;
+    j["command_line"] = command_line;
+    j["version"] = kVersion;
+    j["git"] = kGitRevision;
+    j["scene"] = v.scene_name;
+    j["scene_hash"] = v.scene_hash;
+    j["width"] = v.width;
+    j["height"] = v.height;
+    j["eps"] = v.eps;
+    j["edge_band_pixels"] = kEdgeBandPixels;
+    j["metrics_over"] = "MC object mask, R, G, B pooled";
+    j["mc"] = {
+        {"settings", v.mc_settings},    {"spp", v.mc_spp},
+        {"wall_seconds", v.mc_seconds}, {"cache_hit", v.mc_cache_hit},
+        {"resumed", v.mc_resumed},      {"expected_relmse_subsurface", v.mc_expected_relmse}};
+    j["diffusion_settings"] = v.diffusion_settings;
+    nlohmann::ordered_json models = nlohmann::ordered_json::array();
+    for (const ModelRenderValidation& m : v.models) {
+        nlohmann::ordered_json row;
+        row["model"] = m.model;
+        if (!m.error.empty()) {
+            row["error"] = m.error;
+            models.push_back(row);
+            continue;
+        }
+        row["render_seconds"] = m.render_seconds;
+        row["cache_hit"] = m.cache_hit;
+        nlohmann::ordered_json ps = nlohmann::ordered_json::array();
+        for (std::size_t i = 0; i < m.pairs.size(); ++i) {
+            const PairSummary& p = m.pairs[i];
+            ps.push_back({{"pair", p.pair},
+                          {"relmse", p.relmse},
+                          {"bias_percent", Optional(p.bias_percent)},
+                          {"p95_rel_error", p.p95},
+                          {"fraction_z_above_3", Optional(p.fraction_z_above_3)},
+                          {"edge_bias_percent", Optional(p.edge_bias_percent)},
+                          {"interior_bias_percent", Optional(p.interior_bias_percent)},
+                          {"edge_pixels", p.edge_pixels},
+                          {"interior_pixels", p.interior_pixels},
+                          {"strip", StripPath(m.model, m.diff->pairs[i].pair)}});
+        }
+        row["pairs"] = ps;
+        models.push_back(row);
+    }
+    j["models"] = models;
+    return j;
+}
+
+void WriteRenderValidation(const std::string& dir, const RenderValidation& v,
+                           const std::string& command_line) {
+    std::error_code error;
+    fs::create_directories(dir, error);
+    if (error) throw std::runtime_error("cannot write " + dir + ": " + error.message());
+    const render::ExrAttributes attributes = {{"program", "sssval validate-render"},
+                                              {"sssval_version", kVersion},
+                                              {"git", kGitRevision},
+                                              {"scene", v.scene_name},
+                                              {"scene_hash", v.scene_hash}};
+    render::ExrAttributes reference_attributes = attributes;
+    reference_attributes["method"] = "mc";
+    reference_attributes["spp"] = std::to_string(v.mc_spp);
+    render::WriteExr((fs::path(dir) / "reference.exr").string(), v.reference, reference_attributes);
+    for (const ModelRenderValidation& m : v.models) {
+        if (!m.error.empty()) continue;
+        const fs::path sub = fs::path(dir) / m.model;
+        fs::create_directories(sub, error);
+        if (error)
+            throw std::runtime_error("cannot write " + sub.string() + ": " + error.message());
+        render::ExrAttributes a = attributes;
+        a["method"] = "diffusion";
+        a["model"] = m.model;
+        render::WriteExr((sub / "render.exr").string(), *m.image, a);
+        WriteImageDiffOutputs(
+            sub.string(), *m.diff, ImageStripOptions{},
+            {(fs::path(dir) / "reference.exr").string(), (sub / "render.exr").string()});
+    }
+    WriteFileAtomically((fs::path(dir) / "report.json").string(),
+                        RenderValidationJson(v, command_line).dump(2) + "\n");
+    WriteFileAtomically((fs::path(dir) / "report.md").string(),
+                        FormatRenderValidationMarkdown(v, command_line));
+}
+
+}  // namespace sssval

@@ -1,0 +1,113 @@
+#pragma once
+// The render half of `sssval compare` (`sssval validate-render`, issue 10 section 2): the
+// Monte Carlo ground truth of a scene, rendered once, against the diffusion pipeline in the
+// physical configuration (RENDERING.md section 3: one layer of weight 1 with the objects' true
+// coefficients, front and back weights 1, no diffuse layer, no Phong lobes), once per model.
+// Both come through the render cache (compare/render_cache.h).
+//
+// The AOVs compared (PhysicalAovPairs), reference (MC) = test (diffusion):
+//   subsurface = sss + single   all light that scattered inside the medium
+//   front      = sss_front      the part that entered on the camera's side
+//   back       = sss_back       the part that entered on the far side (back-lit)
+// over the MC's object mask (pixels whose first hit is translucent), with the image metrics of
+// compare/image_diff.h on the pooled R, G, B values ("rgb"). The Fresnel mirror reflection
+// (the MC's `surface`) and unscattered light are in neither side of a pair.
+//
+// Besides the image metrics, each pair's signed bias is split into two regions of the mask:
+// the edge band (mask pixels within kEdgeBandPixels of a pixel outside the mask, where the
+// surface turns away from the camera and the semi-infinite flat-surface assumption of every
+// diffusion model breaks down) and the interior (the rest).
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compare/image_diff.h"
+#include "compare/render_cache.h"
+#include "scene/scene.h"
+
+namespace sssval {
+
+/// \brief subsurface=sss+single, front=sss_front, back=sss_back.
+std::vector<ImageLayerPair> PhysicalAovPairs();
+
+/// \brief Every profile model the diffusion renderer supports (the non-single-scattering
+///        models of diffusion/profile.h), in registry order.
+std::vector<std::string> RenderableModels();
+
+/// Width of the edge band, in pixels (Chebyshev distance to the nearest pixel outside the mask).
+inline constexpr int kEdgeBandPixels = 2;
+
+struct RenderValidationOptions {
+    std::vector<std::string> models;  ///< empty = RenderableModels()
+    render::McRenderOptions mc;
+    render::McRenderStop mc_stop;
+    render::DiffusionRenderOptions diffusion;  ///< its progress callback is not used
+    RenderCacheControl cache;
+    double eps = 1e-2;  ///< of relMSE and the relative errors
+};
+
+/// The headline numbers of one pair (the "rgb" metrics inside the mask).
+struct PairSummary {
+    std::string pair;  ///< ImageLayerPair::Label()
+    double relmse = 0.0;
+    std::optional<double> bias_percent;
+    double p95 = 0.0;
+    std::optional<double> fraction_z_above_3;
+    std::optional<double> edge_bias_percent, interior_bias_percent;
+    std::size_t edge_pixels = 0, interior_pixels = 0;
+};
+
+struct ModelRenderValidation {
+    std::string model;
+    double render_seconds = 0.0;  ///< of the render that made the image (cached or not)
+    bool cache_hit = false;
+    std::string error;  ///< the pipeline rejected the scene for this model (then no diff)
+    std::optional<render::AovImage> image;
+    std::optional<ImageDiffResult> diff;
+    std::vector<PairSummary> pairs;  ///< PhysicalAovPairs order
+};
+
+struct RenderValidation {
+    std::string scene_name, scene_hash;
+    int width = 0, height = 0;
+    double eps = 1e-2;
+    render::AovImage reference{1, 1};
+    double mc_seconds = 0.0;
+    std::uint64_t mc_spp = 0;
+    bool mc_cache_hit = false, mc_resumed = false;
+    /// The MC's own expected relMSE of `subsurface` over the mask: mean s^2 / (r^2 + eps)
+    /// (its variance against the truth, from its standard errors).
+    double mc_expected_relmse = 0.0;
+    nlohmann::json mc_settings, diffusion_settings;
+    std::vector<ModelRenderValidation> models;
+};
+
+/// \brief Renders (or loads) the MC once and the diffusion pipeline per model, and compares.
+/// \param progress optional, one line per stage ("mc: rendering", "bd: cached", ...)
+/// \throw std::invalid_argument for an unknown model, a scene the MC cannot render (delta
+///        lights) or that has no translucent object; RenderInterrupted after a signal
+RenderValidation RunRenderValidation(const scene::Scene& scene,
+                                     const RenderValidationOptions& options,
+                                     const std::function<void(const std::string&)>& progress = {});
+
+/// \brief The per-model strip file, relative to the output directory: "MODEL/strip_PAIR.png".
+std::string StripPath(const std::string& model, const ImageLayerPair& pair);
+
+/// \brief report.md: conventions, the table per model, the speed-against-error table, strips.
+std::string FormatRenderValidationMarkdown(const RenderValidation& v,
+                                           const std::string& command_line);
+
+/// \brief report.json: every number of report.md, machine-readable.
+nlohmann::ordered_json RenderValidationJson(const RenderValidation& v,
+                                            const std::string& command_line);
+
+/// \brief Writes into dir (created): report.md, report.json, reference.exr, and per model
+///        MODEL/render.exr plus the image-diff outputs (metrics, errors.exr, strips).
+/// \throw std::runtime_error "cannot write PATH: reason"
+void WriteRenderValidation(const std::string& dir, const RenderValidation& v,
+                           const std::string& command_line);
+
+}  // namespace sssval
