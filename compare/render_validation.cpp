@@ -282,8 +282,8 @@ std::string FormatRenderValidationMarkdown(const RenderValidation& v,
         }
         md << " |\n";
     }
-    md << "\n(The back part of a front-lit scene is tiny: its relative errors are large on "
-          "values near zero.)\n";
+    md << "\n(A part that is small in a scene, such as the back part of a front-lit sphere, has "
+          "large relative errors on values near zero.)\n";
 
     md << "\n## Speed against error\n\n";
     md << "Render wall time against relMSE of `subsurface`; a method is on the Pareto front "
