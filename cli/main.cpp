@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
     add(&AddBenchCommand);
     add(&AddRenderCommand);
     add(&AddImgdiffCommand);
+    add(&AddValidateRenderCommand);
 
     // An unknown first word is most likely a mistyped subcommand: name it and the nearest one
     // (CLI11 alone says "A subcommand is required").
