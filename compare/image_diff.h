@@ -180,6 +180,11 @@ struct ImageDiffSources {
     std::string reference_path, test_path;
 };
 
+/// \brief The text of metrics.json: the options, the sources, and every pair's metrics per
+///        channel and region (what WriteImageDiffOutputs writes; the Python module returns it).
+std::string ImageDiffMetricsJson(const ImageDiffResult& result, const ImageStripOptions& strip,
+                                 const ImageDiffSources& sources);
+
 /// \brief Writes into dir (which must exist), each file atomically: metrics.json,
 ///        metrics.csv (tidy: layer,channel,region,metric,value), errors.exr (layers
 ///        "<pair>_abs", "<pair>_rel", "<pair>_signed_rel", "<pair>_z", "<pair>_z_defined"),

@@ -95,64 +95,6 @@ std::vector<std::pair<std::string, const ErrorMetrics*>> Regions(const ChannelDi
     return out;
 }
 
-std::string MetricsJsonText(const ImageDiffResult& result, const ImageStripOptions& strip,
-                            const ImageDiffSources& sources) {
-    const PixelRect crop = *result.options.crop;
-    ordered_json j;
-    j["program"] = "sssval imgdiff";
-    j["version"] = kVersion;
-    j["git"] = kGitRevision;
-    j["reference"] = sources.reference_path;
-    j["test"] = sources.test_path;
-    j["crop"] = {crop.x0, crop.y0, crop.x1, crop.y1};
-    j["width"] = result.width;
-    j["height"] = result.height;
-    j["mask"] = result.options.mask ? ordered_json(*result.options.mask) : ordered_json(nullptr);
-    j["mask_pixels"] = result.mask_pixels;
-    j["eps"] = result.options.eps;
-    j["definitions"] = {
-        {"luminance", kLuminanceDefinition},
-        {"relmse", "mean (t - r)^2 / (r^2 + eps)"},
-        {"mrse", "mean (t - r)^2 / (r + 0.01)^2 (pbrt)"},
-        {"smape", "mean |t - r| / (|t| + |r| + 0.01)"},
-        {"mape", "mean |t - r| / (|r| + eps)"},
-        {"rel_error", "(t - r) / (|r| + eps); percentiles of its absolute value, nearest rank"},
-        {"bias_percent", "100 (mean t - mean r) / mean r"},
-        {"z",
-         "(t - r) / sqrt(s_t^2 + s_r^2); s_Y = sum w_c s_c; sums of test layers: s in "
-         "quadrature"},
-        {"noise_floor", "the same metrics of <aov>_half1 against <aov>_half0 of the reference"}};
-    j["z_test"] = {{"alpha", result.options.alpha},
-                   {"min_accepted_fraction", result.options.min_accepted_fraction},
-                   {"rule", kZRule}};
-    j["strip"] = {{"exposure", StripExposure(result, strip)},
-                  {"exposure_source", strip.exposure ? "--exposure"
-                                                     : "automatic: -log2 of the reference's 99th "
-                                                       "percentile value"},
-                  {"rel_range", strip.rel_range},
-                  {"z_range", strip.z_range}};
-    ordered_json pairs = ordered_json::array();
-    for (const PairDiff& p : result.pairs) {
-        ordered_json pj;
-        pj["pair"] = p.pair.Label();
-        pj["reference_layer"] = p.pair.reference;
-        pj["test_layers"] = p.pair.test;
-        pj["strip"] = "strip_" + PairFileName(p.pair) + ".png";
-        pj["has_z"] = p.has_z;
-        pj["has_noise_floor"] = p.has_noise_floor;
-        ordered_json channels;
-        for (const ChannelDiff& c : p.channels) {
-            ordered_json cj;
-            for (const auto& [region, m] : Regions(c)) cj[region] = MetricsJson(*m);
-            channels[c.channel] = cj;
-        }
-        pj["channels"] = channels;
-        pairs.push_back(pj);
-    }
-    j["pairs"] = pairs;
-    return j.dump(2) + "\n";
-}
-
 std::string MetricsCsvText(const ImageDiffResult& result) {
     std::ostringstream out;
     out << "layer,channel,region,metric,value,eps\n";
@@ -222,6 +164,64 @@ render::Canvas Strip(const PairDiff& p, const ImageDiffResult& result,
 
 }  // namespace
 
+std::string ImageDiffMetricsJson(const ImageDiffResult& result, const ImageStripOptions& strip,
+                                 const ImageDiffSources& sources) {
+    const PixelRect crop = *result.options.crop;
+    ordered_json j;
+    j["program"] = "sssval imgdiff";
+    j["version"] = kVersion;
+    j["git"] = kGitRevision;
+    j["reference"] = sources.reference_path;
+    j["test"] = sources.test_path;
+    j["crop"] = {crop.x0, crop.y0, crop.x1, crop.y1};
+    j["width"] = result.width;
+    j["height"] = result.height;
+    j["mask"] = result.options.mask ? ordered_json(*result.options.mask) : ordered_json(nullptr);
+    j["mask_pixels"] = result.mask_pixels;
+    j["eps"] = result.options.eps;
+    j["definitions"] = {
+        {"luminance", kLuminanceDefinition},
+        {"relmse", "mean (t - r)^2 / (r^2 + eps)"},
+        {"mrse", "mean (t - r)^2 / (r + 0.01)^2 (pbrt)"},
+        {"smape", "mean |t - r| / (|t| + |r| + 0.01)"},
+        {"mape", "mean |t - r| / (|r| + eps)"},
+        {"rel_error", "(t - r) / (|r| + eps); percentiles of its absolute value, nearest rank"},
+        {"bias_percent", "100 (mean t - mean r) / mean r"},
+        {"z",
+         "(t - r) / sqrt(s_t^2 + s_r^2); s_Y = sum w_c s_c; sums of test layers: s in "
+         "quadrature"},
+        {"noise_floor", "the same metrics of <aov>_half1 against <aov>_half0 of the reference"}};
+    j["z_test"] = {{"alpha", result.options.alpha},
+                   {"min_accepted_fraction", result.options.min_accepted_fraction},
+                   {"rule", kZRule}};
+    j["strip"] = {{"exposure", StripExposure(result, strip)},
+                  {"exposure_source", strip.exposure ? "--exposure"
+                                                     : "automatic: -log2 of the reference's 99th "
+                                                       "percentile value"},
+                  {"rel_range", strip.rel_range},
+                  {"z_range", strip.z_range}};
+    ordered_json pairs = ordered_json::array();
+    for (const PairDiff& p : result.pairs) {
+        ordered_json pj;
+        pj["pair"] = p.pair.Label();
+        pj["reference_layer"] = p.pair.reference;
+        pj["test_layers"] = p.pair.test;
+        pj["strip"] = "strip_" + PairFileName(p.pair) + ".png";
+        pj["has_z"] = p.has_z;
+        pj["has_noise_floor"] = p.has_noise_floor;
+        ordered_json channels;
+        for (const ChannelDiff& c : p.channels) {
+            ordered_json cj;
+            for (const auto& [region, m] : Regions(c)) cj[region] = MetricsJson(*m);
+            channels[c.channel] = cj;
+        }
+        pj["channels"] = channels;
+        pairs.push_back(pj);
+    }
+    j["pairs"] = pairs;
+    return j.dump(2) + "\n";
+}
+
 double StripExposure(const ImageDiffResult& result, const ImageStripOptions& strip) {
     if (strip.exposure) return *strip.exposure;
     std::vector<float> values;
@@ -242,7 +242,7 @@ void WriteImageDiffOutputs(const std::string& dir, const ImageDiffResult& result
         throw std::invalid_argument("z range: must be a finite number > 0");
     const double exposure = StripExposure(result, strip);
     // Compose everything in memory first so that a failure leaves no partial set of files.
-    const std::string json = MetricsJsonText(result, strip, sources);
+    const std::string json = ImageDiffMetricsJson(result, strip, sources);
     const std::string csv = MetricsCsvText(result);
     const render::AovImage errors = ErrorImage(result);
     std::vector<std::pair<std::string, render::Canvas>> strips;

@@ -1,12 +1,18 @@
 // sssval.load_exr: an EXR file of AOV layers (render/exr_io.h, RENDERING.md section 4) as
-// NumPy arrays, float32 as in the file (bitwise the values written).
+// NumPy arrays, float32 as in the file (bitwise the values written). sssval.imgdiff: the
+// metrics of `sssval imgdiff` (compare/image_diff.h) as a dict, the same numbers as its
+// metrics.json.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "compare/image_diff.h"
 #include "python/bindings.h"
 #include "render/exr_io.h"
 
@@ -39,6 +45,35 @@ py::dict LoadExr(const std::string& path) {
                     "width"_a = image.Width(), "height"_a = image.Height());
 }
 
+py::object ImageDiff(const std::string& reference, const std::string& test,
+                     const std::optional<std::string>& out,
+                     const std::optional<std::string>& layers,
+                     const std::optional<std::string>& mask, const std::optional<std::string>& crop,
+                     double eps, double alpha) {
+    ImageDiffOptions options;
+    if (layers) options.pairs = ParseImageLayerPairs(*layers);
+    if (mask) options.mask = *mask;
+    if (crop) options.crop = ParseCrop(*crop);
+    if (!(eps > 0)) throw std::invalid_argument("eps must be > 0");
+    if (!(alpha > 0 && alpha < 1)) throw std::invalid_argument("alpha must be in (0, 1)");
+    options.eps = eps;
+    options.alpha = alpha;
+    const ImageStripOptions strip;
+    std::string json;
+    {
+        py::gil_scoped_release release;
+        const render::ExrFile r = render::ReadExr(reference);
+        const render::ExrFile t = render::ReadExr(test);
+        const ImageDiffResult result = DiffImages(r.image, t.image, options);
+        if (out) {
+            std::filesystem::create_directories(*out);
+            WriteImageDiffOutputs(*out, result, strip, {reference, test});
+        }
+        json = ImageDiffMetricsJson(result, strip, {reference, test});
+    }
+    return FromJson(nlohmann::ordered_json::parse(json));
+}
+
 }  // namespace
 
 void BindImages(py::module_& m) {
@@ -47,6 +82,15 @@ void BindImages(py::module_& m) {
           "AOV layer to an (H, W, 3) float32 array of means, 'stderr' the layers that have a "
           "standard error to theirs, 'attributes' the header's string attributes (provenance), "
           "and 'width', 'height'. A bad file raises ValueError 'PATH: problem'.");
+    m.def("imgdiff", &ImageDiff, "reference"_a, "test"_a, "out"_a = py::none(),
+          "layers"_a = py::none(), "mask"_a = py::none(), "crop"_a = py::none(), "eps"_a = 1e-2,
+          "alpha"_a = 0.01,
+          "Error metrics of a test EXR against a reference EXR, as `sssval imgdiff` computes "
+          "them: returns the content of its metrics.json (per layer pair, channel r/g/b/y/rgb "
+          "and region: means, bias %, MAE, RMSE, relMSE, MRSE, SMAPE, MAPE, percentiles, the "
+          "z test). layers: 'beauty' or 'subsurface=sss+single,...'; mask: a reference layer; "
+          "crop: 'x0,y0,x1,y1'. With out=DIR also writes metrics.csv, errors.exr and the PNG "
+          "strips there. Bad input raises ValueError with the CLI's message.");
 }
 
 }  // namespace sssval::python

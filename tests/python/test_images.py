@@ -34,3 +34,41 @@ def test_load_exr_errors(tmp_path):
     bad.write_bytes(b"not an exr file")
     with pytest.raises(ValueError, match="bad.exr"):
         sssval.load_exr(str(bad))
+
+
+def test_imgdiff_equals_the_cli(tmp_path):
+    # Two independent MC renders (seeds 1 and 2) of the same scene: Python's metrics are the
+    # CLI's metrics.json, number for number, and an image against itself has no error.
+    for seed in (1, 2):
+        run_cli("render", "skin-sphere", "--width", 10, "--height", 8, "--spp", 2, "--seed", seed,
+                "--out", tmp_path / f"r{seed}", "--threads", 2, "--quiet")
+    ref, test = str(tmp_path / "r1" / "render.exr"), str(tmp_path / "r2" / "render.exr")
+    run_cli("imgdiff", ref, test, "--layers", "beauty", "--mask", "mask", "--out",
+            tmp_path / "cli")
+    cli = json.loads((tmp_path / "cli" / "metrics.json").read_text())
+    py = sssval.imgdiff(ref, test, out=str(tmp_path / "py"), layers="beauty", mask="mask")
+    assert py == cli
+    assert (tmp_path / "py" / "metrics.json").read_text() == \
+        (tmp_path / "cli" / "metrics.json").read_text()
+    same = sssval.imgdiff(ref, ref, layers="beauty")
+    relmse = list(values_of(same, "relmse"))
+    assert relmse and all(v == 0 for v in relmse)
+    assert any(v > 0 for v in values_of(py, "relmse"))
+
+
+def values_of(tree, key):
+    """Every number stored under `key` anywhere in a JSON tree (not the definitions' text)."""
+    if isinstance(tree, dict):
+        for k, v in tree.items():
+            if k == key and isinstance(v, (int, float)):
+                yield v
+            else:
+                yield from values_of(v, key)
+    elif isinstance(tree, list):
+        for v in tree:
+            yield from values_of(v, key)
+
+
+def test_imgdiff_errors(tmp_path):
+    with pytest.raises(ValueError, match="missing.exr"):
+        sssval.imgdiff(str(tmp_path / "missing.exr"), str(tmp_path / "missing.exr"))
