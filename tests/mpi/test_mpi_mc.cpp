@@ -154,9 +154,12 @@ TEST_CASE("mpirun: bad input exits 2 with one line, not one per rank, and writes
 
 TEST_CASE("mpirun: SIGINT to mpirun checkpoints; resumed by one process, bitwise", "[mpi][slow]") {
     Scratch scratch;
-    const std::vector<std::string> run = {"--mua",   "0.1",       "--mus",  "0.9",    "--eta",
-                                          "1.4",     "--bins",    "30",     "--seed", "11",
-                                          "--quiet", "--photons", "3000000"};
+    // Long photons (albedo 0.99, g 0.8: about 4 s on two processes of one thread), so that the
+    // signal, sent once the first checkpoint exists (after about 0.25 s), always lands before the
+    // run's end even on a quiet machine (with albedo 0.9 a run could finish first).
+    const std::vector<std::string> run = {"--mua",  "0.01",  "--mus",   "0.99",      "--g",
+                                          "0.8",    "--eta", "1.4",     "--bins",    "30",
+                                          "--seed", "11",    "--quiet", "--photons", "3000000"};
     REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
     const std::string cut = scratch / "cut";
     const pid_t pid = StartMpi(
