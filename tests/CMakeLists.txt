@@ -75,6 +75,15 @@ if(SSSVAL_MPI AND TARGET sssval)
     target_compile_definitions(tests_mpi PRIVATE SSSVAL_CLI="${CMAKE_BINARY_DIR}/sssval"
                                SSSVAL_MPIEXEC="${mpiexec}")
     add_dependencies(tests_mpi sssval)
+    set(mpi_test_env "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    if(SSSVAL_SANITIZE)
+        # OpenMPI leaks ~120 kB per process at exit from components it has already dlclose'd,
+        # so LeakSanitizer can neither name nor suppress them: the ranks run without leak
+        # checks (ASan and UBSan errors still fail them). Our own code's leaks are checked by
+        # every other test folder, which runs the same code in one process.
+        list(APPEND mpi_test_env
+             "ASAN_OPTIONS=halt_on_error=1:detect_leaks=0:strict_string_checks=1")
+    endif()
     foreach(half fast slow)
         if(half STREQUAL fast)
             set(filter "~[slow]")
@@ -85,6 +94,6 @@ if(SSSVAL_MPI AND TARGET sssval)
                  COMMAND sh -c "[ -x \"$1\" ] || exit 77; shift; exec \"$@\""
                          sh "${mpiexec}" $<TARGET_FILE:tests_mpi> "${filter}" --order decl)
         set_tests_properties(mpi_${half} PROPERTIES LABELS ${half} SKIP_RETURN_CODE 77
-                             ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+                             ENVIRONMENT "${mpi_test_env}")
     endforeach()
 endif()
