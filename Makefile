@@ -77,16 +77,17 @@ test-sanitize:
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS) -L fast
 
-# libFuzzer over every parser (fuzz/fuzz_target.h), FUZZ_SECONDS per target, in its own clang
-# build directory (the gcc build is untouched). The corpora also run in every `make test`
-# (tests/fuzz, through the normal build).
+# libFuzzer over every parser (fuzz/fuzz_target.h), FUZZ_SECONDS per target, FUZZ_JOBS targets
+# at a time, in its own clang build directory (the gcc build is untouched). The corpora also run
+# in every `make test` (tests/fuzz, through the normal build).
 FUZZ_BUILD_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
+FUZZ_JOBS ?= 1
 fuzz: deps
 	cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DSSSVAL_FUZZ=ON -DSSSVAL_BUILD_TESTS=OFF -DSSSVAL_BUILD_BENCH=OFF $(CMAKE_FLAGS)
 	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target fuzz_targets
-	@bash scripts/fuzz.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS)
+	@bash scripts/fuzz.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS) $(FUZZ_JOBS)
 
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)

@@ -1,9 +1,11 @@
 #include "core/json_locate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "core/fnv1a.h"
 #include "core/format.h"
 
 namespace sssval {
@@ -22,13 +24,12 @@ const char* TypeName(const nlohmann::json& v) {
 // only needs to find token boundaries, not to validate.
 class Scanner {
   public:
-    Scanner(std::string_view text, std::unordered_map<std::string, int>& lines)
-        : text_(text), lines_(lines) {}
+    Scanner(std::string_view text, std::string& paths, std::vector<JsonLocator::Entry>& entries)
+        : text_(text), paths_(paths), entries_(entries) {}
 
     void Run() {
-        JsonPointer root;
         SkipSpace();
-        Value(root, 0);
+        Value(0);
     }
 
   private:
@@ -56,16 +57,19 @@ class Scanner {
         return text_.substr(start, pos_ - start);
     }
 
-    void Value(const JsonPointer& here, int depth) {
+    // The scan holds the current value's pointer as one string, path_ (JsonPointer's
+    // to_string form), extended and cut back in place: copying a JsonPointer per member made
+    // the scan of a 10^5-layer file cost more than linearly (issue 14, point 2).
+    void Value(int depth) {
         if (pos_ >= text_.size() || depth > kMaxDepth) {
             pos_ = text_.size();
             return;
         }
         const char c = text_[pos_];
         if (c == '{') {
-            Object(here, depth);
+            Object(depth);
         } else if (c == '[') {
-            Array(here, depth);
+            Array(depth);
         } else if (c == '"') {
             StringToken();
         } else {
@@ -75,10 +79,11 @@ class Scanner {
         }
     }
 
-    void Object(const JsonPointer& here, int depth) {
+    void Object(int depth) {
         ++pos_;  // '{'
         SkipSpace();
         std::unordered_map<std::string, int> seen;
+        const std::size_t parent = path_.size();
         while (pos_ < text_.size() && text_[pos_] != '}') {
             const int key_line = line_;
             // The token is valid JSON; let nlohmann decode its escapes (only when it has any:
@@ -87,16 +92,17 @@ class Scanner {
             const std::string key = token.find('\\') == std::string_view::npos
                                         ? std::string(token.substr(1, token.size() - 2))
                                         : nlohmann::json::parse(token).get<std::string>();
-            const JsonPointer member = here / key;
+            AppendToken(key);
             if (!seen.emplace(key, key_line).second)
-                throw JsonInputError(std::to_string(key_line) + ": key '" + DisplayPath(member) +
-                                     "': duplicate key (first on line " +
-                                     std::to_string(seen[key]) + ")");
-            lines_[member.to_string()] = key_line;
+                throw JsonInputError(
+                    std::to_string(key_line) + ": key '" + DisplayPath(JsonPointer(path_)) +
+                    "': duplicate key (first on line " + std::to_string(seen[key]) + ")");
+            Record(key_line);
             SkipSpace();
             ++pos_;  // ':'
             SkipSpace();
-            Value(member, depth + 1);
+            Value(depth + 1);
+            path_.resize(parent);
             SkipSpace();
             if (pos_ < text_.size() && text_[pos_] == ',') ++pos_;
             SkipSpace();
@@ -104,13 +110,16 @@ class Scanner {
         ++pos_;  // '}'
     }
 
-    void Array(const JsonPointer& here, int depth) {
+    void Array(int depth) {
         ++pos_;  // '['
         SkipSpace();
+        const std::size_t parent = path_.size();
         for (std::size_t index = 0; pos_ < text_.size() && text_[pos_] != ']'; ++index) {
-            const JsonPointer element = here / index;
-            lines_[element.to_string()] = line_;
-            Value(element, depth + 1);
+            path_ += '/';
+            path_ += std::to_string(index);
+            Record(line_);
+            Value(depth + 1);
+            path_.resize(parent);
             SkipSpace();
             if (pos_ < text_.size() && text_[pos_] == ',') ++pos_;
             SkipSpace();
@@ -118,8 +127,28 @@ class Scanner {
         ++pos_;  // ']'
     }
 
+    void Record(int line) {
+        entries_.push_back({Fnv1a64(path_), paths_.size(), path_.size(), line});
+        paths_ += path_;
+    }
+
+    // RFC 6901's escaping, as JsonPointer::to_string writes it: '~' -> "~0", '/' -> "~1".
+    void AppendToken(const std::string& token) {
+        path_ += '/';
+        for (const char c : token) {
+            if (c == '~')
+                path_ += "~0";
+            else if (c == '/')
+                path_ += "~1";
+            else
+                path_ += c;
+        }
+    }
+
     std::string_view text_;
-    std::unordered_map<std::string, int>& lines_;
+    std::string& paths_;
+    std::vector<JsonLocator::Entry>& entries_;
+    std::string path_;
     std::size_t pos_ = 0;
     int line_ = 1;
 };
@@ -158,14 +187,21 @@ std::string DisplayPath(const JsonPointer& pointer) {
 }
 
 JsonLocator::JsonLocator(std::string_view text) {
-    Scanner(text, lines_).Run();
+    Scanner(text, paths_, entries_).Run();
+    // Equal hashes keep text order, so a lookup meets the entries of one hash in a fixed order.
+    std::stable_sort(entries_.begin(), entries_.end(),
+                     [](const Entry& a, const Entry& b) { return a.hash < b.hash; });
 }
 
 int JsonLocator::Line(const JsonPointer& pointer) const {
     JsonPointer p = pointer;
     while (!p.empty()) {
-        const auto it = lines_.find(p.to_string());
-        if (it != lines_.end()) return it->second;
+        const std::string key = p.to_string();
+        const std::uint64_t hash = Fnv1a64(key);
+        auto it = std::lower_bound(entries_.begin(), entries_.end(), hash,
+                                   [](const Entry& e, std::uint64_t h) { return e.hash < h; });
+        for (; it != entries_.end() && it->hash == hash; ++it)
+            if (std::string_view(paths_).substr(it->offset, it->length) == key) return it->line;
         p.pop_back();
     }
     return 1;

@@ -22,6 +22,7 @@
 #include <string>
 #include <string_view>
 #include <unordered_map>
+#include <vector>
 
 #include "core/bounded_read.h"
 
@@ -53,8 +54,20 @@ class JsonLocator {
     ///         not in the text, the line of its nearest ancestor that is (1 for the root)
     int Line(const JsonPointer& pointer) const;
 
+    /// One recorded member or element: its pointer's to_string() form is
+    /// paths_[offset, offset + length).
+    struct Entry {
+        std::uint64_t hash = 0;  ///< Fnv1a64 of the pointer string
+        std::size_t offset = 0, length = 0;
+        int line = 0;
+    };
+
   private:
-    std::unordered_map<std::string, int> lines_;  ///< pointer.to_string() -> line
+    // Flat, appended in text order and sorted by hash once: a hash table of one string per
+    // value cost two allocations and cache misses per value, which made a 10^5-layer file
+    // cost more than linearly (issue 14, point 2).
+    std::string paths_;
+    std::vector<Entry> entries_;
 };
 
 /// Limits of a JSON input (issue 14, point 2): no sssval file nests deeper than 8 levels, so

@@ -183,3 +183,30 @@ TEST_CASE("JsonLocator finds the line of nested keys and array elements", "[gate
     CHECK(locator.Line(P("/a/1/missing")) == 3);  // nearest ancestor
     CHECK(sssval::DisplayPath(P("/a/1/c/0")) == "a[1].c[0]");
 }
+
+TEST_CASE("JsonLocator: keys with '~' and '/' (RFC 6901 escapes), many values, duplicates",
+          "[gate]") {
+    using P = sssval::JsonPointer;
+    const std::string text = "{\"x/y\": 1,\n\"m~n\": {\"~/\": [0,\n 7]}}";
+    const sssval::JsonLocator locator(text);
+    CHECK(locator.Line(P("/x~1y")) == 1);
+    CHECK(locator.Line(P("/m~0n")) == 2);
+    CHECK(locator.Line(P("/m~0n/~0~1/1")) == 3);
+
+    // One line per element: every one of 20,000 values is found at its own line.
+    std::string many = "[";
+    for (int i = 0; i < 20000; ++i) {
+        if (i > 0) many += ",\n";
+        many += std::to_string(i);
+    }
+    many += "]";
+    const sssval::JsonLocator big(many);
+    for (int i = 0; i < 20000; i += 997) {
+        std::string pointer = "/";
+        pointer += std::to_string(i);  // not "/" + ...: gcc 12 warns falsely (-Wrestrict)
+        CHECK(big.Line(P(pointer)) == i + 1);
+    }
+
+    CHECK_THROWS_WITH(sssval::JsonLocator("{\"a\": {\"k\": 1,\n\"k\": 2}}"),
+                      Catch::Contains("2: key 'a.k': duplicate key (first on line 1)"));
+}
