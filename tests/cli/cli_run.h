@@ -2,15 +2,15 @@
 // Running the built `sssval` (SSSVAL_CLI) from the gate, sweep and bench tests: argv without
 // a shell, stdout and stderr captured, a scratch directory per test case.
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "tests/support/process.h"
 
 namespace sssval::test {
 
@@ -51,21 +51,8 @@ inline SssvalRun RunSssval(const ScratchDir& scratch, const std::vector<std::str
     const std::string out = scratch / "stdout.txt", err = scratch / "stderr.txt";
     std::vector<std::string> storage = {SSSVAL_CLI};
     storage.insert(storage.end(), args.begin(), args.end());
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        std::vector<char*> argv;
-        for (std::string& a : storage) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        if (::chdir(scratch.dir.c_str()) != 0 || !std::freopen(out.c_str(), "w", stdout) ||
-            !std::freopen(err.c_str(), "w", stderr))
-            ::_exit(127);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    int raw = 0;
-    ::waitpid(pid, &raw, 0);
     SssvalRun r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : WIFSIGNALED(raw) ? 128 + WTERMSIG(raw) : -1;
+    r.status = WaitProcess(StartProcess(storage, out, err, scratch.dir.string()));
     r.out = ReadWhole(out);
     r.err = ReadWhole(err);
     return r;

@@ -16,6 +16,8 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/process.h"
+
 namespace sssval::test {
 
 namespace fs = std::filesystem;
@@ -52,38 +54,17 @@ struct Scratch {
     std::string operator/(const std::string& name) const { return (dir / name).string(); }
 };
 
-inline int DecodeStatus(int raw) {
-    if (WIFEXITED(raw)) return WEXITSTATUS(raw);
-    if (WIFSIGNALED(raw)) return 128 + WTERMSIG(raw);
-    return -1;
-}
-
 /// Starts `sssval mc ARGS...` with stdout/stderr redirected to files in scratch; returns the pid.
 inline pid_t StartMc(const Scratch& scratch, const std::vector<std::string>& args) {
     const std::string out = scratch / "stdout.txt", err = scratch / "stderr.txt";
     std::vector<std::string> argv_storage = {SSSVAL_CLI, "mc"};
     argv_storage.insert(argv_storage.end(), args.begin(), args.end());
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        std::vector<char*> argv;
-        for (std::string& a : argv_storage) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        // Raw descriptors, not freopen: that would flush the parent's buffered stdout again.
-        const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0)
-            ::_exit(127);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    return pid;
+    return StartProcess(argv_storage, out, err);
 }
 
 inline CliResult WaitMc(const Scratch& scratch, pid_t pid) {
-    int raw = 0;
-    ::waitpid(pid, &raw, 0);
     CliResult r;
-    r.status = DecodeStatus(raw);
+    r.status = WaitProcess(pid);
     r.out = ReadText(scratch / "stdout.txt");
     r.err = ReadText(scratch / "stderr.txt");
     return r;

@@ -16,19 +16,7 @@ pid_t StartSssval(const std::string& dir, const std::vector<std::string>& args) 
     std::vector<std::string> storage = {SSSVAL_CLI};
     storage.insert(storage.end(), args.begin(), args.end());
     const std::string out = dir + "/stdout.txt", err = dir + "/stderr.txt";
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        std::vector<char*> argv;
-        for (std::string& a : storage) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0)
-            ::_exit(127);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    return pid;
+    return StartProcess(storage, out, err);
 }
 
 }  // namespace
@@ -54,11 +42,10 @@ TEST_CASE("8 concurrent compare runs on one cache entry all succeed with identic
                       cache,     "--out",      out + "/report"}));
         }
         for (int p = 0; p < kProcesses; ++p) {
-            int raw = 0;
-            ::waitpid(pids[static_cast<std::size_t>(p)], &raw, 0);
+            const int status = WaitProcess(pids[static_cast<std::size_t>(p)]);
             INFO("trial " << trial << " process " << p << ": "
                           << ReadText(outs[static_cast<std::size_t>(p)] + "/stderr.txt"));
-            CHECK(DecodeStatus(raw) == 0);
+            CHECK(status == 0);
         }
         // One entry (no temporaries or stale copies left), and every run reports the same
         // MC numbers: errors.csv without its timing column.

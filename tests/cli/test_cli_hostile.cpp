@@ -27,19 +27,7 @@ CliResult Sssval(const Scratch& scratch, const std::vector<std::string>& args) {
     const std::string out = scratch / "stdout.txt", err = scratch / "stderr.txt";
     std::vector<std::string> storage = {SSSVAL_CLI};
     storage.insert(storage.end(), args.begin(), args.end());
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-        std::vector<char*> argv;
-        for (std::string& a : storage) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (out_fd < 0 || err_fd < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0)
-            ::_exit(127);
-        ::execv(argv[0], argv.data());
-        ::_exit(127);
-    }
-    return WaitMc(scratch, pid);
+    return WaitMc(scratch, StartProcess(storage, out, err));
 }
 
 // Exit 2 with one line containing every piece.
