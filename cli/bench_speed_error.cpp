@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "cli/medium_options.h"
+#include "cli/model_list.h"
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
@@ -64,15 +65,7 @@ std::vector<StudyMedium> ResolveMedia(const SpeedErrorSettings& s) {
 int RunSpeedErrorCommand(const SpeedErrorSettings& s) {
     const std::vector<StudyMedium> media = ResolveMedia(s);
     SpeedErrorOptions options;
-    if (s.models != "all") {
-        options.models.clear();
-        for (const std::string& name : SplitList("--models", s.models)) {
-            if (!FindModel(name))
-                throw UsageError(
-                    DescribeBadValue("--models", s.models, "unknown model '" + name + "'"));
-            options.models.push_back(name);
-        }
-    }
+    if (s.models != "all") options.models = ParseModelNames("--models", s.models);
     const std::vector<std::string> keys = ErrorTableMetricKeys();
     if (std::find(keys.begin(), keys.end(), s.metric) == keys.end()) {
         std::string list;

@@ -18,6 +18,7 @@
 #include <stdexcept>
 
 #include "cli/medium_options.h"
+#include "cli/model_list.h"
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
@@ -65,23 +66,6 @@ PlotOptions ResolvePlotSize(const std::string& text) {
     options.width = static_cast<int>(ParseInteger("--plot-size", text.substr(0, x), 200, 10000));
     options.height = static_cast<int>(ParseInteger("--plot-size", text.substr(x + 1), 150, 10000));
     return options;
-}
-
-std::vector<std::string> ResolveModels(const std::string& text) {
-    if (text == "all") return AllModelNames();
-    std::string known;
-    for (const std::string& name : AllModelNames()) known += (known.empty() ? "" : ", ") + name;
-    std::vector<std::string> models;
-    for (const std::string& name : SplitList("--models", text)) {
-        if (!FindModel(name))
-            throw UsageError(DescribeBadValue(
-                "--models", text, "unknown model '" + name + "' (known: " + known + ", or all)"));
-        for (const std::string& seen : models)
-            if (seen == name)
-                throw UsageError(DescribeBadValue("--models", text, "'" + name + "' listed twice"));
-        models.push_back(name);
-    }
-    return models;
 }
 
 RadialRange ResolveRange(const std::string& text) {
@@ -204,7 +188,7 @@ std::vector<Reference> RunReferences(const CompareSettings& s, const RunPlan& pl
 int RunCompare(const CompareSettings& s) {
     const auto start = std::chrono::steady_clock::now();
     CompareOptions options;
-    options.models = ResolveModels(s.models);
+    options.models = ParseModelNames("--models", s.models);
     options.range_mfp = ResolveRange(s.r_range);
     options.max_mc_rel_stderr = ParseNumber("--max-mc-rel-stderr", s.max_mc_rel_stderr);
     if (!(options.max_mc_rel_stderr > 0))

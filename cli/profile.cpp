@@ -25,6 +25,7 @@
 
 #include "cli/medium_options.h"
 #include "cli/model_auto.h"
+#include "cli/model_list.h"
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
@@ -55,28 +56,6 @@ struct ProfileSettings {
     CLI::Option* out_option = nullptr;
     ModelAutoOptions model_auto;
 };
-
-std::vector<const ModelInfo*> ResolveModels(const std::string& text) {
-    std::vector<const ModelInfo*> models;
-    if (text == "all") {
-        for (const ModelInfo& info : AllModels()) models.push_back(&info);
-        return models;
-    }
-    std::string known;
-    for (const ModelInfo& info : AllModels())
-        known += (known.empty() ? "" : ", ") + std::string(info.name);
-    for (const std::string& name : SplitList("--model", text)) {
-        const ModelInfo* info = FindModel(name);
-        if (!info)
-            throw UsageError(DescribeBadValue(
-                "--model", text, "unknown model '" + name + "' (known: " + known + ", or all)"));
-        for (const ModelInfo* seen : models)
-            if (seen == info)
-                throw UsageError(DescribeBadValue("--model", text, "'" + name + "' listed twice"));
-        models.push_back(info);
-    }
-    return models;
-}
 
 // Radii in mm: an explicit list, or bins points from r_min to r_max inclusive (evenly or
 // geometrically spaced); with neither, the FORMULAS 10.4 radii, or none when only totals are
@@ -235,7 +214,7 @@ int RunProfile(ProfileSettings& s) {
     std::vector<const ModelInfo*> models;
     if (!automatic) {
         s.model_auto.RejectUnused();
-        models = ResolveModels(s.models);
+        models = ParseModelList("--model", s.models);
     }
     const std::vector<NamedMedium> media = s.medium.Resolve();
     const std::vector<double> radii = ResolveRadii(s);

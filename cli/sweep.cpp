@@ -18,6 +18,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/model_list.h"
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/processes.h"
@@ -118,15 +119,7 @@ int RunSweepCommand(const SweepSettings& s) {
                          " cases; at most 10000");
 
     SweepOptions options;
-    if (s.models != "all") {
-        options.models.clear();
-        for (const std::string& name : SplitList("--models", s.models)) {
-            if (!FindModel(name))
-                throw UsageError(
-                    DescribeBadValue("--models", s.models, "unknown model '" + name + "'"));
-            options.models.push_back(name);
-        }
-    }
+    if (s.models != "all") options.models = ParseModelNames("--models", s.models);
     const std::vector<double> range = ParseNumberList("--r-range", s.r_range);
     if (range.size() != 2 || !(range[0] >= 0) || !(range[1] > range[0]))
         throw UsageError(DescribeBadValue("--r-range", s.r_range,

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/model_list.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
 #include "compare/comparison.h"
@@ -100,30 +101,14 @@ py::dict Row(const MediumComparison& m, const RowComparison& row, bool transmitt
     return d;
 }
 
+// A string ("all" or a comma-separated list) or a list of names, checked as --models is.
 std::vector<std::string> ResolveModels(const py::object& models) {
-    std::vector<std::string> names;
-    if (py::isinstance<py::str>(models)) {
-        const std::string text = models.cast<std::string>();
-        if (text == "all") return AllModelNames();
-        names = cli::SplitList("--models", text);
-    } else {
-        names = models.cast<std::vector<std::string>>();
-    }
-    std::string known, text;
-    for (const std::string& name : AllModelNames()) known += (known.empty() ? "" : ", ") + name;
-    for (const std::string& name : names) text += (text.empty() ? "" : ",") + name;
-    if (names.empty()) throw UsageError(DescribeBadValue("--models", text, "empty list"));
-    for (size_t i = 0; i < names.size(); ++i) {
-        if (!FindModel(names[i]))
-            throw UsageError(DescribeBadValue(
-                "--models", text,
-                "unknown model '" + names[i] + "' (known: " + known + ", or all)"));
-        for (size_t j = 0; j < i; ++j)
-            if (names[j] == names[i])
-                throw UsageError(
-                    DescribeBadValue("--models", text, "'" + names[i] + "' listed twice"));
-    }
-    return names;
+    if (py::isinstance<py::str>(models))
+        return cli::ParseModelNames("--models", models.cast<std::string>());
+    std::string text;
+    for (const std::string& name : models.cast<std::vector<std::string>>())
+        text += (text.empty() ? "" : ",") + name;
+    return cli::ParseModelNames("--models", text);
 }
 
 py::list Compare(const McResultObject& result, const py::object& models,

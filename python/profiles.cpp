@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "cli/model_list.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
 #include "core/materials.h"
@@ -40,29 +41,6 @@ constexpr const char* kKeywordNames[kNumericKeywords] = {"mua", "mus",       "si
 std::optional<double> MediumArgs::*const kKeywordMembers[kNumericKeywords] = {
     &MediumArgs::mua, &MediumArgs::mus,       &MediumArgs::sigma_s_prime, &MediumArgs::g,
     &MediumArgs::eta, &MediumArgs::thickness, &MediumArgs::eta_below};
-
-// The CLI's --model list (cli/profile.cpp ResolveModels): names, comma-separated, or all.
-std::vector<const ModelInfo*> ResolveModels(const std::string& text) {
-    std::vector<const ModelInfo*> models;
-    if (text == "all") {
-        for (const ModelInfo& info : AllModels()) models.push_back(&info);
-        return models;
-    }
-    std::string known;
-    for (const ModelInfo& info : AllModels())
-        known += (known.empty() ? "" : ", ") + std::string(info.name);
-    for (const std::string& name : cli::SplitList("--model", text)) {
-        const ModelInfo* info = FindModel(name);
-        if (!info)
-            throw UsageError(DescribeBadValue(
-                "--model", text, "unknown model '" + name + "' (known: " + known + ", or all)"));
-        for (const ModelInfo* seen : models)
-            if (seen == info)
-                throw UsageError(DescribeBadValue("--model", text, "'" + name + "' listed twice"));
-        models.push_back(info);
-    }
-    return models;
-}
 
 ModelOptions ResolveOptions(const std::string& moments) {
     ModelOptions options;
@@ -174,7 +152,7 @@ py::object Evaluate(const std::string& model_text, const std::optional<py::objec
                     const std::vector<py::object>& keywords,
                     const std::optional<std::string>& material, bool transmittance,
                     const std::string& moments) {
-    const std::vector<const ModelInfo*> models = ResolveModels(model_text);
+    const std::vector<const ModelInfo*> models = cli::ParseModelList("--model", model_text);
     if (model_text != "all" && model_text.find(',') == std::string::npos)
         return EvaluateModel(*models.front(), r, keywords, material, transmittance, moments);
     py::dict out;
