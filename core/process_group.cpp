@@ -24,20 +24,21 @@ const ProcessGroup& SingleProcess() {
     return group;
 }
 
-void AgreeOnFailure(const ProcessGroup& group, const std::exception_ptr& error, int exit_status) {
-    if (group.Size() == 1) {
-        if (error) std::rethrow_exception(error);
-        return;
-    }
+std::array<std::uint64_t, 2> FailureWords(const ProcessGroup& group,
+                                          const std::exception_ptr& error, int exit_status) {
     const auto size = static_cast<std::uint64_t>(group.Size());
     const auto rank = static_cast<std::uint64_t>(group.Rank());
     // {exit status, size - lowest failing rank}: one maximum finds both.
-    std::array<std::uint64_t, 2> status = {error ? static_cast<std::uint64_t>(exit_status) : 0,
-                                           error ? size - rank : 0};
-    group.Max(status);
+    return {error ? static_cast<std::uint64_t>(exit_status) : 0, error ? size - rank : 0};
+}
+
+void ActOnFailureWords(const ProcessGroup& group, const std::exception_ptr& error,
+                       const std::array<std::uint64_t, 2>& status) {
     if (status[1] == 0) return;
+    const auto size = static_cast<std::uint64_t>(group.Size());
+    const auto rank = static_cast<std::uint64_t>(group.Rank());
     const std::uint64_t failed = size - status[1];
-    if (failed != rank) throw OtherRankFailed(static_cast<int>(status[0]));
+    if (failed != rank || !error) throw OtherRankFailed(static_cast<int>(status[0]));
     if (rank == 0) std::rethrow_exception(error);
     try {
         std::rethrow_exception(error);
@@ -46,6 +47,16 @@ void AgreeOnFailure(const ProcessGroup& group, const std::exception_ptr& error, 
     } catch (...) {
         throw RankFailure(group.Rank(), "unknown exception", static_cast<int>(status[0]));
     }
+}
+
+void AgreeOnFailure(const ProcessGroup& group, const std::exception_ptr& error, int exit_status) {
+    if (group.Size() == 1) {
+        if (error) std::rethrow_exception(error);
+        return;
+    }
+    std::array<std::uint64_t, 2> status = FailureWords(group, error, exit_status);
+    group.Max(status);
+    ActOnFailureWords(group, error, status);
 }
 
 }  // namespace sssval

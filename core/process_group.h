@@ -6,6 +6,7 @@
 // Determinism: only exact integer sums, maxima and copies cross processes, so whatever is
 // reduced (fixed-point tallies, mc/tally.h) is bitwise the same for any number of processes.
 
+#include <array>
 #include <cstdint>
 #include <exception>
 #include <span>
@@ -68,5 +69,13 @@ class OtherRankFailed : public std::runtime_error {
 /// \param error this process's failure of the step, or null
 /// \param exit_status what this process's failure exits with (2 bad input, 1 otherwise)
 void AgreeOnFailure(const ProcessGroup& group, const std::exception_ptr& error, int exit_status);
+
+/// AgreeOnFailure in two halves, for a caller that merges the check into a maximum it makes
+/// anyway (one collective fewer): the two words this process contributes to the maximum, and,
+/// after it, the throws of AgreeOnFailure from the two maximised words.
+std::array<std::uint64_t, 2> FailureWords(const ProcessGroup& group,
+                                          const std::exception_ptr& error, int exit_status);
+void ActOnFailureWords(const ProcessGroup& group, const std::exception_ptr& error,
+                       const std::array<std::uint64_t, 2>& status);
 
 }  // namespace sssval

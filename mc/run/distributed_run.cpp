@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "core/stop_signals.h"
@@ -22,9 +23,13 @@ using Clock = std::chrono::steady_clock;
 __extension__ typedef unsigned __int128 Uint128;
 
 // A batch is sized for about this much wall time from the measured rate: long enough that
-// the collectives between batches cost nothing measurable, short enough that a time limit,
-// a checkpoint or a signal waits little (mpirun kills its processes about 1 s after a signal).
-constexpr double kBatchSeconds = 0.25;
+// the synchronisation between batches (every process waits for the slowest share, then the
+// collectives) costs little, and short enough that a signal reaching one process only, the
+// progress line and the work lost with a dropped batch wait little. A signal under mpirun
+// reaches every process and ends the batch in flight at once (its shares stop at their next
+// chunk), so the batch length does not delay that stop; a time limit and a periodic checkpoint
+// shorten the batch that would pass them.
+constexpr double kBatchSeconds = 1.0;
 // The first batch, before any rate is known: this many chunks per process.
 constexpr std::uint64_t kFirstBatchChunksPerProcess = 4;
 
@@ -32,8 +37,29 @@ double Seconds(Clock::duration d) {
     return std::chrono::duration<double>(d).count();
 }
 
-// What rank 0 decides before a batch, merged with every process's signal by one maximum.
-enum Decision : std::size_t { kSignal, kTimeUp, kCheckpoint, kBatchPhotons, kDecisions };
+// The words of the one maximum after each batch (and one before the first): a failure and an
+// incomplete share on any process (AgreeOnFailure's two words, kAborted), any process's
+// signal, and what rank 0 decides for the next batch; the processes' rates of the batch
+// follow (word kWords + rank, 0 elsewhere).
+enum Word : std::size_t {
+    kFailureStatus,
+    kFailureRank,
+    kAborted,
+    kSignal,
+    kTimeUp,
+    kCheckpoint,
+    kBatchPhotons,
+    kWords
+};
+
+// The chunk boundary at cumulative weight `below` of `total_weight`: floor(below chunks / total),
+// in 128 bits (below chunks may exceed 2^64).
+std::uint64_t Boundary(std::uint64_t below, std::uint64_t total_weight, std::uint64_t chunks,
+                       std::uint64_t count) {
+    const auto chunk =
+        static_cast<std::uint64_t>(static_cast<Uint128>(below) * chunks / total_weight);
+    return std::min(count, chunk * mc::kChunkPhotons);
+}
 
 }  // namespace
 
@@ -41,14 +67,27 @@ PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank, int
     if (size < 1 || rank < 0 || rank >= size)
         throw std::invalid_argument("rank " + std::to_string(rank) + " of " + std::to_string(size) +
                                     ": not a process");
+    const std::vector<std::uint64_t> equal(static_cast<std::size_t>(size), 1);
+    return ShareOfBatch(first, count, rank, equal);
+}
+
+PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank,
+                         std::span<const std::uint64_t> weights) {
+    if (rank < 0 || static_cast<std::size_t>(rank) >= weights.size())
+        throw std::invalid_argument("rank " + std::to_string(rank) + " of " +
+                                    std::to_string(weights.size()) + ": not a process");
+    std::uint64_t below = 0, total_weight = 0;
+    for (std::size_t i = 0; i < weights.size(); ++i) {
+        if (weights[i] == 0 || weights[i] > (std::uint64_t{1} << 40))
+            throw std::invalid_argument("share weight " + std::to_string(weights[i]) +
+                                        ": must be in [1, 2^40]");
+        if (i < static_cast<std::size_t>(rank)) below += weights[i];
+        total_weight += weights[i];
+    }
     const std::uint64_t chunks = (count + mc::kChunkPhotons - 1) / mc::kChunkPhotons;
-    const auto r = static_cast<std::uint64_t>(rank), p = static_cast<std::uint64_t>(size);
-    // Chunk boundaries floor(k chunks / p), in 128 bits (k chunks may exceed 2^64).
-    auto boundary = [&](std::uint64_t k) {
-        const auto chunk = static_cast<std::uint64_t>(static_cast<Uint128>(k) * chunks / p);
-        return std::min(count, chunk * mc::kChunkPhotons);
-    };
-    const std::uint64_t begin = boundary(r), end = boundary(r + 1);
+    const std::uint64_t begin = Boundary(below, total_weight, chunks, count);
+    const std::uint64_t end =
+        Boundary(below + weights[static_cast<std::size_t>(rank)], total_weight, chunks, count);
     return {first + begin, end - begin};
 }
 
@@ -83,14 +122,42 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
             McWorstRelativeError(mc::Summarize(state.tally, config.simulation), stop);
         return worst && *worst <= *stop.target_rel_error;
     };
+    // A share stops early only for a signal; the batch is then dropped on every process.
     auto simulate = [&](const PhotonShare& share) {
-        // Never stopped early: a share is all or nothing, so that the shares tile the batch.
-        const auto keep_going = [](std::uint64_t) { return true; };
+        const auto keep_going = [](std::uint64_t) { return StopSignalReceived() == 0; };
         return control.simulate
                    ? control.simulate(share.first, share.count, control.threads, keep_going)
                    : mc::Simulate(config.simulation, share.first, share.count, control.threads,
                                   keep_going);
     };
+    // The photons the run does in `seconds` at `rate`, in whole chunks per process, at least one.
+    auto photons_in = [&](double seconds, double rate) {
+        const double wanted = std::min(std::max(seconds, 0.0) * rate, 0x1p62);
+        const std::uint64_t batches = static_cast<std::uint64_t>(wanted) / min_batch;
+        return std::max<std::uint64_t>(1, batches + 1) * min_batch;
+    };
+    // Each process's share is in proportion to its own rate in the last batch (equal at
+    // first), so that the shares end together when one process is slower (a loaded core, a
+    // slower node). Any tiling sums to the same exact tally.
+    std::vector<std::uint64_t> weights(group.Size(), 1);
+    double own_rate = 0;  // this process's photons per second of simulation, last batch
+
+    // What this process adds to the maximum before a batch: its signal, rank 0's decisions
+    // (time limit, checkpoint, batch size) and its rate in the last batch.
+    auto decide = [&](std::vector<std::uint64_t>& words) {
+        words[kSignal] = static_cast<std::uint64_t>(StopSignalReceived());
+        if (root) {
+            const Clock::time_point now = Clock::now();
+            words[kTimeUp] =
+                stop.time_limit_seconds && Seconds(now - start) >= *stop.time_limit_seconds;
+            words[kCheckpoint] = periodic && now >= next_checkpoint;
+            words[kBatchPhotons] = batch;
+        }
+        // Rates clamped to [1, 2^40] photons per second (the weights' range); 0: none.
+        words[kWords + static_cast<std::size_t>(group.Rank())] =
+            own_rate > 0 ? static_cast<std::uint64_t>(std::clamp(own_rate, 1.0, 0x1p40)) : 0;
+    };
+    std::vector<std::uint64_t> words(kWords + processes, 0);
 
     McStopReason reason = McStopReason::kPhotons;
     bool finished = state.tally.photons() >= total;
@@ -100,69 +167,87 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
         reason = McStopReason::kTargetReached;
         finished = true;
     }
+    if (!finished) {
+        decide(words);
+        group.Max(words);
+    }
     while (!finished) {
-        std::array<std::uint64_t, kDecisions> decision = {};
-        decision[kSignal] = static_cast<std::uint64_t>(StopSignalReceived());
-        if (root) {
-            decision[kTimeUp] = stop.time_limit_seconds &&
-                                Seconds(Clock::now() - start) >= *stop.time_limit_seconds;
-            decision[kCheckpoint] = periodic && Clock::now() >= next_checkpoint;
-            decision[kBatchPhotons] = batch;
-        }
-        group.Max(decision);
-        if (decision[kSignal] != 0) {
+        if (words[kSignal] != 0) {
             reason = McStopReason::kInterrupted;
             break;
         }
-        if (decision[kTimeUp] != 0) {
+        if (words[kTimeUp] != 0) {
             reason = McStopReason::kTimeLimit;
             break;
         }
-        if (decision[kCheckpoint] != 0 && root) {
+        if (words[kCheckpoint] != 0 && root) {
             WriteMcCheckpoint(control.checkpoint_path, config, state);
             next_checkpoint = Clock::now() + period;
         }
+        // New weights only when every process measured its rate (a process with no share in
+        // the last batch has none).
+        if (std::all_of(words.begin() + kWords, words.end(), [](std::uint64_t r) { return r > 0; }))
+            weights.assign(words.begin() + kWords, words.end());
 
         const std::uint64_t done = state.tally.photons();
         const std::uint64_t until =
             stop.target_rel_error ? std::min(McNextCheck(done), total) : total;
-        const std::uint64_t count = std::min(until - done, decision[kBatchPhotons]);
-        const PhotonShare share = ShareOfBatch(done, count, group.Rank(), group.Size());
+        const std::uint64_t count = std::min(until - done, words[kBatchPhotons]);
+        const PhotonShare share = ShareOfBatch(done, count, group.Rank(), weights);
         const Clock::time_point batch_start = Clock::now();
         mc::Tally part(layout);
-        std::array<std::uint64_t, 1> aborted = {0};
+        bool aborted = false;
         std::exception_ptr error;
         int exit_status = 1;
         try {
             if (share.count > 0) part = simulate(share);
+            aborted = part.photons() != share.count;  // stopped by a signal
         } catch (const mc::PhotonsAborted&) {
-            aborted[0] = 1;
+            aborted = true;
         } catch (const std::invalid_argument&) {
             error = std::current_exception();
             exit_status = 2;
         } catch (...) {
             error = std::current_exception();
         }
-        AgreeOnFailure(group, error, exit_status);  // one message, from the lowest failing rank
-        group.Max(aborted);
-        if (aborted[0] != 0) {
+        const double simulated = Seconds(Clock::now() - batch_start);
+        own_rate = share.count > 0 && simulated > 0 && !aborted
+                       ? static_cast<double>(share.count) / simulated
+                       : 0;
+        if (root) {
+            // The next batch from this one's rate (the shares end together, so rank 0's time
+            // is the batch's), shortened to end by the time limit or the next checkpoint.
+            const Clock::time_point now = Clock::now();
+            const double rate = simulated > 0 ? static_cast<double>(count) / simulated : 0;
+            double horizon = kBatchSeconds;
+            if (stop.time_limit_seconds)
+                horizon = std::min(horizon, *stop.time_limit_seconds - Seconds(now - start));
+            if (periodic) horizon = std::min(horizon, Seconds(next_checkpoint - now));
+            batch = photons_in(horizon, rate);
+        }
+        std::fill(words.begin(), words.end(), 0);
+        const std::array<std::uint64_t, 2> failure = FailureWords(group, error, exit_status);
+        words[kFailureStatus] = failure[0];
+        words[kFailureRank] = failure[1];
+        words[kAborted] = aborted;
+        decide(words);
+        group.Max(words);
+        // One message, from the lowest failing rank.
+        ActOnFailureWords(group, error, {words[kFailureStatus], words[kFailureRank]});
+        if (words[kAborted] != 0) {
             reason = McStopReason::kInterrupted;
             break;
         }
         mc::SumTallyOverProcesses(part, group);
         state.tally.Merge(part);
         state.wall_seconds = wall_before + Seconds(Clock::now() - start);
-        if (root) {
+        if (root && control.progress) {
             const double seconds = Seconds(Clock::now() - batch_start);
-            const double rate = seconds > 0 ? static_cast<double>(count) / seconds : 0;
-            const double wanted = std::min(rate * kBatchSeconds, 0x1p62);
-            batch = std::max(min_batch, static_cast<std::uint64_t>(wanted) / min_batch * min_batch);
-            if (control.progress) {
-                std::fprintf(stderr, "\rsssval mc: %llu of %llu photons on %d processes, %.3g/s",
-                             static_cast<unsigned long long>(state.tally.photons()),
-                             static_cast<unsigned long long>(total), group.Size(), rate);
-                std::fflush(stderr);
-            }
+            std::fprintf(stderr, "\rsssval mc: %llu of %llu photons on %d processes, %.3g/s",
+                         static_cast<unsigned long long>(state.tally.photons()),
+                         static_cast<unsigned long long>(total), group.Size(),
+                         seconds > 0 ? static_cast<double>(count) / seconds : 0.0);
+            std::fflush(stderr);
         }
         if (stop.target_rel_error && state.tally.photons() == until && target_met()) {
             reason = McStopReason::kTargetReached;

@@ -2,22 +2,27 @@
 // RunMc across processes (MPI ranks: `mpirun -np N sssval mc ...`, dist/), bitwise the result
 // of one process with the same configuration.
 //
-// The run advances in batches of whole chunks (mc::kChunkPhotons). Before each batch the
-// processes agree, in one collective, on what rank 0 decided (the time limit, a checkpoint, the
-// batch size from the measured rate) and on whether any process received SIGINT or SIGTERM;
-// each process then simulates its contiguous share of the batch (ShareOfBatch) and the shares'
-// tallies are summed exactly (mc/tally_reduce.h), so every process holds the same exact tally
-// of photons [0, N). Batches end at the target error's fixed check points (McNextCheck), so a
-// target run stops at the same photon count as on one process, decided by every process from
-// the same tally. A batch is all or nothing: a signal during a batch drops it on every process
-// (its photons may have been cut short, mc/photon_abort.h), and the run stops at the previous
-// batch boundary. A failure on one process is made known to all (RankFailure on the lowest
-// failing rank, OtherRankFailed elsewhere) before anything else is written.
+// The run advances in batches of whole chunks (mc::kChunkPhotons), each about a second long.
+// After each batch the processes agree, in one maximum, on any failure, on whether any share
+// was cut short, on what rank 0 decided for the next batch (the time limit, a checkpoint, the
+// batch size from the measured rate), on whether any process received SIGINT or SIGTERM, and
+// on each process's own rate; the shares' tallies are then summed exactly
+// (mc/tally_reduce.h), so every process holds the same exact tally of photons [0, N). Each
+// process simulates a contiguous share of the next batch in proportion to its rate in the last
+// one (ShareOfBatch by weights), so the shares end together on a loaded core or a slower node;
+// any tiling gives the same exact sums. Batches end at the target error's fixed check points
+// (McNextCheck), so a target run stops at the same photon count as on one process, decided by
+// every process from the same tally. A batch is all or nothing: a signal during a batch ends
+// every share that saw it at its next chunk and drops the batch on every process (its photons
+// may have been cut short, mc/photon_abort.h); the run stops at the previous batch boundary.
+// A failure on one process is made known to all (RankFailure on the lowest failing rank,
+// OtherRankFailed elsewhere) before anything else is written.
 //
 // Rank 0 alone removes stale temporaries, shows progress and writes checkpoints; every process
 // returns the same outcome (the caller writes outputs on rank 0 only).
 
 #include <cstdint>
+#include <span>
 
 #include "mc/run/run_loop.h"
 
@@ -33,6 +38,11 @@ struct PhotonShare {
 ///        runs of whole chunks, as even as chunks allow; the shares of ranks 0 .. size - 1 tile
 ///        the range in order (the last chunk may be short).
 PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank, int size);
+/// \brief The share of process `rank` when the processes' shares are in proportion to
+///        `weights` (one per process, each in [1, 2^40]) as whole chunks allow: boundaries at
+///        floor(chunks * (weight below) / (total weight)), tiling the range in rank order.
+PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank,
+                         std::span<const std::uint64_t> weights);
 
 /// \brief RunMc (run_loop.h) over control.processes (Size() > 1).
 McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,

@@ -30,3 +30,32 @@ TEST_CASE("ShareOfBatch tiles the batch in rank order with whole chunks", "[mc_r
         }
     CHECK_THROWS_AS(ShareOfBatch(0, 10, 2, 2), std::invalid_argument);
 }
+
+TEST_CASE("ShareOfBatch by weights: shares in proportion, tiling the batch in rank order",
+          "[mc_run]") {
+    const std::uint64_t chunk = mc::kChunkPhotons;
+    const std::uint64_t first = 3 * chunk, count = 1000 * chunk + 17;
+    const std::vector<std::uint64_t> weights = {300000, 100000, 600000};
+    std::uint64_t next = first;
+    for (int rank = 0; rank < 3; ++rank) {
+        const PhotonShare share = ShareOfBatch(first, count, rank, weights);
+        INFO("rank " << rank);
+        REQUIRE(share.first == next);
+        next += share.count;
+    }
+    CHECK(next == first + count);
+    // floor(1001 chunks x cumulative weight / total): boundaries at chunks 300 and 400.
+    CHECK(ShareOfBatch(first, count, 0, weights).count == 300 * chunk);
+    CHECK(ShareOfBatch(first, count, 1, weights).count == 100 * chunk);
+    CHECK(ShareOfBatch(first, count, 2, weights).count == 600 * chunk + 17);
+    // Equal weights are the equal shares.
+    const std::vector<std::uint64_t> equal = {7, 7};
+    for (int rank = 0; rank < 2; ++rank) {
+        CHECK(ShareOfBatch(first, count, rank, equal).first ==
+              ShareOfBatch(first, count, rank, 2).first);
+        CHECK(ShareOfBatch(first, count, rank, equal).count ==
+              ShareOfBatch(first, count, rank, 2).count);
+    }
+    const std::vector<std::uint64_t> zero = {1, 0};
+    CHECK_THROWS_AS(ShareOfBatch(first, count, 0, zero), std::invalid_argument);
+}
