@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -96,23 +97,31 @@ int RunGateCommand(const GateSettings& s) {
                                     s.cache_dir, s.no_cache, s.threads, s.quiet});
     // Options first, so a typo costs no Monte Carlo time.
     // Every output location is checked before any Monte Carlo (issue 14, point 6).
-    if (!s.junit.empty()) CheckOutputFile("--junit", s.junit);
-    if (!s.calibrate.empty()) CheckOutputFile("--calibrate", s.calibrate);
-    if (s.cache_dir.empty())
-        throw UsageError(DescribeBadValue("--cache-dir", s.cache_dir, "empty directory name"));
-    std::optional<OutputDirectory> cache_dir;
-    if (!s.no_cache) cache_dir.emplace("--cache-dir", s.cache_dir);
-    McReferenceControl control;
-    control.threads = static_cast<int>(ParseInteger("--threads", s.threads, 0, 4096));
-    control.cache_dir = s.cache_dir;
-    control.use_cache = !s.no_cache;
     // Under mpirun (cli/processes.h) every case's MC is spread over the processes, each
-    // process evaluates the same checks, and rank 0 alone prints and writes.
+    // process evaluates the same checks, and rank 0 alone prints and writes; every process
+    // reads the spec, and they agree on the outcome before the first MC (AgreeOnSetup).
     const bool root = Processes().IsRoot();
-    control.processes = &Processes();
-    control.progress = root && !s.quiet && isatty(STDERR_FILENO);
-
-    const GateSpec spec = LoadGateSpec(s.spec);  // JsonInputError -> exit 2
+    std::optional<OutputDirectory> cache_dir;
+    McReferenceControl control;
+    std::optional<GateSpec> loaded;
+    std::exception_ptr setup_error;
+    try {
+        if (!s.junit.empty()) CheckOutputFile("--junit", s.junit);
+        if (!s.calibrate.empty()) CheckOutputFile("--calibrate", s.calibrate);
+        if (s.cache_dir.empty())
+            throw UsageError(DescribeBadValue("--cache-dir", s.cache_dir, "empty directory name"));
+        if (!s.no_cache) cache_dir.emplace("--cache-dir", s.cache_dir);
+        control.threads = static_cast<int>(ParseInteger("--threads", s.threads, 0, 4096));
+        control.cache_dir = s.cache_dir;
+        control.use_cache = !s.no_cache;
+        control.processes = &Processes();
+        control.progress = root && !s.quiet && isatty(STDERR_FILENO);
+        loaded.emplace(LoadGateSpec(s.spec));  // JsonInputError -> exit 2
+    } catch (...) {
+        setup_error = std::current_exception();
+    }
+    AgreeOnSetup(setup_error);
+    const GateSpec& spec = *loaded;
     auto progress = [&](const std::string& line) {
         if (root && !s.quiet) std::fprintf(stderr, "sssval gate: %s\n", line.c_str());
     };

@@ -45,24 +45,24 @@ int main(int argc, char** argv) {
     add(&AddImgdiffCommand);
     add(&AddValidateRenderCommand);
 
-    // An unknown first word is most likely a mistyped subcommand: name it and the nearest one
-    // (CLI11 alone says "A subcommand is required").
-    if (argc >= 2 && argv[1][0] != '-' && argv[1][0] != '\0') {
-        std::vector<std::string> names;
-        for (const auto& [sub, action] : commands) names.push_back(sub->get_name());
-        const std::string word = argv[1];
-        if (std::find(names.begin(), names.end(), word) == names.end()) {
-            std::string list;
-            for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
-            if (root)
-                std::fprintf(stderr,
-                             "sssval: unknown subcommand '%s' (did you mean '%s'? one of: %s)\n",
-                             sssval::EscapeForMessage(word).c_str(),
-                             NearestWord(word, names).c_str(), list.c_str());
-            return 2;
-        }
-    }
+    // Parsing fails on every process alike for bad options, but on one alone when the
+    // processes were given different command lines (mpirun's MPMD syntax): the processes agree
+    // on the outcome before any of them goes on to a collective.
+    std::exception_ptr parse_error;
     try {
+        // An unknown first word is most likely a mistyped subcommand: name it and the nearest
+        // one (CLI11 alone says "A subcommand is required").
+        if (argc >= 2 && argv[1][0] != '-' && argv[1][0] != '\0') {
+            std::vector<std::string> names;
+            for (const auto& [sub, action] : commands) names.push_back(sub->get_name());
+            const std::string word = argv[1];
+            if (std::find(names.begin(), names.end(), word) == names.end()) {
+                std::string list;
+                for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+                throw UsageError("unknown subcommand '" + word + "' (did you mean '" +
+                                 NearestWord(word, names) + "'? one of: " + list + ")");
+            }
+        }
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
         return app.exit(e);
@@ -70,11 +70,11 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::CallForVersion& e) {
         return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        report("", e.what());
-        return 2;
+    } catch (...) {
+        parse_error = std::current_exception();
     }
     try {
+        sssval::AgreeOnFailure(processes, parse_error, 2);
         for (auto& [sub, action] : commands)
             if (sub->parsed()) return action();
     } catch (const sssval::RankFailure& e) {
@@ -84,6 +84,9 @@ int main(int argc, char** argv) {
         return e.exit_status();
     } catch (const sssval::OtherRankFailed& e) {
         return e.exit_status();  // that process printed the message
+    } catch (const CLI::ParseError& e) {
+        report("", e.what());
+        return 2;
     } catch (const UsageError& e) {
         report("", e.what());
         return 2;

@@ -261,8 +261,15 @@ int RunMciCommand(const McSettings& s) {
     return RunMciFile(s.mci.text, options);
 }
 
-int RunMcCommand(const McSettings& s) {
-    if (s.mci.Given()) return RunMciCommand(s);
+// What a run needs, from the options and input files (the setup every process does alone).
+struct McSetup {
+    McConfig config;
+    McRunState state;
+    std::string out;
+    McRunControl control;
+};
+
+McSetup PrepareMc(const McSettings& s) {
     McConfig config;
     McRunState state;
     std::string out = s.out.text;
@@ -320,17 +327,25 @@ int RunMcCommand(const McSettings& s) {
     const bool root = processes.IsRoot();
     control.progress = root && !s.quiet && ::isatty(2) == 1;
     control.checkpoint_path = root ? out + "/checkpoint.json" : "";
+    return {std::move(config), std::move(state), std::move(out), std::move(control)};
+}
 
+int RunMcCommand(const McSettings& s) {
+    if (s.mci.Given()) return RunMciCommand(s);
+    const bool root = Processes().IsRoot();
+    std::optional<McSetup> setup;
     // Removed again (if still empty) on every way out that writes nothing.
     std::optional<OutputDirectory> out_dir;
     std::exception_ptr setup_error;
     try {
-        if (root) out_dir.emplace("--out", out);
+        setup.emplace(PrepareMc(s));
+        if (root) out_dir.emplace("--out", setup->out);
     } catch (...) {
         setup_error = std::current_exception();
     }
-    AgreeOnFailure(processes, setup_error, 2);
-    McRunOutcome outcome = RunMc(config, std::move(state), control);
+    AgreeOnSetup(setup_error);  // a file missing on one process alone stops every process
+    const std::string& out = setup->out;
+    McRunOutcome outcome = RunMc(setup->config, std::move(setup->state), setup->control);
     if (!root) return outcome.signal != 0 ? 128 + outcome.signal : 0;
     if (outcome.state.tally.photons() > 0) {
         WriteMcOutputs(out, outcome.record);

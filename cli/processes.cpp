@@ -1,5 +1,9 @@
 #include "cli/processes.h"
 
+#include <stdexcept>
+
+#include "cli/subcommands.h"
+
 namespace sssval::cli {
 namespace {
 
@@ -13,6 +17,21 @@ const ProcessGroup& Processes() {
 
 void SetProcesses(const ProcessGroup& group) {
     g_processes = &group;
+}
+
+void AgreeOnSetup(const std::exception_ptr& error) {
+    int status = 1;
+    if (error) {
+        try {
+            std::rethrow_exception(error);
+        } catch (const UsageError&) {
+            status = 2;
+        } catch (const std::invalid_argument&) {
+            status = 2;
+        } catch (...) {
+        }
+    }
+    AgreeOnFailure(Processes(), error, status);
 }
 
 }  // namespace sssval::cli

@@ -4,6 +4,8 @@
 // process parses the same command line, so bad input fails identically everywhere and main
 // prints it once, from rank 0.
 
+#include <exception>
+
 #include "core/process_group.h"
 
 namespace sssval::cli {
@@ -11,5 +13,14 @@ namespace sssval::cli {
 /// \brief The group set by main (SingleProcess() until then).
 const ProcessGroup& Processes();
 void SetProcesses(const ProcessGroup& group);
+
+/// \brief The end of a command's setup (options parsed, input files read, rank 0's output
+///        directory made) on every process, before its first collective: an error on some
+///        processes only (a file missing on one node) must not leave the others waiting in a
+///        collective. Every process calls it; with an error anywhere, every process throws
+///        (AgreeOnFailure: the lowest failing rank's message is printed once, every process
+///        exits 2 for bad input (UsageError, std::invalid_argument), 1 otherwise).
+/// \param error this process's setup failure, or null
+void AgreeOnSetup(const std::exception_ptr& error);
 
 }  // namespace sssval::cli

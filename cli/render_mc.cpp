@@ -9,6 +9,7 @@
 #include <exception>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cli/output.h"
 #include "cli/parse.h"
@@ -116,73 +117,79 @@ std::shared_ptr<RenderMcSettings> AddRenderMcOptions(CLI::App& render) {
 
 int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
     Plan plan;
-    plan.out = common.out;
     nlohmann::json header;
-    if (!s.resume.empty()) {
-        const std::string path = (fs::path(s.resume) / kCheckpointFile).string();
-        const render::McRenderCheckpoint c = render::ReadMcRenderCheckpoint(path);
-        plan.scene = scene::ParseScene(c.header.at("scene_source").get<std::string>(),
-                                       c.header.at("scene").get<std::string>());
-        plan.scene.name = c.header.at("scene").get<std::string>();
-        plan.options.seed = c.header.at("seed").get<std::uint64_t>();
-        plan.start = c.sums;
-        plan.start_wall = c.wall_seconds;
-        if (!common.scene.empty() || !common.width.empty() || !common.height.empty() ||
-            !common.seed.empty())
-            throw UsageError("--resume: the scene, size and seed are the checkpoint's");
-        if (common.out == "render_out") plan.out = s.resume;
-    } else {
-        plan.scene = LoadRenderScene(common);
-        if (!common.seed.empty())
-            plan.options.seed =
-                static_cast<std::uint64_t>(ParseInteger("--seed", common.seed, 0, 1ll << 62));
-    }
-    if (plan.scene.HasDeltaLights())
-        throw UsageError(
-            "--method mc: the scene has a point or directional light, which no camera path "
-            "through a smooth dielectric can reach (pbrt-v4, Mitsuba 3 and Cycles also return "
-            "zero): use an area light (a distant sphere for a sun) or --method diffusion");
-    if (!common.threads.empty())
-        plan.options.threads = static_cast<int>(ParseInteger("--threads", common.threads, 0, 4096));
-    if (!s.target.empty()) {
-        plan.stop.target_rel_error = ParseNumber("--target-rel-error", s.target);
-        if (!(plan.stop.target_rel_error > 0.0 && plan.stop.target_rel_error < 1.0))
-            throw UsageError(DescribeBadValue("--target-rel-error", s.target, "must be in (0, 1)"));
-        plan.stop.spp = std::uint64_t{1} << 32;
-    }
-    if (!s.spp.empty()) plan.stop.spp = ParseCount("--spp", s.spp);
-    if (!s.time_limit.empty()) {
-        plan.stop.time_limit = ParseNumber("--time-limit", s.time_limit);
-        if (!(plan.stop.time_limit > 0.0))
-            throw UsageError(DescribeBadValue("--time-limit", s.time_limit, "must be > 0"));
-    }
     // Under mpirun (cli/processes.h) the processes share the rows of every pass; rank 0 alone
-    // creates the output directory, shows progress and writes.
+    // creates the output directory, shows progress and writes. Every process reads the scene
+    // and checkpoint, and they agree on the outcome before the first collective
+    // (AgreeOnSetup): a file missing on one process alone stops them all.
     const ProcessGroup& processes = Processes();
     const bool root = processes.IsRoot();
     render::McRenderControl control;
-    control.processes = &processes;
-    control.progress = root && !common.quiet;
-    if (!s.checkpoint_every.empty()) {
-        control.checkpoint_every = ParseNumber("--checkpoint-every", s.checkpoint_every);
-        if (!(control.checkpoint_every > 0.0))
-            throw UsageError(
-                DescribeBadValue("--checkpoint-every", s.checkpoint_every, "must be > 0"));
-    }
-    if (plan.start.width == 0) {
-        plan.start = render::McRenderSums(plan.scene.camera.width, plan.scene.camera.height);
-    }
-    if (plan.start.samples > plan.stop.spp)
-        throw UsageError("--spp " + std::to_string(plan.stop.spp) + ": the checkpoint has " +
-                         std::to_string(plan.start.samples) + " already");
-    const render::RenderScene prepared(plan.scene);  // validates meshes before any output
+    std::optional<const render::RenderScene> prepared_scene;
     std::exception_ptr setup_error;
     try {
+        plan.out = common.out;
+        if (!s.resume.empty()) {
+            const std::string path = (fs::path(s.resume) / kCheckpointFile).string();
+            const render::McRenderCheckpoint c = render::ReadMcRenderCheckpoint(path);
+            plan.scene = scene::ParseScene(c.header.at("scene_source").get<std::string>(),
+                                           c.header.at("scene").get<std::string>());
+            plan.scene.name = c.header.at("scene").get<std::string>();
+            plan.options.seed = c.header.at("seed").get<std::uint64_t>();
+            plan.start = c.sums;
+            plan.start_wall = c.wall_seconds;
+            if (!common.scene.empty() || !common.width.empty() || !common.height.empty() ||
+                !common.seed.empty())
+                throw UsageError("--resume: the scene, size and seed are the checkpoint's");
+            if (common.out == "render_out") plan.out = s.resume;
+        } else {
+            plan.scene = LoadRenderScene(common);
+            if (!common.seed.empty())
+                plan.options.seed =
+                    static_cast<std::uint64_t>(ParseInteger("--seed", common.seed, 0, 1ll << 62));
+        }
+        if (plan.scene.HasDeltaLights())
+            throw UsageError(
+                "--method mc: the scene has a point or directional light, which no camera path "
+                "through a smooth dielectric can reach (pbrt-v4, Mitsuba 3 and Cycles also return "
+                "zero): use an area light (a distant sphere for a sun) or --method diffusion");
+        if (!common.threads.empty())
+            plan.options.threads =
+                static_cast<int>(ParseInteger("--threads", common.threads, 0, 4096));
+        if (!s.target.empty()) {
+            plan.stop.target_rel_error = ParseNumber("--target-rel-error", s.target);
+            if (!(plan.stop.target_rel_error > 0.0 && plan.stop.target_rel_error < 1.0))
+                throw UsageError(
+                    DescribeBadValue("--target-rel-error", s.target, "must be in (0, 1)"));
+            plan.stop.spp = std::uint64_t{1} << 32;
+        }
+        if (!s.spp.empty()) plan.stop.spp = ParseCount("--spp", s.spp);
+        if (!s.time_limit.empty()) {
+            plan.stop.time_limit = ParseNumber("--time-limit", s.time_limit);
+            if (!(plan.stop.time_limit > 0.0))
+                throw UsageError(DescribeBadValue("--time-limit", s.time_limit, "must be > 0"));
+        }
+        control.processes = &processes;
+        control.progress = root && !common.quiet;
+        if (!s.checkpoint_every.empty()) {
+            control.checkpoint_every = ParseNumber("--checkpoint-every", s.checkpoint_every);
+            if (!(control.checkpoint_every > 0.0))
+                throw UsageError(
+                    DescribeBadValue("--checkpoint-every", s.checkpoint_every, "must be > 0"));
+        }
+        if (plan.start.width == 0) {
+            plan.start = render::McRenderSums(plan.scene.camera.width, plan.scene.camera.height);
+        }
+        if (plan.start.samples > plan.stop.spp)
+            throw UsageError("--spp " + std::to_string(plan.stop.spp) + ": the checkpoint has " +
+                             std::to_string(plan.start.samples) + " already");
+        prepared_scene.emplace(plan.scene);  // validates meshes before any output
         if (root) PrepareRenderOut(plan.out);
     } catch (...) {
         setup_error = std::current_exception();
     }
-    AgreeOnFailure(processes, setup_error, 2);
+    AgreeOnSetup(setup_error);
+    const render::RenderScene& prepared = *prepared_scene;
     if (root) control.checkpoint_path = (fs::path(plan.out) / kCheckpointFile).string();
 
     header["scene"] = plan.scene.name;

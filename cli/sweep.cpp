@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -92,88 +93,95 @@ std::string CommandLine(const CLI::App& command) {
 int RunSweepCommand(const SweepSettings& s) {
     const auto start = std::chrono::steady_clock::now();
     SweepGrid grid;
-    grid.albedo = ParseGridValues("--albedo", s.albedo);
-    for (double a : grid.albedo)
-        if (!(a > 0 && a <= 1))
-            throw UsageError(
-                DescribeBadValue("--albedo", s.albedo, "each albedo must be in (0, 1]"));
-    grid.g = ParseGridValues("--g", s.g);
-    for (double g : grid.g)
-        if (!(std::abs(g) < 1)) throw UsageError(DescribeBadValue("--g", s.g, "needs |g| < 1"));
-    grid.eta = ParseGridValues("--eta", s.eta);
-    for (double e : grid.eta)
-        if (!(e > 0)) throw UsageError(DescribeBadValue("--eta", s.eta, "must be > 0"));
-    grid.thickness = ParseGridValues("--thickness", s.thickness, Infinity::kAllowed);
-    for (double d : grid.thickness)
-        if (!(d > 0))
-            throw UsageError(
-                DescribeBadValue("--thickness", s.thickness, "must be > 0 or inf (mm)"));
-    grid.sigma_t = ParseNumber("--sigma-t", s.sigma_t);
-    if (!(grid.sigma_t > 0))
-        throw UsageError(DescribeBadValue("--sigma-t", s.sigma_t, "must be > 0 (mm^-1)"));
-    const long long cases = static_cast<long long>(grid.albedo.size() * grid.g.size() *
-                                                   grid.eta.size() * grid.thickness.size());
-    if (cases > 10000)
-        throw UsageError("--albedo: the grid has " + std::to_string(cases) +
-                         " cases; at most 10000");
-
     SweepOptions options;
-    if (s.models != "all") {
-        options.models.clear();
-        for (const std::string& name : SplitList("--models", s.models)) {
-            if (!FindModel(name))
-                throw UsageError(
-                    DescribeBadValue("--models", s.models, "unknown model '" + name + "'"));
-            options.models.push_back(name);
-        }
-    }
-    const std::vector<double> range = ParseNumberList("--r-range", s.r_range);
-    if (range.size() != 2 || !(range[0] >= 0) || !(range[1] > range[0]))
-        throw UsageError(DescribeBadValue("--r-range", s.r_range,
-                                          "must be MIN,MAX in mean free paths, 0 <= MIN < MAX"));
-    options.range_mfp = {range[0], range[1]};
     McReferenceSettings& mc = options.mc;
-    mc.photons = static_cast<std::uint64_t>(
-        ParseInteger("--photons", s.photons, 1, static_cast<long long>(mc::kMaxPhotons - 1)));
-    mc.seed = static_cast<std::uint64_t>(
-        ParseInteger("--seed", s.seed, 0, std::numeric_limits<long long>::max()));
-    mc.bins = static_cast<int>(ParseInteger("--bins", s.bins, 2, 100000));
-    mc.log_bins = !s.linear_bins;
-    mc.r_max_mfp = ParseNumber("--r-max-mfp", s.r_max_mfp);
-    if (!(mc.r_max_mfp > 0))
-        throw UsageError(DescribeBadValue("--r-max-mfp", s.r_max_mfp, "must be > 0"));
-    mc.r_min_mfp = ParseNumber("--r-min-mfp", s.r_min_mfp);
-    if (mc.log_bins && !(mc.r_min_mfp > 0 && mc.r_min_mfp < mc.r_max_mfp))
-        throw UsageError(
-            DescribeBadValue("--r-min-mfp", s.r_min_mfp, "must be in (0, --r-max-mfp)"));
-    mc.max_mc_rel_stderr = ParseNumber("--max-mc-rel-stderr", s.max_mc_rel_stderr);
-    if (!(mc.max_mc_rel_stderr > 0))
-        throw UsageError(
-            DescribeBadValue("--max-mc-rel-stderr", s.max_mc_rel_stderr, "must be > 0"));
-    options.jobs = static_cast<int>(ParseInteger("--jobs", s.jobs, 0, 4096));
-    options.measure_cost = !s.no_cost;
-    if (!s.error_table.empty() && s.no_cost)
-        throw UsageError("--no-cost: the error table needs the cost column; drop --no-cost");
-
     McReferenceControl control;
-    control.threads = static_cast<int>(ParseInteger("--threads", s.threads, 0, 4096));
-    control.cache_dir = s.cache_dir;
-    control.use_cache = !s.no_cache;
     // Under mpirun (cli/processes.h) every case's MC is spread over the processes, each
-    // process makes the same comparisons, and rank 0 alone prints and writes.
+    // process makes the same comparisons, and rank 0 alone prints and writes; the processes
+    // agree on the options before the first MC (AgreeOnSetup).
     const bool root = Processes().IsRoot();
-    control.processes = &Processes();
-    control.progress = root && !s.quiet && isatty(STDERR_FILENO);
-    if (s.cache_dir.empty())
-        throw UsageError(DescribeBadValue("--cache-dir", s.cache_dir, "empty directory name"));
-    std::error_code error;
-    fs::create_directories(s.out, error);
-    if (error || !fs::is_directory(s.out))
-        throw UsageError(DescribeBadValue("--out", s.out, "cannot create the directory"));
-    if (s.no_cache) control.fresh_dir = (fs::path(s.out) / "mc").string();
-    if (!s.error_table.empty() && !fs::is_directory(fs::absolute(s.error_table).parent_path()))
-        throw UsageError(
-            DescribeBadValue("--error-table", s.error_table, "its directory does not exist"));
+    std::exception_ptr setup_error;
+    try {
+        grid.albedo = ParseGridValues("--albedo", s.albedo);
+        for (double a : grid.albedo)
+            if (!(a > 0 && a <= 1))
+                throw UsageError(
+                    DescribeBadValue("--albedo", s.albedo, "each albedo must be in (0, 1]"));
+        grid.g = ParseGridValues("--g", s.g);
+        for (double g : grid.g)
+            if (!(std::abs(g) < 1)) throw UsageError(DescribeBadValue("--g", s.g, "needs |g| < 1"));
+        grid.eta = ParseGridValues("--eta", s.eta);
+        for (double e : grid.eta)
+            if (!(e > 0)) throw UsageError(DescribeBadValue("--eta", s.eta, "must be > 0"));
+        grid.thickness = ParseGridValues("--thickness", s.thickness, Infinity::kAllowed);
+        for (double d : grid.thickness)
+            if (!(d > 0))
+                throw UsageError(
+                    DescribeBadValue("--thickness", s.thickness, "must be > 0 or inf (mm)"));
+        grid.sigma_t = ParseNumber("--sigma-t", s.sigma_t);
+        if (!(grid.sigma_t > 0))
+            throw UsageError(DescribeBadValue("--sigma-t", s.sigma_t, "must be > 0 (mm^-1)"));
+        const long long cases = static_cast<long long>(grid.albedo.size() * grid.g.size() *
+                                                       grid.eta.size() * grid.thickness.size());
+        if (cases > 10000)
+            throw UsageError("--albedo: the grid has " + std::to_string(cases) +
+                             " cases; at most 10000");
+
+        if (s.models != "all") {
+            options.models.clear();
+            for (const std::string& name : SplitList("--models", s.models)) {
+                if (!FindModel(name))
+                    throw UsageError(
+                        DescribeBadValue("--models", s.models, "unknown model '" + name + "'"));
+                options.models.push_back(name);
+            }
+        }
+        const std::vector<double> range = ParseNumberList("--r-range", s.r_range);
+        if (range.size() != 2 || !(range[0] >= 0) || !(range[1] > range[0]))
+            throw UsageError(DescribeBadValue(
+                "--r-range", s.r_range, "must be MIN,MAX in mean free paths, 0 <= MIN < MAX"));
+        options.range_mfp = {range[0], range[1]};
+        mc.photons = static_cast<std::uint64_t>(
+            ParseInteger("--photons", s.photons, 1, static_cast<long long>(mc::kMaxPhotons - 1)));
+        mc.seed = static_cast<std::uint64_t>(
+            ParseInteger("--seed", s.seed, 0, std::numeric_limits<long long>::max()));
+        mc.bins = static_cast<int>(ParseInteger("--bins", s.bins, 2, 100000));
+        mc.log_bins = !s.linear_bins;
+        mc.r_max_mfp = ParseNumber("--r-max-mfp", s.r_max_mfp);
+        if (!(mc.r_max_mfp > 0))
+            throw UsageError(DescribeBadValue("--r-max-mfp", s.r_max_mfp, "must be > 0"));
+        mc.r_min_mfp = ParseNumber("--r-min-mfp", s.r_min_mfp);
+        if (mc.log_bins && !(mc.r_min_mfp > 0 && mc.r_min_mfp < mc.r_max_mfp))
+            throw UsageError(
+                DescribeBadValue("--r-min-mfp", s.r_min_mfp, "must be in (0, --r-max-mfp)"));
+        mc.max_mc_rel_stderr = ParseNumber("--max-mc-rel-stderr", s.max_mc_rel_stderr);
+        if (!(mc.max_mc_rel_stderr > 0))
+            throw UsageError(
+                DescribeBadValue("--max-mc-rel-stderr", s.max_mc_rel_stderr, "must be > 0"));
+        options.jobs = static_cast<int>(ParseInteger("--jobs", s.jobs, 0, 4096));
+        options.measure_cost = !s.no_cost;
+        if (!s.error_table.empty() && s.no_cost)
+            throw UsageError("--no-cost: the error table needs the cost column; drop --no-cost");
+
+        control.threads = static_cast<int>(ParseInteger("--threads", s.threads, 0, 4096));
+        control.cache_dir = s.cache_dir;
+        control.use_cache = !s.no_cache;
+        control.processes = &Processes();
+        control.progress = root && !s.quiet && isatty(STDERR_FILENO);
+        if (s.cache_dir.empty())
+            throw UsageError(DescribeBadValue("--cache-dir", s.cache_dir, "empty directory name"));
+        std::error_code error;
+        fs::create_directories(s.out, error);
+        if (error || !fs::is_directory(s.out))
+            throw UsageError(DescribeBadValue("--out", s.out, "cannot create the directory"));
+        if (s.no_cache) control.fresh_dir = (fs::path(s.out) / "mc").string();
+        if (!s.error_table.empty() && !fs::is_directory(fs::absolute(s.error_table).parent_path()))
+            throw UsageError(
+                DescribeBadValue("--error-table", s.error_table, "its directory does not exist"));
+    } catch (...) {
+        setup_error = std::current_exception();
+    }
+    AgreeOnSetup(setup_error);
 
     auto progress = [&](const std::string& line) {
         if (root && !s.quiet) std::fprintf(stderr, "sssval sweep: %s\n", line.c_str());
