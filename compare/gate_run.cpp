@@ -154,7 +154,8 @@ GateResult RunGate(const GateSpec& spec, const McReferenceProvider& provider,
         if (progress)
             progress("case " + std::to_string(i + 1) + "/" + std::to_string(spec.cases.size()) +
                      " " + c.id + " (" + c.medium_label + ")");
-        references.push_back(provider(c.medium, c.mc, c.id));
+        // A case with an MCML reference ("mco") needs no run: read with the spec.
+        references.push_back(c.mco_tallies ? *c.mco_tallies : provider(c.medium, c.mc, c.id));
     }
     result.cases.resize(spec.cases.size());
     ParallelFor(spec.cases.size(), jobs, [&](std::size_t i) {

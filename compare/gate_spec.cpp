@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 #include <stdexcept>
 
+#include "compare/mc_tallies.h"
 #include "compare/pairing.h"
 #include "core/format.h"
 #include "core/json_locate.h"
@@ -20,9 +22,19 @@ namespace {
     "photons", "target_rel_error", "target_range_mfp", "max_photons", "seed", "bins", "log_bins", \
         "r_min_mfp", "r_max_mfp", "max_mc_rel_stderr"
 
+// A medium read from a file, for the case's label: "mua=0.01 mus=1 g=0.9 eta=1.4 d=2mm".
+std::string FormatMedium(const OpticalParams& p) {
+    std::string text = "mua=" + FormatSignificant(p.sigma_a, 6) +
+                       " mus=" + FormatSignificant(p.sigma_s, 6) +
+                       " g=" + FormatSignificant(p.g, 6) + " eta=" + FormatSignificant(p.eta, 6);
+    if (!p.IsSemiInfinite()) text += " d=" + FormatSignificant(p.thickness, 6) + "mm";
+    return text;
+}
+
 class SpecReader {
   public:
-    explicit SpecReader(const JsonDocument& doc) : doc_(doc) {}
+    SpecReader(const JsonDocument& doc, std::filesystem::path spec_dir)
+        : doc_(doc), spec_dir_(std::move(spec_dir)) {}
 
     GateSpec Read(const std::string& name) {
         const JsonPointer root;
@@ -170,7 +182,7 @@ class SpecReader {
 
     GateCase ReadCase(const JsonPointer& at, const McReferenceSettings& defaults,
                       const std::vector<GateCase>& earlier) const {
-        doc_.CheckObject(at, {"id", "medium", SSSVAL_GATE_MC_KEYS});
+        doc_.CheckObject(at, {"id", "medium", "mco", SSSVAL_GATE_MC_KEYS});
         GateCase c;
         c.line = doc_.Line(at);
         c.id = doc_.String(at / "id");
@@ -179,7 +191,24 @@ class SpecReader {
             if (other.id == c.id)
                 doc_.Fail(at / "id", "duplicate case id \"" + c.id + "\" (first on line " +
                                          std::to_string(other.line) + ")");
-        c.medium = ReadMedium(at / "medium", c.medium_label);
+        if (doc_.Has(at / "mco")) {
+            // An MCML run as the reference: its medium is the .mco's (one layer).
+            if (doc_.Has(at / "medium"))
+                doc_.Fail(at / "medium", "cannot be combined with \"mco\" (the .mco gives it)");
+            const std::filesystem::path file = doc_.String(at / "mco");
+            if (file.empty()) doc_.Fail(at / "mco", "must not be empty");
+            c.mco = (file.is_absolute() ? file : spec_dir_ / file).lexically_normal().string();
+            try {
+                McoReference ref = McoReferenceFromFile(c.mco);
+                c.medium = ref.medium;
+                c.mco_tallies = std::make_shared<const McTallies>(std::move(ref.tallies));
+            } catch (const std::invalid_argument& e) {
+                doc_.Fail(at / "mco", e.what());
+            }
+            c.medium_label = "MCML " + file.filename().string() + ": " + FormatMedium(c.medium);
+        } else {
+            c.medium = ReadMedium(at / "medium", c.medium_label);
+        }
         c.mc = ReadMc(at, defaults);
         if (c.mc.target_rel_error && c.mc.max_photons < 1000)
             doc_.Fail(at / "max_photons", "must be >= 1000 for a target-error run");
@@ -264,6 +293,7 @@ class SpecReader {
     }
 
     const JsonDocument& doc_;
+    std::filesystem::path spec_dir_;  ///< relative .mco paths start here
 };
 
 #undef SSSVAL_GATE_MC_KEYS
@@ -316,12 +346,12 @@ std::string GateCheck::Title() const {
 
 GateSpec LoadGateSpec(const std::string& path) {
     const JsonDocument doc = JsonDocument::Load(path, kGateSpecLimits);
-    return SpecReader(doc).Read(path);
+    return SpecReader(doc, std::filesystem::path(path).parent_path()).Read(path);
 }
 
 GateSpec ParseGateSpec(std::string text, std::string name) {
     const JsonDocument doc = JsonDocument::Parse(std::move(text), name);
-    return SpecReader(doc).Read(name);
+    return SpecReader(doc, std::filesystem::path(name).parent_path()).Read(name);
 }
 
 }  // namespace sssval

@@ -31,6 +31,7 @@
 // Every error in the file names the key and its line: "SPEC:LINE: key 'checks[3].bound': ...".
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,12 @@ struct GateCase {
     std::string medium_label;  ///< e.g. "skin1:R" or the parameters, for tables
     McReferenceSettings mc;
     int line = 0;  ///< line of the case in the spec
+    /// The case's key "mco": an MCML output (compare/mc_tallies.h McoReferenceFromFile) is the
+    /// Monte Carlo reference and gives the medium, instead of an sssval MC run. The path as
+    /// resolved (a relative one is relative to the spec's directory), and its tallies, read
+    /// with the spec. Empty / null: the reference is run (or read from the MC cache).
+    std::string mco;
+    std::shared_ptr<const McTallies> mco_tallies;
 };
 
 enum class GateMetric { kTotalRelError, kIntegralRelError, kL1, kL2, kMaxRelError, kMaxAbsZ };

@@ -69,10 +69,22 @@ McTallies McTalliesFromResult(const McResultFile& result, bool from_cache) {
 McoReference McoReferenceFromFile(const std::string& path) {
     const McoData d = LoadMco(path);
     const MciRun& in = d.input;
-    if (in.layers.size() != 1)
-        throw std::invalid_argument(path + ": " + std::to_string(in.layers.size()) +
-                                    " layers; compare needs one homogeneous layer");
-    const MciLayer& l = in.layers[0];
+    // Layers of identical optics are one homogeneous layer (their interfaces are index
+    // matched and reflect nothing). Layers that differ have no model to compare with: every
+    // model (diffusion/) is of one homogeneous half-space or slab, and a layer stack changes
+    // the profile at every depth (e.g. a clear glass layer moves the source and adds its own
+    // internal reflections), so such a comparison would measure the stack, not a model.
+    MciLayer l = in.layers.at(0);
+    for (std::size_t i = 1; i < in.layers.size(); ++i) {
+        const MciLayer& next = in.layers[i];
+        if (next.n != l.n || next.mua != l.mua || next.mus != l.mus || next.g != l.g)
+            throw std::invalid_argument(
+                path + ": layer " + std::to_string(i + 1) + " of " +
+                std::to_string(in.layers.size()) +
+                " differs from layer 1 (n, mua, mus or g): a layered medium is not supported "
+                "as a reference, since every model is of one homogeneous layer");
+        l.d += next.d;
+    }
     McoReference ref;
     OpticalParams& p = ref.medium;
     p.sigma_a = l.mua / 10.0;  // cm^-1 -> mm^-1

@@ -15,7 +15,7 @@ McTallies McTalliesFromResult(const McResultFile& result, bool from_cache);
 
 /// The Monte Carlo reference read from an MCML output (`sssval compare --mco`).
 struct McoReference {
-    OpticalParams medium;  ///< the .mco's one layer, in mm and mm^-1
+    OpticalParams medium;  ///< the .mco's one (homogeneous) layer, in mm and mm^-1
     McTallies tallies;
 };
 
@@ -29,7 +29,9 @@ struct McoReference {
 /// semi-infinite layer; for a slab, the ballistic beam leaves only through Tt at r = 0, so T
 /// comparisons of slabs include it). A layer thicker than 1000 transport mean free paths is
 /// treated as semi-infinite (MCML has no infinite layer; users give d = 1e8 cm or so).
-/// \throw std::invalid_argument "FILE: ..." for a stack of more than one layer
+/// Adjacent layers of identical n, mua, mus and g are one layer of their total thickness.
+/// \throw std::invalid_argument "FILE: ..." for a stack of layers that differ (no model is of
+///        a layered medium)
 McoReference McoReferenceFromFile(const std::string& path);
 
 }  // namespace sssval

@@ -47,6 +47,11 @@ sssval_add_test_folder(render sssval_render)
 sssval_add_test_folder(compare sssval_compare)
 sssval_add_test_folder(cli sssval_cli)
 sssval_add_test_folder(fuzz sssval_fuzz_targets)
+# dist/ with or without MPI (SSSVAL_MPI): the one-process path of either build.
+sssval_add_test_folder(dist sssval_dist)
+if(TARGET tests_dist)
+    target_compile_definitions(tests_dist PRIVATE SSSVAL_EXPECT_MPI=$<BOOL:${SSSVAL_MPI}>)
+endif()
 # The CLI tests drive the built binary: build it first so they never test a stale one.
 if(TARGET sssval AND TARGET tests_cli)
     add_dependencies(tests_cli sssval)
