@@ -3,12 +3,17 @@
 # (same seed, same photons, one thread per process) on 1 process and under `mpirun -np 2`, and
 # the speedup. The outputs of the two runs must be bitwise equal (checked here too). Prints the
 # machine's load average before and after: on a shared machine the speedup is only as good as
-# the two cores are free. Writes BUILD_DIR/bench/results/mpi_scaling.json.
-# Usage: bench/mpi_scaling.sh [BUILD_DIR] [PHOTONS]   (scripts/bench.sh runs it)
+# the two cores are free. Each is timed RUNS times (alternating) and the medians are compared.
+# Writes BUILD_DIR/bench/results/mpi_scaling.json.
+# Usage: bench/mpi_scaling.sh [BUILD_DIR] [PHOTONS] [RUNS]   (scripts/bench.sh runs it)
+#
+# 8 * 10^6 photons (about 20 s on one core): mpirun's start-up (0.15-0.4 s here, in the
+# 2-process time) must be small against the run for the speedup to show the run's scaling.
 set -euo pipefail
 
 build_dir=${1:-build}
-photons=${2:-2000000}
+photons=${2:-8000000}
+runs=${3:-3}
 sssval="$build_dir/sssval"
 mpirun=$(command -v mpirun || true)
 if [ -z "$mpirun" ]; then
@@ -35,23 +40,33 @@ seconds() {  # wall seconds of a command
     echo "$end - $start" | bc -l
 }
 
+median() {  # of the arguments
+    printf '%s\n' "$@" | sort -g | awk '{v[NR] = $1} END {print (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2}'
+}
+
 load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 # mpirun's own start-up is part of what a user waits for, so it is in the 2-process time; it
 # is also measured alone (`mpirun -np 2 true`) to show how much of the time it is.
 t_start=$(seconds "$mpirun" -q --oversubscribe -np 2 true)
-t1=$(seconds "$sssval" "${run[@]}" --out "$work/one")
-t2=$(seconds "$mpirun" -q --oversubscribe -np 2 "$sssval" "${run[@]}" --out "$work/two")
-load_after=$(cut -d' ' -f1-3 /proc/loadavg)
+ones=() twos=()
 same=true
-for f in rd.csv; do cmp -s "$work/one/$f" "$work/two/$f" || same=false; done
+for i in $(seq "$runs"); do
+    rm -rf "$work/one" "$work/two"
+    ones+=("$(seconds "$sssval" "${run[@]}" --out "$work/one")")
+    twos+=("$(seconds "$mpirun" -q --oversubscribe -np 2 "$sssval" "${run[@]}" --out "$work/two")")
+    for f in rd.csv; do cmp -s "$work/one/$f" "$work/two/$f" || same=false; done
+done
+load_after=$(cut -d' ' -f1-3 /proc/loadavg)
+t1=$(median "${ones[@]}")
+t2=$(median "${twos[@]}")
 speedup=$(echo "$t1 / $t2" | bc -l)
-printf 'mpi_scaling: %s photons, 1 thread per process\n' "$photons"
-printf '  1 process   %8.2f s\n' "$t1"
-printf '  2 processes %8.2f s (mpirun start-up alone %.2f s)\n' "$t2" "$t_start"
+printf 'mpi_scaling: %s photons, 1 thread per process, median of %s runs\n' "$photons" "$runs"
+printf '  1 process   %8.2f s (runs: %s)\n' "$t1" "${ones[*]}"
+printf '  2 processes %8.2f s (runs: %s; mpirun start-up alone %.2f s)\n' "$t2" "${twos[*]}" "$t_start"
 printf '  speedup     %8.2f x (goal >= 1.9); outputs bitwise equal: %s\n' "$speedup" "$same"
 printf '  load average before %s, after %s (2 cores)\n' "$load_before" "$load_after"
 cat >"$results/mpi_scaling.json.tmp" <<JSON
-{"photons": $photons, "seconds_1_process": $t1, "seconds_2_processes": $t2,
+{"photons": $photons, "runs": $runs, "seconds_1_process": $t1, "seconds_2_processes": $t2,
  "mpirun_startup_seconds": $t_start, "speedup": $speedup, "bitwise_equal": $same,
  "load_before": "$load_before", "load_after": "$load_after"}
 JSON

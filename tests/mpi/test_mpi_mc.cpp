@@ -7,7 +7,10 @@
 // ctest runs this with OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM) set (CI runs as root) and skips it
 // (status 77) where mpirun is missing (tests/CMakeLists.txt).
 #include <catch2/catch.hpp>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "tests/mpi/mpi_run.h"
 
@@ -169,6 +172,60 @@ TEST_CASE("mpirun: SIGINT to mpirun checkpoints; resumed by one process, bitwise
     const CliResult interrupted = WaitMc(scratch, pid);
     INFO(interrupted.err);
     CHECK(interrupted.status != 0);
+    const std::uint64_t done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
+    CHECK(done > 0);
+    CHECK(done < 3000000);
+    const CliResult resumed = RunMc(scratch, {"--resume", cut, "--quiet"});
+    INFO(resumed.err);
+    REQUIRE(resumed.status == 0);
+    CheckSameOutputs(scratch / "full", cut);
+}
+
+namespace {
+
+// The processes whose parent is `parent` (mpirun's ranks), from /proc/PID/stat.
+std::vector<pid_t> ChildrenOf(pid_t parent) {
+    std::vector<pid_t> children;
+    for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
+        const std::string name = entry.path().filename().string();
+        if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+        std::ifstream stat(entry.path() / "stat");
+        std::string text((std::istreambuf_iterator<char>(stat)), {});
+        const std::size_t close = text.rfind(')');  // the command name may hold spaces
+        if (close == std::string::npos) continue;
+        std::istringstream rest(text.substr(close + 1));
+        char state = 0;
+        pid_t ppid = 0;
+        rest >> state >> ppid;
+        if (ppid == parent) children.push_back(static_cast<pid_t>(std::stoi(name)));
+    }
+    return children;
+}
+
+}  // namespace
+
+TEST_CASE("mpirun: SIGINT to the ranks themselves (not mpirun) checkpoints; resumed bitwise",
+          "[mpi][slow]") {
+    Scratch scratch;
+    // As the test above; the signal goes to the ranks as `kill` or `scancel --signal=INT`
+    // sends it (mpirun puts each rank in its own process group, so a terminal's Ctrl-C reaches
+    // mpirun only).
+    const std::vector<std::string> run = {"--mua",  "0.01",  "--mus",   "0.99",      "--g",
+                                          "0.8",    "--eta", "1.4",     "--bins",    "30",
+                                          "--seed", "12",    "--quiet", "--photons", "3000000"};
+    REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
+    const std::string cut = scratch / "cut";
+    const pid_t pid = StartMpi(
+        scratch, 2, With(run, {"--threads", "1", "--checkpoint-every", "0.2", "--out", cut}));
+    REQUIRE(WaitForFile(cut + "/checkpoint.json", std::chrono::seconds(60)));
+    const std::vector<pid_t> ranks = ChildrenOf(pid);
+    REQUIRE(ranks.size() == 2);
+    for (pid_t rank : ranks) ::kill(rank, SIGINT);
+    const CliResult interrupted = WaitWithin(scratch, pid, std::chrono::seconds(60));
+    INFO(interrupted.err);
+    CHECK(interrupted.status == 130);
+    CHECK(CountLines(interrupted.err) == 1);
+    CHECK(interrupted.err.find("interrupted by SIGINT") != std::string::npos);
     const std::uint64_t done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
     CHECK(done > 0);
     CHECK(done < 3000000);
