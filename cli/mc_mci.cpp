@@ -3,9 +3,13 @@
 
 #include <csignal>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <optional>
+#include <vector>
 
 #include "cli/output.h"
+#include "cli/processes.h"
 #include "mc/run/mcml_input.h"
 #include "mc/run/mcml_output.h"
 #include "mc/run/output.h"
@@ -39,37 +43,57 @@ std::vector<std::string> McoComments(const McRunRecord& record, const std::strin
 }  // namespace
 
 int RunMciFile(const std::string& path, const MciRunOptions& options) {
-    std::vector<MciRun> runs = LoadMci(path);  // every run checked before any runs
-    for (MciRun& run : runs) {
-        mc::SimulationConfig& sim = run.config.simulation;
-        if (options.seed) sim.seed = *options.seed;
-        if (options.estimator) sim.estimator = *options.estimator;
-        if (options.boundary) sim.boundary = *options.boundary;
-        ValidateMcConfig(run.config);
+    // Under mpirun (cli/processes.h) each run is spread over the processes as `sssval mc`
+    // is; every process reads the .mci, they agree on it before the first run
+    // (AgreeOnSetup), and rank 0 alone checks the outputs, prints and writes.
+    const ProcessGroup& processes = Processes();
+    const bool root = processes.IsRoot();
+    std::vector<MciRun> runs;
+    std::optional<OutputDirectory> out_dir;
+    std::exception_ptr setup_error;
+    try {
+        runs = LoadMci(path);  // every run checked before any runs
+        for (MciRun& run : runs) {
+            mc::SimulationConfig& sim = run.config.simulation;
+            if (options.seed) sim.seed = *options.seed;
+            if (options.estimator) sim.estimator = *options.estimator;
+            if (options.boundary) sim.boundary = *options.boundary;
+            ValidateMcConfig(run.config);
+        }
+        if (root) {
+            out_dir.emplace("--out", options.out_dir);
+            for (const MciRun& run : runs)
+                CheckOutputFile("--mci", (fs::path(options.out_dir) / run.output_name).string());
+        }
+    } catch (...) {
+        setup_error = std::current_exception();
     }
-    OutputDirectory out_dir("--out", options.out_dir);
+    AgreeOnSetup(setup_error);
     for (const MciRun& run : runs) {
         const fs::path mco = fs::path(options.out_dir) / run.output_name;
         const fs::path details = fs::path(mco.string() + ".sssval");
-        CheckOutputFile("--mci", mco.string());
         McRunControl control;
         control.threads = options.threads;
-        control.progress = options.progress;
-        if (!options.quiet)
+        control.progress = root && options.progress;
+        control.processes = &processes;
+        if (root && !options.quiet)
             std::fprintf(stderr, "sssval mc: %s: run '%s', %llu photons\n", path.c_str(),
                          run.output_name.c_str(), static_cast<unsigned long long>(run.photons));
         McRunOutcome outcome = RunMc(run.config, McRunState{}, control);
         if (outcome.signal != 0) {
-            std::fprintf(stderr, "sssval mc: interrupted; %s not written\n", mco.string().c_str());
+            if (root)
+                std::fprintf(stderr, "sssval mc: interrupted; %s not written\n",
+                             mco.string().c_str());
             return 128 + outcome.signal;
         }
+        if (!root) continue;
         OutputDirectory details_dir("--mci", details.string());
         WriteMcOutputs(details.string(), outcome.record);
         details_dir.Keep();
         const McoData data = McoFromTally(run, outcome.state.tally);
         WriteFileAtomically("--mci", mco.string(),
                             McoText(data, McoComments(outcome.record, path)));
-        out_dir.Keep();
+        out_dir->Keep();
         if (!options.quiet)
             std::printf("sssval mc: %s: Rsp %.6g Rd %.6g A %.6g Tt %.6g (%s)\n",
                         mco.string().c_str(), data.rsp, data.rd, data.a, data.tt,
