@@ -21,15 +21,21 @@ inline int DecodeWaitStatus(int raw) {
     return -1;
 }
 
+/// Whether a started process leads a process group of its own (so that kill(-pid, ...) ends it
+/// with every process it started, e.g. mpirun's ranks) or stays in the test's.
+enum class ProcessGroup { kInherit, kOwn };
+
 /// \brief Starts argv[0] (a path) with argv, its stdout and stderr written to the files
 ///        out_path and err_path, in working_dir when it is not empty.
 /// \return the child's pid, never 0 or -1 (a failed fork throws: kill(-1, ...) on a failed
 ///         start would signal every process of the user)
 inline pid_t StartProcess(std::vector<std::string> argv, const std::string& out_path,
-                          const std::string& err_path, const std::string& working_dir = "") {
+                          const std::string& err_path, const std::string& working_dir = "",
+                          ProcessGroup group = ProcessGroup::kInherit) {
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
     if (pid == 0) {
+        if (group == ProcessGroup::kOwn) ::setpgid(0, 0);
         std::vector<char*> raw;
         for (std::string& a : argv) raw.push_back(a.data());
         raw.push_back(nullptr);
