@@ -12,11 +12,7 @@
 #include "compare/model_selection.h"
 
 namespace sssval::cli {
-namespace {
-
 namespace fs = std::filesystem;
-
-constexpr const char* kDefaultTable = "data/model_errors.json";
 
 // The default table: in the working directory (the source tree, where make runs), else in the
 // nearest ancestor of the executable's directory that has one (the source tree of any build
@@ -32,8 +28,6 @@ std::string FindDefaultTable() {
             if (fs::exists(dir / kDefaultTable)) return (dir / kDefaultTable).string();
     return kDefaultTable;
 }
-
-}  // namespace
 
 void ModelAutoOptions::AddTo(CLI::App& command) {
     const char* group = "Model selection (--model auto)";

@@ -24,6 +24,12 @@
 
 namespace sssval::cli {
 
+inline constexpr const char* kDefaultTable = "data/model_errors.json";
+
+/// \brief The default error table: kDefaultTable in the working directory, else in the nearest
+///        ancestor of the executable's directory holding one; kDefaultTable when neither has it.
+std::string FindDefaultTable();
+
 class ModelAutoOptions {
   public:
     void AddTo(CLI::App& command);

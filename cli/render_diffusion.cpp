@@ -19,10 +19,12 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "cli/model_auto.h"
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/render.h"
 #include "cli/subcommands.h"
+#include "cli/swiss_auto.h"
 #include "diffusion/profile.h"
 #include "render/diffusion_renderer.h"
 #include "render/exr_io.h"
@@ -34,7 +36,7 @@ namespace sssval::cli {
 
 struct RenderDiffusionSettings {
     std::string model, max_solid_angle, sample_spacing, profile_eval, irradiance_samples,
-        pixel_samples;
+        pixel_samples, error_table;
 };
 
 namespace {
@@ -95,9 +97,28 @@ render::DiffusionRenderOptions ParseOptions(const RenderCommon& common,
     return o;
 }
 
+// The model of every layer rendered, and why (summary.json "layers").
+nlohmann::ordered_json LayerJson(const std::string& object, const cli::LayerModelChoice& c) {
+    return {{"object", object},
+            {"layer", render::LayerName(c.layer)},
+            {"model", c.model},
+            {"chosen_by", c.reason}};
+}
+
+// The error table for auto layers: --error-table, else the default one (model_auto.h).
+ErrorTable LoadAutoTable(const RenderDiffusionSettings& s, const std::string& where) {
+    const std::string path = s.error_table.empty() ? FindDefaultTable() : s.error_table;
+    if (s.error_table.empty() && !fs::exists(path))
+        throw UsageError(where + ": auto: --error-table not given, and the default " +
+                         kDefaultTable +
+                         " is neither in the working directory nor above the executable");
+    return LoadErrorTable(path);
+}
+
 void WriteOutputs(const std::string& out, const scene::Scene& scene, const std::string& model,
                   bool swiss, const render::DiffusionRenderOptions& o,
-                  const render::DiffusionRender& r, double wall) {
+                  const render::DiffusionRender& r, double wall,
+                  const nlohmann::ordered_json& layers) {
     const std::string hash = scene::SourceHash(scene.source);
     const render::ExrAttributes attributes = {{"program", "sssval render"},
                                               {"sssval_version", kVersion},
@@ -131,6 +152,7 @@ void WriteOutputs(const std::string& out, const scene::Scene& scene, const std::
                                 {"profile_eval", render::ToString(o.subsurface.eval)},
                                 {"irradiance_samples", o.subsurface.irradiance_samples},
                                 {"table_nodes_per_decade", render::kNodesPerDecade}};
+    summary["layers"] = layers;
     summary["stages_seconds"] = {{"illumination_map", st.map_seconds},
                                  {"tree", st.tree_seconds},
                                  {"profile_tables", st.profile_seconds},
@@ -177,6 +199,10 @@ std::shared_ptr<RenderDiffusionSettings> AddRenderDiffusionOptions(CLI::App& ren
                       "[default 64]");
     render.add_option("--pixel-samples", s->pixel_samples,
                       "diffusion: jittered camera samples per pixel [default 4]");
+    render.add_option("--error-table", s->error_table,
+                      "diffusion: the sweep error table for layers of model auto [default "
+                      "data/model_errors.json in the working directory, else above the "
+                      "executable]");
     return s;
 }
 
@@ -186,16 +212,42 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
     const scene::Scene scene = LoadRenderScene(common);
     std::vector<std::optional<render::SwissMaterial>> materials;
     bool any_swiss = false;
+    nlohmann::ordered_json layers = nlohmann::ordered_json::array();
+    std::optional<ErrorTable> table;  // loaded for the first auto layer
     for (const scene::Object& object : scene.objects) {
         if (!object.translucent) {
             materials.emplace_back();
             continue;
         }
-        render::SwissMaterial m = object.swiss
-                                      ? render::FromSpec(*object.swiss, object.translucent->eta)
-                                      : render::PhysicalMaterial(*object.translucent, model);
+        std::vector<LayerModelChoice> choices;
+        std::optional<scene::SwissSpec> spec = object.swiss;
+        if (spec && s.model.empty() && HasAutoLayer(*spec)) {
+            if (!table) {
+                std::string where;
+                for (const scene::SwissLayerSpec& l : spec->layers)
+                    if (where.empty() && l.model == "auto") where = l.where;
+                table = LoadAutoTable(s, where);
+            }
+            choices = ResolveAutoLayers(*spec, object.translucent->eta, *table);
+            if (!common.quiet)
+                for (const LayerModelChoice& c : choices)
+                    if (c.reason.rfind("auto", 0) == 0)
+                        std::fprintf(stderr, "sssval: %s layer %s: %s\n", object.name.c_str(),
+                                     render::LayerName(c.layer), c.reason.c_str());
+        }
+        render::SwissMaterial m = spec ? render::FromSpec(*spec, object.translucent->eta)
+                                       : render::PhysicalMaterial(*object.translucent, model);
         if (!s.model.empty())
             for (render::SssLayer& layer : m.layers) layer.model = model;
+        if (choices.empty())
+            for (int l = 0; l < render::kSssLayers; ++l)
+                if (m.layers[l].weight != 0.0)
+                    choices.push_back(
+                        {l, m.layers[l].model,
+                         !s.model.empty()
+                             ? "--model"
+                             : (spec ? "scene file" : "physical configuration (default bd)")});
+        for (const LayerModelChoice& c : choices) layers.push_back(LayerJson(object.name, c));
         any_swiss = any_swiss || object.swiss.has_value();
         materials.push_back(m);
     }
@@ -214,7 +266,7 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     if (progress) std::fprintf(stderr, "\n");
     WriteOutputs(common.out, scene, s.model.empty() && any_swiss ? "per layer" : model, any_swiss,
-                 options, r, wall);
+                 options, r, wall, layers);
     if (!common.quiet) {
         const auto& m = r.masked_mean[render::kDiffBeauty];
         std::printf("beauty (mask mean) %.6g %.6g %.6g; %llu points, %.3g s\n", m[0], m[1], m[2],

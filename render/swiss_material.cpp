@@ -40,6 +40,7 @@ SwissMaterial FromSpec(const scene::SwissSpec& spec, double eta) {
         out.front_weight = in.front_weight;
         out.back_weight = in.back_weight;
         out.model = in.model;
+        out.thickness = in.thickness;
         for (int c = 0; c < 3; ++c) {
             out.channels[c].sigma_a = in.mua[c];
             out.channels[c].sigma_s = in.mus[c];

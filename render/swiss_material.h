@@ -39,6 +39,9 @@ struct SssLayer {
     double back_weight = 1.0;
     std::string model = "bd";                 ///< a diffusion/ registry name
     std::array<OpticalParams, 3> channels{};  ///< R, G, B (eta: the material's)
+    /// mm; finite: a slab, R(r) for the front-lit and T(r) for the back-lit light
+    /// (subsurface_exitance.h); the model must handle slabs (ModelInfo::handles_slab).
+    double thickness = kInfinity;
 };
 
 struct PhongLobe {

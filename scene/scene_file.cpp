@@ -595,13 +595,16 @@ ordered_json SwissJson(const SwissSpec& s, double eta) {
     static constexpr const char* kLayers[] = {"top", "middle", "bottom"};
     for (std::size_t l = 0; l < 3; ++l) {
         const SwissLayerSpec& layer = s.layers[l];
-        m[kLayers[l]] = {{"model", layer.model},
-                         {"weight", layer.weight},
-                         {"front_weight", layer.front_weight},
-                         {"back_weight", layer.back_weight},
-                         {"mua", layer.mua},
-                         {"mus", layer.mus},
-                         {"g", layer.g}};
+        ordered_json& j = m[kLayers[l]];
+        j["model"] = layer.model;
+        if (layer.max_error) j["max_error"] = *layer.max_error;
+        if (std::isfinite(layer.thickness)) j["thickness"] = layer.thickness;
+        j["weight"] = layer.weight;
+        j["front_weight"] = layer.front_weight;
+        j["back_weight"] = layer.back_weight;
+        j["mua"] = layer.mua;
+        j["mus"] = layer.mus;
+        j["g"] = layer.g;
     }
     m["single_scattering"] = s.single_scattering;
     m["diffuse"] = {{"color", s.diffuse_color}, {"weight", s.diffuse_weight}};

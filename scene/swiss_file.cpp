@@ -49,18 +49,45 @@ class SwissReader {
     }
 
     SwissLayerSpec Layer(const JsonPointer& p, double eta) const {
-        doc_.CheckObject(p, {"model", "weight", "front_weight", "back_weight", "mua", "mus", "g",
-                             "preset", "scatter_color", "scatter_radius"});
+        doc_.CheckObject(
+            p, {"model", "max_error", "thickness", "weight", "front_weight", "back_weight", "mua",
+                "mus", "g", "preset", "scatter_color", "scatter_radius"});
         SwissLayerSpec l;
         l.weight = Weight(p / "weight", 1.0);
         l.front_weight = Weight(p / "front_weight", 1.0);
         l.back_weight = Weight(p / "back_weight", 1.0);
+        const JsonPointer where = doc_.Has(p / "model") ? p / "model" : p;
+        l.where = doc_.Name() + ":" + std::to_string(doc_.Line(where)) + ": key '" +
+                  DisplayPath(where) + "'";
+        const ModelInfo* info = FindModel(l.model);
         if (doc_.Has(p / "model")) {
             l.model = doc_.String(p / "model");
-            const ModelInfo* info = FindModel(l.model);
-            if (!info || info->part == LightPart::kSingle)
-                doc_.Fail(p / "model", "unknown diffusion model \"" + l.model +
-                                           "\" (use dipole, bd, qd, multipole, pbd, burley, ext)");
+            info = FindModel(l.model);
+            if (l.model != "auto" && (!info || info->part == LightPart::kSingle))
+                doc_.Fail(p / "model",
+                          "unknown diffusion model \"" + l.model +
+                              "\" (use dipole, bd, qd, multipole, pbd, burley, ext, or auto with "
+                              "max_error)");
+        }
+        if (l.model == "auto") {
+            if (!doc_.Has(p / "max_error"))
+                doc_.Fail(p / "model",
+                          "\"auto\" needs \"max_error\" (the largest validated l1 "
+                          "error accepted, e.g. 0.05)");
+            l.max_error = Number(p / "max_error", 0.0, kInfinity, false, true);
+            if (doc_.Has(p / "scatter_color") || doc_.Has(p / "scatter_radius"))
+                doc_.Fail(p / "model",
+                          "\"auto\" needs the medium as mua + mus or a preset: scatter_color + "
+                          "scatter_radius are inverted with a named model");
+        } else if (doc_.Has(p / "max_error")) {
+            doc_.Fail(p / "max_error", "only with \"model\": \"auto\"");
+        }
+        if (doc_.Has(p / "thickness")) {
+            l.thickness = Number(p / "thickness", 0.0, kInfinity, true, true);
+            if (info && !info->handles_slab)
+                doc_.Fail(p / "thickness", "model " + l.model +
+                                               " is semi-infinite; a layer with a thickness "
+                                               "needs a slab model (multipole, qd, ext) or auto");
         }
         const int kinds = (doc_.Has(p / "mua") || doc_.Has(p / "mus") ? 1 : 0) +
                           (doc_.Has(p / "preset") ? 1 : 0) +

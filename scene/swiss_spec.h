@@ -5,8 +5,10 @@
 // medium (Object::translucent), which is what the MC renderer renders.
 
 #include <array>
+#include <optional>
 #include <string>
 
+#include "core/optical_params.h"
 #include "mc/vec3.h"
 
 namespace sssval::scene {
@@ -17,7 +19,15 @@ struct SwissLayerSpec {
     double weight = 0.0;  ///< 0: the layer is off (an absent layer)
     double front_weight = 1.0;
     double back_weight = 1.0;
-    std::string model = "bd";  ///< a diffusion/ registry name
+    std::string model = "bd";  ///< a diffusion/ registry name, or "auto" (max_error set)
+    /// With model "auto": the largest validated error (l1) accepted; the model is chosen before
+    /// rendering from the sweep's error table (cli/swiss_auto.h), which replaces "auto".
+    std::optional<double> max_error;
+    /// mm; finite: a slab (its model must handle slabs: R(r) front-lit, T(r) back-lit).
+    double thickness = kInfinity;
+    /// "FILE:LINE: key 'PATH'" of the layer's "model" key (the layer's when absent): where a
+    /// later error about the layer (an auto choice that finds no model) points.
+    std::string where;
     SwissRgb mua{0.0, 0.0, 0.0}, mus{0.0, 0.0, 0.0}, g{0.0, 0.0, 0.0};  ///< mm^-1, mm^-1, HG g
 };
 

@@ -123,3 +123,105 @@ TEST_CASE("CLI render diffusion: bad input exits 2 with one line") {
         CHECK_FALSE(std::filesystem::exists(scratch / "o/summary.json"));
     }
 }
+
+namespace {
+
+// Two rows compared against the MC's multiply scattered light, at the corners (albedo 0.5, 0.99;
+// eta 1.3, 1.5) around skin1's channels (albedo 0.68-0.96) under ior 1.4: a cheap dipole
+// (worst l1 0.08) and an expensive qd (worst l1 0.02). Synthetic numbers: the test is about
+// the rule and its reporting, not about the models.
+std::string AutoTable() {
+    std::string cases;
+    for (const char* albedo : {"0.5", "0.99"})
+        for (const char* eta : {"1.3", "1.5"})
+            cases += std::string(cases.empty() ? "" : ",") + R"({"albedo": )" + albedo +
+                     R"(, "g": 0, "eta": )" + eta +
+                     R"(, "thickness_mfp": "inf", "photons": 1000, "seed": 1, "rows": {
+          "dipole": {"tally": "multiple", "ns_per_eval": 10, "precompute_us": 0.1,
+                     "metrics": {"l1": )" +
+                     (std::string(albedo) == "0.99" ? "0.08" : "0.05") + R"(}},
+          "qd": {"tally": "multiple", "ns_per_eval": 100, "precompute_us": 1,
+                 "metrics": {"l1": 0.02}}}})";
+    return R"({"_provenance": {"generated_by": "hand-written for test_cli_render_diffusion"},
+      "range_mfp": [0.1, 20], "cases": [)" +
+           cases + "]}";
+}
+
+// swiss-sphere with its top layer given as `to` (and no single scattering, for speed).
+std::string SwissWithTop(const std::string& to) {
+    std::string text =
+        test::ReadWhole(std::string(SSSVAL_SOURCE_DIR) + "/data/scenes/swiss-sphere.json");
+    const std::string from = R"("top": {"model": "qd", "preset": "skin1", "weight": 0.6})";
+    text.replace(text.find(from), from.size(), to);
+    const std::string single = R"("single_scattering": true)";
+    text.replace(text.find(single), single.size(), R"("single_scattering": false)");
+    return text;
+}
+
+}  // namespace
+
+TEST_CASE("CLI render diffusion: model auto in a layer picks the cheapest qualifying model") {
+    test::ScratchDir scratch("render-diffusion-auto");
+    std::ofstream(scratch / "errors.json") << AutoTable();
+    auto render = [&](const std::string& top, const std::string& out) {
+        std::ofstream(scratch / "auto.json") << SwissWithTop(top);
+        return test::RunSssval(scratch,
+                               Args({"render", scratch / "auto.json", "--method", "diffusion",
+                                     "--error-table", scratch / "errors.json", "--out", out}));
+    };
+    // E = 0.1: both qualify in every channel; the cheaper dipole is chosen.
+    const auto cheap = render(
+        R"("top": {"model": "auto", "max_error": 0.1, "preset": "skin1", "weight": 0.6})", "cheap");
+    INFO(cheap.err);
+    REQUIRE(cheap.status == 0);
+    const auto a = nlohmann::json::parse(test::ReadWhole(scratch / "cheap/summary.json"));
+    REQUIRE(a["layers"].size() == 3);
+    CHECK(a["layers"][0]["layer"] == "top");
+    CHECK(a["layers"][0]["model"] == "dipole");
+    CHECK_THAT(a["layers"][0]["chosen_by"].get<std::string>(),
+               Contains("auto (max_error 0.1): dipole, worst l1 0.08"));
+    CHECK(a["layers"][1]["chosen_by"] == "scene file");
+    // E = 0.05: the dipole's worst (0.08, at albedo 0.99, which brackets the R channel) fails.
+    const auto accurate =
+        render(R"("top": {"model": "auto", "max_error": 0.05, "preset": "skin1", "weight": 0.6})",
+               "accurate");
+    INFO(accurate.err);
+    REQUIRE(accurate.status == 0);
+    const auto b = nlohmann::json::parse(test::ReadWhole(scratch / "accurate/summary.json"));
+    CHECK(b["layers"][0]["model"] == "qd");
+    CHECK_THAT(b["layers"][0]["chosen_by"].get<std::string>(),
+               Contains("qd, worst l1 0.02") && Contains("cheaper, rejected: dipole 0.08"));
+    // The same medium with the model named renders the same image.
+    const auto named = render(R"("top": {"model": "qd", "preset": "skin1", "weight": 0.6})", "qd");
+    REQUIRE(named.status == 0);
+    const auto c = nlohmann::json::parse(test::ReadWhole(scratch / "qd/summary.json"));
+    CHECK(c["aovs"]["beauty"]["mean"] == b["aovs"]["beauty"]["mean"]);
+
+    // Bad auto cases: exit 2, one line naming the file, the line and the key; nothing written.
+    struct Bad {
+        std::string top, key, says;
+    };
+    const Bad bad[] = {
+        {R"("top": {"model": "auto", "max_error": 0.01, "preset": "skin1"})",
+         "objects[0].material.top.model", "no model has a validated l1 <= 0.01"},
+        {R"("top": {"model": "auto", "preset": "skin1"})", "objects[0].material.top.model",
+         "needs \"max_error\""},
+        {R"("top": {"model": "auto", "max_error": -1, "preset": "skin1"})",
+         "objects[0].material.top.max_error", "must be in [0, inf)"},
+        {R"("top": {"model": "bd", "max_error": 0.1, "preset": "skin1"})",
+         "objects[0].material.top.max_error", "only with \"model\": \"auto\""},
+        {R"("top": {"model": "auto", "max_error": 0.1, "scatter_color": 0.5, "scatter_radius": 1})",
+         "objects[0].material.top.model", "scatter_color"},
+    };
+    for (const Bad& x : bad) {
+        const auto run = render(x.top, "bad");
+        INFO(run.err);
+        CHECK(run.status == 2);
+        CHECK(Lines(run.err) == 1);
+        CHECK_THAT(run.err, Contains("auto.json:23: key '" + x.key + "'") && Contains(x.says));
+        CHECK_FALSE(std::filesystem::exists(scratch / "bad/summary.json"));
+    }
+    const auto closest =
+        render(R"("top": {"model": "auto", "max_error": 0.01, "preset": "skin1"})", "bad");
+    CHECK_THAT(closest.err, Contains("(closest: qd, worst l1 0.02)"));
+}
