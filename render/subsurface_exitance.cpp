@@ -34,6 +34,7 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                                        const SubsurfaceOptions& options)
     : material_(material) {
     std::vector<ProfileSet::Function> functions, single;
+    std::vector<std::vector<ProfileSet::Function>> transmit;  // per active slab layer
     double min_mfp = kInfinity, top_mfp = kInfinity;
     for (int l = 0; l < kSssLayers; ++l) {
         SssLayer& layer = material_.layers[l];
@@ -41,11 +42,24 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         active_.push_back(l);
         const std::string label = std::string("layer '") + LayerName(l) + "': ";
         const ModelInfo* info = FindModel(layer.model);
+        if (layer.model == "auto")
+            throw std::invalid_argument(label +
+                                        "model auto must be resolved before rendering "
+                                        "(cli/swiss_auto.h)");
         if (!info) throw std::invalid_argument(label + "unknown model '" + layer.model + "'");
+        const bool slab = std::isfinite(layer.thickness);
+        if (slab && !(layer.thickness > 0.0))
+            throw std::invalid_argument(label + "the thickness must be > 0 mm");
+        if (slab && !info->handles_slab)
+            throw std::invalid_argument(label + "model " + layer.model +
+                                        " is semi-infinite; a layer with a thickness needs a "
+                                        "slab model (multipole, qd, ext)");
+        thickness_.push_back(layer.thickness);
+        transmit.emplace_back();
         for (int c = 0; c < 3; ++c) {
             OpticalParams p = layer.channels[c];
             p.eta = material_.eta;
-            p.thickness = kInfinity;
+            p.thickness = layer.thickness;  // kInfinity: semi-infinite
             p.eta_below.reset();
             std::shared_ptr<const Profile> profile;
             try {
@@ -54,6 +68,9 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                 throw std::invalid_argument(label + e.what());
             }
             functions.push_back([profile](double r) { return profile->Reflectance(r).value; });
+            if (slab)
+                transmit.back().push_back(
+                    [profile](double r) { return profile->Transmittance(r).value; });
             min_mfp = std::min(min_mfp, p.MeanFreePath());
             if (l == kTop) top_mfp = std::min(top_mfp, p.MeanFreePath());
             if (l == kTop && material_.single_scattering && info->part != LightPart::kTotal)
@@ -99,6 +116,16 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
     near_radius_ = kNearFieldRadii * sample_radius;
     near_mass_.resize(profiles_->Size());
     if (near_radius_ > 0.0) profiles_->Mass(near_radius_, near_mass_.data());
+    // Transmittance: the same disc-mean kernel and near-field renormalisation, in the lateral
+    // distance (a slab's T is peaked at r = 0 when its sources lie near the far face).
+    transmit_.resize(transmit.size());
+    transmit_mass_.resize(transmit.size());
+    for (std::size_t a = 0; a < transmit.size(); ++a) {
+        if (transmit[a].empty()) continue;
+        transmit_[a] = std::make_unique<ProfileSet>(std::move(transmit[a]), r_min, r_max,
+                                                    options.eval, sample_radius);
+        if (near_radius_ > 0.0) transmit_[a]->Mass(near_radius_, transmit_mass_[a].data());
+    }
     if (single_) {
         single_near_mass_.resize(3);
         if (near_radius_ > 0.0) single_profiles_->Mass(near_radius_, single_near_mass_.data());
@@ -115,6 +142,8 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon) const {
         std::array<double, 3> single_front{}, single_back{};
     } near;
     double near_weight[3 * kSssLayers] = {}, single_near_weight[3] = {};
+    // A slab layer's back-lit near sums and weights (its transmittance), per active layer.
+    double near_transmit[kSssLayers][3] = {}, transmit_weight[kSssLayers][3] = {};
     double rd[3 * kSssLayers];
     double ss[3];
     std::uint64_t evaluations = 0;
@@ -130,15 +159,38 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon) const {
         profiles_->Kernel(d, rd);
         for (std::size_t a = 0; a < active_.size(); ++a) {
             const int l = active_[a];
+            if (!front && transmit_[a]) {
+                // A slab layer's back-lit light: T at the lateral distance through the slab,
+                // r = sqrt(d^2 - t^2) (the far face t below x_o; 0 nearer than t), with the
+                // window on r. Its area counts for the transmittance whenever the cluster has
+                // back points (a cluster holding both sides, only in a slab thinner than a
+                // leaf, counts all of its area).
+                const double t = thickness_[a];
+                const double r = std::sqrt(std::max(0.0, (d - t) * (d + t)));
+                double wt = 0.0;
+                if (r < near_radius_) {
+                    const double u = 1.0 - (r / near_radius_) * (r / near_radius_);
+                    wt = u * u;
+                }
+                double tr[3];
+                transmit_[a]->Kernel(r, tr);
+                for (int c = 0; c < 3; ++c) {
+                    e.back[l][c] += (1.0 - wt) * tr[c] * sum[c];
+                    near_transmit[a][c] += wt * tr[c] * sum[c];
+                    if (wt > 0.0) transmit_weight[a][c] += wt * tr[c] * area;
+                }
+                continue;
+            }
             auto& far = front ? e.front[l] : e.back[l];
             auto& close = front ? near.front[l] : near.back[l];
             for (int c = 0; c < 3; ++c) {
                 far[c] += (1.0 - w) * rd[3 * a + c] * sum[c];
                 close[c] += w * rd[3 * a + c] * sum[c];
             }
+            // The near weight of this layer's reflectance counts the area of its R points.
+            if (w > 0.0 && count_area)
+                for (int c = 0; c < 3; ++c) near_weight[3 * a + c] += w * rd[3 * a + c] * area;
         }
-        if (w > 0.0 && count_area)
-            for (std::size_t j = 0; j < k; ++j) near_weight[j] += w * rd[j] * area;
         if (single_) {
             single_profiles_->Kernel(d, ss);
             auto& far = front ? e.single_front : e.single_back;
@@ -167,6 +219,13 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon) const {
             e.back[l][c] += f * near.back[l][c];
         }
     }
+    for (std::size_t a = 0; a < active_.size(); ++a)
+        if (transmit_[a])
+            for (int c = 0; c < 3; ++c) {
+                const double w = transmit_weight[a][c];
+                e.back[active_[a]][c] +=
+                    (w > 0.0 ? transmit_mass_[a][c] / w : 1.0) * near_transmit[a][c];
+            }
     if (single_)
         for (int c = 0; c < 3; ++c) {
             const double f =

@@ -25,7 +25,17 @@
 // Rd(r) is the library's radiant exitance per unit power entering the medium, already through
 // the exit boundary, so E_t (not E) multiplies it. A layer whose model describes the total
 // reflected light (burley, LightPart::kTotal) already holds single scattering: the top layer's
-// single term is then off. Layers are semi-infinite (a layer thickness is not supported yet).
+// single term is then off.
+//
+// A layer with a thickness t (a slab, Donner & Jensen 2005; the model's own slab form:
+// multipole, qd, ext) takes its slab reflectance R(r) for the front-lit points (as above) and
+// its transmittance T(r) for the back-lit ones, at the lateral distance r = sqrt(d^2 - t^2)
+// (0 for d < t): the object is taken to be locally a slab of thickness t whose far face holds
+// the back-lit points (a thin object lit from behind). T takes the same disc-mean kernel and
+// near-field renormalisation as R, in r (a slab's T is peaked at r = 0 when its sources lie
+// near the far face: the classical multipole at t ~ 1 mfp; the point kernel was off by 2x there).
+// The top layer's single scattering stays the semi-infinite first-order profile at the distance
+// d (>= t for the back-lit points).
 // Profile flags (kNearFieldUnreliable, ...) are not acted on: the render uses the values.
 
 #include <array>
@@ -89,8 +99,11 @@ class SubsurfaceExitance {
     std::unique_ptr<IrradianceOctree> tree_;
     std::unique_ptr<ProfileSet> profiles_;  ///< active layer a, channel c at 3 a + c
     std::unique_ptr<ProfileSet> single_profiles_;
-    double near_radius_ = 0.0;                          ///< rho (mm); 0 = no renormalisation
-    std::vector<double> near_mass_, single_near_mass_;  ///< W per profile
+    std::vector<double> thickness_;                      ///< per active layer (mm; inf: none)
+    std::vector<std::unique_ptr<ProfileSet>> transmit_;  ///< per active layer: T (slabs only)
+    std::vector<std::array<double, 3>> transmit_mass_;   ///< W of each T (slabs only)
+    double near_radius_ = 0.0;                           ///< rho (mm); 0 = no renormalisation
+    std::vector<double> near_mass_, single_near_mass_;   ///< W per profile
     double map_seconds_ = 0.0, tree_seconds_ = 0.0, profile_seconds_ = 0.0;
 };
 

@@ -212,6 +212,10 @@ TEST_CASE("CLI render diffusion: model auto in a layer picks the cheapest qualif
          "objects[0].material.top.max_error", "only with \"model\": \"auto\""},
         {R"("top": {"model": "auto", "max_error": 0.1, "scatter_color": 0.5, "scatter_radius": 1})",
          "objects[0].material.top.model", "scatter_color"},
+        {R"("top": {"model": "bd", "thickness": 2, "preset": "skin1"})",
+         "objects[0].material.top.thickness", "semi-infinite"},
+        {R"("top": {"model": "auto", "max_error": 0.1, "thickness": 2, "preset": "skin1"})",
+         "objects[0].material.top.model", "no model has a validated l1 <= 0.1"},
     };
     for (const Bad& x : bad) {
         const auto run = render(x.top, "bad");
