@@ -10,6 +10,7 @@
 #include "core/fresnel.h"
 #include "diffusion/profile.h"
 #include "diffusion/single_scattering.h"
+#include "render/profile_table_cache.h"
 
 namespace sssval::render {
 namespace {
@@ -21,6 +22,13 @@ double Since(Clock::time_point t) {
 
 // Relative tolerance of the single-scattering quadrature at the table nodes.
 constexpr double kSingleRelTol = 1e-9;
+
+// What a profile depends on, exactly (profile_table_cache.h).
+std::string ParamsKey(const OpticalParams& p) {
+    return ProfileKeyNumber(p.sigma_a) + "," + ProfileKeyNumber(p.sigma_s) + "," +
+           ProfileKeyNumber(p.g) + "," + ProfileKeyNumber(p.eta) + "," +
+           ProfileKeyNumber(p.thickness);
+}
 
 }  // namespace
 
@@ -35,6 +43,9 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
     : material_(material) {
     std::vector<ProfileSet::Function> functions, single;
     std::vector<std::vector<ProfileSet::Function>> transmit;  // per active slab layer
+    // The table keys: the profiles of each set, in order (profile_table_cache.h).
+    std::string key, single_key;
+    std::vector<std::string> transmit_key;
     double min_mfp = kInfinity, top_mfp = kInfinity;
     for (int l = 0; l < kSssLayers; ++l) {
         SssLayer& layer = material_.layers[l];
@@ -56,6 +67,7 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                                         "slab model (multipole, qd, ext)");
         thickness_.push_back(layer.thickness);
         transmit.emplace_back();
+        transmit_key.emplace_back();
         for (int c = 0; c < 3; ++c) {
             OpticalParams p = layer.channels[c];
             p.eta = material_.eta;
@@ -68,14 +80,20 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                 throw std::invalid_argument(label + e.what());
             }
             functions.push_back([profile](double r) { return profile->Reflectance(r).value; });
-            if (slab)
+            key += "R " + layer.model + " " + ParamsKey(p) + ";";
+            if (slab) {
                 transmit.back().push_back(
                     [profile](double r) { return profile->Transmittance(r).value; });
+                transmit_key.back() += "T " + layer.model + " " + ParamsKey(p) + ";";
+            }
             min_mfp = std::min(min_mfp, p.MeanFreePath());
             if (l == kTop) top_mfp = std::min(top_mfp, p.MeanFreePath());
-            if (l == kTop && material_.single_scattering && info->part != LightPart::kTotal)
+            if (l == kTop && material_.single_scattering && info->part != LightPart::kTotal) {
                 single.push_back(
                     [p](double r) { return RdSingleScatteringExact(p, r, kSingleRelTol).value; });
+                single_key +=
+                    "ss-exact " + ProfileKeyNumber(kSingleRelTol) + " " + ParamsKey(p) + ";";
+            }
         }
     }
     if (active_.empty()) throw std::invalid_argument("material: no SSS layer has a weight");
@@ -108,11 +126,21 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         map_.points.empty() ? 0.0 : std::sqrt(map_.points.front().area / std::numbers::pi);
     const double r_max = std::max(1.01 * Length(hi - lo), 10.0 * r_min);
     t = Clock::now();
-    profiles_ = std::make_unique<ProfileSet>(std::move(functions), r_min, r_max, options.eval,
-                                             sample_radius);
+    // The tables' settings close every key.
+    auto settings = [&](ProfileEval eval) {
+        return std::string(" | ") + ProfileKeyNumber(r_min) + " " + ProfileKeyNumber(r_max) + " " +
+               ToString(eval) + " " + ProfileKeyNumber(sample_radius) + " " +
+               std::to_string(kNodesPerDecade);
+    };
+    profiles_ = CachedProfileSet(key + settings(options.eval), [&] {
+        return std::make_unique<ProfileSet>(std::move(functions), r_min, r_max, options.eval,
+                                            sample_radius);
+    });
     if (single_)
-        single_profiles_ = std::make_unique<ProfileSet>(std::move(single), r_min, r_max,
-                                                        ProfileEval::kTable, sample_radius);
+        single_profiles_ = CachedProfileSet(single_key + settings(ProfileEval::kTable), [&] {
+            return std::make_unique<ProfileSet>(std::move(single), r_min, r_max,
+                                                ProfileEval::kTable, sample_radius);
+        });
     near_radius_ = kNearFieldRadii * sample_radius;
     near_mass_.resize(profiles_->Size());
     if (near_radius_ > 0.0) profiles_->Mass(near_radius_, near_mass_.data());
@@ -122,8 +150,10 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
     transmit_mass_.resize(transmit.size());
     for (std::size_t a = 0; a < transmit.size(); ++a) {
         if (transmit[a].empty()) continue;
-        transmit_[a] = std::make_unique<ProfileSet>(std::move(transmit[a]), r_min, r_max,
-                                                    options.eval, sample_radius);
+        transmit_[a] = CachedProfileSet(transmit_key[a] + settings(options.eval), [&] {
+            return std::make_unique<ProfileSet>(std::move(transmit[a]), r_min, r_max, options.eval,
+                                                sample_radius);
+        });
         if (near_radius_ > 0.0) transmit_[a]->Mass(near_radius_, transmit_mass_[a].data());
     }
     if (single_) {

@@ -97,13 +97,14 @@ class SubsurfaceExitance {
     double spacing_mm_ = 0.0;
     IlluminationMap map_;
     std::unique_ptr<IrradianceOctree> tree_;
-    std::unique_ptr<ProfileSet> profiles_;  ///< active layer a, channel c at 3 a + c
-    std::unique_ptr<ProfileSet> single_profiles_;
-    std::vector<double> thickness_;                      ///< per active layer (mm; inf: none)
-    std::vector<std::unique_ptr<ProfileSet>> transmit_;  ///< per active layer: T (slabs only)
-    std::vector<std::array<double, 3>> transmit_mass_;   ///< W of each T (slabs only)
-    double near_radius_ = 0.0;                           ///< rho (mm); 0 = no renormalisation
-    std::vector<double> near_mass_, single_near_mass_;   ///< W per profile
+    // Shared within the process (profile_table_cache.h).
+    std::shared_ptr<const ProfileSet> profiles_;  ///< active layer a, channel c at 3 a + c
+    std::shared_ptr<const ProfileSet> single_profiles_;
+    std::vector<double> thickness_;                            ///< per active layer (mm; inf: none)
+    std::vector<std::shared_ptr<const ProfileSet>> transmit_;  ///< per active layer: T (slabs)
+    std::vector<std::array<double, 3>> transmit_mass_;         ///< W of each T (slabs only)
+    double near_radius_ = 0.0;                                 ///< rho (mm); 0 = no renormalisation
+    std::vector<double> near_mass_, single_near_mass_;         ///< W per profile
     double map_seconds_ = 0.0, tree_seconds_ = 0.0, profile_seconds_ = 0.0;
 };
 
