@@ -10,8 +10,10 @@
 // Writes DIR/render.exr (every AOV, provenance attributes), DIR/beauty.png, DIR/sss_front.png and
 // DIR/sss_back.png (exposure 0: v clamped to [0, 1], sRGB), DIR/summary.json (the stage times,
 // points, nodes visited per translucent sample, profile evaluations, and each radiance AOV's image
-// mean over the object mask in the MC render's `aovs` block; "stderr" is 0: the pipeline's error is
-// numerical, not statistical, apart from the irradiance sampling).
+// mean over the object mask in the MC render's `aovs` block, with "stderr": null and a top-level
+// "aovs_stderr" saying why: no standard error is estimated (the pipeline's error is mostly
+// numerical; its only sampling, of the irradiance and the pixels, is not analysed), and a 0
+// there would read as exact); and "layers" (the model of every layer and why).
 #include <unistd.h>
 
 #include <chrono>
@@ -168,10 +170,13 @@ void WriteOutputs(const std::string& out, const scene::Scene& scene, const std::
     summary["profile_evaluations"] = st.profile_evaluations;
     summary["rays"] = st.rays;
     summary["aovs_over"] = "pixels with mask > 0 (all pixels when none)";
+    summary["aovs_stderr"] =
+        "not estimated (null): deterministic for a seed; the error is numerical (spacing, "
+        "epsilon, tables) apart from the unanalysed irradiance and pixel sampling";
     nlohmann::ordered_json aovs;
     for (int a = 0; a < render::kDiffusionAovs; ++a)
         aovs[render::DiffusionAovName(a)] = {{"mean", Triple(r.masked_mean[a])},
-                                             {"stderr", Triple({0.0, 0.0, 0.0})}};
+                                             {"stderr", nullptr}};
     summary["aovs"] = aovs;
     summary["version"] = kVersion;
     summary["git"] = kGitRevision;

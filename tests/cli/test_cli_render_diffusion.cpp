@@ -51,7 +51,9 @@ TEST_CASE("CLI render diffusion: outputs and the aovs block") {
         INFO(aov);
         REQUIRE(summary["aovs"].contains(aov));
         CHECK(summary["aovs"][aov]["mean"].size() == 3);
+        CHECK(summary["aovs"][aov]["stderr"].is_null());  // not estimated, not a false 0
     }
+    CHECK_THAT(summary["aovs_stderr"].get<std::string>(), Contains("not estimated"));
     const double front = summary["aovs"]["sss_front"]["mean"][0];
     const double back = summary["aovs"]["sss_back"]["mean"][0];
     CHECK(front > 0.0);
