@@ -51,7 +51,8 @@ scene::Rgb PhongLighting(const RenderScene& scene, const Vec3& x, const Vec3& n,
             add(*radiance, PhongShape(lobe.exponent, Dot(w, mirror)) * cos_i * falloff);
     }
     const double per_sample = 1.0 / samples;
-    if (!scene.Lights().Empty()) {
+    const bool traced = lobe.traced && !scene.Lights().Empty();
+    if (!scene.Lights().Empty() && !traced) {
         for (int s = 0; s < samples; ++s) {
             const double choice = rng.Uniform(), u1 = rng.Uniform(), u2 = rng.Uniform();
             const auto sample = scene.Lights().Sample(x, choice, u1, u2);
@@ -65,7 +66,7 @@ scene::Rgb PhongLighting(const RenderScene& scene, const Vec3& x, const Vec3& n,
             add(sample->radiance, per_sample * f * cos_i / sample->pdf);
         }
     }
-    if (!scene.Environment().IsBlack()) {
+    if (!scene.Environment().IsBlack() || traced) {
         Vec3 s_axis, t_axis;
         OrthonormalBasis(mirror, s_axis, t_axis);
         for (int s = 0; s < samples; ++s) {
@@ -78,10 +79,15 @@ scene::Rgb PhongLighting(const RenderScene& scene, const Vec3& x, const Vec3& n,
                            cos_a * mirror;
             const double cos_i = Dot(w, n);
             if (!(cos_i > 0.0)) continue;
-            if (scene.Lights().Intersect(x, w, kInfinity)) continue;
+            const double scale = per_sample * (lobe.exponent + 2.0) / (lobe.exponent + 1.0) * cos_i;
+            if (const auto light = scene.Lights().Intersect(x, w, kInfinity)) {
+                // Untraced, the light samples count the area lights.
+                if (traced && Visible(scene, x, n, w, light->distance * (1.0 - 1e-9), rays))
+                    add(light->radiance, scale);
+                continue;
+            }
             if (!Visible(scene, x, n, w, kInfinity, rays)) continue;
-            add(scene.Environment().Radiance(w),
-                per_sample * (lobe.exponent + 2.0) / (lobe.exponent + 1.0) * cos_i);
+            add(scene.Environment().Radiance(w), scale);
         }
     }
     const double weight = lobe.weight * LobeFresnel(lobe, cos_o);

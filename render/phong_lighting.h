@@ -6,8 +6,13 @@
 // by `samples` directions drawn from the lobe's own density (n + 1) / (2 pi) cos^n(alpha) about
 // the mirror direction [Lafortune & Willems 1994], so a sample's estimate is
 // color (n + 2) / (n + 1) cos theta_i L (zero below the surface; occluded by surfaces and by
-// area lights, whose light the light samples count). Traced reflections of other objects are
-// not included.
+// area lights, whose light the light samples count).
+// Traced (PhongLobe::traced): the area lights are not light-sampled; the lobe's own directions
+// find them (what a reflected ray hits first: an area light, an occluding surface (black) or the
+// environment), which for a narrow lobe sees a light's reflection that light samples almost
+// never land in. Delta lights stay exact. The draws are from the pixel sample's own stream, so
+// the image is bitwise the same for any thread count. Reflections of other objects' radiance
+// (a ray that hits a surface) are not included, traced or not.
 
 #include "mc/rng.h"
 #include "render/render_scene.h"

@@ -57,6 +57,7 @@ SwissMaterial FromSpec(const scene::SwissSpec& spec, double eta) {
         s.lobes[k].weight = spec.lobes[k].weight;
         s.lobes[k].exponent = spec.lobes[k].exponent;
         s.lobes[k].ior = spec.lobes[k].ior;
+        s.lobes[k].traced = spec.lobes[k].traced;
     }
     s.layering = spec.additive ? Layering::kAdditive : Layering::kLayered;
     return s;

@@ -49,6 +49,7 @@ struct PhongLobe {
     double weight = 0.0;    ///< 0: the lobe is off
     double exponent = 1.0;  ///< n >= 0
     double ior = 1.5;       ///< for the Fresnel weight F_k = F_r(cos theta_o; 1 / ior)
+    bool traced = false;    ///< area lights found by the lobe's own rays (phong_lighting.h)
 };
 
 struct SwissMaterial {

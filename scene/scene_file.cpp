@@ -610,11 +610,14 @@ ordered_json SwissJson(const SwissSpec& s, double eta) {
     m["diffuse"] = {{"color", s.diffuse_color}, {"weight", s.diffuse_weight}};
     m["blend"] = s.blend_add ? "add" : "screen";
     m["specular"] = ordered_json::array();
-    for (const PhongSpec& lobe : s.lobes)
+    for (const PhongSpec& lobe : s.lobes) {
         m["specular"].push_back({{"color", lobe.color},
                                  {"weight", lobe.weight},
                                  {"exponent", lobe.exponent},
                                  {"ior", lobe.ior}});
+        // Only when on: the canonical source (and cache key) of an untraced lobe is unchanged.
+        if (lobe.traced) m["specular"].back()["traced"] = true;
+    }
     m["layering"] = s.additive ? "additive" : "layered";
     return m;
 }

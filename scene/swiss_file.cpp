@@ -134,7 +134,7 @@ class SwissReader {
     }
 
     PhongSpec Lobe(const JsonPointer& p) const {
-        doc_.CheckObject(p, {"color", "weight", "exponent", "glossiness", "ior"});
+        doc_.CheckObject(p, {"color", "weight", "exponent", "glossiness", "ior", "traced"});
         PhongSpec s;
         if (doc_.Has(p / "color")) s.color = Color(p / "color", 0.0, 1.0, false, false);
         s.weight = doc_.Has(p / "weight") ? Number(p / "weight", 0.0, 1.0, false, false) : 1.0;
@@ -144,6 +144,7 @@ class SwissReader {
         if (doc_.Has(p / "glossiness"))
             s.exponent = GlossinessToExponent(Number(p / "glossiness", 0.0, 1.0, false, false));
         if (doc_.Has(p / "ior")) s.ior = Number(p / "ior", 0.0, kInfinity, true, true);
+        if (doc_.Has(p / "traced")) s.traced = doc_.Bool(p / "traced");
         return s;
     }
 

@@ -6,9 +6,11 @@
 //    "single_scattering": true,
 //    "diffuse": {"color": 0.8, "weight": 0},
 //    "blend": "screen" | "add",
-//    "specular": [{"color": 1, "weight": 0.2, "exponent": 50 | "glossiness": 0.7, "ior": 1.5}, ..]
+//    "specular": [{"color": 1, "weight": 0.2, "exponent": 50 | "glossiness": 0.7, "ior": 1.5,
+//                  "traced": false}, ..]
 //    "layering": "layered" | "additive"}
-//   LAYER = {"model": "bd", "weight": 1, "front_weight": 1, "back_weight": 1,
+//   LAYER = {"model": "bd" | "auto" (with "max_error": E), "thickness": mm (slab models),
+//            "weight": 1, "front_weight": 1, "back_weight": 1,
 //            and a medium: "mua" + "mus" (+ "g"), or "preset", or "scatter_color" +
 //            "scatter_radius" (inverted with the layer's model, diffusion/artist_inversion.h)}
 //

@@ -36,6 +36,7 @@ struct PhongSpec {
     double weight = 0.0;  ///< 0: the lobe is off
     double exponent = 1.0;
     double ior = 1.5;
+    bool traced = false;  ///< the lobe's own rays also find the area lights (phong_lighting.h)
 };
 
 struct SwissSpec {
