@@ -10,6 +10,7 @@
 #include "core/fresnel.h"
 #include "diffusion/profile.h"
 #include "diffusion/single_scattering.h"
+#include "render/profile_table_cache.h"
 
 namespace sssval::render {
 namespace {
@@ -21,6 +22,13 @@ double Since(Clock::time_point t) {
 
 // Relative tolerance of the single-scattering quadrature at the table nodes.
 constexpr double kSingleRelTol = 1e-9;
+
+// What a profile depends on, exactly (profile_table_cache.h).
+std::string ParamsKey(const OpticalParams& p) {
+    return ProfileKeyNumber(p.sigma_a) + "," + ProfileKeyNumber(p.sigma_s) + "," +
+           ProfileKeyNumber(p.g) + "," + ProfileKeyNumber(p.eta) + "," +
+           ProfileKeyNumber(p.thickness);
+}
 
 }  // namespace
 
@@ -34,6 +42,10 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                                        const SubsurfaceOptions& options)
     : material_(material) {
     std::vector<ProfileSet::Function> functions, single;
+    std::vector<std::vector<ProfileSet::Function>> transmit;  // per active slab layer
+    // The table keys: the profiles of each set, in order (profile_table_cache.h).
+    std::string key, single_key;
+    std::vector<std::string> transmit_key;
     double min_mfp = kInfinity, top_mfp = kInfinity;
     for (int l = 0; l < kSssLayers; ++l) {
         SssLayer& layer = material_.layers[l];
@@ -41,11 +53,25 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         active_.push_back(l);
         const std::string label = std::string("layer '") + LayerName(l) + "': ";
         const ModelInfo* info = FindModel(layer.model);
+        if (layer.model == "auto")
+            throw std::invalid_argument(label +
+                                        "model auto must be resolved before rendering "
+                                        "(cli/swiss_auto.h)");
         if (!info) throw std::invalid_argument(label + "unknown model '" + layer.model + "'");
+        const bool slab = std::isfinite(layer.thickness);
+        if (slab && !(layer.thickness > 0.0))
+            throw std::invalid_argument(label + "the thickness must be > 0 mm");
+        if (slab && !info->handles_slab)
+            throw std::invalid_argument(label + "model " + layer.model +
+                                        " is semi-infinite; a layer with a thickness needs a "
+                                        "slab model (multipole, qd, ext)");
+        thickness_.push_back(layer.thickness);
+        transmit.emplace_back();
+        transmit_key.emplace_back();
         for (int c = 0; c < 3; ++c) {
             OpticalParams p = layer.channels[c];
             p.eta = material_.eta;
-            p.thickness = kInfinity;
+            p.thickness = layer.thickness;  // kInfinity: semi-infinite
             p.eta_below.reset();
             std::shared_ptr<const Profile> profile;
             try {
@@ -54,11 +80,20 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                 throw std::invalid_argument(label + e.what());
             }
             functions.push_back([profile](double r) { return profile->Reflectance(r).value; });
+            key += "R " + layer.model + " " + ParamsKey(p) + ";";
+            if (slab) {
+                transmit.back().push_back(
+                    [profile](double r) { return profile->Transmittance(r).value; });
+                transmit_key.back() += "T " + layer.model + " " + ParamsKey(p) + ";";
+            }
             min_mfp = std::min(min_mfp, p.MeanFreePath());
             if (l == kTop) top_mfp = std::min(top_mfp, p.MeanFreePath());
-            if (l == kTop && material_.single_scattering && info->part != LightPart::kTotal)
+            if (l == kTop && material_.single_scattering && info->part != LightPart::kTotal) {
                 single.push_back(
                     [p](double r) { return RdSingleScatteringExact(p, r, kSingleRelTol).value; });
+                single_key +=
+                    "ss-exact " + ProfileKeyNumber(kSingleRelTol) + " " + ParamsKey(p) + ";";
+            }
         }
     }
     if (active_.empty()) throw std::invalid_argument("material: no SSS layer has a weight");
@@ -91,14 +126,36 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         map_.points.empty() ? 0.0 : std::sqrt(map_.points.front().area / std::numbers::pi);
     const double r_max = std::max(1.01 * Length(hi - lo), 10.0 * r_min);
     t = Clock::now();
-    profiles_ = std::make_unique<ProfileSet>(std::move(functions), r_min, r_max, options.eval,
-                                             sample_radius);
+    // The tables' settings close every key.
+    auto settings = [&](ProfileEval eval) {
+        return std::string(" | ") + ProfileKeyNumber(r_min) + " " + ProfileKeyNumber(r_max) + " " +
+               ToString(eval) + " " + ProfileKeyNumber(sample_radius) + " " +
+               std::to_string(kNodesPerDecade);
+    };
+    profiles_ = CachedProfileSet(key + settings(options.eval), [&] {
+        return std::make_unique<ProfileSet>(std::move(functions), r_min, r_max, options.eval,
+                                            sample_radius);
+    });
     if (single_)
-        single_profiles_ = std::make_unique<ProfileSet>(std::move(single), r_min, r_max,
-                                                        ProfileEval::kTable, sample_radius);
+        single_profiles_ = CachedProfileSet(single_key + settings(ProfileEval::kTable), [&] {
+            return std::make_unique<ProfileSet>(std::move(single), r_min, r_max,
+                                                ProfileEval::kTable, sample_radius);
+        });
     near_radius_ = kNearFieldRadii * sample_radius;
     near_mass_.resize(profiles_->Size());
     if (near_radius_ > 0.0) profiles_->Mass(near_radius_, near_mass_.data());
+    // Transmittance: the same disc-mean kernel and near-field renormalisation, in the lateral
+    // distance (a slab's T is peaked at r = 0 when its sources lie near the far face).
+    transmit_.resize(transmit.size());
+    transmit_mass_.resize(transmit.size());
+    for (std::size_t a = 0; a < transmit.size(); ++a) {
+        if (transmit[a].empty()) continue;
+        transmit_[a] = CachedProfileSet(transmit_key[a] + settings(options.eval), [&] {
+            return std::make_unique<ProfileSet>(std::move(transmit[a]), r_min, r_max, options.eval,
+                                                sample_radius);
+        });
+        if (near_radius_ > 0.0) transmit_[a]->Mass(near_radius_, transmit_mass_[a].data());
+    }
     if (single_) {
         single_near_mass_.resize(3);
         if (near_radius_ > 0.0) single_profiles_->Mass(near_radius_, single_near_mass_.data());
@@ -115,6 +172,8 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon) const {
         std::array<double, 3> single_front{}, single_back{};
     } near;
     double near_weight[3 * kSssLayers] = {}, single_near_weight[3] = {};
+    // A slab layer's back-lit near sums and weights (its transmittance), per active layer.
+    double near_transmit[kSssLayers][3] = {}, transmit_weight[kSssLayers][3] = {};
     double rd[3 * kSssLayers];
     double ss[3];
     std::uint64_t evaluations = 0;
@@ -130,15 +189,38 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon) const {
         profiles_->Kernel(d, rd);
         for (std::size_t a = 0; a < active_.size(); ++a) {
             const int l = active_[a];
+            if (!front && transmit_[a]) {
+                // A slab layer's back-lit light: T at the lateral distance through the slab,
+                // r = sqrt(d^2 - t^2) (the far face t below x_o; 0 nearer than t), with the
+                // window on r. Its area counts for the transmittance whenever the cluster has
+                // back points (a cluster holding both sides, only in a slab thinner than a
+                // leaf, counts all of its area).
+                const double t = thickness_[a];
+                const double r = std::sqrt(std::max(0.0, (d - t) * (d + t)));
+                double wt = 0.0;
+                if (r < near_radius_) {
+                    const double u = 1.0 - (r / near_radius_) * (r / near_radius_);
+                    wt = u * u;
+                }
+                double tr[3];
+                transmit_[a]->Kernel(r, tr);
+                for (int c = 0; c < 3; ++c) {
+                    e.back[l][c] += (1.0 - wt) * tr[c] * sum[c];
+                    near_transmit[a][c] += wt * tr[c] * sum[c];
+                    if (wt > 0.0) transmit_weight[a][c] += wt * tr[c] * area;
+                }
+                continue;
+            }
             auto& far = front ? e.front[l] : e.back[l];
             auto& close = front ? near.front[l] : near.back[l];
             for (int c = 0; c < 3; ++c) {
                 far[c] += (1.0 - w) * rd[3 * a + c] * sum[c];
                 close[c] += w * rd[3 * a + c] * sum[c];
             }
+            // The near weight of this layer's reflectance counts the area of its R points.
+            if (w > 0.0 && count_area)
+                for (int c = 0; c < 3; ++c) near_weight[3 * a + c] += w * rd[3 * a + c] * area;
         }
-        if (w > 0.0 && count_area)
-            for (std::size_t j = 0; j < k; ++j) near_weight[j] += w * rd[j] * area;
         if (single_) {
             single_profiles_->Kernel(d, ss);
             auto& far = front ? e.single_front : e.single_back;
@@ -167,6 +249,13 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon) const {
             e.back[l][c] += f * near.back[l][c];
         }
     }
+    for (std::size_t a = 0; a < active_.size(); ++a)
+        if (transmit_[a])
+            for (int c = 0; c < 3; ++c) {
+                const double w = transmit_weight[a][c];
+                e.back[active_[a]][c] +=
+                    (w > 0.0 ? transmit_mass_[a][c] / w : 1.0) * near_transmit[a][c];
+            }
     if (single_)
         for (int c = 0; c < 3; ++c) {
             const double f =

@@ -40,6 +40,7 @@ SwissMaterial FromSpec(const scene::SwissSpec& spec, double eta) {
         out.front_weight = in.front_weight;
         out.back_weight = in.back_weight;
         out.model = in.model;
+        out.thickness = in.thickness;
         for (int c = 0; c < 3; ++c) {
             out.channels[c].sigma_a = in.mua[c];
             out.channels[c].sigma_s = in.mus[c];
@@ -56,6 +57,7 @@ SwissMaterial FromSpec(const scene::SwissSpec& spec, double eta) {
         s.lobes[k].weight = spec.lobes[k].weight;
         s.lobes[k].exponent = spec.lobes[k].exponent;
         s.lobes[k].ior = spec.lobes[k].ior;
+        s.lobes[k].traced = spec.lobes[k].traced;
     }
     s.layering = spec.additive ? Layering::kAdditive : Layering::kLayered;
     return s;

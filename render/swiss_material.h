@@ -39,6 +39,9 @@ struct SssLayer {
     double back_weight = 1.0;
     std::string model = "bd";                 ///< a diffusion/ registry name
     std::array<OpticalParams, 3> channels{};  ///< R, G, B (eta: the material's)
+    /// mm; finite: a slab, R(r) for the front-lit and T(r) for the back-lit light
+    /// (subsurface_exitance.h); the model must handle slabs (ModelInfo::handles_slab).
+    double thickness = kInfinity;
 };
 
 struct PhongLobe {
@@ -46,6 +49,7 @@ struct PhongLobe {
     double weight = 0.0;    ///< 0: the lobe is off
     double exponent = 1.0;  ///< n >= 0
     double ior = 1.5;       ///< for the Fresnel weight F_k = F_r(cos theta_o; 1 / ior)
+    bool traced = false;    ///< area lights found by the lobe's own rays (phong_lighting.h)
 };
 
 struct SwissMaterial {

@@ -595,23 +595,29 @@ ordered_json SwissJson(const SwissSpec& s, double eta) {
     static constexpr const char* kLayers[] = {"top", "middle", "bottom"};
     for (std::size_t l = 0; l < 3; ++l) {
         const SwissLayerSpec& layer = s.layers[l];
-        m[kLayers[l]] = {{"model", layer.model},
-                         {"weight", layer.weight},
-                         {"front_weight", layer.front_weight},
-                         {"back_weight", layer.back_weight},
-                         {"mua", layer.mua},
-                         {"mus", layer.mus},
-                         {"g", layer.g}};
+        ordered_json& j = m[kLayers[l]];
+        j["model"] = layer.model;
+        if (layer.max_error) j["max_error"] = *layer.max_error;
+        if (std::isfinite(layer.thickness)) j["thickness"] = layer.thickness;
+        j["weight"] = layer.weight;
+        j["front_weight"] = layer.front_weight;
+        j["back_weight"] = layer.back_weight;
+        j["mua"] = layer.mua;
+        j["mus"] = layer.mus;
+        j["g"] = layer.g;
     }
     m["single_scattering"] = s.single_scattering;
     m["diffuse"] = {{"color", s.diffuse_color}, {"weight", s.diffuse_weight}};
     m["blend"] = s.blend_add ? "add" : "screen";
     m["specular"] = ordered_json::array();
-    for (const PhongSpec& lobe : s.lobes)
+    for (const PhongSpec& lobe : s.lobes) {
         m["specular"].push_back({{"color", lobe.color},
                                  {"weight", lobe.weight},
                                  {"exponent", lobe.exponent},
                                  {"ior", lobe.ior}});
+        // Only when on: the canonical source (and cache key) of an untraced lobe is unchanged.
+        if (lobe.traced) m["specular"].back()["traced"] = true;
+    }
     m["layering"] = s.additive ? "additive" : "layered";
     return m;
 }
