@@ -157,12 +157,13 @@ TEST_CASE("mpirun: bad input exits 2 with one line, not one per rank, and writes
 
 TEST_CASE("mpirun: SIGINT to mpirun checkpoints; resumed by one process, bitwise", "[mpi][slow]") {
     Scratch scratch;
-    // Long photons (albedo 0.99, g 0.8: about 4 s on two processes of one thread), so that the
-    // signal, sent once the first checkpoint exists (after about 0.25 s), always lands before the
-    // run's end even on a quiet machine (with albedo 0.9 a run could finish first).
+    // Long photons (albedo 0.99, g 0.8; 9e6 of them: several seconds on two processes of one
+    // thread), so that the signal, sent once the first checkpoint exists, lands long before the
+    // run's end on a quiet or a crowded machine (3e6 finished first once under a load of ~10,
+    // with the MPI tests sharing two cores with a build).
     const std::vector<std::string> run = {"--mua",  "0.01",  "--mus",   "0.99",      "--g",
                                           "0.8",    "--eta", "1.4",     "--bins",    "30",
-                                          "--seed", "11",    "--quiet", "--photons", "3000000"};
+                                          "--seed", "11",    "--quiet", "--photons", "9000000"};
     REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
     const std::string cut = scratch / "cut";
     const pid_t pid = StartMpi(
@@ -174,7 +175,7 @@ TEST_CASE("mpirun: SIGINT to mpirun checkpoints; resumed by one process, bitwise
     CHECK(interrupted.status != 0);
     const std::uint64_t done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
     CHECK(done > 0);
-    CHECK(done < 3000000);
+    CHECK(done < 9000000);
     const CliResult resumed = RunMc(scratch, {"--resume", cut, "--quiet"});
     INFO(resumed.err);
     REQUIRE(resumed.status == 0);
@@ -212,7 +213,7 @@ TEST_CASE("mpirun: SIGINT to the ranks themselves (not mpirun) checkpoints; resu
     // mpirun only).
     const std::vector<std::string> run = {"--mua",  "0.01",  "--mus",   "0.99",      "--g",
                                           "0.8",    "--eta", "1.4",     "--bins",    "30",
-                                          "--seed", "12",    "--quiet", "--photons", "3000000"};
+                                          "--seed", "12",    "--quiet", "--photons", "9000000"};
     REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
     const std::string cut = scratch / "cut";
     const pid_t pid = StartMpi(
@@ -228,7 +229,7 @@ TEST_CASE("mpirun: SIGINT to the ranks themselves (not mpirun) checkpoints; resu
     CHECK(interrupted.err.find("interrupted by SIGINT") != std::string::npos);
     const std::uint64_t done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
     CHECK(done > 0);
-    CHECK(done < 3000000);
+    CHECK(done < 9000000);
     const CliResult resumed = RunMc(scratch, {"--resume", cut, "--quiet"});
     INFO(resumed.err);
     REQUIRE(resumed.status == 0);
