@@ -3,6 +3,8 @@
 
 #include <charconv>
 #include <cstdio>
+#include <initializer_list>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -19,6 +21,25 @@ std::string Num(double x) {
     char buffer[64];
     const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
     return std::string(buffer, result.ptr);
+}
+
+// One CSV line: the cells in shortest round-trip form, comma-separated.
+void Row(std::ostringstream& out, std::initializer_list<double> cells) {
+    const char* separator = "";
+    for (double x : cells) {
+        out << separator << Num(x);
+        separator = ",";
+    }
+    out << '\n';
+}
+
+void Header(std::ostringstream& out, const std::vector<std::string>& names) {
+    const char* separator = "";
+    for (const std::string& name : names) {
+        out << separator << name;
+        separator = ",";
+    }
+    out << '\n';
 }
 
 Json EstimateJson(const mc::Estimate& e) {
@@ -84,16 +105,14 @@ std::string RadialCsv(const McRunRecord& record, bool transmission) {
         Provenance(out, "Rd", Describe(r.rd_total));
         Provenance(out, "Rd_overflow", Describe(r.rd_overflow) + ", beyond r_max, not binned");
     }
-    out << "r_lo,r_hi,r," << q << ',' << q << "_stderr," << q << "_single," << q
-        << "_single_stderr," << q << "_multiple," << q << "_multiple_stderr\n";
+    const std::array<std::string, 9> columns = McRadialColumns(q);
+    Header(out, std::vector<std::string>(columns.begin(), columns.end()));
     const auto& total = transmission ? r.tt : r.rd;
     const auto& single = transmission ? r.tt_single_r : r.rd_single_r;
     const auto& multiple = transmission ? r.tt_multiple_r : r.rd_multiple_r;
     for (std::size_t i = 0; i < r.r_lo.size(); ++i) {
-        out << Num(r.r_lo[i]) << ',' << Num(r.r_hi[i]) << ',' << Num(r.r_mid[i]) << ','
-            << Num(total[i].mean) << ',' << Num(total[i].std_error) << ',' << Num(single[i].mean)
-            << ',' << Num(single[i].std_error) << ',' << Num(multiple[i].mean) << ','
-            << Num(multiple[i].std_error) << '\n';
+        Row(out, {r.r_lo[i], r.r_hi[i], r.r_mid[i], total[i].mean, total[i].std_error,
+                  single[i].mean, single[i].std_error, multiple[i].mean, multiple[i].std_error});
     }
     return out.str();
 }
@@ -104,12 +123,11 @@ std::string AngleCsv(const McRunRecord& record) {
     ProvenanceBlock(out, record,
                     "angle-resolved diffuse reflectance Rd(r, theta_exit) (mm^-2 sr^-1); theta is "
                     "the exit polar angle in the medium above (radians)");
-    out << "r_lo,r_hi,theta_lo,theta_hi,rd,rd_stderr\n";
+    Header(out, {"r_lo", "r_hi", "theta_lo", "theta_hi", "rd", "rd_stderr"});
     for (std::size_t i = 0; i < r.rd_angle.size(); ++i)
         for (std::size_t j = 0; j < r.rd_angle[i].size(); ++j)
-            out << Num(r.r_lo[i]) << ',' << Num(r.r_hi[i]) << ',' << Num(r.theta_lo[j]) << ','
-                << Num(r.theta_hi[j]) << ',' << Num(r.rd_angle[i][j].mean) << ','
-                << Num(r.rd_angle[i][j].std_error) << '\n';
+            Row(out, {r.r_lo[i], r.r_hi[i], r.theta_lo[j], r.theta_hi[j], r.rd_angle[i][j].mean,
+                      r.rd_angle[i][j].std_error});
     return out.str();
 }
 
@@ -119,12 +137,11 @@ std::string XyCsv(const McRunRecord& record) {
     ProvenanceBlock(out, record,
                     "diffuse reflectance Rd(x, y) on the top surface (mm^-2); the beam tilts "
                     "towards +x");
-    out << "x_lo,x_hi,y_lo,y_hi,rd,rd_stderr\n";
+    Header(out, {"x_lo", "x_hi", "y_lo", "y_hi", "rd", "rd_stderr"});
     for (std::size_t iy = 0; iy < r.rd_xy.size(); ++iy)
         for (std::size_t ix = 0; ix < r.rd_xy[iy].size(); ++ix)
-            out << Num(r.xy_edges[ix]) << ',' << Num(r.xy_edges[ix + 1]) << ','
-                << Num(r.xy_edges[iy]) << ',' << Num(r.xy_edges[iy + 1]) << ','
-                << Num(r.rd_xy[iy][ix].mean) << ',' << Num(r.rd_xy[iy][ix].std_error) << '\n';
+            Row(out, {r.xy_edges[ix], r.xy_edges[ix + 1], r.xy_edges[iy], r.xy_edges[iy + 1],
+                      r.rd_xy[iy][ix].mean, r.rd_xy[iy][ix].std_error});
     return out.str();
 }
 
@@ -134,10 +151,9 @@ std::string PathCsv(const McRunRecord& record) {
     ProvenanceBlock(out, record,
                     "diffuse reflectance by total path length in the medium (per mm of path; "
                     "time = path / (c / n))");
-    out << "path_lo,path_hi,rd,rd_stderr\n";
+    Header(out, {"path_lo", "path_hi", "rd", "rd_stderr"});
     for (std::size_t i = 0; i < r.rd_path.size(); ++i)
-        out << Num(r.path_edges[i]) << ',' << Num(r.path_edges[i + 1]) << ','
-            << Num(r.rd_path[i].mean) << ',' << Num(r.rd_path[i].std_error) << '\n';
+        Row(out, {r.path_edges[i], r.path_edges[i + 1], r.rd_path[i].mean, r.rd_path[i].std_error});
     return out.str();
 }
 
@@ -153,10 +169,9 @@ std::string DepthCsv(const McRunRecord& record) {
                Describe(r.a_z_overflow) +
                    ", absorbed below z_hi of the last "
                    "bin, not binned");
-    out << "z_lo,z_hi,a_z,a_z_stderr\n";
+    Header(out, {"z_lo", "z_hi", "a_z", "a_z_stderr"});
     for (std::size_t i = 0; i < r.a_z.size(); ++i)
-        out << Num(r.z_edges[i]) << ',' << Num(r.z_edges[i + 1]) << ',' << Num(r.a_z[i].mean) << ','
-            << Num(r.a_z[i].std_error) << '\n';
+        Row(out, {r.z_edges[i], r.z_edges[i + 1], r.a_z[i].mean, r.a_z[i].std_error});
     return out.str();
 }
 
@@ -170,16 +185,16 @@ std::string RadialDepthCsv(const McRunRecord& record) {
     Provenance(out, "beyond r_max",
                "the rows with r_lo = r_max, r_hi = inf hold the fraction absorbed at r >= "
                "r_max in each z bin (dimensionless, not per volume)");
-    out << "r_lo,r_hi,z_lo,z_hi,a_rz,a_rz_stderr\n";
+    Header(out, {"r_lo", "r_hi", "z_lo", "z_hi", "a_rz", "a_rz_stderr"});
     for (std::size_t i = 0; i < r.a_rz.size(); ++i)
         for (std::size_t j = 0; j < r.a_rz[i].size(); ++j)
-            out << Num(r.r_lo[i]) << ',' << Num(r.r_hi[i]) << ',' << Num(r.z_edges[j]) << ','
-                << Num(r.z_edges[j + 1]) << ',' << Num(r.a_rz[i][j].mean) << ','
-                << Num(r.a_rz[i][j].std_error) << '\n';
+            Row(out, {r.r_lo[i], r.r_hi[i], r.z_edges[j], r.z_edges[j + 1], r.a_rz[i][j].mean,
+                      r.a_rz[i][j].std_error});
     const double r_max = r.r_hi.empty() ? 0.0 : r.r_hi.back();
+    const double beyond = std::numeric_limits<double>::infinity();  // written "inf"
     for (std::size_t j = 0; j < r.a_rz_r_overflow.size(); ++j)
-        out << Num(r_max) << ",inf," << Num(r.z_edges[j]) << ',' << Num(r.z_edges[j + 1]) << ','
-            << Num(r.a_rz_r_overflow[j].mean) << ',' << Num(r.a_rz_r_overflow[j].std_error) << '\n';
+        Row(out, {r_max, beyond, r.z_edges[j], r.z_edges[j + 1], r.a_rz_r_overflow[j].mean,
+                  r.a_rz_r_overflow[j].std_error});
     return out.str();
 }
 
@@ -193,11 +208,10 @@ std::string AlphaCsv(const McRunRecord& record, bool transmission) {
                         " by exit angle alpha outside the medium, all radii: power per sr per "
                         "unit incident power (sr^-1); solid angle 2 pi (cos alpha_lo - cos "
                         "alpha_hi)");
-    out << "alpha_lo,alpha_hi," << q << ',' << q << "_stderr\n";
+    Header(out, {"alpha_lo", "alpha_hi", q, q + "_stderr"});
     const auto& values = transmission ? r.tt_alpha : r.rd_alpha;
     for (std::size_t i = 0; i < values.size(); ++i)
-        out << Num(r.alpha_edges[i]) << ',' << Num(r.alpha_edges[i + 1]) << ','
-            << Num(values[i].mean) << ',' << Num(values[i].std_error) << '\n';
+        Row(out, {r.alpha_edges[i], r.alpha_edges[i + 1], values[i].mean, values[i].std_error});
     return out.str();
 }
 
@@ -211,13 +225,12 @@ std::string RadialAlphaCsv(const McRunRecord& record, bool transmission) {
                         " by radius and exit angle alpha outside: power per mm^2 per sr per "
                         "unit incident power (mm^-2 sr^-1); the light beyond r_max is only in " +
                         q + "_alpha.csv");
-    out << "r_lo,r_hi,alpha_lo,alpha_hi," << q << ',' << q << "_stderr\n";
+    Header(out, {"r_lo", "r_hi", "alpha_lo", "alpha_hi", q, q + "_stderr"});
     const auto& values = transmission ? r.tt_r_alpha : r.rd_r_alpha;
     for (std::size_t i = 0; i < values.size(); ++i)
         for (std::size_t j = 0; j < values[i].size(); ++j)
-            out << Num(r.r_lo[i]) << ',' << Num(r.r_hi[i]) << ',' << Num(r.alpha_edges[j]) << ','
-                << Num(r.alpha_edges[j + 1]) << ',' << Num(values[i][j].mean) << ','
-                << Num(values[i][j].std_error) << '\n';
+            Row(out, {r.r_lo[i], r.r_hi[i], r.alpha_edges[j], r.alpha_edges[j + 1],
+                      values[i][j].mean, values[i][j].std_error});
     return out.str();
 }
 
@@ -302,6 +315,18 @@ nlohmann::ordered_json McSummaryJson(const McRunRecord& record) {
                   {"Rd(r), T(r)", "mm^-2 (per unit area per unit incident power)"},
                   {"stderr", "standard error of the mean from per-photon second moments"}};
     return s;
+}
+
+std::array<std::string, 9> McRadialColumns(const std::string& q) {
+    return {"r_lo",
+            "r_hi",
+            "r",
+            q,
+            q + "_stderr",
+            q + "_single",
+            q + "_single_stderr",
+            q + "_multiple",
+            q + "_multiple_stderr"};
 }
 
 std::string McRdCsv(const McRunRecord& record) {

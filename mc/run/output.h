@@ -22,6 +22,7 @@
 // "wall_seconds". Rd totals and Rd(r) exclude the first-surface specular reflection, which is
 // R_specular; "Rd" includes the light beyond r_max ("Rd_overflow"), which is never binned.
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -58,6 +59,9 @@ struct McRunRecord {
 
 /// \brief The summary.json object.
 nlohmann::ordered_json McSummaryJson(const McRunRecord& record);
+/// \brief The columns of rd.csv (q = "rd") or tt.csv (q = "tt"), in order: r_lo, r_hi, r, q,
+///        q_stderr, q_single, q_single_stderr, q_multiple, q_multiple_stderr.
+std::array<std::string, 9> McRadialColumns(const std::string& q);
 /// \brief The rd.csv text.
 std::string McRdCsv(const McRunRecord& record);
 /// \brief The tt.csv text (for slabs; the columns of rd.csv with tt in place of rd).

@@ -49,17 +49,9 @@ struct RadialCsv {
 };
 
 RadialCsv ReadRadialCsv(const std::string& path, const std::string& content, const std::string& q) {
-    const std::string columns[9] = {"r_lo",
-                                    "r_hi",
-                                    "r",
-                                    q,
-                                    q + "_stderr",
-                                    q + "_single",
-                                    q + "_single_stderr",
-                                    q + "_multiple",
-                                    q + "_multiple_stderr"};
-    const std::string header = "r_lo,r_hi,r," + q + "," + q + "_stderr," + q + "_single," + q +
-                               "_single_stderr," + q + "_multiple," + q + "_multiple_stderr";
+    const std::array<std::string, 9> columns = McRadialColumns(q);
+    std::string header = columns[0];
+    for (std::size_t c = 1; c < columns.size(); ++c) header += "," + columns[c];
     RadialCsv csv;
     int line = 0;
     bool seen_header = false;
