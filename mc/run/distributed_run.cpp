@@ -6,11 +6,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <stdexcept>
 #include <vector>
 
-#include "core/atomic_file.h"
 #include "core/stop_signals.h"
 #include "mc/photon_abort.h"
 #include "mc/simulation.h"
@@ -97,14 +95,7 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
     const bool root = group.IsRoot();
     mc::ResetPhotonAbort();
     const StopSignals signals(control.handle_signals, &mc::RequestPhotonAbort);
-    if (root && !control.checkpoint_path.empty()) {
-        const std::filesystem::path parent =
-            std::filesystem::path(control.checkpoint_path).parent_path();
-        RemoveStaleTemporaries(parent.empty() ? "." : parent.string());
-    }
-    const mc::TallyLayout layout = mc::LayoutFor(
-        config.simulation.tallies, static_cast<int>(config.simulation.stack.layers.size()));
-    if (state.tally.photons() == 0) state.tally = mc::Tally(layout);
+    PrepareMcRun(config, state, control, root);
     const McStopRule& stop = config.stop;
     const std::uint64_t total = config.ResolvedPhotons();
     const Clock::time_point start = Clock::now();
@@ -195,7 +186,7 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
         const std::uint64_t count = std::min(until - done, words[kBatchPhotons]);
         const PhotonShare share = ShareOfBatch(done, count, group.Rank(), weights);
         const Clock::time_point batch_start = Clock::now();
-        mc::Tally part(layout);
+        mc::Tally part(state.tally.layout());
         bool aborted = false;
         std::exception_ptr error;
         int exit_status = 1;

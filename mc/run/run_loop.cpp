@@ -166,6 +166,20 @@ McRunRecord MakeMcRecord(const McConfig& config, const McRunState& state, McStop
     return record;
 }
 
+void PrepareMcRun(const McConfig& config, McRunState& state, const McRunControl& control,
+                  bool owns_checkpoint) {
+    // A kill between writing a checkpoint's temporary and renaming it leaves the temporary
+    // behind (issue 14, point 4): the next run in that directory removes it.
+    if (owns_checkpoint && !control.checkpoint_path.empty()) {
+        const std::filesystem::path parent =
+            std::filesystem::path(control.checkpoint_path).parent_path();
+        RemoveStaleTemporaries(parent.empty() ? "." : parent.string());
+    }
+    if (state.tally.photons() == 0)
+        state.tally = mc::Tally(mc::LayoutFor(
+            config.simulation.tallies, static_cast<int>(config.simulation.stack.layers.size())));
+}
+
 McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl& control) {
     if (!config.geometry.is_null() && !control.simulate)
         throw std::invalid_argument(
@@ -176,16 +190,7 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
     // time even inside one very long photon.
     mc::ResetPhotonAbort();
     const StopSignals signals(control.handle_signals, &mc::RequestPhotonAbort);
-    // A kill between writing a checkpoint's temporary and renaming it leaves the temporary
-    // behind (issue 14, point 4): the next run in that directory removes it.
-    if (!control.checkpoint_path.empty()) {
-        const std::filesystem::path parent =
-            std::filesystem::path(control.checkpoint_path).parent_path();
-        RemoveStaleTemporaries(parent.empty() ? "." : parent.string());
-    }
-    const mc::TallyLayout layout = mc::LayoutFor(
-        config.simulation.tallies, static_cast<int>(config.simulation.stack.layers.size()));
-    if (state.tally.photons() == 0) state.tally = mc::Tally(layout);
+    PrepareMcRun(config, state, control, true);
     const McStopRule& stop = config.stop;
     const std::uint64_t total = config.ResolvedPhotons();
     const Clock::time_point start = Clock::now();
@@ -250,11 +255,10 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
                      Seconds(now - segment_start) >= kErrorRefreshSeconds);
         };
         try {
-            state.tally.Merge(control.simulate ? control.simulate(done, until - done,
-                                                                  control.threads, keep_going)
-                                               : mc::Simulate(config.simulation, done,
-                                                              until - done, control.threads,
-                                                              keep_going));
+            state.tally.Merge(
+                control.simulate ? control.simulate(done, until - done, control.threads, keep_going)
+                                 : mc::Simulate(config.simulation, done, until - done,
+                                                control.threads, keep_going));
         } catch (const mc::PhotonsAborted&) {
             // A signal cut photons short: this segment has no valid tally. The state stays at
             // the last complete one (what the checkpoint and the partial outputs hold).

@@ -86,6 +86,13 @@ bool McRangeHasBins(const McConfig& config);
 /// \param config validated (ValidateMcConfig)
 McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl& control);
 
+/// \brief What every run does before its first photon (RunMc, RunMcDistributed): removes the
+///        temporaries a kill during a checkpoint write left next to control.checkpoint_path
+///        (when `owns_checkpoint`: the process that writes checkpoints), and gives an empty
+///        state the configuration's empty tally.
+void PrepareMcRun(const McConfig& config, McRunState& state, const McRunControl& control,
+                  bool owns_checkpoint);
+
 /// \brief Writes a checkpoint atomically.
 /// \throw std::runtime_error naming the file when it cannot be written
 void WriteMcCheckpoint(const std::string& path, const McConfig& config, const McRunState& state);
