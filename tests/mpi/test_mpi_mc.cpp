@@ -155,33 +155,6 @@ TEST_CASE("mpirun: bad input exits 2 with one line, not one per rank, and writes
     CHECK(r.err.find("--out") != std::string::npos);
 }
 
-TEST_CASE("mpirun: SIGINT to mpirun checkpoints; resumed by one process, bitwise", "[mpi][slow]") {
-    Scratch scratch;
-    // Long photons (albedo 0.99, g 0.8; 9e6 of them: several seconds on two processes of one
-    // thread), so that the signal, sent once the first checkpoint exists, lands long before the
-    // run's end on a quiet or a crowded machine (3e6 finished first once under a load of ~10,
-    // with the MPI tests sharing two cores with a build).
-    const std::vector<std::string> run = {"--mua",  "0.01",  "--mus",   "0.99",      "--g",
-                                          "0.8",    "--eta", "1.4",     "--bins",    "30",
-                                          "--seed", "11",    "--quiet", "--photons", "9000000"};
-    REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
-    const std::string cut = scratch / "cut";
-    const pid_t pid = StartMpi(
-        scratch, 2, With(run, {"--threads", "1", "--checkpoint-every", "0.05", "--out", cut}));
-    REQUIRE(WaitForFile(cut + "/checkpoint.json", std::chrono::seconds(60)));
-    ::kill(pid, SIGINT);
-    const CliResult interrupted = WaitMc(scratch, pid);
-    INFO(interrupted.err);
-    CHECK(interrupted.status != 0);
-    const std::uint64_t done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
-    CHECK(done > 0);
-    CHECK(done < 9000000);
-    const CliResult resumed = RunMc(scratch, {"--resume", cut, "--quiet"});
-    INFO(resumed.err);
-    REQUIRE(resumed.status == 0);
-    CheckSameOutputs(scratch / "full", cut);
-}
-
 namespace {
 
 // The processes whose parent is `parent` (mpirun's ranks), from /proc/PID/stat.
@@ -203,30 +176,38 @@ std::vector<pid_t> ChildrenOf(pid_t parent) {
     return children;
 }
 
-}  // namespace
+enum class SignalTo { kMpirun, kRanks };
 
-TEST_CASE("mpirun: SIGINT to the ranks themselves (not mpirun) checkpoints; resumed bitwise",
-          "[mpi][slow]") {
+// Runs a long case (albedo 0.99, g 0.8, 9e6 photons: several seconds on two processes of one
+// thread) on one process to the end, then under `mpirun -np 2` with periodic checkpoints, and
+// sends SIGINT once the first checkpoint exists: to mpirun, as a terminal's Ctrl-C does, or
+// to the ranks themselves, as `kill` or `scancel --signal=INT` does (mpirun puts each rank in
+// its own process group). The checkpoint must hold part of the run, and one process resuming
+// it must write the uninterrupted outputs. 9e6 so that the signal lands long before the end
+// on a quiet or a crowded machine (3e6 finished first once under a load of ~10, with the MPI
+// tests sharing two cores with a build). Returns the interrupted run for the caller's checks.
+CliResult InterruptAndResume(std::uint64_t seed, const std::string& checkpoint_every,
+                             SignalTo target) {
     Scratch scratch;
-    // As the test above; the signal goes to the ranks as `kill` or `scancel --signal=INT`
-    // sends it (mpirun puts each rank in its own process group, so a terminal's Ctrl-C reaches
-    // mpirun only).
-    const std::vector<std::string> run = {"--mua",  "0.01",  "--mus",   "0.99",      "--g",
-                                          "0.8",    "--eta", "1.4",     "--bins",    "30",
-                                          "--seed", "12",    "--quiet", "--photons", "9000000"};
+    const std::vector<std::string> run = {"--mua",   "0.01",      "--mus",  "0.99",
+                                          "--g",     "0.8",       "--eta",  "1.4",
+                                          "--bins",  "30",        "--seed", std::to_string(seed),
+                                          "--quiet", "--photons", "9000000"};
     REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
     const std::string cut = scratch / "cut";
     const pid_t pid = StartMpi(
-        scratch, 2, With(run, {"--threads", "1", "--checkpoint-every", "0.2", "--out", cut}));
+        scratch, 2,
+        With(run, {"--threads", "1", "--checkpoint-every", checkpoint_every, "--out", cut}));
     REQUIRE(WaitForFile(cut + "/checkpoint.json", std::chrono::seconds(60)));
-    const std::vector<pid_t> ranks = ChildrenOf(pid);
-    REQUIRE(ranks.size() == 2);
-    for (pid_t rank : ranks) ::kill(rank, SIGINT);
+    if (target == SignalTo::kMpirun) {
+        ::kill(pid, SIGINT);
+    } else {
+        const std::vector<pid_t> ranks = ChildrenOf(pid);
+        REQUIRE(ranks.size() == 2);
+        for (pid_t rank : ranks) ::kill(rank, SIGINT);
+    }
     const CliResult interrupted = WaitWithin(scratch, pid, std::chrono::seconds(60));
     INFO(interrupted.err);
-    CHECK(interrupted.status == 130);
-    CHECK(CountLines(interrupted.err) == 1);
-    CHECK(interrupted.err.find("interrupted by SIGINT") != std::string::npos);
     const std::uint64_t done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
     CHECK(done > 0);
     CHECK(done < 9000000);
@@ -234,4 +215,22 @@ TEST_CASE("mpirun: SIGINT to the ranks themselves (not mpirun) checkpoints; resu
     INFO(resumed.err);
     REQUIRE(resumed.status == 0);
     CheckSameOutputs(scratch / "full", cut);
+    return interrupted;
+}
+
+}  // namespace
+
+TEST_CASE("mpirun: SIGINT to mpirun checkpoints; resumed by one process, bitwise", "[mpi][slow]") {
+    const CliResult interrupted = InterruptAndResume(11, "0.05", SignalTo::kMpirun);
+    INFO(interrupted.err);
+    CHECK(interrupted.status != 0);
+}
+
+TEST_CASE("mpirun: SIGINT to the ranks themselves (not mpirun) checkpoints; resumed bitwise",
+          "[mpi][slow]") {
+    const CliResult interrupted = InterruptAndResume(12, "0.2", SignalTo::kRanks);
+    INFO(interrupted.err);
+    CHECK(interrupted.status == 130);
+    CHECK(CountLines(interrupted.err) == 1);
+    CHECK(interrupted.err.find("interrupted by SIGINT") != std::string::npos);
 }
