@@ -165,9 +165,13 @@ McConfig ResolveConfig(const McSettings& s) {
     if (s.xy_half_width.Given())
         sim.tallies.xy_half_width =
             Positive(s.xy_half_width, "--xy-half-width", "must be > 0 (mm)");
+    if (sim.tallies.xy_bins > 0 && !(sim.tallies.xy_half_width > 0))
+        throw UsageError("--xy-bins (tallies.xy_bins): needs --xy-half-width > 0 (mm)");
     if (s.path_bins.Given()) sim.tallies.path_bins = Count(s.path_bins, "--path-bins", 0);
     if (s.path_max.Given())
         sim.tallies.path_max = Positive(s.path_max, "--path-max", "must be > 0 (mm)");
+    if (sim.tallies.path_bins > 0 && !(sim.tallies.path_max > 0))
+        throw UsageError("--path-bins (tallies.path_bins): needs --path-max > 0 (mm)");
     if (s.z_bins.Given()) sim.tallies.z_bins = Count(s.z_bins, "--z-bins", 0);
     if (s.dz.Given()) sim.tallies.dz = Positive(s.dz, "--dz", "must be > 0 (mm)");
     if (sim.tallies.z_bins > 0 && !(sim.tallies.dz > 0))

@@ -112,6 +112,10 @@ TEST_CASE("sssval mc rejects bad options with exit status 2 and one line", "[cli
     CheckRejected(With(kMedium, {"--incidence-angle", "90"}), "--incidence-angle");
     CheckRejected(With(kMedium, {"--target-rel-error", "0"}), "--target-rel-error");
     CheckRejected(With(kMedium, {"--target-rel-error", "0.1", "--r-range", "20,30"}), "--r-range");
+    // A tally switched on without its extent names the option that is missing.
+    CheckRejected(With(kMedium, {"--z-bins", "10"}), "needs --dz");
+    CheckRejected(With(kMedium, {"--xy-bins", "10"}), "needs --xy-half-width");
+    CheckRejected(With(kMedium, {"--path-bins", "10"}), "needs --path-max");
     CheckRejected({"--quiet"}, "no medium");
     CheckRejected(With(kMedium, {"--resume", "/nonexistent/run"}), "--resume");
     CheckRejected({"--resume", "/nonexistent/run", "--bins", "5", "--quiet"}, "--bins");
