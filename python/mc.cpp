@@ -61,15 +61,7 @@ py::dict BinsDict(const std::vector<McRadialBin>& bins, const std::string& q) {
                                b.multiple.std_error};
         for (int c = 0; c < 9; ++c) columns[c].push_back(row[c]);
     }
-    const std::string names[9] = {"r_lo",
-                                  "r_hi",
-                                  "r",
-                                  q,
-                                  q + "_stderr",
-                                  q + "_single",
-                                  q + "_single_stderr",
-                                  q + "_multiple",
-                                  q + "_multiple_stderr"};
+    const std::array<std::string, 9> names = McRadialColumns(q);
     py::dict d;
     for (int c = 0; c < 9; ++c) d[py::str(names[c])] = Array(columns[c]);
     return d;
@@ -118,23 +110,22 @@ class PythonInterrupts {
 };
 
 // The tally keywords (the "tallies" object of the config schema) and the stop keywords.
-constexpr const char* kTallyKeywords[] = {"r_max",         "bins",       "log_bins",
-                                          "r_min",         "angle_bins", "xy_bins",
-                                          "xy_half_width", "path_bins",  "path_max"};
+constexpr const char* kTallyKeywords[] = {
+    "r_max",         "bins",      "log_bins", "r_min",  "angle_bins", "xy_bins",
+    "xy_half_width", "path_bins", "path_max", "z_bins", "dz",         "alpha_bins"};
 constexpr const char* kTopKeywords[] = {"layers",   "n_above",  "n_below",   "source",  "estimator",
                                         "boundary", "roulette", "max_steps", "photons", "seed"};
 constexpr const char* kStopKeywords[][2] = {{"target_rel_error", "target_rel_error"},
                                             {"r_range", "r_range"},
                                             {"time_limit", "time_limit_seconds"}};
-constexpr const char* kMediumKeywords[] = {"mua", "mus",       "sigma_s_prime", "g",
-                                           "eta", "thickness", "eta_below",     "material"};
 
 std::vector<std::string> KnownKeywords() {
     std::vector<std::string> known = {"config", "threads", "out", "progress"};
     for (const char* k : kTopKeywords) known.push_back(k);
     for (const char* k : kTallyKeywords) known.push_back(k);
     for (const auto& k : kStopKeywords) known.push_back(k[0]);
-    for (const char* k : kMediumKeywords) known.push_back(k);
+    for (const NumericMediumKeyword& k : kNumericMediumKeywords) known.push_back(k.name);
+    known.push_back("material");
     return known;
 }
 
@@ -166,18 +157,11 @@ McConfig BuildConfig(const py::kwargs& kwargs) {
 
     MediumArgs medium;
     bool medium_given = false;
-    auto number = [&](const char* k, std::optional<double>& into) {
-        if (!kwargs.contains(k) || kwargs[k].is_none()) return;
-        into = kwargs[k].cast<double>();
+    for (const NumericMediumKeyword& k : kNumericMediumKeywords) {
+        if (!kwargs.contains(k.name) || kwargs[k.name].is_none()) continue;
+        medium.*k.member = kwargs[k.name].cast<double>();
         medium_given = true;
-    };
-    number("mua", medium.mua);
-    number("mus", medium.mus);
-    number("sigma_s_prime", medium.sigma_s_prime);
-    number("g", medium.g);
-    number("eta", medium.eta);
-    number("thickness", medium.thickness);
-    number("eta_below", medium.eta_below);
+    }
     if (kwargs.contains("material") && !kwargs["material"].is_none()) {
         medium.material = kwargs["material"].cast<std::string>();
         medium_given = true;
@@ -339,6 +323,84 @@ void BindResultClass(py::module_& m) {
         "Rd by path length (per mm) of a run with path_bins; None otherwise and for a loaded "
         "result");
     c.def_property_readonly(
+        "a_z",
+        [](const McResultObject& r) -> py::object {
+            if (!r.results || r.results->a_z.empty()) return py::none();
+            return py::dict("edges"_a = Array(r.results->z_edges),
+                            "a_z"_a = EstimateVector(r.results->a_z, false),
+                            "a_z_stderr"_a = EstimateVector(r.results->a_z, true),
+                            "overflow"_a = Pair(r.results->a_z_overflow));
+        },
+        "absorption A(z) per mm of depth (a_z.csv) of a run with z_bins and dz; overflow: the "
+        "fraction absorbed below the last bin. None otherwise and for a loaded result");
+    c.def_property_readonly(
+        "a_rz",
+        [](const McResultObject& r) -> py::object {
+            if (!r.results || r.results->a_rz.empty()) return py::none();
+            return py::dict(
+                "r_lo"_a = Array(r.results->r_lo), "r_hi"_a = Array(r.results->r_hi),
+                "z_edges"_a = Array(r.results->z_edges),
+                "a_rz"_a = EstimateGrid(r.results->a_rz, false),
+                "a_rz_stderr"_a = EstimateGrid(r.results->a_rz, true),
+                "r_overflow"_a = EstimateVector(r.results->a_rz_r_overflow, false),
+                "r_overflow_stderr"_a = EstimateVector(r.results->a_rz_r_overflow, true));
+        },
+        "absorption A(r, z) per mm^3 ([radial bin, z bin], a_rz.csv) of a run with z_bins; "
+        "r_overflow: the fraction absorbed at r >= r_max per z bin. None otherwise and for a "
+        "loaded result");
+    // q: the column name of the value, as in the CSV ("rd" or "tt").
+    auto by_alpha = [&c](const char* name, const char* q,
+                         std::vector<mc::Estimate> mc::Results::*member, const char* doc) {
+        c.def_property_readonly(
+            name,
+            [member, q](const McResultObject& r) -> py::object {
+                // A semi-infinite run tallies no transmission (tt.csv and tt_*.csv are not
+                // written either).
+                const bool transmission = q[0] == 't';
+                if (!r.results || (*r.results.*member).empty() ||
+                    (transmission && !r.file.IsSlab()))
+                    return py::none();
+                const std::vector<mc::Estimate>& v = *r.results.*member;
+                py::dict d("edges"_a = Array(r.results->alpha_edges));
+                d[py::str(q)] = EstimateVector(v, false);
+                d[py::str(std::string(q) + "_stderr")] = EstimateVector(v, true);
+                return d;
+            },
+            doc);
+    };
+    by_alpha("rd_alpha", "rd", &mc::Results::rd_alpha,
+             "Rd by exit angle alpha (per sr, all radii; rd_alpha.csv; edges in radians) of a run "
+             "with alpha_bins. None otherwise and for a loaded result");
+    by_alpha("tt_alpha", "tt", &mc::Results::tt_alpha,
+             "Tt by exit angle alpha (per sr; tt_alpha.csv) of a slab run with alpha_bins. None "
+             "otherwise and for a loaded result");
+    auto by_r_alpha = [&c](const char* name, const char* q,
+                           std::vector<std::vector<mc::Estimate>> mc::Results::*member,
+                           const char* doc) {
+        c.def_property_readonly(
+            name,
+            [member, q](const McResultObject& r) -> py::object {
+                // A semi-infinite run tallies no transmission (tt.csv and tt_*.csv are not
+                // written either).
+                const bool transmission = q[0] == 't';
+                if (!r.results || (*r.results.*member).empty() ||
+                    (transmission && !r.file.IsSlab()))
+                    return py::none();
+                const auto& grid = *r.results.*member;
+                py::dict d("alpha_edges"_a = Array(r.results->alpha_edges));
+                d[py::str(q)] = EstimateGrid(grid, false);
+                d[py::str(std::string(q) + "_stderr")] = EstimateGrid(grid, true);
+                return d;
+            },
+            doc);
+    };
+    by_r_alpha("rd_r_alpha", "rd", &mc::Results::rd_r_alpha,
+               "Rd(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; rd_r_alpha.csv) of a run "
+               "with alpha_bins. None otherwise and for a loaded result");
+    by_r_alpha("tt_r_alpha", "tt", &mc::Results::tt_r_alpha,
+               "Tt(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; tt_r_alpha.csv) of a slab "
+               "run with alpha_bins. None otherwise and for a loaded result");
+    c.def_property_readonly(
         "config", [](const McResultObject& r) { return FromJson(McConfigToJson(r.file.config)); },
         "the resolved configuration, in the --config schema (re-runnable: sssval.mc(config=...))");
     c.def_property_readonly(
@@ -365,7 +427,8 @@ void BindMc(py::module_& m) {
           "target_rel_error, r_range=(a, b), time_limit (s), progress (stderr line), out=DIR "
           "(also write summary.json, rd.csv, ... and checkpoint.json there).\n"
           "Tallies: r_max, bins, log_bins, r_min, angle_bins, xy_bins, xy_half_width, "
-          "path_bins, path_max; source={...}, estimator, boundary, roulette, max_steps.\n"
+          "path_bins, path_max, z_bins, dz (A(z), A(r, z)), alpha_bins (by exit angle); "
+          "source={...}, estimator, boundary, roulette, max_steps.\n"
           "The GIL is released during the run. Ctrl-C (SIGINT) stops it at the next chunk "
           "boundary and raises KeyboardInterrupt whose attribute `result` is the partial "
           "McResult (partial=True, stop_reason 'interrupted'), or None if no photon was done.");

@@ -12,17 +12,11 @@ cli::NamedMedium ResolveMedium(const MediumArgs& args) {
     cli::MediumOptions options;
     options.AddTo(app);
     std::vector<std::string> argv;
-    auto add = [&](const char* option, const std::optional<double>& value) {
+    for (const NumericMediumKeyword& k : kNumericMediumKeywords) {
         // "--mua=-1": a negative value must not read as an option.
-        if (value) argv.push_back(std::string(option) + "=" + cli::FormatNumber(*value));
-    };
-    add("--mua", args.mua);
-    add("--mus", args.mus);
-    add("--sigma-s-prime", args.sigma_s_prime);
-    add("--g", args.g);
-    add("--eta", args.eta);
-    add("--thickness", args.thickness);
-    add("--eta-below", args.eta_below);
+        const std::optional<double>& value = args.*k.member;
+        if (value) argv.push_back(std::string(k.option) + "=" + cli::FormatNumber(*value));
+    }
     if (args.material) argv.push_back("--material=" + *args.material);
     std::reverse(argv.begin(), argv.end());  // CLI11 takes the arguments last first
     try {

@@ -33,15 +33,6 @@ using cli::DescribeBadValue;
 using cli::FormatNumber;
 using cli::UsageError;
 
-// The keywords that may be arrays, in the order of MediumArgs.
-constexpr int kNumericKeywords = 7;
-constexpr const char* kKeywordNames[kNumericKeywords] = {"mua", "mus",       "sigma_s_prime", "g",
-                                                         "eta", "thickness", "eta_below"};
-
-std::optional<double> MediumArgs::*const kKeywordMembers[kNumericKeywords] = {
-    &MediumArgs::mua, &MediumArgs::mus,       &MediumArgs::sigma_s_prime, &MediumArgs::g,
-    &MediumArgs::eta, &MediumArgs::thickness, &MediumArgs::eta_below};
-
 ModelOptions ResolveOptions(const std::string& moments) {
     ModelOptions options;
     if (moments == "exact")
@@ -72,14 +63,15 @@ py::tuple EvaluateModel(const ModelInfo& model, const std::optional<py::object>&
 
     // Broadcast r and the given keywords together (NumPy's rules), as contiguous doubles.
     py::module_ np = py::module_::import("numpy");
-    std::vector<int> slots;  // keyword index of each broadcast operand after r
+    std::vector<size_t> slots;  // keyword index of each broadcast operand after r
     py::list operands;
     if (r) operands.append(np.attr("asarray")(*r, "dtype"_a = "float64"));
-    for (int k = 0; k < kNumericKeywords; ++k) {
-        if (keywords[static_cast<size_t>(k)].is_none()) continue;
+    // keywords: the numeric medium keywords (the ones that may be arrays), in the order of
+    // kNumericMediumKeywords.
+    for (size_t k = 0; k < kNumericMediumKeywords.size(); ++k) {
+        if (keywords[k].is_none()) continue;
         slots.push_back(k);
-        operands.append(
-            np.attr("asarray")(keywords[static_cast<size_t>(k)], "dtype"_a = "float64"));
+        operands.append(np.attr("asarray")(keywords[k], "dtype"_a = "float64"));
     }
     std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> arrays;
     std::vector<py::ssize_t> shape;
@@ -107,7 +99,7 @@ py::tuple EvaluateModel(const ModelInfo& model, const std::optional<py::object>&
             args.material = material;
             const size_t first_keyword = r ? 1 : 0;
             for (size_t s = 0; s < slots.size(); ++s)
-                args.*kKeywordMembers[slots[s]] = in[first_keyword + s][i];
+                args.*kNumericMediumKeywords[slots[s]].member = in[first_keyword + s][i];
             if (!prepared_for || !(*prepared_for == args)) {
                 medium = ResolveMedium(args);
                 if (transmittance && medium->params.IsSemiInfinite())

@@ -110,3 +110,43 @@ def test_config_errors_name_the_key():
         sssval.mc(mua=0.1, mus=1.0, photon=100)
     with pytest.raises(ValueError, match="not both"):
         sssval.mc(mua=0.1, mus=1.0, layers=[{"mua": 0.1, "mus": 1.0}], photons=100)
+
+
+def test_mcml_tallies_equal_the_cli_csvs(tmp_path):
+    # A(z), A(r, z) and Rd/Tt by exit angle (the tallies `sssval mc --z-bins --dz --alpha-bins`
+    # writes, issue 11) are the CLI's numbers bit for bit.
+    out = tmp_path / "cli"
+    run_cli("mc", "--mua", "0.1", "--mus", "5", "--g", "0.8", "--eta", "1.4", "--thickness", 1,
+            "--photons", PHOTONS, "--seed", 9, "--bins", 20, "--r-max", 2, "--z-bins", 10,
+            "--dz", 0.1, "--alpha-bins", 6, "--out", out, "--quiet")
+    result = sssval.mc(mua=0.1, mus=5.0, g=0.8, eta=1.4, thickness=1.0, photons=PHOTONS, seed=9,
+                       threads=2, bins=20, r_max=2.0, z_bins=10, dz=0.1, alpha_bins=6)
+
+    def column(name, key):
+        with open(out / name) as f:
+            return np.array([float(row[key]) for row in read_csv_rows(f.read())])
+
+    assert np.array_equal(result.a_z["a_z"], column("a_z.csv", "a_z"))
+    assert np.array_equal(result.a_z["a_z_stderr"], column("a_z.csv", "a_z_stderr"))
+    assert np.array_equal(result.a_z["edges"][:-1], column("a_z.csv", "z_lo"))
+    assert result.a_z["a_z"].sum() > 0
+    # a_rz.csv: radial bins by z bins, then one r >= r_max row per z bin.
+    a_rz = column("a_rz.csv", "a_rz")
+    assert result.a_rz["a_rz"].shape == (20, 10)
+    assert np.array_equal(result.a_rz["a_rz"].ravel(), a_rz[:200])
+    assert np.array_equal(result.a_rz["r_overflow"], a_rz[200:])
+    for name, q in (("rd_alpha", "rd"), ("tt_alpha", "tt")):
+        tally = getattr(result, name)
+        assert np.array_equal(tally[q], column(name + ".csv", q)), name
+        assert np.array_equal(tally[q + "_stderr"], column(name + ".csv", q + "_stderr")), name
+        assert tally["edges"][0] == 0 and abs(tally["edges"][-1] - np.pi / 2) < 1e-15
+        # Integrated over the solid angle, the per-sr values give the total (within rounding).
+        solid = 2 * np.pi * (np.cos(tally["edges"][:-1]) - np.cos(tally["edges"][1:]))
+        assert np.isclose((tally[q] * solid).sum(), getattr(result, q)[0], rtol=1e-9)
+    for name, q in (("rd_r_alpha", "rd"), ("tt_r_alpha", "tt")):
+        tally = getattr(result, name)
+        assert tally[q].shape == (20, 6)
+        assert np.array_equal(tally[q].ravel(), column(name + ".csv", q)), name
+    # A semi-infinite run has no transmission tallies, and a run without them has none at all.
+    semi = sssval.mc(mua=0.1, mus=5.0, photons=1000, seed=1, alpha_bins=4)
+    assert semi.rd_alpha is not None and semi.tt_alpha is None and semi.a_z is None
