@@ -1,15 +1,13 @@
 // The render cache; see render_cache.h.
 #include "compare/render_cache.h"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <system_error>
 
 #include "core/atomic_file.h"
 #include "core/bounded_read.h"
+#include "core/cache_entry.h"
 #include "render/exr_io.h"
 #include "scene/scene_file.h"
 #include "sssval/render_source_hash.h"
@@ -25,24 +23,9 @@ constexpr const char* kImageFile = "render.exr";
 constexpr const char* kMetaFile = "meta.json";
 constexpr const char* kCheckpointFile = "checkpoint.bin";
 
-// A sibling of dir no other process or thread uses: dir.<tag>.<pid>.<n> (as mc/run/cache.cpp).
-fs::path UniqueSibling(const fs::path& dir, const char* tag) {
-    static std::atomic<unsigned> counter{0};
-    return fs::path(dir.string() + "." + tag + "." + std::to_string(getpid()) + "." +
-                    std::to_string(counter++));
-}
-
-std::string ReadKeyText(const fs::path& path) {
-    try {
-        return ReadFileBounded(path.string(), 16 * kMiB, "cache key");
-    } catch (const std::invalid_argument&) {
-        return {};
-    }
-}
-
 // The entry's image and meta data when its key text is key_text and its files are complete.
 std::optional<CachedRender> LookUp(const fs::path& entry, const std::string& key_text) {
-    if (ReadKeyText(entry / kKeyFile) != key_text) return std::nullopt;
+    if (ReadEntryKey(entry / kKeyFile) != key_text) return std::nullopt;
     try {
         CachedRender out;
         out.meta = nlohmann::json::parse(
@@ -57,44 +40,16 @@ std::optional<CachedRender> LookUp(const fs::path& entry, const std::string& key
     }
 }
 
-// Publishes the complete directory tmp as entry (the rule of mc/run/cache.cpp's Publish:
-// rename(2) of a directory is atomic and fails on a non-empty target; a complete entry of the
-// same key published first by another process wins; a stale one is renamed aside first).
-void Publish(const fs::path& tmp, const fs::path& entry, const std::string& key_text) {
-    for (int attempt = 0; attempt < 8; ++attempt) {
-        std::error_code error;
-        fs::rename(tmp, entry, error);
-        if (!error) return;
-        if (error != std::errc::directory_not_empty && error != std::errc::file_exists)
-            throw std::runtime_error("cannot rename '" + tmp.string() + "': " + error.message());
-        if (LookUp(entry, key_text)) {
-            fs::remove_all(tmp, error);
-            return;
-        }
-        const fs::path aside = UniqueSibling(entry, "stale");
-        fs::rename(entry, aside, error);
-        if (!error) fs::remove_all(aside, error);
-    }
-    throw std::runtime_error("cannot publish '" + entry.string() +
-                             "': other processes keep replacing it");
-}
-
 void Store(const fs::path& entry, const std::string& key_text, const render::AovImage& image,
            const nlohmann::ordered_json& meta, const render::ExrAttributes& attributes) {
-    const fs::path tmp = UniqueSibling(entry, "tmp");
-    std::error_code error;
-    fs::create_directories(tmp, error);
-    if (error) throw std::runtime_error("cannot create '" + tmp.string() + "': " + error.message());
-    try {
-        render::WriteExr((tmp / kImageFile).string(), image, attributes);
-        WriteFileAtomically((tmp / kMetaFile).string(), meta.dump(2) + "\n");
-        WriteFileAtomically((tmp / kKeyFile).string(), key_text);
-        Publish(tmp, entry, key_text);
-    } catch (const std::exception& e) {
-        fs::remove_all(tmp, error);
-        throw std::runtime_error("cannot store the render in '" + entry.string() +
-                                 "': " + e.what());
-    }
+    StoreEntry(
+        entry, "render",
+        [&](const fs::path& tmp) {
+            render::WriteExr((tmp / kImageFile).string(), image, attributes);
+            WriteFileAtomically((tmp / kMetaFile).string(), meta.dump(2) + "\n");
+            WriteFileAtomically((tmp / kKeyFile).string(), key_text);
+        },
+        [&](const fs::path& existing) { return LookUp(existing, key_text).has_value(); });
 }
 
 fs::path EntryOf(const RenderCacheControl& control, const std::string& key_text) {
