@@ -10,7 +10,6 @@
 #include "compare/pairing.h"
 #include "compare/parallel_for.h"
 #include "core/format.h"
-#include "sssval/version.h"
 
 namespace sssval {
 namespace {
@@ -211,12 +210,7 @@ std::string FormatGateTable(const GateSpec& spec, const GateResult& result) {
 }
 
 JUnitSuite GateJUnitSuite(const GateSpec& spec, const GateResult& result) {
-    JUnitSuite suite;
-    suite.name = spec.name;
-    suite.timestamp = IsoTimestampNow();
-    suite.seconds = result.seconds;
-    suite.properties = {
-        {"spec", spec.source}, {"sssval_version", kVersion}, {"sssval_git", kGitRevision}};
+    JUnitSuite suite = GateSuite(spec.name, spec.source, result.seconds);
     for (const GateCaseResult& c : result.cases) {
         const McTallies& mc = c.comparison.mc;
         suite.properties.emplace_back(
@@ -225,22 +219,13 @@ JUnitSuite GateJUnitSuite(const GateSpec& spec, const GateResult& result) {
                 std::to_string(mc.seed) + (mc.from_cache ? ", from cache " : ", run ") + mc.source);
     }
     for (const GateCheckResult& r : result.checks) {
-        JUnitTestCase t;
-        t.classname = "sssval.gate." + r.case_id;
-        t.name = r.check.Title() + " <= " + FormatSignificant(r.check.bound, 4);
+        std::string details = r.Message() + "\n" + r.evidence +
+                              (r.flags == kValid ? "" : "\nflags: " + DescribeFlags(r.flags)) +
+                              "\nspec line " + std::to_string(r.check.line);
+        JUnitTestCase t =
+            GateCheckCase("sssval.gate." + r.case_id, r.check.Title(), r.check.bound,
+                          r.measured.has_value(), r.passed, r.Message(), std::move(details));
         t.seconds = r.seconds;
-        t.outcome = !r.measured ? JUnitTestCase::Outcome::kError
-                    : r.passed  ? JUnitTestCase::Outcome::kPassed
-                                : JUnitTestCase::Outcome::kFailed;
-        t.message = r.Message();
-        const std::string details =
-            r.Message() + "\n" + r.evidence +
-            (r.flags == kValid ? "" : "\nflags: " + DescribeFlags(r.flags)) + "\nspec line " +
-            std::to_string(r.check.line);
-        if (r.passed)
-            t.system_out = details;
-        else
-            t.details = details;
         suite.cases.push_back(std::move(t));
     }
     return suite;

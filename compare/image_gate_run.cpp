@@ -183,32 +183,17 @@ std::string FormatImageGateTable(const ImageGateSpec& spec, const ImageGateResul
 }
 
 JUnitSuite ImageGateJUnitSuite(const ImageGateSpec& spec, const ImageGateResult& result) {
-    JUnitSuite suite;
-    suite.name = spec.name;
-    suite.timestamp = IsoTimestampNow();
-    suite.seconds = result.seconds;
-    suite.properties = {
-        {"spec", spec.source}, {"sssval_version", kVersion}, {"sssval_git", kGitRevision}};
+    JUnitSuite suite = GateSuite(spec.name, spec.source, result.seconds);
     for (const ImageGateCase& c : spec.cases)
         suite.properties.emplace_back(
             "image_case." + c.id, c.scene.name + " " + std::to_string(c.scene.camera.width) + "x" +
                                       std::to_string(c.scene.camera.height) + ", scene hash " +
                                       scene::SourceHash(c.scene.source));
     for (const ImageGateCheckResult& r : result.checks) {
-        JUnitTestCase t;
-        t.classname = "sssval.image_gate." + r.case_id;
-        t.name = r.check.Title() + " <= " + FormatSignificant(r.check.bound, 4);
-        t.outcome = !r.measured ? JUnitTestCase::Outcome::kError
-                    : r.passed  ? JUnitTestCase::Outcome::kPassed
-                                : JUnitTestCase::Outcome::kFailed;
-        t.message = r.Message();
-        const std::string details =
-            r.Message() + "\n" + r.evidence + "\nspec line " + std::to_string(r.check.line);
-        if (r.passed)
-            t.system_out = details;
-        else
-            t.details = details;
-        suite.cases.push_back(std::move(t));
+        suite.cases.push_back(GateCheckCase(
+            "sssval.image_gate." + r.case_id, r.check.Title(), r.check.bound,
+            r.measured.has_value(), r.passed, r.Message(),
+            r.Message() + "\n" + r.evidence + "\nspec line " + std::to_string(r.check.line)));
     }
     return suite;
 }

@@ -4,6 +4,8 @@
 #include <sstream>
 
 #include "core/atomic_file.h"
+#include "core/format.h"
+#include "sssval/version.h"
 
 namespace sssval {
 namespace {
@@ -108,6 +110,29 @@ std::string IsoTimestampNow() {
     char buffer[32];
     std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &local);
     return buffer;
+}
+
+JUnitSuite GateSuite(const std::string& spec_name, const std::string& spec_source, double seconds) {
+    JUnitSuite suite;
+    suite.name = spec_name;
+    suite.timestamp = IsoTimestampNow();
+    suite.seconds = seconds;
+    suite.properties = {
+        {"spec", spec_source}, {"sssval_version", kVersion}, {"sssval_git", kGitRevision}};
+    return suite;
+}
+
+JUnitTestCase GateCheckCase(std::string classname, const std::string& title, double bound,
+                            bool measured, bool passed, std::string message, std::string details) {
+    JUnitTestCase t;
+    t.classname = std::move(classname);
+    t.name = title + " <= " + FormatSignificant(bound, 4);
+    t.outcome = !measured ? JUnitTestCase::Outcome::kError
+                : passed  ? JUnitTestCase::Outcome::kPassed
+                          : JUnitTestCase::Outcome::kFailed;
+    t.message = std::move(message);
+    (passed ? t.system_out : t.details) = std::move(details);
+    return t;
 }
 
 }  // namespace sssval

@@ -48,4 +48,14 @@ void WriteJUnitXml(const JUnitSuite& suite, const std::string& path);
 /// \brief The current local time as "YYYY-MM-DDTHH:MM:SS".
 std::string IsoTimestampNow();
 
+/// \brief A gate's suite before its cases (`sssval gate`, `sssval image-gate`): the spec's
+///        name, now, the wall time, and the spec file, version and git revision as properties.
+JUnitSuite GateSuite(const std::string& spec_name, const std::string& spec_source, double seconds);
+
+/// \brief One gate check as a test case named "TITLE <= BOUND": an error when it was not
+///        measured, else passed or failed; `details` goes to system-out when it passed and
+///        into the failure (or error) otherwise.
+JUnitTestCase GateCheckCase(std::string classname, const std::string& title, double bound,
+                            bool measured, bool passed, std::string message, std::string details);
+
 }  // namespace sssval
