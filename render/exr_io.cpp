@@ -14,7 +14,9 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
 #include <string_view>
+#include <system_error>
 
 #include "core/atomic_file.h"
 
@@ -72,23 +74,75 @@ void RecordCoreError(exr_const_context_t, exr_result_t, const char* message) {
     last_core_error = message ? message : "";
 }
 
+// Closes a core-library context on every path out of CheckHeader.
+struct CoreContext {
+    exr_context_t context = nullptr;
+    ~CoreContext() { exr_finish(&context); }
+};
+
+// Every chunk of level 0 that Imf::InputFile reads must lie inside the file: the library
+// allocates a chunk's declared packed size before reading it, so a 3 kB file declaring a
+// 1.9 GB chunk made it allocate 1.9 GB (found by `make fuzz`, target exr). Reads only the
+// offset table and each chunk's leader: linear in the chunk count, no pixel is decoded.
+void CheckChunks(exr_const_context_t context, const std::string& path, exr_storage_t storage,
+                 const exr_attr_box2i_t& window) {
+    std::error_code error;
+    const std::uintmax_t file_size = std::filesystem::file_size(path, error);
+    if (error) throw std::invalid_argument(path + ": cannot read: " + error.message());
+    auto check = [&](exr_result_t got, const exr_chunk_info_t& info, const std::string& which) {
+        if (got != EXR_ERR_SUCCESS)
+            throw std::invalid_argument(path + ": corrupt or unreadable OpenEXR file: " + which +
+                                        ": " + last_core_error);
+        if (info.data_offset > file_size || info.packed_size > file_size - info.data_offset)
+            throw std::invalid_argument(path + ": corrupt or unreadable OpenEXR file: " + which +
+                                        " declares " + std::to_string(info.packed_size) +
+                                        " bytes at offset " + std::to_string(info.data_offset) +
+                                        ", beyond the end of the " + std::to_string(file_size) +
+                                        "-byte file");
+    };
+    exr_chunk_info_t info{};
+    if (storage == EXR_STORAGE_TILED) {
+        int32_t tile_w = 0, tile_h = 0, level_w = 0, level_h = 0;
+        if (exr_get_tile_sizes(context, 0, 0, 0, &tile_w, &tile_h) != EXR_ERR_SUCCESS ||
+            exr_get_level_sizes(context, 0, 0, 0, &level_w, &level_h) != EXR_ERR_SUCCESS ||
+            tile_w < 1 || tile_h < 1)
+            throw std::invalid_argument(path + ": corrupt OpenEXR file: no tile description (" +
+                                        last_core_error + ")");
+        const int32_t tiles_x = (level_w + tile_w - 1) / tile_w;
+        const int32_t tiles_y = (level_h + tile_h - 1) / tile_h;
+        for (int32_t ty = 0; ty < tiles_y; ++ty)
+            for (int32_t tx = 0; tx < tiles_x; ++tx)
+                check(exr_read_tile_chunk_info(context, 0, tx, ty, 0, 0, &info), info,
+                      "tile (" + std::to_string(tx) + ", " + std::to_string(ty) + ")");
+        return;
+    }
+    int32_t lines = 0;
+    if (exr_get_scanlines_per_chunk(context, 0, &lines) != EXR_ERR_SUCCESS || lines < 1)
+        throw std::invalid_argument(path + ": corrupt OpenEXR file: no scanline chunk size (" +
+                                    last_core_error + ")");
+    for (std::int64_t y = window.min.y; y <= window.max.y; y += lines)
+        check(exr_read_scanline_chunk_info(context, 0, static_cast<int>(y), &info), info,
+              "the chunk of scanline " + std::to_string(y));
+}
+
 void CheckHeader(const std::string& path) {
     exr_context_initializer_t init = EXR_DEFAULT_CONTEXT_INITIALIZER;
     init.error_handler_fn = &RecordCoreError;
-    exr_context_t context = nullptr;
+    CoreContext core;
     last_core_error.clear();
-    if (exr_start_read(&context, path.c_str(), &init) != EXR_ERR_SUCCESS) {
-        exr_finish(&context);
+    // The core library reports some header damage and still succeeds: an attribute declaring
+    // 1.9 GB in a 3 kB file (found by `make fuzz`) is skipped here, but Imf::InputFile then
+    // allocates its declared size. Any error reported while reading the header refuses the file.
+    if (exr_start_read(&core.context, path.c_str(), &init) != EXR_ERR_SUCCESS ||
+        !last_core_error.empty())
         throw std::invalid_argument(path + ": not a readable OpenEXR file (" + last_core_error +
                                     ")");
-    }
     int parts = 0;
-    exr_get_count(context, &parts);
+    exr_get_count(core.context, &parts);
     exr_storage_t storage = EXR_STORAGE_SCANLINE;
-    exr_get_storage(context, 0, &storage);
+    exr_get_storage(core.context, 0, &storage);
     exr_attr_box2i_t window{};
-    const exr_result_t got_window = exr_get_data_window(context, 0, &window);
-    exr_finish(&context);
+    const exr_result_t got_window = exr_get_data_window(core.context, 0, &window);
     if (parts != 1)
         throw std::invalid_argument(path + ": has " + std::to_string(parts) +
                                     " parts; only single-part EXR files are read");
@@ -103,6 +157,7 @@ void CheckHeader(const std::string& path) {
                                     std::to_string(height) + " outside [1, " +
                                     std::to_string(kMaxImageDimension) +
                                     "] per side (kMaxImageDimension)");
+    CheckChunks(core.context, path, storage, window);
 }
 
 bool EndsWith(std::string_view s, std::string_view suffix) {

@@ -38,8 +38,9 @@ struct ExrFile {
 ///        names are not [a-z0-9_]+) are ignored.
 /// \throw std::invalid_argument "PATH: PROBLEM" for a missing, unreadable, corrupt or
 ///        truncated file, a multi-part or deep file, a layer missing one of R, G, B, a
-///        standard error without its mean, no RGB layer at all, or an image larger than
-///        kMaxImageDimension per side (checked on the header before any pixel is allocated)
+///        standard error without its mean, no RGB layer at all, an image larger than
+///        kMaxImageDimension per side, or a pixel chunk that would extend beyond the end of
+///        the file (both checked before any pixel or chunk buffer is allocated)
 ExrFile ReadExr(const std::string& path);
 
 }  // namespace sssval::render

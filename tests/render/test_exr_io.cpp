@@ -210,4 +210,38 @@ TEST_CASE("EXR reading: missing, corrupt, truncated and oversized files", "[exr]
     WriteBytes(oversized, huge);
     CHECK(ErrorOf(oversized) ==
           oversized + ": image 20000 x 5 outside [1, 16384] per side (kMaxImageDimension)");
+
+    // A chunk declaring more bytes than the file holds (found by `make fuzz`: OpenEXR
+    // allocated the declared 1.9 GB before finding the file short). The 7 x 5 ZIP image has
+    // one chunk (16 lines each), so the offset table right after the header is one uint64
+    // holding its own end: the chunk's leader, int32 y, then int32 packed size.
+    std::uint64_t first_chunk = 0;
+    for (std::size_t offset = 8; offset + 8 <= bytes.size(); ++offset) {
+        std::uint64_t value = 0;
+        std::memcpy(&value, bytes.data() + offset, 8);
+        if (value == offset + 8) {
+            first_chunk = value;
+            break;
+        }
+    }
+    REQUIRE(first_chunk > 0);
+    std::string lying = bytes;
+    const std::int32_t declared = 0x70000000;
+    std::memcpy(lying.data() + first_chunk + 4, &declared, 4);
+    const std::string beyond = (dir / "beyond.exr").string();
+    WriteBytes(beyond, lying);
+    const std::string beyond_error = ErrorOf(beyond);
+    CHECK_THAT(beyond_error, StartsWith(beyond + ": corrupt or unreadable OpenEXR file: "));
+    CHECK_THAT(beyond_error, Contains("1879048192"));
+
+    // An attribute declaring more bytes than the file holds (the `make fuzz` input itself is
+    // in fuzz/corpus/exr/): refused on the header, before OpenEXR allocates its size.
+    std::string long_attribute = bytes;
+    const std::string size_key = std::string("compression") + '\0' + "compression" + '\0';
+    const std::size_t size_at = long_attribute.find(size_key) + size_key.size();
+    const std::int32_t claimed = 1936916480;
+    std::memcpy(long_attribute.data() + size_at, &claimed, 4);
+    const std::string attribute = (dir / "attribute.exr").string();
+    WriteBytes(attribute, long_attribute);
+    CHECK_THAT(ErrorOf(attribute), StartsWith(attribute + ": not a readable OpenEXR file ("));
 }
