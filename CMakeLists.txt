@@ -32,6 +32,10 @@ if(SSSVAL_SANITIZE)
     # GCC 12 reports false -Wmaybe-uninitialized inside libstdc++'s std::function and std::regex
     # when instrumented (Catch2's main): keep the warning, do not fail the sanitizer build on it.
     add_compile_options(-Wno-error=maybe-uninitialized)
+    # -O1 (after the build type's -O3, so it wins), as the ASan documentation advises: it
+    # halves the instrumented build's compile time (cli/mc.cpp 37.7 s -> 22.0 s), which is most
+    # of `make test-sanitize` in CI, and keeps the reports' stacks readable.
+    add_compile_options(-O1)
 endif()
 
 if(SSSVAL_FUZZ)
