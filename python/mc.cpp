@@ -84,6 +84,14 @@ py::object EstimateVector(const std::vector<mc::Estimate>& v, bool stderr_part) 
     return Array(x);
 }
 
+// The means (stderr_part false) or standard errors of a tally, as an array of its shape.
+py::object Estimates(const std::vector<mc::Estimate>& v, bool stderr_part) {
+    return EstimateVector(v, stderr_part);
+}
+py::object Estimates(const std::vector<std::vector<mc::Estimate>>& grid, bool stderr_part) {
+    return EstimateGrid(grid, stderr_part);
+}
+
 // The run's texts read back as a result directory would be (no files involved).
 McResultFile ReadBack(const McRunRecord& record) {
     McResultTexts texts;
@@ -348,58 +356,41 @@ void BindResultClass(py::module_& m) {
         "absorption A(r, z) per mm^3 ([radial bin, z bin], a_rz.csv) of a run with z_bins; "
         "r_overflow: the fraction absorbed at r >= r_max per z bin. None otherwise and for a "
         "loaded result");
-    // q: the column name of the value, as in the CSV ("rd" or "tt").
-    auto by_alpha = [&c](const char* name, const char* q,
-                         std::vector<mc::Estimate> mc::Results::*member, const char* doc) {
+    // Rd or Tt by exit angle: q is the value's column name, as in the CSV ("rd" or "tt");
+    // edges_key names the alpha edges ("edges" for the 1-d tallies, "alpha_edges" for the
+    // [radial bin, alpha bin] grids).
+    auto by_alpha = [&c]<class Cells>(const char* name, const char* q, const char* edges_key,
+                                      Cells mc::Results::*member, const char* doc) {
         c.def_property_readonly(
             name,
-            [member, q](const McResultObject& r) -> py::object {
+            [member, q, edges_key](const McResultObject& r) -> py::object {
                 // A semi-infinite run tallies no transmission (tt.csv and tt_*.csv are not
                 // written either).
                 const bool transmission = q[0] == 't';
                 if (!r.results || (*r.results.*member).empty() ||
                     (transmission && !r.file.IsSlab()))
                     return py::none();
-                const std::vector<mc::Estimate>& v = *r.results.*member;
-                py::dict d("edges"_a = Array(r.results->alpha_edges));
-                d[py::str(q)] = EstimateVector(v, false);
-                d[py::str(std::string(q) + "_stderr")] = EstimateVector(v, true);
+                const Cells& cells = *r.results.*member;
+                py::dict d;
+                d[py::str(edges_key)] = Array(r.results->alpha_edges);
+                d[py::str(q)] = Estimates(cells, false);
+                d[py::str(std::string(q) + "_stderr")] = Estimates(cells, true);
                 return d;
             },
             doc);
     };
-    by_alpha("rd_alpha", "rd", &mc::Results::rd_alpha,
+    by_alpha("rd_alpha", "rd", "edges", &mc::Results::rd_alpha,
              "Rd by exit angle alpha (per sr, all radii; rd_alpha.csv; edges in radians) of a run "
              "with alpha_bins. None otherwise and for a loaded result");
-    by_alpha("tt_alpha", "tt", &mc::Results::tt_alpha,
+    by_alpha("tt_alpha", "tt", "edges", &mc::Results::tt_alpha,
              "Tt by exit angle alpha (per sr; tt_alpha.csv) of a slab run with alpha_bins. None "
              "otherwise and for a loaded result");
-    auto by_r_alpha = [&c](const char* name, const char* q,
-                           std::vector<std::vector<mc::Estimate>> mc::Results::*member,
-                           const char* doc) {
-        c.def_property_readonly(
-            name,
-            [member, q](const McResultObject& r) -> py::object {
-                // A semi-infinite run tallies no transmission (tt.csv and tt_*.csv are not
-                // written either).
-                const bool transmission = q[0] == 't';
-                if (!r.results || (*r.results.*member).empty() ||
-                    (transmission && !r.file.IsSlab()))
-                    return py::none();
-                const auto& grid = *r.results.*member;
-                py::dict d("alpha_edges"_a = Array(r.results->alpha_edges));
-                d[py::str(q)] = EstimateGrid(grid, false);
-                d[py::str(std::string(q) + "_stderr")] = EstimateGrid(grid, true);
-                return d;
-            },
-            doc);
-    };
-    by_r_alpha("rd_r_alpha", "rd", &mc::Results::rd_r_alpha,
-               "Rd(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; rd_r_alpha.csv) of a run "
-               "with alpha_bins. None otherwise and for a loaded result");
-    by_r_alpha("tt_r_alpha", "tt", &mc::Results::tt_r_alpha,
-               "Tt(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; tt_r_alpha.csv) of a slab "
-               "run with alpha_bins. None otherwise and for a loaded result");
+    by_alpha("rd_r_alpha", "rd", "alpha_edges", &mc::Results::rd_r_alpha,
+             "Rd(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; rd_r_alpha.csv) of a run "
+             "with alpha_bins. None otherwise and for a loaded result");
+    by_alpha("tt_r_alpha", "tt", "alpha_edges", &mc::Results::tt_r_alpha,
+             "Tt(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; tt_r_alpha.csv) of a slab "
+             "run with alpha_bins. None otherwise and for a loaded result");
     c.def_property_readonly(
         "config", [](const McResultObject& r) { return FromJson(McConfigToJson(r.file.config)); },
         "the resolved configuration, in the --config schema (re-runnable: sssval.mc(config=...))");
