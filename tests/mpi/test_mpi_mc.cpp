@@ -194,21 +194,37 @@ CliResult InterruptAndResume(std::uint64_t seed, const std::string& checkpoint_e
                                           "--bins",  "30",        "--seed", std::to_string(seed),
                                           "--quiet", "--photons", "9000000"};
     REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
-    const std::string cut = scratch / "cut";
-    const pid_t pid = StartMpi(
-        scratch, 2,
-        With(run, {"--threads", "1", "--checkpoint-every", checkpoint_every, "--out", cut}));
-    REQUIRE(WaitForFile(cut + "/checkpoint.json", std::chrono::seconds(60)));
-    if (target == SignalTo::kMpirun) {
-        ::kill(pid, SIGINT);
-    } else {
-        const std::vector<pid_t> ranks = ChildrenOf(pid);
-        REQUIRE(ranks.size() == 2);
-        for (pid_t rank : ranks) ::kill(rank, SIGINT);
+    // Twice in full clean-clone suites (never alone) the signal came too late: the checkpoint
+    // read after it held all 9e6 photons, the run having ended first. So an attempt in which
+    // the run ends before the signal can act is repeated (up to three attempts, each logged);
+    // a run that ignored signals would fail all three.
+    std::string cut;
+    CliResult interrupted;
+    std::uint64_t done = 0;
+    for (int attempt = 1; attempt <= 3; ++attempt) {
+        cut = scratch / ("cut" + std::to_string(attempt));
+        const auto started = std::chrono::steady_clock::now();
+        const pid_t pid = StartMpi(
+            scratch, 2,
+            With(run, {"--threads", "1", "--checkpoint-every", checkpoint_every, "--out", cut}));
+        REQUIRE(WaitForFile(cut + "/checkpoint.json", std::chrono::seconds(60)));
+        const double seen_after =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+        if (target == SignalTo::kMpirun) {
+            ::kill(pid, SIGINT);
+        } else {
+            const std::vector<pid_t> ranks = ChildrenOf(pid);
+            REQUIRE(ranks.size() == 2);
+            for (pid_t rank : ranks) ::kill(rank, SIGINT);
+        }
+        interrupted = WaitWithin(scratch, pid, std::chrono::seconds(60));
+        done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
+        UNSCOPED_INFO("attempt " << attempt << ": first checkpoint seen after " << seen_after
+                                 << " s; " << done << " photons when stopped; status "
+                                 << interrupted.status << "; stderr: " << interrupted.err);
+        if (done < 9000000) break;
     }
-    const CliResult interrupted = WaitWithin(scratch, pid, std::chrono::seconds(60));
     INFO(interrupted.err);
-    const std::uint64_t done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
     CHECK(done > 0);
     CHECK(done < 9000000);
     const CliResult resumed = RunMc(scratch, {"--resume", cut, "--quiet"});
