@@ -80,10 +80,12 @@ struct CoreContext {
     ~CoreContext() { exr_finish(&context); }
 };
 
-// Every chunk of level 0 that Imf::InputFile reads must lie inside the file: the library
-// allocates a chunk's declared packed size before reading it, so a 3 kB file declaring a
-// 1.9 GB chunk made it allocate 1.9 GB (found by `make fuzz`, target exr). Reads only the
-// offset table and each chunk's leader: linear in the chunk count, no pixel is decoded.
+// Every chunk of level 0 that Imf::InputFile reads must lie inside the file. The C++ library
+// allocates a declared size before reading it (so a 3 kB file declaring a 1.9 GB attribute
+// made it allocate 1.9 GB: the `make fuzz` finding, refused in CheckHeader); the core library
+// bounds a chunk leader's size by the chunk's unpacked size, and this bounds it by the file.
+// Reads only the offset table and each chunk's leader: linear in the chunk count, no pixel
+// is decoded.
 void CheckChunks(exr_const_context_t context, const std::string& path, exr_storage_t storage,
                  const exr_attr_box2i_t& window) {
     std::error_code error;
