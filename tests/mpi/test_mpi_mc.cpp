@@ -7,6 +7,8 @@
 // ctest runs this with OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM) set (CI runs as root) and skips it
 // (status 77) where mpirun is missing (tests/CMakeLists.txt).
 #include <catch2/catch.hpp>
+#include <chrono>
+#include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
@@ -178,55 +180,48 @@ std::vector<pid_t> ChildrenOf(pid_t parent) {
 
 enum class SignalTo { kMpirun, kRanks };
 
-// Runs a long case (albedo 0.99, g 0.8, 9e6 photons: several seconds on two processes of one
-// thread) on one process to the end, then under `mpirun -np 2` with periodic checkpoints, and
-// sends SIGINT once the first checkpoint exists: to mpirun, as a terminal's Ctrl-C does, or
-// to the ranks themselves, as `kill` or `scancel --signal=INT` does (mpirun puts each rank in
-// its own process group). The checkpoint must hold part of the run, and one process resuming
-// it must write the uninterrupted outputs. 9e6 so that the signal lands long before the end
-// on a quiet or a crowded machine (3e6 finished first once under a load of ~10, with the MPI
-// tests sharing two cores with a build). Returns the interrupted run for the caller's checks.
+// Photons of the interrupted case: several seconds on two processes of one thread, so that
+// the signal lands long before the end (the first checkpoint appeared after 0.84 s at a load
+// of 5). The runs that once ended first had mpirun started with SIGINT ignored (inherited from
+// a suite started in the background); StartProcess now resets the child's signals.
+constexpr std::uint64_t kPhotons = 6000000;
+
+// Runs a long case (albedo 0.99, g 0.8) on one process to the end, then under `mpirun -np 2`
+// with periodic checkpoints, and sends SIGINT once the first checkpoint exists: to mpirun, as
+// a terminal's Ctrl-C does, or to the ranks themselves, as `kill` or `scancel --signal=INT`
+// does (mpirun puts each rank in its own process group). The checkpoint must hold part of the
+// run, and one process resuming it must write the uninterrupted outputs. Returns the
+// interrupted run for the caller's checks.
 CliResult InterruptAndResume(std::uint64_t seed, const std::string& checkpoint_every,
                              SignalTo target) {
     Scratch scratch;
     const std::vector<std::string> run = {"--mua",   "0.01",      "--mus",  "0.99",
                                           "--g",     "0.8",       "--eta",  "1.4",
                                           "--bins",  "30",        "--seed", std::to_string(seed),
-                                          "--quiet", "--photons", "9000000"};
+                                          "--quiet", "--photons", std::to_string(kPhotons)};
     REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
-    // Twice in full clean-clone suites (never alone) the signal came too late: the checkpoint
-    // read after it held all 9e6 photons, the run having ended first. So an attempt in which
-    // the run ends before the signal can act is repeated (up to three attempts, each logged);
-    // a run that ignored signals would fail all three.
-    std::string cut;
-    CliResult interrupted;
-    std::uint64_t done = 0;
-    for (int attempt = 1; attempt <= 3; ++attempt) {
-        cut = scratch / ("cut" + std::to_string(attempt));
-        const auto started = std::chrono::steady_clock::now();
-        const pid_t pid = StartMpi(
-            scratch, 2,
-            With(run, {"--threads", "1", "--checkpoint-every", checkpoint_every, "--out", cut}));
-        REQUIRE(WaitForFile(cut + "/checkpoint.json", std::chrono::seconds(60)));
-        const double seen_after =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-        if (target == SignalTo::kMpirun) {
-            ::kill(pid, SIGINT);
-        } else {
-            const std::vector<pid_t> ranks = ChildrenOf(pid);
-            REQUIRE(ranks.size() == 2);
-            for (pid_t rank : ranks) ::kill(rank, SIGINT);
-        }
-        interrupted = WaitWithin(scratch, pid, std::chrono::seconds(60));
-        done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
-        UNSCOPED_INFO("attempt " << attempt << ": first checkpoint seen after " << seen_after
-                                 << " s; " << done << " photons when stopped; status "
-                                 << interrupted.status << "; stderr: " << interrupted.err);
-        if (done < 9000000) break;
+    const std::string cut = scratch / "cut";
+    const auto started = std::chrono::steady_clock::now();
+    const pid_t pid = StartMpi(
+        scratch, 2,
+        With(run, {"--threads", "1", "--checkpoint-every", checkpoint_every, "--out", cut}));
+    REQUIRE(WaitForFile(cut + "/checkpoint.json", std::chrono::seconds(60)));
+    const double seen_after =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (target == SignalTo::kMpirun) {
+        ::kill(pid, SIGINT);
+    } else {
+        const std::vector<pid_t> ranks = ChildrenOf(pid);
+        REQUIRE(ranks.size() == 2);
+        for (pid_t rank : ranks) ::kill(rank, SIGINT);
     }
-    INFO(interrupted.err);
+    const CliResult interrupted = WaitWithin(scratch, pid, std::chrono::seconds(60));
+    const auto done = ReadJson(cut + "/checkpoint.json")["photons"].get<std::uint64_t>();
+    INFO("first checkpoint seen after " << seen_after << " s; " << done
+                                        << " photons when stopped; status " << interrupted.status
+                                        << "; stderr: " << interrupted.err);
     CHECK(done > 0);
-    CHECK(done < 9000000);
+    CHECK(done < kPhotons);
     const CliResult resumed = RunMc(scratch, {"--resume", cut, "--quiet"});
     INFO(resumed.err);
     REQUIRE(resumed.status == 0);

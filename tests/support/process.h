@@ -3,6 +3,7 @@
 // shell, stdout and stderr into files, the exit status decoded. One copy for every test folder.
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -36,6 +37,13 @@ inline pid_t StartProcess(std::vector<std::string> argv, const std::string& out_
     if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
     if (pid == 0) {
         if (group == ProcessGroup::kOwn) ::setpgid(0, 0);
+        // Started as from a terminal, whatever started the tests: an ignored or blocked signal
+        // survives exec, and a CI harness or `cmd &` in a script starts the suite with SIGINT
+        // ignored; mpirun then ignores a Ctrl-C (the signal tests would see the run finish).
+        for (int sig : {SIGINT, SIGTERM, SIGQUIT, SIGHUP, SIGPIPE}) ::signal(sig, SIG_DFL);
+        sigset_t none;
+        ::sigemptyset(&none);
+        ::sigprocmask(SIG_SETMASK, &none, nullptr);
         std::vector<char*> raw;
         for (std::string& a : argv) raw.push_back(a.data());
         raw.push_back(nullptr);
