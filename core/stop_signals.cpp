@@ -32,8 +32,15 @@ StopSignals::StopSignals(bool active, void (*on_first_signal)()) : active_(activ
     struct sigaction action = {};
     action.sa_handler = &OnStopSignal;
     sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
+    Catch(SIGINT, action, old_int_);
+    Catch(SIGTERM, action, old_term_);
+}
+
+// A signal ignored when the run starts stays ignored, as shells and mpirun do: `cmd &` in a
+// script or nohup means the user's Ctrl-C is not for this run.
+void StopSignals::Catch(int signal, const struct sigaction& action, struct sigaction& old) {
+    sigaction(signal, nullptr, &old);
+    if (old.sa_handler != SIG_IGN) sigaction(signal, &action, nullptr);
 }
 
 StopSignals::~StopSignals() {

@@ -4,7 +4,8 @@
 // recorded (and an optional async-signal-safe hook is called, e.g. to end photons in flight:
 // mc/photon_abort.h); the run polls StopSignalReceived() at its own safe points. A second
 // signal while the first is pending exits at once with a message on stderr and status
-// 128 + signal, without outputs (issue 14, point 5).
+// 128 + signal, without outputs (issue 14, point 5). A signal ignored at the start (nohup,
+// `cmd &` in a script) is left ignored.
 
 #include <csignal>
 
@@ -21,6 +22,8 @@ class StopSignals {
     StopSignals& operator=(const StopSignals&) = delete;
 
   private:
+    static void Catch(int signal, const struct sigaction& action, struct sigaction& old);
+
     bool active_;
     struct sigaction old_int_ = {}, old_term_ = {};
 };
