@@ -89,6 +89,16 @@ PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank,
     return {first + begin, end - begin};
 }
 
+std::uint64_t NextBatchPhotons(double horizon_seconds, BatchCycle own, BatchCycle last_cycle,
+                               std::uint64_t min_batch) {
+    double rate = own.seconds > 0 ? static_cast<double>(own.photons) / own.seconds : 0.0;
+    if (last_cycle.photons > 0 && last_cycle.seconds > 0)
+        rate = std::min(rate, static_cast<double>(last_cycle.photons) / last_cycle.seconds);
+    const double wanted = std::min(std::max(horizon_seconds, 0.0) * rate, 0x1p62);
+    const std::uint64_t batches = static_cast<std::uint64_t>(wanted) / min_batch;
+    return std::max<std::uint64_t>(1, batches + 1) * min_batch;
+}
+
 McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
                               const McRunControl& control) {
     const ProcessGroup& group = *control.processes;
@@ -121,12 +131,6 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
                    : mc::Simulate(config.simulation, share.first, share.count, control.threads,
                                   keep_going);
     };
-    // The photons the run does in `seconds` at `rate`, in whole chunks per process, at least one.
-    auto photons_in = [&](double seconds, double rate) {
-        const double wanted = std::min(std::max(seconds, 0.0) * rate, 0x1p62);
-        const std::uint64_t batches = static_cast<std::uint64_t>(wanted) / min_batch;
-        return std::max<std::uint64_t>(1, batches + 1) * min_batch;
-    };
     // Each process's share is in proportion to its own rate in the last batch (equal at
     // first), so that the shares end together when one process is slower (a loaded core, a
     // slower node). Any tiling sums to the same exact tally.
@@ -149,6 +153,8 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
             own_rate > 0 ? static_cast<std::uint64_t>(std::clamp(own_rate, 1.0, 0x1p40)) : 0;
     };
     std::vector<std::uint64_t> words(kWords + processes, 0);
+    Clock::time_point cycle_start = start;
+    std::uint64_t cycle_photons = 0;  // of the batch that started at cycle_start; 0: none yet
 
     McStopReason reason = McStopReason::kPhotons;
     bool finished = state.tally.photons() >= total;
@@ -186,6 +192,12 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
         const std::uint64_t count = std::min(until - done, words[kBatchPhotons]);
         const PhotonShare share = ShareOfBatch(done, count, group.Rank(), weights);
         const Clock::time_point batch_start = Clock::now();
+        // Rank 0's view of the last whole batch, from one start to the next (it includes the
+        // wait for the slowest share).
+        const BatchCycle last_cycle = {
+            cycle_photons, cycle_photons > 0 ? Seconds(batch_start - cycle_start) : 0.0};
+        cycle_start = batch_start;
+        cycle_photons = count;
         mc::Tally part(state.tally.layout());
         bool aborted = false;
         std::exception_ptr error;
@@ -209,12 +221,11 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
             // The next batch from this one's rate (the shares end together, so rank 0's time
             // is the batch's), shortened to end by the time limit or the next checkpoint.
             const Clock::time_point now = Clock::now();
-            const double rate = simulated > 0 ? static_cast<double>(count) / simulated : 0;
             double horizon = kBatchSeconds;
             if (stop.time_limit_seconds)
                 horizon = std::min(horizon, *stop.time_limit_seconds - Seconds(now - start));
             if (periodic) horizon = std::min(horizon, Seconds(next_checkpoint - now));
-            batch = photons_in(horizon, rate);
+            batch = NextBatchPhotons(horizon, {count, simulated}, last_cycle, min_batch);
         }
         std::fill(words.begin(), words.end(), 0);
         const std::array<std::uint64_t, 2> failure = FailureWords(group, error, exit_status);

@@ -44,6 +44,23 @@ PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank, int
 PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank,
                          std::span<const std::uint64_t> weights);
 
+/// Photons done in a time.
+struct BatchCycle {
+    std::uint64_t photons = 0;
+    double seconds = 0;
+};
+
+/// \brief Rank 0's size of the next batch: about `horizon_seconds` (<= 0: none) at the rate
+///        of the batch just done, in whole multiples of min_batch, at least one.
+/// \param own the batch just done (all shares' photons) in the time of rank 0's own share
+/// \param last_cycle the batch before it from its start to the next batch's start (photons 0:
+///        none yet), which includes the wait for the slowest share. The rate is the smaller of
+///        the two: rank 0's own time alone is short when its share is small (its rate was low
+///        in the batch before, e.g. descheduled at the start) and then sized one batch for the
+///        rest of the run, which wrote no periodic checkpoint (the MPI SIGINT test's CI failure).
+std::uint64_t NextBatchPhotons(double horizon_seconds, BatchCycle own, BatchCycle last_cycle,
+                               std::uint64_t min_batch);
+
 /// \brief RunMc (run_loop.h) over control.processes (Size() > 1).
 McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
                               const McRunControl& control);
