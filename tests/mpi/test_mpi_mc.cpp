@@ -182,8 +182,9 @@ enum class SignalTo { kMpirun, kRanks };
 
 // Photons of the interrupted case: several seconds on two processes of one thread, so that
 // the signal lands long before the end (the first checkpoint appeared after 0.84 s at a load
-// of 5). The runs that once ended first had mpirun started with SIGINT ignored (inherited from
-// a suite started in the background); StartProcess now resets the child's signals.
+// of 5). The runs that ended first (in CI and in full suites) wrote no periodic checkpoint at
+// all: a rank slow in the first batch got a small share, rank 0 sized the next batch from its
+// own short time, i.e. the rest of the run (fixed: NextBatchPhotons).
 constexpr std::uint64_t kPhotons = 6000000;
 
 // Runs a long case (albedo 0.99, g 0.8) on one process to the end, then under `mpirun -np 2`

@@ -38,8 +38,8 @@ inline pid_t StartProcess(std::vector<std::string> argv, const std::string& out_
     if (pid == 0) {
         if (group == ProcessGroup::kOwn) ::setpgid(0, 0);
         // Started as from a terminal, whatever started the tests: an ignored or blocked signal
-        // survives exec, and a CI harness or `cmd &` in a script starts the suite with SIGINT
-        // ignored; mpirun then ignores a Ctrl-C (the signal tests would see the run finish).
+        // survives exec (the test binary run from `cmd &` in a script has SIGINT ignored, and
+        // mpirun keeps ignoring it); ctest itself resets them.
         for (int sig : {SIGINT, SIGTERM, SIGQUIT, SIGHUP, SIGPIPE}) ::signal(sig, SIG_DFL);
         sigset_t none;
         ::sigemptyset(&none);
