@@ -2,7 +2,7 @@
 // outputs are bitwise those of one process for any rank and thread count; a target-error stop
 // happens at the same photon count; a run cut under 2 ranks resumes under 1 (and the reverse)
 // to the uninterrupted result; bad input gives exit status 2 and one line, not one per rank;
-// SIGINT to mpirun checkpoints.
+// SIGINT to mpirun checkpoints; a rank stalled mid-run does not stop the periodic checkpoints.
 //
 // ctest runs this with OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM) set (CI runs as root) and skips it
 // (status 77) where mpirun is missing (tests/CMakeLists.txt).
@@ -245,4 +245,57 @@ TEST_CASE("mpirun: SIGINT to the ranks themselves (not mpirun) checkpoints; resu
     CHECK(interrupted.status == 130);
     CHECK(CountLines(interrupted.err) == 1);
     CHECK(interrupted.err.find("interrupted by SIGINT") != std::string::npos);
+}
+
+namespace {
+
+// The MPI rank of a child of mpirun, from its environment (OMPI_COMM_WORLD_RANK); -1 when it
+// has none (not yet exec'd, or not a rank).
+int RankOf(pid_t pid) {
+    std::ifstream environ("/proc/" + std::to_string(pid) + "/environ");
+    const std::string key = "OMPI_COMM_WORLD_RANK=";
+    for (std::string entry; std::getline(environ, entry, '\0');)
+        if (entry.rfind(key, 0) == 0) return std::stoi(entry.substr(key.size()));
+    return -1;
+}
+
+}  // namespace
+
+// Rank 0 stopped (SIGSTOP) for 0.4 s mid-run measures a low rate, so it gets a small share of
+// the next batch, which it does in a moment: sized from that moment, the batch after was the
+// rest of the run and no periodic checkpoint followed (what made the SIGINT tests fail). The
+// checkpoints must go on to the end: the last one before the final one past half the run.
+TEST_CASE("mpirun: rank 0 stalled mid-run, periodic checkpoints go on to the end",
+          "[mpi][slow]") {
+    Scratch scratch;
+    const std::uint64_t total = 3000000;
+    const std::string out = scratch / "out";
+    const pid_t pid = StartMpi(
+        scratch, 2,
+        {"--mua", "0.01", "--mus", "0.99", "--g", "0.8", "--eta", "1.4", "--bins", "30",
+         "--seed", "13", "--quiet", "--photons", std::to_string(total), "--threads", "1",
+         "--checkpoint-every", "0.05", "--out", out});
+    const std::string checkpoint = out + "/checkpoint.json";
+    REQUIRE(WaitForFile(checkpoint, std::chrono::seconds(60)));
+    pid_t rank0 = -1;
+    for (pid_t child : ChildrenOf(pid))
+        if (RankOf(child) == 0) rank0 = child;
+    REQUIRE(rank0 > 0);
+    ::kill(rank0, SIGSTOP);
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ::kill(rank0, SIGCONT);
+    const auto stalled_at = ReadJson(checkpoint)["photons"].get<std::uint64_t>();
+    // The periodic checkpoints seen until the run ends (the final one holds all photons).
+    std::uint64_t last_periodic = stalled_at;
+    int raw = 0;
+    while (::waitpid(pid, &raw, WNOHANG) == 0) {
+        const auto photons = ReadJson(checkpoint)["photons"].get<std::uint64_t>();
+        if (photons < total) last_periodic = std::max(last_periodic, photons);
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    INFO("checkpoint at the stall " << stalled_at << " photons, last periodic one "
+                                    << last_periodic << " of " << total);
+    CHECK(DecodeWaitStatus(raw) == 0);
+    CHECK(stalled_at < total / 4);
+    CHECK(last_periodic > total / 2);
 }
