@@ -15,6 +15,7 @@
 #include "core/materials.h"
 #include "diffusion/artist_inversion.h"
 #include "diffusion/profile.h"
+#include "scene/material_preset.h"
 #include "scene/swiss_file.h"
 
 #ifndef SSSVAL_DATA_DIR
@@ -402,20 +403,13 @@ class SceneReader {
         TranslucentMaterial m;
         if (doc_.Has(p / "preset")) {
             doc_.CheckObject(p, {"type", "preset", "eta"});
-            const MeasuredMaterial* row = nullptr;
-            try {
-                row = &FindMaterial(doc_.String(p / "preset"));
-            } catch (const JsonInputError&) {
-                throw;
-            } catch (const std::invalid_argument& e) {
-                doc_.Fail(p / "preset", e.what());
-            }
+            const MeasuredMaterial& row = PresetAt(doc_, p / "preset");
             // Jensen 2001 tabulates sigma_s' only: g = 0 and sigma_s = sigma_s'.
-            m.mua = row->sigma_a;
-            m.mus = row->sigma_s_prime;
+            m.mua = row.sigma_a;
+            m.mus = row.sigma_s_prime;
             m.g = {0.0, 0.0, 0.0};
-            m.eta = Eta(p / "eta", row->eta);
-            m.origin = "preset " + std::string(row->name) + " [Jensen2001]";
+            m.eta = Eta(p / "eta", row.eta);
+            m.origin = "preset " + std::string(row.name) + " [Jensen2001]";
         } else if (doc_.Has(p / "scatter_color")) {
             doc_.CheckObject(p, {"type", "scatter_color", "scatter_radius", "eta", "g", "model"});
             ReadArtistMaterial(p, m);

@@ -6,6 +6,7 @@
 #include "core/materials.h"
 #include "diffusion/artist_inversion.h"
 #include "diffusion/profile.h"
+#include "scene/material_preset.h"
 
 namespace sssval::scene {
 namespace {
@@ -99,16 +100,9 @@ class SwissReader {
         if (doc_.Has(p / "g")) l.g = Color(p / "g", -1.0, 1.0, true, true);
         if (doc_.Has(p / "preset")) {
             if (doc_.Has(p / "g")) doc_.Fail(p / "g", "a preset has g = 0 (Jensen 2001)");
-            const MeasuredMaterial* row = nullptr;
-            try {
-                row = &FindMaterial(doc_.String(p / "preset"));
-            } catch (const JsonInputError&) {
-                throw;
-            } catch (const std::invalid_argument& e) {
-                doc_.Fail(p / "preset", e.what());
-            }
-            l.mua = row->sigma_a;
-            l.mus = row->sigma_s_prime;
+            const MeasuredMaterial& row = PresetAt(doc_, p / "preset");
+            l.mua = row.sigma_a;
+            l.mus = row.sigma_s_prime;
         } else if (doc_.Has(p / "mua") || doc_.Has(p / "mus")) {
             l.mua = Color(p / "mua", 0.0, kInfinity, false, true);
             l.mus = Color(p / "mus", 0.0, kInfinity, false, true);

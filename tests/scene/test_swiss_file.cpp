@@ -57,6 +57,8 @@ TEST_CASE("bad S(wi)SS keys name the line and the key", "[scene][swiss]") {
         {R"("layering": 1)", "objects[0].material.layering"},
         {R"("middle": {"mua": 0.1})", "objects[0].material.middle.mus"},
         {R"("middle": {"preset": "skin1", "mua": 1, "mus": 1})", "objects[0].material.middle"},
+        {R"("middle": {"preset": "skin9"})", "objects[0].material.middle.preset"},
+        {R"("middle": {"preset": 1})", "objects[0].material.middle.preset"},
         {R"("bottom": {"mua": 0.1, "mus": 1, "weight": -1})", "objects[0].material.bottom.weight"},
         {R"("specular": [{"exponent": 10, "glossiness": 0.5}])",
          "objects[0].material.specular[0].glossiness"},
