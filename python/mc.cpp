@@ -67,7 +67,8 @@ py::dict BinsDict(const std::vector<McRadialBin>& bins, const std::string& q) {
     return d;
 }
 
-py::object EstimateGrid(const std::vector<std::vector<mc::Estimate>>& grid, bool stderr_part) {
+// The means (stderr_part false) or standard errors of a tally, as an array of its shape.
+py::object Estimates(const std::vector<std::vector<mc::Estimate>>& grid, bool stderr_part) {
     const size_t rows = grid.size(), cols = rows ? grid.front().size() : 0;
     py::array_t<double> a({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
     auto view = a.mutable_unchecked<2>();
@@ -78,18 +79,10 @@ py::object EstimateGrid(const std::vector<std::vector<mc::Estimate>>& grid, bool
     return a;
 }
 
-py::object EstimateVector(const std::vector<mc::Estimate>& v, bool stderr_part) {
+py::object Estimates(const std::vector<mc::Estimate>& v, bool stderr_part) {
     std::vector<double> x;
     for (const mc::Estimate& e : v) x.push_back(stderr_part ? e.std_error : e.mean);
     return Array(x);
-}
-
-// The means (stderr_part false) or standard errors of a tally, as an array of its shape.
-py::object Estimates(const std::vector<mc::Estimate>& v, bool stderr_part) {
-    return EstimateVector(v, stderr_part);
-}
-py::object Estimates(const std::vector<std::vector<mc::Estimate>>& grid, bool stderr_part) {
-    return EstimateGrid(grid, stderr_part);
 }
 
 // The run's texts read back as a result directory would be (no files involved).
@@ -300,43 +293,12 @@ void BindResultClass(py::module_& m) {
         },
         "T(r) of a slab (the columns of tt.csv), None for a semi-infinite medium");
     c.def_property_readonly(
-        "rd_angle",
-        [](const McResultObject& r) -> py::object {
-            if (!r.results || r.results->rd_angle.empty()) return py::none();
-            return py::dict("theta_lo"_a = Array(r.results->theta_lo),
-                            "theta_hi"_a = Array(r.results->theta_hi),
-                            "rd"_a = EstimateGrid(r.results->rd_angle, false),
-                            "rd_stderr"_a = EstimateGrid(r.results->rd_angle, true));
-        },
-        "Rd(r, theta) (mm^-2 sr^-1, [radial bin, angle bin]) of a run with angle_bins; None "
-        "otherwise and for a loaded result");
-    c.def_property_readonly(
-        "rd_xy",
-        [](const McResultObject& r) -> py::object {
-            if (!r.results || r.results->rd_xy.empty()) return py::none();
-            return py::dict("edges"_a = Array(r.results->xy_edges),
-                            "rd"_a = EstimateGrid(r.results->rd_xy, false),
-                            "rd_stderr"_a = EstimateGrid(r.results->rd_xy, true));
-        },
-        "Rd(x, y) (mm^-2, [iy, ix]) of a run with xy_bins; None otherwise and for a loaded "
-        "result");
-    c.def_property_readonly(
-        "rd_path",
-        [](const McResultObject& r) -> py::object {
-            if (!r.results || r.results->rd_path.empty()) return py::none();
-            return py::dict("edges"_a = Array(r.results->path_edges),
-                            "rd"_a = EstimateVector(r.results->rd_path, false),
-                            "rd_stderr"_a = EstimateVector(r.results->rd_path, true));
-        },
-        "Rd by path length (per mm) of a run with path_bins; None otherwise and for a loaded "
-        "result");
-    c.def_property_readonly(
         "a_z",
         [](const McResultObject& r) -> py::object {
             if (!r.results || r.results->a_z.empty()) return py::none();
             return py::dict("edges"_a = Array(r.results->z_edges),
-                            "a_z"_a = EstimateVector(r.results->a_z, false),
-                            "a_z_stderr"_a = EstimateVector(r.results->a_z, true),
+                            "a_z"_a = Estimates(r.results->a_z, false),
+                            "a_z_stderr"_a = Estimates(r.results->a_z, true),
                             "overflow"_a = Pair(r.results->a_z_overflow));
         },
         "absorption A(z) per mm of depth (a_z.csv) of a run with z_bins and dz; overflow: the "
@@ -348,22 +310,26 @@ void BindResultClass(py::module_& m) {
             return py::dict(
                 "r_lo"_a = Array(r.results->r_lo), "r_hi"_a = Array(r.results->r_hi),
                 "z_edges"_a = Array(r.results->z_edges),
-                "a_rz"_a = EstimateGrid(r.results->a_rz, false),
-                "a_rz_stderr"_a = EstimateGrid(r.results->a_rz, true),
-                "r_overflow"_a = EstimateVector(r.results->a_rz_r_overflow, false),
-                "r_overflow_stderr"_a = EstimateVector(r.results->a_rz_r_overflow, true));
+                "a_rz"_a = Estimates(r.results->a_rz, false),
+                "a_rz_stderr"_a = Estimates(r.results->a_rz, true),
+                "r_overflow"_a = Estimates(r.results->a_rz_r_overflow, false),
+                "r_overflow_stderr"_a = Estimates(r.results->a_rz_r_overflow, true));
         },
         "absorption A(r, z) per mm^3 ([radial bin, z bin], a_rz.csv) of a run with z_bins; "
         "r_overflow: the fraction absorbed at r >= r_max per z bin. None otherwise and for a "
         "loaded result");
-    // Rd or Tt by exit angle: q is the value's column name, as in the CSV ("rd" or "tt");
-    // edges_key names the alpha edges ("edges" for the 1-d tallies, "alpha_edges" for the
-    // [radial bin, alpha bin] grids).
-    auto by_alpha = [&c]<class Cells>(const char* name, const char* q, const char* edges_key,
-                                      Cells mc::Results::*member, const char* doc) {
+    // A binned Rd or Tt tally of mc::Results (None when off, and for a loaded result, which
+    // has no mc::Results): its edges under their keys, then q (the CSV's value column, "rd"
+    // or "tt") and q_stderr.
+    struct EdgesKey {
+        const char* key;
+        std::vector<double> mc::Results::*member;
+    };
+    auto binned = [&c]<class Cells>(const char* name, const char* q, std::vector<EdgesKey> edges,
+                                    Cells mc::Results::*member, const char* doc) {
         c.def_property_readonly(
             name,
-            [member, q, edges_key](const McResultObject& r) -> py::object {
+            [member, q, edges](const McResultObject& r) -> py::object {
                 // A semi-infinite run tallies no transmission (tt.csv and tt_*.csv are not
                 // written either).
                 const bool transmission = q[0] == 't';
@@ -372,25 +338,40 @@ void BindResultClass(py::module_& m) {
                     return py::none();
                 const Cells& cells = *r.results.*member;
                 py::dict d;
-                d[py::str(edges_key)] = Array(r.results->alpha_edges);
+                for (const EdgesKey& e : edges) d[py::str(e.key)] = Array(*r.results.*e.member);
                 d[py::str(q)] = Estimates(cells, false);
                 d[py::str(std::string(q) + "_stderr")] = Estimates(cells, true);
                 return d;
             },
             doc);
     };
-    by_alpha("rd_alpha", "rd", "edges", &mc::Results::rd_alpha,
-             "Rd by exit angle alpha (per sr, all radii; rd_alpha.csv; edges in radians) of a run "
-             "with alpha_bins. None otherwise and for a loaded result");
-    by_alpha("tt_alpha", "tt", "edges", &mc::Results::tt_alpha,
-             "Tt by exit angle alpha (per sr; tt_alpha.csv) of a slab run with alpha_bins. None "
-             "otherwise and for a loaded result");
-    by_alpha("rd_r_alpha", "rd", "alpha_edges", &mc::Results::rd_r_alpha,
-             "Rd(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; rd_r_alpha.csv) of a run "
-             "with alpha_bins. None otherwise and for a loaded result");
-    by_alpha("tt_r_alpha", "tt", "alpha_edges", &mc::Results::tt_r_alpha,
-             "Tt(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; tt_r_alpha.csv) of a slab "
-             "run with alpha_bins. None otherwise and for a loaded result");
+    binned("rd_angle", "rd", {{"theta_lo", &mc::Results::theta_lo},
+                              {"theta_hi", &mc::Results::theta_hi}},
+           &mc::Results::rd_angle,
+           "Rd(r, theta) (mm^-2 sr^-1, [radial bin, angle bin]) of a run with angle_bins; None "
+           "otherwise and for a loaded result");
+    binned("rd_xy", "rd", {{"edges", &mc::Results::xy_edges}}, &mc::Results::rd_xy,
+           "Rd(x, y) (mm^-2, [iy, ix]) of a run with xy_bins; None otherwise and for a loaded "
+           "result");
+    binned("rd_path", "rd", {{"edges", &mc::Results::path_edges}}, &mc::Results::rd_path,
+           "Rd by path length (per mm) of a run with path_bins; None otherwise and for a loaded "
+           "result");
+    // By exit angle: "edges" for the 1-d tallies, "alpha_edges" for the [radial bin, alpha
+    // bin] grids.
+    const std::vector<EdgesKey> alpha = {{"edges", &mc::Results::alpha_edges}};
+    const std::vector<EdgesKey> r_alpha = {{"alpha_edges", &mc::Results::alpha_edges}};
+    binned("rd_alpha", "rd", alpha, &mc::Results::rd_alpha,
+           "Rd by exit angle alpha (per sr, all radii; rd_alpha.csv; edges in radians) of a run "
+           "with alpha_bins. None otherwise and for a loaded result");
+    binned("tt_alpha", "tt", alpha, &mc::Results::tt_alpha,
+           "Tt by exit angle alpha (per sr; tt_alpha.csv) of a slab run with alpha_bins. None "
+           "otherwise and for a loaded result");
+    binned("rd_r_alpha", "rd", r_alpha, &mc::Results::rd_r_alpha,
+           "Rd(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; rd_r_alpha.csv) of a run "
+           "with alpha_bins. None otherwise and for a loaded result");
+    binned("tt_r_alpha", "tt", r_alpha, &mc::Results::tt_r_alpha,
+           "Tt(r, alpha) per mm^2 per sr ([radial bin, alpha bin]; tt_r_alpha.csv) of a slab "
+           "run with alpha_bins. None otherwise and for a loaded result");
     c.def_property_readonly(
         "config", [](const McResultObject& r) { return FromJson(McConfigToJson(r.file.config)); },
         "the resolved configuration, in the --config schema (re-runnable: sssval.mc(config=...))");
