@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "compare/check_table.h"
 #include "compare/pairing.h"
 #include "compare/parallel_for.h"
 #include "core/format.h"
@@ -38,9 +39,7 @@ const Pairing* FindRow(const std::string& id) {
 }  // namespace
 
 std::string GateCheckResult::Message() const {
-    if (!measured) return "not evaluated: " + error;
-    return "measured " + FormatSignificant(*measured, 4) + (passed ? " <= " : " > ") + "bound " +
-           FormatSignificant(check.bound, 4);
+    return CheckMessage(measured, check.bound, passed, error);
 }
 
 std::vector<std::string> ModelsForCase(const GateSpec& spec, std::size_t index) {
@@ -178,35 +177,11 @@ GateResult RunGate(const GateSpec& spec, const McReferenceProvider& provider,
 }
 
 std::string FormatGateTable(const GateSpec& spec, const GateResult& result) {
-    std::size_t case_width = 4, check_width = 5;
-    for (const GateCheckResult& r : result.checks) {
-        case_width = std::max(case_width, r.case_id.size());
-        check_width = std::max(check_width, r.check.Title().size());
-    }
-    std::ostringstream out;
-    char line[512];
-    std::snprintf(line, sizeof line, "%-*s  %-*s  %10s  %10s  %s\n", static_cast<int>(case_width),
-                  "case", static_cast<int>(check_width), "check", "measured", "bound", "verdict");
-    out << line;
-    for (const GateCheckResult& r : result.checks) {
-        const std::string verdict = !r.measured ? "ERROR (" + r.error + ")"
-                                    : r.passed  ? "pass"
-                                                : "FAIL";
-        const std::string flags = r.flags == kValid ? "" : "  [" + DescribeFlags(r.flags) + "]";
-        std::snprintf(line, sizeof line, "%-*s  %-*s  %10s  %10s  %s%s\n",
-                      static_cast<int>(case_width), r.case_id.c_str(),
-                      static_cast<int>(check_width), r.check.Title().c_str(),
-                      r.measured ? FormatSignificant(*r.measured, 4).c_str() : "-",
-                      FormatSignificant(r.check.bound, 4).c_str(), verdict.c_str(), flags.c_str());
-        out << line;
-    }
-    const std::size_t passed = result.checks.size() - static_cast<std::size_t>(result.failed) -
-                               static_cast<std::size_t>(result.errors);
-    out << spec.name << ": " << passed << "/" << result.checks.size() << " checks passed";
-    if (result.failed) out << ", " << result.failed << " failed";
-    if (result.errors) out << ", " << result.errors << " not evaluated";
-    out << " (" << FormatSignificant(result.seconds, 4) << " s)\n";
-    return out.str();
+    std::vector<CheckTableRow> rows;
+    for (const GateCheckResult& r : result.checks)
+        rows.push_back({r.case_id, r.check.Title(), r.measured, r.check.bound, r.passed, r.error,
+                        r.flags == kValid ? "" : DescribeFlags(r.flags)});
+    return FormatCheckTable(spec.name, rows, result.seconds);
 }
 
 JUnitSuite GateJUnitSuite(const GateSpec& spec, const GateResult& result) {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "compare/check_table.h"
 #include "core/format.h"
 #include "scene/scene_file.h"
 #include "sssval/version.h"
@@ -54,9 +55,7 @@ std::string Layout(const nlohmann::ordered_json& spec) {
 }  // namespace
 
 std::string ImageGateCheckResult::Message() const {
-    if (!measured) return "not evaluated: " + error;
-    return "measured " + FormatSignificant(*measured, 4) + (passed ? " <= " : " > ") + "bound " +
-           FormatSignificant(check.bound, 4);
+    return CheckMessage(measured, check.bound, passed, error);
 }
 
 std::optional<double> MeasureImageCheck(const ImageGateCheck& check, const RenderValidation& v,
@@ -164,22 +163,11 @@ ImageGateResult RunImageGate(const ImageGateSpec& spec, const RenderCacheControl
 }
 
 std::string FormatImageGateTable(const ImageGateSpec& spec, const ImageGateResult& result) {
-    std::ostringstream out;
-    char line[512];
-    for (const ImageGateCheckResult& r : result.checks) {
-        std::snprintf(line, sizeof line, "%-18s %-40s %-12s %-10s %s\n", r.case_id.c_str(),
-                      r.check.Title().c_str(),
-                      r.measured ? FormatSignificant(*r.measured, 4).c_str() : "-",
-                      FormatSignificant(r.check.bound, 4).c_str(),
-                      r.measured ? (r.passed ? "pass" : "FAIL") : ("ERROR: " + r.error).c_str());
-        out << line;
-    }
-    out << spec.name << ": " << (result.checks.size() - result.failed - result.errors) << "/"
-        << result.checks.size() << " image checks pass";
-    if (result.failed) out << ", " << result.failed << " failed";
-    if (result.errors) out << ", " << result.errors << " not evaluated";
-    out << " (" << FormatSignificant(result.seconds, 3) << " s)\n";
-    return out.str();
+    std::vector<CheckTableRow> rows;
+    for (const ImageGateCheckResult& r : result.checks)
+        rows.push_back(
+            {r.case_id, r.check.Title(), r.measured, r.check.bound, r.passed, r.error, ""});
+    return FormatCheckTable(spec.name, rows, result.seconds);
 }
 
 JUnitSuite ImageGateJUnitSuite(const ImageGateSpec& spec, const ImageGateResult& result) {
