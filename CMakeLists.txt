@@ -117,7 +117,7 @@ string(SHA256 SSSVAL_MC_SOURCE_HASH "${mc_source_hashes}")
 string(SUBSTRING ${SSSVAL_MC_SOURCE_HASH} 0 16 SSSVAL_MC_SOURCE_HASH)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSSVAL_MC_HASHED_SOURCES})
 # Hash of every source that determines a rendered image (the MC hashed sources plus diffusion/,
-# scene/ and render/), part of the render cache key (compare/render_cache.h).
+# scene/ and render/), part of the render cache key (compare/image/render_cache.h).
 file(GLOB SSSVAL_RENDER_HASHED_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_SOURCE_DIR}/diffusion/*.h ${CMAKE_SOURCE_DIR}/diffusion/*.cpp
      ${CMAKE_SOURCE_DIR}/scene/*.h ${CMAKE_SOURCE_DIR}/scene/*.cpp

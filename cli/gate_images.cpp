@@ -11,8 +11,8 @@
 #include "cli/parse.h"
 #include "cli/subcommands.h"
 #include "compare/gate_spec.h"
-#include "compare/image_gate_run.h"
-#include "compare/image_gate_spec.h"
+#include "compare/image/image_gate_run.h"
+#include "compare/image/image_gate_spec.h"
 #include "core/bounded_read.h"
 #include "core/format.h"
 

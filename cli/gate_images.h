@@ -1,5 +1,5 @@
 #pragma once
-// `sssval gate IMAGE_SPEC.json`: the image gates (compare/image_gate_spec.h), run by the same
+// `sssval gate IMAGE_SPEC.json`: the image gates (compare/image/image_gate_spec.h), run by the same
 // subcommand as the profile gates (cli/gate.cpp hands a spec with "image_checks" over here).
 
 #include <string>

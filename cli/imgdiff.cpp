@@ -1,5 +1,5 @@
 // `sssval imgdiff REFERENCE.exr TEST.exr --out DIR`: error metrics and error maps of a test
-// render against a reference render (compare/image_diff.h has the definitions), with gates.
+// render against a reference render (compare/image/image_diff.h has the definitions), with gates.
 //
 // Every input is checked (files, sizes, layers, crop, mask, finite values, option values)
 // before DIR is touched; then DIR gets metrics.json, metrics.csv, errors.exr and one strip
@@ -14,7 +14,7 @@
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
-#include "compare/image_diff.h"
+#include "compare/image/image_diff.h"
 #include "render/exr_io.h"
 
 namespace sssval::cli {

@@ -1,7 +1,7 @@
 // `sssval validate-render SCENE`: the render half of `sssval compare` (issue 10 section 2).
 // The Monte Carlo ground truth of the scene against the diffusion pipeline in the physical
-// configuration, once per model, through the render cache (compare/render_validation.h,
-// compare/render_cache.h). Writes DIR/report.md, DIR/report.json, DIR/reference.exr and per
+// configuration, once per model, through the render cache (compare/image/render_validation.h,
+// compare/image/render_cache.h). Writes DIR/report.md, DIR/report.json, DIR/reference.exr and per
 // model DIR/MODEL/ (render.exr, metrics.json, metrics.csv, errors.exr, strip_PAIR.png).
 // An interrupted MC render keeps its checkpoint in the cache; the same command resumes it.
 #include <unistd.h>
@@ -14,7 +14,7 @@
 #include "cli/parse.h"
 #include "cli/render.h"
 #include "cli/subcommands.h"
-#include "compare/render_validation.h"
+#include "compare/image/render_validation.h"
 
 namespace sssval::cli {
 namespace {

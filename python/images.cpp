@@ -1,6 +1,6 @@
 // sssval.load_exr: an EXR file of AOV layers (render/exr_io.h, RENDERING.md section 4) as
 // NumPy arrays, float32 as in the file (bitwise the values written). sssval.imgdiff: the
-// metrics of `sssval imgdiff` (compare/image_diff.h) as a dict, the same numbers as its
+// metrics of `sssval imgdiff` (compare/image/image_diff.h) as a dict, the same numbers as its
 // metrics.json.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "compare/image_diff.h"
+#include "compare/image/image_diff.h"
 #include "python/bindings.h"
 #include "render/exr_io.h"
 

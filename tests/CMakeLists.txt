@@ -44,7 +44,7 @@ sssval_add_test_folder(diffusion sssval_diffusion)
 sssval_add_test_folder(mc sssval_mc sssval_diffusion)
 sssval_add_test_folder(scene sssval_scene)
 sssval_add_test_folder(render sssval_render)
-sssval_add_test_folder(compare sssval_compare)
+sssval_add_test_folder(compare sssval_compare sssval_compare_image)
 sssval_add_test_folder(cli sssval_cli)
 sssval_add_test_folder(fuzz sssval_fuzz_targets)
 # dist/ with or without MPI (SSSVAL_MPI): the one-process path of either build.

@@ -1,11 +1,11 @@
-// Image metrics (compare/image_diff.h) on synthetic images whose metrics are known in closed
+// Image metrics (compare/image/image_diff.h) on synthetic images whose metrics are known in closed
 // form: constant offsets, scaled copies with known nearest-rank percentiles, masks, crops,
 // sums of test layers, the reference's noise floor from two halves, and bad input.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
 
-#include "compare/image_diff.h"
+#include "compare/image/image_diff.h"
 
 using Catch::Contains;
 using namespace sssval;

@@ -1,4 +1,4 @@
-// The z statistics of compare/image_diff.h on seeded noisy copies of a reference: a copy with
+// The z statistics of compare/image/image_diff.h on seeded noisy copies of a reference: a copy with
 // Gaussian noise of exactly the reference's stated standard error is accepted, a copy biased by
 // 1 % with a small standard error is rejected.
 #include <catch2/catch.hpp>
@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <random>
 
-#include "compare/image_diff.h"
+#include "compare/image/image_diff.h"
 
 using namespace sssval;
 using sssval::render::AovImage;

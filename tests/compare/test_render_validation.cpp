@@ -1,5 +1,5 @@
-// The render validation (compare/render_validation.h) and the render cache
-// (compare/render_cache.h) end to end on a tiny scene: report rows with finite values, the
+// The render validation (compare/image/render_validation.h) and the render cache
+// (compare/image/render_cache.h) end to end on a tiny scene: report rows with finite values, the
 // cache hit of a second run (bitwise the same images, no MC render: its wall time is the first
 // run's, read back), the cache key's sensitivity to the scene and the settings, and the metric
 // definitions checked against an independent recomputation from the images.
@@ -9,8 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "compare/render_cache.h"
-#include "compare/render_validation.h"
+#include "compare/image/render_cache.h"
+#include "compare/image/render_validation.h"
 #include "render/exr_io.h"
 #include "scene/scene_file.h"
 

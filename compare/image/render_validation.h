@@ -3,14 +3,14 @@
 // Monte Carlo ground truth of a scene, rendered once, against the diffusion pipeline in the
 // physical configuration (RENDERING.md section 3: one layer of weight 1 with the objects' true
 // coefficients, front and back weights 1, no diffuse layer, no Phong lobes), once per model.
-// Both come through the render cache (compare/render_cache.h).
+// Both come through the render cache (compare/image/render_cache.h).
 //
 // The AOVs compared (PhysicalAovPairs), reference (MC) = test (diffusion):
 //   subsurface = sss + single   all light that scattered inside the medium
 //   front      = sss_front      the part that entered on the camera's side
 //   back       = sss_back       the part that entered on the far side (back-lit)
 // over the MC's object mask (pixels whose first hit is translucent), with the image metrics of
-// compare/image_diff.h on the pooled R, G, B values ("rgb"). The Fresnel mirror reflection
+// compare/image/image_diff.h on the pooled R, G, B values ("rgb"). The Fresnel mirror reflection
 // (the MC's `surface`) and unscattered light are in neither side of a pair.
 //
 // Besides the image metrics, each pair's signed bias is split into two regions of the mask:
@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "compare/image_diff.h"
-#include "compare/render_cache.h"
+#include "compare/image/image_diff.h"
+#include "compare/image/render_cache.h"
 #include "scene/scene.h"
 
 namespace sssval {

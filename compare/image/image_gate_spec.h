@@ -29,7 +29,7 @@
 //                                                           interior_bias_percent
 //                         "bound": 0.05 } ]
 //   }
-// Metrics are those of compare/render_validation.h (R, G, B pooled, over the MC's object mask).
+// Metrics are those of compare/image/render_validation.h (R, G, B pooled, over the MC's object mask).
 // A check passes when |metric| <= bound; a metric that cannot be evaluated (the model rejected
 // the scene, a bias over an empty region) is an error, which fails the gate.
 // Every error in the file names the key and its line: "SPEC:LINE: key 'image_checks[0].bound'".
@@ -38,7 +38,7 @@
 #include <string>
 #include <vector>
 
-#include "compare/image_diff.h"
+#include "compare/image/image_diff.h"
 #include "core/json_locate.h"
 #include "render/mc_render_run.h"
 #include "scene/scene.h"

@@ -1,9 +1,9 @@
-// Gates and the one-line summary of an image comparison (compare/image_diff.h): both read
+// Gates and the one-line summary of an image comparison (compare/image/image_diff.h): both read
 // each pair's "rgb" metrics over the mask when there is one, else over all pixels.
 #include <cmath>
 #include <cstdio>
 
-#include "compare/image_diff.h"
+#include "compare/image/image_diff.h"
 
 namespace sssval {
 

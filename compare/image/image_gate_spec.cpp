@@ -1,12 +1,12 @@
 // Reading and validating an image gate spec (format in image_gate_spec.h).
-#include "compare/image_gate_spec.h"
+#include "compare/image/image_gate_spec.h"
 
 #include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
 #include "compare/gate_spec.h"
-#include "compare/render_validation.h"
+#include "compare/image/render_validation.h"
 #include "core/format.h"
 #include "render/mc_renderer.h"
 #include "scene/scene_file.h"

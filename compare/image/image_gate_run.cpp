@@ -1,5 +1,5 @@
 // Evaluating and calibrating an image gate; see image_gate_run.h.
-#include "compare/image_gate_run.h"
+#include "compare/image/image_gate_run.h"
 
 #include <algorithm>
 #include <chrono>

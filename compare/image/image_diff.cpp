@@ -1,4 +1,4 @@
-#include "compare/image_diff.h"
+#include "compare/image/image_diff.h"
 
 #include <algorithm>
 #include <cmath>

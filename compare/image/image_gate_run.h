@@ -1,6 +1,6 @@
 #pragma once
-// Evaluating an image gate spec (compare/image_gate_spec.h): per case one render validation
-// (compare/render_validation.h: the MC ground truth and the diffusion models its checks name,
+// Evaluating an image gate spec (compare/image/image_gate_spec.h): per case one render validation
+// (compare/image/render_validation.h: the MC ground truth and the diffusion models its checks name,
 // through the render cache), then one verdict per check; the console table, the JUnit suite
 // (compare/junit.h, the profile gates' format) and the calibration of the bounds.
 //
@@ -16,10 +16,10 @@
 #include <vector>
 
 #include "compare/gate_calibrate.h"
-#include "compare/image_gate_spec.h"
+#include "compare/image/image_gate_spec.h"
 #include "compare/junit.h"
-#include "compare/render_cache.h"
-#include "compare/render_validation.h"
+#include "compare/image/render_cache.h"
+#include "compare/image/render_validation.h"
 
 namespace sssval {
 

@@ -1,5 +1,5 @@
 // The render validation; see render_validation.h.
-#include "compare/render_validation.h"
+#include "compare/image/render_validation.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// The files of an image comparison (compare/image_diff.h): metrics.json, metrics.csv,
+// The files of an image comparison (compare/image/image_diff.h): metrics.json, metrics.csv,
 // errors.exr and one PNG strip per pair, each written atomically.
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "compare/image_diff.h"
+#include "compare/image/image_diff.h"
 #include "core/atomic_file.h"
 #include "render/exr_io.h"
 #include "render/image_strip.h"

@@ -1,5 +1,5 @@
 // The render cache; see render_cache.h.
-#include "compare/render_cache.h"
+#include "compare/image/render_cache.h"
 
 #include <chrono>
 #include <filesystem>
