@@ -2,7 +2,7 @@
 # registrars are always linked: into the corpus regression test (tests/fuzz, every build) and,
 # with -DSSSVAL_FUZZ=ON under clang, into one libFuzzer binary per target (`make fuzz`).
 file(GLOB SSSVAL_FUZZ_TARGET_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/target_*.cpp)
-set(SSSVAL_FUZZ_LIBS sssval_compare sssval_mc_run)
+set(SSSVAL_FUZZ_LIBS sssval_compare sssval_compare_image sssval_mc_run)
 
 add_library(sssval_fuzz_targets OBJECT fuzz_target.cpp ${SSSVAL_FUZZ_TARGET_SOURCES})
 target_link_libraries(sssval_fuzz_targets PUBLIC ${SSSVAL_FUZZ_LIBS})
