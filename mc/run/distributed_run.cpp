@@ -218,8 +218,9 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
                        ? static_cast<double>(share.count) / simulated
                        : 0;
         if (root) {
-            // The next batch from this one's rate (the shares end together, so rank 0's time
-            // is the batch's), shortened to end by the time limit or the next checkpoint.
+            // The next batch from this one's rate (rank 0's time is the batch's when the shares
+            // end together; the last whole cycle bounds it when they do not), shortened to end
+            // by the time limit or the next checkpoint.
             const Clock::time_point now = Clock::now();
             double horizon = kBatchSeconds;
             if (stop.time_limit_seconds)
