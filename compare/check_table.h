@@ -13,6 +13,20 @@ namespace sssval {
 std::string CheckMessage(const std::optional<double>& measured, double bound, bool passed,
                          const std::string& error);
 
+/// \brief The verdict on one check of a gate (Check: GateCheck or ImageGateCheck, with a bound).
+template <class Check>
+struct CheckResult {
+    Check check;
+    std::string case_id;
+    std::optional<double> measured;  ///< |metric|; absent when it could not be evaluated
+    bool passed = false;
+    std::string error;     ///< why it could not be evaluated (then passed = false)
+    std::string evidence;  ///< e.g. "42 bins in [0.0946, 18.9) mm, max at r = 3.1 mm"
+
+    /// \brief "measured 0.0612 > bound 0.05" (or "<="), or the error.
+    std::string Message() const { return CheckMessage(measured, check.bound, passed, error); }
+};
+
 /// One check of a gate run, as the table shows it.
 struct CheckTableRow {
     std::string case_id;

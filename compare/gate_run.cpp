@@ -38,10 +38,6 @@ const Pairing* FindRow(const std::string& id) {
 
 }  // namespace
 
-std::string GateCheckResult::Message() const {
-    return CheckMessage(measured, check.bound, passed, error);
-}
-
 std::vector<std::string> ModelsForCase(const GateSpec& spec, std::size_t index) {
     std::vector<std::string> models;
     for (const GateCheck& check : spec.checks) {

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "compare/check_table.h"
 #include "compare/comparison.h"
 #include "compare/gate_spec.h"
 #include "compare/junit.h"
@@ -21,19 +22,10 @@
 
 namespace sssval {
 
-/// The verdict on one check.
-struct GateCheckResult {
-    GateCheck check;
-    std::string case_id;
-    std::optional<double> measured;  ///< |metric|; absent when it could not be evaluated
-    bool passed = false;
-    std::string error;        ///< why it could not be evaluated (then passed = false)
-    std::string evidence;     ///< e.g. "42 bins in [0.0946, 18.9) mm, max at r = 3.1 mm"
+/// The verdict on one check, with what the profile gates add.
+struct GateCheckResult : CheckResult<GateCheck> {
     unsigned flags = kValid;  ///< model validity flags over the bins used
     double seconds = 0.0;     ///< model evaluation time of the row (for JUnit)
-
-    /// \brief "measured 0.0612 > bound 0.05" (or "<="), or the error.
-    std::string Message() const;
 };
 
 /// The Monte Carlo reference and the comparison of one case. The result owns a copy of its

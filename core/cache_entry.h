@@ -1,6 +1,7 @@
 #pragma once
 // Directories published whole (issue 14, point 8): the entries of the MC result cache
-// (mc/run/cache.h) and of the render cache (compare/image/render_cache.h), and RunMcIntoDir's output.
+// (mc/run/cache.h) and of the render cache (compare/image/render_cache.h), and RunMcIntoDir's
+// output.
 //
 // An entry is filled in a temporary sibling directory and renamed into place. rename(2) of a
 // directory is atomic and fails when the target exists and is not empty, so processes filling

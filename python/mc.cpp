@@ -307,13 +307,12 @@ void BindResultClass(py::module_& m) {
         "a_rz",
         [](const McResultObject& r) -> py::object {
             if (!r.results || r.results->a_rz.empty()) return py::none();
-            return py::dict(
-                "r_lo"_a = Array(r.results->r_lo), "r_hi"_a = Array(r.results->r_hi),
-                "z_edges"_a = Array(r.results->z_edges),
-                "a_rz"_a = Estimates(r.results->a_rz, false),
-                "a_rz_stderr"_a = Estimates(r.results->a_rz, true),
-                "r_overflow"_a = Estimates(r.results->a_rz_r_overflow, false),
-                "r_overflow_stderr"_a = Estimates(r.results->a_rz_r_overflow, true));
+            return py::dict("r_lo"_a = Array(r.results->r_lo), "r_hi"_a = Array(r.results->r_hi),
+                            "z_edges"_a = Array(r.results->z_edges),
+                            "a_rz"_a = Estimates(r.results->a_rz, false),
+                            "a_rz_stderr"_a = Estimates(r.results->a_rz, true),
+                            "r_overflow"_a = Estimates(r.results->a_rz_r_overflow, false),
+                            "r_overflow_stderr"_a = Estimates(r.results->a_rz_r_overflow, true));
         },
         "absorption A(r, z) per mm^3 ([radial bin, z bin], a_rz.csv) of a run with z_bins; "
         "r_overflow: the fraction absorbed at r >= r_max per z bin. None otherwise and for a "
@@ -345,8 +344,8 @@ void BindResultClass(py::module_& m) {
             },
             doc);
     };
-    binned("rd_angle", "rd", {{"theta_lo", &mc::Results::theta_lo},
-                              {"theta_hi", &mc::Results::theta_hi}},
+    binned("rd_angle", "rd",
+           {{"theta_lo", &mc::Results::theta_lo}, {"theta_hi", &mc::Results::theta_hi}},
            &mc::Results::rd_angle,
            "Rd(r, theta) (mm^-2 sr^-1, [radial bin, angle bin]) of a run with angle_bins; None "
            "otherwise and for a loaded result");

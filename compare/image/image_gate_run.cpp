@@ -54,10 +54,6 @@ std::string Layout(const nlohmann::ordered_json& spec) {
 
 }  // namespace
 
-std::string ImageGateCheckResult::Message() const {
-    return CheckMessage(measured, check.bound, passed, error);
-}
-
 std::optional<double> MeasureImageCheck(const ImageGateCheck& check, const RenderValidation& v,
                                         std::string& error) {
     const auto m =

@@ -15,25 +15,16 @@
 #include <string>
 #include <vector>
 
+#include "compare/check_table.h"
 #include "compare/gate_calibrate.h"
 #include "compare/image/image_gate_spec.h"
-#include "compare/junit.h"
 #include "compare/image/render_cache.h"
 #include "compare/image/render_validation.h"
+#include "compare/junit.h"
 
 namespace sssval {
 
-struct ImageGateCheckResult {
-    ImageGateCheck check;
-    std::string case_id;
-    std::optional<double> measured;  ///< |metric|; absent when it could not be evaluated
-    bool passed = false;
-    std::string error;
-    std::string evidence;  ///< e.g. "24x24, MC 64 spp (cached), bd 0.4 s"
-
-    /// \brief "measured 0.0612 > bound 0.05" (or "<="), or the error.
-    std::string Message() const;
-};
+using ImageGateCheckResult = CheckResult<ImageGateCheck>;
 
 struct ImageGateResult {
     std::vector<ImageGateCheckResult> checks;

@@ -29,10 +29,10 @@
 //                                                           interior_bias_percent
 //                         "bound": 0.05 } ]
 //   }
-// Metrics are those of compare/image/render_validation.h (R, G, B pooled, over the MC's object mask).
-// A check passes when |metric| <= bound; a metric that cannot be evaluated (the model rejected
-// the scene, a bias over an empty region) is an error, which fails the gate.
-// Every error in the file names the key and its line: "SPEC:LINE: key 'image_checks[0].bound'".
+// Metrics are those of compare/image/render_validation.h (R, G, B pooled, over the MC's object
+// mask). A check passes when |metric| <= bound; a metric that cannot be evaluated (the model
+// rejected the scene, a bias over an empty region) is an error, which fails the gate. Every error
+// in the file names the key and its line: "SPEC:LINE: key 'image_checks[0].bound'".
 
 #include <cstdint>
 #include <string>

@@ -20,7 +20,8 @@ TEST_CASE("FormatCheckTable: aligned columns, verdicts, notes and the count line
     REQUIRE(lines.size() == 5);
     CHECK(lines[0] == "case     check               measured       bound  verdict");
     CHECK(lines[1] == "skin1-R  bd l1 0.1-20 mfp     0.01235        0.05  pass");
-    CHECK(lines[2] == "marble   qd linf                  0.2         0.1  FAIL  [outside validity]");
+    CHECK(lines[2] ==
+          "marble   qd linf                  0.2         0.1  FAIL  [outside validity]");
     CHECK(lines[3] == "x        pbd l1                     -         0.1  ERROR (no resolved bin)");
     CHECK(lines[4] == "demo: 1/3 checks passed, 1 failed, 1 not evaluated (1.5 s)");
 }

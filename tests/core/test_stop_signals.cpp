@@ -11,7 +11,9 @@ using sssval::StopSignals;
 namespace {
 
 int g_hook_calls = 0;
-void CountHook() { ++g_hook_calls; }
+void CountHook() {
+    ++g_hook_calls;
+}
 
 // Sets a signal's handling for one scope and restores the old one.
 class Disposition {

@@ -196,9 +196,10 @@ constexpr std::uint64_t kPhotons = 6000000;
 CliResult InterruptAndResume(std::uint64_t seed, const std::string& checkpoint_every,
                              SignalTo target) {
     Scratch scratch;
-    const std::vector<std::string> run = {"--mua",   "0.01",      "--mus",  "0.99",
-                                          "--g",     "0.8",       "--eta",  "1.4",
-                                          "--bins",  "30",        "--seed", std::to_string(seed),
+    const std::vector<std::string> run = {"--mua",   "0.01",      "--mus",
+                                          "0.99",    "--g",       "0.8",
+                                          "--eta",   "1.4",       "--bins",
+                                          "30",      "--seed",    std::to_string(seed),
                                           "--quiet", "--photons", std::to_string(kPhotons)};
     REQUIRE(RunMc(scratch, With(run, {"--out", scratch / "full"})).status == 0);
     const std::string cut = scratch / "cut";
@@ -265,16 +266,17 @@ int RankOf(pid_t pid) {
 // the next batch, which it does in a moment: sized from that moment, the batch after was the
 // rest of the run and no periodic checkpoint followed (what made the SIGINT tests fail). The
 // checkpoints must go on to the end: the last one before the final one past half the run.
-TEST_CASE("mpirun: rank 0 stalled mid-run, periodic checkpoints go on to the end",
-          "[mpi][slow]") {
+TEST_CASE("mpirun: rank 0 stalled mid-run, periodic checkpoints go on to the end", "[mpi][slow]") {
     Scratch scratch;
     const std::uint64_t total = 3000000;
     const std::string out = scratch / "out";
-    const pid_t pid = StartMpi(
-        scratch, 2,
-        {"--mua", "0.01", "--mus", "0.99", "--g", "0.8", "--eta", "1.4", "--bins", "30",
-         "--seed", "13", "--quiet", "--photons", std::to_string(total), "--threads", "1",
-         "--checkpoint-every", "0.05", "--out", out});
+    const pid_t pid = StartMpi(scratch, 2, {"--mua",     "0.01",      "--mus",
+                                            "0.99",      "--g",       "0.8",
+                                            "--eta",     "1.4",       "--bins",
+                                            "30",        "--seed",    "13",
+                                            "--quiet",   "--photons", std::to_string(total),
+                                            "--threads", "1",         "--checkpoint-every",
+                                            "0.05",      "--out",     out});
     const std::string checkpoint = out + "/checkpoint.json";
     REQUIRE(WaitForFile(checkpoint, std::chrono::seconds(60)));
     pid_t rank0 = -1;
@@ -293,8 +295,8 @@ TEST_CASE("mpirun: rank 0 stalled mid-run, periodic checkpoints go on to the end
         if (photons < total) last_periodic = std::max(last_periodic, photons);
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
-    INFO("checkpoint at the stall " << stalled_at << " photons, last periodic one "
-                                    << last_periodic << " of " << total);
+    INFO("checkpoint at the stall " << stalled_at << " photons, last periodic one " << last_periodic
+                                    << " of " << total);
     CHECK(DecodeWaitStatus(raw) == 0);
     CHECK(stalled_at < total / 4);
     CHECK(last_periodic > total / 2);
