@@ -10,6 +10,9 @@
 // FORMULAS slab, whose T peaks within 0.01 mm of r = 0).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <sstream>
+#include <string>
+#include <utility>
 
 #include "core/fresnel.h"
 #include "diffusion/profile.h"
@@ -76,16 +79,26 @@ SlabExitance Measure(const Slab& slab, bool from_below) {
     return out;
 }
 
+// The slab lit from the front, then from the back.
+std::pair<SlabExitance, SlabExitance> MeasureBothSides(const Slab& slab) {
+    return {Measure(slab, false), Measure(slab, true)};
+}
+
+std::string Describe(const SlabExitance& front, const SlabExitance& back) {
+    std::ostringstream out;
+    out << "front worst " << front.front_worst << " mean " << front.front_mean << "; back worst "
+        << back.back_worst << " mean " << back.back_mean;
+    return out.str();
+}
+
 }  // namespace
 
 TEST_CASE("slab layer (qd): front exitance E_t R_total, back exitance E_t T_total",
           "[diffrender]") {
     // FORMULAS.md 10.6's slab: sigma_s' = 1, sigma_a = 0.01 mm^-1, eta 1.3, d = 1 mm.
     const Slab slab{"qd", 0.01, 1.0};
-    const SlabExitance front = Measure(slab, false);
-    const SlabExitance back = Measure(slab, true);
-    INFO("front worst " << front.front_worst << " mean " << front.front_mean << "; back worst "
-                        << back.back_worst << " mean " << back.back_mean);
+    const auto [front, back] = MeasureBothSides(slab);
+    INFO(Describe(front, back));
     // The quadrature error of the points at 0.25 mfp: measured 1.1 % (front), 1.5 % (back).
     CHECK(front.front_worst < 0.02);
     CHECK(back.back_worst < 0.025);
@@ -103,10 +116,8 @@ TEST_CASE("slab layer (multipole): front exitance E_t R_total, back exitance E_t
     // 1.7 % (front), 0.8 % (back). Slow (~45 s): the slab multipole costs ~0.1 ms per
     // evaluation, and the disc-mean kernel tables evaluate it directly ~1e5 times per profile.
     const Slab slab{"multipole", 0.1, 2.0};
-    const SlabExitance front = Measure(slab, false);
-    const SlabExitance back = Measure(slab, true);
-    INFO("front worst " << front.front_worst << " mean " << front.front_mean << "; back worst "
-                        << back.back_worst << " mean " << back.back_mean);
+    const auto [front, back] = MeasureBothSides(slab);
+    INFO(Describe(front, back));
     CHECK(front.front_worst < 0.02);
     CHECK(back.back_worst < 0.02);
     CHECK(front.other_side == 0.0);
@@ -120,10 +131,8 @@ TEST_CASE("slab layer (multipole, FORMULAS.md section 7 slab)", "[diffrender][sl
     // back-lit worst 4.6 % (mean 0.585), front-lit 1.7 % (mean 0.372). Slow: the weakly
     // absorbing slab needs many images per evaluation (about a minute).
     const Slab slab{"multipole", 0.01, 1.0};
-    const SlabExitance front = Measure(slab, false);
-    const SlabExitance back = Measure(slab, true);
-    INFO("front worst " << front.front_worst << " mean " << front.front_mean << "; back worst "
-                        << back.back_worst << " mean " << back.back_mean);
+    const auto [front, back] = MeasureBothSides(slab);
+    INFO(Describe(front, back));
     CHECK(front.front_worst < 0.02);
     CHECK(back.back_worst < 0.06);
     CHECK(front.front_mean == Approx(0.371138).epsilon(0.02));
