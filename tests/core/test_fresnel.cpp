@@ -1,7 +1,6 @@
 // Fresnel reflectance, moments and boundary coefficients against FORMULAS.md section 10.1
 // (independent double-precision evaluation) and exact identities.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "core/fresnel.h"
@@ -17,16 +16,16 @@ struct BoundaryRow {
 };
 // FORMULAS.md 10.1, printed to 6 decimals: compared to half a unit in the last place.
 constexpr BoundaryRow kRows[] = {
-    {1.0, 0, 0.004333, 0, -0.006840, 0.001600, 0.001700, 1.003406, 0.997482, 1, 0.248917,
-     0.503420, 0.995667},
-    {1.3, 0.444457, 0.445295, 0.300267, 0.297448, 0.444763, 0.444845, 2.602598, 2.338986,
-     2.340532, 0.138676, 0.351276, 0.938884},
-    {1.4, 0.528985, 0.529885, 0.388783, 0.386347, 0.529489, 0.529569, 3.251417, 2.948953,
-     2.948493, 0.117529, 0.306826, 0.923212},
-    {1.5, 0.596346, 0.596541, 0.464431, 0.462609, 0.596733, 0.596811, 3.960454, 3.625171,
-     3.627933, 0.100865, 0.268695, 0.908226},
-    {0.8, 0.052898, 0.052903, 0.028679, 0.028677, -0.643620, 0.053100, 1.112155, 1.086136,
-     1.086133, 0.236774, 0.485662, 0.605791},
+    {1.0, 0, 0.004333, 0, -0.006840, 0.001600, 0.001700, 1.003406, 0.997482, 1, 0.248917, 0.503420,
+     0.995667},
+    {1.3, 0.444457, 0.445295, 0.300267, 0.297448, 0.444763, 0.444845, 2.602598, 2.338986, 2.340532,
+     0.138676, 0.351276, 0.938884},
+    {1.4, 0.528985, 0.529885, 0.388783, 0.386347, 0.529489, 0.529569, 3.251417, 2.948953, 2.948493,
+     0.117529, 0.306826, 0.923212},
+    {1.5, 0.596346, 0.596541, 0.464431, 0.462609, 0.596733, 0.596811, 3.960454, 3.625171, 3.627933,
+     0.100865, 0.268695, 0.908226},
+    {0.8, 0.052898, 0.052903, 0.028679, 0.028677, -0.643620, 0.053100, 1.112155, 1.086136, 1.086133,
+     0.236774, 0.485662, 0.605791},
 };
 constexpr double kHalfUlp6 = 5.01e-7;
 }  // namespace
@@ -44,7 +43,8 @@ TEST_CASE("Fresnel reflectance: normal incidence, matched index, total internal 
     CHECK(FresnelReflectance(0.0, 1.0 / 1.5) == 1.0);  // grazing from outside
     // Reciprocity: R is the same for the two directions of one ray pair (Snell-related angles).
     const double cos_out = 0.6, cos_in = RefractedCosine(cos_out, 1.0 / 1.5);
-    CHECK_THAT(FresnelReflectance(cos_in, 1.5), WithinRel(FresnelReflectance(cos_out, 1 / 1.5), 1e-13));
+    CHECK_THAT(FresnelReflectance(cos_in, 1.5),
+               WithinRel(FresnelReflectance(cos_out, 1 / 1.5), 1e-13));
 }
 
 TEST_CASE("Fresnel moments and boundary coefficients match FORMULAS 10.1") {

@@ -1,6 +1,5 @@
 // OpticalParams: derived quantities and rejection of invalid input at construction.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -40,7 +39,11 @@ std::string RejectionMessage(const OpticalParams& p) {
 TEST_CASE("Invalid parameters are rejected with the parameter named") {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const OpticalParams good = FromReduced(0.01, 1.0, 1.3);
-    struct Case { const char* name; void (*mutate)(OpticalParams&, double); double value; };
+    struct Case {
+        const char* name;
+        void (*mutate)(OpticalParams&, double);
+        double value;
+    };
     const Case cases[] = {
         {"sigma_a", [](OpticalParams& p, double v) { p.sigma_a = v; }, -1e-3},
         {"sigma_a", [](OpticalParams& p, double v) { p.sigma_a = v; }, nan},

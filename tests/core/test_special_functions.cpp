@@ -2,7 +2,6 @@
 // before relying on it). Reference values: erfcx(x) = exp(x^2) erfc(x) evaluated with 50-digit
 // arithmetic (mpmath), rounded to 17 significant digits.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
 
@@ -12,19 +11,16 @@ using namespace sssval;
 using Catch::Matchers::WithinRel;
 
 TEST_CASE("erfcx matches high-precision values in every region") {
-    struct Point { double x, erfcx; };
+    struct Point {
+        double x, erfcx;
+    };
     // Negative (grows like 2 exp(x^2)), small, moderate, asymptotic (~ 1/(x sqrt(pi))).
     constexpr Point kPoints[] = {
-        {-3.0, 16205.988853999587},
-        {-1.0, 5.0089800807622835},
-        {-1e-3, 1.0011293799198486},
-        {0.0, 1.0},
-        {1e-8, 0.99999998871620843},
-        {0.5, 0.61569034419292587},
-        {1.0, 0.427583576155807},
-        {5.0, 0.11070463773306863},
-        {30.0, 0.018795888861416751},
-        {1e3, 5.6418930145338765e-4},
+        {-3.0, 16205.988853999587},   {-1.0, 5.0089800807622835},
+        {-1e-3, 1.0011293799198486},  {0.0, 1.0},
+        {1e-8, 0.99999998871620843},  {0.5, 0.61569034419292587},
+        {1.0, 0.427583576155807},     {5.0, 0.11070463773306863},
+        {30.0, 0.018795888861416751}, {1e3, 5.6418930145338765e-4},
         {1e8, 5.6418958354775626e-9},
     };
     for (const Point& p : kPoints) {

@@ -11,7 +11,6 @@
 
 using namespace sssval::scene;
 
-
 TEST_CASE("clearance is a lower bound within a few cells of the exact distance", "[scene]") {
     Shape s;
     s.kind = Shape::Kind::kSphere;
