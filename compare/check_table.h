@@ -1,6 +1,6 @@
 #pragma once
-// What `sssval gate` and `sssval image-gate` print for their checks: one message per check
-// (also the JUnit failure text) and one console table, so both gates read alike.
+// What `sssval gate SPEC` prints for the checks of a profile or an image gate: one message per
+// check (also the JUnit failure text) and one console table, so both kinds read alike.
 
 #include <optional>
 #include <span>

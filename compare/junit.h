@@ -48,8 +48,9 @@ void WriteJUnitXml(const JUnitSuite& suite, const std::string& path);
 /// \brief The current local time as "YYYY-MM-DDTHH:MM:SS".
 std::string IsoTimestampNow();
 
-/// \brief A gate's suite before its cases (`sssval gate`, `sssval image-gate`): the spec's
-///        name, now, the wall time, and the spec file, version and git revision as properties.
+/// \brief A gate's suite before its cases (`sssval gate`, a profile or an image gate spec):
+///        the spec's name, now, the wall time, and the spec file, version and git revision as
+///        properties.
 JUnitSuite GateSuite(const std::string& spec_name, const std::string& spec_source, double seconds);
 
 /// \brief One gate check as a test case named "TITLE <= BOUND": an error when it was not
