@@ -92,17 +92,15 @@ GateCalibration CalibrateGate(const GateSpec& spec, const McReferenceProvider& p
         GateSpec seeded = spec;
         for (GateCase& c : seeded.cases) c.mc.seed = seed;
         if (progress) progress("calibration seed " + std::to_string(seed));
-        const GateResult result = RunGate(seeded, provider, progress);
-        for (std::size_t i = 0; i < result.checks.size(); ++i) {
-            const GateCheckResult& r = result.checks[i];
-            if (r.measured) {
-                out.checks[i].measured.push_back(*r.measured);
-            } else if (out.checks[i].error.empty()) {
-                out.checks[i].error = "seed " + std::to_string(seed) + ": " + r.error;
-            }
-        }
+        RecordCalibrationSeed(out, seed, RunGate(seeded, provider, progress).checks);
     }
-    for (CheckCalibration& c : out.checks) {
+    DeriveCalibratedBounds(out);
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return out;
+}
+
+void DeriveCalibratedBounds(GateCalibration& calibration) {
+    for (CheckCalibration& c : calibration.checks) {
         if (c.measured.empty()) continue;
         const double n = static_cast<double>(c.measured.size());
         double mean = 0.0, ss = 0.0;
@@ -110,20 +108,17 @@ GateCalibration CalibrateGate(const GateSpec& spec, const McReferenceProvider& p
         for (double m : c.measured) ss += (m - mean) * (m - mean);
         const double sd = n > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
         const double worst = *std::max_element(c.measured.begin(), c.measured.end());
-        c.bound = RoundUpTwoDigits(margin * worst + spread * sd);
+        c.bound = RoundUpTwoDigits(calibration.margin * worst + calibration.spread * sd);
     }
-    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return out;
 }
 
-std::string CalibratedSpecText(const std::string& original_text,
-                               const GateCalibration& calibration) {
+void WriteCalibration(nlohmann::ordered_json& spec, const std::string& checks_key,
+                      const GateCalibration& calibration, const std::string& seeds_of) {
     if (!calibration.Complete())
         throw std::invalid_argument("calibration incomplete: a check could not be evaluated");
-    nlohmann::ordered_json spec = nlohmann::ordered_json::parse(original_text);
-    nlohmann::ordered_json& checks = spec.at("checks");
+    nlohmann::ordered_json& checks = spec.at(checks_key);
     if (checks.size() != calibration.checks.size())
-        throw std::invalid_argument("calibration does not match the spec's checks");
+        throw std::invalid_argument("calibration does not match the spec's " + checks_key);
     std::string seeds;
     for (const std::uint64_t s : calibration.seeds) {
         if (!seeds.empty()) seeds += ',';
@@ -140,10 +135,16 @@ std::string CalibratedSpecText(const std::string& original_text,
         checks[i]["_calibration"] = "seeds " + seeds + ": " + measured;
     }
     spec["_calibrated"] = "bound = " + FormatSignificant(calibration.margin, 4) + " x max + " +
-                          FormatSignificant(calibration.spread, 4) +
-                          " x sd of |metric| over MC seeds " + seeds +
+                          FormatSignificant(calibration.spread, 4) + " x sd of |metric| over " +
+                          seeds_of + " seeds " + seeds +
                           ", rounded up to 2 digits (sssval gate --calibrate, sssval " + kVersion +
                           ", git " + kGitRevision + ")";
+}
+
+std::string CalibratedSpecText(const std::string& original_text,
+                               const GateCalibration& calibration) {
+    nlohmann::ordered_json spec = nlohmann::ordered_json::parse(original_text);
+    WriteCalibration(spec, "checks", calibration, "MC");
     return Layout(spec);
 }
 

@@ -14,6 +14,7 @@
 // seeds 1-4) are what data/gates/default.json was made with (data/gates/README.md).
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,31 @@ struct GateCalibration {
 
 /// \brief Rounds x > 0 up to two significant digits (0.01234 -> 0.013; exact 0.012 stays).
 double RoundUpTwoDigits(double x);
+
+/// \brief Adds one seed's verdicts (GateCheckResult or ImageGateCheckResult, one per spec
+///        check) to a calibration: each check's |metric|, or the first seed's error.
+template <class CheckResults>
+void RecordCalibrationSeed(GateCalibration& calibration, std::uint64_t seed,
+                           const CheckResults& checks) {
+    for (std::size_t i = 0; i < checks.size(); ++i) {
+        CheckCalibration& c = calibration.checks[i];
+        if (checks[i].measured)
+            c.measured.push_back(*checks[i].measured);
+        else if (c.error.empty())
+            c.error = "seed " + std::to_string(seed) + ": " + checks[i].error;
+    }
+}
+
+/// \brief Each check's bound from what it measured (the rule above); one that measured
+///        nothing keeps 0.
+void DeriveCalibratedBounds(GateCalibration& calibration);
+
+/// \brief Writes a complete calibration into a spec: each check's "bound" and "_calibration"
+///        comment in spec[checks_key], and the spec's "_calibrated" note naming the seeds as
+///        `seeds_of` seeds ("MC", "render").
+/// \throw std::invalid_argument when the calibration is incomplete or its check count differs
+void WriteCalibration(nlohmann::ordered_json& spec, const std::string& checks_key,
+                      const GateCalibration& calibration, const std::string& seeds_of);
 
 /// \brief Runs the spec once per seed (every case's seed replaced) and derives the bounds.
 /// \throw std::invalid_argument for no seeds, a margin < 1 or a spread < 0 (or not finite)

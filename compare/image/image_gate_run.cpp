@@ -11,7 +11,6 @@
 #include "compare/check_table.h"
 #include "core/format.h"
 #include "scene/scene_file.h"
-#include "sssval/version.h"
 
 namespace sssval {
 namespace {
@@ -197,56 +196,17 @@ GateCalibration CalibrateImageGate(const ImageGateSpec& spec, const RenderCacheC
     cal.margin = margin;
     cal.spread = spread;
     cal.checks.resize(spec.checks.size());
-    for (const std::uint64_t seed : seeds) {
-        const ImageGateResult r = RunImageGate(spec, cache, threads, progress, seed);
-        for (std::size_t k = 0; k < r.checks.size(); ++k) {
-            if (r.checks[k].measured)
-                cal.checks[k].measured.push_back(*r.checks[k].measured);
-            else if (cal.checks[k].error.empty())
-                cal.checks[k].error = "seed " + std::to_string(seed) + ": " + r.checks[k].error;
-        }
-    }
-    for (CheckCalibration& c : cal.checks) {
-        if (!c.error.empty() || c.measured.empty()) continue;
-        const double n = static_cast<double>(c.measured.size());
-        double max = 0.0, mean = 0.0;
-        for (double m : c.measured) {
-            max = std::max(max, m);
-            mean += m / n;
-        }
-        double var = 0.0;
-        for (double m : c.measured) var += (m - mean) * (m - mean);
-        const double sd = c.measured.size() > 1 ? std::sqrt(var / (n - 1.0)) : 0.0;
-        const double raw = margin * max + spread * sd;
-        c.bound = raw > 0.0 ? RoundUpTwoDigits(raw) : 0.0;
-    }
+    for (const std::uint64_t seed : seeds)
+        RecordCalibrationSeed(cal, seed, RunImageGate(spec, cache, threads, progress, seed).checks);
+    DeriveCalibratedBounds(cal);
     cal.seconds = Now() - begin;
     return cal;
 }
 
 std::string CalibratedImageSpecText(const std::string& original_text,
                                     const GateCalibration& calibration) {
-    if (!calibration.Complete())
-        throw std::invalid_argument("calibration incomplete: a check could not be evaluated");
     nlohmann::ordered_json spec = nlohmann::ordered_json::parse(original_text);
-    nlohmann::ordered_json& checks = spec.at("image_checks");
-    if (checks.size() != calibration.checks.size())
-        throw std::invalid_argument("calibration does not match the spec's image checks");
-    std::string seeds;
-    for (const std::uint64_t s : calibration.seeds)
-        seeds += (seeds.empty() ? "" : ",") + std::to_string(s);
-    for (std::size_t i = 0; i < checks.size(); ++i) {
-        std::string measured;
-        for (double m : calibration.checks[i].measured)
-            measured += (measured.empty() ? "" : ", ") + FormatSignificant(m, 4);
-        checks[i]["bound"] = calibration.checks[i].bound;
-        checks[i]["_calibration"] = "seeds " + seeds + ": " + measured;
-    }
-    spec["_calibrated"] = "bound = " + FormatSignificant(calibration.margin, 4) + " x max + " +
-                          FormatSignificant(calibration.spread, 4) +
-                          " x sd of |metric| over render seeds " + seeds +
-                          ", rounded up to 2 digits (sssval gate --calibrate, sssval " + kVersion +
-                          ", git " + kGitRevision + ")";
+    WriteCalibration(spec, "image_checks", calibration, "render");
     return Layout(spec);
 }
 
