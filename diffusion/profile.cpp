@@ -1,27 +1,53 @@
 #include "diffusion/profile.h"
 
+#include <cctype>
 #include <stdexcept>
 
 namespace sssval {
 
+namespace {
+
+constexpr std::pair<unsigned, const char*> kFlagNames[] = {
+    {kNotDefined, "not-defined"},
+    {kOutsideDomain, "outside-domain"},
+    {kNotConverged, "not-converged"},
+    {kNearFieldUnreliable, "near-field-unreliable"},
+    {kSemiInfiniteOnly, "semi-infinite-only"},
+    {kFitOutOfRange, "fit-out-of-range"},
+    {kNoSolution, "no-solution"},
+    {kOutsideTable, "outside-table"},
+    {kTruncatedTotal, "truncated-total"},
+};
+
+}  // namespace
+
 std::string DescribeFlags(unsigned flags) {
     if (flags == kValid) return "ok";
-    static constexpr std::pair<unsigned, const char*> kNames[] = {
-        {kNotDefined, "not-defined"},
-        {kOutsideDomain, "outside-domain"},
-        {kNotConverged, "not-converged"},
-        {kNearFieldUnreliable, "near-field-unreliable"},
-        {kSemiInfiniteOnly, "semi-infinite-only"},
-        {kFitOutOfRange, "fit-out-of-range"},
-        {kNoSolution, "no-solution"},
-    };
     std::string out;
-    for (const auto& [bit, name] : kNames) {
+    for (const auto& [bit, name] : kFlagNames) {
         if (!(flags & bit)) continue;
         if (!out.empty()) out += ',';
         out += name;
     }
     return out;
+}
+
+std::optional<unsigned> FlagsFromNames(std::string_view names, char separator) {
+    if (names == "ok") return kValid;
+    unsigned flags = kValid;
+    while (true) {
+        const size_t end = names.find(separator);
+        const std::string_view name = names.substr(0, end);
+        bool known = false;
+        for (const auto& [bit, flag_name] : kFlagNames)
+            if (name == flag_name) {
+                flags |= bit;
+                known = true;
+            }
+        if (!known) return std::nullopt;
+        if (end == std::string_view::npos) return flags;
+        names.remove_prefix(end + 1);
+    }
 }
 
 const char* ToString(LightPart part) {
@@ -35,6 +61,26 @@ const char* ToString(LightPart part) {
 
 Evaluation Profile::Transmittance(double) const { return {0.0, kNotDefined}; }
 Evaluation Profile::TotalTransmittance() const { return {0.0, kNotDefined}; }
+
+void Profile::Reflectances(std::span<const double> r, std::span<Evaluation> out) const {
+    for (size_t i = 0; i < r.size(); ++i) out[i] = Reflectance(r[i]);
+}
+void Profile::Transmittances(std::span<const double> r, std::span<Evaluation> out) const {
+    for (size_t i = 0; i < r.size(); ++i) out[i] = Transmittance(r[i]);
+}
+
+void CheckModelName(std::string_view name) {
+    const std::string quoted = "model name '" + std::string(name) + "'";
+    if (name.empty()) throw std::invalid_argument("empty model name");
+    if (name.size() > 64) throw std::invalid_argument(quoted + ": longer than 64 characters");
+    if (!std::isalpha(static_cast<unsigned char>(name[0])))
+        throw std::invalid_argument(quoted + ": must start with a letter");
+    for (char c : name)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '.')
+            throw std::invalid_argument(quoted + ": only letters, digits, '_', '-' and '.'");
+    if (name == "all" || name == "auto")
+        throw std::invalid_argument(quoted + ": reserved (--model all, --model auto)");
+}
 
 const ModelInfo* FindModel(std::string_view name) {
     for (const ModelInfo& info : AllModels())

@@ -5,7 +5,10 @@
 // Each model lives in its own file (diffusion/<model>.{h,cpp}) as a value type plus free
 // functions in double precision; this interface only wraps them for the CLI and the reports.
 
+#include <functional>
+#include <list>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -25,10 +28,15 @@ enum ValidityFlag : unsigned {
     kSemiInfiniteOnly = 1u << 4,    ///< a semi-infinite model evaluated for a finite slab
     kFitOutOfRange = 1u << 5,       ///< Fresnel-moment fits used outside eta in [0.5, 2]
     kNoSolution = 1u << 6,          ///< an inversion has no solution
+    kOutsideTable = 1u << 7,        ///< beyond a table's radii: value 0, never extrapolated
+    kTruncatedTotal = 1u << 8,      ///< a total integrated over a table's radii only
 };
 
 /// \brief Comma-separated names of the set flags ("ok" when none), for CSV and reports.
 std::string DescribeFlags(unsigned flags);
+/// \brief The flags of DescribeFlags' text with `separator` between names; nullopt for a name
+///        it does not know.
+std::optional<unsigned> FlagsFromNames(std::string_view names, char separator = ',');
 
 struct Evaluation {
     double value = 0.0;
@@ -69,23 +77,64 @@ public:
     virtual Evaluation TotalReflectance() const = 0;
     /// Total T; kNotDefined by default.
     virtual Evaluation TotalTransmittance() const;
+
+    /// \brief Rd at every radius of r into out (out.size() == r.size()): one call for a whole
+    ///        array, which a model evaluated outside C++ (a Python function) needs to be
+    ///        fast. The default calls Reflectance once per radius.
+    virtual void Reflectances(std::span<const double> r, std::span<Evaluation> out) const;
+    /// \brief T at every radius of r into out; the default calls Transmittance.
+    virtual void Transmittances(std::span<const double> r, std::span<Evaluation> out) const;
 };
+
+/// Prepares a model for one medium; throws std::invalid_argument (or an InputError naming a
+/// file and key) when the model rejects the medium.
+using ProfileFactory =
+    std::function<std::unique_ptr<Profile>(const OpticalParams&, const ModelOptions&)>;
 
 struct ModelInfo {
-    std::string_view name;   ///< CLI name, e.g. "dipole"
-    std::string_view title;  ///< e.g. "classical dipole [Jensen2001]"
+    std::string name;   ///< CLI name, e.g. "dipole"
+    std::string title;  ///< e.g. "classical dipole [Jensen2001]"
     LightPart part;
-    bool handles_slab;       ///< finite thickness modelled (else kSemiInfiniteOnly for slabs)
-    std::unique_ptr<Profile> (*make)(const OpticalParams&, const ModelOptions&);
+    bool handles_slab;  ///< finite thickness modelled (else kSemiInfiniteOnly for slabs)
+    ProfileFactory make;
+    /// Where a model from outside the library came from ("table FILE", "plugin LIB",
+    /// "python"); empty for the built-in models.
+    std::string origin = {};
+    /// What identifies a user model's values in a cache key (a SHA-256 of its table or
+    /// plugin file); empty for the built-in models, whose code is in the keys already.
+    std::string content_key = {};
+    /// False when nothing identifies the model's values (a Python function): results that
+    /// use it are never cached.
+    bool cacheable = true;
+
+    bool IsBuiltIn() const { return origin.empty(); }
 };
 
-/// \brief All models in the order reports list them.
-std::span<const ModelInfo> AllModels();
+/// \brief All models in the order reports list them: the built-in ones, then the models
+///        registered with RegisterModel in the order they were registered. The references
+///        stay valid until that model is unregistered.
+const std::list<ModelInfo>& AllModels();
 /// \brief The model with this CLI name, or nullptr.
 const ModelInfo* FindModel(std::string_view name);
 /// \brief Prepares a model by name; throws std::invalid_argument for an unknown name or
 ///        invalid parameters (the message names them).
 std::unique_ptr<Profile> MakeProfile(std::string_view name, const OpticalParams& params,
                                      const ModelOptions& options = {});
+
+/// \brief Adds a model from outside the library (a table, a plugin, a Python function) to
+///        AllModels(), after the built-in ones; every subcommand then takes it by name.
+///        Registration is not thread-safe: register before evaluating.
+/// \param replace when true a user model of the same name is replaced in place (Python
+///        sessions redefine functions); a built-in name is never replaced. Registering the
+///        same model again (same name, origin and content key) does nothing.
+/// \throws std::invalid_argument for a bad name (CheckModelName) or a name taken
+void RegisterModel(ModelInfo info, bool replace = false);
+/// \brief Removes a registered user model; false when there is none of that name.
+bool UnregisterModel(std::string_view name);
+/// \brief A user model's name must be usable as a report row and a CSV column: letters,
+///        digits, '_', '-' and '.', starting with a letter, at most 64 characters, and not
+///        "all" or "auto" (the pairing suffixes "+ss" and "@total" cannot occur then).
+/// \throws std::invalid_argument saying what is wrong with the name
+void CheckModelName(std::string_view name);
 
 }  // namespace sssval

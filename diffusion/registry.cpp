@@ -1,5 +1,7 @@
-// The table behind AllModels(): one row per model, in report order. Each factory is declared
-// in its model's own header.
+// The table behind AllModels(): one row per built-in model, in report order (each factory is
+// declared in its model's own header), and the user models registered after them.
+#include <stdexcept>
+
 #include "diffusion/better_dipole.h"
 #include "diffusion/burley.h"
 #include "diffusion/dipole.h"
@@ -12,8 +14,12 @@
 
 namespace sssval {
 
-std::span<const ModelInfo> AllModels() {
-    static const ModelInfo kModels[] = {
+namespace {
+
+// The built-in rows first; RegisterModel appends user models. A list, so that a reference to
+// one model stays valid while others are registered or removed.
+std::list<ModelInfo>& Models() {
+    static std::list<ModelInfo> models = {
         {"dipole", "classical dipole [Jensen2001]", LightPart::kMultiple, false,
          &MakeDipoleProfile},
         {"bd", "better dipole [dEon2012]", LightPart::kMultiple, false, &MakeBetterDipoleProfile},
@@ -34,7 +40,45 @@ std::span<const ModelInfo> AllModels() {
         {"ext", "extended-source diffusion, exact quadrature", LightPart::kMultiple, true,
          &MakeExtendedSourceProfile},
     };
-    return kModels;
+    return models;
+}
+
+}  // namespace
+
+const std::list<ModelInfo>& AllModels() {
+    return Models();
+}
+
+void RegisterModel(ModelInfo info, bool replace) {
+    CheckModelName(info.name);
+    if (info.IsBuiltIn()) throw std::invalid_argument("model '" + info.name + "': no origin");
+    std::list<ModelInfo>& models = Models();
+    for (ModelInfo& existing : models) {
+        if (existing.name != info.name) continue;
+        if (existing.IsBuiltIn())
+            throw std::invalid_argument("model name '" + info.name +
+                                        "' is a built-in model's; choose another");
+        // The same file under the same name again (a spec read twice): nothing to do.
+        if (!info.content_key.empty() && existing.content_key == info.content_key &&
+            existing.origin == info.origin)
+            return;
+        if (!replace)
+            throw std::invalid_argument("model name '" + info.name + "' given twice (" +
+                                        existing.origin + ", " + info.origin + ")");
+        existing = std::move(info);
+        return;
+    }
+    models.push_back(std::move(info));
+}
+
+bool UnregisterModel(std::string_view name) {
+    std::list<ModelInfo>& models = Models();
+    for (auto it = models.begin(); it != models.end(); ++it)
+        if (it->name == name && !it->IsBuiltIn()) {
+            models.erase(it);
+            return true;
+        }
+    return false;
 }
 
 }  // namespace sssval
