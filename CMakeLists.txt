@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(sssval VERSION 0.1.0 LANGUAGES CXX)
+project(sssval VERSION 0.1.0 LANGUAGES C CXX)
 
 # Release by default: the reference path is double precision and never uses fast-math.
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
@@ -147,6 +147,7 @@ add_subdirectory(compare)
 add_subdirectory(dist)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
+add_subdirectory(examples)
 if(pybind11_FOUND)
     add_subdirectory(python)
 endif()

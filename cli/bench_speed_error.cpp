@@ -19,6 +19,7 @@
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
+#include "cli/user_models.h"
 #include "compare/junit.h"
 #include "compare/model_selection.h"
 #include "compare/speed_error.h"
@@ -168,7 +169,7 @@ Action AddBenchSpeedErrorCommand(CLI::App& bench) {
     option("--out", s->out, "output directory (created)", "DIR");
     sub->add_flag("--no-plots", s->no_plots, "skip the PNG plots");
     sub->add_flag("--quiet", s->quiet, "no progress on stderr");
-    return [s] { return RunSpeedErrorCommand(*s); };
+    return WithUserModels(*sub, [s] { return RunSpeedErrorCommand(*s); });
 }
 
 }  // namespace sssval::cli

@@ -22,6 +22,7 @@
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
+#include "cli/user_models.h"
 #include "compare/comparison.h"
 #include "compare/mc_tallies.h"
 #include "compare/plots.h"
@@ -352,7 +353,7 @@ Action AddCompareCommand(CLI::App& app) {
         ->capture_default_str()
         ->type_name("DIR")
         ->group("Monte Carlo run");
-    return [s] { return RunCompare(*s); };
+    return WithUserModels(*sub, [s] { return RunCompare(*s); });
 }
 
 }  // namespace sssval::cli

@@ -24,6 +24,7 @@
 #include "cli/parse.h"
 #include "cli/processes.h"
 #include "cli/subcommands.h"
+#include "cli/user_models.h"
 #include "compare/gate_calibrate.h"
 #include "compare/gate_run.h"
 #include "compare/gate_spec.h"
@@ -191,7 +192,7 @@ Action AddGateCommand(CLI::App& app) {
         ->capture_default_str()
         ->type_name("K")
         ->group("Calibration");
-    return [s] { return RunGateCommand(*s); };
+    return WithUserModels(*sub, [s] { return RunGateCommand(*s); });
 }
 
 }  // namespace sssval::cli

@@ -29,6 +29,7 @@
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/subcommands.h"
+#include "cli/user_models.h"
 
 namespace sssval::cli {
 namespace {
@@ -147,7 +148,8 @@ std::string FlagsCell(unsigned flags) {
 // (exit status 1) rather than written into a file that claims to be a reference.
 std::string ValueCell(const Evaluation& e, const ModelInfo& model, const NamedMedium& medium,
                       const std::string& where) {
-    if (e.flags & kNotDefined) return "";
+    // Beyond a table's radii the value is not defined either (never extrapolated).
+    if (e.flags & (kNotDefined | kOutsideTable)) return "";
     if (!std::isfinite(e.value))
         throw std::runtime_error("model " + std::string(model.name) + " returned " +
                                  FormatNumber(e.value) + " for " + medium.label + " at " + where +
@@ -376,7 +378,7 @@ Action AddProfileCommand(CLI::App& app) {
         sub->add_option("--out", s->out, "write the CSV to FILE (atomically) instead of stdout")
             ->default_str("stdout")
             ->type_name("FILE");
-    return [s] { return RunProfile(*s); };
+    return WithUserModels(*sub, [s] { return RunProfile(*s); });
 }
 
 }  // namespace sssval::cli

@@ -11,6 +11,7 @@
 
 #include "cli/parse.h"
 #include "cli/subcommands.h"
+#include "cli/user_models.h"
 #include "scene/scene_file.h"
 
 namespace sssval::cli {
@@ -62,7 +63,7 @@ Action AddRenderCommand(CLI::App& app) {
     sub->add_flag("--list-scenes", *list, "List the built-in scenes and exit");
     auto mc = AddRenderMcOptions(*sub);
     auto diffusion = AddRenderDiffusionOptions(*sub);
-    return [common, list, mc, diffusion]() {
+    return WithUserModels(*sub, [common, list, mc, diffusion]() {
         if (*list) {
             for (const scene::BuiltInScene& s : scene::BuiltInScenes())
                 std::printf("%-16s %s\n", s.name.c_str(), s.description.c_str());
@@ -71,7 +72,7 @@ Action AddRenderCommand(CLI::App& app) {
         if (common->method == "mc") return RunRenderMc(*common, *mc);
         if (common->method == "diffusion") return RunRenderDiffusion(*common, *diffusion);
         throw UsageError(DescribeBadValue("--method", common->method, "must be mc or diffusion"));
-    };
+    });
 }
 
 }  // namespace sssval::cli

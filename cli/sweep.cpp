@@ -24,6 +24,7 @@
 #include "cli/parse.h"
 #include "cli/processes.h"
 #include "cli/subcommands.h"
+#include "cli/user_models.h"
 #include "compare/junit.h"
 #include "mc/run/cache.h"
 #include "sssval/version.h"
@@ -284,7 +285,7 @@ Action AddSweepCommand(CLI::App& app) {
     sub->add_flag("--no-cache", s->no_cache,
                   "always run the MC; results go to --out DIR/mc, the cache is not touched")
         ->group(run);
-    return [s] { return RunSweepCommand(*s); };
+    return WithUserModels(*sub, [s] { return RunSweepCommand(*s); });
 }
 
 }  // namespace sssval::cli

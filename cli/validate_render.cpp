@@ -14,6 +14,7 @@
 #include "cli/parse.h"
 #include "cli/render.h"
 #include "cli/subcommands.h"
+#include "cli/user_models.h"
 #include "compare/image/render_validation.h"
 
 namespace sssval::cli {
@@ -149,7 +150,7 @@ Action AddValidateRenderCommand(CLI::App& app) {
     sub->add_option("--seed", s->common.seed, "Philox seed of both renderers [default 1]");
     sub->add_option("--threads", s->common.threads, "Worker threads, 0 = all cores [default 0]");
     sub->add_flag("--quiet", s->common.quiet, "No progress and no result line");
-    return [s] { return Run(*s); };
+    return WithUserModels(*sub, [s] { return Run(*s); });
 }
 
 }  // namespace sssval::cli

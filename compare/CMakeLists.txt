@@ -4,5 +4,5 @@
 # in compare/image, which builds on the gates here.
 file(GLOB SSSVAL_COMPARE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(sssval_compare STATIC ${SSSVAL_COMPARE_SOURCES})
-target_link_libraries(sssval_compare PUBLIC sssval_diffusion sssval_mc_run sssval_render nlohmann_json::nlohmann_json)
+target_link_libraries(sssval_compare PUBLIC sssval_diffusion sssval_external_models sssval_mc_run sssval_render nlohmann_json::nlohmann_json)
 add_subdirectory(image)

@@ -12,6 +12,8 @@
 #include "core/format.h"
 #include "core/json_locate.h"
 #include "core/materials.h"
+#include "diffusion/external/plugin_model.h"
+#include "diffusion/external/table_model.h"
 #include "mc/simulation.h"
 
 namespace sssval {
@@ -38,7 +40,9 @@ class SpecReader {
 
     GateSpec Read(const std::string& name) {
         const JsonPointer root;
-        doc_.CheckObject(root, {"name", "defaults", "cases", "checks"});
+        doc_.CheckObject(root, {"name", "defaults", "profiles", "plugins", "cases", "checks"});
+        // Models from outside the library first: the checks name them (issue 20).
+        RegisterUserModels(root);
         GateSpec spec;
         spec.source = name;
         spec.name = doc_.Has(root / "name") ? doc_.String(root / "name") : name;
@@ -57,6 +61,41 @@ class SpecReader {
     }
 
   private:
+    // "profiles": {"NAME": "FILE[#MODEL]"} and "plugins": ["LIB"], paths relative to the spec.
+    void RegisterUserModels(const JsonPointer& root) const {
+        auto resolve = [this](const std::string& file) {
+            const std::filesystem::path path = file;
+            return (path.is_absolute() ? path : spec_dir_ / path).lexically_normal().string();
+        };
+        if (doc_.Has(root / "plugins")) {
+            const std::size_t n = doc_.ArraySize(root / "plugins");
+            for (std::size_t i = 0; i < n; ++i) {
+                const JsonPointer at = root / "plugins" / i;
+                const std::string file = doc_.String(at);
+                if (file.empty()) doc_.Fail(at, "must not be empty");
+                try {
+                    RegisterPluginModels(resolve(file));
+                } catch (const std::invalid_argument& e) {
+                    doc_.Fail(at, e.what());
+                }
+            }
+        }
+        if (!doc_.Has(root / "profiles")) return;
+        const nlohmann::json& profiles = doc_.At(root / "profiles");
+        if (!profiles.is_object() || profiles.empty())
+            doc_.Fail(root / "profiles", "must be an object {\"NAME\": \"FILE\", ...}");
+        for (const auto& [name, value] : profiles.items()) {
+            const JsonPointer at = root / "profiles" / name;
+            const std::string file = doc_.String(at);
+            if (file.empty()) doc_.Fail(at, "must not be empty");
+            try {
+                RegisterTableModel(name + "=" + resolve(file));
+            } catch (const std::invalid_argument& e) {
+                doc_.Fail(at, e.what());
+            }
+        }
+    }
+
     RadialRange ReadRange(const JsonPointer& at) const {
         const nlohmann::json& v = doc_.At(at);
         if (!v.is_array() || v.size() != 2) doc_.Fail(at, "must be an array [min, max]");

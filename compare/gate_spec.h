@@ -8,6 +8,11 @@
 //   {
 //     "name": "sssval default gate",                       optional, default: the file name
 //     "defaults": { MC keys },                             optional, applies to every case
+//     "profiles": { "mine": "mine.csv" },                  optional: profile tables as models
+//                                                          (FILE or FILE#MODEL,
+//                                                          docs/profile_tables.md)
+//     "plugins": [ "libmine.so" ],                         optional: C plugins' models
+//                                                          (relative paths: to the spec's folder)
 //     "cases": [ { "id": "skin1-R",
 //                  "medium": { "material": "skin1:R" }   or { "mua", "mus" | "sigma_s_prime",
 //                              "g", "eta", "thickness", "eta_below" }  (plus "thickness",

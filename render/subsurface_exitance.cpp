@@ -65,6 +65,10 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
             throw std::invalid_argument(label + "model " + layer.model +
                                         " is semi-infinite; a layer with a thickness needs a "
                                         "slab model (multipole, qd, ext)");
+        // A user model by what its values come from (a table's digest, a Python function's
+        // registration), so that a model redefined in a process gets tables of its own.
+        const std::string model_key =
+            layer.model + (info->content_key.empty() ? "" : "@" + info->content_key);
         thickness_.push_back(layer.thickness);
         transmit.emplace_back();
         transmit_key.emplace_back();
@@ -80,11 +84,11 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                 throw std::invalid_argument(label + e.what());
             }
             functions.push_back([profile](double r) { return profile->Reflectance(r).value; });
-            key += "R " + layer.model + " " + ParamsKey(p) + ";";
+            key += "R " + model_key + " " + ParamsKey(p) + ";";
             if (slab) {
                 transmit.back().push_back(
                     [profile](double r) { return profile->Transmittance(r).value; });
-                transmit_key.back() += "T " + layer.model + " " + ParamsKey(p) + ";";
+                transmit_key.back() += "T " + model_key + " " + ParamsKey(p) + ";";
             }
             min_mfp = std::min(min_mfp, p.MeanFreePath());
             if (l == kTop) top_mfp = std::min(top_mfp, p.MeanFreePath());

@@ -40,7 +40,7 @@ function(sssval_add_test_folder folder)
 endfunction()
 
 sssval_add_test_folder(core sssval_core)
-sssval_add_test_folder(diffusion sssval_diffusion)
+sssval_add_test_folder(diffusion sssval_diffusion sssval_external_models)
 sssval_add_test_folder(mc sssval_mc sssval_diffusion)
 sssval_add_test_folder(scene sssval_scene)
 sssval_add_test_folder(render sssval_render)
@@ -101,4 +101,21 @@ if(SSSVAL_MPI AND TARGET sssval)
         set_tests_properties(mpi_${half} PROPERTIES LABELS ${half} SKIP_RETURN_CODE 77
                              ENVIRONMENT "${mpi_test_env}")
     endforeach()
+endif()
+
+# Plugins that go wrong (tests/plugins/bad_plugin.cpp, one per kind of fault) for the CLI's
+# bad-plugin tests: build/tests/plugins/libbad_plugin_<kind>.so.
+foreach(kind ok abi no_entry nan negative throws status duplicate builtin_name)
+    add_library(bad_plugin_${kind} MODULE plugins/bad_plugin.cpp)
+    string(TOUPPER ${kind} upper)
+    target_compile_definitions(bad_plugin_${kind} PRIVATE SSSVAL_BAD_PLUGIN_${upper})
+    target_include_directories(bad_plugin_${kind} PRIVATE ${CMAKE_SOURCE_DIR}/include)
+    set_target_properties(bad_plugin_${kind} PROPERTIES
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/plugins)
+    if(TARGET tests_cli)
+        add_dependencies(tests_cli bad_plugin_${kind})
+    endif()
+endforeach()
+if(TARGET tests_cli)
+    add_dependencies(tests_cli sssval_dipole_plugin)
 endif()

@@ -8,6 +8,7 @@
 #include "core/atomic_file.h"
 #include "core/bounded_read.h"
 #include "core/cache_entry.h"
+#include "diffusion/profile.h"
 #include "render/exr_io.h"
 #include "scene/scene_file.h"
 #include "sssval/render_source_hash.h"
@@ -94,6 +95,12 @@ nlohmann::ordered_json DiffusionRenderSettingsJson(const std::string& model,
     nlohmann::ordered_json j;
     j["configuration"] = "physical";
     j["model"] = model;
+    // Models from outside the library (a table, a plugin) by what their values come from:
+    // the render's model and any a scene's layer names (issue 20).
+    nlohmann::ordered_json user_models = nlohmann::ordered_json::object();
+    for (const ModelInfo& info : AllModels())
+        if (!info.IsBuiltIn()) user_models[info.name] = info.content_key;
+    if (!user_models.empty()) j["user_models"] = user_models;
     j["max_solid_angle"] = o.max_solid_angle;
     j["pixel_samples"] = o.pixel_samples;
     j["sample_spacing_mfp"] = o.subsurface.spacing_mfp;
@@ -212,7 +219,10 @@ CachedRender RunOrLoadDiffusionRender(const scene::Scene& scene,
     const nlohmann::ordered_json settings = DiffusionRenderSettingsJson(model, options);
     const std::string key_text = RenderCacheKeyText("diffusion", scene, settings);
     const fs::path entry = EntryOf(control, key_text);
-    if (control.use_cache)
+    // Nothing identifies a Python function's values: such renders are never cached.
+    bool use_cache = control.use_cache;
+    for (const ModelInfo& info : AllModels()) use_cache = use_cache && info.cacheable;
+    if (use_cache)
         if (std::optional<CachedRender> hit = LookUp(entry, key_text)) return std::move(*hit);
     const auto begin = std::chrono::steady_clock::now();
     render::DiffusionRender r =
@@ -231,7 +241,7 @@ CachedRender RunOrLoadDiffusionRender(const scene::Scene& scene,
                               {"profile_tables", r.stats.profile_seconds},
                               {"shading", r.stats.shading_seconds}};
     out.meta = meta;
-    if (control.use_cache) {
+    if (use_cache) {
         CreateCacheDir(entry.parent_path());
         Store(entry, key_text, out.image, meta, Attributes(scene, "diffusion", settings));
         out.dir = entry.string();
