@@ -20,6 +20,8 @@ void BindMc(py::module_& m);
 void BindCompare(py::module_& m);
 /// \brief sssval.load_exr.
 void BindImages(py::module_& m);
+/// \brief sssval.register_model, sssval.unregister_model, sssval.Medium.
+void BindUserModels(py::module_& m);
 
 /// \brief A Python value (dict, list, tuple, str, bool, int, float, None, NumPy scalars) as
 ///        JSON; throws ValueError naming `where` for anything else or a non-finite float.

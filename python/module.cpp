@@ -31,4 +31,5 @@ PYBIND11_MODULE(sssval, m) {
     sssval::python::BindMc(m);
     sssval::python::BindCompare(m);
     sssval::python::BindImages(m);
+    sssval::python::BindUserModels(m);
 }

@@ -91,47 +91,62 @@ py::tuple EvaluateModel(const ModelInfo& model, const std::optional<py::object>&
 
     {
         py::gil_scoped_release release;
-        std::optional<MediumArgs> prepared_for;
-        std::optional<cli::NamedMedium> medium;
-        std::unique_ptr<Profile> profile;
-        for (py::ssize_t i = 0; i < n; ++i) {
+        const size_t first_keyword = r ? 1 : 0;
+        auto args_at = [&](py::ssize_t i) {
             MediumArgs args;
             args.material = material;
-            const size_t first_keyword = r ? 1 : 0;
             for (size_t s = 0; s < slots.size(); ++s)
                 args.*kNumericMediumKeywords[slots[s]].member = in[first_keyword + s][i];
-            if (!prepared_for || !(*prepared_for == args)) {
-                medium = ResolveMedium(args);
-                if (transmittance && medium->params.IsSemiInfinite())
-                    throw UsageError("--transmittance: needs a slab; give a finite --thickness");
-                try {
-                    profile = MakeProfile(model.name, medium->params, options);
-                } catch (const std::invalid_argument& e) {
-                    throw UsageError("--model " + std::string(model.name) + " for medium " +
-                                     medium->label + ": " + e.what());
-                }
-                prepared_for = args;
+            return args;
+        };
+        // Runs of equal consecutive media: one prepared model and one call for the run's
+        // radii (a model evaluated outside C++, a Python function, is called once per run).
+        for (py::ssize_t begin = 0; begin < n;) {
+            const MediumArgs args = args_at(begin);
+            py::ssize_t end = begin + 1;
+            while (end < n && args_at(end) == args) ++end;
+            const cli::NamedMedium medium = ResolveMedium(args);
+            if (transmittance && medium.params.IsSemiInfinite())
+                throw UsageError("--transmittance: needs a slab; give a finite --thickness");
+            std::unique_ptr<Profile> profile;
+            try {
+                profile = MakeProfile(model.name, medium.params, options);
+            } catch (const std::invalid_argument& e) {
+                throw UsageError("--model " + std::string(model.name) + " for medium " +
+                                 medium.label + ": " + e.what());
             }
-            Evaluation e;
-            std::string where;
+            std::vector<Evaluation> e(static_cast<size_t>(end - begin));
+            std::vector<double> radii;
             if (r) {
-                // The CLI reads each radius with ParseNumber: the same message for NaN or Inf.
-                const double radius = cli::ParseNumber("--r", FormatNumber(in[0][i]));
-                if (radius < 0)
-                    throw UsageError(
-                        DescribeBadValue("--r", FormatNumber(radius),
-                                         "radius " + FormatNumber(radius) + " must be >= 0 (mm)"));
-                e = transmittance ? profile->Transmittance(radius) : profile->Reflectance(radius);
-                where = (transmittance ? "T r = " : "r = ") + FormatNumber(radius);
+                for (py::ssize_t i = begin; i < end; ++i) {
+                    // The CLI reads each radius with ParseNumber: the same message for NaN.
+                    const double radius = cli::ParseNumber("--r", FormatNumber(in[0][i]));
+                    if (radius < 0)
+                        throw UsageError(DescribeBadValue(
+                            "--r", FormatNumber(radius),
+                            "radius " + FormatNumber(radius) + " must be >= 0 (mm)"));
+                    radii.push_back(radius);
+                }
+                if (transmittance)
+                    profile->Transmittances(radii, e);
+                else
+                    profile->Reflectances(radii, e);
             } else {
-                e = transmittance ? profile->TotalTransmittance() : profile->TotalReflectance();
-                where = transmittance ? "T r = total" : "r = total";
+                for (Evaluation& x : e)
+                    x = transmittance ? profile->TotalTransmittance() : profile->TotalReflectance();
             }
-            // Models that do not treat slabs still answer for one, as a semi-infinite medium.
-            if (!model.handles_slab && !medium->params.IsSemiInfinite())
-                e.flags |= kSemiInfiniteOnly;
-            out_values[i] = CheckedValue(e, model, *medium, where);
-            out_flags[i] = e.flags;
+            for (py::ssize_t i = begin; i < end; ++i) {
+                Evaluation& x = e[static_cast<size_t>(i - begin)];
+                // Models that do not treat slabs still answer for one, as a semi-infinite one.
+                if (!model.handles_slab && !medium.params.IsSemiInfinite())
+                    x.flags |= kSemiInfiniteOnly;
+                const std::string where =
+                    std::string(transmittance ? "T r = " : "r = ") +
+                    (r ? FormatNumber(radii[static_cast<size_t>(i - begin)]) : "total");
+                out_values[i] = CheckedValue(x, model, medium, where);
+                out_flags[i] = x.flags;
+            }
+            begin = end;
         }
     }
     // A scalar in, a scalar out (as NumPy's ufuncs do).
@@ -225,6 +240,7 @@ void BindProfiles(py::module_& m) {
                 d["title"] = std::string(info.title);
                 d["light"] = ToString(info.part);
                 d["handles_slab"] = info.handles_slab;
+                d["origin"] = info.IsBuiltIn() ? "built-in" : info.origin;
                 d["domain"] = info.handles_slab ? "semi-infinite media and slabs"
                                                 : "semi-infinite media (slabs flagged "
                                                   "SEMI_INFINITE_ONLY)";
@@ -262,6 +278,8 @@ void BindProfiles(py::module_& m) {
     flag_bits["SEMI_INFINITE_ONLY"] = static_cast<unsigned>(kSemiInfiniteOnly);
     flag_bits["FIT_OUT_OF_RANGE"] = static_cast<unsigned>(kFitOutOfRange);
     flag_bits["NO_SOLUTION"] = static_cast<unsigned>(kNoSolution);
+    flag_bits["OUTSIDE_TABLE"] = static_cast<unsigned>(kOutsideTable);
+    flag_bits["TRUNCATED_TOTAL"] = static_cast<unsigned>(kTruncatedTotal);
     for (const auto& [name, bit] : flag_bits) m.attr(name) = bit;
     m.attr("FLAGS") = flag_bits;
     m.def(
