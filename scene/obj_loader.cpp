@@ -3,12 +3,18 @@
 #include <tiny_obj_loader.h>
 
 #include <array>
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <system_error>
+#include <vector>
 
 namespace sssval::scene {
 
@@ -26,6 +32,97 @@ std::string OneLine(std::string text) {
     return text;
 }
 
+bool IsBlank(char c) {
+    return c == ' ' || c == '\t';
+}
+
+// The blank-separated tokens of a line, up to a '#' comment.
+std::vector<std::string_view> Tokens(std::string_view line) {
+    std::vector<std::string_view> tokens;
+    std::size_t i = 0;
+    while (i < line.size()) {
+        while (i < line.size() && IsBlank(line[i])) ++i;
+        if (i == line.size() || line[i] == '#') break;
+        const std::size_t start = i;
+        while (i < line.size() && !IsBlank(line[i])) ++i;
+        tokens.push_back(line.substr(start, i - start));
+    }
+    return tokens;
+}
+
+// A finite decimal number, the whole token (an optional leading '+' as OBJ writers emit).
+bool IsFiniteNumber(std::string_view token) {
+    if (token.size() > 1 && token[0] == '+' && token[1] != '-') token.remove_prefix(1);
+    double value = 0.0;
+    const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+    return ec == std::errc() && end == token.data() + token.size() && std::isfinite(value);
+}
+
+// A nonzero OBJ index (negative = relative), the whole text.
+bool IsIndex(std::string_view text) {
+    long long value = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    return ec == std::errc() && end == text.data() + text.size() && value != 0 &&
+           std::llabs(value) <= std::numeric_limits<int>::max();
+}
+
+// A face corner: v, v/t, v//n or v/t/n, each a nonzero integer.
+bool IsFaceCorner(std::string_view token) {
+    std::vector<std::string_view> parts;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t slash = token.find('/', start);
+        parts.push_back(
+            token.substr(start, slash == std::string_view::npos ? slash : slash - start));
+        if (slash == std::string_view::npos) break;
+        start = slash + 1;
+    }
+    if (parts.size() > 3 || !IsIndex(parts[0])) return false;
+    if (parts.size() == 2) return IsIndex(parts[1]);
+    if (parts.size() == 3) return (parts[1].empty() || IsIndex(parts[1])) && IsIndex(parts[2]);
+    return true;
+}
+
+// tinyobjloader reads what it cannot parse as 0 (a coordinate "nan", "five" or "1e999", a
+// missing z, a face corner "x"): a different mesh, silently. Every token of the lines it reads
+// into the mesh's attributes and faces (v, vn, vt, f) is checked here first, naming FILE:LINE.
+void CheckObjText(const std::string& path, std::string_view text) {
+    std::size_t line_number = 0;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        // Lines end in "\n", "\r\n" or a lone "\r", as tinyobjloader reads them.
+        std::size_t end = text.find_first_of("\r\n", start);
+        if (end == std::string_view::npos) end = text.size();
+        const std::string_view line = text.substr(start, end - start);
+        start = end + (end + 1 < text.size() && text[end] == '\r' && text[end + 1] == '\n' ? 2 : 1);
+        ++line_number;
+        const std::vector<std::string_view> tokens = Tokens(line);
+        if (tokens.empty()) continue;
+        const std::string_view kind = tokens[0];
+        const std::size_t n = tokens.size() - 1;
+        const std::string where = path + ":" + std::to_string(line_number) + ": ";
+        auto fail = [&](const std::string& reason) {
+            throw std::invalid_argument(where + "'" + std::string(kind) + "' line: " + reason);
+        };
+        if (kind == "v" || kind == "vn" || kind == "vt") {
+            const std::size_t lo = kind == "vt" ? 1 : 3, hi = kind == "v" ? 7 : 3;
+            if (n < lo || n > hi)
+                fail(std::to_string(n) + " numbers, expected " +
+                     (lo == hi ? std::to_string(lo)
+                               : std::to_string(lo) + " to " + std::to_string(hi)));
+            for (std::size_t i = 1; i < tokens.size(); ++i)
+                if (!IsFiniteNumber(tokens[i]))
+                    fail("'" + std::string(tokens[i]) + "' is not a finite number");
+        } else if (kind == "f") {
+            if (n < 3) fail(std::to_string(n) + " corners, expected at least 3");
+            for (std::size_t i = 1; i < tokens.size(); ++i)
+                if (!IsFaceCorner(tokens[i]))
+                    fail("corner '" + std::string(tokens[i]) +
+                         "' is not v, v/t, v//n or v/t/n with nonzero integer indices");
+        }
+    }
+}
+
 }  // namespace
 
 TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
@@ -36,14 +133,18 @@ TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
     if (bytes > limits.max_file_bytes)
         Fail(path, std::to_string(bytes) + " bytes, above the limit of " +
                        std::to_string(limits.max_file_bytes) + " bytes");
-    if (!std::ifstream(path)) Fail(path, "cannot open for reading");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) Fail(path, "cannot open for reading");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad() || text.size() > limits.max_file_bytes) Fail(path, "cannot read the file");
+    CheckObjText(path, text);
 
+    // The checked text is the one parsed (the file is read once).
     tinyobj::ObjReaderConfig config;
     config.triangulate = true;
     config.vertex_color = false;
-    config.mtl_search_path = "";  // materials are not used; a missing .mtl is only a warning
-    tinyobj::ObjReader reader;
-    if (!reader.ParseFromFile(path, config)) {
+    tinyobj::ObjReader reader;  // materials are not used: a missing .mtl is only a warning
+    if (!reader.ParseFromString(text, "", config)) {
         const std::string error = OneLine(reader.Error());
         Fail(path, error.empty() ? "malformed OBJ" : "malformed OBJ: " + error);
     }

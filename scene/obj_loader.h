@@ -20,7 +20,10 @@ struct ObjLimits {
 /// \brief Reads the triangles of an OBJ file; the mesh is named after the file.
 /// \throw std::invalid_argument "FILE: reason" (one line) when the file is missing or
 ///        unreadable, larger than the limit, malformed (tinyobjloader's error, a face index out
-///        of range, a non-finite vertex), holds no triangle, or more than the limit
+///        of range, a non-finite vertex), holds no triangle, or more than the limit;
+///        "FILE:LINE: reason" when a token of a v, vn or vt line is not a finite number, a line
+///        has too few or too many of them, or a face corner is not v, v/t, v//n or v/t/n with
+///        nonzero integer indices (tinyobjloader would read each as 0)
 TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits = {});
 
 }  // namespace sssval::scene

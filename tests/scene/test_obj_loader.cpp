@@ -80,3 +80,41 @@ TEST_CASE("bad OBJ input is one line naming the file", "[scene]") {
         CHECK_THROWS_WITH(LoadObj(file.path), file.path + ": no triangles");
     }
 }
+
+TEST_CASE("every token of a v, vn, vt or f line is checked, naming FILE:LINE", "[scene]") {
+    // tinyobjloader would read each bad token as 0: a different mesh, silently.
+    const std::string head = "# header\nv 0 0 0\nv 1 0 0\n";
+    struct Bad {
+        std::string line, says;
+    };
+    const std::vector<Bad> bad = {
+        {"v nan 5 5", "'nan' is not a finite number"},
+        {"v inf 5 5", "'inf' is not a finite number"},
+        {"v -inf 5 5", "'-inf' is not a finite number"},
+        {"v five 5 5", "'five' is not a finite number"},
+        {"v 1e999 5 5", "'1e999' is not a finite number"},
+        {"v 1.5x 5 5", "'1.5x' is not a finite number"},
+        {"v 0 1", "2 numbers, expected 3 to 7"},
+        {"vn 0 0 nan", "'nan' is not a finite number"},
+        {"vn 0 1", "2 numbers, expected 3"},
+        {"vt 0.5 five", "'five' is not a finite number"},
+        {"f 1 2 x", "corner 'x'"},
+        {"f 1 2 0", "corner '0'"},
+        {"f 1 2 3/", "corner '3/'"},
+        {"f 1 2", "2 corners, expected at least 3"},
+    };
+    for (const Bad& b : bad) {
+        INFO(b.line);
+        // The bad line is line 5, after a CRLF line end (counted as one, as tinyobjloader does).
+        const TempObj file("bad.obj", head + "v 0 1 0\r\n" + b.line + "\nf 1 2 3\n");
+        CHECK_THROWS_WITH(LoadObj(file.path), StartsWith(file.path + ":5: ") && Contains(b.says));
+    }
+    // What OBJ writers emit is accepted: signs, exponents, w and colours, a comment after the
+    // numbers, texture and normal indices, relative indices, tabs.
+    const TempObj good("good.obj",
+                       "v +0 0 0 1\nv 1e0 -0.0 .0\nv\t0 1 0 0.5 0.5 0.5 # corner\nvt 0.5\n"
+                       "vn 0 0 1\nf 1/1/1 2//1 -1/1\n");
+    const TriangleMesh m = LoadObj(good.path);
+    CHECK(m.triangles.size() == 1u);
+    CHECK(m.vertices.at(2).y == 1.0);
+}
