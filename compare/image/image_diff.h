@@ -93,18 +93,22 @@ struct ZTestResult {
     std::size_t undefined_differ = 0;  ///< s_t = s_r = 0 and t != r: no z, reported only
     double fraction_above_3 = 0.0;     ///< of the N values with |z| > 3 (0 when N = 0)
     double max_abs_z = 0.0;
-    double alpha = 0.01;                ///< per-image
-    double alpha_per_value = 0.0;       ///< 1 - (1 - alpha)^(1/N)
-    double z_threshold = 0.0;           ///< Phi^-1(1 - alpha_per_value / 2)
-    std::size_t accepted = 0;           ///< values with |z| <= z_threshold
-    double accepted_fraction = 1.0;     ///< accepted / N (1 when N = 0)
-    bool passed = true;                 ///< accepted_fraction >= min_accepted_fraction
+    double alpha = 0.01;             ///< per-image
+    double alpha_per_value = 0.0;    ///< 1 - (1 - alpha)^(1/N)
+    double z_threshold = 0.0;        ///< Phi^-1(1 - alpha_per_value / 2)
+    std::size_t accepted = 0;        ///< values with |z| <= z_threshold
+    double accepted_fraction = 1.0;  ///< accepted / N (1 when N = 0)
+    /// accepted_fraction >= min_accepted_fraction; false when N = 0 (no value to test: the
+    /// test is undefined, which never passes)
+    bool passed = false;
     bool none_beyond_threshold = true;  ///< the strict Sidak rule, for reference
 };
 
 /// The metrics of one channel over one region (definitions in the file comment).
 struct ErrorMetrics {
-    std::size_t values = 0;  ///< pixels (or 3 x pixels for "rgb"); the others are 0 when 0
+    /// pixels (or 3 x pixels for "rgb"); when 0 every other metric is undefined (left 0 here,
+    /// null in metrics.json, absent from metrics.csv, failing every gate)
+    std::size_t values = 0;
     double mean_reference = 0.0, mean_test = 0.0;
     std::optional<double> bias_percent;  ///< absent when mean_reference == 0
     double mae = 0.0, rmse = 0.0, relmse = 0.0, mrse = 0.0, smape = 0.0, mape = 0.0;
@@ -203,7 +207,9 @@ struct ImageDiffGates {
 };
 
 /// \brief One line per exceeded bound, naming the pair, metric, value and bound (empty = pass).
-///        A z bound on a pair without standard errors is a failure too ("no standard errors").
+///        An undefined metric fails every bound on it: a z bound on a pair without standard
+///        errors or without any value that has a z, and every bound over a region of 0 pixels
+///        (an empty mask).
 std::vector<std::string> CheckImageDiffGates(const ImageDiffResult& result,
                                              const ImageDiffGates& gates);
 

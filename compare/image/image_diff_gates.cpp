@@ -33,6 +33,17 @@ std::vector<std::string> CheckImageDiffGates(const ImageDiffResult& result,
     for (const PairDiff& p : result.pairs) {
         const ErrorMetrics& m = GatedMetrics(p);
         const std::string who = p.pair.Label() + region + ": ";
+        if (m.values == 0) {
+            // A metric over no value is undefined, and an undefined metric passes no bound.
+            for (const auto& [bound, option] : {std::pair{gates.max_relmse, "--max-relmse"},
+                                                {gates.max_bias_percent, "--max-bias"},
+                                                {gates.max_p95, "--max-p95"},
+                                                {gates.max_z3_fraction, "--max-z3-fraction"}})
+                if (bound)
+                    failures.push_back(who + "0 pixels (empty mask): every metric is undefined, " +
+                                       option + " " + Format(*bound));
+            continue;
+        }
         if (gates.max_relmse && m.relmse > *gates.max_relmse)
             failures.push_back(who + "relmse " + Format(m.relmse) + " (eps " +
                                Format(result.options.eps) + ") > --max-relmse " +
@@ -52,6 +63,11 @@ std::vector<std::string> CheckImageDiffGates(const ImageDiffResult& result,
         if (gates.max_z3_fraction) {
             if (!m.z)
                 failures.push_back(who + "no standard errors for --max-z3-fraction");
+            else if (m.z->values == 0)
+                failures.push_back(who +
+                                   "no value has a standard error (s_t = s_r = 0 everywhere): z "
+                                   "undefined, --max-z3-fraction " +
+                                   Format(*gates.max_z3_fraction));
             else if (m.z->fraction_above_3 > *gates.max_z3_fraction)
                 failures.push_back(who + "fraction |z| > 3 " + Format(m.z->fraction_above_3) +
                                    " > --max-z3-fraction " + Format(*gates.max_z3_fraction));
@@ -68,10 +84,16 @@ std::string ImageDiffSummaryLine(const ImageDiffResult& result) {
                                 : ", all pixels";
     for (const PairDiff& p : result.pairs) {
         const ErrorMetrics& m = GatedMetrics(p);
+        if (m.values == 0) {
+            line += "; " + p.pair.Label() + ": no pixel, metrics undefined";
+            continue;
+        }
         line += "; " + p.pair.Label() + ": relmse " + Format(m.relmse) + ", bias " +
                 (m.bias_percent ? Format(*m.bias_percent, "%+.3g") + " %" : "n/a") +
                 ", p95 |rel err| " + Format(m.p95);
-        if (m.z)
+        if (m.z && m.z->values == 0)
+            line += ", z undefined (no value has a standard error)";
+        else if (m.z)
             line += ", |z|>3 " + Format(100.0 * m.z->fraction_above_3, "%.3g") + " %, sidak " +
                     (m.z->passed ? "pass" : "FAIL") + " (" +
                     Format(100.0 * m.z->accepted_fraction, "%.4g") + " % accept, alpha " +

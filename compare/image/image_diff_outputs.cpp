@@ -71,10 +71,22 @@ std::vector<std::pair<std::string, double>> MetricList(const ErrorMetrics& m) {
     return out;
 }
 
+// Whether a metric of MetricList is defined: the counts always are; every other metric needs
+// at least one value (the z metrics, one value with a z).
+bool Defined(const ErrorMetrics& m, const std::string& name) {
+    if (name == "values" || name == "z_values" || name == "z_undefined_equal" ||
+        name == "z_undefined_differ" || name == "z_accepted" || name == "z_alpha")
+        return true;
+    if (name.rfind("z_", 0) == 0) return m.z && m.z->values > 0;
+    return m.values > 0;
+}
+
 ordered_json MetricsJson(const ErrorMetrics& m) {
     ordered_json j;
     for (const auto& [name, v] : MetricList(m)) {
-        if (name == "z_passed" || name == "z_none_beyond_threshold")
+        if (!Defined(m, name))
+            j[name] = nullptr;  // over no value: undefined, never a number that could pass
+        else if (name == "z_passed" || name == "z_none_beyond_threshold")
             j[name] = v != 0;
         else if (name == "values" || name == "z_values" || name == "z_undefined_equal" ||
                  name == "z_undefined_differ" || name == "z_accepted")
@@ -103,8 +115,9 @@ std::string MetricsCsvText(const ImageDiffResult& result) {
         for (const ChannelDiff& c : p.channels)
             for (const auto& [region, m] : Regions(c))
                 for (const auto& [name, v] : MetricList(*m))
-                    out << PairFileName(p.pair) << ',' << c.channel << ',' << region << ',' << name
-                        << ',' << Format(v, "%.17g") << ',' << eps << '\n';
+                    if (Defined(*m, name))
+                        out << PairFileName(p.pair) << ',' << c.channel << ',' << region << ','
+                            << name << ',' << Format(v, "%.17g") << ',' << eps << '\n';
     return out.str();
 }
 

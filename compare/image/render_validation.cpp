@@ -187,6 +187,11 @@ RenderValidation RunRenderValidation(const scene::Scene& scene,
                                        : "rendered") +
                          ", " + std::to_string(v.mc_spp) + " spp, " + Seconds(v.mc_seconds));
     const std::vector<char> mask = MaskOf(v.reference);
+    // Every metric is over the mask: with no pixel in it, none is defined (and none may pass).
+    if (std::none_of(mask.begin(), mask.end(), [](char in) { return in != 0; }))
+        throw std::invalid_argument(scene.name +
+                                    ": no translucent object is in view (the Monte Carlo "
+                                    "render's object mask has 0 pixels): nothing to compare");
     const std::vector<char> edge = EdgeBand(mask, v.width, v.height);
     v.mc_expected_relmse = ExpectedRelMse(v.reference, mask, options.eps);
 

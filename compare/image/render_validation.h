@@ -88,7 +88,8 @@ struct RenderValidation {
 /// \brief Renders (or loads) the MC once and the diffusion pipeline per model, and compares.
 /// \param progress optional, one line per stage ("mc: rendering", "bd: cached", ...)
 /// \throw std::invalid_argument for an unknown model, a scene the MC cannot render (delta
-///        lights) or that has no translucent object; RenderInterrupted after a signal
+///        lights), that has no translucent object or none in view (an empty MC mask, over
+///        which no metric is defined); RenderInterrupted after a signal
 RenderValidation RunRenderValidation(const scene::Scene& scene,
                                      const RenderValidationOptions& options,
                                      const std::function<void(const std::string&)>& progress = {});

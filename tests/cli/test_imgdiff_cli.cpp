@@ -159,3 +159,23 @@ TEST_CASE("imgdiff --reference-halves reports the reference's noise floor", "[cl
     CHECK(run.status == 2);
     CHECK_THAT(run.err, Contains("missing.exr"));
 }
+
+TEST_CASE("imgdiff over an empty mask fails its gates and writes no metric", "[cli][imgdiff]") {
+    ScratchDir scratch("imgdiff-empty-mask");
+    WriteImages(scratch, 10.0);
+    // The crop keeps the right half only, where the mask is 0: no pixel is in it.
+    const auto run = RunSssval(scratch, {"imgdiff", "ref.exr", "test.exr", "--out", "out", "--mask",
+                                         "mask", "--crop", "8,0,16,8", "--max-relmse", "1e-6"});
+    CHECK(run.status == 1);
+    CHECK_THAT(run.err, Contains("0 pixels (empty mask)") && Contains("--max-relmse"));
+    CHECK_THAT(run.out, Contains("(0 px)") && !Contains("pass"));
+    const auto json =
+        nlohmann::json::parse(sssval::test::ReadWhole(scratch.dir / "out/metrics.json"));
+    const auto& mask = json["pairs"][0]["channels"]["rgb"]["mask"];
+    CHECK(mask["values"] == 0);
+    CHECK(mask["relmse"].is_null());
+    CHECK(mask["z_passed"].is_null());
+    CHECK(json["pairs"][0]["channels"]["rgb"]["all"]["relmse"].get<double>() > 1);
+    const std::string csv = sssval::test::ReadWhole(scratch.dir / "out/metrics.csv");
+    CHECK_THAT(csv, Contains("beauty,rgb,mask,values,0,") && !Contains("beauty,rgb,mask,relmse"));
+}

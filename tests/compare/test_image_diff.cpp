@@ -132,6 +132,7 @@ TEST_CASE("mask and crop select the pixels", "[image_diff]") {
     CHECK(result.width == 4);
     CHECK(result.height == 2);
     CHECK(result.mask_pixels == 0);
+    CHECK(Channel(result.pairs[0], "rgb").in_mask->values == 0);
     CHECK(Channel(result.pairs[0], "rgb").all.mae == 0.0);
     CHECK(Channel(result.pairs[0], "rgb").all.values == 24);
     CHECK(result.pairs[0].reference.size() == 4 * 2 * 3);
@@ -287,4 +288,51 @@ TEST_CASE("bad input is one clear invalid_argument", "[image_diff]") {
     CHECK_THROWS_WITH(ParseCrop("-1,2,3,4"), Contains("--crop"));
     CHECK_THROWS_WITH(ParseCrop("3,2,3,4"), Contains("empty"));
     CHECK(ParseCrop("1,2,3,4").y1 == 4);
+}
+
+TEST_CASE("a metric over no value is undefined and fails every gate", "[image_diff]") {
+    // The mask has no pixel: every in-mask metric is over 0 values. The test is 10x the
+    // reference, which no bound may hide.
+    AovImage ref(4, 4), test(4, 4);
+    Fill(
+        ref, "beauty", [](int, int, int) { return 1.0; }, true, [](int, int, int) { return 0.1; });
+    Fill(ref, "mask", [](int, int, int) { return 0.0; });
+    Fill(test, "beauty", [](int, int, int) { return 10.0; });
+    ImageDiffOptions options;
+    options.mask = "mask";
+    options.pairs = ParseImageLayerPairs("beauty");
+    const ImageDiffResult result = DiffImages(ref, test, options);
+    CHECK(result.mask_pixels == 0);
+    const ErrorMetrics& m = *Channel(result.pairs[0], "rgb").in_mask;
+    CHECK(m.values == 0);
+    REQUIRE(m.z);
+    CHECK_FALSE(m.z->passed);  // no value to test: the Sidak test does not pass
+    ImageDiffGates gates;
+    gates.max_relmse = 1e-6;
+    gates.max_bias_percent = 1;
+    gates.max_p95 = 1;
+    gates.max_z3_fraction = 0.5;
+    const std::vector<std::string> failures = CheckImageDiffGates(result, gates);
+    REQUIRE(failures.size() == 4);
+    for (const std::string& f : failures) CHECK_THAT(f, Contains("0 pixels (empty mask)"));
+    CHECK_THAT(failures[0], Contains("--max-relmse"));
+    CHECK_THAT(ImageDiffSummaryLine(result),
+               Contains("(0 px)") && Contains("metrics undefined") && !Contains("pass"));
+
+    // Pixels, but none with a standard error: the z metrics alone are undefined.
+    AovImage no_error(4, 4);
+    Fill(
+        no_error, "beauty", [](int, int, int) { return 1.0; }, true,
+        [](int, int, int) { return 0.0; });
+    const ImageDiffResult flat = DiffImages(no_error, test, {});
+    const ErrorMetrics& f = Channel(flat.pairs[0], "rgb").all;
+    REQUIRE(f.z);
+    CHECK(f.z->values == 0);
+    CHECK_FALSE(f.z->passed);
+    ImageDiffGates z_gate;
+    z_gate.max_z3_fraction = 0.5;
+    const std::vector<std::string> z_failures = CheckImageDiffGates(flat, z_gate);
+    REQUIRE(z_failures.size() == 1);
+    CHECK_THAT(z_failures[0], Contains("z undefined"));
+    CHECK_THAT(ImageDiffSummaryLine(flat), Contains("z undefined") && !Contains("sidak pass"));
 }

@@ -268,3 +268,16 @@ TEST_CASE("render validation: bad input") {
     CHECK_THROWS_AS(RunRenderValidation(Tiny(), o), std::invalid_argument);
     CHECK_FALSE(fs::exists(tmp.dir / "cache"));  // nothing rendered
 }
+
+TEST_CASE("render validation: a scene whose object is out of view has no metric to pass") {
+    TempDir tmp("out-of-view");
+    scene::Scene s = Tiny(8);
+    s.camera.look_at = s.camera.position + (s.camera.position - s.camera.look_at);  // away
+    s.source = scene::CanonicalSceneJson(s);
+    RenderValidationOptions o = TinyOptions((tmp.dir / "cache").string());
+    o.models = {"bd"};
+    o.mc_stop.spp = 1;
+    CHECK_THROWS_WITH(
+        RunRenderValidation(s, o),
+        Catch::Contains("no translucent object is in view") && Catch::Contains("0 pixels"));
+}
