@@ -132,6 +132,13 @@ class MciReader {
         const DataLine& name = Next("output file name and A|B" + in_run, 2);
         r.line = name.line;
         r.output_name = name.tokens[0];
+        // The .mco is written under --out: a name with a directory part (absolute, or with
+        // "..") would write, or replace, a file anywhere.
+        if (r.output_name.find('/') != std::string::npos || r.output_name == "." ||
+            r.output_name == "..")
+            Fail(name.line, "output file name '" + r.output_name +
+                                "': must be a file name without a directory part (the file "
+                                "is written in --out)");
         const std::string& flag = name.tokens[1];
         if (flag != "A" && flag != "a" && flag != "B" && flag != "b")
             Fail(name.line, "file format '" + flag + "': use A (ASCII) or B (binary)");

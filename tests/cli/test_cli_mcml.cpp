@@ -118,6 +118,10 @@ TEST_CASE("Malformed .mci lines are rejected naming the file and line", "[cli][m
         {"1.0 10 90 0.75 0.02", "1.0 -10 90 0.75 0.02", 20, "mua"},
         {"half.mco  B", "half.mco  C", 24, "A (ASCII) or B"},
         {"half.mco  B", "slab.mco  A", 24, "used by an earlier run"},
+        {"half.mco  B", "../victim.txt  A", 24, "'../victim.txt': must be a file name"},
+        {"half.mco  B", "/tmp/victim.txt  A", 24, "without a directory part"},
+        {"half.mco  B", "sub/half.mco  A", 24, "without a directory part"},
+        {"half.mco  B", "..  A", 24, "without a directory part"},
         {"20	50	5", "20	50	0", 27, "na = 0"},
         {"1.5	10	90	0.0	1e8", "1.5	10	ninety	0.0	1e8", 31,
          "'ninety'"},
@@ -145,6 +149,19 @@ TEST_CASE("Malformed .mci lines are rejected naming the file and line", "[cli][m
     CHECK(r.status == 2);
     CHECK(LineCount(r.err) == 1);
     CHECK(r.err.find("bad.mci:14: dr = -1: must be > 0") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(scratch / "out"));
+
+    // A run named outside --out is refused before anything runs: the file it names is kept.
+    Write(scratch / "victim.txt", "keep me\n");
+    text = kTwoRuns;
+    text.replace(text.find("half.mco  B"), 11, "../victim.txt A");
+    Write(scratch / "escape.mci", text);
+    const SssvalRun escape =
+        RunSssval(scratch, {"mc", "--mci", "escape.mci", "--out", "out", "--quiet"});
+    CHECK(escape.status == 2);
+    CHECK(LineCount(escape.err) == 1);
+    CHECK_THAT(escape.err, Catch::Contains("escape.mci:24: output file name '../victim.txt'"));
+    CHECK(ReadWhole(scratch / "victim.txt") == "keep me\n");
     CHECK_FALSE(std::filesystem::exists(scratch / "out"));
 }
 
