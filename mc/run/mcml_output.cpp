@@ -239,18 +239,22 @@ class McoReader {
         for (std::size_t i = 0; i < layers; ++i) {
             MciLayer l;
             l.n = Positive("layer n");
-            l.mua = Value("layer mua");
-            l.mus = Value("layer mus");
+            // The echo of the .mci: the ranges the .mci reader (mcml_input.cpp) checks.
+            l.mua = NonNegative("layer mua");
+            l.mus = NonNegative("layer mus");
             l.g = Value("layer g");
+            if (!(l.g >= 0 && l.g < 1))
+                Fail(tokens_[next_ - 1].line,
+                     "layer g = " + tokens_[next_ - 1].text + ": must be in [0, 1)");
             l.d = Positive("layer d");
             in.layers.push_back(l);
         }
         in.n_below = Positive("n below");
         Keyword("RAT");
-        d.rsp = Value("Specular reflectance");
-        d.rd = Value("Diffuse reflectance");
-        d.a = Value("Absorbed fraction");
-        d.tt = Value("Transmittance");
+        d.rsp = NonNegative("Specular reflectance");
+        d.rd = NonNegative("Diffuse reflectance");
+        d.a = NonNegative("Absorbed fraction");
+        d.tt = NonNegative("Transmittance");
         Section("A_l", layers, d.a_l);
         Section("A_z", in.nz, d.a_z);
         Section("Rd_r", in.nr, d.rd_r);
@@ -290,6 +294,16 @@ class McoReader {
         return x;
     }
 
+    // A fraction of the incident power or a tallied density: finite and >= 0, as every reader
+    // of results checks (output_reader.cpp: summary.json and rd.csv).
+    double NonNegative(const std::string& what) {
+        const double x = Value(what);
+        if (!(x >= 0))
+            Fail(tokens_[next_ - 1].line,
+                 what + " = " + tokens_[next_ - 1].text + ": must be >= 0");
+        return x;
+    }
+
     double Positive(const std::string& what) {
         const double x = Value(what);
         if (!(x > 0))
@@ -309,7 +323,7 @@ class McoReader {
         Keyword(word);
         values.reserve(count);
         for (std::size_t i = 0; i < count; ++i)
-            values.push_back(Value(word + "[" + std::to_string(i) + "]"));
+            values.push_back(NonNegative(word + "[" + std::to_string(i) + "]"));
     }
 
     std::string name_;

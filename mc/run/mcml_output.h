@@ -53,7 +53,9 @@ std::string McoText(const McoData& data, const std::vector<std::string>& comment
 
 /// \brief Parses an .mco text (name stands for it in messages).
 /// \throw std::invalid_argument "NAME:LINE: PROBLEM" for a missing section, a malformed or
-///        missing number, or an InParm that MCML would not accept
+///        missing number, an InParm that MCML would not accept, or a negative value of RAT
+///        or of a tally section (fractions and densities of power are >= 0, as summary.json
+///        and rd.csv are checked)
 McoData ParseMco(const std::string& text, const std::string& name);
 /// \brief Reads and parses an .mco file (at most 1 GiB).
 McoData LoadMco(const std::string& path);

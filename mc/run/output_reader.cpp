@@ -157,6 +157,9 @@ McResultFile ParseMcResult(const std::string& dir, const McResultTexts& texts,
     result.seed = doc.Unsigned(JsonPointer("/seed"));
     result.events = doc.Unsigned(JsonPointer("/events"));
     result.wall_seconds = doc.Number(JsonPointer("/wall_seconds"));
+    if (result.wall_seconds < 0)
+        doc.Fail(JsonPointer("/wall_seconds"),
+                 "must be >= 0, got " + FormatSignificant(result.wall_seconds, 17));
     if (result.seed != result.config.simulation.seed)
         doc.Fail(JsonPointer("/seed"), "differs from config.seed");
     result.partial = doc.Has(JsonPointer("/partial")) && doc.Bool(JsonPointer("/partial"));

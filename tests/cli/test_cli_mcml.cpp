@@ -254,4 +254,29 @@ TEST_CASE("Malformed .mco lines are rejected naming the file and line", "[cli][m
                       Catch::StartsWith("bad.mco:" + std::to_string(line + 1) + ": ") &&
                           Catch::Contains("garbage"));
     CHECK_THROWS_WITH(ParseMco(text.substr(0, rd_r), "cut.mco"), Catch::Contains("missing"));
+
+    // Values of power are >= 0 in every reader of results, as rd.csv's are: a negative Rd_r,
+    // Rd or A_z is refused like NaN is, naming the line.
+    const std::string good = ReadWhole(scratch / "slab.mco");
+    CHECK_NOTHROW(ParseMco(good, "good.mco"));
+    for (const char* section : {"Rd_r #", "A_z #", "Rd_a #"}) {
+        INFO(section);
+        std::string negative = good;
+        const std::size_t at = negative.find(section);
+        REQUIRE(at != std::string::npos);
+        const std::size_t first = negative.find_first_not_of(" \t\n", negative.find('\n', at));
+        negative.insert(first, "-");
+        const int first_line =
+            1 + static_cast<int>(std::count(negative.begin(), negative.begin() + first, '\n'));
+        CHECK_THROWS_WITH(ParseMco(negative, "neg.mco"),
+                          Catch::StartsWith("neg.mco:" + std::to_string(first_line) + ": ") &&
+                              Catch::Contains("[0] = -") && Catch::Contains("must be >= 0"));
+    }
+    std::string negative_rd = good;
+    const std::size_t rat = negative_rd.find("RAT #");
+    REQUIRE(rat != std::string::npos);
+    const std::size_t rd_line = negative_rd.find('\n', negative_rd.find('\n', rat) + 1) + 1;
+    negative_rd.insert(rd_line, "-");  // the second RAT line: Rd
+    CHECK_THROWS_WITH(ParseMco(negative_rd, "neg.mco"),
+                      Catch::Contains("Diffuse reflectance = -") && Catch::Contains(">= 0"));
 }
