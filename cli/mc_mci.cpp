@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -50,6 +51,9 @@ int RunMciFile(const std::string& path, const MciRunOptions& options) {
     const bool root = processes.IsRoot();
     std::vector<MciRun> runs;
     std::optional<OutputDirectory> out_dir;
+    // Every run's NAME.mco.sssval directory, created and proven writable before the first run
+    // (declared after out_dir: the ones of runs that did not finish go first, then out_dir).
+    std::vector<std::unique_ptr<OutputDirectory>> details_dirs;
     std::exception_ptr setup_error;
     try {
         runs = LoadMci(path);  // every run checked before any runs
@@ -62,14 +66,20 @@ int RunMciFile(const std::string& path, const MciRunOptions& options) {
         }
         if (root) {
             out_dir.emplace("--out", options.out_dir);
-            for (const MciRun& run : runs)
-                CheckOutputFile("--mci", (fs::path(options.out_dir) / run.output_name).string());
+            // Every output location of every run, before the first run starts: a run that
+            // could not write would otherwise fail after the earlier ones wrote theirs.
+            for (const MciRun& run : runs) {
+                const std::string mco = (fs::path(options.out_dir) / run.output_name).string();
+                CheckOutputFile("--mci", mco);
+                details_dirs.push_back(std::make_unique<OutputDirectory>("--mci", mco + ".sssval"));
+            }
         }
     } catch (...) {
         setup_error = std::current_exception();
     }
     AgreeOnSetup(setup_error);
-    for (const MciRun& run : runs) {
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+        const MciRun& run = runs[i];
         const fs::path mco = fs::path(options.out_dir) / run.output_name;
         const fs::path details = fs::path(mco.string() + ".sssval");
         McRunControl control;
@@ -87,9 +97,8 @@ int RunMciFile(const std::string& path, const MciRunOptions& options) {
             return 128 + outcome.signal;
         }
         if (!root) continue;
-        OutputDirectory details_dir("--mci", details.string());
         WriteMcOutputs(details.string(), outcome.record);
-        details_dir.Keep();
+        details_dirs[i]->Keep();
         const McoData data = McoFromTally(run, outcome.state.tally);
         WriteFileAtomically("--mci", mco.string(),
                             McoText(data, McoComments(outcome.record, path)));

@@ -236,6 +236,22 @@ TEST_CASE("sssval mc --mci writes .mco files that read back as the run's results
           4.0 * s["roulette_gain"]["stderr"].get<double>() + 2e-6);
 }
 
+TEST_CASE("sssval mc --mci checks every run's outputs before the first run", "[cli][mcml]") {
+    // Run 2's NAME.mco.sssval location is a file: nothing may run, so run 1 writes nothing.
+    ScratchDir scratch("mci-outputs");
+    Write(scratch / "two.mci", kTwoRuns);
+    std::filesystem::create_directories(scratch / "out");
+    Write(scratch / "out/half.mco.sssval", "in the way\n");
+    const SssvalRun r = RunSssval(scratch, {"mc", "--mci", "two.mci", "--out", "out", "--quiet"});
+    CHECK(r.status == 2);
+    CHECK(LineCount(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains("out/half.mco.sssval") &&
+                          Catch::Contains("cannot create the directory"));
+    CHECK_FALSE(std::filesystem::exists(scratch / "out/slab.mco"));
+    CHECK_FALSE(std::filesystem::exists(scratch / "out/slab.mco.sssval"));
+    CHECK(ReadWhole(scratch / "out/half.mco.sssval") == "in the way\n");
+}
+
 TEST_CASE("Malformed .mco lines are rejected naming the file and line", "[cli][mcml]") {
     ScratchDir scratch("mco-bad");
     std::string one = kTwoRuns;
