@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <limits>
 #include <stdexcept>
 #include <string_view>
 
@@ -236,6 +237,55 @@ McRenderOutcome RunMcRender(const RenderScene& scene, const McRenderOptions& opt
     return out;
 }
 
+namespace {
+
+// The header and the sums of a checkpoint read back must describe a render that can have
+// happened (the digest proves only that the file is as written, not that its writer was
+// sssval): at least one sample (a checkpoint is written after one), a path per sample, pixel
+// and channel (RenderMcPass), no more lost paths than paths, and per pixel sums of radiance
+// and of its square >= 0 (radiance is never negative), a mask sum in [0, samples] and a depth
+// sum >= 0. A sum of 0 samples would divide the next samples' sums by too few, a negative one
+// would write a negative pixel.
+void CheckSumsConsistent(const McRenderSums& sums, double wall_seconds) {
+    if (sums.samples == 0) throw std::invalid_argument("samples = 0 (a checkpoint holds >= 1)");
+    const std::uint64_t pixels =
+        std::uint64_t{static_cast<unsigned>(sums.width)} * static_cast<unsigned>(sums.height);
+    if (sums.samples > std::numeric_limits<std::uint64_t>::max() / (3 * pixels) ||
+        sums.paths != sums.samples * pixels * 3)
+        throw std::invalid_argument("paths = " + std::to_string(sums.paths) + " but samples " +
+                                    std::to_string(sums.samples) + " x pixels " +
+                                    std::to_string(pixels) +
+                                    " x 3 channels = " + std::to_string(sums.samples * pixels * 3));
+    if (sums.lost_paths > sums.paths)
+        throw std::invalid_argument("lost_paths = " + std::to_string(sums.lost_paths) +
+                                    " exceeds paths = " + std::to_string(sums.paths));
+    if (!(std::isfinite(wall_seconds) && wall_seconds >= 0))
+        throw std::invalid_argument("wall_seconds must be finite and >= 0");
+    auto first_negative = [](const std::vector<double>& v, std::size_t stride, std::size_t offset) {
+        for (std::size_t i = offset; i < v.size(); i += stride)
+            if (v[i] < 0) return i;
+        return v.size();
+    };
+    for (const auto& [values, name] :
+         {std::pair{&sums.sum, "radiance sum"}, std::pair{&sums.sum2, "radiance second moment"}}) {
+        const std::size_t i = first_negative(*values, 1, 0);
+        if (i < values->size())
+            throw std::invalid_argument("a " + std::string(name) + " is negative (pixel " +
+                                        std::to_string(i / (kRadianceAovs * 3)) + ")");
+    }
+    const double samples = static_cast<double>(sums.samples);
+    for (std::size_t p = 0; p < pixels; ++p) {
+        const double mask = sums.geometry[p * 5], depth = sums.geometry[p * 5 + 4];
+        if (!(mask >= 0 && mask <= samples))
+            throw std::invalid_argument("pixel " + std::to_string(p) +
+                                        ": mask sum outside [0, samples]");
+        if (depth < 0)
+            throw std::invalid_argument("pixel " + std::to_string(p) + ": depth sum is negative");
+    }
+}
+
+}  // namespace
+
 void WriteMcRenderCheckpoint(const std::string& path, const nlohmann::json& header,
                              const McRenderSums& sums, double wall_seconds) {
     nlohmann::json h = header;
@@ -298,6 +348,7 @@ McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path) {
         c.sums.steps = c.header.at("steps").get<std::uint64_t>();
         c.sums.lost_paths = c.header.at("lost_paths").get<std::uint64_t>();
         c.wall_seconds = c.header.at("wall_seconds").get<double>();
+        CheckSumsConsistent(c.sums, c.wall_seconds);
         return c;
     } catch (const nlohmann::json::exception& e) {
         throw std::invalid_argument(path + ": bad checkpoint header: " + e.what());

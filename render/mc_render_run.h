@@ -66,7 +66,10 @@ void WriteMcRenderCheckpoint(const std::string& path, const nlohmann::json& head
                              const McRenderSums& sums, double wall_seconds);
 
 /// \brief Reads a checkpoint.
-/// \throw std::invalid_argument "PATH: ..." for a missing, truncated, foreign or altered file
+/// \throw std::invalid_argument "PATH: ..." for a missing, truncated, foreign or altered file,
+///        or one whose header and sums disagree (samples 0, paths != samples x pixels x 3,
+///        lost paths above paths, a negative radiance sum or second moment, a mask sum outside
+///        [0, samples], a negative depth sum)
 ///        (the digest, the magic, sizes that disagree with the header)
 McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path);
 

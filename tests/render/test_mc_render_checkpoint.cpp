@@ -1,8 +1,11 @@
 // The MC renderer's checkpoint file: a bitwise round trip, and one clear "PATH: ..." refusal for
-// an altered, truncated, foreign or older file, or one whose header claims an image its sums
-// do not hold (checked before anything of that size is allocated).
+// an altered, truncated, foreign or older file, one whose header claims an image its sums
+// do not hold (checked before anything of that size is allocated), or one whose header and
+// sums disagree with each other.
 #include <catch2/catch.hpp>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "render/mc_render_run.h"
 #include "tests/render/render_test_files.h"
@@ -19,9 +22,13 @@ McRenderSums SmallSums() {
         sums.sum[i] = 0.1 * static_cast<double>(i) + 1e-300;
         sums.sum2[i] = sums.sum[i] * sums.sum[i];
     }
-    for (std::size_t i = 0; i < sums.geometry.size(); ++i) sums.geometry[i] = -0.5 * i;
+    // Normals of any sign; a mask sum in [0, samples] and a depth sum >= 0 per pixel.
+    for (std::size_t i = 0; i < sums.geometry.size(); ++i)
+        sums.geometry[i] = i % 5 == 0   ? static_cast<double>(i / 5)
+                           : i % 5 == 4 ? 0.25 * i
+                                        : -0.5 * i;
     sums.samples = 7;
-    sums.paths = 11;
+    sums.paths = 7 * 6 * 3;  // a path per sample, pixel and channel
     sums.rays = 13;
     sums.steps = 17;
     sums.lost_paths = 1;
@@ -94,4 +101,36 @@ TEST_CASE("A checkpoint claiming a larger image than its sums hold is refused be
     empty.height = 16384;
     WriteMcRenderCheckpoint(path, {{"seed", 1}}, empty, 0.0);
     CHECK_THAT(Refusal(path), Contains("disagrees with the header's image size"));
+}
+
+TEST_CASE("A checkpoint whose header and sums disagree is refused naming the file",
+          "[checkpoint]") {
+    // Each file has a valid digest (written by WriteMcRenderCheckpoint): only the consistency
+    // checks of the reader stand between it and a resumed image.
+    const auto dir = Scratch("checkpoint_consistency");
+    const std::string path = (dir / "bad.bin").string();
+    struct Bad {
+        std::function<void(McRenderSums&)> change;
+        std::string says;
+    };
+    const std::vector<Bad> bad = {
+        {[](McRenderSums& s) { s.samples = 0; }, "samples = 0"},
+        {[](McRenderSums& s) { s.paths = 11; }, "paths = 11 but samples 7 x pixels 6"},
+        {[](McRenderSums& s) { s.samples = 8; }, "paths = 126 but samples 8"},
+        {[](McRenderSums& s) { s.lost_paths = 127; }, "lost_paths = 127 exceeds paths = 126"},
+        {[](McRenderSums& s) { s.sum[40] = -2.5e29; }, "radiance sum is negative (pixel 1)"},
+        {[](McRenderSums& s) { s.sum2[3] = -1e-300; }, "radiance second moment is negative"},
+        {[](McRenderSums& s) { s.geometry[10] = 8; }, "pixel 2: mask sum outside [0, samples]"},
+        {[](McRenderSums& s) { s.geometry[5] = -1; }, "pixel 1: mask sum outside"},
+        {[](McRenderSums& s) { s.geometry[9] = -0.5; }, "pixel 1: depth sum is negative"},
+    };
+    for (const Bad& b : bad) {
+        INFO(b.says);
+        McRenderSums sums = SmallSums();
+        b.change(sums);
+        WriteMcRenderCheckpoint(path, {{"seed", 3}}, sums, 1.0);
+        CHECK_THAT(Refusal(path), Contains(path + ": ") && Contains(b.says));
+    }
+    WriteMcRenderCheckpoint(path, {{"seed", 3}}, SmallSums(), -1.0);
+    CHECK_THAT(Refusal(path), Contains(path + ": ") && Contains("wall_seconds"));
 }
