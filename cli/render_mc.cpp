@@ -132,10 +132,23 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
         if (!s.resume.empty()) {
             const std::string path = (fs::path(s.resume) / kCheckpointFile).string();
             const render::McRenderCheckpoint c = render::ReadMcRenderCheckpoint(path);
-            plan.scene = scene::ParseScene(c.header.at("scene_source").get<std::string>(),
-                                           c.header.at("scene").get<std::string>());
-            plan.scene.name = c.header.at("scene").get<std::string>();
-            plan.options.seed = c.header.at("seed").get<std::uint64_t>();
+            try {
+                plan.scene = scene::ParseScene(c.header.at("scene_source").get<std::string>(),
+                                               c.header.at("scene").get<std::string>());
+                plan.scene.name = c.header.at("scene").get<std::string>();
+                plan.options.seed = c.header.at("seed").get<std::uint64_t>();
+            } catch (const nlohmann::json::exception& e) {
+                throw UsageError(path + ": bad checkpoint header: " + e.what());
+            }
+            // The sums must be of the image the checkpoint's scene renders; the renderer's
+            // own check would not name the file.
+            if (c.sums.width != plan.scene.camera.width ||
+                c.sums.height != plan.scene.camera.height)
+                throw UsageError(path + ": the sums are of a " + std::to_string(c.sums.width) +
+                                 "x" + std::to_string(c.sums.height) +
+                                 " image, but the checkpoint's scene renders " +
+                                 std::to_string(plan.scene.camera.width) + "x" +
+                                 std::to_string(plan.scene.camera.height));
             plan.start = c.sums;
             plan.start_wall = c.wall_seconds;
             if (!common.scene.empty() || !common.width.empty() || !common.height.empty() ||

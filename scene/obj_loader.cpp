@@ -6,15 +6,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <string_view>
-#include <system_error>
 #include <vector>
+
+#include "core/bounded_read.h"
 
 namespace sssval::scene {
 
@@ -126,17 +124,9 @@ void CheckObjText(const std::string& path, std::string_view text) {
 }  // namespace
 
 TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) Fail(path, "no such file");
-    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
-    if (ec) Fail(path, "cannot read: " + ec.message());
-    if (bytes > limits.max_file_bytes)
-        Fail(path, std::to_string(bytes) + " bytes, above the limit of " +
-                       std::to_string(limits.max_file_bytes) + " bytes");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) Fail(path, "cannot open for reading");
-    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad() || text.size() > limits.max_file_bytes) Fail(path, "cannot read the file");
+    // The project's reader of input files (core/bounded_read.h): a directory, a device such as
+    // /dev/zero, a FIFO or a socket is refused by name, and a file past the limit unread.
+    const std::string text = ReadFileBounded(path, limits.max_file_bytes, "OBJ mesh");
     CheckObjText(path, text);
 
     // The checked text is the one parsed (the file is read once).

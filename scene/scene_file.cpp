@@ -196,7 +196,12 @@ class SceneReader {
         const std::string resolved = path.lexically_normal().string();
         if (check_files_) {
             std::error_code error;
-            if (!fs::is_regular_file(resolved, error)) doc_.Fail(p, "no such file: " + resolved);
+            // Say what is there when it is not a file (as core/bounded_read.h does).
+            const fs::file_status status = fs::status(resolved, error);
+            if (!fs::exists(status)) doc_.Fail(p, "no such file: " + resolved);
+            if (fs::is_directory(status)) doc_.Fail(p, "is a directory, not a file: " + resolved);
+            if (!fs::is_regular_file(status))
+                doc_.Fail(p, "not a regular file (a device, FIFO or socket): " + resolved);
         }
         return resolved;
     }

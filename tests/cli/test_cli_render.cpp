@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "render/exr_io.h"
+#include "render/mc_render_run.h"
 #include "tests/cli/cli_run.h"
 
 using namespace sssval;
@@ -86,6 +87,26 @@ TEST_CASE("render --resume continues to the same image as one uninterrupted rend
         CHECK(layer.mean == b.image.Layer(layer.name).mean);
         CHECK(layer.std_error == b.image.Layer(layer.name).std_error);
     }
+}
+
+TEST_CASE("render --resume of a checkpoint whose sums are of another size names the file",
+          "[cli][render]") {
+    ScratchDir scratch("render-resume-size");
+    REQUIRE(RunSssval(scratch, {"render", "skin-sphere", "--width", "6", "--height", "6", "--spp",
+                                "1", "--quiet", "--out", "part"})
+                .status == 0);
+    // The same header (its scene renders 6x6) over consistent sums of a 4x4 image.
+    const std::string path = scratch / "part/checkpoint.bin";
+    const render::McRenderCheckpoint c = render::ReadMcRenderCheckpoint(path);
+    render::McRenderSums small(4, 4);
+    small.samples = 1;
+    small.paths = 4 * 4 * 3;
+    render::WriteMcRenderCheckpoint(path, c.header, small, c.wall_seconds);
+    const auto run = RunSssval(scratch, {"render", "--resume", "part", "--spp", "2", "--quiet"});
+    CHECK(run.status == 2);
+    CHECK(sssval::test::LineCount(run.err) == 1);
+    CHECK_THAT(run.err, Catch::Contains("part/checkpoint.bin: the sums are of a 4x4 image") &&
+                            Catch::Contains("renders 6x6"));
 }
 
 TEST_CASE("render rejects bad input with exit 2, one line and nothing written", "[cli][render]") {

@@ -58,14 +58,20 @@ TEST_CASE("negative (relative) OBJ indices are resolved", "[scene]") {
 }
 
 TEST_CASE("bad OBJ input is one line naming the file", "[scene]") {
-    CHECK_THROWS_WITH(LoadObj("/nonexistent/dir/m.obj"), "/nonexistent/dir/m.obj: no such file");
+    CHECK_THROWS_WITH(LoadObj("/nonexistent/dir/m.obj"), StartsWith("/nonexistent/dir/m.obj: ") &&
+                                                             Contains("No such file or directory"));
+    // Not "no such file" for what exists but is not a file: say what it is.
+    CHECK_THROWS_WITH(LoadObj("/dev/zero"),
+                      StartsWith("/dev/zero: not a regular file (a device, FIFO or socket)"));
+    const std::string dir = std::filesystem::temp_directory_path().string();
+    CHECK_THROWS_WITH(LoadObj(dir), StartsWith(dir + ": is a directory, not a"));
     {
         const TempObj file("big.obj", kCube);
         ObjLimits limits;
         limits.max_file_bytes = 10;
         CHECK_THROWS_WITH(
             LoadObj(file.path, limits),
-            StartsWith(file.path + ": ") && Contains("bytes, above the limit of 10 bytes"));
+            StartsWith(file.path + ": ") && Contains("exceeds the size limit of 10 bytes"));
         limits = {};
         limits.max_triangles = 11;
         CHECK_THROWS_WITH(LoadObj(file.path, limits),

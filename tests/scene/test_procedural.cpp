@@ -146,5 +146,6 @@ TEST_CASE("bad shape parameters and transforms name the field", "[scene]") {
                       Contains("transform.translate.z = inf: must be finite"));
     Shape file = MakeShape(Shape::Kind::kMeshFile);
     file.path = "/nonexistent/x.obj";
-    CHECK_THROWS_WITH(BuildShape(file, {}), "/nonexistent/x.obj: no such file");
+    CHECK_THROWS_WITH(BuildShape(file, {}),
+                      "/nonexistent/x.obj: cannot read the file (No such file or directory)");
 }

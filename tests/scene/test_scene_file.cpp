@@ -434,6 +434,15 @@ TEST_CASE("ReadScene: files, relative paths and unknown names", "[scene]") {
         CHECK_THAT(e.what(), StartsWith((dir / "scene.json").string() +
                                         ":47: key 'objects[5].shape.path': no such file: "));
     }
+    // What is there but is not a file is named for what it is, not "no such file".
+    fs::create_directories(dir / "meshes" / "bunny.obj");
+    try {
+        ReadScene((dir / "scene.json").string());
+        FAIL("a directory as a mesh file was accepted");
+    } catch (const sssval::JsonInputError& e) {
+        CHECK_THAT(e.what(), Contains("'objects[5].shape.path': is a directory, not a file: "));
+    }
+    fs::remove(dir / "meshes" / "bunny.obj");
     CHECK_THROWS_WITH(ReadScene("no-such-scene"),
                       StartsWith("no-such-scene: no such scene file, and not a built-in scene "
                                  "(built-ins: skin-sphere, "));
