@@ -118,6 +118,10 @@ TEST_CASE("Malformed .mci lines are rejected naming the file and line", "[cli][m
         {"1.0 10 90 0.75 0.02", "1.0 -10 90 0.75 0.02", 20, "mua"},
         {"half.mco  B", "half.mco  C", 24, "A (ASCII) or B"},
         {"half.mco  B", "slab.mco  A", 24, "used by an earlier run"},
+        {"half.mco  B", "../victim.txt  A", 24, "'../victim.txt': must be a file name"},
+        {"half.mco  B", "/tmp/victim.txt  A", 24, "without a directory part"},
+        {"half.mco  B", "sub/half.mco  A", 24, "without a directory part"},
+        {"half.mco  B", "..  A", 24, "without a directory part"},
         {"20	50	5", "20	50	0", 27, "na = 0"},
         {"1.5	10	90	0.0	1e8", "1.5	10	ninety	0.0	1e8", 31,
          "'ninety'"},
@@ -145,6 +149,19 @@ TEST_CASE("Malformed .mci lines are rejected naming the file and line", "[cli][m
     CHECK(r.status == 2);
     CHECK(LineCount(r.err) == 1);
     CHECK(r.err.find("bad.mci:14: dr = -1: must be > 0") != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(scratch / "out"));
+
+    // A run named outside --out is refused before anything runs: the file it names is kept.
+    Write(scratch / "victim.txt", "keep me\n");
+    text = kTwoRuns;
+    text.replace(text.find("half.mco  B"), 11, "../victim.txt A");
+    Write(scratch / "escape.mci", text);
+    const SssvalRun escape =
+        RunSssval(scratch, {"mc", "--mci", "escape.mci", "--out", "out", "--quiet"});
+    CHECK(escape.status == 2);
+    CHECK(LineCount(escape.err) == 1);
+    CHECK_THAT(escape.err, Catch::Contains("escape.mci:24: output file name '../victim.txt'"));
+    CHECK(ReadWhole(scratch / "victim.txt") == "keep me\n");
     CHECK_FALSE(std::filesystem::exists(scratch / "out"));
 }
 
@@ -219,6 +236,22 @@ TEST_CASE("sssval mc --mci writes .mco files that read back as the run's results
           4.0 * s["roulette_gain"]["stderr"].get<double>() + 2e-6);
 }
 
+TEST_CASE("sssval mc --mci checks every run's outputs before the first run", "[cli][mcml]") {
+    // Run 2's NAME.mco.sssval location is a file: nothing may run, so run 1 writes nothing.
+    ScratchDir scratch("mci-outputs");
+    Write(scratch / "two.mci", kTwoRuns);
+    std::filesystem::create_directories(scratch / "out");
+    Write(scratch / "out/half.mco.sssval", "in the way\n");
+    const SssvalRun r = RunSssval(scratch, {"mc", "--mci", "two.mci", "--out", "out", "--quiet"});
+    CHECK(r.status == 2);
+    CHECK(LineCount(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Contains("out/half.mco.sssval") &&
+                          Catch::Contains("cannot create the directory"));
+    CHECK_FALSE(std::filesystem::exists(scratch / "out/slab.mco"));
+    CHECK_FALSE(std::filesystem::exists(scratch / "out/slab.mco.sssval"));
+    CHECK(ReadWhole(scratch / "out/half.mco.sssval") == "in the way\n");
+}
+
 TEST_CASE("Malformed .mco lines are rejected naming the file and line", "[cli][mcml]") {
     ScratchDir scratch("mco-bad");
     std::string one = kTwoRuns;
@@ -237,4 +270,29 @@ TEST_CASE("Malformed .mco lines are rejected naming the file and line", "[cli][m
                       Catch::StartsWith("bad.mco:" + std::to_string(line + 1) + ": ") &&
                           Catch::Contains("garbage"));
     CHECK_THROWS_WITH(ParseMco(text.substr(0, rd_r), "cut.mco"), Catch::Contains("missing"));
+
+    // Values of power are >= 0 in every reader of results, as rd.csv's are: a negative Rd_r,
+    // Rd or A_z is refused like NaN is, naming the line.
+    const std::string good = ReadWhole(scratch / "slab.mco");
+    CHECK_NOTHROW(ParseMco(good, "good.mco"));
+    for (const char* section : {"Rd_r #", "A_z #", "Rd_a #"}) {
+        INFO(section);
+        std::string negative = good;
+        const std::size_t at = negative.find(section);
+        REQUIRE(at != std::string::npos);
+        const std::size_t first = negative.find_first_not_of(" \t\n", negative.find('\n', at));
+        negative.insert(first, "-");
+        const int first_line =
+            1 + static_cast<int>(std::count(negative.begin(), negative.begin() + first, '\n'));
+        CHECK_THROWS_WITH(ParseMco(negative, "neg.mco"),
+                          Catch::StartsWith("neg.mco:" + std::to_string(first_line) + ": ") &&
+                              Catch::Contains("[0] = -") && Catch::Contains("must be >= 0"));
+    }
+    std::string negative_rd = good;
+    const std::size_t rat = negative_rd.find("RAT #");
+    REQUIRE(rat != std::string::npos);
+    const std::size_t rd_line = negative_rd.find('\n', negative_rd.find('\n', rat) + 1) + 1;
+    negative_rd.insert(rd_line, "-");  // the second RAT line: Rd
+    CHECK_THROWS_WITH(ParseMco(negative_rd, "neg.mco"),
+                      Catch::Contains("Diffuse reflectance = -") && Catch::Contains(">= 0"));
 }
