@@ -25,6 +25,8 @@ struct ValidateRenderSettings {
     std::string spp, target, models = "all", cache_dir = kDefaultRenderCacheDir, pixel_samples,
                              sample_spacing, irradiance_samples;
     bool no_cache = false;
+    bool oracle = false;
+    std::string oracle_photons = "1000000", oracle_splits = "2";
     CLI::App* command = nullptr;
 };
 
@@ -82,6 +84,24 @@ int Run(const ValidateRenderSettings& s) {
     o.cache.cache_dir = s.cache_dir;
     o.cache.use_cache = !s.no_cache;
     o.cache.progress = !c.quiet && isatty(STDERR_FILENO);
+    if (s.oracle) {
+        // The MC references of the layers' flat media, through the MC cache of the same
+        // directory (compare/oracle_model.h): bins fine enough for the renderer's tables.
+        OracleOptions oracle;
+        oracle.mc.photons = static_cast<std::uint64_t>(
+            ParseInteger("--oracle-photons", s.oracle_photons, 1000, 1ll << 40));
+        oracle.mc.seed = o.mc.seed;
+        oracle.mc.bins = 150;
+        oracle.mc.r_min_mfp = 0.01;
+        oracle.mc.r_max_mfp = 30.0;
+        oracle.splits = static_cast<int>(ParseInteger("--oracle-splits", s.oracle_splits, 2, 64));
+        McReferenceControl control;
+        control.cache_dir = s.cache_dir;
+        control.use_cache = !s.no_cache;
+        control.threads = o.mc.threads;
+        oracle.provider = CachedMcReferences(control);
+        o.oracle = std::move(oracle);
+    }
 
     const scene::Scene scene = LoadRenderScene(c);
     std::optional<OutputDirectory> cache_dir;
@@ -147,6 +167,16 @@ Action AddValidateRenderCommand(CLI::App& app) {
         ->capture_default_str();
     sub->add_flag("--no-cache", s->no_cache,
                   "Always render; the cache is neither read nor written");
+    sub->add_flag("--oracle", s->oracle,
+                  "Also render the oracle (the MC's own profile of each layer's flat medium) "
+                  "and split each model's error into the profile's and the method's");
+    sub->add_option("--oracle-photons", s->oracle_photons,
+                    "oracle: MC photons per medium and split")
+        ->capture_default_str();
+    sub->add_option("--oracle-splits", s->oracle_splits,
+                    "oracle: independent MC references (seeds SEED, SEED+1, ...), >= 2; their "
+                    "spread is the oracle's noise")
+        ->capture_default_str();
     sub->add_option("--seed", s->common.seed, "Philox seed of both renderers [default 1]");
     sub->add_option("--threads", s->common.threads, "Worker threads, 0 = all cores [default 0]");
     sub->add_flag("--quiet", s->common.quiet, "No progress and no result line");

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "compare/oracle_model.h"
 #include "core/atomic_file.h"
 #include "core/format.h"
 #include "diffusion/profile.h"
@@ -126,6 +127,109 @@ const PairSummary* FindPair(const ModelRenderValidation& m, const std::string& l
     return nullptr;
 }
 
+// The pixel-wise mean of images of one renderer (the oracle's splits), with the MC's mask.
+render::AovImage MeanImage(const std::vector<render::AovImage>& images,
+                           const render::AovImage& reference) {
+    render::AovImage mean(images.front().Width(), images.front().Height());
+    for (const render::AovLayer& layer : images.front().Layers()) {
+        render::AovLayer& out = mean.AddLayer(layer.name, false);
+        for (const render::AovImage& image : images) {
+            const std::vector<float>& v = image.Layer(layer.name).mean;
+            for (std::size_t i = 0; i < v.size(); ++i) out.mean[i] += v[i];
+        }
+        for (float& x : out.mean) x /= static_cast<float>(images.size());
+    }
+    if (!mean.HasLayer("mask")) mean.AddLayer("mask", false).mean = reference.Layer("mask").mean;
+    // The sums the pairs name on the reference side (PhysicalAovPairs), so that the mean can
+    // be the reference of a model's render.
+    for (const ImageLayerPair& pair : PhysicalAovPairs()) {
+        if (mean.HasLayer(pair.reference)) continue;
+        std::vector<float> sum(3 * mean.PixelCount(), 0.f);
+        for (const std::string& part : pair.test) {
+            const std::vector<float>& v = mean.Layer(part).mean;
+            for (std::size_t i = 0; i < sum.size(); ++i) sum[i] += v[i];
+        }
+        mean.AddLayer(pair.reference, false).mean = std::move(sum);
+    }
+    return mean;
+}
+
+// The standard error of the mean of the splits' values (absent when a split lacks one).
+std::optional<double> SplitNoise(const std::vector<std::optional<double>>& values) {
+    double sum = 0.0, sum2 = 0.0;
+    for (const std::optional<double>& v : values) {
+        if (!v) return std::nullopt;
+        sum += *v;
+    }
+    const double n = static_cast<double>(values.size()), mean = sum / n;
+    for (const std::optional<double>& v : values) sum2 += (*v - mean) * (*v - mean);
+    return std::sqrt(sum2 / (n - 1.0) / n);
+}
+
+// The standard error (percent) of a region's bias that the MC render's own noise gives:
+// 100 sqrt(sum s_r^2) / sum r over the region's pixels and channels of the pair's MC layer.
+std::optional<double> McBiasNoise(const render::AovImage& reference, const std::string& layer,
+                                  const std::vector<char>& mask, const std::vector<char>& edge,
+                                  std::optional<bool> want_edge) {
+    const render::AovLayer& l = reference.Layer(layer);
+    if (!l.HasStdError()) return std::nullopt;
+    double sum = 0.0, variance = 0.0;
+    for (std::size_t p = 0; p < mask.size(); ++p) {
+        if (!mask[p] || (want_edge && (edge[p] != 0) != *want_edge)) continue;
+        for (int c = 0; c < 3; ++c) {
+            sum += l.mean[3 * p + c];
+            variance += static_cast<double>(l.std_error[3 * p + c]) * l.std_error[3 * p + c];
+        }
+    }
+    if (!(sum > 0.0)) return std::nullopt;
+    return 100.0 * std::sqrt(variance) / sum;
+}
+
+// sqrt(a^2 + b^2) of two independent standard errors (absent when either is).
+std::optional<double> Combined(const std::optional<double>& a, const std::optional<double>& b) {
+    if (!a || !b) return std::nullopt;
+    return std::hypot(*a, *b);
+}
+
+std::string Dominant(const ErrorSplit& e) {
+    if (!e.profile || !e.method) return "-";
+    const double p = std::abs(*e.profile), m = std::abs(*e.method);
+    const bool method_noise = e.method_noise && m <= 2.0 * *e.method_noise;
+    if (method_noise) return "profile (method within noise)";
+    if (p > 2.0 * m) return "profile";
+    if (m > 2.0 * p) return "method";
+    return "both";
+}
+
+std::vector<ErrorSplit> SplitErrors(const ModelRenderValidation& model,
+                                    const ModelRenderValidation& oracle) {
+    std::vector<ErrorSplit> out;
+    for (std::size_t i = 0; i < model.pairs.size() && i < oracle.pairs.size(); ++i) {
+        const PairSummary &t = model.pairs[i], &o = oracle.pairs[i];
+        const PairSummary& p = model.against_oracle.at(i);
+        const struct {
+            const char* region;
+            std::optional<double> PairSummary::*bias;
+            std::optional<double> PairSummary::*noise;
+        } regions[] = {
+            {"all", &PairSummary::bias_percent, &PairSummary::bias_noise},
+            {"edge", &PairSummary::edge_bias_percent, &PairSummary::edge_bias_noise},
+            {"interior", &PairSummary::interior_bias_percent, &PairSummary::interior_bias_noise}};
+        for (const auto& r : regions) {
+            ErrorSplit e;
+            e.pair = t.pair;
+            e.region = r.region;
+            e.total = t.*r.bias;
+            e.method = o.*r.bias;
+            e.method_noise = o.*r.noise;
+            e.profile = p.*r.bias;
+            e.dominant = Dominant(e);
+            out.push_back(e);
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
 std::vector<ImageLayerPair> PhysicalAovPairs() {
@@ -142,6 +246,73 @@ std::vector<std::string> RenderableModels() {
 std::string StripPath(const std::string& model, const ImageLayerPair& pair) {
     return model + "/strip_" + PairFileName(pair) + ".png";
 }
+
+namespace {
+
+// The oracle's row: each split rendered (through the render cache) with its own MC
+// references, their mean against the MC render, and the spread of the splits' biases.
+ModelRenderValidation RenderOracle(const scene::Scene& scene, const render::RenderScene& prepared,
+                                   const OracleOptions& oracle,
+                                   const render::DiffusionRenderOptions& diffusion,
+                                   const RenderCacheControl& cache, const RenderValidation& v,
+                                   const std::vector<char>& mask, const std::vector<char>& edge,
+                                   const ImageDiffOptions& diff_options,
+                                   const std::function<void(const std::string&)>& progress) {
+    if (oracle.splits < 2)
+        throw std::invalid_argument("the oracle needs at least 2 independent splits");
+    ModelRenderValidation o;
+    o.model = kOracleRow;
+    o.cache_hit = true;
+    std::vector<render::AovImage> images;
+    std::vector<std::vector<PairSummary>> split_pairs;
+    for (int k = 0; k < oracle.splits; ++k) {
+        McReferenceSettings mc = oracle.mc;
+        mc.seed = oracle.mc.seed + static_cast<std::uint64_t>(k);
+        const std::string name = std::string(kOracleRow) + ".s" + std::to_string(mc.seed);
+        Report(progress, name + ": the Monte Carlo's own profile of each medium (" +
+                             std::to_string(mc.photons) + " photons, seed " +
+                             std::to_string(mc.seed) + ")");
+        RegisterModel(OracleModelInfo(name, oracle.provider, mc));
+        try {
+            CachedRender r = RunOrLoadDiffusionRender(scene, prepared, name, diffusion, cache);
+            o.render_seconds += r.wall_seconds;
+            o.cache_hit = o.cache_hit && r.hit;
+            images.push_back(std::move(r.image));
+        } catch (...) {
+            UnregisterModel(name);
+            throw;
+        }
+        UnregisterModel(name);
+        const ImageDiffResult d = DiffImages(v.reference, images.back(), diff_options);
+        split_pairs.emplace_back();
+        for (const PairDiff& pair : d.pairs)
+            split_pairs.back().push_back(Summarize(pair, mask, edge));
+    }
+    o.image = MeanImage(images, v.reference);
+    o.diff = DiffImages(v.reference, *o.image, diff_options);
+    for (const PairDiff& d : o.diff->pairs) o.pairs.push_back(Summarize(d, mask, edge));
+    for (std::size_t i = 0; i < o.pairs.size(); ++i) {
+        std::vector<std::optional<double>> all, edges, interiors;
+        for (const auto& split : split_pairs) {
+            all.push_back(split[i].bias_percent);
+            edges.push_back(split[i].edge_bias_percent);
+            interiors.push_back(split[i].interior_bias_percent);
+        }
+        // The noise of the oracle's bias against the MC: its splits' and the MC render's.
+        const std::string& layer = o.diff->pairs[i].pair.reference;
+        o.pairs[i].bias_noise =
+            Combined(SplitNoise(all), McBiasNoise(v.reference, layer, mask, edge, std::nullopt));
+        o.pairs[i].edge_bias_noise =
+            Combined(SplitNoise(edges), McBiasNoise(v.reference, layer, mask, edge, true));
+        o.pairs[i].interior_bias_noise =
+            Combined(SplitNoise(interiors), McBiasNoise(v.reference, layer, mask, edge, false));
+    }
+    Report(progress, std::string(kOracleRow) + ": " + (o.cache_hit ? "cached" : "rendered") + ", " +
+                         Seconds(o.render_seconds) + "; " + ImageDiffSummaryLine(*o.diff));
+    return o;
+}
+
+}  // namespace
 
 RenderValidation RunRenderValidation(const scene::Scene& scene,
                                      const RenderValidationOptions& options,
@@ -202,6 +373,12 @@ RenderValidation RunRenderValidation(const scene::Scene& scene,
     diff_options.pairs = PhysicalAovPairs();
     diff_options.mask = "mask";
     diff_options.eps = options.eps;
+    std::optional<ModelRenderValidation> oracle;
+    if (options.oracle) {
+        oracle = RenderOracle(scene, prepared, *options.oracle, diffusion, options.cache, v, mask,
+                              edge, diff_options, progress);
+        v.models.push_back(*oracle);
+    }
     for (const std::string& model : models) {
         ModelRenderValidation m;
         m.model = model;
@@ -219,6 +396,12 @@ RenderValidation RunRenderValidation(const scene::Scene& scene,
         }
         m.diff = DiffImages(v.reference, *m.image, diff_options);
         for (const PairDiff& d : m.diff->pairs) m.pairs.push_back(Summarize(d, mask, edge));
+        if (oracle && oracle->image) {
+            const ImageDiffResult profile = DiffImages(*oracle->image, *m.image, diff_options);
+            for (const PairDiff& d : profile.pairs)
+                m.against_oracle.push_back(Summarize(d, mask, edge));
+            m.splits = SplitErrors(m, *oracle);
+        }
         Report(progress, model + ": " + (m.cache_hit ? "cached" : "rendered") + ", " +
                              Seconds(m.render_seconds) + "; " + ImageDiffSummaryLine(*m.diff));
         v.models.push_back(std::move(m));
@@ -270,6 +453,40 @@ std::string FormatRenderValidationMarkdown(const RenderValidation& v,
            << Cell(p.interior_bias_percent) << " | " << Seconds(m.render_seconds)
            << (m.cache_hit ? " (cached)" : "") << " |\n";
     }
+    const bool has_oracle = std::any_of(
+        v.models.begin(), v.models.end(),
+        [](const ModelRenderValidation& m) { return m.model == kOracleRow && m.error.empty(); });
+    if (has_oracle) {
+        md << "\n## Where the error comes from: the profile or the method\n\n";
+        md << "The oracle renders the MC's own R(r) of each layer's flat medium (" << kOracleRow
+           << " row above): its bias against the MC is the **method** error (curvature, thin "
+              "parts, edges, the illumination map, the octree: what no flat-medium profile can "
+              "fix), ± its standard error (the oracle's own MC noise, from the spread of its "
+              "independent splits, and the MC render's, from its standard errors). A model's bias "
+              "against the oracle render is its **profile** "
+              "error (what a better profile could fix); the total is the bias against the MC. "
+              "Bias %; a part dominates when it is more than twice the other, and a method "
+              "error within twice its noise is not claimed.\n\n";
+        md << "| model | pair | region | total | profile | method | dominant |\n"
+              "|---|---|---|---|---|---|---|\n";
+        for (const ModelRenderValidation& m : v.models)
+            for (const ErrorSplit& e : m.splits)
+                md << "| " << m.model << " | " << e.pair << " | " << e.region << " | "
+                   << Cell(e.total) << " | " << Cell(e.profile) << " | " << Cell(e.method)
+                   << (e.method_noise ? " ± " + FormatSignificant(*e.method_noise, 2) : "") << " | "
+                   << e.dominant << " |\n";
+        md << "\n";
+        for (const ModelRenderValidation& m : v.models) {
+            if (m.splits.empty()) continue;
+            md << "- **" << m.model << "**:";
+            for (const ErrorSplit& e : m.splits)
+                if (e.region == "all" || e.dominant == "method")
+                    md << " " << e.pair.substr(0, e.pair.find('=')) << " (" << e.region
+                       << "): " << e.dominant << ";";
+            md << "\n";
+        }
+    }
+
     md << "\n## Front-lit and back-lit parts\n\n";
     md << "| model | front relMSE | front bias % | front p95 | back relMSE | back bias % | back "
           "p95 |\n|---|---|---|---|---|---|---|\n";
@@ -374,8 +591,25 @@ nlohmann::ordered_json RenderValidationJson(const RenderValidation& v,
                           {"edge_pixels", p.edge_pixels},
                           {"interior_pixels", p.interior_pixels},
                           {"strip", StripPath(m.model, m.diff->pairs[i].pair)}});
+            if (p.bias_noise)
+                ps.back()["oracle_noise"] = {
+                    {"bias_percent", Optional(p.bias_noise)},
+                    {"edge_bias_percent", Optional(p.edge_bias_noise)},
+                    {"interior_bias_percent", Optional(p.interior_bias_noise)}};
         }
         row["pairs"] = ps;
+        if (!m.splits.empty()) {
+            nlohmann::ordered_json splits = nlohmann::ordered_json::array();
+            for (const ErrorSplit& e : m.splits)
+                splits.push_back({{"pair", e.pair},
+                                  {"region", e.region},
+                                  {"total_bias_percent", Optional(e.total)},
+                                  {"profile_bias_percent", Optional(e.profile)},
+                                  {"method_bias_percent", Optional(e.method)},
+                                  {"method_noise_percent", Optional(e.method_noise)},
+                                  {"dominant", e.dominant}});
+            row["error_split"] = splits;
+        }
         models.push_back(row);
     }
     j["models"] = models;

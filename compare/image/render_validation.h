@@ -17,6 +17,15 @@
 // the edge band (mask pixels within kEdgeBandPixels of a pixel outside the mask, where the
 // surface turns away from the camera and the semi-infinite flat-surface assumption of every
 // diffusion model breaks down) and the interior (the rest).
+//
+// With an oracle (compare/oracle_model.h: the MC's own profile of each layer's flat medium as
+// a model), each model's bias splits into the profile's (model render - oracle render: what a
+// better profile could fix) and the method's (oracle render - MC render: what no flat-medium
+// profile can fix), per pair and region. The oracle is rendered from `splits` independent MC
+// references (seeds seed, seed + 1, ...); its render is their mean, and the noise of its bias
+// the standard error of their biases (splits - 1 degrees of freedom) combined with the MC
+// render's own (from its standard errors), so a method error is claimed only beyond twice that
+// noise.
 
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -26,6 +35,7 @@
 
 #include "compare/image/image_diff.h"
 #include "compare/image/render_cache.h"
+#include "compare/mc_reference.h"
 #include "scene/scene.h"
 
 namespace sssval {
@@ -40,8 +50,19 @@ std::vector<std::string> RenderableModels();
 /// Width of the edge band, in pixels (Chebyshev distance to the nearest pixel outside the mask).
 inline constexpr int kEdgeBandPixels = 2;
 
+/// The oracle of a validation (see the file comment).
+struct OracleOptions {
+    McReferenceSettings mc;        ///< of each split (its seed: the first split's)
+    McReferenceProvider provider;  ///< the MC references (CachedMcReferences)
+    int splits = 2;                ///< independent references, >= 2
+};
+
+/// The model name of the oracle's row.
+inline constexpr const char* kOracleRow = "oracle";
+
 struct RenderValidationOptions {
     std::vector<std::string> models;  ///< empty = RenderableModels()
+    std::optional<OracleOptions> oracle;
     render::McRenderOptions mc;
     render::McRenderStop mc_stop;
     render::DiffusionRenderOptions diffusion;  ///< its progress callback is not used
@@ -58,6 +79,19 @@ struct PairSummary {
     std::optional<double> fraction_z_above_3;
     std::optional<double> edge_bias_percent, interior_bias_percent;
     std::size_t edge_pixels = 0, interior_pixels = 0;
+    /// The oracle's row only: the standard errors of its three biases against the MC (its
+    /// splits' spread and the MC render's standard errors, combined).
+    std::optional<double> bias_noise, edge_bias_noise, interior_bias_noise;
+};
+
+/// One model's bias in one region split into profile and method (percent).
+struct ErrorSplit {
+    std::string pair;    ///< ImageLayerPair::Label()
+    std::string region;  ///< "all", "edge" or "interior"
+    std::optional<double> total, profile, method, method_noise;
+    /// "profile", "method", "both" (neither exceeds the other twice), or "profile (method
+    /// within noise)" when |method| <= 2 method_noise
+    std::string dominant;
 };
 
 struct ModelRenderValidation {
@@ -68,6 +102,10 @@ struct ModelRenderValidation {
     std::optional<render::AovImage> image;
     std::optional<ImageDiffResult> diff;
     std::vector<PairSummary> pairs;  ///< PhysicalAovPairs order
+    /// With an oracle: the model against the oracle render (the profile error), and the
+    /// split of each pair's and region's bias.
+    std::vector<PairSummary> against_oracle;
+    std::vector<ErrorSplit> splits;
 };
 
 struct RenderValidation {
