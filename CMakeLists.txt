@@ -152,6 +152,16 @@ if(pybind11_FOUND)
     add_subdirectory(python)
 endif()
 
+# `cmake --install build --prefix P` (issue 20: the plugin header is installed with the
+# program): P/bin/sssval, which finds its data in P/share/sssval (scene/scene_file.h
+# DataDirectory), P/include/sssval/plugin.h and the example plugin's source.
+include(GNUInstallDirs)
+install(TARGETS sssval RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/sssval/plugin.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sssval)
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sssval)
+install(FILES examples/plugin/dipole_plugin.c
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/sssval/examples/plugin)
+
 if(SSSVAL_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)

@@ -10,6 +10,7 @@
 #include "cli/parse.h"
 #include "cli/subcommands.h"
 #include "compare/model_selection.h"
+#include "scene/scene_file.h"
 
 namespace sssval::cli {
 namespace fs = std::filesystem;
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 // The default table: in the working directory (the source tree, where make runs), else in the
 // nearest ancestor of the executable's directory that has one (the source tree of any build
 // directory inside it, e.g. build/sssval -> data/model_errors.json). A build directory outside
-// the source tree needs --error-table.
+// the source tree needs --error-table, unless sssval is installed (then the installed data's).
 std::string FindDefaultTable() {
     if (fs::exists(kDefaultTable)) return kDefaultTable;
     std::error_code error;
@@ -26,6 +27,9 @@ std::string FindDefaultTable() {
         for (fs::path dir = exe.parent_path(); !dir.empty() && dir != dir.root_path();
              dir = dir.parent_path())
             if (fs::exists(dir / kDefaultTable)) return (dir / kDefaultTable).string();
+    // An installed sssval: PREFIX/share/sssval/model_errors.json (scene::DataDirectory).
+    const fs::path installed = fs::path(scene::DataDirectory()) / "model_errors.json";
+    if (fs::exists(installed, error)) return installed.string();
     return kDefaultTable;
 }
 

@@ -665,6 +665,14 @@ std::vector<BuiltInScene> BuiltInScenes() {
 std::string DataDirectory() {
     const char* env = std::getenv("SSSVAL_DATA_DIR");
     if (env != nullptr && env[0] != '\0') return env;
+    // An installed binary (cmake --install): PREFIX/bin/sssval reads PREFIX/share/sssval; a
+    // binary in a build tree has no such folder beside it and reads the source tree's data/.
+    std::error_code error;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", error);
+    if (!error) {
+        const fs::path installed = exe.parent_path().parent_path() / "share" / "sssval";
+        if (fs::is_directory(installed / "scenes", error)) return installed.string();
+    }
     return SSSVAL_DATA_DIR;
 }
 

@@ -49,7 +49,8 @@ struct BuiltInScene {
 std::vector<BuiltInScene> BuiltInScenes();
 
 /// \brief The directory holding the built-in data: $SSSVAL_DATA_DIR when set and non-empty,
-///        otherwise the source tree's data/ (fixed at build time).
+///        else PREFIX/share/sssval beside an installed PREFIX/bin/sssval, otherwise the
+///        source tree's data/ (fixed at build time).
 std::string DataDirectory();
 
 /// \brief Parses a scene from JSON text. A pure function of its arguments (no file is read or

@@ -119,3 +119,13 @@ endforeach()
 if(TARGET tests_cli)
     add_dependencies(tests_cli sssval_dipole_plugin)
 endif()
+
+# The installed program (scripts/test_install.sh): install into a temporary prefix, run the
+# installed binary from elsewhere (its data found beside it), and build the example plugin
+# against the installed header alone.
+if(TARGET sssval)
+    add_test(NAME install_fast
+             COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test_install.sh ${CMAKE_BINARY_DIR}
+                     ${CMAKE_C_COMPILER})
+    set_tests_properties(install_fast PROPERTIES LABELS fast)
+endif()
