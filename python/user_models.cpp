@@ -61,21 +61,11 @@ std::vector<double> CallVector(const PythonModel& model, const py::object& fn,
     }
 }
 
-class PythonProfile final : public Profile {
+class PythonProfile final : public BatchedProfile {
   public:
     PythonProfile(std::shared_ptr<const PythonModel> model, const OpticalParams& params)
         : model_(std::move(model)), params_(params) {}
 
-    Evaluation Reflectance(double r) const override {
-        Evaluation e;
-        Reflectances({&r, 1}, {&e, 1});
-        return e;
-    }
-    Evaluation Transmittance(double r) const override {
-        Evaluation e;
-        Transmittances({&r, 1}, {&e, 1});
-        return e;
-    }
     void Reflectances(std::span<const double> r, std::span<Evaluation> out) const override {
         Evaluate(model_->reflectance, "R", r, out);
     }
