@@ -1,9 +1,9 @@
 // Cost of the diffusion profiles (issue 2, section 5): nanoseconds per Rd(r) evaluation of
 // every registered model after its precomputation, and the precomputation (MakeProfile)
 // itself, on the skin1 red channel of Jensen et al. 2001 (sigma_s' = 0.74, sigma_a = 0.032
-// /mm, eta = 1.3, g = 0; FORMULAS 10.3), with r spread geometrically over 0.01..10 mm.
-// The thesis found QD 5x slower than the dipole in rendering; BM_Rd/qd vs BM_Rd/dipole is
-// where we stand. Run: scripts/bench.sh BUILD_DIR (median of 5 repetitions).
+// /mm, eta = 1.3, g = 0; docs/formulas.md#103-jensen-2001-media), with r spread geometrically over
+// 0.01..10 mm. The thesis found QD 5x slower than the dipole in rendering; BM_Rd/qd vs BM_Rd/dipole
+// is where we stand. Run: scripts/bench.sh BUILD_DIR (median of 5 repetitions).
 #include <benchmark/benchmark.h>
 
 #include <cmath>

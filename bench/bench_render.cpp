@@ -1,5 +1,5 @@
 // The MC renderer's speed (issue 8, section 5): the built-in skin sphere at 256 x 256, and
-// the time it needs to reach a relMSE of 1 % (eps = 1e-2, RENDERING.md section 4).
+// the time it needs to reach a relMSE of 1 % (eps = 1e-2, docs/rendering.md#4-error-maps).
 //
 // The expected relMSE of an unbiased render with per-pixel variance s_p^2 / N is
 // mean_p (s_p^2 / N) / (r_p^2 + eps), so one render of N samples gives the relMSE at N from

@@ -2,7 +2,8 @@
 // (issue 13, item 3): "model only what a scene needs". Not a benchmark: prints a table.
 //
 // Skin1 R, G, B (Jensen 2001, eta = 1.3, g = 0, exact moments), semi-infinite. QD approximates
-// ext (FORMULAS 4-5), so ext is the reference here, not the Monte Carlo. Two ways to spend N
+// ext (docs/formulas.md sections 4-5), so ext is the reference here, not the Monte Carlo. Two ways
+// to spend N
 // Gaussians:
 //   ratio: the complete schedule over its full range (nu_min = 1e-4 / sigma_t'^2 up to
 //          sigma_a tau = 50) with the geometric ratio s chosen (bisection) so it has N Gaussians;

@@ -1,4 +1,5 @@
-// `sssval bench`: throughput and speed-versus-error studies (DESIGN.md), a group of
+// `sssval bench`: throughput and speed-versus-error studies (docs/design.md#the-command-line), a
+// group of
 // sub-subcommands, one per file:
 //   sssval bench speed-error   cli/bench_speed_error.cpp (issue 4, section 3)
 // To add one (e.g. `sssval bench mc`, the Monte Carlo throughput benchmark of issue 3): write

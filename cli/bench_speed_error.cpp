@@ -33,7 +33,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // The declared default media: skin (absorbing, alpha' 0.68-0.96) and marble (alpha' ~ 0.999),
-// all three channels each, the two materials FORMULAS 10.4 tabulates.
+// all three channels each, the two materials docs/formulas.md#104-dipole-profiles tabulates.
 constexpr const char* kDefaultMaterials[] = {"skin1", "marble"};
 
 struct SpeedErrorSettings {

@@ -1,6 +1,7 @@
 // `sssval mc`: Monte Carlo ground truth for a semi-infinite medium, a slab or a layer stack
-// (DESIGN.md, issue 3 section 3). Writes DIR/summary.json, DIR/rd.csv, DIR/tt.csv (slabs) and
-// DIR/checkpoint.json (for --resume); see mc/run/output.h and mc/run/run_loop.h.
+// (docs/design.md#the-command-line, issue 3 section 3). Writes DIR/summary.json, DIR/rd.csv,
+// DIR/tt.csv (slabs) and DIR/checkpoint.json (for --resume); see mc/run/output.h and
+// mc/run/run_loop.h.
 //
 // Order of work: every option and the config file are parsed and validated first, then the
 // output directory is created and probed, then the run starts. Bad input therefore exits with

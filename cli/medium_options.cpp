@@ -138,8 +138,8 @@ std::vector<NamedMedium> MediumOptions::Presets() const {
         }
         for (Channel channel : channels) {
             NamedMedium medium{Lower(material->name) + ":" + ToString(channel),
-                               "Jensen et al. 2001 measured table (FORMULAS 10.3; pbrt-v3 "
-                               "values, eta per Mitsuba, sigma_s' with g = 0)",
+                               "Jensen et al. 2001 measured table (docs/formulas.md section "
+                               "10.3; pbrt-v3 values, eta per Mitsuba, sigma_s' with g = 0)",
                                material->Params(channel)};
             if (g_.Given()) {
                 const double g = Parse("--g", g_.text, AnisotropyOk, "must satisfy |g| < 1");

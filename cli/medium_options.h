@@ -1,5 +1,5 @@
 #pragma once
-// The common medium options of every sssval subcommand (DESIGN.md, "Common medium options"):
+// The common medium options of every sssval subcommand (docs/design.md#common-medium-options):
 //
 //   --mua X              absorption coefficient sigma_a (mm^-1)
 //   --mus X              scattering coefficient sigma_s (mm^-1)

@@ -1,6 +1,7 @@
 #pragma once
-// Output files of the sssval command line: provenance lines and atomic writes (DESIGN.md:
-// every output carries the program version and git revision; never a half-written file).
+// Output files of the sssval command line: provenance lines and atomic writes
+// (docs/design.md#file-contracts: every output carries the program version and git revision; never
+// a half-written file).
 
 #include <filesystem>
 #include <ostream>

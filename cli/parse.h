@@ -3,8 +3,8 @@
 //
 // Every option value is taken as text and parsed here rather than by CLI11, so that malformed
 // input ("1.2.3", "", "nan", "1e5x", "inf" where a finite value is needed) is rejected with
-// one message naming the option and the value (DESIGN.md, exit status 2), and so that what is
-// printed reads back as the same double (shortest round-trip form).
+// one message naming the option and the value (docs/design.md#file-contracts, exit status 2), and
+// so that what is printed reads back as the same double (shortest round-trip form).
 
 #include <cstdint>
 #include <string>

@@ -1,5 +1,5 @@
-// `sssval profile`: evaluates diffusion models at given radii and writes CSV (DESIGN.md,
-// issue 2 section 3).
+// `sssval profile`: evaluates diffusion models at given radii and writes CSV
+// (docs/design.md#the-command-line, issue 2 section 3).
 //
 // Models: a list, all, or auto (issue 4 section 3, cli/model_auto.h): with
 // `--model auto --max-error E` each medium gets the cheapest report row whose validated error
@@ -59,8 +59,8 @@ struct ProfileSettings {
 };
 
 // Radii in mm: an explicit list, or bins points from r_min to r_max inclusive (evenly or
-// geometrically spaced); with neither, the FORMULAS 10.4 radii, or none when only totals are
-// asked for.
+// geometrically spaced); with neither, the docs/formulas.md#104-dipole-profiles radii, or none when
+// only totals are asked for.
 std::vector<double> ResolveRadii(const ProfileSettings& s) {
     bool range = false;
     for (const CLI::Option* option : s.range_options) range = range || option->count() > 0;

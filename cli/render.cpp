@@ -1,6 +1,7 @@
 // `sssval render SCENE --method mc|diffusion`: renders a scene file or a built-in scene
-// (data/scenes/) with the Monte Carlo ground truth or the diffusion pipeline (DESIGN.md,
-// RENDERING.md). The options of each method are in render_mc.cpp and render_diffusion.cpp.
+// (data/scenes/) with the Monte Carlo ground truth or the diffusion pipeline
+// (docs/design.md#the-command-line, docs/rendering.md). The options of each method are in
+// render_mc.cpp and render_diffusion.cpp.
 #include "cli/render.h"
 
 #include <unistd.h>

@@ -1,5 +1,6 @@
 // `sssval render --method diffusion`: the thesis's diffusion shading pipeline
-// (render/diffusion_renderer.h, RENDERING.md section 3) on a scene file or a built-in scene.
+// (render/diffusion_renderer.h, docs/rendering.md#3-diffusion-pipeline) on a scene file or a
+// built-in scene.
 //
 // An object with an S(wi)SS material in the scene file (data/scenes/README.md) renders with it;
 // every other translucent object gets the physical configuration of its medium

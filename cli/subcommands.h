@@ -2,8 +2,8 @@
 // The sssval CLI: one subcommand per file in cli/, each adding itself through one of
 // the functions below. main.cpp parses and runs the chosen subcommand's action.
 //
-// Exit status (DESIGN.md): 0 success; 1 a gate or check failed; 2 bad input, with one line on
-// stderr naming the option, file or line.
+// Exit status (docs/design.md#file-contracts): 0 success; 1 a gate or check failed; 2 bad input,
+// with one line on stderr naming the option, file or line.
 
 #include <CLI/CLI.hpp>
 #include <functional>

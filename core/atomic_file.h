@@ -1,5 +1,6 @@
 #pragma once
-// Output files that are either complete or absent (DESIGN.md: never a half-written file).
+// Output files that are either complete or absent (docs/design.md#file-contracts: never a
+// half-written file).
 
 #include <string>
 #include <string_view>

@@ -54,7 +54,8 @@ double Polynomial(const double* c, int n, double x) {
     return v;
 }
 
-// d'Eon & Irving 2011 polynomial fits of 2C1 and 3C2 (FORMULAS 1.2, thesis eqs. 4.4, 4.5).
+// d'Eon & Irving 2011 polynomial fits of 2C1 and 3C2 (docs/formulas.md#12-moment-fits, thesis eqs.
+// 4.4, 4.5).
 double TwoC1Fit(double eta) {
     static constexpr double below[6] = {0.919317, -3.4793, 6.75335, -7.80989, 4.98554, -1.36881};
     static constexpr double above[6] = {-9.23372, 22.2272, -20.9292, 10.2291, -2.54396, 0.254913};

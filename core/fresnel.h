@@ -1,9 +1,9 @@
 #pragma once
 // Dielectric Fresnel reflectance, its hemispherical moments, and the diffusion boundary
-// coefficients derived from them (FORMULAS.md sections 0, 1, 1.1, 1.2, 6.1).
+// coefficients derived from them (docs/formulas.md sections 0, 1, 1.1, 1.2, 6.1).
 //
-// One convention only (FORMULAS section 0): a Fresnel function takes n_ratio = n_i / n_t,
-// the index on the side the light comes FROM over the index it goes INTO.
+// One convention only (docs/formulas.md#0-conventions): a Fresnel function takes n_ratio = n_i /
+// n_t, the index on the side the light comes FROM over the index it goes INTO.
 //   C_i(x) = integral_0^1 F_r(mu; x) mu^i dmu   with light incident from index x onto index 1.
 //   C_i(eta) (eta = n_medium / n_outside) is the internal moment of the boundary condition;
 //   C_i(1/eta) is the external moment that normalizes the BSSRDF.
@@ -32,7 +32,7 @@ double FresnelMoment1(double n_ratio, MomentMethod method = MomentMethod::Exact)
 /// \brief Second Fresnel moment C2(x) = int_0^1 F_r(mu; x) mu^2 dmu.
 double FresnelMoment2(double n_ratio, MomentMethod method = MomentMethod::Exact);
 
-/// \brief Jensen 2001 3-digit Fdr fit; valid for eta > 1 only (FORMULAS 1.1).
+/// \brief Jensen 2001 3-digit Fdr fit; valid for eta > 1 only (docs/formulas.md#11-fdr-fits).
 double FdrJensen(double eta);
 /// \brief 4-digit two-branch Fdr fit (thesis eq. 4.2, pbrt-v2 Fdr()), valid for any eta > 0.
 double FdrTwoBranch(double eta);
@@ -55,7 +55,8 @@ struct BoundaryCoeffs {
 /// MomentMethod::Exact (the validation default) is exact everywhere, including eta = 1
 /// (C1 = C2 = 0, A = A_G = 1) and eta < 1; fdr = 2 C1.
 /// MomentMethod::Fit reproduces the papers and renderers as they are, fits' errors included:
-/// at eta = 1 it gives 2C1 = 0.004333, 3C2 = -0.00684, A_G = 0.9975 (FORMULAS 6.1), and fdr
+/// at eta = 1 it gives 2C1 = 0.004333, 3C2 = -0.00684, A_G = 0.9975
+/// (docs/formulas.md#61-fresnel-fits), and fdr
 /// is the 4-digit FdrTwoBranch. Keep eta within about [0.5, 2] with the fits.
 BoundaryCoeffs ComputeBoundary(double eta, MomentMethod method = MomentMethod::Exact);
 

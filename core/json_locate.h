@@ -2,11 +2,11 @@
 // JSON input files with line numbers in their error messages.
 //
 // nlohmann::json keeps no source positions, yet a bad input must be reported as
-// "FILE:LINE: key 'cases[2].bound': ..." (DESIGN.md, exit status 2). JsonLocator scans the text
-// once more, after nlohmann::json has accepted it, and records the line of every object member
-// (the line of its key) and array element (the line where the value starts), addressed by JSON
-// pointer. JsonDocument bundles the parsed value, the locator and typed accessors that throw
-// JsonInputError naming the key and its line.
+// "FILE:LINE: key 'cases[2].bound': ..." (docs/design.md#file-contracts, exit status 2).
+// JsonLocator scans the text once more, after nlohmann::json has accepted it, and records the line
+// of every object member (the line of its key) and array element (the line where the value starts),
+// addressed by JSON pointer. JsonDocument bundles the parsed value, the locator and typed accessors
+// that throw JsonInputError naming the key and its line.
 //
 // Convention for every sssval JSON input: a member whose key starts with '_' (for example
 // "_comment") is a comment; CheckKeys accepts it anywhere and readers ignore it.

@@ -7,17 +7,17 @@
 namespace sssval {
 namespace {
 
-// FORMULAS.md 10.3 [Jensen2001], as pbrt-v3 and Mitsuba 0.6 tabulate it: sigma_s' and sigma_a
-// in mm^-1 (R, G, B), eta per Mitsuba.
+// docs/formulas.md#103-jensen-2001-media [Jensen2001], as pbrt-v3 and Mitsuba 0.6 tabulate it:
+// sigma_s' and sigma_a in mm^-1 (R, G, B), eta per Mitsuba.
 //
 // Chicken1 and Chicken2, red sigma_a: pbrt-v3 has 0.015 and 0.018, Mitsuba 0.0015 and 0.0018;
 // the two tables agree everywhere else. We use pbrt's values because they are the consistent
 // ones: with them the red channel's albedo alpha' = 0.909 (Chicken1) sits in the same range
 // as the other channels and the other soft tissues, and the classical closed-form total
-// (FORMULAS 2, eta = 1.3) is Rd_tot = 0.314 / 0.321 for the red channels, next to 0.156 and
-// 0.126 for Chicken1 green and blue; Mitsuba's values would make the red channel of raw chicken
-// nearly non-absorbing (alpha' = 0.990, Rd_tot = 0.646 / 0.653), a tenfold step that looks like
-// a dropped digit. Neither value was checked against the paper's printed table, so a
+// (docs/formulas.md#2-classical-dipole, eta = 1.3) is Rd_tot = 0.314 / 0.321 for the red channels,
+// next to 0.156 and 0.126 for Chicken1 green and blue; Mitsuba's values would make the red channel
+// of raw chicken nearly non-absorbing (alpha' = 0.990, Rd_tot = 0.646 / 0.653), a tenfold step that
+// looks like a dropped digit. Neither value was checked against the paper's printed table, so a
 // validation of these two rows should say so.
 constexpr MeasuredMaterial kTable[] = {
     {"Apple", {2.29, 2.39, 1.97}, {0.0030, 0.0034, 0.046}, 1.3},

@@ -1,6 +1,6 @@
 #pragma once
-// Measured optical parameters of Jensen et al. 2001 (FORMULAS.md section 10.3): reduced
-// scattering and absorption coefficients per colour channel, as tabulated by pbrt-v3
+// Measured optical parameters of Jensen et al. 2001 (docs/formulas.md#103-jensen-2001-media):
+// reduced scattering and absorption coefficients per colour channel, as tabulated by pbrt-v3
 // (src/core/medium.cpp, SubsurfaceParameterTable) and Mitsuba 0.6 (src/medium/materials.h),
 // with the relative index eta that Mitsuba lists and g = 0 (the table gives sigma_s' only).
 //

@@ -1,7 +1,7 @@
 #pragma once
 // Optical parameters of a homogeneous medium, the one value type every model and the MC share.
 //
-// Conventions (DESIGN.md, FORMULAS.md section 0):
+// Conventions (docs/design.md#conventions, docs/formulas.md#0-conventions):
 //   - lengths in mm, coefficients in mm^-1;
 //   - eta = n_medium / n_outside (relative index of refraction, inside over outside);
 //   - eta_below is the relative index at the bottom face of a slab (n_medium / n_below);

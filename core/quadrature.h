@@ -1,5 +1,5 @@
 #pragma once
-// Deterministic adaptive quadrature for exact references (STYLE.md example 10: quadrature is
+// Deterministic adaptive quadrature for exact references (docs/design.md#conventions: quadrature is
 // explicit, with its tolerance a parameter, never a hidden fixed sample count).
 //
 // Gauss-Kronrod 7/15 on each interval (nodes and weights as in QUADPACK's qk15), global

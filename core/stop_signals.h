@@ -1,6 +1,7 @@
 #pragma once
-// SIGINT and SIGTERM as a request to stop a long run cleanly (DESIGN.md: an interrupted run
-// loses nothing and resumes). While a StopSignals guard lives, the first signal is only
+// SIGINT and SIGTERM as a request to stop a long run cleanly (docs/design.md#file-contracts: an
+// interrupted run loses nothing and resumes). While a StopSignals guard lives, the first signal is
+// only
 // recorded (and an optional async-signal-safe hook is called, e.g. to end photons in flight:
 // mc/photon_abort.h); the run polls StopSignalReceived() at its own safe points. A second
 // signal while the first is pending exits at once with a message on stderr and status

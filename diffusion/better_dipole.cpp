@@ -1,4 +1,4 @@
-// Better dipole [dEon2012], FORMULAS.md section 3.
+// Better dipole [dEon2012], docs/formulas.md#3-better-dipole.
 #include "diffusion/better_dipole.h"
 
 #include <cmath>
@@ -10,8 +10,9 @@ namespace sssval {
 double RdBetterDipole(double r, const GrosjeanCoeffs& c) {
     if (r == kInfinity) return 0.0;
     const double z_v = c.ZVirtual();
-    // FORMULAS 3 [dEon2012; Habel13cid eqs. 20-22]: phi_hat subtracts the negative source at
-    // height z_v (the minus on its C_phi/D_G term); E_hat adds its flux, -E(-z_v) = +z_v(...).
+    // docs/formulas.md#3-better-dipole [dEon2012; Habel13cid eqs. 20-22]: phi_hat subtracts the
+    // negative source at height z_v (the minus on its C_phi/D_G term); E_hat adds its flux,
+    // -E(-z_v) = +z_v(...).
     const double phi_hat = PointSourceFluence(c.z_r, r, c.sigma_tr, c.d_g) -
                            PointSourceFluence(-z_v, r, c.sigma_tr, c.d_g);
     const double e_hat =
@@ -22,8 +23,9 @@ double RdBetterDipole(double r, const GrosjeanCoeffs& c) {
 
 double RdBetterDipoleTotal(const GrosjeanCoeffs& c) {
     const double z_v = c.ZVirtual();
-    // FORMULAS 3: plane integrals of E_hat and phi_hat (diffusion/point_source.h); the phi
-    // difference is written with expm1 so sigma_a = 0 (sigma_tr = 0) is exact.
+    // docs/formulas.md#3-better-dipole: plane integrals of E_hat and phi_hat
+    // (diffusion/point_source.h); the phi difference is written with expm1 so sigma_a = 0 (sigma_tr
+    // = 0) is exact.
     const double e_total =
         PointSourceFluxTotal(c.z_r, c.sigma_tr) - PointSourceFluxTotal(-z_v, c.sigma_tr);
     const double phi_total = FluenceDifferenceTotal(c.z_r, z_v, c.sigma_tr, c.d_g);

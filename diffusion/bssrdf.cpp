@@ -34,7 +34,8 @@ Bssrdf::Bssrdf(std::shared_ptr<const Profile> profile, const BoundaryCoeffs& bou
                BssrdfConvention convention)
     : profile_(std::move(profile)), boundary_(boundary), convention_(convention) {
     if (!profile_) throw std::invalid_argument("Bssrdf: profile is null");
-    // FORMULAS 3: N = 1 / (1 - 2 C1(1/eta)); FORMULAS 2 (classical): N = 1.
+    // docs/formulas.md#3-better-dipole: N = 1 / (1 - 2 C1(1/eta));
+    // docs/formulas.md#2-classical-dipole (classical): N = 1.
     const double transmitted = 1.0 - 2.0 * boundary_.c1_external;
     if (!(transmitted > 0.0)) {
         std::ostringstream message;
@@ -61,7 +62,7 @@ Evaluation Bssrdf::Evaluate(double r, double cos_in, double cos_out) const {
     RequireCosine("cos_in", cos_in);
     RequireCosine("cos_out", cos_out);
     Evaluation rd = profile_->Reflectance(r);
-    // Sd = F_t(w_i) Rd(r) N F_t(w_o) / pi  (FORMULAS 2, 3).
+    // Sd = F_t(w_i) Rd(r) N F_t(w_o) / pi  (docs/formulas.md sections 2, 3).
     rd.value *= FresnelTransmittance(cos_in, boundary_.eta) * OutgoingWeight(cos_out);
     return rd;
 }

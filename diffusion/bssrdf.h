@@ -1,5 +1,5 @@
 #pragma once
-// BSSRDF composition for the renderer (issue 2, item 10; FORMULAS.md sections 2, 3, 8.1):
+// BSSRDF composition for the renderer (issue 2, item 10; docs/formulas.md sections 2, 3, 8.1):
 //
 //   Sd(x_i, w_i; x_o, w_o) = (1/pi) F_t(eta, w_i) Rd(|x_i - x_o|) F_t(eta, w_o) * N
 //
@@ -7,10 +7,11 @@
 // outside the medium at angle theta to the surface normal (the same for light entering along w
 // and for light leaving along w, by reciprocity), Rd is a diffusion profile (mm^-2), and N is
 // the normalization of the convention:
-//   - kClassical [Jensen2001] (FORMULAS 2): N = 1. The outgoing directional factor then
+//   - kClassical [Jensen2001] (docs/formulas.md#2-classical-dipole): N = 1. The outgoing
+//   directional factor then
 //     integrates to 1 - 2 C1(1/eta) < 1 over the hemisphere (0.939 at eta = 1.3): the BSSRDF
 //     emits less than Rd says.
-//   - kBetterDipole [dEon2012] (FORMULAS 3; pbrt-v3 SeparableBSSRDF::Sw with
+//   - kBetterDipole [dEon2012] (docs/formulas.md#3-better-dipole; pbrt-v3 SeparableBSSRDF::Sw with
 //     c = 1 - 2 FresnelMoment1(1/eta), ray_engine C_phi_norm): N = 1 / (1 - 2 C1(1/eta)), so that
 //     int_{2pi} (N/pi) F_t(w_o) cos theta_o dw_o = 1 and the exitance is exactly Rd(r).
 // Sd has units mm^-2 sr^-1. It depends on the positions only through r = |x_i - x_o| and on

@@ -1,7 +1,7 @@
 #pragma once
 // Chandrasekhar's H-function for isotropic scattering and the exact total reflectance of an
 // index-matched, isotropically scattering half-space: a transport truth (not diffusion) that the
-// Monte Carlo is tested against (STYLE.md example 5).
+// Monte Carlo is tested against (docs/design.md#tests).
 //
 // Method: the closed integral representation [Chandrasekhar1960, ch. V; Fock 1944]
 //   ln H(mu) = -(mu/pi) int_0^{pi/2} ln(1 - omega theta cot theta) / (cos^2 theta + mu^2 sin^2

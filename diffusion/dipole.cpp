@@ -1,4 +1,4 @@
-// Classical dipole [Jensen2001], FORMULAS.md section 2.
+// Classical dipole [Jensen2001], docs/formulas.md#2-classical-dipole.
 #include "diffusion/dipole.h"
 
 #include <cmath>
@@ -23,7 +23,7 @@ DipoleCoeffs DeriveClassical(const OpticalParams& params, MomentMethod moments) 
     DipoleCoeffs c;
     c.sigma_t_prime = params.SigmaTReduced();
     c.alpha_prime = params.SigmaSReduced() / c.sigma_t_prime;
-    c.diffusion = 1.0 / (3.0 * c.sigma_t_prime);           // FORMULAS 1: D = 1/(3 sigma_t')
+    c.diffusion = 1.0 / (3.0 * c.sigma_t_prime);           // D = 1/(3 sigma_t'), formulas.md §1
     c.sigma_tr = std::sqrt(params.sigma_a / c.diffusion);  // sqrt(3 sigma_a sigma_t')
     c.a = boundary.a_classical;                            // A = (1+Fdr)/(1-Fdr)
     c.z_r = 1.0 / c.sigma_t_prime;
@@ -34,14 +34,15 @@ DipoleCoeffs DeriveClassical(const OpticalParams& params, MomentMethod moments) 
 
 double RdClassicalDipole(double r, const DipoleCoeffs& c) {
     if (r == kInfinity) return 0.0;
-    // FORMULAS 2 [Jensen2001, DonnerJensen2005]: the real source at depth z_r plus the
-    // negative source at height z_v; its flux enters with -E(-z_v) = +z_v(...)/d_v^3.
+    // docs/formulas.md#2-classical-dipole [Jensen2001, DonnerJensen2005]: the real source at depth
+    // z_r plus the negative source at height z_v; its flux enters with -E(-z_v) = +z_v(...)/d_v^3.
     return c.alpha_prime *
            (PointSourceFlux(c.z_r, r, c.sigma_tr) - PointSourceFlux(-c.z_v, r, c.sigma_tr));
 }
 
 double RdClassicalDipoleTotal(const DipoleCoeffs& c) {
-    // FORMULAS 2: int 2 pi r z (1 + s d) e^{-s d} / (4 pi d^3) dr = e^{-s z} / 2 per source.
+    // docs/formulas.md#2-classical-dipole: int 2 pi r z (1 + s d) e^{-s d} / (4 pi d^3) dr = e^{-s
+    // z} / 2 per source.
     return 0.5 * c.alpha_prime * (std::exp(-c.sigma_tr * c.z_r) + std::exp(-c.sigma_tr * c.z_v));
 }
 

@@ -1,6 +1,6 @@
 #pragma once
-// Classical dipole [Jensen2001] (FORMULAS.md section 2): the diffusion profile of a point
-// source at depth 1/sigma_t' below the surface of a semi-infinite medium, with the classical
+// Classical dipole [Jensen2001] (docs/formulas.md#2-classical-dipole): the diffusion profile of a
+// point source at depth 1/sigma_t' below the surface of a semi-infinite medium, with the classical
 // boundary A = (1 + Fdr) / (1 - Fdr) and exitance given by the flux alone (C_phi = 0, C_E = 1).
 //
 //   D = 1 / (3 sigma_t'),  sigma_tr = sqrt(3 sigma_a sigma_t'),  z_r = 1 / sigma_t',
@@ -10,8 +10,8 @@
 //          = (alpha'/2) (1 + e^{-(4/3) A sqrt(3(1-alpha'))}) e^{-sqrt(3(1-alpha'))}
 //
 // A comes from core's ComputeBoundary(eta, moments).a_classical: MomentMethod::Fit uses the
-// 4-digit two-branch Fdr fit (what pbrt-v2 and the tables of FORMULAS 10.3/10.4 use);
-// MomentMethod::Exact uses Fdr = 2 C1(eta) by quadrature.
+// 4-digit two-branch Fdr fit (what pbrt-v2 and the tables of docs/formulas.md sections 10.3/10.4
+// use); MomentMethod::Exact uses Fdr = 2 C1(eta) by quadrature.
 //
 // References: [Jensen2001], [DonnerJensen2005] (the corrected R(r) form), [Kienle1997].
 
@@ -41,11 +41,12 @@ struct DipoleCoeffs {
 /// \throws std::invalid_argument if Fdr >= 1 (no physical boundary)
 DipoleCoeffs DeriveClassical(const OpticalParams& params, MomentMethod moments);
 
-/// \brief Classical-dipole diffuse reflectance Rd(r) (mm^-2), FORMULAS 2.
+/// \brief Classical-dipole diffuse reflectance Rd(r) (mm^-2), docs/formulas.md#2-classical-dipole.
 /// \param r radial distance from the point of normal incidence (mm), >= 0; finite at r = 0
 double RdClassicalDipole(double r, const DipoleCoeffs& c);
 
-/// \brief Closed-form total diffuse reflectance int Rd 2 pi r dr (dimensionless), FORMULAS 2.
+/// \brief Closed-form total diffuse reflectance int Rd 2 pi r dr (dimensionless),
+///        docs/formulas.md#2-classical-dipole.
 double RdClassicalDipoleTotal(const DipoleCoeffs& c);
 
 /// \brief The "dipole" profile. A finite slab is evaluated as the semi-infinite medium and

@@ -1,4 +1,4 @@
-// Extended-source diffusion by depth quadrature, FORMULAS.md sections 4, 5.3, 5.4.
+// Extended-source diffusion by depth quadrature, docs/formulas.md sections 4, 5.3, 5.4.
 #include "diffusion/extended_source.h"
 
 #include <algorithm>
@@ -25,7 +25,8 @@ ExtendedSourceOptions ExtendedOptionsFrom(const ModelOptions& options) {
 
 namespace {
 
-// The exitance kernel K(u, r) = C_phi phi(u, r) + C_E E(u, r) of one face (FORMULAS 3).
+// The exitance kernel K(u, r) = C_phi phi(u, r) + C_E E(u, r) of one face
+// (docs/formulas.md#3-better-dipole).
 struct Face {
     double c_phi, c_e;
 };
@@ -35,7 +36,8 @@ double Kernel(double u, double r, const GrosjeanCoeffs& c, Face face) {
            face.c_e * PointSourceFlux(u, r, c.sigma_tr);
 }
 
-// Q(z) = alpha' sigma_t' e^{-sigma_t' z}, FORMULAS 4 (thesis eq. 4.23 has the sign wrong).
+// Q(z) = alpha' sigma_t' e^{-sigma_t' z}, docs/formulas.md#4-extended-source (thesis eq. 4.23 has
+// the sign wrong).
 double Source(double z, const GrosjeanCoeffs& c) {
     return c.alpha_prime * c.sigma_t_prime * std::exp(-c.sigma_t_prime * z);
 }
@@ -115,8 +117,9 @@ Evaluation SlabProfile(double r, const GrosjeanCoeffs& c, const ExtendedSourceOp
     const ImageSeriesControl control =
         SlabImageControl(r, c.sigma_tr, length, o.poles, o.max_pairs);
     auto images_at = [&](double z) {
-        // FORMULAS 5.3: pair j has + sources at z + 2jL, - sources at -z + 2jL - 2 z_b(top);
-        // FORMULAS 5.4: seen from the bottom face their signed depths are d minus these.
+        // docs/formulas.md#53-source-offsets: pair j has + sources at z + 2jL, - sources at -z +
+        // 2jL - 2 z_b(top); docs/formulas.md#54-r-and-t-weights: seen from the bottom face their
+        // signed depths are d minus these.
         auto pair = [&](int j) {
             const double real = z + 2.0 * j * length;
             const double negative = -z + 2.0 * j * length - 2.0 * c.z_b_top;
@@ -156,7 +159,8 @@ Evaluation SlabProfile(double r, const GrosjeanCoeffs& c, const ExtendedSourceOp
     return out;
 }
 
-// Per-source plane integral of the slab's image column at depth z (FORMULAS 5.4 totals).
+// Per-source plane integral of the slab's image column at depth z
+// (docs/formulas.md#54-r-and-t-weights totals).
 double SlabSourceTotal(double z, const GrosjeanCoeffs& c, int poles, bool reflect) {
     const double d = c.thickness, length = c.ExtrapolatedThickness(), s = c.sigma_tr;
     const Face face = reflect ? Face{c.c_phi_top, c.c_e_top} : Face{c.c_phi_bottom, c.c_e_bottom};
@@ -193,7 +197,7 @@ Evaluation SlabTotal(const GrosjeanCoeffs& c, const ExtendedSourceOptions& o, bo
 }  // namespace
 
 double DipoleAtDepth(double r, double z, const GrosjeanCoeffs& c) {
-    // FORMULAS 4: the better dipole with z_r -> z and z_v -> z + 2 z_b.
+    // docs/formulas.md#4-extended-source: the better dipole with z_r -> z and z_v -> z + 2 z_b.
     const Face top{c.c_phi_top, c.c_e_top};
     return c.alpha_prime * (Kernel(z, r, c, top) - Kernel(-z - 2.0 * c.z_b_top, r, c, top));
 }
@@ -222,7 +226,7 @@ Evaluation TtExtended(double r, const GrosjeanCoeffs& c, const ExtendedSourceOpt
 
 double RdExtendedSemiInfiniteTotal(const GrosjeanCoeffs& c) {
     const double s = c.sigma_tr, two_zb = 2.0 * c.z_b_top;
-    // FORMULAS 4 closed form; (1 - e^{-2 s z_b}) / s -> 2 z_b at s = 0.
+    // docs/formulas.md#4-extended-source closed form; (1 - e^{-2 s z_b}) / s -> 2 z_b at s = 0.
     const double fluence_part = s > 0 ? -std::expm1(-s * two_zb) / (c.d_g * s) : two_zb / c.d_g;
     return 0.5 * c.alpha_prime * (c.alpha_prime * c.sigma_t_prime / (c.sigma_t_prime + s)) *
            (c.c_e_top * (1.0 + std::exp(-s * two_zb)) + c.c_phi_top * fluence_part);

@@ -1,11 +1,12 @@
 #pragma once
 // Extended-source diffusion, the exact reference that quantized diffusion approximates and photon
-// beam diffusion integrates (FORMULAS.md sections 4, 5.3, 5.4). Everything here is computed by
+// beam diffusion integrates (docs/formulas.md sections 4, 5.3, 5.4). Everything here is computed by
 // adaptive Gauss-Kronrod quadrature over the depth z of the first-collision source
-//   Q(z) = alpha' sigma_t' e^{-sigma_t' z}          (normally incident pencil beam, FORMULAS 4)
+//   Q(z) = alpha' sigma_t' e^{-sigma_t' z}          (normally incident pencil beam,
+//   docs/formulas.md#4-extended-source)
 // of the better-dipole kernel (Grosjean D_G, A_G, C_phi, C_E) placed at depth z.
 //
-// Semi-infinite medium (FORMULAS 4):
+// Semi-infinite medium (docs/formulas.md#4-extended-source):
 //   Rd_ext(r) = int_0^inf Q(z) alpha' [C_phi phi_hat(r; z) + C_E E_hat(r; z)] dz,
 //   phi_hat, E_hat as the better dipole with z_r -> z and z_v -> z + 2 z_b.
 //   Rd_ext,tot = (alpha'/2) (alpha' sigma_t'/(sigma_t' + s)) [C_E (1 + e^{-2 s z_b})
@@ -13,8 +14,9 @@
 //   Near field: Rd_ext(r) ~ C_E alpha'^2 sigma_t' / (4 pi r) as r -> 0 (singular; r = 0 is
 //   returned as 0 flagged kNotDefined). 2 pi r Rd_ext(r) stays finite.
 //
-// Slab of thickness d (the depth-integrated extended-source multipole, FORMULAS 5.3, 5.4): the
-// source at depth z' in [0, d] has images at z' + m_r,j (positive) and -z' + m_v,j (negative),
+// Slab of thickness d (the depth-integrated extended-source multipole, docs/formulas.md sections
+// 5.3, 5.4): the source at depth z' in [0, d] has images at z' + m_r,j (positive) and -z' + m_v,j
+// (negative),
 //   m_r,j = 2jL,  m_v,j = 2jL - 2 z_b(top),  L = d + z_b(top) + z_b(bottom),
 //   R(r) = int_0^d Q(z') alpha' sum_j [K_top(z' + m_r,j) - K_top(-z' + m_v,j)] dz'
 //   T(r) = int_0^d Q(z') alpha' sum_j [K_bot(d - z' - m_r,j) - K_bot(d + z' - m_v,j)] dz'
@@ -24,12 +26,12 @@
 //   source at z' splits as (L - z' - z_b(top))/L up and (z' + z_b(top))/L down, so that
 //   R_tot + T_tot = 1 - e^{-sigma_t' d}: the uncollided beam is not part of T).
 //
-// Image pairs: ExtendedSourceOptions::poles = n takes j = -n..n (FORMULAS 10.6 uses n = 10).
-// With -1 (all images) the slab profile is evaluated in whichever of two equal forms converges
-// faster (diffusion/slab_modes.h): near the source the image series, summed until the neglected
-// tail is below 1e-12 relative, inside the depth quadrature; from r = 0.01 L on (1e-4 L at weak
-// absorption) the strip's eigenfunction series, whose depth integral is closed-form. The two
-// agree to ~1e-14 where both converge. Far out (r >> L) the images cancel to noise, so an
+// Image pairs: ExtendedSourceOptions::poles = n takes j = -n..n (docs/formulas.md#106-canonical-qd
+// uses n = 10). With -1 (all images) the slab profile is evaluated in whichever of two equal forms
+// converges faster (diffusion/slab_modes.h): near the source the image series, summed until the
+// neglected tail is below 1e-12 relative, inside the depth quadrature; from r = 0.01 L on (1e-4 L
+// at weak absorption) the strip's eigenfunction series, whose depth integral is closed-form. The
+// two agree to ~1e-14 where both converge. Far out (r >> L) the images cancel to noise, so an
 // explicit pole count is flagged there. Slab values are accurate to rel_tol unless the image
 // sum's own rounding floor is higher; they are flagged kNotConverged when the accuracy is worse
 // than 1e-8 (the image series capped at max_pairs near sigma_a = 0 for r < 1e-4 L, where the
@@ -64,8 +66,9 @@ ExtendedSourceOptions ExtendedOptionsFrom(const ModelOptions& options);
 /// \param r radial distance (mm) > 0 or z > 0; \param z source depth (mm) >= 0
 double DipoleAtDepth(double r, double z, const GrosjeanCoeffs& c);
 
-/// \brief Extended-source reflectance R(r) (mm^-2) at the top face: Rd_ext of FORMULAS 4 for a
-///        semi-infinite medium, the depth-integrated multipole of FORMULAS 5.4 for a slab.
+/// \brief Extended-source reflectance R(r) (mm^-2) at the top face: Rd_ext of
+///        docs/formulas.md#4-extended-source for a semi-infinite medium, the depth-integrated
+///        multipole of docs/formulas.md#54-r-and-t-weights for a slab.
 /// \param r radial distance (mm) >= 0; r = 0 gives {0, kNotDefined} (the profile is ~ 1/r)
 /// \return the value; kNotConverged if a quadrature or the image series missed its tolerance
 Evaluation RdExtended(double r, const GrosjeanCoeffs& c, const ExtendedSourceOptions& options = {});
@@ -74,8 +77,8 @@ Evaluation RdExtended(double r, const GrosjeanCoeffs& c, const ExtendedSourceOpt
 ///        C_phi, C_E); ~ C_E alpha' Q(d) / (4 pi r) as r -> 0. Semi-infinite: {0, kNotDefined}.
 Evaluation TtExtended(double r, const GrosjeanCoeffs& c, const ExtendedSourceOptions& options = {});
 
-/// \brief Closed-form Rd_ext,tot of a semi-infinite medium (FORMULAS 4), dimensionless; ignores
-///        coeffs.thickness.
+/// \brief Closed-form Rd_ext,tot of a semi-infinite medium (docs/formulas.md#4-extended-source),
+///        dimensionless; ignores coeffs.thickness.
 double RdExtendedSemiInfiniteTotal(const GrosjeanCoeffs& c);
 
 /// \brief Total reflectance int R 2 pi r dr: the closed form for a semi-infinite medium, for a

@@ -1,4 +1,4 @@
-// Grosjean coefficients (FORMULAS.md section 1). References: [dEon2012], [Habel13cid].
+// Grosjean coefficients (docs/formulas.md#1-parameters). References: [dEon2012], [Habel13cid].
 #include "diffusion/grosjean.h"
 
 #include <cmath>
@@ -10,8 +10,9 @@
 namespace sssval {
 namespace {
 
-// The fits can leave the physical range (FORMULAS 6.1: at eta = 3, 2C1 = 1.154); every model
-// built on these coefficients would then return nonsense, so refuse at construction.
+// The fits can leave the physical range (docs/formulas.md#61-fresnel-fits: at eta = 3, 2C1 =
+// 1.154); every model built on these coefficients would then return nonsense, so refuse at
+// construction.
 void CheckBoundary(const BoundaryCoeffs& b, const char* name, MomentMethod moments) {
     if (b.c_phi > 0 && b.c_e > 0 && b.a_grosjean > 0 && std::isfinite(b.a_grosjean)) return;
     std::ostringstream out;
@@ -31,7 +32,8 @@ GrosjeanCoeffs DeriveGrosjean(const OpticalParams& params, MomentMethod moments)
     c.sigma_a = params.sigma_a;
     c.sigma_t_prime = params.SigmaTReduced();
     c.alpha_prime = sigma_s_prime / c.sigma_t_prime;
-    // FORMULAS 1, eq. 16 [Habel13cid]: D_G = (2 sigma_a + sigma_s') / (3 sigma_t'^2).
+    // docs/formulas.md#1-parameters, eq. 16 [Habel13cid]: D_G = (2 sigma_a + sigma_s') / (3
+    // sigma_t'^2).
     c.d_g = (2.0 * params.sigma_a + sigma_s_prime) / (3.0 * c.sigma_t_prime * c.sigma_t_prime);
     c.sigma_tr = std::sqrt(params.sigma_a / c.d_g);
     c.z_r = 1.0 / c.sigma_t_prime;
@@ -47,7 +49,7 @@ GrosjeanCoeffs DeriveGrosjean(const OpticalParams& params, MomentMethod moments)
     }
     c.a_g_top = c.top.a_grosjean;
     c.a_g_bottom = c.bottom.a_grosjean;
-    c.z_b_top = 2.0 * c.a_g_top * c.d_g;  // FORMULAS 1: z_b = 2 A_G D_G
+    c.z_b_top = 2.0 * c.a_g_top * c.d_g;  // docs/formulas.md §1: z_b = 2 A_G D_G
     c.z_b_bottom = 2.0 * c.a_g_bottom * c.d_g;
     c.c_phi_top = c.top.c_phi;
     c.c_e_top = c.top.c_e;
@@ -67,7 +69,7 @@ unsigned BoundaryFlags(const OpticalParams& params, MomentMethod moments) {
 }
 
 double BssrdfNormalization(const BoundaryCoeffs& boundary) {
-    // FORMULAS 3: Sd = F_t Rd F_t / (pi (1 - 2 C1(1/eta))).
+    // docs/formulas.md#3-better-dipole: Sd = F_t Rd F_t / (pi (1 - 2 C1(1/eta))).
     return 1.0 / (1.0 - 2.0 * boundary.c1_external);
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Derived coefficients of the improved (Grosjean) diffusion models, shared by the better
 // dipole, the extended-source reference, quantized diffusion and photon beam diffusion
-// (FORMULAS.md sections 1, 3, 4, 5.3).
+// (docs/formulas.md sections 1, 3, 4, 5.3).
 //
 //   sigma_s' = (1-g) sigma_s, sigma_t' = sigma_a + sigma_s', alpha' = sigma_s' / sigma_t'
 //   D_G      = (2 sigma_a + sigma_s') / (3 sigma_t'^2)                  [Habel13cid eq. 16]
@@ -41,8 +41,9 @@ struct GrosjeanCoeffs {
     bool IsSemiInfinite() const { return thickness == kInfinity; }
     /// Virtual point-source height above the top surface z_v = z_r + 2 z_b(top) (mm).
     double ZVirtual() const { return z_r + 2.0 * z_b_top; }
-    /// Extrapolated slab thickness L = d + z_b(top) + z_b(bottom) (mm), FORMULAS 5.3;
-    /// kInfinity for a semi-infinite medium. Image pair j sits at offsets 2 j L.
+    /// Extrapolated slab thickness L = d + z_b(top) + z_b(bottom) (mm),
+    /// docs/formulas.md#53-source-offsets; kInfinity for a semi-infinite medium. Image pair j sits
+    /// at offsets 2 j L.
     double ExtrapolatedThickness() const { return thickness + z_b_top + z_b_bottom; }
 };
 
@@ -55,13 +56,14 @@ struct GrosjeanCoeffs {
 GrosjeanCoeffs DeriveGrosjean(const OpticalParams& params, MomentMethod moments);
 
 /// \brief kFitOutOfRange when the fits are used at a face with eta outside [0.5, 2]
-///        (FORMULAS 6.1), else kValid (ValidityFlag bits of diffusion/profile.h).
+///        (docs/formulas.md#61-fresnel-fits), else kValid (ValidityFlag bits of
+///        diffusion/profile.h).
 unsigned BoundaryFlags(double eta, MomentMethod moments);
 /// \brief BoundaryFlags of the top face, and of the bottom face too for a slab.
 unsigned BoundaryFlags(const OpticalParams& params, MomentMethod moments);
 
 /// \brief BSSRDF normalization 1 / (1 - 2 C1(1/eta)) of the better-dipole family
-///        (FORMULAS 3; pbrt-v3 SeparableBSSRDF::Sw, ray_engine C_phi_norm).
+///        (docs/formulas.md#3-better-dipole; pbrt-v3 SeparableBSSRDF::Sw, ray_engine C_phi_norm).
 /// \param boundary the boundary coefficients at the face where light enters and leaves
 /// \return the dimensionless factor, > 1 for eta != 1
 double BssrdfNormalization(const BoundaryCoeffs& boundary);

@@ -1,8 +1,10 @@
 #pragma once
-// Summation of the Donner-Jensen image series of slab models (FORMULAS.md sections 5.3, 5.4, 7).
+// Summation of the Donner-Jensen image series of slab models (docs/formulas.md sections 5.3, 5.4,
+// 7).
 //
 // Image pair j = +-k of a slab with extrapolated thickness L sits about 2 k L away from the
-// exit plane, so its contribution is damped by about e^{-2 sigma_tr L k} (FORMULAS 5.4) and, at
+// exit plane, so its contribution is damped by about e^{-2 sigma_tr L k}
+// (docs/formulas.md#54-r-and-t-weights) and, at
 // sigma_tr -> 0, only algebraically: the +k and -k pairs cancel to leading order and the pair
 // term falls like k^-3. A tail after k is then bounded by
 //   t_k * min(k/2, 1/expm1(2 sigma_tr L))          (sum_{i>k} (k/i)^3 <= k/2; geometric series)

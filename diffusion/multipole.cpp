@@ -1,4 +1,4 @@
-// Classical multipole [DonnerJensen2005], FORMULAS.md section 7.
+// Classical multipole [DonnerJensen2005], docs/formulas.md#7-multipole.
 #include "diffusion/multipole.h"
 
 #include <cmath>
@@ -33,7 +33,8 @@ MultipoleCoeffs DeriveMultipole(const OpticalParams& params, MomentMethod moment
 
 namespace {
 
-// FORMULAS 7: source depths of image pair j (signed, measured down from the top face).
+// docs/formulas.md#7-multipole: source depths of image pair j (signed, measured down from the top
+// face).
 struct PairDepths {
     double real, negative;
 };
@@ -79,7 +80,7 @@ ImageSeriesSum RMultipole(double r, const MultipoleCoeffs& c, int poles) {
     }
     const double s = c.top.sigma_tr;
     auto pair = [&](int j) {
-        const PairDepths z = Depths(j, c);  // FORMULAS 7: + real, - negative source flux
+        const PairDepths z = Depths(j, c);  // docs/formulas.md §7: + real, - negative source flux
         return PointSourceFlux(z.real, r, s) - PointSourceFlux(z.negative, r, s);
     };
     auto term = [&](int k) { return k == 0 ? pair(0) : pair(k) + pair(-k); };
@@ -147,7 +148,8 @@ class MultipoleProfile final : public Profile {
     MultipoleProfile(const OpticalParams& params, const ModelOptions& options)
         : coeffs_(DeriveMultipole(params, options.moments)), poles_(options.poles) {
         base_flags_ = BoundaryFlags(params, options.moments);
-        // FORMULAS 7 hazard: the real source at l = 1/sigma_t' lies below a thinner slab.
+        // docs/formulas.md#7-multipole hazard: the real source at l = 1/sigma_t' lies below a
+        // thinner slab.
         if (!params.IsSemiInfinite() && params.thickness < coeffs_.top.z_r)
             base_flags_ |= kOutsideDomain;
     }

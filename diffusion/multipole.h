@@ -1,5 +1,5 @@
 #pragma once
-// Classical multipole [DonnerJensen2005] (FORMULAS.md section 7): the classical dipole of a
+// Classical multipole [DonnerJensen2005] (docs/formulas.md#7-multipole): the classical dipole of a
 // slab of thickness d, mirrored at both extrapolated boundaries into 2n+1 image pairs.
 //
 //   D = 1/(3 sigma_t'), sigma_tr = sqrt(3 sigma_a sigma_t'), l = 1/sigma_t',
@@ -46,15 +46,15 @@ struct MultipoleCoeffs {
 /// \throws std::invalid_argument if params are invalid or a face has Fdr >= 1
 MultipoleCoeffs DeriveMultipole(const OpticalParams& params, MomentMethod moments);
 
-/// \brief Multipole reflectance R(r) (mm^-2) at the top face, FORMULAS 7.
+/// \brief Multipole reflectance R(r) (mm^-2) at the top face, docs/formulas.md#7-multipole.
 /// \param r radial distance (mm) >= 0
 /// \param poles image pairs n >= 0, or < 0 for the automatic 1e-12 tail rule
 /// \return the sum, the pairs used and whether the automatic rule converged; a semi-infinite
 ///         medium returns the classical dipole
 ImageSeriesSum RMultipole(double r, const MultipoleCoeffs& c, int poles);
 
-/// \brief Multipole transmittance T(r) (mm^-2) at the bottom face, FORMULAS 7; may be < 0 for
-///        d < 1/sigma_t'. Semi-infinite: 0.
+/// \brief Multipole transmittance T(r) (mm^-2) at the bottom face, docs/formulas.md#7-multipole;
+///        may be < 0 for d < 1/sigma_t'. Semi-infinite: 0.
 ImageSeriesSum TMultipole(double r, const MultipoleCoeffs& c, int poles);
 
 /// \brief Closed-form R_tot (dimensionless): the sum over 2n+1 pairs, or (poles < 0) over all

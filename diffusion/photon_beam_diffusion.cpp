@@ -1,4 +1,4 @@
-// Photon beam diffusion, multiple scattering: FORMULAS.md sections 8.0, 6.4, 10.5.
+// Photon beam diffusion, multiple scattering: docs/formulas.md sections 8.0, 6.4, 10.5.
 // References: [Habel13pbd], [Habel13cid], [dEon2012], pbrt-v3 src/core/bssrdf.cpp @13d871fa.
 #include "diffusion/photon_beam_diffusion.h"
 
@@ -21,8 +21,8 @@ Evaluation IntegratePieces(const F& f, const std::vector<double>& points, double
     return {q.value, q.converged ? kValid : kNotConverged};
 }
 
-// Closed-form plane integral of alpha' K(r; z) (diffusion/point_source.h; FORMULAS 3, 4):
-// alpha'^2 [C_phi (phi_total(z) - phi_total(image)) + C_E (E_total(z) - E_total(image))].
+// Closed-form plane integral of alpha' K(r; z) (diffusion/point_source.h; docs/formulas.md sections
+// 3, 4): alpha'^2 [C_phi (phi_total(z) - phi_total(image)) + C_E (E_total(z) - E_total(image))].
 double DipoleTotal(double z, const GrosjeanCoeffs& c) {
     const double image = -z - 2.0 * c.z_b_top;
     const double flux =
@@ -46,7 +46,8 @@ class PhotonBeamDiffusionProfile final : public Profile {
 }  // namespace
 
 double PbdKappa(double r, double z, double sigma_t_prime) {
-    // [Habel13pbd] eq. 12 (FORMULAS 8.0), written with expm1 for small sigma_t' (d_r + z).
+    // [Habel13pbd] eq. 12 (docs/formulas.md#80-multiple-scattering), written with expm1 for small
+    // sigma_t' (d_r + z).
     return -std::expm1(-2.0 * sigma_t_prime * (std::hypot(r, z) + z));
 }
 
@@ -67,7 +68,8 @@ PhotonBeamDiffusion PreparePhotonBeamDiffusion(const OpticalParams& params,
     const int n = options.pbd_samples;
     pbd.depths.reserve(n);
     for (int i = 0; i < n; ++i) {
-        // FORMULAS 8.0: z_i = -ln(1 - (i + 1/2)/N) / sigma_t', the (i+1/2)/N quantile of Q.
+        // docs/formulas.md#80-multiple-scattering: z_i = -ln(1 - (i + 1/2)/N) / sigma_t', the
+        // (i+1/2)/N quantile of Q.
         pbd.depths.push_back(-std::log1p(-(i + 0.5) / n) / pbd.coeffs.sigma_t_prime);
     }
     return pbd;
@@ -103,8 +105,8 @@ Evaluation PbdReflectance(const PhotonBeamDiffusion& pbd, double r) {
     const GrosjeanCoeffs& c = pbd.coeffs;
     double sum = 0.0;
     for (double z : pbd.depths) {
-        // FORMULAS 8.0: E_d += kappa rho'^2 (C_phi phi_D + C_E E_Dn); Q/pdf = alpha' and
-        // DipoleAtDepth carries the other alpha'.
+        // docs/formulas.md#80-multiple-scattering: E_d += kappa rho'^2 (C_phi phi_D + C_E E_Dn);
+        // Q/pdf = alpha' and DipoleAtDepth carries the other alpha'.
         const double kernel = c.alpha_prime * DipoleAtDepth(r, z, c);
         sum += pbd.kappa ? PbdKappa(r, z, c.sigma_t_prime) * kernel : kernel;
     }
@@ -121,7 +123,8 @@ Evaluation PbdReflectanceExact(double r, const GrosjeanCoeffs& c, bool kappa, do
         const double kernel = q * DipoleAtDepth(r, z, c);
         return kappa ? PbdKappa(r, z, c.sigma_t_prime) * kernel : kernel;
     };
-    // The integrand changes on the scale r near z = 0 (the near-field peak, FORMULAS 6.4) and
+    // The integrand changes on the scale r near z = 0 (the near-field peak,
+    // docs/formulas.md#64-photon-beam-diffusion) and
     // on 1/sigma_t' through Q; beyond 64 mfp Q < e^{-64} Q(0) and the kernel is no larger.
     const double depth = 64.0 * mfp;
     std::vector<double> points{0.0, depth};

@@ -1,7 +1,7 @@
 #pragma once
 // Building blocks shared by every dipole-type model: the fluence and the outward normal flux
 // that an isotropic point source of unit power produces on an exit plane, and their closed-form
-// integrals over that plane (FORMULAS.md sections 2, 3, 4, 7).
+// integrals over that plane (docs/formulas.md sections 2, 3, 4, 7).
 //
 // A source at signed depth u below the exit plane (u > 0 inside the medium, u < 0 for a virtual
 // source above it) and radial offset r on the plane is at distance rho = sqrt(r^2 + u^2):

@@ -47,7 +47,7 @@ struct Evaluation {
 enum class LightPart { kMultiple, kSingle, kTotal };
 const char* ToString(LightPart part);
 
-/// Time schedule of quantized diffusion (FORMULAS 5.1).
+/// Time schedule of quantized diffusion (docs/formulas.md#51-time-quantization).
 enum class QdSchedule {
     kComplete,    ///< recommended: tau from nu_min up to sigma_a tau >= 50 (or a nu_max bound)
     kThesisPeak,  ///< the thesis's ch. 5: nu_peak = 2 D_G / sigma_a as the LARGEST variance

@@ -1,4 +1,4 @@
-// Quantized diffusion [dEonIrving2011]: FORMULAS.md sections 5.1-5.5 and 6.3.
+// Quantized diffusion [dEonIrving2011]: docs/formulas.md sections 5.1-5.5 and 6.3.
 // References: [dEonIrving2011], [dEon2012], [DonnerJensen2005], [Habel13cid].
 #include "diffusion/quantized_diffusion.h"
 
@@ -18,19 +18,22 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kInvSqrtPi = std::numbers::inv_sqrtpi;
 
 // The schedule ends where the bucket weight e^{-sigma_a tau} (or the slab's slowest mode) has
-// fallen below e^{-50} ~ 2e-22 of its start (FORMULAS 5.1: "until sigma_a tau >= 40-60").
+// fallen below e^{-50} ~ 2e-22 of its start (docs/formulas.md#51-time-quantization: "until sigma_a
+// tau >= 40-60").
 constexpr double kDecayExponent = 50.0;
-// Relative size of the first omitted image pair, per Gaussian (FORMULAS 5.4: 1e-12 tail).
+// Relative size of the first omitted image pair, per Gaussian (docs/formulas.md#54-r-and-t-weights:
+// 1e-12 tail).
 constexpr double kImageTail = 1e-12;
 // Semi-infinite tail held beyond nu_max when absorption cannot end the schedule.
 constexpr double kZeroAbsorptionTail = 1e-8;
 // Thesis ch. 5 stopping threshold on w_R(i) w_i, with w_i read as the bucket's dimensionless
-// share e^{-sigma_a tau_i} - e^{-sigma_a tau_{i+1}} (sigma_a times the mm weight of FORMULAS
-// 5.1) and w_R(i) in mm^-1, lengths in mm: the one reading that gives the thesis's 36 Gaussians
-// for skin1-red (diffusion/README.md, "QD time schedule", lists the readings tried).
+// share e^{-sigma_a tau_i} - e^{-sigma_a tau_{i+1}} (sigma_a times the mm weight of
+// docs/formulas.md#51-time-quantization) and w_R(i) in mm^-1, lengths in mm: the one reading that
+// gives the thesis's 36 Gaussians for skin1-red (diffusion/README.md, "QD time schedule", lists the
+// readings tried).
 constexpr double kThesisEpsilon = 1e-6;
 
-// One endpoint z of the depth integral for offset m (FORMULAS 5.5):
+// One endpoint z of the depth integral for offset m (docs/formulas.md#55-stable-evaluation):
 //   t = e^{m sigma + sigma^2 nu / 2} erfc(a*),     a* = (m + sigma nu + z) / sqrt(2 nu)
 //   u = E / sqrt(2 pi nu) - (sigma / 2) t,         E  = e^{-sigma z - (z + m)^2 / (2 nu)}
 // so that wphi = (alpha' sigma / 2)(t1 - t2) and wE = D sigma alpha' (u1 - u2).
@@ -50,7 +53,8 @@ Endpoint EvaluateEndpoint(double nu, double z, double m, double sigma) {
         const double erfcx_a = Erfcx(a);
         p.t = erfcx_a * e;
         // u = (E / sqrt(2 nu)) [ (1/sqrt(pi) - a erfcx(a)) + b erfcx(a) ], b = (z+m)/sqrt(2 nu),
-        // because sigma sqrt(2 nu) / 2 = a - b: removes the cancellation of FORMULAS 6.3.
+        // because sigma sqrt(2 nu) / 2 = a - b: removes the cancellation of
+        // docs/formulas.md#63-quantized-diffusion.
         p.u = e / sqrt_two_nu * (ErfcxDefect(a) + zm / sqrt_two_nu * erfcx_a);
     } else {
         // a < 0 forces m < -sigma nu - z, so the exponent m sigma + sigma^2 nu/2 is negative.
@@ -67,7 +71,8 @@ int AutomaticImagePairs(double nu, double extrapolated_thickness) {
     return static_cast<int>(std::ceil(reach / (2.0 * extrapolated_thickness)));
 }
 
-// w_R(i) and w_T(i) of FORMULAS 5.4 (semi-infinite: 5.3 with j = 0 and d = inf).
+// w_R(i) and w_T(i) of docs/formulas.md#54-r-and-t-weights (semi-infinite: 5.3 with j = 0 and d =
+// inf).
 struct FaceWeights {
     double r = 0.0, t = 0.0;
 };
@@ -84,15 +89,15 @@ FaceWeights GaussianFaceWeights(double nu, int pairs, const GrosjeanCoeffs& c) {
     const double two_l = 2.0 * c.ExtrapolatedThickness();
     double phi_r = 0.0, e_r = 0.0, phi_t = 0.0, e_t = 0.0;
     for (int j = -pairs; j <= pairs; ++j) {
-        // FORMULAS 5.3: positive sources at z + m_r, negative at -z + m_v.
+        // docs/formulas.md#53-source-offsets: positive sources at z + m_r, negative at -z + m_v.
         const double m_r = j * two_l;
         const double m_v = j * two_l - 2.0 * c.z_b_top;
         const QdSourceWeights r_real = ComputeQdSourceWeights(nu, 0.0, d, m_r, c);
         const QdSourceWeights r_image = ComputeQdSourceWeights(nu, 0.0, d, -m_v, c);
         const QdSourceWeights t_real = ComputeQdSourceWeights(nu, 0.0, d, m_r - d, c);
         const QdSourceWeights t_image = ComputeQdSourceWeights(nu, 0.0, d, d - m_v, c);
-        // FORMULAS 5.4 (eqs. 4.30, 4.32): R subtracts the image fluence and adds its flux;
-        // T (outward normal +z at z = d) negates both flux terms.
+        // docs/formulas.md#54-r-and-t-weights (eqs. 4.30, 4.32): R subtracts the image fluence and
+        // adds its flux; T (outward normal +z at z = d) negates both flux terms.
         phi_r += r_real.phi - r_image.phi;
         e_r += r_real.e + r_image.e;
         phi_t += t_real.phi - t_image.phi;
@@ -101,7 +106,8 @@ FaceWeights GaussianFaceWeights(double nu, int pairs, const GrosjeanCoeffs& c) {
     return {c.c_phi_top * phi_r + c.c_e_top * e_r, c.c_phi_bottom * phi_t + c.c_e_bottom * e_t};
 }
 
-// w_i = int_{lo}^{hi} e^{-sigma_a tau} dtau in the expm1 form of FORMULAS 6.3: exact at
+// w_i = int_{lo}^{hi} e^{-sigma_a tau} dtau in the expm1 form of
+// docs/formulas.md#63-quantized-diffusion: exact at
 // sigma_a = 0 (w_i = hi - lo) and free of the cancellation of (e^{-a lo} - e^{-a hi}) / a.
 double BucketWeight(double sigma_a, double lo, double hi) {
     if (sigma_a == 0.0) return hi - lo;
@@ -114,7 +120,8 @@ struct Bucket {
 
 void AddGaussian(QuantizedDiffusion& qd, const Bucket& b, int fixed_pairs) {
     const GrosjeanCoeffs& c = qd.coeffs;
-    const double nu = c.d_g * (b.lo + b.hi);  // FORMULAS 5.1: nu_i = D_G (tau_i + tau_{i+1})
+    // nu_i = D_G (tau_i + tau_{i+1}), docs/formulas.md#51-time-quantization
+    const double nu = c.d_g * (b.lo + b.hi);
     const int pairs = c.IsSemiInfinite() ? 0
                       : fixed_pairs >= 0 ? fixed_pairs
                                          : AutomaticImagePairs(nu, c.ExtrapolatedThickness());
@@ -123,7 +130,8 @@ void AddGaussian(QuantizedDiffusion& qd, const Bucket& b, int fixed_pairs) {
     qd.gaussians.push_back({nu, c.alpha_prime * w.r * w_i, c.alpha_prime * w.t * w_i, pairs});
 }
 
-// FORMULAS 5.1 "Recommended": tau_0 = 0, tau_1 = nu_min / D_G, tau_{i+1} = s tau_i.
+// docs/formulas.md#51-time-quantization "Recommended": tau_0 = 0, tau_1 = nu_min / D_G, tau_{i+1} =
+// s tau_i.
 void BuildCompleteSchedule(QuantizedDiffusion& qd, const ModelOptions& options) {
     const GrosjeanCoeffs& c = qd.coeffs;
     const double s = qd.ratio;
@@ -193,7 +201,7 @@ double SumGaussians(const std::vector<double>& coef, const std::vector<double>& 
 
 Evaluation Finish(const QuantizedDiffusion& qd, double r, double value) {
     Evaluation ev{value, qd.flags};
-    if (r < 2.0 * std::sqrt(qd.nu_min)) ev.flags |= kNearFieldUnreliable;  // FORMULAS 6.3
+    if (r < 2.0 * std::sqrt(qd.nu_min)) ev.flags |= kNearFieldUnreliable;  // docs/formulas.md §6.3
     if (!(value >= 0.0)) {
         // Only round-off in the far tail of a slab (alternating image sums) can do this.
         ev.value = 0.0;
@@ -246,7 +254,8 @@ QdSourceWeights ComputeQdSourceWeights(double nu, double z1, double z2, double m
     const double sigma = coeffs.sigma_t_prime;
     const Endpoint p1 = EvaluateEndpoint(nu, z1, m, sigma);
     const Endpoint p2 = EvaluateEndpoint(nu, z2, m, sigma);
-    // FORMULAS 5.2, eq. 4.31: wphi = (alpha' sigma/2)[erfc-terms], wE = D sigma(-wphi + ...).
+    // docs/formulas.md#52-gaussian-weights, eq. 4.31: wphi = (alpha' sigma/2)[erfc-terms], wE = D
+    // sigma(-wphi + ...).
     return {0.5 * coeffs.alpha_prime * sigma * (p1.t - p2.t),
             coeffs.d_g * sigma * coeffs.alpha_prime * (p1.u - p2.u)};
 }
@@ -283,14 +292,14 @@ QuantizedDiffusion PrepareQuantizedDiffusion(const OpticalParams& params,
     qd.nu_min = qd.gaussians.front().nu;  // nu_0 of either schedule
 
     // A fixed image count leaves pairs |j| > n out; they carry ~ e^{-2 sigma_tr L (n+1)} of
-    // the steady-state value (FORMULAS 5.4). Flag when that exceeds 1e-6.
+    // the steady-state value (docs/formulas.md#54-r-and-t-weights). Flag when that exceeds 1e-6.
     if (!c.IsSemiInfinite() && options.poles >= 0 &&
         -2.0 * c.sigma_tr * c.ExtrapolatedThickness() * (options.poles + 1) > std::log(1e-6))
         qd.flags |= kNotConverged;
 
     qd.total_r = KahanSum(qd.gaussians, &QdGaussian::weight_r);
     qd.total_t = KahanSum(qd.gaussians, &QdGaussian::weight_t);
-    // G2D(nu, r) = e^{-r^2 / (2 nu)} / (2 pi nu) (FORMULAS 5.1).
+    // G2D(nu, r) = e^{-r^2 / (2 nu)} / (2 pi nu) (docs/formulas.md#51-time-quantization).
     for (const QdGaussian& g : qd.gaussians) {
         qd.coef_r.push_back(g.weight_r / (2.0 * kPi * g.nu));
         qd.coef_t.push_back(g.weight_t / (2.0 * kPi * g.nu));

@@ -6,26 +6,30 @@
 // The time-resolved Green's function of the extended source Q(z) = alpha' sigma_t' e^{-sigma_t' z}
 // is integrated over path length tau in buckets [tau_i, tau_{i+1}); each bucket becomes one
 // Gaussian of variance nu_i = D_G (tau_i + tau_{i+1}) and weight
-//     alpha' w_R(i) w_i,   w_i = int_{tau_i}^{tau_{i+1}} e^{-sigma_a tau} dtau      (FORMULAS 5.1)
-// with w_R(i), w_T(i) the depth integrals of FORMULAS 5.2-5.4 (eq. 4.31 in full), evaluated
-// with erfcx as in FORMULAS 5.5. Rd(r) is then sum_i c_i e^{-r^2 / (2 nu_i)}.
+//     alpha' w_R(i) w_i,   w_i = int_{tau_i}^{tau_{i+1}} e^{-sigma_a tau} dtau
+//     (docs/formulas.md#51-time-quantization)
+// with w_R(i), w_T(i) the depth integrals of docs/formulas.md sections 5.2-5.4 (eq. 4.31 in full),
+// evaluated with erfcx as in docs/formulas.md#55-stable-evaluation. Rd(r) is then sum_i c_i e^{-r^2
+// / (2 nu_i)}.
 //
 // Quantization bias. Bucket i carries w_i = int e^{-sigma_a tau} dtau at the single variance of
 // its midpoint tau = (tau_i + tau_{i+1})/2. Over a geometric schedule this is a Riemann sum in
 // ln tau (step ln s) of tau f(tau), scaled by (s - 1) / (((s + 1)/2) ln s); Riemann sums of a
 // smooth function on a uniform grid are exact up to exponentially small aliasing, so QD returns
 //     QuantizationBias(s) = 2 (s - 1) / ((s + 1) ln s)  x  exact
-// (0.98114 at s = golden ratio, 1 - (s-1)^2/12 as s -> 1; FORMULAS 5.1 derives it for a 1/tau
-// integrand). QD with s = phi therefore sits ~1.9 % below the exact extended-source profile
-// Rd_ext (FORMULAS 4) for R and T alike. Measured aliasing on top of the bias (alpha' = 0.99,
+// (0.98114 at s = golden ratio, 1 - (s-1)^2/12 as s -> 1; docs/formulas.md#51-time-quantization
+// derives it for a 1/tau integrand). QD with s = phi therefore sits ~1.9 % below the exact
+// extended-source profile Rd_ext (docs/formulas.md#4-extended-source) for R and T alike. Measured
+// aliasing on top of the bias (alpha' = 0.99,
 // slabs 0.05-10 / sigma_t' thick): < 5e-4 at s = phi and < 6e-5 at s = 1.05 for r <= 3 /
 // sigma_t', except the transmittance of the thickest slab (+0.25 %, far field). It grows in
 // the far tail (+0.5 % at r = 10 / sigma_t', sigma_a = 0.01 sigma_t'), where the integrand is
-// narrow in ln tau. The totals also lose the near-field mass inside r ~ sqrt(nu_0) (FORMULAS
-// 5.1): -1.2 % more at d = 0.1 / sigma_t' with the default nu_0.
+// narrow in ln tau. The totals also lose the near-field mass inside r ~ sqrt(nu_0)
+// (docs/formulas.md#51-time-quantization): -1.2 % more at d = 0.1 / sigma_t' with the default nu_0.
 //
 // Near field: the smallest variance nu_0 fixes QD(0); the exact profile is singular like 1/r
-// (FORMULAS 4), so r < 2 sqrt(nu_0) is flagged kNearFieldUnreliable (FORMULAS 6.3).
+// (docs/formulas.md#4-extended-source), so r < 2 sqrt(nu_0) is flagged kNearFieldUnreliable
+// (docs/formulas.md#63-quantized-diffusion).
 //
 // Totals: every Gaussian integrates to 1 over the plane, so R_tot = alpha' sum_i w_R(i) w_i
 // (and T_tot likewise) exactly for the quantized model: no radial quadrature.
@@ -40,7 +44,8 @@
 
 namespace sssval {
 
-/// \brief The QD quantization bias 2 (s - 1) / ((s + 1) ln s) (FORMULAS 5.1).
+/// \brief The QD quantization bias 2 (s - 1) / ((s + 1) ln s)
+///        (docs/formulas.md#51-time-quantization).
 /// \param s geometric ratio of the time schedule, > 1
 /// \return QD / exact wherever the time integrand is ~ 1/tau; 0.98114 at s = golden ratio
 double QuantizationBias(double s);
@@ -48,11 +53,13 @@ double QuantizationBias(double s);
 /// \brief 1/sqrt(pi) - a erfcx(a) for a >= 0, without the cancellation of the direct form.
 ///
 /// Equals (2/sqrt(pi)) int_0^inf t e^{-t^2 - 2 a t} dt > 0; ~ 1/(2 sqrt(pi) a^2) for large a.
-/// It is the part of the QD flux weight wE that cancels when sigma^2 nu >> 1 (FORMULAS 6.3).
+/// It is the part of the QD flux weight wE that cancels when sigma^2 nu >> 1
+/// (docs/formulas.md#63-quantized-diffusion).
 double ErfcxDefect(double a);
 
-/// Depth integrals of one image source for one Gaussian (FORMULAS 5.2, eq. 4.31), in the
-/// erfcx form of FORMULAS 5.5:
+/// Depth integrals of one image source for one Gaussian (docs/formulas.md#52-gaussian-weights, eq.
+/// 4.31), in the
+/// erfcx form of docs/formulas.md#55-stable-evaluation:
 ///   phi = int_{z1}^{z2} alpha' sigma e^{-sigma z} G1D(nu, z + m) dz
 ///   e   = D_G int_{z1}^{z2} alpha' sigma e^{-sigma z} ((z + m) / nu) G1D(nu, z + m) dz
 /// with sigma = sigma_t', G1D(nu, x) = e^{-x^2/(2 nu)} / sqrt(2 pi nu). Finite for any nu > 0,
@@ -86,25 +93,27 @@ struct QuantizedDiffusion {
     std::vector<double> coef_r, coef_t, inv_two_nu;
 };
 
-/// \brief Builds the QD time schedule and weights (FORMULAS 5.1-5.5).
+/// \brief Builds the QD time schedule and weights (docs/formulas.md sections 5.1-5.5).
 ///
-/// Schedule QdSchedule::kComplete (FORMULAS 5.1 "Recommended"): tau_0 = 0, tau_1 = nu_min / D_G,
-/// tau_{i+1} = s tau_i until sigma_a tau >= 50, where nu_min = options.qd_nu_min or
-/// 1e-4 / sigma_t'^2, lowered to r_min^2 / 10 when r_min > 0 asks for a finer near field.
-/// At sigma_a = 0 (or extremely weak absorption) the schedule ends instead at the variance
-/// beyond which the semi-infinite tail holds < 1e-8 of the total, ~ (2 z_b + z_r)^2 1e16; a
-/// slab with automatic image pairs also ends once its slowest diffusion mode has decayed by
+/// Schedule QdSchedule::kComplete (docs/formulas.md#51-time-quantization "Recommended"): tau_0 = 0,
+/// tau_1 = nu_min / D_G, tau_{i+1} = s tau_i until sigma_a tau >= 50, where nu_min =
+/// options.qd_nu_min or 1e-4 / sigma_t'^2, lowered to r_min^2 / 10 when r_min > 0 asks for a finer
+/// near field. At sigma_a = 0 (or extremely weak absorption) the schedule ends instead at the
+/// variance beyond which the semi-infinite tail holds < 1e-8 of the total, ~ (2 z_b + z_r)^2 1e16;
+/// a slab with automatic image pairs also ends once its slowest diffusion mode has decayed by
 /// e^{-50} (D_G pi^2 tau / L^2 >= 50, L the extrapolated thickness).
 /// Schedule QdSchedule::kThesisPeak (thesis ch. 5): nu starts at nu_peak = 2 D_G / sigma_a and
 /// is divided by s per step, tau_i = nu_i / (D_G (1 + s)), until w_R(i) w_i < 1e-6 (for a slab
 /// the larger of w_R, w_T), with w_i the dimensionless e^{-sigma_a tau_i} - e^{-sigma_a
 /// tau_{i+1}} and w_R in mm^-1 (lengths in mm, as the thesis's tables): this reading gives the
-/// thesis's 36 Gaussians for skin1-red (w_i in mm, as FORMULAS 5.1 writes it, gives 50; the
-/// readings tried are in diffusion/README.md). It drops the tail tau > 2 s / ((1+s) sigma_a)
-/// (and has no tau_0 = 0 bucket) and under-predicts the far field, -28 % at r = 10 mm for
-/// skin1-red (FORMULAS 5.1); it is provided to show that, and needs sigma_a > 0.
+/// thesis's 36 Gaussians for skin1-red (w_i in mm, as docs/formulas.md#51-time-quantization writes
+/// it, gives 50; the readings tried are in diffusion/README.md). It drops the tail tau > 2 s /
+/// ((1+s) sigma_a) (and has no tau_0 = 0 bucket) and under-predicts the far field, -28 % at r = 10
+/// mm for skin1-red (docs/formulas.md#51-time-quantization); it is provided to show that, and needs
+/// sigma_a > 0.
 ///
-/// Image pairs (slabs, FORMULAS 5.3-5.4): options.poles >= 0 fixes n for every Gaussian;
+/// Image pairs (slabs, docs/formulas.md sections 5.3-5.4): options.poles >= 0 fixes n for every
+/// Gaussian;
 /// -1 (automatic) chooses per Gaussian the smallest n whose first omitted pair is
 /// < 1e-12 of the j = 0 term (the image Gaussians decay like e^{-(2 j L)^2 / (2 nu)}).
 ///
@@ -116,7 +125,8 @@ struct QuantizedDiffusion {
 QuantizedDiffusion PrepareQuantizedDiffusion(const OpticalParams& params,
                                              const ModelOptions& options, double r_min = 0.0);
 
-/// \brief QD reflectance Rd(r) (mm^-2) at radius r >= 0 (mm), FORMULAS 5.1: a sum of
+/// \brief QD reflectance Rd(r) (mm^-2) at radius r >= 0 (mm),
+///        docs/formulas.md#51-time-quantization: a sum of
 ///        Gaussians (the ones whose exponent underflows are skipped).
 /// \return finite value >= 0; kNearFieldUnreliable for r < 2 sqrt(nu_0); kNotConverged (and 0)
 ///         if round-off in a slab's far tail made the sum negative

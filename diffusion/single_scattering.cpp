@@ -1,5 +1,5 @@
-// Single scattering: FORMULAS.md sections 8.1 (profile), 9 (Jensen S(1)), 6.1 (eta < 1 guard).
-// References: [Jensen2001], [Habel13pbd], pbrt-v3 src/core/bssrdf.cpp @13d871fa,
+// Single scattering: docs/formulas.md#81-single-scattering (profile), 9 (Jensen S(1)), 6.1 (eta < 1
+// guard). References: [Jensen2001], [Habel13pbd], pbrt-v3 src/core/bssrdf.cpp @13d871fa,
 // [HanrahanKrueger1993].
 #include "diffusion/single_scattering.h"
 
@@ -33,8 +33,8 @@ double CriticalDepth(double r, double eta) {
     return eta > 1.0 ? r * std::sqrt((eta - 1.0) * (eta + 1.0)) : 0.0;
 }
 
-// Everything of the FORMULAS 8.1 integrand except sigma_s e^{-sigma_t t}: the exit leg from
-// depth t to radius r, p(-t/d) e^{-sigma_t d} (1 - F_r(t/d; eta)) (t/d) / d^2.
+// Everything of the docs/formulas.md#81-single-scattering integrand except sigma_s e^{-sigma_t t}:
+// the exit leg from depth t to radius r, p(-t/d) e^{-sigma_t d} (1 - F_r(t/d; eta)) (t/d) / d^2.
 double ExitLeg(const OpticalParams& p, double r, double t) {
     const double d = std::hypot(r, t);
     const double cos_o = t / d;
@@ -145,8 +145,8 @@ double RdSingleScatteringSampled(const OpticalParams& params, double r, int samp
     const double t_c = CriticalDepth(r, params.eta);
     double sum = 0.0;
     for (int i = 0; i < samples; ++i) {
-        // FORMULAS 8.1: t_i = t_c - ln(1 - (i+1/2)/N) / sigma_t, pdf sigma_t e^{-sigma_t(t-t_c)};
-        // f / pdf = rho e^{-sigma_t t_c} (exit leg).
+        // docs/formulas.md#81-single-scattering: t_i = t_c - ln(1 - (i+1/2)/N) / sigma_t, pdf
+        // sigma_t e^{-sigma_t(t-t_c)}; f / pdf = rho e^{-sigma_t t_c} (exit leg).
         const double t = t_c - std::log1p(-(i + 0.5) / samples) / sigma_t;
         sum += ExitLeg(params, r, t);
     }
@@ -207,7 +207,7 @@ std::unique_ptr<Profile> MakeExactSingleScatteringProfile(const OpticalParams& p
 }
 
 double RefractedPathEstimate(double s_i, double cos_i, double eta) {
-    // FORMULAS 9 [Jensen2001]: depth s_i |cos_i| over the refracted cosine.
+    // docs/formulas.md#9-jensen-s1 [Jensen2001]: depth s_i |cos_i| over the refracted cosine.
     const double c = std::min(std::abs(cos_i), 1.0);
     const double cos_t = RefractedCosine(c, 1.0 / eta);
     if (!(cos_t > 0.0)) return kInfinity;  // no refracted path (grazing, or reflected totally)
@@ -223,8 +223,8 @@ double JensenSigmaTc(const OpticalParams& params, const SingleScatteringPath& pa
     const Vector3 t_o = RefractInto(w_o, n_o, cos_o, params.eta);
     const double cos_ti = std::abs(Dot(n_i, t_i));
     if (!(cos_ti > 0.0)) return 0.0;  // totally reflected on entry: no path
-    // FORMULAS 9: G = |n_i . omega_o'| / |n_i . omega_i'|, sigma_tc = sigma_t(x_o) + G
-    // sigma_t(x_i).
+    // docs/formulas.md#9-jensen-s1: G = |n_i . omega_o'| / |n_i . omega_i'|, sigma_tc =
+    // sigma_t(x_o) + G sigma_t(x_i).
     return params.SigmaT() * (1.0 + std::abs(Dot(n_i, t_o)) / cos_ti);
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // Single scattering: (1) the radial profile of light scattered exactly once under normal
-// pencil incidence, as pbrt-v3 BeamDiffusionSS computes it (FORMULAS.md section 8.1), with an
-// exact adaptive-quadrature version; (2) the Jensen 2001 single-scattering BSSRDF term S(1)
-// (FORMULAS section 9) for the renderer.
+// pencil incidence, as pbrt-v3 BeamDiffusionSS computes it (docs/formulas.md#81-single-scattering),
+// with an exact adaptive-quadrature version; (2) the Jensen 2001 single-scattering BSSRDF term S(1)
+// (docs/formulas.md#9-jensen-s1) for the renderer.
 //
 // (1) Profile. A beam entering at the origin scatters once at depth t (rate sigma_s e^{-sigma_t t},
 // real sigma_s, sigma_t, Henyey-Greenstein p), then travels d = sqrt(r^2 + t^2) to the exit
@@ -11,15 +11,16 @@
 //   (t/d) / d^2 dt
 // (mm^-2). For eta > 1 exit directions with t < t_c = r sqrt(eta^2 - 1) are totally internally
 // reflected; for eta <= 1 there is no critical angle and t_c = 0 (pbrt-v3 takes sqrt(eta^2 - 1),
-// NaN for eta < 1; Pixar's single_scattering_profile.m guards it the same way, FORMULAS 6.1).
-// pbrt's estimator: t_i = t_c - ln(1 - (i + 1/2)/N) / sigma_t, Rd ~ (1/N) sum_i rho e^{-sigma_t
-// (d_i + t_c)} p (1 - F_r) (t_i/d_i) / d_i^2. Both diverge like 1/r at r -> 0 (FORMULAS 6.4), but
+// NaN for eta < 1; Pixar's single_scattering_profile.m guards it the same way,
+// docs/formulas.md#61-fresnel-fits). pbrt's estimator: t_i = t_c - ln(1 - (i + 1/2)/N) / sigma_t,
+// Rd ~ (1/N) sum_i rho e^{-sigma_t (d_i + t_c)} p (1 - F_r) (t_i/d_i) / d_i^2. Both diverge like
+// 1/r at r -> 0 (docs/formulas.md#64-photon-beam-diffusion), but
 // 2 pi r Rd_ss is integrable; the total has the closed 1D form
 //   Rss_tot = rho 2 pi int_0^1 p(-mu) (1 - F_r(mu; eta)) mu / (1 + mu) dmu,
 // (sum over exit cosines mu of int_0^inf sigma_s e^{-sigma_t t (1 + 1/mu)} dt = rho mu/(1+mu)).
 // The incident first-surface transmission is not included, as for the diffusion profiles.
 //
-// (2) S(1) [Jensen2001], FORMULAS 9: see JensenSingleScattering below.
+// (2) S(1) [Jensen2001], docs/formulas.md#9-jensen-s1: see JensenSingleScattering below.
 //
 // References: [Jensen2001], [Habel13pbd], pbrt-v3 src/core/bssrdf.cpp @13d871fa (BeamDiffusionSS),
 // [HanrahanKrueger1993] (the planar single-scattering BRDF S(1) reduces to).
@@ -35,8 +36,8 @@ namespace sssval {
 ///        between the propagation directions before and after scattering), |g| < 1.
 double HenyeyGreenstein(double cos_theta, double g);
 
-/// \brief pbrt-v3 BeamDiffusionSS (FORMULAS 8.1): single-scattering Rd_ss(r) (mm^-2) with N
-///        deterministic exponential quantile samples of the depth.
+/// \brief pbrt-v3 BeamDiffusionSS (docs/formulas.md#81-single-scattering): single-scattering
+///        Rd_ss(r) (mm^-2) with N deterministic exponential quantile samples of the depth.
 /// \param params real sigma_s, sigma_a, g and the top-face eta (slabs: treated as half-space)
 /// \param r radial distance (mm) > 0; r = 0 returns the finite estimator value at t_c = 0
 /// \param samples N >= 1 (pbrt: 100)
@@ -84,7 +85,7 @@ struct SingleScatteringPath {
     double s_o = 0.0;            ///< distance from x_o along the refracted outgoing ray to x_s (mm)
 };
 
-/// \brief Jensen 2001 estimate of the refracted path length (FORMULAS 9):
+/// \brief Jensen 2001 estimate of the refracted path length (docs/formulas.md#9-jensen-s1):
 ///        s_i' = s_i |omega_i . n_i| / sqrt(1 - (1/eta)^2 (1 - |omega_i . n_i|^2)).
 /// \param s_i distance (mm) from the scattering point to the surface along -omega_i (toward
 ///        the light, unrefracted)
@@ -94,16 +95,16 @@ struct SingleScatteringPath {
 ///         e^{-sigma_t s_i'} = 0
 double RefractedPathEstimate(double s_i, double cos_i, double eta);
 
-/// \brief Combined extinction of the S(1) estimator (FORMULAS 9): sigma_tc = sigma_t (1 + G),
-///        G = |n_i . omega_o'| / |n_i . omega_i'| (omega' refracted), homogeneous medium (mm^-1);
-///        0 where JensenSingleScattering is identically 0 (a direction at or below the horizon,
-///        or no refracted entry path).
+/// \brief Combined extinction of the S(1) estimator (docs/formulas.md#9-jensen-s1): sigma_tc =
+///        sigma_t (1 + G), G = |n_i . omega_o'| / |n_i . omega_i'| (omega' refracted), homogeneous
+///        medium (mm^-1); 0 where JensenSingleScattering is identically 0 (a direction at or below
+///        the horizon, or no refracted entry path).
 double JensenSigmaTc(const OpticalParams& params, const SingleScatteringPath& path);
 
-/// \brief The S(1) integrand of [Jensen2001] (FORMULAS 9), per unit incident radiance (mm^-1):
-///        sigma_s F_t(eta, omega_o) F_t(eta, omega_i) p(omega_i' . omega_o') e^{-sigma_t s_i'}
-///        e^{-sigma_t s_o}, with p the HG phase at the cosine between the refracted propagation
-///        directions. The single-scattered radiance is
+/// \brief The S(1) integrand of [Jensen2001] (docs/formulas.md#9-jensen-s1), per unit incident
+///        radiance (mm^-1): sigma_s F_t(eta, omega_o) F_t(eta, omega_i) p(omega_i' . omega_o')
+///        e^{-sigma_t s_i'} e^{-sigma_t s_o}, with p the HG phase at the cosine between the
+///        refracted propagation directions. The single-scattered radiance is
 ///        L_o = int_{2pi} int_0^inf (this) L_i(omega_i) ds_o domega_i; the usual estimator samples
 ///        s_o with pdf sigma_tc e^{-sigma_tc s_o}. Zero when either direction is at or below
 ///        the horizon (F_t = 0 at grazing). Unchanged when the path is reversed (omega_i, n_i,

@@ -2,8 +2,9 @@
 // Modal (eigenfunction) form of the slab diffusion Green's function, the far-field companion of
 // the image series (diffusion/image_series.h).
 //
-// The Donner-Jensen images (FORMULAS 5.3, 7) make the fluence vanish on the extrapolated faces
-// z = -z_b(top) and z = d + z_b(bottom), a strip of width L. Summed over ALL images they equal
+// The Donner-Jensen images (docs/formulas.md sections 5.3, 7) make the fluence vanish on the
+// extrapolated faces z = -z_b(top) and z = d + z_b(bottom), a strip of width L. Summed over ALL
+// images they equal
 //   G(r, z; z') = sum_{n>=1} (2/L) sin(k_n (z + z_b)) sin(k_n (z' + z_b)) K0(kappa_n r) / (2 pi D),
 //   k_n = n pi / L,  kappa_n = sqrt(sigma_tr^2 + k_n^2),
 // the Green's function of -D lap(phi) + sigma_a phi = delta in the strip. Far from the source

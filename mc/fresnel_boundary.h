@@ -1,7 +1,7 @@
 #pragma once
 // Reflection and refraction of a photon direction at a smooth dielectric interface, with the
-// exact unpolarized Fresnel reflectance of core/fresnel.h (FORMULAS section 0 convention:
-// n_ratio = n_i / n_t, the index the light comes from over the index it goes into).
+// exact unpolarized Fresnel reflectance of core/fresnel.h (docs/formulas.md#0-conventions
+// convention: n_ratio = n_i / n_t, the index the light comes from over the index it goes into).
 //
 // With the unit normal n pointing into the region beyond (cos_i = d . n > 0):
 //   reflected  d_r = d - 2 cos_i n

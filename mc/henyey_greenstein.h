@@ -1,6 +1,6 @@
 #pragma once
 // Henyey-Greenstein phase function [HenyeyGreenstein1941]: Sample / PDF / Invert triplet in
-// the cosine of the scattering angle (STYLE.md example 3).
+// the cosine of the scattering angle (docs/design.md#tests).
 //
 //   p(cos theta) = (1 - g^2) / (2 (1 + g^2 - 2 g cos theta)^(3/2))   per unit cos theta,
 //   i.e. p / (2 pi) per steradian; mean cosine g. g = 0 is isotropic, p = 1/2.

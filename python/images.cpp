@@ -1,4 +1,4 @@
-// sssval.load_exr: an EXR file of AOV layers (render/exr_io.h, RENDERING.md section 4) as
+// sssval.load_exr: an EXR file of AOV layers (render/exr_io.h, docs/rendering.md#4-error-maps) as
 // NumPy arrays, float32 as in the file (bitwise the values written). sssval.imgdiff: the
 // metrics of `sssval imgdiff` (compare/image/image_diff.h) as a dict, the same numbers as its
 // metrics.json.

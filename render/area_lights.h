@@ -1,6 +1,6 @@
 #pragma once
-// The area emitters of a scene (sphere, quad, disc; RENDERING.md section 2): found by rays
-// (a path that escapes towards a light) and sampled for next-event estimation from opaque
+// The area emitters of a scene (sphere, quad, disc; docs/rendering.md#2-mc-ground-truth): found by
+// rays (a path that escapes towards a light) and sampled for next-event estimation from opaque
 // surfaces. Intersections are analytic, in double; lights are not in the Embree scene.
 //
 // Emission: a sphere emits its radiance outward from every point; a quad and a disc from the

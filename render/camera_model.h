@@ -1,5 +1,6 @@
 #pragma once
-// Camera rays and the front/back rule of RENDERING.md section 1, for a scene::Camera.
+// Camera rays and the front/back rule of docs/rendering.md#1-scene-conventions, for a
+// scene::Camera.
 //
 // Frame: forward f = normalize(look_at - position), right r = normalize(f x up), and the true
 // up u = r x f. Pixel (px, py) counts from the top-left; a sample at (px + a, py + b), a, b in
@@ -33,7 +34,7 @@ class CameraModel {
     /// \brief The ray through (px + a, py + b); a, b in [0, 1).
     Ray Generate(int px, int py, double a, double b) const;
 
-    /// \brief RENDERING.md section 1: whether x (outward normal n) faces the camera.
+    /// \brief docs/rendering.md#1-scene-conventions: whether x (outward normal n) faces the camera.
     bool IsFront(const Vec3& x, const Vec3& n) const;
 
     int Width() const { return camera_.width; }

@@ -1,7 +1,8 @@
 #pragma once
-// The thesis's diffusion shading pipeline (`sssval render --method diffusion`, RENDERING.md
-// section 3, thesis ch. 5). Per translucent object, once: the illumination map, its irradiance
-// octree and the profile tables (subsurface_exitance.h). Then per camera sample (the camera
+// The thesis's diffusion shading pipeline (`sssval render --method diffusion`,
+// docs/rendering.md#3-diffusion-pipeline, thesis ch. 5). Per translucent object, once: the
+// illumination map, its irradiance octree and the profile tables (subsurface_exitance.h). Then per
+// camera sample (the camera
 // model and jittered pixel sampling of the MC renderer):
 //   - the first surface hit is translucent: the exitance of its S(wi)SS layers from one octree
 //     traversal, turned into radiance by the exit lobe, blended with the diffuse layer and

@@ -1,6 +1,6 @@
 #pragma once
 // The environment: radiance arriving from infinitely far, looked up by direction when a path
-// escapes the scene (RENDERING.md section 2). One interface for the three kinds of
+// escapes the scene (docs/rendering.md#2-mc-ground-truth). One interface for the three kinds of
 // scene::Environment: none (black), constant, and a lat-long (equirectangular) EXR image.
 //
 // Lat-long mapping (Mitsuba 3's envmap emitter, src/emitters/envmap.cpp), +y up: a unit

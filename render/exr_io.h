@@ -1,5 +1,5 @@
 #pragma once
-// OpenEXR files of AOV images (RENDERING.md section 4): one part, scanlines, lossless ZIP
+// OpenEXR files of AOV images (docs/rendering.md#4-error-maps): one part, scanlines, lossless ZIP
 // compression, 32-bit FLOAT channels named "<aov>.R/.G/.B" for the means and
 // "<aov>_stderr.R/.G/.B" for the standard errors (half floats' 1e-3 relative precision would
 // swamp a relMSE of 1e-4), and provenance as string attributes of the header.

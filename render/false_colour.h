@@ -1,6 +1,6 @@
 #pragma once
-// False-colour maps for error images (RENDERING.md section 4): a FIXED, stated range, never a
-// per-image automatic maximum, so that two strips with the same range read the same.
+// False-colour maps for error images (docs/rendering.md#4-error-maps): a FIXED, stated range, never
+// a per-image automatic maximum, so that two strips with the same range read the same.
 //
 //   Diverging (signed relative error): ColorBrewer "RdBu" (Cynthia Brewer, Apache-2.0 style
 //     licence; the 11 control points of matplotlib's _RdBu_data), reversed so that negative

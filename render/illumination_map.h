@@ -1,6 +1,6 @@
 #pragma once
-// The illumination map of the diffusion pipeline (RENDERING.md section 3; thesis ch. 5):
-// area-uniform points on the surface of one translucent object, each with its position,
+// The illumination map of the diffusion pipeline (docs/rendering.md#3-diffusion-pipeline; thesis
+// ch. 5): area-uniform points on the surface of one translucent object, each with its position,
 // outward normal, area A_i = total area / N, front/back tag (camera_model.h's rule) and the
 // Fresnel-transmitted irradiance E_t from every light (surface_irradiance.h).
 //

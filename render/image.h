@@ -1,11 +1,11 @@
 #pragma once
-// An image with named RGB layers ("AOVs", RENDERING.md section 2), each pixel a mean and,
-// for estimated layers, a standard error. Storage only: how samples are accumulated
+// An image with named RGB layers ("AOVs", docs/rendering.md#2-mc-ground-truth), each pixel a mean
+// and, for estimated layers, a standard error. Storage only: how samples are accumulated
 // (deterministically, in double) is the renderer's business; it stores the final values here.
 //
-// Values are 32-bit floats because that is what the EXR file holds (RENDERING.md section 4):
-// an image read back from its file is bitwise the image that was written.
-// Pixels are row-major from the top-left, three interleaved channels R, G, B.
+// Values are 32-bit floats because that is what the EXR file holds
+// (docs/rendering.md#4-error-maps): an image read back from its file is bitwise the image that was
+// written. Pixels are row-major from the top-left, three interleaved channels R, G, B.
 
 #include <array>
 #include <cstddef>

@@ -1,7 +1,7 @@
 #pragma once
 // Side-by-side strips of image panels, each with a title, a colour bar and the bar's labels
-// (RENDERING.md section 4: reference | test | signed error | |z|). Pure pixel code: the caller
-// writes the canvas with WritePngRgba8.
+// (docs/rendering.md#4-error-maps: reference | test | signed error | |z|). Pure pixel code: the
+// caller writes the canvas with WritePngRgba8.
 //
 // Layout, top to bottom: a caption line; per panel (left to right, 8 px apart) its title, the
 // image (nearest-neighbour enlarged by a whole factor so that a small image is at least about

@@ -1,11 +1,11 @@
 #pragma once
 // Hierarchical integration of the illumination map [Jensen & Buhler 2002, "A rapid
-// hierarchical rendering technique for translucent materials", SIGGRAPH; RENDERING.md
-// section 3]: an octree over the points whose node n holds, separately for the front- and the
-// back-tagged points, the summed area A and the summed A_i E_t,i per channel, and a centroid
-// (the points weighted by luminance(E_t,i) A_i; by A_i when they are dark): p_n of all its
-// points, p_f of its front and p_b of its back points; and the bounding box. At a shading point
-// x_o a node stands for all its points when x_o lies outside its box and
+// hierarchical rendering technique for translucent materials", SIGGRAPH;
+// docs/rendering.md#3-diffusion-pipeline]: an octree over the points whose node n holds, separately
+// for the front- and the back-tagged points, the summed area A and the summed A_i E_t,i per
+// channel, and a centroid (the points weighted by luminance(E_t,i) A_i; by A_i when they are dark):
+// p_n of all its points, p_f of its front and p_b of its back points; and the bounding box. At a
+// shading point x_o a node stands for all its points when x_o lies outside its box and
 // A_n / |x_o - p_n|^2 < epsilon (A_n the node's total area); otherwise its children are
 // visited, and a leaf (<= 8 points) sums its points one by one. epsilon = 0 is the brute-force
 // double sum. One traversal gives the front and the back sums together:

@@ -208,7 +208,7 @@ bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std:
     if (scene.Scene().HasDeltaLights())
         throw std::invalid_argument(
             "the scene has point or directional lights, which no camera path through a smooth "
-            "dielectric can reach (RENDERING.md section 2): use --method diffusion, or area "
+            "dielectric can reach (docs/rendering.md section 2): use --method diffusion, or area "
             "lights");
     if (count == 0 || sums.samples + count > kMaxSpp || sums.samples + count < count)
         throw std::invalid_argument("samples per pixel: must be in [1, 2^32] in all");

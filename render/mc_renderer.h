@@ -1,9 +1,9 @@
 #pragma once
-// The Monte Carlo ground-truth renderer (`sssval render --method mc`, RENDERING.md section 2):
-// a volumetric path tracer from the camera whose random walk inside translucent objects is the
-// MC kernel itself (mc/transport.h, TracePhoton on the object's mesh geometry): free flights
-// tau = -ln u, Henyey-Greenstein scattering, the weighted estimator with Russian roulette,
-// exact Fresnel reflection and refraction with total internal reflection.
+// The Monte Carlo ground-truth renderer (`sssval render --method mc`,
+// docs/rendering.md#2-mc-ground-truth): a volumetric path tracer from the camera whose random walk
+// inside translucent objects is the MC kernel itself (mc/transport.h, TracePhoton on the object's
+// mesh geometry): free flights tau = -ln u, Henyey-Greenstein scattering, the weighted estimator
+// with Russian roulette, exact Fresnel reflection and refraction with total internal reflection.
 //
 // A camera path, per colour channel (the three channels use the same random numbers, as the
 // plane-parallel MC does, so colour noise is correlated but each channel is unbiased):
@@ -24,7 +24,8 @@
 //   subsurface   first meets a translucent surface and visited a medium, scattered >= 1 time:
 //                = single (exactly 1 scattering event on the whole path) + multiple (>= 2)
 //   unscattered  first meets a translucent surface, visited a medium, never scattered
-//                (light refracted straight through; not in RENDERING.md's list, and needed for
+//                (light refracted straight through; not in the list of
+//                docs/rendering.md#2-mc-ground-truth, and needed for
 //                beauty = surface + subsurface + unscattered + opaque + background)
 //   front, back  the subsurface light split by where the path last left a medium towards the
 //                light (in the forward sense: where the light entered), by the camera's

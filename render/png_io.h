@@ -1,5 +1,5 @@
 #pragma once
-// PNG previews (libpng, RENDERING.md section 4): 8-bit sRGB, written atomically.
+// PNG previews (libpng, docs/rendering.md#4-error-maps): 8-bit sRGB, written atomically.
 //
 // Tone map of WritePng, per channel of a linear radiance value v:
 //   e = clamp(v * 2^exposure, 0, 1)                       exposure in stops, then clamp

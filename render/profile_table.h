@@ -1,6 +1,7 @@
 #pragma once
-// The radial profiles Rd(r) of a translucent object at render time (RENDERING.md section 3,
-// "Profiles in the renderer"): K profiles (layers x channels, and single scattering) evaluated
+// The radial profiles Rd(r) of a translucent object at render time
+// (docs/rendering.md#3-diffusion-pipeline, "Profiles in the renderer"): K profiles (layers x
+// channels, and single scattering) evaluated
 // together at one distance, either directly (each model's own code, every call) or from a
 // table built once on one log-spaced grid shared by all K, so that the grid position of a
 // distance is found once per evaluation for all of them.

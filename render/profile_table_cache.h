@@ -1,7 +1,7 @@
 #pragma once
-// Profile tables shared within a process (RENDERING.md section 3, "Profiles in the renderer").
-// A ProfileSet depends only on its profiles (model, coefficients, R or T), its range, its
-// evaluation mode and its sample radius; rendering the same scene under several models
+// Profile tables shared within a process (docs/rendering.md#3-diffusion-pipeline, "Profiles in the
+// renderer"). A ProfileSet depends only on its profiles (model, coefficients, R or T), its range,
+// its evaluation mode and its sample radius; rendering the same scene under several models
 // (`sssval validate-render`) rebuilt e.g. the exact single-scattering table (~2.7 s) for every
 // model. CachedProfileSet builds each distinct set once per process and hands out the same
 // immutable set afterwards. The key is the caller's exact description of all of that (doubles

@@ -1,9 +1,9 @@
 #pragma once
 // A scene made ready to trace (both renderers): every object's mesh built and, for translucent
-// objects, validated closed (RENDERING.md section 1: an open mesh has no inside); one Embree
-// scene of all objects for the rays between surfaces; per translucent object the mesh geometry
-// of the MC kernel (scene/mesh_geometry.h) and its medium per colour channel; the area lights,
-// the environment and the camera.
+// objects, validated closed (docs/rendering.md#1-scene-conventions: an open mesh has no inside);
+// one Embree scene of all objects for the rays between surfaces; per translucent object the mesh
+// geometry of the MC kernel (scene/mesh_geometry.h) and its medium per colour channel; the area
+// lights, the environment and the camera.
 
 #include <array>
 #include <memory>

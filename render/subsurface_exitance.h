@@ -1,7 +1,8 @@
 #pragma once
-// The subsurface light of one translucent object for the diffusion pipeline (RENDERING.md
-// section 3): its illumination map, the irradiance octree over it, and the radial profiles of
-// its S(wi)SS layers, prepared once; then the multiply scattered exitance at any surface point
+// The subsurface light of one translucent object for the diffusion pipeline
+// (docs/rendering.md#3-diffusion-pipeline): its illumination map, the irradiance octree over it,
+// and the radial profiles of its S(wi)SS layers, prepared once; then the multiply scattered
+// exitance at any surface point
 //   M(x_o) = sum_i Rd(|x_o - x_i|) E_t(x_i) A_i          (per layer, channel, front/back tag)
 // with Rd(d) A_i the mean of Rd over an annulus of area A_i at d (the sample kernel K of
 // profile_table.h: each point stands for its area, so singular near fields integrate right),
@@ -50,7 +51,7 @@
 
 namespace sssval::render {
 
-/// \brief Exit lobe of RENDERING.md section 3: radiance per unit exitance,
+/// \brief Exit lobe of docs/rendering.md#3-diffusion-pipeline: radiance per unit exitance,
 ///        (1 - F_r(cos theta_o; 1/eta)) / (pi (1 - F_dr,ext(eta))), F_dr,ext = 2 C1(1/eta).
 double ExitantRadianceFactor(double cos_o, double eta);
 

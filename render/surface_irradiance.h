@@ -1,6 +1,7 @@
 #pragma once
-// Irradiance at a point of a surface from every light of a scene (RENDERING.md section 3,
-// "Illumination map"), for the diffusion pipeline: both the surface irradiance
+// Irradiance at a point of a surface from every light of a scene
+// (docs/rendering.md#3-diffusion-pipeline, "Illumination map"), for the diffusion pipeline: both
+// the surface irradiance
 //   E(x)   = integral over the outside hemisphere of L(x, w) cos theta dw
 // and the transmitted irradiance through a smooth dielectric of relative index eta,
 //   E_t(x) = integral of L(x, w) (1 - F_r(cos theta; 1/eta)) cos theta dw

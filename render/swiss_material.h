@@ -1,6 +1,7 @@
 #pragma once
-// The thesis's S(wi)SS material (thesis section 5.3; RENDERING.md section 3): three SSS layers,
-// a Lambert diffuse layer blended with them, and two Phong lobes layered over the result.
+// The thesis's S(wi)SS material (thesis section 5.3; docs/rendering.md#3-diffusion-pipeline): three
+// SSS layers, a Lambert diffuse layer blended with them, and two Phong lobes layered over the
+// result.
 //
 //   sss      = sum over layers l of weight_l (front_weight_l M_front,l + back_weight_l M_back,l),
 //              as radiance L = M (1 - F_r(cos theta_o; 1/eta)) / (pi (1 - F_dr,ext(eta)))

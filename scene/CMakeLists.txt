@@ -1,6 +1,6 @@
 # scene: the scene description (scene.h), its JSON reader and built-in scenes (scene_file.h),
 # meshes (OBJ, procedural), their validation, the Embree scene and the mesh geometry for the MC
-# kernel. The only target that links Embree (DESIGN.md, dependencies). Depends on diffusion (the
+# kernel. The only target that links Embree (docs/design.md#layers). Depends on diffusion (the
 # artist inversion of scene materials), mc and core.
 find_package(embree 3 REQUIRED)
 find_package(tinyobjloader REQUIRED)

@@ -1,6 +1,6 @@
 #pragma once
-// Ray queries against triangle meshes through Embree 3 (RENDERING.md section 1), with every
-// answer in double precision on the scene's own (double) meshes.
+// Ray queries against triangle meshes through Embree 3 (docs/rendering.md#1-scene-conventions),
+// with every answer in double precision on the scene's own (double) meshes.
 //
 // Embree traces in single precision and names a triangle; the distance is then recomputed in
 // double on that triangle's plane, t = dot(v0 - o, n) / dot(d, n) (clamped at 0 for an origin

@@ -1,7 +1,7 @@
 #pragma once
-// The closed-mesh contract of a translucent object (RENDERING.md section 1): a mesh that is not
-// closed has no inside, and one wound inconsistently has no outward normal. Checked in time
-// linear in the mesh size (one hash of the directed edges).
+// The closed-mesh contract of a translucent object (docs/rendering.md#1-scene-conventions): a mesh
+// that is not closed has no inside, and one wound inconsistently has no outward normal. Checked in
+// time linear in the mesh size (one hash of the directed edges).
 
 #include "scene/triangle_mesh.h"
 

@@ -1,9 +1,9 @@
 #pragma once
-// Shapes as closed triangle meshes (RENDERING.md section 1): every procedural mesh is watertight
-// (vertices shared between neighbouring triangles, never duplicated along a seam), consistently
-// wound counter-clockwise seen from outside, with positive signed volume, so that it passes
-// ValidateClosedMesh (mesh_validation.h). Mesh files go through the OBJ loader (obj_loader.h)
-// and are validated by whoever needs a closed mesh, not here.
+// Shapes as closed triangle meshes (docs/rendering.md#1-scene-conventions): every procedural mesh
+// is watertight (vertices shared between neighbouring triangles, never duplicated along a seam),
+// consistently wound counter-clockwise seen from outside, with positive signed volume, so that it
+// passes ValidateClosedMesh (mesh_validation.h). Mesh files go through the OBJ loader
+// (obj_loader.h) and are validated by whoever needs a closed mesh, not here.
 //
 // Shapes, before their transform (all centred on the origin; scene.h's Shape):
 //   sphere    radius; an icosahedron whose faces are cut into n x n triangles (n = resolution,

@@ -1,5 +1,5 @@
 #pragma once
-// What a scene is: a camera, lights and objects (RENDERING.md sections 1-2). Plain values,
+// What a scene is: a camera, lights and objects (docs/rendering.md sections 1-2). Plain values,
 // resolved and validated by the scene reader (scene_file.h): every coefficient is in mm^-1,
 // every length in mm, every colour an RGB triple of three independent channels. Both
 // renderers (render/) read a Scene; neither parses anything.
@@ -39,14 +39,14 @@ struct Environment {
     double scale = 1.0;           ///< lat-long: radiance multiplier
     double rotation_deg = 0.0;    ///< lat-long: rotation about the up axis (+y)
     /// Only the hemisphere dot(direction to the light, up) > 0 emits (a sky over a ground):
-    /// the slab-reciprocity test (RENDERING.md section 2, identity 2).
+    /// the slab-reciprocity test (docs/rendering.md#2-mc-ground-truth, identity 2).
     bool upper_hemisphere_only = false;
     Vec3 up{0.0, 1.0, 0.0};
 };
 
 /// Lights other than the environment. Area lights emit radiance uniformly from one side
 /// (quad, disc: the side the normal points to) or outward (sphere); delta lights (point,
-/// directional) only the diffusion pipeline can use (RENDERING.md section 2).
+/// directional) only the diffusion pipeline can use (docs/rendering.md#2-mc-ground-truth).
 struct Light {
     enum class Kind { kSphere, kQuad, kDisc, kPoint, kDirectional };
     Kind kind = Kind::kSphere;

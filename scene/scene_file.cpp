@@ -61,7 +61,7 @@ enum class Range {
     kPositive,     // > 0 (lengths, scales)
     kUnit,         // [0, 1] (Lambert albedo)
     kOpenUnit,     // (0, 1) (artist scatter colour)
-    kAnisotropy,   // (-1, 1) (HG mean cosine; no silent clamping, STYLE.md 11)
+    kAnisotropy,   // (-1, 1) (HG mean cosine; no silent clamping)
 };
 
 // Reads the scene at the root of doc. base_dir is where relative paths resolve; with

@@ -1,5 +1,6 @@
 #pragma once
-// The S(wi)SS material of a scene file (thesis section 5.3; RENDERING.md section 3), as plain
+// The S(wi)SS material of a scene file (thesis section 5.3;
+// docs/rendering.md#3-diffusion-pipeline), as plain
 // values: what the scene reader (swiss_file.h) produces and the diffusion pipeline
 // (render/swiss_material.h) consumes. Its top layer's medium is also the object's physical
 // medium (Object::translucent), which is what the MC renderer renders.

@@ -1,8 +1,8 @@
 #pragma once
 // An indexed triangle mesh in scene units (mm): the one mesh type of scene/, whether read from
 // an OBJ file or generated (procedural.h). A translucent object's mesh must be closed and
-// outward oriented (mesh_validation.h, RENDERING.md section 1): every edge shared by exactly
-// two triangles in opposite order, positive signed volume, no degenerate triangle.
+// outward oriented (mesh_validation.h, docs/rendering.md#1-scene-conventions): every edge shared by
+// exactly two triangles in opposite order, positive signed volume, no degenerate triangle.
 
 #include <array>
 #include <cstdint>

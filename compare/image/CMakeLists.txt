@@ -1,4 +1,4 @@
-# compare/image: rendered images against their ground truth (RENDERING.md section 4): image
+# compare/image: rendered images against their ground truth (docs/rendering.md#4-error-maps): image
 # metrics and error maps (image_diff), the diffusion render against the MC render
 # (render_validation, with its render cache) and image gates. Uses the gates' spec, calibration,
 # table and JUnit report from compare/.

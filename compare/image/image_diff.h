@@ -1,6 +1,7 @@
 #pragma once
 // Error metrics between a reference image and a test image, layer by layer (issue 10 section 1,
-// RENDERING.md section 4): the library behind `sssval imgdiff` and `sssval validate-render`.
+// docs/rendering.md#4-error-maps): the library behind `sssval imgdiff` and `sssval
+// validate-render`.
 //
 // For a pair (reference layer r, test layer t, or a sum of test layers) over a set of pixels P
 // (the crop, and the crop inside the mask), per channel c in {r, g, b}, for the Rec.709

@@ -85,7 +85,8 @@ CachedRender RunOrLoadMcRender(const scene::Scene& scene, const render::RenderSc
                                const render::McRenderStop& stop, const RenderCacheControl& control);
 
 /// \brief The physical-configuration materials of the scene's objects for `model` (one top
-///        layer of weight 1 with each object's own coefficients; RENDERING.md section 3).
+///        layer of weight 1 with each object's own coefficients;
+///        docs/rendering.md#3-diffusion-pipeline).
 std::vector<std::optional<render::SwissMaterial>> PhysicalMaterials(const scene::Scene& scene,
                                                                     const std::string& model);
 

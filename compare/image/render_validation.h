@@ -1,9 +1,9 @@
 #pragma once
 // The render half of `sssval compare` (`sssval validate-render`, issue 10 section 2): the
 // Monte Carlo ground truth of a scene, rendered once, against the diffusion pipeline in the
-// physical configuration (RENDERING.md section 3: one layer of weight 1 with the objects' true
-// coefficients, front and back weights 1, no diffuse layer, no Phong lobes), once per model.
-// Both come through the render cache (compare/image/render_cache.h).
+// physical configuration (docs/rendering.md#3-diffusion-pipeline: one layer of weight 1 with the
+// objects' true coefficients, front and back weights 1, no diffuse layer, no Phong lobes), once per
+// model. Both come through the render cache (compare/image/render_cache.h).
 //
 // The AOVs compared (PhysicalAovPairs), reference (MC) = test (diffusion):
 //   subsurface = sss + single   all light that scattered inside the medium

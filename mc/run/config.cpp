@@ -338,7 +338,7 @@ void ValidateMcConfig(const McConfig& config) {
                                     ": must be finite and > 0");
 }
 
-// FORMULAS: none (unit conversion). The search makes the echoed degrees read back to the
+// Unit conversion only. The search makes the echoed degrees read back to the
 // same radians: multiplication by pi/180 is not exactly invertible in floating point.
 double RadiansOf(double degrees) {
     return degrees * (std::numbers::pi / 180.0);

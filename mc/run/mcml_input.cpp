@@ -183,7 +183,7 @@ class MciReader {
         return r;
     }
 
-    // cm -> mm: lengths x 10, coefficients / 10 (DESIGN.md: one length unit, mm).
+    // cm -> mm: lengths x 10, coefficients / 10 (docs/design.md#conventions: one length unit, mm).
     void Convert(MciRun& r, int last_line) const {
         mc::SimulationConfig& sim = r.config.simulation;
         sim.stack.n_above = r.n_above;

@@ -15,9 +15,9 @@
 //     n above
 //     L lines: n mua mus g d        cm^-1, cm^-1, -, cm
 //     n below
-// Units: sssval works in mm (DESIGN.md), so lengths are multiplied by 10 and coefficients
-// divided by 10; the original numbers are kept for the .mco echo (mcml_output.h). The MC
-// settings are sssval's defaults (weighted estimator, Fresnel splitting, roulette 0.3 / 0.6;
+// Units: sssval works in mm (docs/design.md#conventions), so lengths are multiplied by 10 and
+// coefficients divided by 10; the original numbers are kept for the .mco echo (mcml_output.h). The
+// MC settings are sssval's defaults (weighted estimator, Fresnel splitting, roulette 0.3 / 0.6;
 // all unbiased, as MCML's 1e-4 / 0.1 with random boundary choices is): only the physics and
 // the grid come from the file. 'B' (MCML's binary output) is accepted, but the .mco is
 // written in ASCII (MCML 1.2's binary writer is the ASCII one with a "B1" header).

@@ -61,8 +61,8 @@ std::string Describe(const mc::Estimate& e) {
     return Num(e.mean) + " (stderr " + Num(e.std_error) + ")";
 }
 
-// The provenance block every CSV output starts with (DESIGN.md: resolved configuration, seed,
-// photon count, program version and git revision).
+// The provenance block every CSV output starts with (docs/design.md#file-contracts: resolved
+// configuration, seed, photon count, program version and git revision).
 void ProvenanceBlock(std::ostringstream& out, const McRunRecord& record, const std::string& what) {
     const mc::Results& r = record.results;
     Provenance(out, "program", "sssval mc");

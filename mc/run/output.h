@@ -1,5 +1,5 @@
 #pragma once
-// The output files of an `sssval mc` run (DESIGN.md, "summary.json (mc)" and "rd.csv") and
+// The output files of an `sssval mc` run (docs/design.md#file-contracts) and
 // a reader for them, so that `sssval compare`, sweeps and gates can load an MC result.
 //
 //   DIR/summary.json  {"config": {...}, "photons": N, "seed": S, "wall_seconds": t,
@@ -100,7 +100,8 @@ struct McResultFile {
 };
 
 /// \brief Reads DIR/summary.json, DIR/rd.csv and (for slabs) DIR/tt.csv, checking that they
-///        belong together (same seed and photon count) and that the columns are DESIGN.md's.
+///        belong together (same seed and photon count) and that the columns are those of
+///        docs/design.md#file-contracts.
 /// \throw JsonInputError (a std::invalid_argument) "FILE:LINE: problem" naming the file and
 ///        line of the first problem
 McResultFile LoadMcResult(const std::string& dir);

@@ -171,7 +171,8 @@ McResultFile ParseMcResult(const std::string& dir, const McResultTexts& texts,
     result.r_specular = ReadEstimate(doc, "R_specular");
     result.tt = ReadEstimate(doc, "Tt");
     result.absorbed = ReadEstimate(doc, "A");
-    // Keys beyond DESIGN.md's list are read when present (files of this version have them).
+    // Keys beyond the list of docs/design.md#file-contracts are read when present (files of this
+    // version have them).
     auto optional = [&](const char* key, mc::Estimate& e) {
         if (doc.Has(JsonPointer(std::string("/") + key))) e = ReadEstimate(doc, key);
     };

@@ -1,7 +1,7 @@
 // `sssval mc` end to end through the built CLI: bad input (exit 2, one line naming the option
-// or the config key and its line, nothing written), the output files (exactly DESIGN.md's keys
-// and columns, read back by LoadMcResult), thread-count independence, and the config file
-// (flags override it; the "config" echo reproduces the run).
+// or the config key and its line, nothing written), the output files (exactly
+// docs/design.md#file-contracts' keys and columns, read back by LoadMcResult), thread-count
+// independence, and the config file (flags override it; the "config" echo reproduces the run).
 #include <pty.h>
 
 #include <catch2/catch.hpp>
@@ -182,7 +182,7 @@ TEST_CASE("sssval mc names the config key and its line for bad config files", "[
     CheckRejected({"--config", "/nonexistent/stack.json", "--quiet"}, "/nonexistent/stack.json");
 }
 
-TEST_CASE("sssval mc writes exactly DESIGN.md's keys and columns, and they read back",
+TEST_CASE("sssval mc writes exactly docs/design.md's keys and columns, and they read back",
           "[cli][mc]") {
     Scratch scratch;
     const std::string out = scratch / "run";

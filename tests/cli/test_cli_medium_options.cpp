@@ -112,7 +112,7 @@ TEST_CASE("Medium options: presets per channel") {
     REQUIRE(rgb.size() == 3);
     CHECK(rgb[0].label == "skin1:R");
     CHECK(rgb[2].label == "skin1:B");
-    CHECK(rgb[1].params.sigma_a == 0.17);  // FORMULAS 10.3
+    CHECK(rgb[1].params.sigma_a == 0.17);  // docs/formulas.md §10.3
     CHECK(rgb[1].params.eta == 1.3);
     const std::vector<NamedMedium> two =
         Resolve({"--material", "marble:g,apple:B", "--eta", "1.2"});

@@ -1,8 +1,8 @@
 // `sssval profile` end to end: the built CLI (SSSVAL_CLI) is run as a user would run it, its
 // CSV parsed back and compared with the library called directly (bitwise: the CLI prints
-// shortest round-trip numbers) and with published values (FORMULAS 10.4, 10.6); bad input
-// from issue 2 section 6 must exit with status 2, print exactly one line on stderr naming the
-// option and the value, and leave no output file behind. `--model auto` is run against a
+// shortest round-trip numbers) and with published values (docs/formulas.md sections 10.4, 10.6);
+// bad input from issue 2 section 6 must exit with status 2, print exactly one line on stderr naming
+// the option and the value, and leave no output file behind. `--model auto` is run against a
 // hand-written error table (the selection rule) and against the shipped data/model_errors.json.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -164,7 +164,7 @@ TEST_CASE("CLI profile: CSV equals the library, bitwise, with provenance") {
                Contains("sigma_a=0.032 sigma_s=0.74 g=0 eta=1.3 thickness=inf"));
     REQUIRE(csv.rows.size() == 5);  // four radii and the totals
 
-    const OpticalParams skin1_red = FromReduced(0.032, 0.74, 1.3);  // FORMULAS 10.3
+    const OpticalParams skin1_red = FromReduced(0.032, 0.74, 1.3);  // docs/formulas.md §10.3
     for (const char* model : {"dipole", "bd", "qd"}) {
         CAPTURE(model);
         const auto profile = MakeProfile(model, skin1_red);
@@ -181,7 +181,7 @@ TEST_CASE("CLI profile: CSV equals the library, bitwise, with provenance") {
     CHECK(Number(csv.rows[0].at("r")) == 0.01);
 }
 
-TEST_CASE("CLI profile: FORMULAS 10.4 and 10.6 values through the CLI") {
+TEST_CASE("CLI profile: docs/formulas.md sections 10.4 and 10.6 values through the CLI") {
     // 10.4 is printed to 7 significant digits: relative bound 5e-7.
     const Csv fit = ParseCsv(RunOk({"profile", "--model", "dipole,bd", "--material", "skin1:R",
                                     "--moments", "fit", "--r", "0.01,1,10"})
@@ -226,7 +226,7 @@ TEST_CASE("CLI profile: several media, a slab with transmittance, and flags") {
     REQUIRE(rgb.rows.size() == 3);
     const char* const labels[] = {"marble:R", "marble:G", "marble:B"};
     for (size_t i = 0; i < 3; ++i) CHECK(rgb.rows[i].at("medium") == labels[i]);
-    // Marble green (FORMULAS 10.3): the CLI's medium is the table's.
+    // Marble green (docs/formulas.md#103-jensen-2001-media): the CLI's medium is the table's.
     CHECK(Number(rgb.rows[1].at("bd")) ==
           MakeProfile("bd", FromReduced(0.0041, 2.62, 1.5))->Reflectance(1.0).value);
 

@@ -61,7 +61,8 @@ TEST_CASE("A valid gate spec reads as written", "[gate]") {
     const auto& skin = spec.cases[0];
     CHECK(skin.id == "skin");
     CHECK(skin.line == 6);
-    // FORMULAS 10.3: Skin1 green sigma_s' = 0.88, sigma_a = 0.17 /mm, eta 1.3, g = 0.
+    // docs/formulas.md#103-jensen-2001-media: Skin1 green sigma_s' = 0.88, sigma_a = 0.17 /mm, eta
+    // 1.3, g = 0.
     CHECK(skin.medium.sigma_s == 0.88);
     CHECK(skin.medium.sigma_a == 0.17);
     CHECK(skin.medium.eta == 1.3);

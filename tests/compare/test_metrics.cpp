@@ -29,7 +29,8 @@ struct Gaussian {
 
 // Classical-dipole-shaped profile R(r) = sum_z z (1 + s d) e^{-s d} / d^3 / (4 pi), d = sqrt(r^2
 // + z^2). Since d/dr [e^{-s d} / d] = -r (1 + s d) e^{-s d} / d^3, its annulus integral is
-// (1/2) sum_z z [e^{-s d(lo)} / d(lo) - e^{-s d(hi)} / d(hi)] (FORMULAS 2, derivation note).
+// (1/2) sum_z z [e^{-s d(lo)} / d(lo) - e^{-s d(hi)} / d(hi)] (docs/formulas.md#2-classical-dipole,
+// derivation note).
 struct DipoleShape {
     double sigma_tr, z_r, z_v;
     static double Term(double z, double s, double r) {
@@ -81,7 +82,8 @@ std::vector<double> LinearEdges(double step, int count) {
 
 TEST_CASE("Annulus averages match closed-form annulus integrals, including the bin at r = 0",
           "[metrics]") {
-    // skin1-R classical dipole parameters (FORMULAS 10.4): the shape varies fastest at r -> 0.
+    // skin1-R classical dipole parameters (docs/formulas.md#104-dipole-profiles): the shape varies
+    // fastest at r -> 0.
     const DipoleShape dipole{0.272235, 1.295337, 5.790325};
     const Gaussian gaussian{1e-3};  // nu = 1e-3 mm^2: a QD near-field Gaussian, width 0.03 mm
     for (auto [lo, hi] : {std::pair{0.0, 0.01}, {0.0, 1.0}, {0.3, 0.4}, {5.0, 7.5}, {19.0, 20.0}}) {

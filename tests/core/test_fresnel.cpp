@@ -1,4 +1,5 @@
-// Fresnel reflectance, moments and boundary coefficients against FORMULAS.md section 10.1
+// Fresnel reflectance, moments and boundary coefficients against
+// docs/formulas.md#101-boundary-coefficients
 // (independent double-precision evaluation) and exact identities.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -14,7 +15,8 @@ struct BoundaryRow {
     double eta, two_c1_exact, two_c1_fit, three_c2_exact, three_c2_fit, fdr_jensen, fdr4, a_cl,
         a_g_fit, a_g_exact, c_phi_fit, c_e_fit, one_minus_2c1_inv_fit;
 };
-// FORMULAS.md 10.1, printed to 6 decimals: compared to half a unit in the last place.
+// docs/formulas.md#101-boundary-coefficients, printed to 6 decimals: compared to half a unit in the
+// last place.
 constexpr BoundaryRow kRows[] = {
     {1.0, 0, 0.004333, 0, -0.006840, 0.001600, 0.001700, 1.003406, 0.997482, 1, 0.248917, 0.503420,
      0.995667},
@@ -47,7 +49,7 @@ TEST_CASE("Fresnel reflectance: normal incidence, matched index, total internal 
                WithinRel(FresnelReflectance(cos_out, 1 / 1.5), 1e-13));
 }
 
-TEST_CASE("Fresnel moments and boundary coefficients match FORMULAS 10.1") {
+TEST_CASE("Fresnel moments and boundary coefficients match docs/formulas.md §10.1") {
     for (const BoundaryRow& row : kRows) {
         INFO("eta = " << row.eta);
         const BoundaryCoeffs exact = ComputeBoundary(row.eta, MomentMethod::Exact);
@@ -72,7 +74,7 @@ TEST_CASE("Exact moments: reciprocity identity 1 - 2C1(eta) = (1 - 2C1(1/eta)) /
         INFO("eta = " << eta);
         const double lhs = 1 - 2 * FresnelMoment1(eta);
         const double rhs = (1 - 2 * FresnelMoment1(1 / eta)) / (eta * eta);
-        CHECK_THAT(lhs, WithinAbs(rhs, 1e-13));  // FORMULAS 1.2: holds to 1e-15 numerically
+        CHECK_THAT(lhs, WithinAbs(rhs, 1e-13));  // docs/formulas.md §1.2: holds to 1e-15
     }
 }
 
@@ -89,7 +91,8 @@ TEST_CASE("Exact moments are exactly zero at eta = 1 and A = A_G = 1") {
 TEST_CASE("Moment fits agree with quadrature within the fits' accuracy over eta in [0.6, 2]") {
     // The fits' accuracy, measured against 30-digit quadrature on this grid: below eta = 1
     // both are within 1e-4; above, 2C1 within 1.7e-3 and 3C2 within 4.7e-3 (worst near 1.1;
-    // FORMULAS 6.1 quotes 3C2(1.3) = 0.29745 fit vs 0.30027 exact). Bounds have ~10% margin.
+    // docs/formulas.md#61-fresnel-fits quotes 3C2(1.3) = 0.29745 fit vs 0.30027 exact). Bounds have
+    // ~10% margin.
     for (int i = 0; i <= 28; ++i) {
         const double eta = 0.6 + 0.05 * i;
         if (std::abs(eta - 1.0) < 0.03) continue;  // the fits' known jump at eta = 1

@@ -1,4 +1,4 @@
-// The Jensen 2001 measured table (core/materials.h) against FORMULAS.md section 10.3.
+// The Jensen 2001 measured table (core/materials.h) against docs/formulas.md#103-jensen-2001-media.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <stdexcept>
@@ -12,7 +12,8 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 
 namespace {
-// Classical-dipole total, FORMULAS 2, with the 4-digit Fdr fit as FORMULAS 10.3/10.4 use it:
+// Classical-dipole total, docs/formulas.md#2-classical-dipole, with the 4-digit Fdr fit as
+// docs/formulas.md sections 10.3/10.4 use it:
 // Rd_tot = (alpha'/2) (1 + e^{-(4/3) A sqrt(3(1-alpha'))}) e^{-sqrt(3(1-alpha'))}.
 double ClassicalTotal(const OpticalParams& p) {
     const double alpha = p.AlbedoReduced();
@@ -24,7 +25,7 @@ double ClassicalTotal(const OpticalParams& p) {
 }  // namespace
 
 TEST_CASE("Materials: lookup is case-insensitive and complete") {
-    CHECK(MeasuredMaterials().size() == 12);  // the twelve rows of FORMULAS 10.3
+    CHECK(MeasuredMaterials().size() == 12);  // the twelve rows of docs/formulas.md §10.3
     CHECK(FindMaterial("skin1").name == "Skin1");
     CHECK(FindMaterial("SKIN1").name == "Skin1");
     CHECK(FindMaterial("wholeMilk").name == "Wholemilk");
@@ -53,7 +54,7 @@ TEST_CASE("Materials: unknown name lists the valid ones") {
     CHECK_THROWS_AS(FindMaterial("skin1:R"), std::invalid_argument);  // channels are the CLI's
 }
 
-TEST_CASE("Materials: spot values of FORMULAS 10.3") {
+TEST_CASE("Materials: spot values of docs/formulas.md §10.3") {
     const MeasuredMaterial& skin1 = FindMaterial("skin1");
     CHECK(skin1.sigma_s_prime == std::array<double, 3>{0.74, 0.88, 1.01});
     CHECK(skin1.sigma_a == std::array<double, 3>{0.032, 0.17, 0.48});
@@ -68,8 +69,8 @@ TEST_CASE("Materials: spot values of FORMULAS 10.3") {
     CHECK(FindMaterial("spectralon").sigma_a == std::array<double, 3>{0.0, 0.0, 0.0});
 }
 
-TEST_CASE("Materials: classical totals match FORMULAS 10.3 (Mitsuba's eta)") {
-    // FORMULAS 10.3 prints 4 decimals: half a unit in the last place.
+TEST_CASE("Materials: classical totals match docs/formulas.md §10.3 (Mitsuba's eta)") {
+    // docs/formulas.md#103-jensen-2001-media prints 4 decimals: half a unit in the last place.
     constexpr double kHalfUlp4 = 5.01e-5;
     const double skin1[3] = {0.4359, 0.2273, 0.1310};
     const double marble[3] = {0.8302, 0.7909, 0.7526};

@@ -9,7 +9,7 @@
 
 using namespace sssval;
 
-TEST_CASE("Reduced quantities follow the FORMULAS section 0 definitions") {
+TEST_CASE("Reduced quantities follow the docs/formulas.md §0 definitions") {
     OpticalParams p;
     p.sigma_a = 0.032;
     p.sigma_s = 1.48;

@@ -1,8 +1,8 @@
 #pragma once
 // Matching a value against a reference printed to a given number of significant digits
-// (FORMULAS.md section 10). The band is one unit in the last printed digit: half a unit for the
-// rounding of the printed value, and half a unit of allowance for the reference's own numerical
-// error (its quadratures were converged to about that level, not to machine precision).
+// (docs/formulas.md#10-sanity-numbers). The band is one unit in the last printed digit: half a unit
+// for the rounding of the printed value, and half a unit of allowance for the reference's own
+// numerical error (its quadratures were converged to about that level, not to machine precision).
 
 #include <catch2/catch.hpp>
 #include <cmath>

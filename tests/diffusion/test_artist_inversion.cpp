@@ -63,10 +63,10 @@ TEST_CASE("Artist inversion: round trip recovers alpha' to 1e-10") {
                 }
 }
 
-TEST_CASE("Artist inversion: published totals invert to their albedo (FORMULAS 10.2)") {
-    // FORMULAS 10.2 with the moment fits at eta = 1.3: classical 0.299114 at alpha' = 0.9 and
-    // better dipole 0.642056 at alpha' = 0.99. The totals are printed to 6 decimals, so alpha'
-    // is known to 5e-7 / (dRd_tot / dalpha'), below 1e-6 here (slopes > 0.5).
+TEST_CASE("Artist inversion: published totals invert to their albedo (docs/formulas.md §10.2)") {
+    // docs/formulas.md#102-totals with the moment fits at eta = 1.3: classical 0.299114 at alpha' =
+    // 0.9 and better dipole 0.642056 at alpha' = 0.99. The totals are printed to 6 decimals, so
+    // alpha' is known to 5e-7 / (dRd_tot / dalpha'), below 1e-6 here (slopes > 0.5).
     ModelOptions fit;
     fit.moments = MomentMethod::Fit;
     ArtistSurface surface;
@@ -106,15 +106,16 @@ TEST_CASE("Artist inversion: no solution is reported with a reason") {
         CHECK_THAT(s.reason, Contains("albedo"));
         CHECK(s.alpha_prime == 0.0);
     }
-    // QD at s = phi loses ~1.9 % to quantization (FORMULAS 5.1), so its total at alpha' = 1
-    // stays below 1 and a near-white albedo is out of its reach.
+    // QD at s = phi loses ~1.9 % to quantization (docs/formulas.md#51-time-quantization), so its
+    // total at alpha' = 1 stays below 1 and a near-white albedo is out of its reach.
     const double qd_max = Total("qd", 1.0, 1.0, surface);
     CHECK(qd_max < 0.99);
     const ArtistSolution s = InvertArtistTarget("qd", {0.995, 1.0}, surface);
     CHECK(!s.params);
     CHECK(s.flags == kNoSolution);
     CHECK_THAT(s.reason, Contains("exceeds") && Contains("alpha' = 1"));
-    // The dipoles reach 1 at alpha' = 1 (FORMULAS 10.2), so the same albedo has a solution.
+    // The dipoles reach 1 at alpha' = 1 (docs/formulas.md#102-totals), so the same albedo has a
+    // solution.
     CHECK(InvertArtistTarget("bd", {0.995, 1.0}, surface).params.has_value());
 }
 

@@ -1,4 +1,4 @@
-// Better dipole [dEon2012] against FORMULAS.md sections 3, 10.2, 10.4.
+// Better dipole [dEon2012] against docs/formulas.md sections 3, 10.2, 10.4.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -13,7 +13,7 @@ using Catch::Matchers::WithinRel;
 using sssval::test::WithinDecimals;
 using sssval::test::WithinPrinted;
 
-TEST_CASE("Better dipole Rd(r) and totals match FORMULAS 10.4 (d'Eon-Irving fits)",
+TEST_CASE("Better dipole Rd(r) and totals match docs/formulas.md §10.4 (d'Eon-Irving fits)",
           "[better_dipole]") {
     struct Row {
         double sigma_s, sigma_a, eta, rd[4], total;
@@ -40,7 +40,8 @@ TEST_CASE("Better dipole Rd(r) and totals match FORMULAS 10.4 (d'Eon-Irving fits
     }
 }
 
-TEST_CASE("Better dipole totals of FORMULAS 10.2 (fits and exact moments)", "[better_dipole]") {
+TEST_CASE("Better dipole totals of docs/formulas.md §10.2 (fits and exact moments)",
+          "[better_dipole]") {
     const double albedos[4] = {0.5, 0.9, 0.99, 0.999};
     const double fit[2][4] = {{0.046078, 0.344110, 0.738065, 0.911428},
                               {0.028939, 0.243444, 0.642056, 0.869249}};
@@ -92,13 +93,13 @@ TEST_CASE("Better dipole total tends to 1 as alpha' -> 1 and is 1 at sigma_a = 0
     }
 }
 
-TEST_CASE("Better dipole: the virtual C_phi term is subtracted (FORMULAS 11, eq. 4.12)",
+TEST_CASE("Better dipole: the virtual C_phi term is subtracted (docs/formulas.md §11, eq. 4.12)",
           "[better_dipole]") {
     // With both signs '+' the thesis form integrates to 1.80 at alpha' = 0.99; the correct one to
     // 0.642.
     const GrosjeanCoeffs c = DeriveGrosjean(FromReduced(0.01, 0.99, 1.3), MomentMethod::Fit);
     CHECK_THAT(RdBetterDipoleTotal(c), WithinDecimals(0.642056, 6));
-    // (The profile's sign is pinned by the FORMULAS 10.4 table above.)
+    // (The profile's sign is pinned by the docs/formulas.md#104-dipole-profiles table above.)
 }
 
 TEST_CASE("Better dipole profile: flags, input checks and degenerate media", "[better_dipole]") {

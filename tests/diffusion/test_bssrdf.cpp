@@ -1,5 +1,6 @@
 // BSSRDF composition (diffusion/bssrdf.h): the normalization's purpose checked by independent
-// quadrature over the outgoing hemisphere, the classical convention against FORMULAS 10.1,
+// quadrature over the outgoing hemisphere, the classical convention against
+// docs/formulas.md#101-boundary-coefficients,
 // and the composition itself.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -62,9 +63,10 @@ TEST_CASE("BSSRDF: better-dipole normalization makes the outgoing lobe emit exac
     }
 }
 
-TEST_CASE("BSSRDF: classical convention emits 1 - 2 C1(1/eta), FORMULAS 10.1") {
-    // 1 - 2C1(1/eta) = eta^2 (1 - 2C1(eta)) (FORMULAS 1.2) with the exact 2C1 column of 10.1,
-    // printed to 6 decimals: the bound is eta^2 times half a unit in the last place.
+TEST_CASE("BSSRDF: classical convention emits 1 - 2 C1(1/eta), docs/formulas.md §10.1") {
+    // 1 - 2C1(1/eta) = eta^2 (1 - 2C1(eta)) (docs/formulas.md#12-moment-fits) with the exact 2C1
+    // column of 10.1, printed to 6 decimals: the bound is eta^2 times half a unit in the last
+    // place.
     struct Row {
         double eta, two_c1_exact;
     };
@@ -84,8 +86,9 @@ TEST_CASE("BSSRDF: classical convention emits 1 - 2 C1(1/eta), FORMULAS 10.1") {
 }
 
 TEST_CASE("BSSRDF: with the moment fits the normalization is only as good as the fit") {
-    // FORMULAS 10.1: 1 - 2C1(1/1.3) is 0.938884 by the fit and 1.69 (1 - 0.444457) = 0.938868
-    // exactly, so the lobe emits 0.938868 / 0.938884 = 0.999983: within 1e-4 of 1, not equal.
+    // docs/formulas.md#101-boundary-coefficients: 1 - 2C1(1/1.3) is 0.938884 by the fit and 1.69 (1
+    // - 0.444457) = 0.938868 exactly, so the lobe emits 0.938868 / 0.938884 = 0.999983: within 1e-4
+    // of 1, not equal.
     const Bssrdf s = Make(1.3, BssrdfConvention::kBetterDipole, MomentMethod::Fit);
     const double emitted = HemisphereIntegral([&](double c) { return s.OutgoingWeight(c); }, 1.3);
     CHECK_THAT(emitted, WithinAbs(0.999983, 2e-6));
@@ -103,7 +106,7 @@ TEST_CASE("BSSRDF: composition, reciprocity and flags") {
     const Evaluation e = s.Evaluate(r, 1.0, 1.0);
     CHECK_THAT(e.value, WithinRel(ft0 * rd * ft0 * s.Normalization() / std::numbers::pi, 1e-14));
     CHECK(e.flags == kValid);
-    // Sd is symmetric in the two directions (FORMULAS 2, 3).
+    // Sd is symmetric in the two directions (docs/formulas.md sections 2, 3).
     CHECK(s.Evaluate(r, 0.3, 0.8).value == s.Evaluate(r, 0.8, 0.3).value);
     // Grazing directions transmit nothing.
     CHECK(s.Evaluate(r, 0.0, 0.5).value == 0.0);
@@ -127,7 +130,7 @@ TEST_CASE("BSSRDF: invalid input is rejected") {
 }
 
 TEST_CASE("BSSRDF: MakeBssrdf uses the registry model and the medium's top face") {
-    OpticalParams p = FromReduced(0.032, 0.74, 1.3);  // skin1 red, FORMULAS 10.3
+    OpticalParams p = FromReduced(0.032, 0.74, 1.3);  // skin1 red, docs/formulas.md §10.3
     const Bssrdf s = MakeBssrdf("bd", p, BssrdfConvention::kBetterDipole);
     CHECK(s.Eta() == 1.3);
     const auto profile = MakeProfile("bd", p);

@@ -90,7 +90,7 @@ TEST_CASE("burley-bd: A = better-dipole total, l = 1 / sigma_t'", "[burley]") {
         CHECK(c.albedo == RdBetterDipoleTotal(DeriveGrosjean(FromReduced(0.032, 0.74, 1.3), m)));
         CHECK_THAT(c.mean_free_path, WithinRel(1.0 / 0.772, 1e-15));
     }
-    // With the fits this is the FORMULAS 10.4 better-dipole total 0.404969.
+    // With the fits this is the docs/formulas.md#104-dipole-profiles better-dipole total 0.404969.
     CHECK_THAT(DeriveBurley(p, BurleyAlbedo::kBetterDipoleTotal, MomentMethod::Fit).albedo,
                WithinAbs(0.404969, 1e-6));
     // sigma_a = 0: the better dipole reflects everything, so does Burley.

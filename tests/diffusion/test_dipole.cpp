@@ -1,4 +1,4 @@
-// Classical dipole [Jensen2001] against FORMULAS.md sections 2, 10.2, 10.3, 10.4.
+// Classical dipole [Jensen2001] against docs/formulas.md sections 2, 10.2, 10.3, 10.4.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -15,7 +15,8 @@ using sssval::test::WithinPrinted;
 
 namespace {
 
-// Jensen 2001 skin1 and marble (FORMULAS 10.3), g = 0, per colour channel R, G, B.
+// Jensen 2001 skin1 and marble (docs/formulas.md#103-jensen-2001-media), g = 0, per colour channel
+// R, G, B.
 constexpr double kSkin1SigmaS[3] = {0.74, 0.88, 1.01}, kSkin1SigmaA[3] = {0.032, 0.17, 0.48};
 constexpr double kMarbleSigmaS[3] = {2.19, 2.62, 3.00}, kMarbleSigmaA[3] = {0.0021, 0.0041, 0.0071};
 
@@ -26,7 +27,7 @@ double NumericTotal(const DipoleCoeffs& c) {
 
 }  // namespace
 
-TEST_CASE("Classical dipole intermediate values for skin1-R (FORMULAS 10.4)", "[dipole]") {
+TEST_CASE("Classical dipole intermediate values for skin1-R (docs/formulas.md §10.4)", "[dipole]") {
     const DipoleCoeffs c = DeriveClassical(FromReduced(0.032, 0.74, 1.3), MomentMethod::Fit);
     CHECK_THAT(c.diffusion, WithinPrinted(0.431779, 6));
     CHECK_THAT(c.sigma_tr, WithinPrinted(0.272235, 6));
@@ -36,7 +37,7 @@ TEST_CASE("Classical dipole intermediate values for skin1-R (FORMULAS 10.4)", "[
     CHECK_THAT(c.z_v, WithinPrinted(5.790325, 7));
 }
 
-TEST_CASE("Classical dipole Rd(r) and totals match FORMULAS 10.4 (Fdr4 fit)", "[dipole]") {
+TEST_CASE("Classical dipole Rd(r) and totals match docs/formulas.md §10.4 (Fdr4 fit)", "[dipole]") {
     struct Row {
         double sigma_s, sigma_a, eta, rd[4], total;
     };
@@ -98,7 +99,7 @@ TEST_CASE("Classical dipole Rd(r) and totals match FORMULAS 10.4 (Fdr4 fit)", "[
     }
 }
 
-TEST_CASE("Classical totals reproduce Jensen's table (FORMULAS 10.3)", "[dipole]") {
+TEST_CASE("Classical totals reproduce Jensen's table (docs/formulas.md §10.3)", "[dipole]") {
     const double skin1[3] = {0.4359, 0.2273, 0.1310}, marble[3] = {0.8302, 0.7909, 0.7526};
     for (int ch = 0; ch < 3; ++ch) {
         const auto skin = DeriveClassical(FromReduced(kSkin1SigmaA[ch], kSkin1SigmaS[ch], 1.3),
@@ -110,7 +111,7 @@ TEST_CASE("Classical totals reproduce Jensen's table (FORMULAS 10.3)", "[dipole]
     }
 }
 
-TEST_CASE("Classical totals of FORMULAS 10.2 (sigma_t' = 1)", "[dipole]") {
+TEST_CASE("Classical totals of docs/formulas.md §10.2 (sigma_t' = 1)", "[dipole]") {
     const double albedos[4] = {0.5, 0.9, 0.99, 0.999};
     const double fit_eta1[4] = {0.087728, 0.385273, 0.746454, 0.912342};
     const double exact_eta1[4] = {0.087808, 0.385584, 0.746714, 0.912451};  // A = 1 exactly

@@ -1,4 +1,4 @@
-// Extended-source reference (FORMULAS.md sections 4, 5.3, 5.4, 10.2, 10.5, 10.6).
+// Extended-source reference (docs/formulas.md sections 4, 5.3, 5.4, 10.2, 10.5, 10.6).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -31,9 +31,10 @@ double PlaneIntegral(const F& f) {
 
 }  // namespace
 
-TEST_CASE("Extended source, canonical semi-infinite targets of FORMULAS 10.6",
+TEST_CASE("Extended source, canonical semi-infinite targets of docs/formulas.md §10.6",
           "[extended_source]") {
-    // FORMULAS 10.6 used the d'Eon-Irving fits: they reproduce all digits, exact moments do not.
+    // docs/formulas.md#106-canonical-qd used the d'Eon-Irving fits: they reproduce all digits,
+    // exact moments do not.
     const GrosjeanCoeffs fit = Coeffs(0.01, 1.0, 1.3, kInfinity, MomentMethod::Fit);
     const double radii[4] = {0.1, 1.0, 3.0, 10.0};
     const double expected[4] = {2.806833e-1, 2.358269e-2, 4.280284e-3, 1.499185e-4};
@@ -48,7 +49,7 @@ TEST_CASE("Extended source, canonical semi-infinite targets of FORMULAS 10.6",
     CHECK(std::abs(RdExtendedTotal(exact).value - 0.6520305) > 1e-4);
 }
 
-TEST_CASE("Extended source, skin1 column of FORMULAS 10.5", "[extended_source]") {
+TEST_CASE("Extended source, skin1 column of docs/formulas.md §10.5", "[extended_source]") {
     const GrosjeanCoeffs red = Coeffs(0.032, 0.74, 1.3, kInfinity, MomentMethod::Fit);
     CHECK_THAT(RdExtended(0.01, red).value, WithinPrinted(1.98689, 6));
     CHECK_THAT(RdExtended(0.1, red).value, WithinPrinted(1.97710e-1, 6));
@@ -62,7 +63,7 @@ TEST_CASE("Extended source, skin1 column of FORMULAS 10.5", "[extended_source]")
     CHECK_THAT(RdExtendedSemiInfiniteTotal(blue), WithinDecimals(0.089028, 6));
 }
 
-TEST_CASE("Extended-source totals of FORMULAS 10.2 (fits)", "[extended_source]") {
+TEST_CASE("Extended-source totals of docs/formulas.md §10.2 (fits)", "[extended_source]") {
     const double albedos[4] = {0.5, 0.9, 0.99, 0.999};
     const double eta1[4] = {0.062626, 0.381083, 0.747976, 0.912747};
     const double eta13[4] = {0.039332, 0.269600, 0.650678, 0.870507};
@@ -75,7 +76,7 @@ TEST_CASE("Extended-source totals of FORMULAS 10.2 (fits)", "[extended_source]")
     }
 }
 
-TEST_CASE("Extended-source slabs of FORMULAS 10.6 (n = 10 image pairs, and automatic)",
+TEST_CASE("Extended-source slabs of docs/formulas.md §10.6 (n = 10 image pairs, and automatic)",
           "[extended_source]") {
     ExtendedSourceOptions ten;
     ten.poles = 10;

@@ -1,4 +1,4 @@
-// Grosjean coefficients against FORMULAS.md sections 1 and 10.1.
+// Grosjean coefficients against docs/formulas.md sections 1 and 10.1.
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -10,7 +10,7 @@ using namespace sssval;
 using Catch::Matchers::WithinRel;
 using sssval::test::WithinDecimals;
 
-TEST_CASE("Grosjean boundary coefficients match FORMULAS 10.1", "[grosjean]") {
+TEST_CASE("Grosjean boundary coefficients match docs/formulas.md §10.1", "[grosjean]") {
     struct Row {
         double eta, a_g_fit, a_g_exact, c_phi_fit, c_e_fit, one_minus_2c1_external_fit;
     };
@@ -36,7 +36,7 @@ TEST_CASE("Grosjean boundary coefficients match FORMULAS 10.1", "[grosjean]") {
     }
 }
 
-TEST_CASE("Grosjean derived lengths follow FORMULAS 1 (skin1-R, 10.4 intermediates)",
+TEST_CASE("Grosjean derived lengths follow docs/formulas.md §1 (skin1-R, 10.4 intermediates)",
           "[grosjean]") {
     const GrosjeanCoeffs c = DeriveGrosjean(FromReduced(0.032, 0.74, 1.3), MomentMethod::Fit);
     CHECK_THAT(c.d_g, WithinDecimals(0.449677, 6));
@@ -54,7 +54,8 @@ TEST_CASE("Grosjean slab faces: bottom from eta_below, L = d + z_b(top) + z_b(bo
     p.thickness = 2.0;
     p.eta_below = 1.0;
     const GrosjeanCoeffs c = DeriveGrosjean(p, MomentMethod::Exact);
-    // Exact moments at eta = 1 vanish: A_G = 1, C_phi = 1/4, C_E = 1/2 (FORMULAS 6.1).
+    // Exact moments at eta = 1 vanish: A_G = 1, C_phi = 1/4, C_E = 1/2
+    // (docs/formulas.md#61-fresnel-fits).
     CHECK(c.a_g_bottom == 1.0);
     CHECK(c.c_phi_bottom == 0.25);
     CHECK(c.c_e_bottom == 0.5);
@@ -65,7 +66,7 @@ TEST_CASE("Grosjean slab faces: bottom from eta_below, L = d + z_b(top) + z_b(bo
 
 TEST_CASE("Grosjean: non-physical fitted boundaries are rejected, fit range is flagged",
           "[grosjean]") {
-    // FORMULAS 6.1: at eta = 3 the fits give 2C1 = 1.154 > 1.
+    // docs/formulas.md#61-fresnel-fits: at eta = 3 the fits give 2C1 = 1.154 > 1.
     CHECK_THROWS_WITH(DeriveGrosjean(FromReduced(0.01, 1.0, 3.0), MomentMethod::Fit),
                       Catch::Contains("eta = 3"));
     CHECK_NOTHROW(DeriveGrosjean(FromReduced(0.01, 1.0, 3.0), MomentMethod::Exact));

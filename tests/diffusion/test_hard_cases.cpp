@@ -79,8 +79,9 @@ Outcome RunCase(const ModelInfo& model, const OpticalParams& p, const ModelOptio
     try {
         profile = MakeProfile(model.name, p, options);
     } catch (const std::invalid_argument& e) {
-        // The moment fits are stated for eta in [0.5, 2] (FORMULAS 6.1); beyond, refusing to
-        // build is an honest answer. With exact moments every valid medium must be accepted.
+        // The moment fits are stated for eta in [0.5, 2] (docs/formulas.md#61-fresnel-fits);
+        // beyond, refusing to build is an honest answer. With exact moments every valid medium must
+        // be accepted.
         if (options.moments == MomentMethod::Fit && (p.eta < 0.5 || p.eta > 2.0))
             outcome.rejected = 1;
         else

@@ -1,4 +1,4 @@
-// Classical multipole [DonnerJensen2005] against FORMULAS.md section 7 and its own limits.
+// Classical multipole [DonnerJensen2005] against docs/formulas.md#7-multipole and its own limits.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -30,7 +30,7 @@ double NumericTotal(const MultipoleCoeffs& c, int poles, bool transmit) {
 
 }  // namespace
 
-TEST_CASE("Multipole pole-count convergence of FORMULAS 7 (sigma_s' = 1, sigma_a = 0.01, d = 1)",
+TEST_CASE("Multipole pole-count convergence, docs/formulas.md §7 (sigma_s' 1, sigma_a 0.01, d 1)",
           "[multipole]") {
     // Reproduced with the Fdr4 fit (MomentMethod::Fit); exact moments give 0.371070 at n = 10.
     const MultipoleCoeffs c = DeriveMultipole(Slab(0.01, 1.0, 1.3, 1.0), MomentMethod::Fit);
@@ -74,7 +74,7 @@ TEST_CASE("Numeric integrals of the multipole R(r), T(r) equal the closed-form t
 TEST_CASE("Multipole tends to the classical dipole as d -> infinity", "[multipole]") {
     const OpticalParams half_space = FromReduced(0.05, 1.0, 1.3);
     const DipoleCoeffs dipole = DeriveClassical(half_space, MomentMethod::Exact);
-    // Semi-infinite: the n = 0 multipole is the dipole exactly (FORMULAS 7).
+    // Semi-infinite: the n = 0 multipole is the dipole exactly (docs/formulas.md#7-multipole).
     const MultipoleCoeffs infinite = DeriveMultipole(half_space, MomentMethod::Exact);
     CHECK(RMultipoleTotal(infinite, -1) == RdClassicalDipoleTotal(dipole));
     CHECK(RMultipole(0.7, infinite, -1).value == RdClassicalDipole(0.7, dipole));
@@ -95,7 +95,7 @@ TEST_CASE("Multipole tends to the classical dipole as d -> infinity", "[multipol
     }
 }
 
-TEST_CASE("Thin-slab multipole T < 0 is returned and flagged kOutsideDomain (FORMULAS 7)",
+TEST_CASE("Thin-slab multipole T < 0 is returned and flagged kOutsideDomain (docs/formulas.md §7)",
           "[multipole]") {
     // d = 0.1 / sigma_t': the real source (depth 1/sigma_t') lies below the slab.
     const OpticalParams p = Slab(0.01, 1.0, 1.3, 0.1 / 1.01);
@@ -104,7 +104,7 @@ TEST_CASE("Thin-slab multipole T < 0 is returned and flagged kOutsideDomain (FOR
     options.poles = 10;
     const auto profile = MakeMultipoleProfile(p, options);
     const Evaluation total = profile->TotalTransmittance();
-    CHECK_THAT(total.value, WithinAbs(-0.23, 0.005));  // FORMULAS 7 prints -0.23
+    CHECK_THAT(total.value, WithinAbs(-0.23, 0.005));  // docs/formulas.md §7 prints -0.23
     CHECK(total.flags & kOutsideDomain);
     const Evaluation t = profile->Transmittance(0.5);
     CHECK(t.value < 0.0);

@@ -1,6 +1,7 @@
-// Photon beam diffusion (pbrt-v3 BeamDiffusionMS) against FORMULAS.md 10.5 / 10.7 item 6 and
-// against closed forms. The FORMULAS 10.5 columns were made with the Fresnel-moment fits
-// (checked in test_quantized_diffusion.cpp), so those tests use MomentMethod::Fit.
+// Photon beam diffusion (pbrt-v3 BeamDiffusionMS) against docs/formulas.md sections 10.5 / 10.7
+// item 6 and against closed forms. The docs/formulas.md#105-skin1-profiles columns were made with
+// the Fresnel-moment fits (checked in test_quantized_diffusion.cpp), so those tests use
+// MomentMethod::Fit.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>
@@ -23,7 +24,7 @@ ModelOptions FitOptions() {
     return o;
 }
 
-OpticalParams Skin1(int channel) {  // Jensen 2001 skin1, g = 0, eta = 1.3 (FORMULAS 10.3)
+OpticalParams Skin1(int channel) {  // Jensen 2001 skin1, g = 0, eta = 1.3 (docs/formulas.md §10.3)
     constexpr double kSigmaA[3] = {0.032, 0.17, 0.48};
     constexpr double kSigmaSPrime[3] = {0.74, 0.88, 1.01};
     return FromReduced(kSigmaA[channel], kSigmaSPrime[channel], 1.3);
@@ -44,7 +45,7 @@ double RadialQuadratureTotal(const PhotonBeamDiffusion& pbd) {
 
 }  // namespace
 
-TEST_CASE("PBD reproduces FORMULAS 10.5 for skin1 (fit moments)", "[pbd]") {
+TEST_CASE("PBD reproduces docs/formulas.md §10.5 for skin1 (fit moments)", "[pbd]") {
     struct Point {
         int channel;
         double r, exact_kappa, pbrt_ms, ext;
@@ -64,8 +65,9 @@ TEST_CASE("PBD reproduces FORMULAS 10.5 for skin1 (fit moments)", "[pbd]") {
         // kappa = 1 gives the extended-source profile, the "ext" column.
         CHECK_THAT(PbdReflectanceExact(p.r, pbd.coeffs, false).value, WithinRel(p.ext, 1e-5));
     }
-    // FORMULAS 6.4: the 100-sample sum is finite at r = 0 (0.3280 for skin1-R, 4 digits) and
-    // +1.8 % above the exact kappa integral at r = 0.01 mm, where it misses the near peak.
+    // docs/formulas.md#64-photon-beam-diffusion: the 100-sample sum is finite at r = 0 (0.3280 for
+    // skin1-R, 4 digits) and +1.8 % above the exact kappa integral at r = 0.01 mm, where it misses
+    // the near peak.
     const PhotonBeamDiffusion pbd = PreparePhotonBeamDiffusion(Skin1(0), FitOptions());
     CHECK_THAT(PbdReflectance(pbd, 0.0).value, WithinAbs(0.3280, 5e-5));
     const double near =
@@ -74,7 +76,8 @@ TEST_CASE("PBD reproduces FORMULAS 10.5 for skin1 (fit moments)", "[pbd]") {
 }
 
 TEST_CASE("PBD-MS with 100 samples is within 0.1 % of the exact kappa integral", "[pbd]") {
-    // FORMULAS 10.7 item 6: for r sigma_t' >~ 0.1. Checked out to 30 mean free paths.
+    // docs/formulas.md#107-checklist item 6: for r sigma_t' >~ 0.1. Checked out to 30 mean free
+    // paths.
     for (int ch = 0; ch < 3; ++ch) {
         const PhotonBeamDiffusion pbd = PreparePhotonBeamDiffusion(Skin1(ch), ModelOptions{});
         for (double x : {0.1, 0.2, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 30.0}) {
@@ -118,7 +121,8 @@ TEST_CASE("PBD totals: against radial quadrature, and energy at alpha' = 1", "[p
             // Both quadratures run at <= 1e-10 relative: 1e-8 leaves room for their sums.
             CHECK_THAT(total.value, WithinRel(RadialQuadratureTotal(pbd), 1e-8));
             if (!kappa) {
-                // N = 100 quantiles of Q: near Rd_ext,tot (FORMULAS 4), not equal (~1e-3 off).
+                // N = 100 quantiles of Q: near Rd_ext,tot (docs/formulas.md#4-extended-source), not
+                // equal (~1e-3 off).
                 CHECK_THAT(total.value, WithinRel(RdExtendedSemiInfiniteTotal(pbd.coeffs), 2e-3));
             }
         }
@@ -147,8 +151,9 @@ TEST_CASE("PBD totals: against radial quadrature, and energy at alpha' = 1", "[p
 }
 
 TEST_CASE("Exact PBD kappa integral grows logarithmically as r -> 0", "[pbd]") {
-    // FORMULAS 6.4, skin1-R: 0.216 (r = 0.01 mm), 0.496 (1e-4), 0.778 (1e-6), i.e. a growth of
-    // C_E alpha'^2 sigma_t'^2 ln(10) / pi per decade. 3-digit figures: +-1e-3.
+    // docs/formulas.md#64-photon-beam-diffusion, skin1-R: 0.216 (r = 0.01 mm), 0.496 (1e-4), 0.778
+    // (1e-6), i.e. a growth of C_E alpha'^2 sigma_t'^2 ln(10) / pi per decade. 3-digit figures:
+    // +-1e-3.
     const GrosjeanCoeffs c = DeriveGrosjean(Skin1(0), MomentMethod::Fit);
     const double at4 = PbdReflectanceExact(1e-4, c, true).value;
     const double at6 = PbdReflectanceExact(1e-6, c, true).value;

@@ -1,10 +1,10 @@
-// Quantized diffusion [dEonIrving2011] against FORMULAS.md 10.5, 10.6, 10.7 and the exact
-// extended-source references of diffusion/extended_source.h (independent adaptive depth
-// quadrature of the better-dipole kernel, FORMULAS 4, 5.4).
+// Quantized diffusion [dEonIrving2011] against docs/formulas.md sections 10.5, 10.6, 10.7 and the
+// exact extended-source references of diffusion/extended_source.h (independent adaptive depth
+// quadrature of the better-dipole kernel, docs/formulas.md sections 4, 5.4).
 //
-// The FORMULAS 10.5 and 10.6 numbers were computed with the d'Eon-Irving polynomial fits of
-// the Fresnel moments: QD(phi) sums with fits are 0.417924 / 0.185966 / 0.087651 as printed,
-// while exact moments give 0.417760 / 0.185809 / 0.087542 (checked below). Those tests
+// The docs/formulas.md sections 10.5 and 10.6 numbers were computed with the d'Eon-Irving
+// polynomial fits of the Fresnel moments: QD(phi) sums with fits are 0.417924 / 0.185966 / 0.087651
+// as printed, while exact moments give 0.417760 / 0.185809 / 0.087542 (checked below). Those tests
 // therefore set MomentMethod::Fit.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -30,7 +30,7 @@ ModelOptions FitOptions() {
     return o;
 }
 
-// Jensen 2001 skin1 (mm^-1), g = 0, eta = 1.3 (FORMULAS 10.3).
+// Jensen 2001 skin1 (mm^-1), g = 0, eta = 1.3 (docs/formulas.md#103-jensen-2001-media).
 OpticalParams Skin1(int channel) {
     constexpr double kSigmaA[3] = {0.032, 0.17, 0.48};
     constexpr double kSigmaSPrime[3] = {0.74, 0.88, 1.01};
@@ -46,9 +46,10 @@ OpticalParams Slab(OpticalParams p, double d, double eta_below) {
 }  // namespace
 
 TEST_CASE("QuantizationBias is 2(s-1)/((s+1) ln s)", "[qd]") {
-    // FORMULAS 5.1 prints 0.98114 at s = phi (5 digits).
+    // docs/formulas.md#51-time-quantization prints 0.98114 at s = phi (5 digits).
     CHECK_THAT(QuantizationBias(kGolden), WithinAbs(0.98114, 5e-6));
-    // -0.93 %, -0.28 %, -0.08 %, -0.02 % of FORMULAS 5.1 for s = 1.4, 1.2, 1.1, 1.05 (2 digits).
+    // -0.93 %, -0.28 %, -0.08 %, -0.02 % of docs/formulas.md#51-time-quantization for s = 1.4, 1.2,
+    // 1.1, 1.05 (2 digits).
     CHECK_THAT(QuantizationBias(1.4) - 1, WithinAbs(-0.0093, 5e-5));
     CHECK_THAT(QuantizationBias(1.2) - 1, WithinAbs(-0.0028, 5e-5));
     CHECK_THAT(QuantizationBias(1.1) - 1, WithinAbs(-0.0008, 5e-5));
@@ -74,9 +75,10 @@ TEST_CASE("ErfcxDefect equals its positive integral representation", "[qd]") {
 }
 
 TEST_CASE("QD depth weights equal quadrature of their definitions, without overflow", "[qd]") {
-    // FORMULAS 5.2: wphi = int alpha' s e^{-s z} G1D(nu, z+m) dz, wE = D int (...)(z+m)/nu G1D.
-    // Includes the cases of FORMULAS 5.5/6.3: nu = 100, m = 0 (naive 1 - erf fails there) and
-    // nu up to 2000 with m up to 800 (e^{m s + s^2 nu/2} overflows double), plus negative m.
+    // docs/formulas.md#52-gaussian-weights: wphi = int alpha' s e^{-s z} G1D(nu, z+m) dz, wE = D
+    // int (...)(z+m)/nu G1D. Includes the cases of docs/formulas.md sections 5.5/6.3: nu = 100, m =
+    // 0 (naive 1 - erf fails there) and nu up to 2000 with m up to 800 (e^{m s + s^2 nu/2}
+    // overflows double), plus negative m.
     const GrosjeanCoeffs c = DeriveGrosjean(FromReduced(0.01, 0.99, 1.3), MomentMethod::Exact);
     struct Case {
         double nu, z1, z2, m;
@@ -113,7 +115,7 @@ TEST_CASE("QD depth weights equal quadrature of their definitions, without overf
     }
 }
 
-TEST_CASE("QD reproduces FORMULAS 10.5 for skin1 (fit moments)", "[qd]") {
+TEST_CASE("QD reproduces docs/formulas.md §10.5 for skin1 (fit moments)", "[qd]") {
     struct Point {
         int channel;
         double r, qd;
@@ -138,28 +140,31 @@ TEST_CASE("QD reproduces FORMULAS 10.5 for skin1 (fit moments)", "[qd]") {
         const QuantizedDiffusion exact = PrepareQuantizedDiffusion(Skin1(ch), ModelOptions{});
         CHECK(std::abs(exact.total_r - kSums[ch]) > 1e-4);
     }
-    // FORMULAS 6.3: r = 0.01 mm < 2 sqrt(nu_0) = 0.0259 mm is the unreliable near field (-14 %).
+    // docs/formulas.md#63-quantized-diffusion: r = 0.01 mm < 2 sqrt(nu_0) = 0.0259 mm is the
+    // unreliable near field (-14 %).
     const QuantizedDiffusion qd = PrepareQuantizedDiffusion(Skin1(0), FitOptions());
     CHECK((QdReflectance(qd, 0.01).flags & kNearFieldUnreliable) != 0);
     CHECK(QdReflectance(qd, 0.1).flags == kValid);
-    // FORMULAS 5.1: 30-41 Gaussians for skin1 with s = phi.
+    // docs/formulas.md#51-time-quantization: 30-41 Gaussians for skin1 with s = phi.
     CHECK(qd.gaussians.size() >= 30);
     CHECK(qd.gaussians.size() <= 41);
 }
 
-TEST_CASE("Canonical QD test, FORMULAS 10.6 (fit moments)", "[qd]") {
+TEST_CASE("Canonical QD test, docs/formulas.md §10.6 (fit moments)", "[qd]") {
     const OpticalParams semi = FromReduced(0.01, 1.0, 1.3);
     const QuantizedDiffusion qd = PrepareQuantizedDiffusion(semi, FitOptions());
     const double bias = QuantizationBias(kGolden);
     // Away from the near field QD = 0.98114 Rd_ext; the golden schedule's aliasing adds
-    // < 1e-3 for r <= 3 and ~ +0.5 % at r = 10 (coarse extreme tail, FORMULAS 6.3).
+    // < 1e-3 for r <= 3 and ~ +0.5 % at r = 10 (coarse extreme tail,
+    // docs/formulas.md#63-quantized-diffusion).
     constexpr double kR[4] = {0.1, 1, 3, 10};
     constexpr double kExt[4] = {2.806833e-1, 2.358269e-2, 4.280284e-3, 1.499185e-4};
     for (int i = 0; i < 4; ++i) {
         INFO("r = " << kR[i]);
         CHECK_THAT(QdReflectance(qd, kR[i]).value / kExt[i], WithinAbs(bias, i < 3 ? 1e-3 : 6e-3));
     }
-    // Total: bias, minus the near-field mass lost inside sqrt(nu_min) (FORMULAS 5.1), plus
+    // Total: bias, minus the near-field mass lost inside sqrt(nu_min)
+    // (docs/formulas.md#51-time-quantization), plus
     // the aliasing of the schedule at the absorption cut-off sigma_a tau ~ 1 (measured +5e-4).
     CHECK_THAT(qd.total_r / 0.6520305, WithinAbs(bias, 2e-3));
 
@@ -188,8 +193,10 @@ TEST_CASE("Canonical QD test, FORMULAS 10.6 (fit moments)", "[qd]") {
             CHECK_THAT(QdReflectance(slab, kSlabR[i]).value / s.r[i], WithinAbs(bias, 1.5e-4));
             CHECK_THAT(QdTransmittance(slab, kSlabR[i]).value / s.t[i], WithinAbs(bias, 1.5e-4));
         }
-        // Totals: the bias, less the near-field mass inside sqrt(nu_min) (FORMULAS 5.1: under
-        // 1.5 %), give or take the aliasing (< 1e-3); at d = 0.1 FORMULAS 5.1 prints -3.1 % (R)
+        // Totals: the bias, less the near-field mass inside sqrt(nu_min)
+        // (docs/formulas.md#51-time-quantization: under
+        // 1.5 %), give or take the aliasing (< 1e-3); at d = 0.1
+        // docs/formulas.md#51-time-quantization prints -3.1 % (R)
         // and -3.0 % (T), 2 digits.
         INFO("d = " << s.d);
         for (double ratio : {slab.total_r / s.r_tot, slab.total_t / s.t_tot}) {
@@ -204,7 +211,8 @@ TEST_CASE("Canonical QD test, FORMULAS 10.6 (fit moments)", "[qd]") {
 }
 
 TEST_CASE("QD converges to Rd_ext as s -> 1 (alpha' = 0.99)", "[qd]") {
-    // FORMULAS 5.1: profile errors -1.89, -0.93, -0.28, -0.08, -0.02 % for these s.
+    // docs/formulas.md#51-time-quantization: profile errors -1.89, -0.93, -0.28, -0.08, -0.02 % for
+    // these s.
     const OpticalParams p = FromReduced(0.01, 0.99, 1.3);
     const GrosjeanCoeffs c = DeriveGrosjean(p, MomentMethod::Exact);
     constexpr double kRatios[5] = {kGolden, 1.4, 1.2, 1.1, 1.05};
@@ -230,8 +238,8 @@ TEST_CASE("QD converges to Rd_ext as s -> 1 (alpha' = 0.99)", "[qd]") {
 }
 
 TEST_CASE("QD slab R and T equal the depth-integrated extended-source multipole", "[qd]") {
-    // FORMULAS 10.7 item 4, d = 0.05-10 / sigma_t', equal and mismatched bottom indices.
-    // With s = 1.05 QD = QuantizationBias(s) x exact up to the aliasing of the schedule,
+    // docs/formulas.md#107-checklist item 4, d = 0.05-10 / sigma_t', equal and mismatched bottom
+    // indices. With s = 1.05 QD = QuantizationBias(s) x exact up to the aliasing of the schedule,
     // measured below 6e-5 here: tolerance 1e-4. Totals with nu_min = 1e-12 (no near-field loss).
     const OpticalParams base = FromReduced(0.01, 0.99, 1.3);
     for (double eta_below : {1.3, 1.0, 1.5}) {
@@ -259,8 +267,9 @@ TEST_CASE("QD slab R and T equal the depth-integrated extended-source multipole"
 }
 
 TEST_CASE("Automatic image pairs; n = 10 fixed is wrong at weak absorption", "[qd]") {
-    // FORMULAS 5.4: sigma_a = 1e-4 sigma_t' with n = 10 gives +21 % (d = 1) and +31 % (d = 0.1)
-    // in R_tot; the automatic count matches the exact multipole (bias and nu_min aside).
+    // docs/formulas.md#54-r-and-t-weights: sigma_a = 1e-4 sigma_t' with n = 10 gives +21 % (d = 1)
+    // and +31 % (d = 0.1) in R_tot; the automatic count matches the exact multipole (bias and
+    // nu_min aside).
     struct Case {
         double d, excess;
     };
@@ -275,7 +284,8 @@ TEST_CASE("Automatic image pairs; n = 10 fixed is wrong at weak absorption", "[q
         CHECK((ten.flags & kNotConverged) != 0);
         CHECK(automatic.flags == kValid);
         const GrosjeanCoeffs c = DeriveGrosjean(p, MomentMethod::Exact);
-        // Default nu_min: bias less < 1.5 % near-field shortfall (FORMULAS 5.1), +-1e-3 aliasing.
+        // Default nu_min: bias less < 1.5 % near-field shortfall
+        // (docs/formulas.md#51-time-quantization), +-1e-3 aliasing.
         const double ratio = automatic.total_r / RdExtendedTotal(c).value;
         CHECK(ratio < QuantizationBias(kGolden) + 1e-3);
         CHECK(ratio > QuantizationBias(kGolden) - 0.015);
@@ -283,8 +293,8 @@ TEST_CASE("Automatic image pairs; n = 10 fixed is wrong at weak absorption", "[q
 }
 
 TEST_CASE("Thesis nu_peak schedule under-predicts the far field", "[qd]") {
-    // FORMULAS 5.1: -28 % at r = 10 mm and -91 % at 20 mm for skin1-red; -12 % in Rd_tot
-    // at alpha' = 0.67 (against Rd_ext). 2-digit figures: +-1 % (+-1.5 % at 20 mm).
+    // docs/formulas.md#51-time-quantization: -28 % at r = 10 mm and -91 % at 20 mm for skin1-red;
+    // -12 % in Rd_tot at alpha' = 0.67 (against Rd_ext). 2-digit figures: +-1 % (+-1.5 % at 20 mm).
     ModelOptions thesis = FitOptions();
     thesis.qd_schedule = QdSchedule::kThesisPeak;
     const QuantizedDiffusion full = PrepareQuantizedDiffusion(Skin1(0), FitOptions());
@@ -310,7 +320,8 @@ TEST_CASE("Thesis schedule: 36 Gaussians for skin1-red, as the thesis reports", 
     // Thesis ch. 5: backward from nu_peak = 2 D_G / sigma_a with ratio phi until
     // w_R(i) w_i < 1e-6, w_i = e^{-sigma_a tau_i} - e^{-sigma_a tau_{i+1}} (dimensionless) and
     // w_R in mm^-1. The 36th Gaussian is the first below: w_R w_i = 9.1e-7 there, 1.16e-6 at
-    // the 35th (diffusion/README.md). With w_i in mm (FORMULAS 5.1's form) it would be 50.
+    // the 35th (diffusion/README.md). With w_i in mm (docs/formulas.md#51-time-quantization's form)
+    // it would be 50.
     ModelOptions thesis;
     thesis.qd_schedule = QdSchedule::kThesisPeak;
     for (MomentMethod m : {MomentMethod::Exact, MomentMethod::Fit}) {
@@ -329,8 +340,9 @@ TEST_CASE("Thesis schedule: 36 Gaussians for skin1-red, as the thesis reports", 
 }
 
 TEST_CASE("QD is finite and non-negative at weak or no absorption and with many images", "[qd]") {
-    // FORMULAS 6.3: exponents m sigma + sigma^2 nu / 2 reach 1e4 at alpha' = 0.999 and beyond;
-    // poles = 200 puts images at m ~ 400 L. Every weight and value must stay finite, >= 0.
+    // docs/formulas.md#63-quantized-diffusion: exponents m sigma + sigma^2 nu / 2 reach 1e4 at
+    // alpha' = 0.999 and beyond; poles = 200 puts images at m ~ 400 L. Every weight and value must
+    // stay finite, >= 0.
     for (double albedo : {0.999, 0.9999, 1.0}) {
         for (double d : {kInfinity, 0.05, 1.0, 10.0}) {
             for (int poles : {-1, 200}) {
@@ -356,7 +368,7 @@ TEST_CASE("QD is finite and non-negative at weak or no absorption and with many 
                 CHECK(qd.total_r > 0.0);
                 if (poles >= 0 && albedo == 1.0 && std::isfinite(d)) {
                     // A truncated image series does not decay without absorption: the values
-                    // are finite but wrong, and say so (FORMULAS 5.4).
+                    // are finite but wrong, and say so (docs/formulas.md#54-r-and-t-weights).
                     CHECK((qd.flags & kNotConverged) != 0);
                 } else {
                     CHECK(qd.flags == kValid);
@@ -372,7 +384,8 @@ TEST_CASE("QD totals conserve energy as alpha' -> 1", "[qd]") {
     // collided fraction (1 for a half-space, 1 - e^{-sigma_t' d} for a slab) because
     // 4 A_G C_phi + 2 C_E = 2 at each face. QD returns that times QuantizationBias(s): the
     // geometric schedule is a Riemann sum in ln(tau) of a smooth integrand, exact up to the
-    // constant bias. nu_min = 1e-12 makes the near-field loss negligible (FORMULAS 5.1: 1e-4).
+    // constant bias. nu_min = 1e-12 makes the near-field loss negligible
+    // (docs/formulas.md#51-time-quantization: 1e-4).
     for (double s : {kGolden, 1.1}) {
         for (double d : {kInfinity, 1.0, 0.05}) {
             for (double eta_below : {1.3, 1.0, 1.6}) {

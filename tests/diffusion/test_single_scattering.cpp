@@ -1,4 +1,5 @@
-// Single scattering: the pbrt-v3 BeamDiffusionSS profile against FORMULAS.md 10.5, its exact
+// Single scattering: the pbrt-v3 BeamDiffusionSS profile against
+// docs/formulas.md#105-skin1-profiles, its exact
 // quadrature version against closed forms, and the Jensen 2001 S(1) term against the planar
 // configuration where its s_o integral is elementary.
 #include <catch2/catch.hpp>
@@ -19,7 +20,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-OpticalParams Skin1(int channel) {  // Jensen 2001 skin1, g = 0, eta = 1.3 (FORMULAS 10.3)
+OpticalParams Skin1(int channel) {  // Jensen 2001 skin1, g = 0, eta = 1.3 (docs/formulas.md §10.3)
     constexpr double kSigmaA[3] = {0.032, 0.17, 0.48};
     constexpr double kSigmaSPrime[3] = {0.74, 0.88, 1.01};
     return FromReduced(kSigmaA[channel], kSigmaSPrime[channel], 1.3);
@@ -67,7 +68,7 @@ SingleScatteringPath PlanarPath(const Vector3& w_i, const Vector3& w_o, double s
 
 }  // namespace
 
-TEST_CASE("Single scattering reproduces pbrt BeamDiffusionSS, FORMULAS 10.5", "[ss]") {
+TEST_CASE("Single scattering reproduces pbrt BeamDiffusionSS, docs/formulas.md §10.5", "[ss]") {
     struct Point {
         int channel;
         double r, ss, rel;
@@ -217,7 +218,8 @@ TEST_CASE("Jensen S(1): zero at grazing angles and symmetric under path reversal
 
 TEST_CASE("Jensen S(1) integrates to the planar single-scattering result", "[ss]") {
     // Plane surface: int_0^inf S1 ds_o = sigma_s F p / sigma_tc, because s_i' = G s_o and
-    // sigma_tc = sigma_t (1 + G) (FORMULAS 9). Checked by quadrature over s_o at eta = 1.3.
+    // sigma_tc = sigma_t (1 + G) (docs/formulas.md#9-jensen-s1). Checked by quadrature over s_o at
+    // eta = 1.3.
     const OpticalParams p = Medium(0.05, 2.0, 0.3, 1.3);
     for (double theta_i : {0.0, 0.6, 1.2}) {
         for (double theta_o : {0.1, 0.8, 1.4}) {

@@ -3,7 +3,8 @@
 // mu_t = 1 / mm) follows the extended-source profile of diffusion/extended_source.h in the far
 // field, several transport mean free paths from the source, where diffusion holds.
 // The MC counts the light per incident photon, the model per photon entering the medium, so
-// the model is multiplied by the normal-incidence Fresnel transmittance (FORMULAS 8.2).
+// the model is multiplied by the normal-incidence Fresnel transmittance
+// (docs/formulas.md#82-reference-sampling).
 #include <catch2/catch.hpp>
 #include <cmath>
 

@@ -1,6 +1,6 @@
 // Henyey-Greenstein and direction sampling (issue 3, test e): chi-square goodness of fit
 // against the textbook densities integrated over each cell, the sampled mean cosine against
-// g, and Sample/PDF/Invert consistency (STYLE.md examples 3-5).
+// g, and Sample/PDF/Invert consistency (docs/design.md#tests).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <numbers>

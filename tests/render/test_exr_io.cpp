@@ -145,7 +145,7 @@ TEST_CASE("EXR round trip: every layer bitwise, every attribute", "[exr]") {
         CHECK(BitwiseEqual(read.mean, layer.mean));
         CHECK(BitwiseEqual(read.std_error, layer.std_error));
     }
-    // The channel names are the flat lowercase convention of RENDERING.md section 4.
+    // The channel names are the flat lowercase convention of docs/rendering.md#4-error-maps.
     const std::string bytes = ReadBytes(path);
     for (const char* channel :
          {"beauty.R", "beauty.G", "beauty.B", "beauty_stderr.R", "sss_front_stderr.B", "mask.G"})

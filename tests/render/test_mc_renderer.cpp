@@ -1,5 +1,6 @@
-// The MC renderer against references that are not its own output (RENDERING.md section 2):
-// the white furnace, slab reciprocity with the plane-parallel MC, the single-scattering AOV
+// The MC renderer against references that are not its own output
+// (docs/rendering.md#2-mc-ground-truth): the white furnace, slab reciprocity with the
+// plane-parallel MC, the single-scattering AOV
 // against quadrature, determinism, and scale invariance.
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -42,9 +43,9 @@ std::string SphereScene(double radius, const std::string& material, double view,
 
 TEST_CASE("White furnace: an albedo-1 object in a constant environment renders L everywhere",
           "[render][mc]") {
-    // RENDERING.md identity 1. With albedo 1 the weighted walk never loses weight (w stays 1,
-    // below no roulette threshold) and every path that enters leaves again, so each sample is
-    // exactly L: the check is exact, not statistical.
+    // docs/rendering.md#2-mc-ground-truth identity 1. With albedo 1 the weighted walk never loses
+    // weight (w stays 1, below no roulette threshold) and every path that enters leaves again, so
+    // each sample is exactly L: the check is exact, not statistical.
     const double eta = GENERATE(1.0, 1.5);
     const double radiance = 0.75;
     const RenderScene scene(Scene(SphereScene(2.0, Medium(0.0, 3.0, 0.9, eta), 5.0, 12, radiance)));
@@ -84,12 +85,12 @@ TEST_CASE("The AOVs add up: beauty = surface + subsurface + unscattered + opaque
 
 TEST_CASE("Slab reciprocity: the render of a wide slab equals L (R_specular + Rd) of the layer MC",
           "[render][mc]") {
-    // RENDERING.md identity 2: an orthographic camera at polar angle theta sees a box 200 mm
-    // (about 190 mfp and 34 diffusion lengths) wide, 4 mm thick, under a sky of radiance 1 over
-    // the upper hemisphere: by Helmholtz reciprocity the pixel radiance is R_specular(theta) +
-    // Rd(theta) of `sssval mc --incidence-angle theta` for the same slab. Two independent Monte
-    // Carlo codes, traced in opposite directions; |difference| <= 4 combined sigma (two-sided
-    // 6e-5 false-failure rate per case, 2e-4 for the three angles).
+    // docs/rendering.md#2-mc-ground-truth identity 2: an orthographic camera at polar angle theta
+    // sees a box 200 mm (about 190 mfp and 34 diffusion lengths) wide, 4 mm thick, under a sky of
+    // radiance 1 over the upper hemisphere: by Helmholtz reciprocity the pixel radiance is
+    // R_specular(theta) + Rd(theta) of `sssval mc --incidence-angle theta` for the same slab. Two
+    // independent Monte Carlo codes, traced in opposite directions; |difference| <= 4 combined
+    // sigma (two-sided 6e-5 false-failure rate per case, 2e-4 for the three angles).
     const double theta_deg = GENERATE(0.0, 45.0, 75.0);
     const double theta = theta_deg * std::numbers::pi / 180.0;
     const double mua = 0.05, mus = 1.0, g = 0.5, eta = 1.4, thickness = 4.0;
@@ -121,9 +122,10 @@ TEST_CASE("Slab reciprocity: the render of a wide slab equals L (R_specular + Rd
 
 TEST_CASE("The single AOV of an index-matched sphere equals first-order transport by quadrature",
           "[render][mc]") {
-    // RENDERING.md identity 4. Camera ray along the axis of a sphere of radius R (eta 1, so no
-    // refraction and no Fresnel), constant environment L = 1. Light scattered exactly once at
-    // depth t (axial coordinate z = t - R) towards direction cosine mu to the axis leaves after
+    // docs/rendering.md#2-mc-ground-truth identity 4. Camera ray along the axis of a sphere of
+    // radius R (eta 1, so no refraction and no Fresnel), constant environment L = 1. Light
+    // scattered exactly once at depth t (axial coordinate z = t - R) towards direction cosine mu to
+    // the axis leaves after
     // s(z, mu) = -z mu + sqrt(R^2 - z^2 (1 - mu^2)):
     //   L_1 = integral_0^2R sigma_s e^(-sigma_t t) integral_-1^1 2 pi p_HG(mu) e^(-sigma_t s) dmu
     //   dt.
@@ -210,10 +212,10 @@ TEST_CASE("A scene with a point or directional light is refused by the MC render
 }
 
 TEST_CASE("relMSE against a long reference falls as 1/spp", "[render][mc][slow]") {
-    // RENDERING.md identity 5. relMSE = mean (t - r)^2 / (r^2 + 1e-2) over 1024 pixels of the
-    // skin sphere at 4, 16 and 64 spp against an independent 2048-spp reference; the log-log
-    // slope is -1 within 0.1. The reference's own noise adds 64/2048 = 3 % at the last point
-    // (a slope shift of -0.01); each relMSE has ~4 % noise over 1024 pixels (slope +-0.03).
+    // docs/rendering.md#2-mc-ground-truth identity 5. relMSE = mean (t - r)^2 / (r^2 + 1e-2) over
+    // 1024 pixels of the skin sphere at 4, 16 and 64 spp against an independent 2048-spp reference;
+    // the log-log slope is -1 within 0.1. The reference's own noise adds 64/2048 = 3 % at the last
+    // point (a slope shift of -0.01); each relMSE has ~4 % noise over 1024 pixels (slope +-0.03).
     scene::Scene s = scene::ReadScene("skin-sphere");
     s.camera.width = s.camera.height = 32;
     const RenderScene scene(s);

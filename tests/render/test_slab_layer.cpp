@@ -2,12 +2,12 @@
 // uniform light, far from its edges, gives the exitance E_t R_total on the lit face's side when
 // lit from the camera's side (front) and E_t T_total there when lit from below (back), with the
 // slab model's own totals (diffusion/) and, for the classical multipole, the independent
-// numbers of FORMULAS.md section 7 (sigma_s' = 1, sigma_a = 0.01 mm^-1, eta = 1.3, d = 1 mm:
+// numbers of docs/formulas.md#7-multipole (sigma_s' = 1, sigma_a = 0.01 mm^-1, eta = 1.3, d = 1 mm:
 // R_tot 0.371138, T_tot 0.594469 with 10 image pairs; the library's automatic pole count moves
-// R_tot by 2e-4 relative), and for QD those of FORMULAS.md 10.6. Measured, against the
-// model's own totals, at 9 points about the centre (40 mm box, spacing 0.25 mfp): qd 1.1 %
+// R_tot by 2e-4 relative), and for QD those of docs/formulas.md#106-canonical-qd. Measured, against
+// the model's own totals, at 9 points about the centre (40 mm box, spacing 0.25 mfp): qd 1.1 %
 // front, 1.5 % back; multipole 1.7 % / 0.8 % (sigma_a 0.1, d 2) and 1.7 % / 4.6 % (the
-// FORMULAS slab, whose T peaks within 0.01 mm of r = 0).
+// docs/formulas.md#7-multipole slab, whose T peaks within 0.01 mm of r = 0).
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <sstream>
@@ -95,7 +95,8 @@ std::string Describe(const SlabExitance& front, const SlabExitance& back) {
 
 TEST_CASE("slab layer (qd): front exitance E_t R_total, back exitance E_t T_total",
           "[diffrender]") {
-    // FORMULAS.md 10.6's slab: sigma_s' = 1, sigma_a = 0.01 mm^-1, eta 1.3, d = 1 mm.
+    // docs/formulas.md#106-canonical-qd's slab: sigma_s' = 1, sigma_a = 0.01 mm^-1, eta 1.3, d = 1
+    // mm.
     const Slab slab{"qd", 0.01, 1.0};
     const auto [front, back] = MeasureBothSides(slab);
     INFO(Describe(front, back));
@@ -105,7 +106,7 @@ TEST_CASE("slab layer (qd): front exitance E_t R_total, back exitance E_t T_tota
     CHECK(front.other_side == 0.0);  // nothing lights the bottom
     CHECK(back.other_side == 0.0);   // the top is in the slab's shadow
     // Independent: QD at s = golden ratio is ~ 0.98114 x the exact extended-source slab
-    // (FORMULAS.md 10.6: R_tot 0.311810, T_tot 0.286752); measured 0.306, 0.283.
+    // (docs/formulas.md#106-canonical-qd: R_tot 0.311810, T_tot 0.286752); measured 0.306, 0.283.
     CHECK(front.front_mean == Approx(0.98114 * 0.311810).epsilon(0.02));
     CHECK(back.back_mean == Approx(0.98114 * 0.286752).epsilon(0.025));
 }
@@ -124,11 +125,11 @@ TEST_CASE("slab layer (multipole): front exitance E_t R_total, back exitance E_t
     CHECK(back.other_side == 0.0);
 }
 
-TEST_CASE("slab layer (multipole, FORMULAS.md section 7 slab)", "[diffrender][slow]") {
-    // sigma_a = 0.01, d = 1 mm: R_tot 0.371138, T_tot 0.594469 (10 image pairs, FORMULAS.md
-    // section 7; the library's automatic pole count moves R_tot by 2e-4). The real source lies
-    // 0.01 mm above the far face, so T is peaked far below the points' spacing: measured
-    // back-lit worst 4.6 % (mean 0.585), front-lit 1.7 % (mean 0.372). Slow: the weakly
+TEST_CASE("slab layer (multipole, docs/formulas.md §7 slab)", "[diffrender][slow]") {
+    // sigma_a = 0.01, d = 1 mm: R_tot 0.371138, T_tot 0.594469 (10 image pairs,
+    // docs/formulas.md#7-multipole; the library's automatic pole count moves R_tot by 2e-4). The
+    // real source lies 0.01 mm above the far face, so T is peaked far below the points' spacing:
+    // measured back-lit worst 4.6 % (mean 0.585), front-lit 1.7 % (mean 0.372). Slow: the weakly
     // absorbing slab needs many images per evaluation (about a minute).
     const Slab slab{"multipole", 0.01, 1.0};
     const auto [front, back] = MeasureBothSides(slab);

@@ -86,7 +86,7 @@ TEST_CASE("the exit lobe integrates back to the exitance", "[swiss]") {
         }
         CHECK(2.0 * std::numbers::pi * sum / steps == Approx(1.0).epsilon(1e-6));
     }
-    // F_dr,ext of RENDERING.md section 3.
+    // F_dr,ext of docs/rendering.md#3-diffusion-pipeline.
     CHECK(2.0 * FresnelMoment1(1.0 / 1.3) == Approx(0.061132).margin(1e-6));
     CHECK(2.0 * FresnelMoment1(1.0 / 1.5) == Approx(0.091778).margin(1e-6));
 }

@@ -1,6 +1,7 @@
 // MeshGeometry (scene/mesh_geometry.h): the interface answers on a box, and the proof that the
-// transport kernel in a big mesh box is the plane-parallel slab (RENDERING.md section 2,
-// identity 3): Rd, Tt and Rd(r) within 4 sigma bin by bin, for g 0 and 0.9, eta 1 and 1.4.
+// transport kernel in a big mesh box is the plane-parallel slab
+// (docs/rendering.md#2-mc-ground-truth, identity 3): Rd, Tt and Rd(r) within 4 sigma bin by bin,
+// for g 0 and 0.9, eta 1 and 1.4.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>

@@ -1,5 +1,5 @@
 #pragma once
-// Pooled Pearson chi-square goodness-of-fit test for samplers (STYLE.md example 4, after
+// Pooled Pearson chi-square goodness-of-fit test for samplers (docs/design.md#tests, after
 // Mitsuba 3's chi2.py and pbrt-v4's Chi2Test, written fresh).
 //
 // Observed counts per cell are compared with expected counts (n times the cell probability,

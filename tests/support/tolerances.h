@@ -1,5 +1,5 @@
 #pragma once
-// Named tolerances for tests (STYLE.md example 7).
+// Named tolerances for tests (docs/design.md#tests).
 //
 // Deterministic code: relative, absolute and "mollified" error |e - c| / max(|c|, 1).
 // Monte Carlo: |MC - ref| <= k * sigma, with k chosen so that the family-wise false-failure
