@@ -67,6 +67,18 @@ if(TARGET sssval_python)
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SSSVAL_CLI=${CMAKE_BINARY_DIR}/sssval;MPLBACKEND=Agg")
 endif()
 
+# Documentation references (scripts/check_doc_links.py): every docs/<name>.md#<anchor> in the sources
+# and every relative link of README.md and docs/*.md resolves, and no citation of a reference
+# outside the repository remains. Python_EXECUTABLE is set when the Python module is configured.
+if(Python_EXECUTABLE)
+    set(SSSVAL_DOCS_PYTHON ${Python_EXECUTABLE})
+else()
+    set(SSSVAL_DOCS_PYTHON python3)
+endif()
+add_test(NAME docs_fast
+         COMMAND ${SSSVAL_DOCS_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/check_doc_links.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs_fast PROPERTIES LABELS fast)
+
 # MPI (dist/): the built binary under `mpirun -np 2 --oversubscribe` (tests/mpi). CI runs as
 # root, which OpenMPI refuses without the two variables below; skipped (77) without mpirun.
 if(SSSVAL_MPI AND TARGET sssval)
