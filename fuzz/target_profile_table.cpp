@@ -7,8 +7,8 @@
 #include "fuzz/fuzz_target.h"
 
 SSSVAL_FUZZ_TARGET(profile_table) {
-    auto table = std::make_shared<const sssval::ProfileTable>(
-        sssval::ParseProfileTable(data, "fuzz.csv"));
+    auto table =
+        std::make_shared<const sssval::ProfileTable>(sssval::ParseProfileTable(data, "fuzz.csv"));
     for (const sssval::TableChannel& channel : table->channels) {
         const auto profile = sssval::MakeTableProfile(table, channel.medium);
         for (double r : {0.0, channel.r.front(), 0.5 * (channel.r.front() + channel.r.back()),

@@ -309,10 +309,9 @@ TEST_CASE("user models: SSSVAL_PLUGIN_PATH, sweep and a diffusion render", "[cli
     setenv("SSSVAL_PLUGIN_PATH", (s / "plugins").c_str(), 1);
     const auto listed = test::RunSssval(
         s, {"profile", "--model", "cdipole", "--mua", "0.05", "--mus", "1", "--r", "1"});
-    const auto swept =
-        test::RunSssval(s, {"sweep", "--albedo", "0.9,0.99", "--models", "dipole,cdipole",
-                            "--photons", "4096", "--bins", "30", "--cache-dir", "cache",
-                            "--quiet", "--out", "sweep"});
+    const auto swept = test::RunSssval(
+        s, {"sweep", "--albedo", "0.9,0.99", "--models", "dipole,cdipole", "--photons", "4096",
+            "--bins", "30", "--cache-dir", "cache", "--quiet", "--out", "sweep"});
     const auto timed = test::RunSssval(
         s, {"bench", "speed-error", "--material", "skin1:R", "--models", "cdipole", "--photons",
             "8192", "--mc-min-photons", "4096", "--mc-steps", "2", "--out", "bench", "--quiet"});
@@ -330,11 +329,29 @@ TEST_CASE("user models: SSSVAL_PLUGIN_PATH, sweep and a diffusion render", "[cli
 
 TEST_CASE("user models: validate-render takes a plugin model", "[cli][user_models]") {
     test::ScratchDir s("user-validate");
-    const auto run = test::RunSssval(
-        s, {"validate-render", "skin-sphere", "--models", "dipole,cdipole", "--plugin", kPlugin,
-            "--width", "16", "--height", "16", "--spp", "8", "--pixel-samples", "1",
-            "--sample-spacing", "1", "--irradiance-samples", "8", "--out", "v", "--cache-dir",
-            "c", "--quiet"});
+    const auto run = test::RunSssval(s, {"validate-render",
+                                         "skin-sphere",
+                                         "--models",
+                                         "dipole,cdipole",
+                                         "--plugin",
+                                         kPlugin,
+                                         "--width",
+                                         "16",
+                                         "--height",
+                                         "16",
+                                         "--spp",
+                                         "8",
+                                         "--pixel-samples",
+                                         "1",
+                                         "--sample-spacing",
+                                         "1",
+                                         "--irradiance-samples",
+                                         "8",
+                                         "--out",
+                                         "v",
+                                         "--cache-dir",
+                                         "c",
+                                         "--quiet"});
     INFO(run.err);
     REQUIRE(run.status == 0);
     const auto report = nlohmann::json::parse(test::ReadWhole(s / "v/report.json"));
