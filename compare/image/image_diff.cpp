@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "compare/student_t.h"
 #include "core/quadrature.h"
 
 namespace sssval {
@@ -146,7 +147,11 @@ ErrorMetrics ComputeMetrics(const std::vector<Sample>& samples, bool has_z,
     std::vector<double> rel(samples.size());
     ZTestResult z;
     z.alpha = options.alpha;
-    std::vector<double> abs_z;
+    std::vector<double> abs_z, dof;  // dof per value with a z, for Welch's test only
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    const double nu_r = options.reference_dof.value_or(kInf);
+    const double nu_t = options.test_dof.value_or(kInf);
+    const bool welch = std::isfinite(nu_r) || std::isfinite(nu_t);
     for (std::size_t i = 0; i < samples.size(); ++i) {
         const Sample& s = samples[i];
         const double d = s.t - s.r;
@@ -163,6 +168,9 @@ ErrorMetrics ComputeMetrics(const std::vector<Sample>& samples, bool has_z,
         const double sigma = std::hypot(s.sr, s.st);
         if (sigma > 0) {
             abs_z.push_back(std::abs(d) / sigma);
+            // The conservative dof of the Behrens-Fisher problem: the smaller of the sides'
+            // (those with a standard error here); not Welch-Satterthwaite (see the header).
+            if (welch) dof.push_back(std::min(s.sr > 0 ? nu_r : kInf, s.st > 0 ? nu_t : kInf));
         } else {
             ++(d == 0 ? z.undefined_equal : z.undefined_differ);
         }
@@ -195,10 +203,19 @@ ErrorMetrics ComputeMetrics(const std::vector<Sample>& samples, bool has_z,
             z.alpha_per_value = -std::expm1(std::log1p(-options.alpha) / nz);
             z.z_threshold = TwoSidedNormalQuantile(z.alpha_per_value);
             std::size_t above3 = 0;
-            for (double a : abs_z) {
+            for (std::size_t i = 0; i < abs_z.size(); ++i) {
+                const double a = abs_z[i];
                 above3 += a > 3.0 ? 1 : 0;
-                z.accepted += a <= z.z_threshold ? 1 : 0;
+                // Welch: the value's Student-t p-value at its own dof against alpha_p.
+                const bool accept =
+                    welch ? StudentTTwoSidedP(a, dof[i]) >= z.alpha_per_value : a <= z.z_threshold;
+                z.accepted += accept ? 1 : 0;
                 z.max_abs_z = std::max(z.max_abs_z, a);
+            }
+            if (welch) {
+                const double min_dof = *std::min_element(dof.begin(), dof.end());
+                z.welch_min_dof = min_dof;
+                z.welch_max_threshold = StudentTTwoSidedQuantile(z.alpha_per_value, min_dof);
             }
             z.fraction_above_3 = static_cast<double>(above3) / nz;
             z.accepted_fraction = static_cast<double>(z.accepted) / nz;
@@ -239,6 +256,101 @@ std::vector<Sample> ChannelSamples(const CropValues& ref, const CropValues& test
     return out;
 }
 
+// One region's sums: A, B and the per-pixel variance terms of A and B.
+RegionBias MeasureRegion(const std::string& name, const CropValues& ref, const CropValues& test,
+                         const std::vector<std::size_t>& pixels, double nu_r, double nu_t) {
+    RegionBias region;
+    region.region = name;
+    region.pixels = pixels.size();
+    double a = 0.0, b = 0.0;
+    std::vector<double> var_a, var_b;  // per pixel: (sum_c s_t)^2, (sum_c s_r)^2
+    for (std::size_t p : pixels) {
+        double sa = 0.0, sb = 0.0;
+        for (int c = 0; c < 3; ++c) {
+            a += test.mean[3 * p + c];
+            b += ref.mean[3 * p + c];
+            sa += test.std_error[3 * p + c];
+            sb += ref.std_error[3 * p + c];
+        }
+        var_a.push_back(sa * sa);
+        var_b.push_back(sb * sb);
+    }
+    if (pixels.empty()) return region;
+    const double values = 3.0 * static_cast<double>(pixels.size());
+    region.mean_reference = b / values;
+    region.mean_test = a / values;
+    if (b == 0) return region;
+    region.bias = a / b - 1.0;
+    // se^2 = Var A / B^2 + (A / B)^2 Var B / B^2: terms u_p = var_a_p / B^2 (dof nu_t) and
+    // w_p = (A / B)^2 var_b_p / B^2 (dof nu_r); Welch-Satterthwaite over all of them, in
+    // shares of the total (scale-free).
+    const double ratio2 = (a / b) * (a / b);
+    double total = 0.0;
+    for (std::size_t i = 0; i < var_a.size(); ++i) total += var_a[i] + ratio2 * var_b[i];
+    region.std_error = std::sqrt(total) / std::abs(b);
+    double denominator = 0.0;
+    if (total > 0)
+        for (std::size_t i = 0; i < var_a.size(); ++i) {
+            const double u = var_a[i] / total, w = ratio2 * var_b[i] / total;
+            if (std::isfinite(nu_t)) denominator += u * u / nu_t;
+            if (std::isfinite(nu_r)) denominator += w * w / nu_r;
+        }
+    region.dof = denominator > 0 ? 1.0 / denominator : std::numeric_limits<double>::infinity();
+    region.tested = pixels.size() >= kMinRegionPixels && region.std_error > 0 &&
+                    std::isfinite(region.std_error);
+    return region;
+}
+
+// The region-bias test of a pair over the crop: the object (mask pixels, or all), with a mask
+// its edge band and interior, and every row with a pixel of the object; Sidak over the tested.
+RegionBiasTest RegionBiasOf(const CropValues& ref, const CropValues& test, int width, int height,
+                            const std::vector<char>* mask, const ImageDiffOptions& options) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    const double nu_r = options.reference_dof.value_or(kInf);
+    const double nu_t = options.test_dof.value_or(kInf);
+    const std::size_t n = static_cast<std::size_t>(width) * height;
+    std::vector<char> object = mask ? *mask : std::vector<char>(n, 1);
+    std::vector<std::size_t> all, edge_pixels, interior_pixels;
+    std::vector<char> edge;
+    if (mask) edge = EdgeBand(*mask, width, height);
+    for (std::size_t p = 0; p < n; ++p) {
+        if (!object[p]) continue;
+        all.push_back(p);
+        if (mask) (edge[p] ? edge_pixels : interior_pixels).push_back(p);
+    }
+    RegionBiasTest result;
+    result.alpha = options.region_alpha;
+    result.regions.push_back(MeasureRegion(mask ? "mask" : "all", ref, test, all, nu_r, nu_t));
+    if (mask) {
+        result.regions.push_back(MeasureRegion("edge", ref, test, edge_pixels, nu_r, nu_t));
+        result.regions.push_back(MeasureRegion("interior", ref, test, interior_pixels, nu_r, nu_t));
+    }
+    for (int y = 0; y < height; ++y) {
+        std::vector<std::size_t> row;
+        for (int x = 0; x < width; ++x) {
+            const std::size_t p = static_cast<std::size_t>(y) * width + x;
+            if (object[p]) row.push_back(p);
+        }
+        if (!row.empty())
+            result.regions.push_back(
+                MeasureRegion("row_" + std::to_string(y), ref, test, row, nu_r, nu_t));
+    }
+    for (const RegionBias& r : result.regions) result.tested += r.tested ? 1 : 0;
+    if (result.tested == 0) return result;
+    result.alpha_per_region =
+        -std::expm1(std::log1p(-options.region_alpha) / static_cast<double>(result.tested));
+    constexpr double kZ90 = 1.2815515655446004;  // Phi^-1(0.9)
+    for (RegionBias& r : result.regions) {
+        if (!r.tested) continue;
+        r.threshold = StudentTTwoSidedQuantile(result.alpha_per_region, r.dof);
+        r.rejected = std::abs(*r.bias) > r.threshold * r.std_error;
+        r.detectable_bias = (r.threshold + kZ90) * r.std_error;
+        result.rejected += r.rejected ? 1 : 0;
+    }
+    result.passed = result.rejected == 0;
+    return result;
+}
+
 float ToFiniteFloat(double v) {
     constexpr double kMax = std::numeric_limits<float>::max();
     return static_cast<float>(std::clamp(v, -kMax, kMax));
@@ -257,6 +369,13 @@ void CheckOptions(const ImageDiffOptions& o) {
     if (!(o.min_accepted_fraction > 0 && o.min_accepted_fraction <= 1))
         throw std::invalid_argument("minimum accepted fraction '" + text(o.min_accepted_fraction) +
                                     "': must be in (0, 1]");
+    if (!(o.region_alpha > 0 && o.region_alpha < 1))
+        throw std::invalid_argument("region alpha '" + text(o.region_alpha) +
+                                    "': must be in (0, 1)");
+    for (const auto& [dof, option] :
+         {std::pair{o.reference_dof, "--reference-dof"}, {o.test_dof, "--test-dof"}})
+        if (dof && !(*dof > 0))
+            throw std::invalid_argument(std::string(option) + " '" + text(*dof) + "': must be > 0");
 }
 
 std::vector<ImageLayerPair> DefaultPairs(const AovImage& reference, const AovImage& test) {
@@ -274,6 +393,85 @@ std::vector<ImageLayerPair> DefaultPairs(const AovImage& reference, const AovIma
 }
 
 }  // namespace
+
+void CheckLayerFinite(const AovImage& image, const std::string& layer, const std::string& who) {
+    CheckFinite(image, FindLayer(image, who.c_str(), layer), who.c_str(),
+                {0, 0, image.Width(), image.Height()});
+}
+
+AovImage MeanOfRenders(const std::vector<const AovImage*>& renders,
+                       const std::vector<std::string>& names) {
+    if (renders.size() < 2 || names.size() != renders.size())
+        throw std::invalid_argument(
+            "the mean of renders needs two or more renders with different seeds");
+    const AovImage& first = *renders[0];
+    for (std::size_t k = 1; k < renders.size(); ++k)
+        if (renders[k]->Width() != first.Width() || renders[k]->Height() != first.Height())
+            throw std::invalid_argument(
+                names[k] + ": " + std::to_string(renders[k]->Width()) + "x" +
+                std::to_string(renders[k]->Height()) + ", not the size of " + names[0] + " (" +
+                std::to_string(first.Width()) + "x" + std::to_string(first.Height()) + ")");
+    AovImage out(first.Width(), first.Height());
+    const double n = static_cast<double>(renders.size());
+    for (const AovLayer& layer : first.Layers()) {
+        if (!std::all_of(renders.begin(), renders.end(),
+                         [&](const AovImage* r) { return r->HasLayer(layer.name); }))
+            continue;
+        for (std::size_t k = 0; k < renders.size(); ++k)
+            CheckLayerFinite(*renders[k], layer.name, names[k]);
+        std::vector<const AovLayer*> sources;
+        for (const AovImage* r : renders) sources.push_back(&r->Layer(layer.name));
+        AovLayer& mean = out.AddLayer(layer.name, true);
+        for (std::size_t i = 0; i < mean.mean.size(); ++i) {
+            double sum = 0.0;
+            for (const AovLayer* l : sources) sum += l->mean[i];
+            const double m = sum / n;
+            double squares = 0.0;
+            for (const AovLayer* l : sources) {
+                const double d = l->mean[i] - m;
+                squares += d * d;
+            }
+            mean.mean[i] = static_cast<float>(m);
+            mean.std_error[i] = static_cast<float>(std::sqrt(squares / (n * (n - 1.0))));
+        }
+    }
+    if (out.Layers().empty())
+        throw std::invalid_argument(names[0] + " and the other renders have no layer in common");
+    return out;
+}
+
+std::vector<char> EdgeBand(const std::vector<char>& mask, int width, int height) {
+    std::vector<char> edge(mask.size(), 0);
+    const int k = kEdgeBandPixels;
+    for (int y = 0; y < height; ++y)
+        for (int x = 0; x < width; ++x) {
+            const std::size_t p = static_cast<std::size_t>(y) * width + x;
+            if (!mask[p]) continue;
+            for (int dy = -k; dy <= k && !edge[p]; ++dy)
+                for (int dx = -k; dx <= k; ++dx) {
+                    const int xx = x + dx, yy = y + dy;
+                    if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
+                    if (!mask[static_cast<std::size_t>(yy) * width + xx]) {
+                        edge[p] = 1;
+                        break;
+                    }
+                }
+        }
+    return edge;
+}
+
+std::optional<double> McStandardErrorDof(const render::ExrAttributes& attributes) {
+    const auto method = attributes.find("method"), spp = attributes.find("spp");
+    if (method == attributes.end() || method->second != "mc" || spp == attributes.end())
+        return std::nullopt;
+    const std::string& text = spp->second;
+    if (text.empty() || text.size() > 18 ||
+        !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        return std::nullopt;
+    const double n = std::stod(text);
+    if (n < 2) return std::nullopt;
+    return n - 1.0;
+}
 
 std::string ImageLayerPair::Label() const {
     if (test.size() == 1 && test[0] == reference) return reference;
@@ -408,6 +606,11 @@ ImageDiffResult DiffImages(const AovImage& reference, const AovImage& test,
                 mask_pixels.push_back(p);
         }
     result.mask_pixels = mask_pixels.size();
+    std::vector<char> in_mask;  // per crop pixel, for the regions
+    if (mask != nullptr) {
+        in_mask.assign(all_pixels.size(), 0);
+        for (std::size_t q : mask_pixels) in_mask[q] = 1;
+    }
 
     for (std::size_t k = 0; k < resolved.size(); ++k) {
         const Resolved& r = resolved[k];
@@ -423,6 +626,9 @@ ImageDiffResult DiffImages(const AovImage& reference, const AovImage& test,
             h1 = Extract(reference, {r.half1}, crop);
         }
         const bool floor_z = h0.has_std_error || h1.has_std_error;
+        ImageDiffOptions floor_options = options;  // the halves: their own errors, taken as exact
+        floor_options.reference_dof.reset();
+        floor_options.test_dof.reset();
         for (int c = 0; c < 5; ++c) {
             ChannelDiff cd;
             cd.channel = kImageDiffChannels[c];
@@ -432,13 +638,15 @@ ImageDiffResult DiffImages(const AovImage& reference, const AovImage& test,
                     ComputeMetrics(ChannelSamples(ref, tst, mask_pixels, c), diff.has_z, options);
             if (diff.has_noise_floor) {
                 cd.noise_floor_all =
-                    ComputeMetrics(ChannelSamples(h0, h1, all_pixels, c), floor_z, options);
+                    ComputeMetrics(ChannelSamples(h0, h1, all_pixels, c), floor_z, floor_options);
                 if (mask != nullptr)
-                    cd.noise_floor_in_mask =
-                        ComputeMetrics(ChannelSamples(h0, h1, mask_pixels, c), floor_z, options);
+                    cd.noise_floor_in_mask = ComputeMetrics(ChannelSamples(h0, h1, mask_pixels, c),
+                                                            floor_z, floor_options);
             }
             diff.channels.push_back(std::move(cd));
         }
+        diff.region_bias = RegionBiasOf(ref, tst, result.width, result.height,
+                                        mask != nullptr ? &in_mask : nullptr, options);
         const std::size_t n = ref.mean.size();
         diff.reference.resize(n);
         diff.test.resize(n);

@@ -28,10 +28,45 @@
 // The correction assumes independent values; for correlated Gaussian z (the channels of one
 // pixel, pooled in "rgb") Sidak's inequality (Sidak 1967) makes the two-sided test
 // conservative, not wrong.
-// Standard errors of derived values: a sum of test layers has s = sqrt(sum s_i^2) (independent
-// estimators); the luminance has s_Y = sum_c w_c s_c (the bound for fully correlated channels,
-// which the MC renderer's channels are: the same paths carry all three); "rgb" pools the three
-// channels' z.
+// Two noisy images (issue 22 section 2; Welch's t-test per pixel as in Jung, Hanika &
+// Dachsbacher, "Detecting Bias in Monte Carlo Renderers using Welch's t-test", JCGT 9(2), 2020):
+// when a side's standard errors are themselves estimates with nu degrees of freedom
+// (options reference_dof / test_dof: spp - 1 for an MC render's per-sample variance, N - 1 for
+// the spread of N renders with different seeds), the same statistic t = (t - r) /
+// sqrt(s_t^2 + s_r^2) is Welch's t, and a value accepts when its two-sided Student-t p-value
+// P(|T_nu| > |t|) >= alpha_p (compare/student_t.h), with nu = min(nu_r, nu_t) over the sides
+// whose standard error is > 0 at that value. That dof is the conservative one of the
+// Behrens-Fisher problem (Mickey & Brown, Ann. Math. Statist. 37, 1966: the tail of Welch's t is
+// bounded by that of t with min(n1, n2) - 1 dof for every variance ratio). The
+// Welch-Satterthwaite dof is NOT used per value: estimated from the two sample variances it is
+// large exactly when a chance-small variance estimate makes t too large, and measured on a
+// correct copy (reference 64 spp, theirs 2 renders, tests/compare/test_image_diff_ztest.cpp) it
+// rejected 0.27 % of the values at alpha_p = 8e-7, failing the pass rule; with the min dof none.
+// The price: with N = 2 renders (1 dof) the per-value test only sees gross errors; the region
+// bias below sees small ones. A side without a dof is exact (infinite), and with both exact
+// this is the normal test above. Same Sidak correction, same pass rule; the family-wise
+// false-failure rate is at most alpha when both variance estimates are right (independent,
+// Gaussian means).
+// The bias of the mean over regions (issue 22 section 2): a bias too small for any single
+// pixel is visible in the mean over many. Per pair, R, G, B pooled, over each region R of the
+// crop's pixels: "mask" (without a mask: "all"), and with a mask its "edge" band (mask pixels
+// within kEdgeBandPixels, Chebyshev, of a pixel outside the mask; the crop's border does not
+// count as outside) and "interior" (the rest), and each row "row_Y" (Y in crop coordinates)
+// with at least one pixel of the mask (of the crop).
+//   A = sum over the pixels p of R of sum_c t_pc, B = the same of r;
+//   bias = A / B - 1 (the ratio of the means, test / reference, minus 1);
+//   Var A = sum_p (sum_c s_t,pc)^2 (pixels independent; the channels of a pixel taken as fully
+//   correlated, the bound the luminance uses), Var B likewise, and by the delta method
+//   se^2 = Var A / B^2 + A^2 Var B / B^4, with the Welch-Satterthwaite dof of that sum of
+//   per-pixel variance terms (each with the dof of its side).
+// The family of tested regions (at least kMinRegionPixels pixels, bias defined, se > 0) is
+// Sidak-corrected like the pixels:
+// alpha_region = 1 - (1 - region_alpha)^(1/m) over the m tested regions; a region rejects when
+// |bias| > k se with k = t_{1 - alpha_region / 2}(dof), and the test passes when none rejects
+// (false-failure rate <= region_alpha: the regions overlap, and Sidak's inequality makes the
+// correction conservative for correlated two-sided Gaussian tests). Reported per region: the
+// smallest bias the test detects with 90 % probability, (k + z_0.9) se, z_0.9 = 1.2816.
+//
 // The reference's noise floor: when the reference has layers "<aov>_half0" and "<aov>_half1"
 // (two independent half-sample estimates), the same metrics of half1 against half0. A perfect
 // test against the full reference would score about a quarter of the halves' relmse (the
@@ -43,6 +78,7 @@
 #include <string_view>
 #include <vector>
 
+#include "render/exr_io.h"
 #include "render/image.h"
 
 namespace sssval {
@@ -84,6 +120,48 @@ struct ImageDiffOptions {
     double eps = 1e-2;                ///< of relmse, mape and the relative error; > 0
     double alpha = 0.01;              ///< per-image significance of the Sidak test, in (0, 1)
     double min_accepted_fraction = 0.9975;  ///< Mitsuba 3's pass rule, in (0, 1]
+    /// Degrees of freedom of the reference's / the test's standard errors (> 0): the
+    /// per-pixel sample count minus 1 (spp - 1 for an MC render, N - 1 for the spread of N
+    /// renders); absent = exact (the normal z test). Any present: Welch's t-test per value.
+    std::optional<double> reference_dof, test_dof;
+    double region_alpha = 0.01;  ///< family-wise significance of the region bias, in (0, 1)
+};
+
+/// Width of the edge band of a mask, in pixels (Chebyshev distance to the nearest pixel outside).
+inline constexpr int kEdgeBandPixels = 2;
+
+/// \brief Per pixel of a width x height grid (row-major): 1 for a pixel of the mask within
+///        kEdgeBandPixels (Chebyshev) of a pixel outside it. Pixels beyond the grid do not
+///        count as outside: an object may fill the frame.
+std::vector<char> EdgeBand(const std::vector<char>& mask, int width, int height);
+
+/// Fewest pixels of a tested region: over fewer, a sum of a few variance estimates of 1 or 2
+/// dof each is itself too uncertain for its Welch-Satterthwaite dof (a region with fewer pixels
+/// is reported, not tested).
+inline constexpr std::size_t kMinRegionPixels = 8;
+
+/// The bias of the mean over one region (definitions in the file comment).
+struct RegionBias {
+    std::string region;  ///< "mask" ("all" without a mask), "edge", "interior", "row_Y"
+    std::size_t pixels = 0;
+    double mean_reference = 0.0, mean_test = 0.0;  ///< per value, R, G, B pooled
+    std::optional<double> bias;  ///< mean_test / mean_reference - 1; absent: no pixel or B = 0
+    double std_error = 0.0;      ///< of bias; 0 without standard errors
+    double dof = 0.0;            ///< Welch-Satterthwaite; infinity = exact (not in the files)
+    bool tested = false;         ///< >= kMinRegionPixels pixels, bias defined, std_error > 0
+    double threshold = 0.0;      ///< k: rejects when |bias| > k std_error (tested only)
+    bool rejected = false;
+    double detectable_bias = 0.0;  ///< (k + 1.2816) std_error: detected with 90 % probability
+};
+
+/// The region-bias test of one pair.
+struct RegionBiasTest {
+    double alpha = 0.01;            ///< family-wise
+    double alpha_per_region = 0.0;  ///< 1 - (1 - alpha)^(1/tested)
+    std::size_t tested = 0;
+    std::size_t rejected = 0;
+    bool passed = false;              ///< tested > 0 and no tested region rejects
+    std::vector<RegionBias> regions;  ///< the object (mask/all), edge, interior, then the rows
 };
 
 /// Outcome of the z statistics over one set of values.
@@ -102,6 +180,10 @@ struct ZTestResult {
     /// test is undefined, which never passes)
     bool passed = false;
     bool none_beyond_threshold = true;  ///< the strict Sidak rule, for reference
+    /// Welch's t-test (a side has degrees of freedom): the smallest per-value dof
+    /// (min(nu_r, nu_t)) and the per-value threshold |t| at that dof (the widest one;
+    /// z_threshold is the normal one, at infinite dof)
+    std::optional<double> welch_min_dof, welch_max_threshold;
 };
 
 /// The metrics of one channel over one region (definitions in the file comment).
@@ -141,6 +223,7 @@ struct PairDiff {
     std::vector<float> z;                 ///< (t - r) / sqrt(s_t^2 + s_r^2); 0 where undefined
     std::vector<float> z_defined;         ///< 1 where z is defined, 0 where s_t = s_r = 0
     bool has_noise_floor = false;
+    RegionBiasTest region_bias;  ///< over the mask (or the crop), the edge band and the rows
     /// Per pixel (width x height) for the strip's false-colour panels: the luminance's signed
     /// relative error (Y_t - Y_r) / (|Y_r| + eps) and z (0 where undefined), with z_defined.
     std::vector<float> luminance_signed_rel, luminance_z, luminance_z_defined;
@@ -161,6 +244,24 @@ struct ImageDiffResult {
 ///        "reference: layer 'beauty' pixel (x, y) channel G is not finite (nan)", bad options
 ImageDiffResult DiffImages(const render::AovImage& reference, const render::AovImage& test,
                            const ImageDiffOptions& options);
+
+/// \brief Checks that every mean of the layer is finite and every standard error finite and
+///        not negative, over the whole image.
+/// \throw std::invalid_argument "WHO: layer 'beauty' pixel (x, y) channel G is not finite (nan)"
+void CheckLayerFinite(const render::AovImage& image, const std::string& layer,
+                      const std::string& who);
+
+/// \brief One test image from N >= 2 renders of the same image with different seeds: per layer
+///        that every render has, the mean of the N values and the standard error of that mean
+///        from their spread, s = sqrt(sum_i (x_i - mean)^2 / (N (N - 1))), which has N - 1
+///        degrees of freedom (give them as ImageDiffOptions::test_dof). The renders' own
+///        standard errors are not used: the spread is the estimate that does not trust them.
+/// \param names the renders' file names, for the messages
+/// \throw std::invalid_argument for fewer than 2 renders, "NAME: 32x32, not the size of NAME0
+///        (16x16)", "NAME: layer 'beauty' pixel (3, 4) channel G is not finite (nan)",
+///        renders without a common layer
+render::AovImage MeanOfRenders(const std::vector<const render::AovImage*>& renders,
+                               const std::vector<std::string>& names);
 
 /// \brief The pair's name in file and EXR layer names: the reference layer, or
 ///        "reference_vs_a_b" for a sum ("subsurface_vs_sss_single").
@@ -212,6 +313,18 @@ struct ImageDiffGates {
 ///        (an empty mask).
 std::vector<std::string> CheckImageDiffGates(const ImageDiffResult& result,
                                              const ImageDiffGates& gates);
+
+/// \brief The two-noisy-images verdict: one line per pair whose "rgb" values (over the mask
+///        when there is one) fail the Sidak per-value test (z or Welch), or whose region bias
+///        rejects a region (naming the worst regions), or where either test is undefined (no
+///        standard errors, nothing tested). Empty = the images agree within their noise. Run
+///        both tests at alpha / 2 (ImageDiffOptions alpha and region_alpha) for a family-wise
+///        false-failure rate <= alpha (union bound).
+std::vector<std::string> NoiseAgreementFailures(const ImageDiffResult& result);
+
+/// \brief The degrees of freedom of an sssval MC render's standard errors from its EXR
+///        attributes: spp - 1 when "method" is "mc" and "spp" an integer >= 2, else absent.
+std::optional<double> McStandardErrorDof(const render::ExrAttributes& attributes);
 
 /// \brief The one-line stdout summary: per pair relmse (eps), bias %, p95, |z|>3 fraction.
 std::string ImageDiffSummaryLine(const ImageDiffResult& result);

@@ -1,5 +1,6 @@
 // Gates and the one-line summary of an image comparison (compare/image/image_diff.h): both read
 // each pair's "rgb" metrics over the mask when there is one, else over all pixels.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -76,6 +77,51 @@ std::vector<std::string> CheckImageDiffGates(const ImageDiffResult& result,
     return failures;
 }
 
+std::vector<std::string> NoiseAgreementFailures(const ImageDiffResult& result) {
+    std::vector<std::string> failures;
+    const std::string region = result.options.mask ? " (rgb, in mask)" : " (rgb, all pixels)";
+    for (const PairDiff& p : result.pairs) {
+        const ErrorMetrics& m = GatedMetrics(p);
+        const std::string who = p.pair.Label() + region + ": ";
+        if (!m.z || m.z->values == 0) {
+            failures.push_back(who +
+                               "no value has a standard error: agreement within noise "
+                               "cannot be tested");
+        } else if (!m.z->passed) {
+            failures.push_back(who + "per-value " + (m.z->welch_min_dof ? "Welch t" : "z") +
+                               " test failed: " + Format(100.0 * m.z->accepted_fraction) +
+                               " % of " + std::to_string(m.z->values) + " values accept (needs " +
+                               Format(100.0 * result.options.min_accepted_fraction) +
+                               " %; Sidak alpha " + Format(m.z->alpha) + ")");
+        }
+        const RegionBiasTest& t = p.region_bias;
+        if (t.tested == 0) {
+            failures.push_back(p.pair.Label() +
+                               ": no region has a bias with a standard error: "
+                               "the region bias cannot be tested");
+            continue;
+        }
+        if (t.passed) continue;
+        // The rejected regions, largest |bias| / se first, at most five named.
+        std::vector<const RegionBias*> rejected;
+        for (const RegionBias& r : t.regions)
+            if (r.rejected) rejected.push_back(&r);
+        std::sort(rejected.begin(), rejected.end(), [](const RegionBias* a, const RegionBias* b) {
+            return std::abs(*a->bias) / a->std_error > std::abs(*b->bias) / b->std_error;
+        });
+        std::string line = p.pair.Label() + ": region bias rejected in " +
+                           std::to_string(t.rejected) + " of " + std::to_string(t.tested) +
+                           " regions (Sidak alpha " + Format(t.alpha) + "):";
+        for (std::size_t i = 0; i < rejected.size() && i < 5; ++i)
+            line += std::string(i ? "," : "") + " " + rejected[i]->region + " " +
+                    Format(100.0 * *rejected[i]->bias, "%+.3g") + " % +- " +
+                    Format(100.0 * rejected[i]->std_error, "%.2g") + " % (k " +
+                    Format(rejected[i]->threshold, "%.3g") + ")";
+        failures.push_back(line);
+    }
+    return failures;
+}
+
 std::string ImageDiffSummaryLine(const ImageDiffResult& result) {
     std::string line = "imgdiff " + std::to_string(result.width) + "x" +
                        std::to_string(result.height) + ", eps " + Format(result.options.eps);
@@ -98,6 +144,12 @@ std::string ImageDiffSummaryLine(const ImageDiffResult& result) {
                     (m.z->passed ? "pass" : "FAIL") + " (" +
                     Format(100.0 * m.z->accepted_fraction, "%.4g") + " % accept, alpha " +
                     Format(m.z->alpha) + ")";
+        const std::vector<RegionBias>& regions = p.region_bias.regions;
+        if (!regions.empty() && regions[0].tested)
+            line += ", " + regions[0].region + " bias " +
+                    Format(100.0 * *regions[0].bias, "%+.3g") + " % +- " +
+                    Format(100.0 * regions[0].std_error, "%.2g") + " %, region test " +
+                    (p.region_bias.passed ? "pass" : "FAIL");
     }
     return line;
 }

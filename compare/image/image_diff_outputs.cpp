@@ -27,7 +27,10 @@ constexpr const char* kLuminanceDefinition =
 constexpr const char* kZRule =
     "Sidak: alpha_per_value = 1 - (1 - alpha)^(1/N) over the N values with a z; a value accepts "
     "when |z| <= Phi^-1(1 - alpha_per_value / 2); pass when >= min_accepted_fraction accept "
-    "(Mitsuba 3's rule); values with s_t = s_r = 0 have no z and are counted apart";
+    "(Mitsuba 3's rule); values with s_t = s_r = 0 have no z and are counted apart; with degrees "
+    "of freedom on a side (reference_dof, test_dof) Welch's t-test: a value accepts when its "
+    "Student-t p-value at min(reference_dof, test_dof) (the conservative Behrens-Fisher dof) "
+    "is >= alpha_per_value";
 
 std::string Format(double v, const char* format = "%.4g") {
     char buffer[64];
@@ -67,6 +70,9 @@ std::vector<std::pair<std::string, double>> MetricList(const ErrorMetrics& m) {
                                {"z_passed", z.passed ? 1.0 : 0.0},
                                {"z_none_beyond_threshold", z.none_beyond_threshold ? 1.0 : 0.0}})
             out.emplace_back(name, v);
+        if (z.welch_min_dof) out.emplace_back("z_welch_min_dof", *z.welch_min_dof);
+        if (z.welch_max_threshold)
+            out.emplace_back("z_welch_max_threshold", *z.welch_max_threshold);
     }
     return out;
 }
@@ -107,6 +113,28 @@ std::vector<std::pair<std::string, const ErrorMetrics*>> Regions(const ChannelDi
     return out;
 }
 
+ordered_json RegionBiasJson(const RegionBiasTest& t) {
+    ordered_json regions = ordered_json::array();
+    for (const RegionBias& r : t.regions) {
+        ordered_json j;
+        j["region"] = r.region;
+        j["pixels"] = r.pixels;
+        j["mean_reference"] = r.mean_reference;
+        j["mean_test"] = r.mean_test;
+        j["bias"] = r.bias ? ordered_json(*r.bias) : ordered_json();
+        j["std_error"] = r.std_error;
+        j["dof"] = std::isfinite(r.dof) ? ordered_json(r.dof) : ordered_json("inf");
+        j["tested"] = r.tested;
+        j["threshold_k"] = r.tested ? ordered_json(r.threshold) : ordered_json();
+        j["rejected"] = r.rejected;
+        j["detectable_bias_90"] = r.tested ? ordered_json(r.detectable_bias) : ordered_json();
+        regions.push_back(j);
+    }
+    return {{"alpha", t.alpha},   {"alpha_per_region", t.alpha_per_region},
+            {"tested", t.tested}, {"rejected", t.rejected},
+            {"passed", t.passed}, {"regions", regions}};
+}
+
 std::string MetricsCsvText(const ImageDiffResult& result) {
     std::ostringstream out;
     out << "layer,channel,region,metric,value,eps\n";
@@ -118,6 +146,20 @@ std::string MetricsCsvText(const ImageDiffResult& result) {
                     if (Defined(*m, name))
                         out << PairFileName(p.pair) << ',' << c.channel << ',' << region << ','
                             << name << ',' << Format(v, "%.17g") << ',' << eps << '\n';
+    for (const PairDiff& p : result.pairs)
+        for (const RegionBias& r : p.region_bias.regions) {
+            if (!r.bias) continue;
+            std::vector<std::pair<const char*, double>> rows = {
+                {"region_bias", *r.bias}, {"region_bias_std_error", r.std_error}};
+            if (r.tested) {
+                rows.emplace_back("region_bias_threshold_k", r.threshold);
+                rows.emplace_back("region_bias_rejected", r.rejected ? 1.0 : 0.0);
+                rows.emplace_back("region_detectable_bias_90", r.detectable_bias);
+            }
+            for (const auto& [name, v] : rows)
+                out << PairFileName(p.pair) << ",rgb," << r.region << ',' << name << ','
+                    << Format(v, "%.17g") << ',' << eps << '\n';
+        }
     return out.str();
 }
 
@@ -203,9 +245,17 @@ std::string ImageDiffMetricsJson(const ImageDiffResult& result, const ImageStrip
         {"z",
          "(t - r) / sqrt(s_t^2 + s_r^2); s_Y = sum w_c s_c; sums of test layers: s in "
          "quadrature"},
-        {"noise_floor", "the same metrics of <aov>_half1 against <aov>_half0 of the reference"}};
+        {"noise_floor", "the same metrics of <aov>_half1 against <aov>_half0 of the reference"},
+        {"region_bias",
+         "R, G, B pooled over a region: bias = sum t / sum r - 1, se by the delta method from "
+         "per-pixel variances (sum_c s_c)^2, pixels independent; Welch-Satterthwaite dof; Sidak "
+         "over the tested regions at region_alpha; rejects when |bias| > k se; "
+         "detectable_bias_90 = (k + 1.2816) se"}};
+    auto dof = [](const std::optional<double>& v) { return v ? ordered_json(*v) : ordered_json(); };
     j["z_test"] = {{"alpha", result.options.alpha},
                    {"min_accepted_fraction", result.options.min_accepted_fraction},
+                   {"reference_dof", dof(result.options.reference_dof)},
+                   {"test_dof", dof(result.options.test_dof)},
                    {"rule", kZRule}};
     j["strip"] = {{"exposure", StripExposure(result, strip)},
                   {"exposure_source", strip.exposure ? "--exposure"
@@ -229,6 +279,7 @@ std::string ImageDiffMetricsJson(const ImageDiffResult& result, const ImageStrip
             channels[c.channel] = cj;
         }
         pj["channels"] = channels;
+        pj["region_bias"] = RegionBiasJson(p.region_bias);
         pairs.push_back(pj);
     }
     j["pairs"] = pairs;

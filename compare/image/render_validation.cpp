@@ -40,49 +40,19 @@ std::vector<char> MaskOf(const render::AovImage& reference) {
     return in;
 }
 
-// Per pixel: 1 for a mask pixel within kEdgeBandPixels (Chebyshev) of a pixel outside the mask.
-// Pixels beyond the image border do not count as outside: an object may fill the frame.
-std::vector<char> EdgeBand(const std::vector<char>& mask, int width, int height) {
-    std::vector<char> edge(mask.size(), 0);
-    const int k = kEdgeBandPixels;
-    for (int y = 0; y < height; ++y)
-        for (int x = 0; x < width; ++x) {
-            const std::size_t p = static_cast<std::size_t>(y) * width + x;
-            if (!mask[p]) continue;
-            for (int dy = -k; dy <= k && !edge[p]; ++dy)
-                for (int dx = -k; dx <= k; ++dx) {
-                    const int xx = x + dx, yy = y + dy;
-                    if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
-                    if (!mask[static_cast<std::size_t>(yy) * width + xx]) {
-                        edge[p] = 1;
-                        break;
-                    }
-                }
-        }
-    return edge;
-}
-
-// 100 (sum t - sum r) / sum r over the pixels of a region (R, G, B pooled); absent when the
-// region is empty or its reference sums to 0.
-std::optional<double> RegionBias(const PairDiff& d, const std::vector<char>& mask,
-                                 const std::vector<char>& edge, bool want_edge,
-                                 std::size_t& pixels) {
-    double sum_t = 0.0, sum_r = 0.0;
+// The edge and interior bias in percent from the pair's region-bias test.
+std::optional<double> RegionBiasPercent(const PairDiff& d, const std::string& name,
+                                        std::size_t& pixels) {
     pixels = 0;
-    for (std::size_t p = 0; p < mask.size(); ++p) {
-        if (!mask[p] || (edge[p] != 0) != want_edge) continue;
-        ++pixels;
-        for (int c = 0; c < 3; ++c) {
-            sum_t += d.test[3 * p + c];
-            sum_r += d.reference[3 * p + c];
+    for (const RegionBias& r : d.region_bias.regions)
+        if (r.region == name) {
+            pixels = r.pixels;
+            if (r.bias) return 100.0 * *r.bias;
         }
-    }
-    if (pixels == 0 || sum_r == 0.0) return std::nullopt;
-    return 100.0 * (sum_t - sum_r) / sum_r;
+    return std::nullopt;
 }
 
-PairSummary Summarize(const PairDiff& d, const std::vector<char>& mask,
-                      const std::vector<char>& edge) {
+PairSummary Summarize(const PairDiff& d) {
     PairSummary s;
     s.pair = d.pair.Label();
     const ChannelDiff& rgb = d.channels.at(kRgbChannel);
@@ -91,8 +61,8 @@ PairSummary Summarize(const PairDiff& d, const std::vector<char>& mask,
     s.bias_percent = m.bias_percent;
     s.p95 = m.p95;
     if (m.z) s.fraction_z_above_3 = m.z->fraction_above_3;
-    s.edge_bias_percent = RegionBias(d, mask, edge, true, s.edge_pixels);
-    s.interior_bias_percent = RegionBias(d, mask, edge, false, s.interior_pixels);
+    s.edge_bias_percent = RegionBiasPercent(d, "edge", s.edge_pixels);
+    s.interior_bias_percent = RegionBiasPercent(d, "interior", s.interior_pixels);
     return s;
 }
 
@@ -143,6 +113,46 @@ std::string StripPath(const std::string& model, const ImageLayerPair& pair) {
     return model + "/strip_" + PairFileName(pair) + ".png";
 }
 
+void CheckValidationScene(const scene::Scene& scene) {
+    if (std::none_of(scene.objects.begin(), scene.objects.end(),
+                     [](const scene::Object& o) { return o.translucent.has_value(); }))
+        throw std::invalid_argument(scene.name + ": the scene has no translucent object");
+    if (scene.HasDeltaLights())
+        throw std::invalid_argument(
+            scene.name +
+            ": the scene has a point or directional light, which the Monte Carlo renderer cannot "
+            "see through a smooth dielectric: use an area light");
+}
+
+McGroundTruth RunMcGroundTruth(const scene::Scene& scene, const render::RenderScene& prepared,
+                               const render::McRenderOptions& options,
+                               const render::McRenderStop& stop, const RenderCacheControl& cache,
+                               const std::function<void(const std::string&)>& progress) {
+    McGroundTruth g;
+    g.settings = McRenderSettingsJson(options, stop);
+    Report(progress, "mc: ground truth " + std::to_string(scene.camera.width) + "x" +
+                         std::to_string(scene.camera.height) + " (cache " +
+                         (cache.use_cache ? cache.cache_dir : "off") + ")");
+    CachedRender mc = RunOrLoadMcRender(scene, prepared, options, stop, cache);
+    g.image = std::move(mc.image);
+    g.seconds = mc.wall_seconds;
+    g.spp = mc.meta.value("spp", std::uint64_t{0});
+    g.cache_hit = mc.hit;
+    g.resumed = mc.resumed;
+    Report(progress, std::string("mc: ") +
+                         (mc.hit       ? "cached"
+                          : mc.resumed ? "resumed"
+                                       : "rendered") +
+                         ", " + std::to_string(g.spp) + " spp, " + Seconds(g.seconds));
+    g.mask = MaskOf(g.image);
+    // Every metric is over the mask: with no pixel in it, none is defined (and none may pass).
+    if (std::none_of(g.mask.begin(), g.mask.end(), [](char in) { return in != 0; }))
+        throw std::invalid_argument(scene.name +
+                                    ": no translucent object is in view (the Monte Carlo "
+                                    "render's object mask has 0 pixels): nothing to compare");
+    return g;
+}
+
 RenderValidation RunRenderValidation(const scene::Scene& scene,
                                      const RenderValidationOptions& options,
                                      const std::function<void(const std::string&)>& progress) {
@@ -154,14 +164,7 @@ RenderValidation RunRenderValidation(const scene::Scene& scene,
             for (const std::string& n : all) names += (names.empty() ? "" : ", ") + n;
             throw std::invalid_argument("--models '" + m + "': must be one of " + names);
         }
-    if (std::none_of(scene.objects.begin(), scene.objects.end(),
-                     [](const scene::Object& o) { return o.translucent.has_value(); }))
-        throw std::invalid_argument(scene.name + ": the scene has no translucent object");
-    if (scene.HasDeltaLights())
-        throw std::invalid_argument(
-            scene.name +
-            ": the scene has a point or directional light, which the Monte Carlo renderer cannot "
-            "see through a smooth dielectric: use an area light");
+    CheckValidationScene(scene);
     const render::RenderScene prepared(scene);
 
     RenderValidation v;
@@ -170,30 +173,15 @@ RenderValidation RunRenderValidation(const scene::Scene& scene,
     v.width = scene.camera.width;
     v.height = scene.camera.height;
     v.eps = options.eps;
-    v.mc_settings = McRenderSettingsJson(options.mc, options.mc_stop);
-    Report(progress, "mc: ground truth " + std::to_string(v.width) + "x" +
-                         std::to_string(v.height) + " (cache " +
-                         (options.cache.use_cache ? options.cache.cache_dir : "off") + ")");
-    CachedRender mc =
-        RunOrLoadMcRender(scene, prepared, options.mc, options.mc_stop, options.cache);
+    McGroundTruth mc =
+        RunMcGroundTruth(scene, prepared, options.mc, options.mc_stop, options.cache, progress);
+    v.mc_settings = std::move(mc.settings);
     v.reference = std::move(mc.image);
-    v.mc_seconds = mc.wall_seconds;
-    v.mc_spp = mc.meta.value("spp", std::uint64_t{0});
-    v.mc_cache_hit = mc.hit;
+    v.mc_seconds = mc.seconds;
+    v.mc_spp = mc.spp;
+    v.mc_cache_hit = mc.cache_hit;
     v.mc_resumed = mc.resumed;
-    Report(progress, std::string("mc: ") +
-                         (mc.hit       ? "cached"
-                          : mc.resumed ? "resumed"
-                                       : "rendered") +
-                         ", " + std::to_string(v.mc_spp) + " spp, " + Seconds(v.mc_seconds));
-    const std::vector<char> mask = MaskOf(v.reference);
-    // Every metric is over the mask: with no pixel in it, none is defined (and none may pass).
-    if (std::none_of(mask.begin(), mask.end(), [](char in) { return in != 0; }))
-        throw std::invalid_argument(scene.name +
-                                    ": no translucent object is in view (the Monte Carlo "
-                                    "render's object mask has 0 pixels): nothing to compare");
-    const std::vector<char> edge = EdgeBand(mask, v.width, v.height);
-    v.mc_expected_relmse = ExpectedRelMse(v.reference, mask, options.eps);
+    v.mc_expected_relmse = ExpectedRelMse(v.reference, mc.mask, options.eps);
 
     render::DiffusionRenderOptions diffusion = options.diffusion;
     diffusion.progress = nullptr;
@@ -218,7 +206,7 @@ RenderValidation RunRenderValidation(const scene::Scene& scene,
             continue;
         }
         m.diff = DiffImages(v.reference, *m.image, diff_options);
-        for (const PairDiff& d : m.diff->pairs) m.pairs.push_back(Summarize(d, mask, edge));
+        for (const PairDiff& d : m.diff->pairs) m.pairs.push_back(Summarize(d));
         Report(progress, model + ": " + (m.cache_hit ? "cached" : "rendered") + ", " +
                              Seconds(m.render_seconds) + "; " + ImageDiffSummaryLine(*m.diff));
         v.models.push_back(std::move(m));
@@ -334,14 +322,8 @@ std::string FormatRenderValidationMarkdown(const RenderValidation& v,
 
 nlohmann::ordered_json RenderValidationJson(const RenderValidation& v,
                                             const std::string& command_line) {
-    nlohmann::ordered_json j;
-    j["command_line"] = command_line;
-    j["version"] = kVersion;
-    j["git"] = kGitRevision;
-    j["scene"] = v.scene_name;
-    j["scene_hash"] = v.scene_hash;
-    j["width"] = v.width;
-    j["height"] = v.height;
+    nlohmann::ordered_json j =
+        ValidationJsonHeader(command_line, v.scene_name, v.scene_hash, v.width, v.height);
     j["eps"] = v.eps;
     j["edge_band_pixels"] = kEdgeBandPixels;
     j["metrics_over"] = "MC object mask, R, G, B pooled";
@@ -382,20 +364,43 @@ nlohmann::ordered_json RenderValidationJson(const RenderValidation& v,
     return j;
 }
 
-void WriteRenderValidation(const std::string& dir, const RenderValidation& v,
-                           const std::string& command_line) {
+nlohmann::ordered_json ValidationJsonHeader(const std::string& command_line,
+                                            const std::string& scene_name,
+                                            const std::string& scene_hash, int width, int height) {
+    return {{"command_line", command_line},
+            {"version", kVersion},
+            {"git", kGitRevision},
+            {"scene", scene_name},
+            {"scene_hash", scene_hash},
+            {"width", width},
+            {"height", height}};
+}
+
+render::ExrAttributes WriteValidationReference(const std::string& dir, const std::string& program,
+                                               const std::string& scene_name,
+                                               const std::string& scene_hash,
+                                               const render::AovImage& reference,
+                                               std::uint64_t spp) {
     std::error_code error;
     fs::create_directories(dir, error);
     if (error) throw std::runtime_error("cannot write " + dir + ": " + error.message());
-    const render::ExrAttributes attributes = {{"program", "sssval validate-render"},
+    const render::ExrAttributes attributes = {{"program", program},
                                               {"sssval_version", kVersion},
                                               {"git", kGitRevision},
-                                              {"scene", v.scene_name},
-                                              {"scene_hash", v.scene_hash}};
-    render::ExrAttributes reference_attributes = attributes;
-    reference_attributes["method"] = "mc";
-    reference_attributes["spp"] = std::to_string(v.mc_spp);
-    render::WriteExr((fs::path(dir) / "reference.exr").string(), v.reference, reference_attributes);
+                                              {"scene", scene_name},
+                                              {"scene_hash", scene_hash}};
+    render::ExrAttributes with_method = attributes;
+    with_method["method"] = "mc";
+    with_method["spp"] = std::to_string(spp);
+    render::WriteExr((fs::path(dir) / "reference.exr").string(), reference, with_method);
+    return attributes;
+}
+
+void WriteRenderValidation(const std::string& dir, const RenderValidation& v,
+                           const std::string& command_line) {
+    const render::ExrAttributes attributes = WriteValidationReference(
+        dir, "sssval validate-render", v.scene_name, v.scene_hash, v.reference, v.mc_spp);
+    std::error_code error;
     for (const ModelRenderValidation& m : v.models) {
         if (!m.error.empty()) continue;
         const fs::path sub = fs::path(dir) / m.model;

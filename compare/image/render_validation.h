@@ -16,7 +16,7 @@
 // Besides the image metrics, each pair's signed bias is split into two regions of the mask:
 // the edge band (mask pixels within kEdgeBandPixels of a pixel outside the mask, where the
 // surface turns away from the camera and the semi-infinite flat-surface assumption of every
-// diffusion model breaks down) and the interior (the rest).
+// diffusion model breaks down) and the interior (the rest): the region bias of image_diff.h.
 
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -26,6 +26,7 @@
 
 #include "compare/image/image_diff.h"
 #include "compare/image/render_cache.h"
+#include "render/exr_io.h"
 #include "scene/scene.h"
 
 namespace sssval {
@@ -37,8 +38,47 @@ std::vector<ImageLayerPair> PhysicalAovPairs();
 ///        models of diffusion/profile.h), in registry order.
 std::vector<std::string> RenderableModels();
 
-/// Width of the edge band, in pixels (Chebyshev distance to the nearest pixel outside the mask).
-inline constexpr int kEdgeBandPixels = 2;
+/// \brief Checks that a scene can be validated against the MC: it has a translucent object
+///        and no point or directional light.
+/// \throw std::invalid_argument "NAME: the scene has no translucent object", "NAME: ... point
+///        or directional light ..."
+void CheckValidationScene(const scene::Scene& scene);
+
+/// The MC ground truth of a validation (validate-render, validate-external).
+struct McGroundTruth {
+    render::AovImage image{1, 1};
+    std::uint64_t spp = 0;
+    double seconds = 0.0;  ///< of the render that made the image (cached or not)
+    bool cache_hit = false, resumed = false;
+    nlohmann::json settings;  ///< McRenderSettingsJson
+    std::vector<char> mask;   ///< per pixel: inside the object mask (any channel > 0)
+};
+
+/// \brief Renders or loads (render cache) the MC ground truth of a checked scene (at its
+///        camera's size) and checks that its object mask is not empty.
+/// \param progress optional, one line before and one after ("mc: cached, 16 spp, 0.1 s")
+/// \throw std::invalid_argument for an empty mask (nothing to compare); RenderInterrupted
+McGroundTruth RunMcGroundTruth(const scene::Scene& scene, const render::RenderScene& prepared,
+                               const render::McRenderOptions& options,
+                               const render::McRenderStop& stop, const RenderCacheControl& cache,
+                               const std::function<void(const std::string&)>& progress = {});
+
+/// \brief The provenance a validation's report.json starts with: command_line, version, git,
+///        scene, scene_hash, width, height.
+nlohmann::ordered_json ValidationJsonHeader(const std::string& command_line,
+                                            const std::string& scene_name,
+                                            const std::string& scene_hash, int width, int height);
+
+/// \brief Creates dir and writes dir/reference.exr, the MC ground truth, with the provenance
+///        attributes of a validation (program, sssval_version, git, scene, scene_hash) and
+///        method "mc", spp.
+/// \return the attributes without method and spp, for the validation's other images
+/// \throw std::runtime_error "cannot write PATH: reason"
+render::ExrAttributes WriteValidationReference(const std::string& dir, const std::string& program,
+                                               const std::string& scene_name,
+                                               const std::string& scene_hash,
+                                               const render::AovImage& reference,
+                                               std::uint64_t spp);
 
 struct RenderValidationOptions {
     std::vector<std::string> models;  ///< empty = RenderableModels()
