@@ -1,5 +1,11 @@
 // `sssval imgdiff REFERENCE.exr TEST.exr --out DIR`: error metrics and error maps of a test
 // render against a reference render (compare/image/image_diff.h has the definitions), with gates.
+// Two noisy images (issue 22 section 2): `--test-renders A.exr B.exr ...` instead of TEST.exr
+// makes the test the mean of N renders with different seeds, its standard error from their
+// spread (N - 1 dof); an sssval MC render's standard errors carry spp - 1 dof (its "method" and
+// "spp" attributes), others --reference-dof / --test-dof; with any dof the z test is Welch's
+// t-test. --require-agreement: exit 1 unless the per-value test and the region bias pass, each
+// at alpha / 2 (false-failure rate <= alpha).
 //
 // Every input is checked (files, sizes, layers, crop, mask, finite values, option values)
 // before DIR is touched; then DIR gets metrics.json, metrics.csv, errors.exr and one strip
@@ -24,8 +30,9 @@ namespace {
 struct ImgdiffSettings {
     std::string reference, test, out = "imgdiff_out";
     std::string layers, mask, crop, eps, alpha, rel_range, exposure;
-    std::string max_relmse, max_bias, max_p95, max_z3_fraction;
-    std::vector<std::string> halves;
+    std::string max_relmse, max_bias, max_p95, max_z3_fraction, reference_dof, test_dof;
+    std::vector<std::string> halves, test_renders;
+    bool require_agreement = false;
 };
 
 // Adds the layers of two independent half estimates (e.g. two MC renders with different seeds)
@@ -74,7 +81,20 @@ std::optional<double> Bound(const char* option, const std::string& text) {
     return v;
 }
 
+std::optional<double> Dof(const char* option, const std::string& text,
+                          const render::ExrAttributes& attributes) {
+    if (text.empty()) return McStandardErrorDof(attributes);
+    const double v = ParseNumber(option, text);
+    if (!(v > 0)) throw UsageError(DescribeBadValue(option, text, "must be > 0"));
+    return v;
+}
+
 int RunImgdiff(const ImgdiffSettings& s) {
+    if (s.test.empty() == s.test_renders.empty())
+        throw UsageError(s.test.empty()
+                             ? "give TEST.exr or --test-renders A.exr B.exr ..."
+                             : "TEST.exr '" + s.test +
+                                   "': give either TEST.exr or --test-renders, not both");
     ImageDiffOptions options;
     if (!s.layers.empty()) options.pairs = ParseImageLayerPairs(s.layers);
     if (!s.mask.empty()) options.mask = s.mask;
@@ -85,6 +105,8 @@ int RunImgdiff(const ImgdiffSettings& s) {
         if (!(options.alpha > 0 && options.alpha < 1))
             throw UsageError(DescribeBadValue("--alpha", s.alpha, "must be in (0, 1)"));
     }
+    options.region_alpha = options.alpha;
+    if (s.require_agreement) options.alpha = options.region_alpha = 0.5 * options.alpha;
     ImageStripOptions strip;
     strip.rel_range = PositiveNumber("--rel-range", s.rel_range, strip.rel_range);
     strip.exposure = OptionalNumber("--exposure", s.exposure);
@@ -96,15 +118,38 @@ int RunImgdiff(const ImgdiffSettings& s) {
 
     // Inputs first: nothing is written when one is bad.
     render::ExrFile reference = render::ReadExr(s.reference);
-    const render::ExrFile test = render::ReadExr(s.test);
+    options.reference_dof = Dof("--reference-dof", s.reference_dof, reference.attributes);
+    render::ExrFile test{render::AovImage(1, 1), {}};
+    std::string test_name = s.test;
+    if (s.test_renders.empty()) {
+        test = render::ReadExr(s.test);
+        options.test_dof = Dof("--test-dof", s.test_dof, test.attributes);
+    } else {
+        if (s.test_renders.size() < 2)
+            throw UsageError("--test-renders: give two or more renders with different seeds");
+        if (!s.test_dof.empty())
+            throw UsageError(DescribeBadValue("--test-dof", s.test_dof,
+                                              "not with --test-renders (its dof is N - 1)"));
+        std::vector<render::ExrFile> files;
+        for (const std::string& path : s.test_renders) files.push_back(render::ReadExr(path));
+        std::vector<const render::AovImage*> images;
+        for (const render::ExrFile& f : files) images.push_back(&f.image);
+        test.image = MeanOfRenders(images, s.test_renders);
+        options.test_dof = static_cast<double>(files.size() - 1);
+        test_name = "mean of " + std::to_string(files.size()) + " renders: ";
+        for (std::size_t k = 0; k < files.size(); ++k)
+            test_name += (k ? ", " : "") + s.test_renders[k];
+    }
     if (!s.halves.empty()) AddHalves(reference.image, s.halves);
     const ImageDiffResult result = DiffImages(reference.image, test.image, options);
 
     OutputDirectory out_dir("--out", s.out);
-    WriteImageDiffOutputs(s.out, result, strip, {s.reference, s.test});
+    WriteImageDiffOutputs(s.out, result, strip, {s.reference, test_name});
     out_dir.Keep();
     std::printf("%s\n", ImageDiffSummaryLine(result).c_str());
-    const std::vector<std::string> failures = CheckImageDiffGates(result, gates);
+    std::vector<std::string> failures = CheckImageDiffGates(result, gates);
+    if (s.require_agreement)
+        for (const std::string& f : NoiseAgreementFailures(result)) failures.push_back(f);
     for (const std::string& f : failures)
         std::fprintf(stderr, "sssval imgdiff: FAIL %s\n", f.c_str());
     return failures.empty() ? 0 : 1;
@@ -118,7 +163,20 @@ Action AddImgdiffCommand(CLI::App& app) {
         "imgdiff", "Error metrics, error maps and gates of a test EXR against a reference EXR");
     sub->add_option("reference", s->reference, "Reference EXR (e.g. the MC render.exr)")
         ->required();
-    sub->add_option("test", s->test, "Test EXR (e.g. a diffusion render.exr)")->required();
+    sub->add_option("test", s->test, "Test EXR (e.g. a diffusion render.exr); or --test-renders");
+    sub->add_option("--test-renders", s->test_renders,
+                    "Instead of TEST.exr: two or more renders with different seeds; the test is "
+                    "their mean, its standard error from their spread (N - 1 dof)")
+        ->expected(2, 1 << 16);
+    sub->add_option("--reference-dof", s->reference_dof,
+                    "Degrees of freedom of the reference's standard errors [default: spp - 1 of "
+                    "an sssval MC render, else exact]");
+    sub->add_option("--test-dof", s->test_dof,
+                    "Degrees of freedom of the test's standard errors [default: spp - 1 of an "
+                    "sssval MC render, else exact]");
+    sub->add_flag("--require-agreement", s->require_agreement,
+                  "Gate: exit 1 unless the Sidak per-value test and the region bias pass (each "
+                  "at alpha / 2)");
     sub->add_option("--out", s->out, "Output directory")->default_val("imgdiff_out");
     sub->add_option("--layers", s->layers,
                     "Layer pairs: 'beauty' or 'ref=test[+test...]', comma-separated; default: "

@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
     add(&AddRenderCommand);
     add(&AddImgdiffCommand);
     add(&AddValidateRenderCommand);
+    add(&AddValidateExternalCommand);
 
     // Parsing fails on every process alike for bad options, but on one alone when the
     // processes were given different command lines (mpirun's MPMD syntax): the processes agree

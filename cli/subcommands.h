@@ -29,6 +29,7 @@ Action AddBenchCommand(CLI::App& app);
 Action AddRenderCommand(CLI::App& app);
 Action AddImgdiffCommand(CLI::App& app);
 Action AddValidateRenderCommand(CLI::App& app);
+Action AddValidateExternalCommand(CLI::App& app);
 
 /// Sub-subcommands of `sssval bench` (cli/bench.cpp lists them).
 Action AddBenchSpeedErrorCommand(CLI::App& bench);

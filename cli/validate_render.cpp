@@ -4,12 +4,11 @@
 // compare/image/render_cache.h). Writes DIR/report.md, DIR/report.json, DIR/reference.exr and per
 // model DIR/MODEL/ (render.exr, metrics.json, metrics.csv, errors.exr, strip_PAIR.png).
 // An interrupted MC render keeps its checkpoint in the cache; the same command resumes it.
-#include <unistd.h>
-
 #include <cstdio>
 #include <memory>
 #include <string>
 
+#include "cli/mc_reference_options.h"
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/render.h"
@@ -21,50 +20,20 @@ namespace sssval::cli {
 namespace {
 
 struct ValidateRenderSettings {
-    RenderCommon common;
-    std::string spp, target, models = "all", cache_dir = kDefaultRenderCacheDir, pixel_samples,
-                             sample_spacing, irradiance_samples;
-    bool no_cache = false;
+    McReferenceSettings reference;
+    std::string models = "all", pixel_samples, sample_spacing, irradiance_samples;
     CLI::App* command = nullptr;
 };
 
-// "sssval validate-render SCENE" and every option given, for provenance.
-std::string CommandLine(const CLI::App& command, const std::string& scene) {
-    std::string line = "sssval validate-render " + scene;
-    for (const CLI::Option* option : command.get_options()) {
-        if (option->count() == 0 || option->get_name() == "--help" ||
-            option->get_name(false, true) == "scene")
-            continue;
-        const std::string name = option->get_name(false, true);
-        if (option->get_expected_min() == 0) {
-            line += " " + name;
-            continue;
-        }
-        for (const std::string& value : option->results()) line += " " + name + " " + value;
-    }
-    return line;
-}
-
 int Run(const ValidateRenderSettings& s) {
     RenderValidationOptions o;
-    const RenderCommon& c = s.common;
-    if (!c.seed.empty()) {
-        const auto seed = static_cast<std::uint64_t>(ParseInteger("--seed", c.seed, 0, 1ll << 62));
-        o.mc.seed = seed;
-        o.diffusion.subsurface.seed = seed;
-    }
-    if (!c.threads.empty()) {
-        o.mc.threads = static_cast<int>(ParseInteger("--threads", c.threads, 0, 4096));
-        o.diffusion.subsurface.threads = o.mc.threads;
-    }
-    if (!s.target.empty()) {
-        o.mc_stop.target_rel_error = ParseNumber("--target-rel-error", s.target);
-        if (!(o.mc_stop.target_rel_error > 0.0 && o.mc_stop.target_rel_error < 1.0))
-            throw UsageError(DescribeBadValue("--target-rel-error", s.target, "must be in (0, 1)"));
-        o.mc_stop.spp = std::uint64_t{1} << 32;
-    }
-    if (!s.spp.empty())
-        o.mc_stop.spp = static_cast<std::uint64_t>(ParseInteger("--spp", s.spp, 1, 1ll << 32));
+    const RenderCommon& c = s.reference.common;
+    const McReference reference = ParseMcReference(s.reference);
+    o.mc = reference.mc;
+    o.mc_stop = reference.stop;
+    o.cache = reference.cache;
+    o.diffusion.subsurface.seed = o.mc.seed;
+    o.diffusion.subsurface.threads = o.mc.threads;
     if (!s.pixel_samples.empty())
         o.diffusion.pixel_samples =
             static_cast<int>(ParseInteger("--pixel-samples", s.pixel_samples, 1, 1 << 16));
@@ -77,31 +46,19 @@ int Run(const ValidateRenderSettings& s) {
         o.diffusion.subsurface.irradiance_samples = static_cast<int>(
             ParseInteger("--irradiance-samples", s.irradiance_samples, 1, 1 << 20));
     if (s.models != "all") o.models = SplitList("--models", s.models);
-    if (s.cache_dir.empty())
-        throw UsageError(DescribeBadValue("--cache-dir", s.cache_dir, "empty directory name"));
-    o.cache.cache_dir = s.cache_dir;
-    o.cache.use_cache = !s.no_cache;
-    o.cache.progress = !c.quiet && isatty(STDERR_FILENO);
 
     const scene::Scene scene = LoadRenderScene(c);
-    std::optional<OutputDirectory> cache_dir;
-    if (!s.no_cache) cache_dir.emplace("--cache-dir", s.cache_dir);
-    OutputDirectory out("--out", c.out);
-    auto progress = [&](const std::string& line) {
-        if (!c.quiet) std::fprintf(stderr, "sssval validate-render: %s\n", line.c_str());
-    };
     RenderValidation v;
-    try {
-        v = RunRenderValidation(scene, o, progress);
-    } catch (const RenderInterrupted& e) {
-        if (cache_dir) cache_dir->Keep();
-        std::fprintf(stderr, "sssval validate-render: %s\n", e.what());
-        return 128 + e.signal;
-    }
-    if (cache_dir) cache_dir->Keep();
-    const std::string command_line = CommandLine(*s.command, c.scene);
-    WriteRenderValidation(c.out, v, command_line);
-    out.Keep();
+    const std::optional<int> interrupted = RunWithRenderCache(o.cache, "validate-render", [&] {
+        OutputDirectory out("--out", c.out);
+        v = RunRenderValidation(scene, o, [&](const std::string& line) {
+            if (!c.quiet) std::fprintf(stderr, "sssval validate-render: %s\n", line.c_str());
+        });
+        WriteRenderValidation(c.out, v,
+                              ValidationCommandLine(*s.command, "validate-render", c.scene));
+        out.Keep();
+    });
+    if (interrupted) return *interrupted;
     if (!c.quiet) {
         const ModelRenderValidation* first = nullptr;
         for (const ModelRenderValidation& m : v.models)
@@ -126,14 +83,11 @@ Action AddValidateRenderCommand(CLI::App& app) {
         "Example: sssval validate-render skin-sphere --width 32 --height 32 --spp 64");
     auto s = std::make_shared<ValidateRenderSettings>();
     s->command = sub;
-    s->common.out = "validate_out";
-    sub->add_option("scene", s->common.scene, "Scene file or built-in scene name")->required();
-    sub->add_option("--width", s->common.width, "Image width (pixels); default: the scene's");
-    sub->add_option("--height", s->common.height, "Image height (pixels); default: the scene's");
-    sub->add_option("--spp", s->spp,
-                    "MC samples per pixel (with --target-rel-error: the most) [default 16]");
-    sub->add_option("--target-rel-error", s->target,
-                    "MC: stop when the beauty's masked mean has this relative standard error");
+    RenderCommon& common = s->reference.common;
+    common.out = "validate_out";
+    sub->add_option("scene", common.scene, "Scene file or built-in scene name")->required();
+    sub->add_option("--width", common.width, "Image width (pixels); default: the scene's");
+    sub->add_option("--height", common.height, "Image height (pixels); default: the scene's");
     sub->add_option("--models", s->models, "Comma-separated diffusion models, or all")
         ->capture_default_str();
     sub->add_option("--pixel-samples", s->pixel_samples,
@@ -142,14 +96,9 @@ Action AddValidateRenderCommand(CLI::App& app) {
                     "diffusion: illumination-map spacing in mean free paths [default 0.25]");
     sub->add_option("--irradiance-samples", s->irradiance_samples,
                     "diffusion: light samples per irradiance estimate [default 64]");
-    sub->add_option("--out", s->common.out, "Output directory")->capture_default_str();
-    sub->add_option("--cache-dir", s->cache_dir, "Render cache (entries in DIR/render/)")
-        ->capture_default_str();
-    sub->add_flag("--no-cache", s->no_cache,
-                  "Always render; the cache is neither read nor written");
-    sub->add_option("--seed", s->common.seed, "Philox seed of both renderers [default 1]");
-    sub->add_option("--threads", s->common.threads, "Worker threads, 0 = all cores [default 0]");
-    sub->add_flag("--quiet", s->common.quiet, "No progress and no result line");
+    sub->add_option("--out", common.out, "Output directory")->capture_default_str();
+    sub->add_option("--seed", common.seed, "Philox seed of both renderers [default 1]");
+    AddMcReferenceOptions(*sub, s->reference);
     return WithUserModels(*sub, [s] { return Run(*s); });
 }
 

@@ -58,12 +58,16 @@ py::object ImageDiff(const std::string& reference, const std::string& test,
     if (!(alpha > 0 && alpha < 1)) throw std::invalid_argument("alpha must be in (0, 1)");
     options.eps = eps;
     options.alpha = alpha;
+    options.region_alpha = alpha;  // as `sssval imgdiff`
     const ImageStripOptions strip;
     std::string json;
     {
         py::gil_scoped_release release;
         const render::ExrFile r = render::ReadExr(reference);
         const render::ExrFile t = render::ReadExr(test);
+        // As `sssval imgdiff`: an sssval MC render's standard errors carry spp - 1 dof.
+        options.reference_dof = McStandardErrorDof(r.attributes);
+        options.test_dof = McStandardErrorDof(t.attributes);
         const ImageDiffResult result = DiffImages(r.image, t.image, options);
         if (out) {
             std::filesystem::create_directories(*out);
@@ -88,7 +92,8 @@ void BindImages(py::module_& m) {
           "Error metrics of a test EXR against a reference EXR, as `sssval imgdiff` computes "
           "them: returns the content of its metrics.json (per layer pair, channel r/g/b/y/rgb "
           "and region: means, bias %, MAE, RMSE, relMSE, MRSE, SMAPE, MAPE, percentiles, the "
-          "z test). layers: 'beauty' or 'subsurface=sss+single,...'; mask: a reference layer; "
+          "z test, Welch's t-test with an sssval MC render's spp - 1 dof, the region bias). "
+          "layers: 'beauty' or 'subsurface=sss+single,...'; mask: a reference layer; "
           "crop: 'x0,y0,x1,y1'. With out=DIR also writes metrics.csv, errors.exr and the PNG "
           "strips there. Bad input raises ValueError with the CLI's message.");
 }
