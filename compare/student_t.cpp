@@ -43,11 +43,21 @@ double BetaContinuedFraction(double a, double b, double x) {
     return h;
 }
 
+// log(x) given x and 1 - x, accurate also for x near 1.
+double LogOf(double x, double one_minus_x) {
+    return one_minus_x < 0.5 ? std::log1p(-one_minus_x) : std::log(x);
+}
+
 // x^a (1 - x)^b / (a B(a, b)), the prefactor of the continued fraction, in logarithms.
 double BetaPrefactor(double a, double b, double x, double one_minus_x) {
     const double log_beta = std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b);
-    return std::exp(a * std::log(x) + b * std::log(one_minus_x) - log_beta) / a;
+    return std::exp(a * LogOf(x, one_minus_x) + b * LogOf(one_minus_x, x) - log_beta) / a;
 }
+
+// Beyond this many degrees of freedom the t tail is the normal one: they differ by less than
+// (1 + t^4) / nu relative (4e-5 at t = 8), about what lgamma's cancellation in log B(nu/2, 1/2)
+// would leave of the beta evaluation (~1e-16 lgamma(nu/2) absolute: 1e-6 at nu = 1e9).
+constexpr double kNormalDof = 1e8;
 
 }  // namespace
 
@@ -66,7 +76,7 @@ double StudentTTwoSidedP(double t, double dof) {
     if (std::isnan(t) || !(dof > 0)) return std::numeric_limits<double>::quiet_NaN();
     t = std::abs(t);
     if (std::isinf(t)) return 0.0;
-    if (std::isinf(dof)) return std::erfc(t / std::sqrt(2.0));
+    if (dof >= kNormalDof) return std::erfc(t / std::sqrt(2.0));
     // x = nu / (nu + t^2) and 1 - x = t^2 / (nu + t^2), both without cancellation; for t^2
     // beyond the double range the tail is 0 (t = 1e160 with nu = 1 gives ~6e-161, still fine).
     const double t2 = t * t;

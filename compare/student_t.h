@@ -15,7 +15,8 @@
 // is not a dependency), hence this file.
 //
 // Infinite degrees of freedom mean a standard error known exactly: the normal distribution,
-// P(|Z| > z) = erfc(z / sqrt 2).
+// P(|Z| > z) = erfc(z / sqrt 2); so do more than 1e8 (where t and normal tails differ by less
+// than (1 + t^4) / nu relative, and lgamma's cancellation would cost about as much).
 
 namespace sssval {
 

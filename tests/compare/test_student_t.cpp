@@ -39,6 +39,13 @@ TEST_CASE("the t tail equals the closed forms for 1 and 2 degrees of freedom", "
         CHECK(StudentTTwoSidedP(t, 2.0) == Approx(2.0 / (root * (root + t))).epsilon(1e-13));
     }
     CHECK(StudentTTwoSidedP(kInf, 3.0) == 0.0);
+    // Huge dof: the normal tail (the beta form would lose everything to lgamma cancellation;
+    // 1e300 once made every value accept); 1e7 still through the beta form, within the
+    // (1 + t^4) / nu relative distance of the t tail from the normal one.
+    for (double nu : {1e7, 1e9, 1e12, 1e300})
+        for (double t : {0.5, 3.0, 6.0})
+            CHECK(StudentTTwoSidedP(t, nu) ==
+                  Approx(std::erfc(t / std::sqrt(2.0))).epsilon((1 + t * t * t * t) / nu + 1e-12));
     CHECK(StudentTTwoSidedP(1.0, kInf) == Approx(std::erfc(1.0 / std::sqrt(2.0))).epsilon(1e-15));
 }
 
