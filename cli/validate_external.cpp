@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/mc_reference_options.h"
+#include "cli/ground_truth_options.h"
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/render.h"
@@ -23,7 +23,7 @@ namespace sssval::cli {
 namespace {
 
 struct ValidateExternalSettings {
-    McReferenceSettings reference;
+    GroundTruthSettings reference;
     std::vector<std::string> renders;
     std::string render_dof, alpha;
     CLI::App* command = nullptr;
@@ -31,7 +31,7 @@ struct ValidateExternalSettings {
 
 int Run(const ValidateExternalSettings& s) {
     ExternalValidationOptions o;
-    const McReference reference = ParseMcReference(s.reference);
+    const GroundTruthRun reference = ParseGroundTruth(s.reference);
     o.mc = reference.mc;
     o.mc_stop = reference.stop;
     o.cache = reference.cache;
@@ -101,7 +101,7 @@ Action AddValidateExternalCommand(CLI::App& app) {
                     "MC image height; must be their images' (the default)");
     sub->add_option("--out", common.out, "Output directory")->capture_default_str();
     sub->add_option("--seed", common.seed, "Philox seed of the MC ground truth [default 1]");
-    AddMcReferenceOptions(*sub, s->reference);
+    AddGroundTruthOptions(*sub, s->reference);
     return [s] { return Run(*s); };
 }
 

@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "cli/mc_reference_options.h"
+#include "cli/ground_truth_options.h"
 #include "cli/output.h"
 #include "cli/parse.h"
 #include "cli/render.h"
@@ -20,7 +20,7 @@ namespace sssval::cli {
 namespace {
 
 struct ValidateRenderSettings {
-    McReferenceSettings reference;
+    GroundTruthSettings reference;
     std::string models = "all", pixel_samples, sample_spacing, irradiance_samples;
     CLI::App* command = nullptr;
 };
@@ -28,7 +28,7 @@ struct ValidateRenderSettings {
 int Run(const ValidateRenderSettings& s) {
     RenderValidationOptions o;
     const RenderCommon& c = s.reference.common;
-    const McReference reference = ParseMcReference(s.reference);
+    const GroundTruthRun reference = ParseGroundTruth(s.reference);
     o.mc = reference.mc;
     o.mc_stop = reference.stop;
     o.cache = reference.cache;
@@ -98,7 +98,7 @@ Action AddValidateRenderCommand(CLI::App& app) {
                     "diffusion: light samples per irradiance estimate [default 64]");
     sub->add_option("--out", common.out, "Output directory")->capture_default_str();
     sub->add_option("--seed", common.seed, "Philox seed of both renderers [default 1]");
-    AddMcReferenceOptions(*sub, s->reference);
+    AddGroundTruthOptions(*sub, s->reference);
     return WithUserModels(*sub, [s] { return Run(*s); });
 }
 

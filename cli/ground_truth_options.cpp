@@ -1,5 +1,5 @@
-// The MC ground-truth options of the validation subcommands; see mc_reference_options.h.
-#include "cli/mc_reference_options.h"
+// The MC ground-truth options of the validation subcommands; see ground_truth_options.h.
+#include "cli/ground_truth_options.h"
 
 #include <unistd.h>
 
@@ -11,7 +11,7 @@
 
 namespace sssval::cli {
 
-void AddMcReferenceOptions(CLI::App& sub, McReferenceSettings& s) {
+void AddGroundTruthOptions(CLI::App& sub, GroundTruthSettings& s) {
     sub.add_option("--spp", s.spp,
                    "MC samples per pixel (with --target-rel-error: the most) [default 16]");
     sub.add_option("--target-rel-error", s.target,
@@ -23,8 +23,8 @@ void AddMcReferenceOptions(CLI::App& sub, McReferenceSettings& s) {
     sub.add_flag("--quiet", s.common.quiet, "No progress and no result line");
 }
 
-McReference ParseMcReference(const McReferenceSettings& s) {
-    McReference o;
+GroundTruthRun ParseGroundTruth(const GroundTruthSettings& s) {
+    GroundTruthRun o;
     const RenderCommon& c = s.common;
     if (!c.seed.empty())
         o.mc.seed = static_cast<std::uint64_t>(ParseInteger("--seed", c.seed, 0, 1ll << 62));

@@ -1,7 +1,9 @@
 #pragma once
 // The options of the Monte Carlo ground truth that `sssval validate-render` and
 // `sssval validate-external` share (--spp, --target-rel-error, --seed, --threads, --cache-dir,
-// --no-cache), their parsing, and the command line both record in their reports.
+// --no-cache), their parsing, the cache directory kept across an interruption, and the command
+// line both record in their reports. (Not compare/mc_reference.h's McReferenceSettings: that is
+// the plane-parallel MC of the profile comparisons.)
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -13,25 +15,25 @@
 
 namespace sssval::cli {
 
-struct McReferenceSettings {
+struct GroundTruthSettings {
     RenderCommon common;  ///< scene, --width/--height, --seed, --threads, --out, --quiet
     std::string spp, target, cache_dir = kDefaultRenderCacheDir;
     bool no_cache = false;
 };
 
-/// \brief Adds --spp, --target-rel-error, --cache-dir, --no-cache, --seed, --threads and
-///        --quiet (their help texts name `who`'s renders).
-void AddMcReferenceOptions(CLI::App& sub, McReferenceSettings& s);
+/// \brief Adds --spp, --target-rel-error, --cache-dir, --no-cache, --threads and --quiet (each
+///        subcommand adds --seed, --width, --height and --out itself, with its own help).
+void AddGroundTruthOptions(CLI::App& sub, GroundTruthSettings& s);
 
 /// The parsed MC ground-truth settings.
-struct McReference {
+struct GroundTruthRun {
     render::McRenderOptions mc;
     render::McRenderStop stop;
     RenderCacheControl cache;
 };
 
 /// \throw UsageError naming the option
-McReference ParseMcReference(const McReferenceSettings& s);
+GroundTruthRun ParseGroundTruth(const GroundTruthSettings& s);
 
 /// \brief Creates the cache directory (unless the cache is off; a bad one is exit 2 up front)
 ///        and runs work, keeping the directory afterwards, also when an MC render in it is
