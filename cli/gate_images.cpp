@@ -13,6 +13,7 @@
 #include "compare/gate_spec.h"
 #include "compare/image/image_gate_run.h"
 #include "compare/image/image_gate_spec.h"
+#include "compare/image/render_cache.h"
 #include "core/bounded_read.h"
 #include "core/format.h"
 
@@ -26,7 +27,9 @@ bool IsImageGateSpecFile(const std::string& path) {
     }
 }
 
-int RunImageGateCommand(const ImageGateArgs& a) {
+namespace {
+
+int RunImageGateOrThrow(const ImageGateArgs& a) {
     if (!a.junit.empty()) CheckOutputFile("--junit", a.junit);
     if (!a.calibrate.empty()) CheckOutputFile("--calibrate", a.calibrate);
     if (a.cache_dir.empty())
@@ -93,6 +96,20 @@ int RunImageGateCommand(const ImageGateArgs& a) {
     }
     if (std::fflush(stdout) != 0) throw std::runtime_error("cannot write to standard output");
     return result.Passed() ? 0 : 1;
+}
+
+}  // namespace
+
+int RunImageGateCommand(const ImageGateArgs& a) {
+    // An MC render stopped by SIGINT or SIGTERM exits 128 + the signal, as every other
+    // interrupted subcommand does (validate-render, render, mc); its checkpoint stays in the
+    // render cache, and the same command resumes it.
+    try {
+        return RunImageGateOrThrow(a);
+    } catch (const RenderInterrupted& e) {
+        std::fprintf(stderr, "sssval gate: %s\n", e.what());
+        return 128 + e.signal;
+    }
 }
 
 }  // namespace sssval::cli

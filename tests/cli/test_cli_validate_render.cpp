@@ -2,12 +2,16 @@
 // the outputs of a tiny validation, the cached second run, an image check passing above its
 // measured value and failing (exit 1) below it, the JUnit report, calibration, the shipped fast
 // image gate, and bad input: exit 2 with one line naming the option or the spec's key and line.
+#include <signal.h>
+
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
+#include <thread>
 
 #include "tests/cli/cli_run.h"
 #include "tests/support/xml_reader.h"
@@ -202,6 +206,54 @@ TEST_CASE("image gate: a bad spec is exit 2 naming the key and its line", "[gate
         CHECK(LineCount(r.err) == 1);
         CHECK_THAT(r.err, Catch::Contains(b.says));
     }
+}
+
+// Issue 23, item 12: the gate's MC render stopped by SIGINT exited 1 (the interruption reached
+// main as a plain error); it exits 128 + the signal as validate-render, render and mc do, and
+// keeps the render's checkpoint in the cache for the same command to resume.
+TEST_CASE("image gate: SIGINT during the MC render exits 130 and keeps the checkpoint", "[gate]") {
+    ScratchDir scratch("image-gate-sigint");
+    const std::string spec = scratch / "long.json", cache = scratch / "c";
+    // 10^6 spp of a 32 x 32 sphere on one thread: hours, so the signal always arrives mid-run
+    // (and after the first pass of 1 spp, so that there is a checkpoint to keep).
+    Write(spec, R"({
+  "name": "long image gate",
+  "image_cases": [{"id": "sphere32", "scene": "skin-sphere", "width": 32, "height": 32,
+                   "spp": 1000000, "pixel_samples": 1, "sample_spacing_mfp": 1,
+                   "irradiance_samples": 8}],
+  "image_checks": [{"case": "sphere32", "model": "bd", "pair": "subsurface=sss+single",
+                    "metric": "relmse", "bound": 1}]
+})");
+    const std::string out = scratch / "stdout.txt", err = scratch / "stderr.txt";
+    const pid_t pid = sssval::test::StartProcess(
+        {SSSVAL_CLI, "gate", spec, "--cache-dir", cache, "--threads", "1"}, out, err,
+        scratch.dir.string());
+    // The render cache creates ENTRY.partial/ just before the MC render starts (and installs
+    // its signal handlers); wait for it, then give the render a moment to be under way.
+    namespace fs = std::filesystem;
+    auto partial_dir = [&]() -> std::string {
+        std::error_code ec;
+        if (!fs::exists(cache, ec)) return "";
+        for (const auto& e : fs::recursive_directory_iterator(cache, ec))
+            if (e.is_directory() && e.path().extension() == ".partial") return e.path().string();
+        return "";
+    };
+    std::string partial;
+    for (int attempt = 0; attempt < 1200 && partial.empty(); ++attempt) {  // 60 s at most
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        partial = partial_dir();
+    }
+    REQUIRE_FALSE(partial.empty());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+    ::kill(pid, SIGINT);
+    const int status = sssval::test::WaitProcess(pid);
+    const std::string text = ReadWhole(err);
+    INFO(text);
+    CHECK(status == 128 + SIGINT);
+    CHECK_THAT(text, Catch::Contains("interrupted at"));
+    CHECK_THAT(text, Catch::Contains("resumes it from"));
+    CHECK(fs::exists(partial + "/checkpoint.bin"));
+    CHECK(ReadWhole(out).empty());  // no table of checks that were never evaluated
 }
 
 TEST_CASE("the fast image gate passes", "[gate]") {
