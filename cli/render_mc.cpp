@@ -5,11 +5,13 @@
 // DIR/beauty.png (exposure 0: v clamped to [0, 1], sRGB; render/png_io.h), DIR/summary.json
 // (method, spp, wall time, rays, steps, and each radiance AOV's image mean over the object mask
 // with its standard error) and DIR/checkpoint.bin (the exact sums, for --resume).
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 
 #include "cli/output.h"
 #include "cli/parse.h"
@@ -92,6 +94,27 @@ void WriteOutputs(const Plan& plan, const render::McRenderOutcome& outcome) {
                         summary.dump(2) + "\n");
 }
 
+// The stop rule as the checkpoint header holds it, and back.
+nlohmann::json StopJson(const render::McRenderStop& stop) {
+    return {{"spp", stop.spp},
+            {"target_rel_error", stop.target_rel_error},
+            {"time_limit", stop.time_limit}};
+}
+
+render::McRenderStop StopFromJson(const nlohmann::json& j) {
+    render::McRenderStop stop;
+    stop.spp = j.at("spp").get<std::uint64_t>();
+    stop.target_rel_error = j.at("target_rel_error").get<double>();
+    stop.time_limit = j.at("time_limit").get<double>();
+    if (stop.spp < 1 || stop.spp > render::kMaxSpp)
+        throw std::invalid_argument("spp " + std::to_string(stop.spp) + " outside [1, 2^32]");
+    if (!(stop.target_rel_error >= 0.0 && stop.target_rel_error < 1.0))
+        throw std::invalid_argument("target_rel_error outside [0, 1)");
+    if (!(stop.time_limit >= 0.0 && std::isfinite(stop.time_limit)))
+        throw std::invalid_argument("time_limit negative or not finite");
+    return stop;
+}
+
 std::uint64_t ParseCount(const std::string& option, const std::string& text) {
     return static_cast<std::uint64_t>(ParseInteger(option, text, 1, 1ll << 32));
 }
@@ -110,7 +133,8 @@ std::shared_ptr<RenderMcSettings> AddRenderMcOptions(CLI::App& render) {
     render.add_option("--checkpoint-every", s->checkpoint_every,
                       "mc: write DIR/checkpoint.bin this often (seconds) [default: at the end]");
     render.add_option("--resume", s->resume,
-                      "mc: continue the render in DIR (--spp, --target-rel-error, --time-limit, "
+                      "mc: continue the render in DIR to the spp, target and time limit it was "
+                      "started with (--spp, --target-rel-error, --time-limit replace them; "
                       "--threads, --out may change)");
     return s;
 }
@@ -149,6 +173,17 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                                  " image, but the checkpoint's scene renders " +
                                  std::to_string(plan.scene.camera.width) + "x" +
                                  std::to_string(plan.scene.camera.height));
+            // The render continues to the stop rule it was started with (as `sssval mc
+            // --resume` continues to its own photon count); --spp, --target-rel-error and
+            // --time-limit below replace it. A checkpoint without one (older versions) has
+            // the defaults.
+            if (c.header.contains("stop")) {
+                try {
+                    plan.stop = StopFromJson(c.header.at("stop"));
+                } catch (const std::exception& e) {
+                    throw UsageError(path + ": bad checkpoint header: key 'stop': " + e.what());
+                }
+            }
             plan.start = c.sums;
             plan.start_wall = c.wall_seconds;
             if (!common.scene.empty() || !common.width.empty() || !common.height.empty() ||
@@ -210,6 +245,7 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
     header["seed"] = plan.options.seed;
     header["version"] = kVersion;
     header["git"] = kGitRevision;
+    header["stop"] = StopJson(plan.stop);
     const render::McRenderOutcome outcome = render::RunMcRender(
         prepared, plan.options, plan.stop, plan.start, plan.start_wall, control, header);
     if (!root) return outcome.stop_reason == "interrupted" ? 128 + outcome.signal : 0;

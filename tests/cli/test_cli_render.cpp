@@ -89,6 +89,60 @@ TEST_CASE("render --resume continues to the same image as one uninterrupted rend
     }
 }
 
+// Issue 23, item 11: --resume without --spp stopped at the default 16 spp instead of the spp the
+// render was started with; it continues to the render's own stop rule, as `mc --resume` does.
+TEST_CASE("render --resume without --spp continues to the spp the render was started with",
+          "[cli][render]") {
+    ScratchDir scratch("render-resume-own-stop");
+    const std::vector<std::string> size = {"--width", "4", "--height", "4", "--quiet"};
+    auto args = [&](std::vector<std::string> a) {
+        a.insert(a.end(), size.begin(), size.end());
+        return a;
+    };
+    REQUIRE(RunSssval(scratch, args({"render", "skin-sphere", "--spp", "64", "--out", "whole"}))
+                .status == 0);
+    REQUIRE(RunSssval(scratch, args({"render", "skin-sphere", "--spp", "16", "--out", "part"}))
+                .status == 0);
+    // A render started with --spp 64 and stopped at 16 (as by a signal): the 64-spp render's
+    // header over the 16-spp sums of the same scene, size and seed.
+    const render::McRenderCheckpoint whole =
+        render::ReadMcRenderCheckpoint(scratch / "whole/checkpoint.bin");
+    const render::McRenderCheckpoint part =
+        render::ReadMcRenderCheckpoint(scratch / "part/checkpoint.bin");
+    REQUIRE(part.sums.samples == 16);
+    CHECK(whole.header.at("stop").at("spp") == 64);
+    render::WriteMcRenderCheckpoint(scratch / "part/checkpoint.bin", whole.header, part.sums,
+                                    part.wall_seconds);
+    const auto resumed = RunSssval(scratch, {"render", "--resume", "part", "--quiet"});
+    INFO(resumed.err);
+    REQUIRE(resumed.status == 0);
+    const auto summary =
+        nlohmann::json::parse(sssval::test::ReadWhole(scratch / "part/summary.json"));
+    CHECK(summary["spp"] == 64);
+    CHECK(summary["stop"]["reason"] == "spp");
+    const render::ExrFile a = render::ReadExr(scratch / "whole/render.exr");
+    const render::ExrFile b = render::ReadExr(scratch / "part/render.exr");
+    CHECK(a.image.Layer("beauty").mean == b.image.Layer("beauty").mean);
+    // A stop rule of its own on the command line still replaces the checkpoint's.
+    REQUIRE(RunSssval(scratch, args({"render", "skin-sphere", "--spp", "16", "--out", "again"}))
+                .status == 0);
+    render::WriteMcRenderCheckpoint(scratch / "again/checkpoint.bin", whole.header, part.sums,
+                                    part.wall_seconds);
+    REQUIRE(RunSssval(scratch, {"render", "--resume", "again", "--spp", "32", "--quiet"}).status ==
+            0);
+    CHECK(nlohmann::json::parse(sssval::test::ReadWhole(scratch / "again/summary.json"))["spp"] ==
+          32);
+    // A damaged stop rule in the header is bad input naming the file and the key.
+    nlohmann::json bad = whole.header;
+    bad["stop"]["spp"] = 0;
+    render::WriteMcRenderCheckpoint(scratch / "again/checkpoint.bin", bad, part.sums,
+                                    part.wall_seconds);
+    const auto refused = RunSssval(scratch, {"render", "--resume", "again", "--quiet"});
+    CHECK(refused.status == 2);
+    CHECK(sssval::test::LineCount(refused.err) == 1);
+    CHECK_THAT(refused.err, Catch::Contains("again/checkpoint.bin") && Catch::Contains("'stop'"));
+}
+
 TEST_CASE("render --resume of a checkpoint whose sums are of another size names the file",
           "[cli][render]") {
     ScratchDir scratch("render-resume-size");
