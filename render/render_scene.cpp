@@ -3,9 +3,52 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/format.h"
+#include "scene/mesh_validation.h"
 #include "scene/procedural.h"
 
 namespace sssval::render {
+namespace {
+
+std::string Point(const Vec3& p) {
+    // Appended piece by piece: "(" + std::string&& trips GCC 12's -Wrestrict (a false alarm).
+    std::string text = "(";
+    text += FormatSignificant(p.x, 6);
+    text += ", ";
+    text += FormatSignificant(p.y, 6);
+    text += ", ";
+    text += FormatSignificant(p.z, 6);
+    text += ")";
+    return text;
+}
+
+// Where a light is, for the inside test and the message: the centre of a sphere or disc, the
+// centre of a quad, a point light's position; none for a directional light (at infinity).
+bool LightPoint(const scene::Light& light, Vec3& at, std::string& what) {
+    switch (light.kind) {
+        case scene::Light::Kind::kSphere:
+            at = light.position;
+            what = "sphere at " + Point(at) + ", radius " + FormatSignificant(light.radius, 6);
+            return true;
+        case scene::Light::Kind::kDisc:
+            at = light.position;
+            what = "disc at " + Point(at) + ", radius " + FormatSignificant(light.radius, 6);
+            return true;
+        case scene::Light::Kind::kQuad:
+            at = light.position + 0.5 * (light.edge_u + light.edge_v);
+            what = "quad centred at " + Point(at);
+            return true;
+        case scene::Light::Kind::kPoint:
+            at = light.position;
+            what = "point at " + Point(at);
+            return true;
+        case scene::Light::Kind::kDirectional:
+            return false;
+    }
+    return false;
+}
+
+}  // namespace
 
 RenderScene::RenderScene(const scene::Scene& scene)
     : scene_(scene),
@@ -37,6 +80,23 @@ RenderScene::RenderScene(const scene::Scene& scene)
         }
     }
     surfaces_.Commit();
+    // A light inside a translucent object would be dropped silently by both renderers (the MC
+    // paths reach lights only from outside, the diffusion pipeline lights surfaces from
+    // outside): refused, naming the light and the object. Each object's mesh is validated
+    // closed above, so its winding number about the light is 1 inside and 0 outside.
+    for (std::size_t k = 0; k < scene.lights.size(); ++k) {
+        Vec3 at;
+        std::string what;
+        if (!LightPoint(scene.lights[k], at, what)) continue;
+        for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+            if (!translucent_[i]) continue;
+            if (scene::InsideClosedMesh(surfaces_.Mesh(static_cast<int>(i)), at))
+                throw std::invalid_argument(
+                    scene.name + ": lights[" + std::to_string(k) + "] (" + what +
+                    ") lies inside object '" + scene.objects[i].name +
+                    "' (translucent): a light inside a medium is not supported");
+        }
+    }
 }
 
 }  // namespace sssval::render

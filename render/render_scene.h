@@ -52,7 +52,10 @@ class RenderScene {
     /// \brief Builds and validates everything; the scene's delta lights are kept for the
     ///        diffusion pipeline (the MC renderer refuses them before calling this).
     /// \throw std::invalid_argument naming the object and the problem (an open mesh names the
-    ///        file and the first bad edge), or a bad camera
+    ///        file and the first bad edge), a bad camera, or "SCENE: lights[k] (...) lies inside
+    ///        object 'NAME' (translucent): ..." for a sphere, disc or quad light whose centre, or
+    ///        a point light, lies inside a translucent object (no renderer lights a medium from
+    ///        within)
     explicit RenderScene(const scene::Scene& scene);
 
     const scene::Scene& Scene() const { return scene_; }

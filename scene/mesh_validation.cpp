@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -40,6 +41,22 @@ double SignedVolume(const TriangleMesh& mesh) {
         six_volume.Add(Dot(a, Cross(b, c)));
     }
     return six_volume.Value() / 6.0;
+}
+
+double WindingNumber(const TriangleMesh& mesh, const Vec3& p) {
+    // Van Oosterom & Strackee (IEEE Trans. Biomed. Eng. 30, 1983): the solid angle of triangle
+    // (a, b, c) seen from the origin is 2 atan2(a . (b x c), |a||b||c| + (a.b)|c| + (b.c)|a| +
+    // (c.a)|b|), positive for a counter-clockwise triangle seen from outside.
+    CompensatedSum solid_angle;
+    for (const auto& t : mesh.triangles) {
+        const Vec3 a = mesh.vertices[t[0]] - p, b = mesh.vertices[t[1]] - p,
+                   c = mesh.vertices[t[2]] - p;
+        const double la = Length(a), lb = Length(b), lc = Length(c);
+        const double numerator = Dot(a, Cross(b, c));
+        const double denominator = la * lb * lc + Dot(a, b) * lc + Dot(b, c) * la + Dot(c, a) * lb;
+        solid_angle.Add(2.0 * std::atan2(numerator, denominator));
+    }
+    return solid_angle.Value() / (4.0 * std::numbers::pi);
 }
 
 void ValidateClosedMesh(const TriangleMesh& mesh) {

@@ -28,4 +28,16 @@ void ValidateClosedMesh(const TriangleMesh& mesh);
 /// the tetrahedra (o, a, b, c) / 6 over the triangles, o the first vertex [divergence theorem].
 double SignedVolume(const TriangleMesh& mesh);
 
+/// \brief The generalized winding number of a closed mesh about point p: the sum over the
+/// triangles of their signed solid angles seen from p (Van Oosterom & Strackee) / 4 pi. For a
+/// validated (closed, outward) mesh it is 1 inside and 0 outside, up to rounding, with no
+/// special case for rays through edges or vertices (there are no rays); points on the surface
+/// give about 1/2. Time linear in the mesh size.
+double WindingNumber(const TriangleMesh& mesh, const Vec3& p);
+
+/// \brief Whether p lies inside a validated closed mesh: WindingNumber(mesh, p) > 1/2.
+inline bool InsideClosedMesh(const TriangleMesh& mesh, const Vec3& p) {
+    return WindingNumber(mesh, p) > 0.5;
+}
+
 }  // namespace sssval::scene

@@ -216,3 +216,47 @@ TEST_CASE("render --list-scenes names every built-in scene", "[cli][render]") {
     for (const char* name : {"skin-sphere", "backlit-disc", "marble-cube", "furnace"})
         CHECK(run.out.find(name) != std::string::npos);
 }
+
+// Issue 23, item 4: a light inside a translucent object was dropped silently by both methods
+// (the image equalled the scene without it); it is refused by name when the scene is prepared.
+TEST_CASE("render refuses a light inside a translucent object, naming both", "[cli][render]") {
+    ScratchDir scratch("render-light-inside");
+    const std::string shape = R"({"type": "sphere", "radius": 2})";
+    struct Case {
+        std::string light, method, says;
+    };
+    const std::vector<Case> cases = {
+        {R"({"type": "sphere", "position": [0.5, 0, 0], "radius": 0.2, "radiance": 5})", "mc",
+         "lights[0] (sphere at (0.5, 0, 0), radius 0.2) lies inside object 'thing'"},
+        {R"({"type": "quad", "corner": [-0.5, -0.5, 0], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0],
+             "radiance": 5})",
+         "mc", "lights[0] (quad centred at (0, 0, 0)) lies inside object 'thing'"},
+        {R"({"type": "disc", "position": [0, 1, 0], "radius": 0.5, "normal": [0, 0, 1],
+             "radiance": 5})",
+         "diffusion", "lights[0] (disc at (0, 1, 0), radius 0.5) lies inside object 'thing'"},
+        {R"({"type": "point", "position": [0, 0, 1.5], "intensity": 5})", "diffusion",
+         "lights[0] (point at (0, 0, 1.5)) lies inside object 'thing'"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.light);
+        WriteText(scratch / "inside.json", OneObjectScene(shape, "[" + c.light + "]"));
+        std::vector<std::string> args = {"render", "inside.json", "--method", c.method,
+                                         "--out",  "out",         "--quiet"};
+        if (c.method == "mc") args.insert(args.end(), {"--spp", "1"});
+        const auto run = RunSssval(scratch, args);
+        INFO(run.err);
+        CHECK(run.status == 2);
+        CHECK(sssval::test::LineCount(run.err) == 1);
+        CHECK_THAT(run.err, Catch::Contains("inside.json: " + c.says) &&
+                                Catch::Contains("(translucent): a light inside a medium"));
+        CHECK(!fs::exists(scratch / "out"));
+    }
+    // The same light just outside the object renders.
+    WriteText(scratch / "outside.json",
+              OneObjectScene(shape, R"([{"type": "sphere", "position": [0, 0, 2.5],
+                                         "radius": 0.2, "radiance": 5}])"));
+    const auto outside =
+        RunSssval(scratch, {"render", "outside.json", "--spp", "1", "--out", "out", "--quiet"});
+    INFO(outside.err);
+    CHECK(outside.status == 0);
+}

@@ -107,3 +107,20 @@ TEST_CASE("the Stanford bunny (open at its base) is rejected", "[scene]") {
     CHECK_THROWS_WITH(ValidateClosedMesh(bunny), StartsWith(path + ": open mesh: edge (") &&
                                                      Contains("has no opposite triangle"));
 }
+
+// Issue 23, item 4: the inside test behind the refusal of a light inside a translucent object.
+TEST_CASE("the winding number of a closed mesh is 1 inside and 0 outside", "[scene]") {
+    const TriangleMesh box = UnitBox();  // [-0.5, 0.5]^3
+    CHECK(WindingNumber(box, {0.0, 0.0, 0.0}) == Approx(1.0).margin(1e-12));
+    CHECK(WindingNumber(box, {0.49, -0.49, 0.3}) == Approx(1.0).margin(1e-9));
+    CHECK(WindingNumber(box, {0.51, 0.0, 0.0}) == Approx(0.0).margin(1e-9));
+    CHECK(WindingNumber(box, {0.0, 0.0, 100.0}) == Approx(0.0).margin(1e-12));
+    // In line with an edge and a vertex, where a ray-parity test must break ties.
+    CHECK(WindingNumber(box, {0.5 + 1e-3, 0.5 + 1e-3, 0.0}) == Approx(0.0).margin(1e-9));
+    CHECK(WindingNumber(box, {2.0, 2.0, 2.0}) == Approx(0.0).margin(1e-12));
+    CHECK(InsideClosedMesh(box, {0.0, 0.25, -0.25}));
+    CHECK_FALSE(InsideClosedMesh(box, {0.0, 0.75, 0.0}));
+    const TriangleMesh sphere = CoarseSphere();
+    CHECK(InsideClosedMesh(sphere, {0.0, 0.0, 0.0}));
+    CHECK_FALSE(InsideClosedMesh(sphere, {0.0, 0.0, 1.5}));
+}
