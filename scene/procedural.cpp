@@ -24,12 +24,13 @@ void RequirePositive(const char* field, double v) {
     if (!std::isfinite(v) || !(v > 0.0)) RejectValue(field, v, "must be finite and > 0");
 }
 
-int Resolution(const Shape& shape, int fallback, int lowest, int highest) {
-    const int n = shape.resolution == 0 ? fallback : shape.resolution;
-    if (n < lowest || n > highest)
+int Resolution(const Shape& shape, const ResolutionLimits& limits) {
+    const int n = shape.resolution == 0 ? limits.fallback : shape.resolution;
+    if (n < limits.lowest || n > limits.highest)
         throw std::invalid_argument("shape.resolution = " + std::to_string(shape.resolution) +
-                                    ": must be 0 (default) or in [" + std::to_string(lowest) +
-                                    ", " + std::to_string(highest) + "]");
+                                    ": must be 0 (default) or in [" +
+                                    std::to_string(limits.lowest) + ", " +
+                                    std::to_string(limits.highest) + "]");
     return n;
 }
 
@@ -220,6 +221,22 @@ Vec3 ApplyTransform(const Transform& t, const Vec3& p) {
     return q + t.translate;
 }
 
+const ResolutionLimits* ResolutionLimitsOf(Shape::Kind kind) {
+    switch (kind) {
+        case Shape::Kind::kSphere:
+            return &kSphereResolution;
+        case Shape::Kind::kCylinder:
+        case Shape::Kind::kDisc:
+            return &kCylinderResolution;
+        case Shape::Kind::kTorus:
+            return &kTorusResolution;
+        case Shape::Kind::kBox:
+        case Shape::Kind::kMeshFile:
+            return nullptr;
+    }
+    return nullptr;
+}
+
 TriangleMesh BuildShape(const Shape& shape, const Transform& transform) {
     ValidateTransform(transform);
     TriangleMesh mesh;
@@ -229,7 +246,7 @@ TriangleMesh BuildShape(const Shape& shape, const Transform& transform) {
             break;
         case Shape::Kind::kSphere:
             RequirePositive("shape.radius", shape.radius);
-            mesh = Sphere(shape.radius, Resolution(shape, kDefaultSphereResolution, 1, 512));
+            mesh = Sphere(shape.radius, Resolution(shape, kSphereResolution));
             mesh.name = "sphere";
             break;
         case Shape::Kind::kBox:
@@ -243,8 +260,7 @@ TriangleMesh BuildShape(const Shape& shape, const Transform& transform) {
         case Shape::Kind::kDisc:
             RequirePositive("shape.radius", shape.radius);
             RequirePositive("shape.height", shape.height);
-            mesh = Cylinder(shape.radius, shape.height,
-                            Resolution(shape, kDefaultCylinderResolution, 3, 1 << 20));
+            mesh = Cylinder(shape.radius, shape.height, Resolution(shape, kCylinderResolution));
             mesh.name = shape.kind == Shape::Kind::kDisc ? "disc" : "cylinder";
             break;
         case Shape::Kind::kTorus:
@@ -253,8 +269,7 @@ TriangleMesh BuildShape(const Shape& shape, const Transform& transform) {
             if (!(shape.minor_radius < shape.radius))
                 RejectValue("shape.minor_radius", shape.minor_radius,
                             "must be < shape.radius (" + FormatSignificant(shape.radius, 17) + ")");
-            mesh = Torus(shape.radius, shape.minor_radius,
-                         Resolution(shape, kDefaultTorusResolution, 6, 2048));
+            mesh = Torus(shape.radius, shape.minor_radius, Resolution(shape, kTorusResolution));
             mesh.name = "torus";
             break;
     }

@@ -28,10 +28,28 @@
 
 namespace sssval::scene {
 
-/// Default tessellations (Shape::resolution = 0 selects them).
-inline constexpr int kDefaultSphereResolution = 22;
-inline constexpr int kDefaultCylinderResolution = 128;
-inline constexpr int kDefaultTorusResolution = 96;
+/// The tessellation limits of a shape, stated once: the scene reader (scene_file.cpp) refuses a
+/// "resolution" outside [lowest, highest] naming FILE:LINE and the key, BuildShape a
+/// Shape::resolution outside them naming the field. Shape::resolution = 0 means "not given"
+/// and selects `fallback`; a scene file omits the key for that (0 is not a tessellation).
+struct ResolutionLimits {
+    int fallback;  ///< the default tessellation
+    int lowest;    ///< the coarsest closed mesh of the shape
+    int highest;   ///< the finest the renderers are meant to hold (triangles, see below)
+};
+/// Sphere: 20 n^2 triangles, from the icosahedron (n = 1) to 5,242,880 (n = 512).
+inline constexpr ResolutionLimits kSphereResolution = {22, 1, 512};
+/// Cylinder and disc: 4 n triangles, 12 to 16,384.
+inline constexpr ResolutionLimits kCylinderResolution = {128, 3, 4096};
+/// Torus: 2 n (n / 2) triangles (n / 2 rounded down around the tube), 36 to 4,194,304.
+inline constexpr ResolutionLimits kTorusResolution = {96, 6, 2048};
+inline constexpr int kDefaultSphereResolution = kSphereResolution.fallback;
+inline constexpr int kDefaultCylinderResolution = kCylinderResolution.fallback;
+inline constexpr int kDefaultTorusResolution = kTorusResolution.fallback;
+
+/// \brief The limits of a tessellated shape kind (sphere, cylinder, disc, torus); nullptr for a
+///        box or a mesh file, which take no resolution.
+const ResolutionLimits* ResolutionLimitsOf(Shape::Kind kind);
 
 /// \brief The shape's mesh, transformed into scene coordinates.
 /// \throw std::invalid_argument naming the field ("shape.radius = -1: must be finite and > 0",

@@ -70,7 +70,10 @@ struct Shape {
     double minor_radius = 0.25;  ///< torus: tube radius (mm)
     double height = 1.0;         ///< cylinder: length along +-y/2; disc: thickness (mm)
     Vec3 size{1.0, 1.0, 1.0};    ///< box: full extents along x, y, z (mm), centred
-    int resolution = 0;          ///< tessellation (0 = the shape's default)
+    /// Tessellation: 0 = not given, the shape's default; otherwise within the shape's
+    /// procedural.h ResolutionLimits (a scene file omits the key for the default: 0 there is
+    /// refused with the range).
+    int resolution = 0;
 };
 
 /// Object placement: scale, then rotate about x, then y, then z (degrees), then translate.

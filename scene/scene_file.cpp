@@ -16,6 +16,7 @@
 #include "diffusion/artist_inversion.h"
 #include "diffusion/profile.h"
 #include "scene/material_preset.h"
+#include "scene/procedural.h"
 #include "scene/swiss_file.h"
 
 #ifndef SSSVAL_DATA_DIR
@@ -180,11 +181,11 @@ class SceneReader {
         return {x, x, x};
     }
 
-    int Resolution(const JsonPointer& p, int min, int max) const {
+    int Resolution(const JsonPointer& p, int min, int max, const std::string& what = "") const {
         const std::uint64_t n = doc_.Unsigned(p);
         if (n < static_cast<std::uint64_t>(min) || n > static_cast<std::uint64_t>(max))
-            doc_.Fail(p, "must be in [" + std::to_string(min) + ", " + std::to_string(max) +
-                             "], got " + std::to_string(n));
+            doc_.Fail(p, "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]" +
+                             what + ", got " + std::to_string(n));
         return static_cast<int>(n);
     }
 
@@ -372,7 +373,13 @@ class SceneReader {
             shape.kind = Shape::Kind::kMeshFile;
             shape.path = Path(p / "path");
         }
-        if (doc_.Has(resolution)) shape.resolution = Resolution(resolution, 3, kMaxShapeResolution);
+        // The limits are procedural.h's, the builder's own (one statement of them).
+        if (doc_.Has(resolution)) {
+            const ResolutionLimits* limits = ResolutionLimitsOf(shape.kind);
+            shape.resolution = Resolution(resolution, limits->lowest, limits->highest,
+                                          " for a " + type + " (omit it for the default " +
+                                              std::to_string(limits->fallback) + ")");
+        }
         return shape;
     }
 

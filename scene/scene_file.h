@@ -33,8 +33,8 @@ inline constexpr std::size_t kMaxSceneObjects = 1000;
 inline constexpr std::size_t kMaxSceneLights = 1000;
 /// Largest camera width or height (pixels).
 inline constexpr int kMaxCameraResolution = 16384;
-/// Largest tessellation resolution of a procedural shape.
-inline constexpr int kMaxShapeResolution = 4096;
+// The tessellation limits of the procedural shapes ("resolution") are procedural.h's
+// ResolutionLimits, which the reader enforces.
 /// The diffusion model whose total reflectance the artist inversion of a "scatter_color"
 /// material matches unless the material names another ("model"): the better dipole.
 inline constexpr const char* kDefaultArtistModel = "bd";

@@ -11,6 +11,7 @@
 #include "core/json_locate.h"
 #include "core/materials.h"
 #include "diffusion/artist_inversion.h"
+#include "scene/procedural.h"
 #include "scene/scene_file.h"
 
 using Catch::Contains;
@@ -189,8 +190,9 @@ const BadCase kBadCases[] = {
      "dir/scene.json:38: key 'objects[1].shape.size[1]': must be > 0, got 0"},
     {"\"scale\": 2", "\"scale\": -2",
      "dir/scene.json:29: key 'objects[0].transform.scale': must be > 0, got -2"},
-    {"\"resolution\": 64", "\"resolution\": 2",
-     "dir/scene.json:28: key 'objects[0].shape.resolution': must be in [3, 4096], got 2"},
+    {"\"resolution\": 64", "\"resolution\": 513",
+     "dir/scene.json:28: key 'objects[0].shape.resolution': must be in [1, 512] for a sphere "
+     "(omit it for the default 22), got 513"},
     {"\"translate\": [1, 2, 3]", "\"translate\": [1, 2, \"x\"]",
      "dir/scene.json:29: key 'objects[0].transform.translate[2]': must be a number, got a string"},
     {"\"name\": \"skin\"", "\"name\": \"ball\"",
@@ -304,6 +306,57 @@ TEST_CASE("Every bad scene names the file, the line and the key", "[scene]") {
             CHECK(message == expected);
         }
     }
+}
+
+// Issue 23, item 9: the reader said [3, 4096] for every shape while the builder refused a
+// sphere above 512 (and a torus below 6 or above 2048) with no FILE:LINE. One statement of
+// the limits (procedural.h), enforced by the reader at both ends; what it accepts builds.
+TEST_CASE("Shape resolutions: the reader's limits are the builder's, at both ends", "[scene]") {
+    struct Kind {
+        const char* json;
+        Shape::Kind kind;
+        const char* name;
+    };
+    const std::vector<Kind> kinds = {
+        {R"("type": "sphere", "radius": 10)", Shape::Kind::kSphere, "sphere"},
+        {R"("type": "cylinder", "radius": 2, "height": 4)", Shape::Kind::kCylinder, "cylinder"},
+        {R"("type": "disc", "radius": 2, "thickness": 1)", Shape::Kind::kDisc, "disc"},
+        {R"("type": "torus", "radius": 5, "minor_radius": 1)", Shape::Kind::kTorus, "torus"},
+    };
+    auto with = [](const Kind& k, long long n) {
+        return Edit(R"("type": "sphere", "radius": 10, "resolution": 64)",
+                    std::string(k.json) + ", \"resolution\": " + std::to_string(n));
+    };
+    for (const Kind& k : kinds) {
+        INFO(k.name);
+        const ResolutionLimits* limits = ResolutionLimitsOf(k.kind);
+        REQUIRE(limits != nullptr);
+        CHECK(limits->lowest <= limits->fallback);
+        CHECK(limits->fallback <= limits->highest);
+        for (const int n : {limits->lowest, limits->highest})
+            CHECK(ParseScene(with(k, n), "dir/scene.json").objects[0].shape.resolution == n);
+        const std::string range = "must be in [" + std::to_string(limits->lowest) + ", " +
+                                  std::to_string(limits->highest) + "] for a " + k.name +
+                                  " (omit it for the default " + std::to_string(limits->fallback) +
+                                  "), got ";
+        for (const long long n : {static_cast<long long>(limits->lowest) - 1,
+                                  static_cast<long long>(limits->highest) + 1, 0ll}) {
+            if (n < 0) continue;
+            CHECK(ErrorOf(with(k, n)) == "dir/scene.json:28: key 'objects[0].shape.resolution': " +
+                                             range + std::to_string(n));
+        }
+        // The builder takes what the reader takes, and refuses one past it.
+        Shape shape;
+        shape.kind = k.kind;
+        shape.radius = 5.0;
+        shape.minor_radius = 1.0;
+        shape.resolution = limits->lowest;
+        CHECK_NOTHROW(BuildShape(shape, {}));
+        shape.resolution = limits->highest + 1;
+        CHECK_THROWS_WITH(BuildShape(shape, {}),
+                          Contains("shape.resolution = " + std::to_string(limits->highest + 1)));
+    }
+    CHECK(ResolutionLimitsOf(Shape::Kind::kBox) == nullptr);
 }
 
 TEST_CASE("Scene counts and required sections are bounded and checked", "[scene]") {
