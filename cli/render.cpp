@@ -5,13 +5,16 @@
 
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 
 #include "cli/parse.h"
 #include "cli/subcommands.h"
 #include "cli/user_models.h"
+#include "render/memory_estimate.h"
 #include "scene/scene_file.h"
 
 namespace sssval::cli {
@@ -28,6 +31,22 @@ scene::Scene LoadRenderScene(const RenderCommon& common) {
         s.camera.height = static_cast<int>(ParseInteger("--height", common.height, 1, max));
     s.source = scene::CanonicalSceneJson(s);  // provenance and checkpoints hold the size used
     return s;
+}
+
+void CheckRenderMemory(const scene::Scene& scene, bool mc, bool diffusion) {
+    const std::uint64_t pixels =
+        static_cast<std::uint64_t>(scene.camera.width) * scene.camera.height;
+    const std::uint64_t per_pixel = (mc ? render::McRenderBytesPerPixel() : 0) +
+                                    (diffusion ? render::DiffusionRenderBytesPerPixel() : 0);
+    const std::string method = mc && diffusion ? "mc and diffusion" : mc ? "mc" : "diffusion";
+    try {
+        render::CheckRenderFitsInMemory("a " + std::to_string(scene.camera.width) + "x" +
+                                            std::to_string(scene.camera.height) + " " + method +
+                                            " render (--width, --height or the scene's camera)",
+                                        pixels * per_pixel);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError(e.what());
+    }
 }
 
 void PrepareRenderOut(const std::string& out) {

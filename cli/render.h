@@ -26,6 +26,14 @@ struct RenderCommon {
 /// \throw UsageError / std::invalid_argument naming the option or the file, line and key
 scene::Scene LoadRenderScene(const RenderCommon& common);
 
+/// \brief Refuses, before any work, a render of the scene's image that cannot fit in this
+///        machine's memory (render/memory_estimate.h): the MC render's and/or the diffusion
+///        render's per-pixel storage (the illumination maps are checked by the diffusion
+///        renderer once they are sized).
+/// \throw UsageError "a WxH ... render (--width, --height or the scene's camera) needs about
+///        X GB of memory, but this machine has Y GB ..."
+void CheckRenderMemory(const scene::Scene& scene, bool mc, bool diffusion);
+
 /// \brief Creates the output directory and checks it is writable, before any work.
 /// \throw UsageError "--out 'DIR': ..." (a directory it created is removed again)
 void PrepareRenderOut(const std::string& out);

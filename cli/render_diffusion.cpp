@@ -215,6 +215,7 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
     std::string model;
     render::DiffusionRenderOptions options = ParseOptions(common, s, model);
     const scene::Scene scene = LoadRenderScene(common);
+    CheckRenderMemory(scene, false, true);
     std::vector<std::optional<render::SwissMaterial>> materials;
     bool any_swiss = false;
     nlohmann::ordered_json layers = nlohmann::ordered_json::array();

@@ -201,6 +201,7 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                 "--method mc: the scene has a point or directional light, which no camera path "
                 "through a smooth dielectric can reach (pbrt-v4, Mitsuba 3 and Cycles also return "
                 "zero): use an area light (a distant sphere for a sun) or --method diffusion");
+        CheckRenderMemory(plan.scene, true, false);  // before the sums are allocated
         if (!common.threads.empty())
             plan.options.threads =
                 static_cast<int>(ParseInteger("--threads", common.threads, 0, 4096));

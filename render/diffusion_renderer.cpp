@@ -10,6 +10,7 @@
 #include <string>
 
 #include "mc/rng.h"
+#include "render/memory_estimate.h"
 #include "render/parallel_rows.h"
 #include "render/phong_lighting.h"
 #include "render/surface_irradiance.h"
@@ -176,6 +177,11 @@ DiffusionRender RenderDiffusion(const RenderScene& scene,
 
     const int width = scene.Camera().Width(), height = scene.Camera().Height();
     const std::size_t pixels = static_cast<std::size_t>(width) * height;
+    // The maps are sized now: the whole render must fit (render/memory_estimate.h).
+    CheckRenderFitsInMemory(
+        "a " + std::to_string(width) + "x" + std::to_string(height) + " diffusion render with " +
+            std::to_string(out.stats.points) + " illumination points (--sample-spacing)",
+        pixels * DiffusionRenderBytesPerPixel() + out.stats.points * IlluminationPointBytes());
     std::vector<PixelValues> values(pixels);
     const Shader shader(scene, sss, options);
     const unsigned workers = Workers(options.subsurface.threads, static_cast<std::size_t>(height));

@@ -13,6 +13,7 @@
 #include "core/format.h"
 #include "diffusion/profile.h"
 #include "render/exr_io.h"
+#include "render/memory_estimate.h"
 #include "render/render_scene.h"
 #include "scene/scene_file.h"
 #include "sssval/version.h"
@@ -333,6 +334,13 @@ RenderValidation RunRenderValidation(const scene::Scene& scene,
             scene.name +
             ": the scene has a point or directional light, which the Monte Carlo renderer cannot "
             "see through a smooth dielectric: use an area light");
+    // The MC image and a diffusion image are held at once (render/memory_estimate.h; the
+    // illumination maps are checked by the diffusion renderer once sized).
+    render::CheckRenderFitsInMemory(
+        scene.name + ": a " + std::to_string(scene.camera.width) + "x" +
+            std::to_string(scene.camera.height) + " mc and diffusion render",
+        static_cast<std::uint64_t>(scene.camera.width) * scene.camera.height *
+            (render::McRenderBytesPerPixel() + render::DiffusionRenderBytesPerPixel()));
     const render::RenderScene prepared(scene);
 
     RenderValidation v;

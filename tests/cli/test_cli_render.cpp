@@ -7,6 +7,7 @@
 
 #include "render/exr_io.h"
 #include "render/mc_render_run.h"
+#include "render/memory_estimate.h"
 #include "tests/cli/cli_run.h"
 
 using namespace sssval;
@@ -259,4 +260,38 @@ TEST_CASE("render refuses a light inside a translucent object, naming both", "[c
         RunSssval(scratch, {"render", "outside.json", "--spp", "1", "--out", "out", "--quiet"});
     INFO(outside.err);
     CHECK(outside.status == 0);
+}
+
+// Issue 23, item 7: the documented largest image (16384 x 16384) needed ~126 GB of sums alone
+// and ended in std::bad_alloc with exit 1 after the set-up; a render that cannot fit in this
+// machine's memory is refused up front, saying how much it needs and how much there is.
+TEST_CASE("render refuses an image that cannot fit in memory, before any work", "[cli][render]") {
+    ScratchDir scratch("render-memory");
+    const std::uint64_t pixels = std::uint64_t{16384} * 16384;
+    const std::uint64_t physical = render::PhysicalMemoryBytes();
+    if (physical == 0 || pixels * render::McRenderBytesPerPixel() <= physical) {
+        WARN("this machine could hold a 16384x16384 render; nothing to refuse");
+        return;
+    }
+    for (const char* method : {"mc", "diffusion"}) {
+        INFO(method);
+        if (std::string(method) == "diffusion" &&
+            pixels * render::DiffusionRenderBytesPerPixel() <= physical)
+            continue;
+        const auto run =
+            RunSssval(scratch, {"render", "skin-sphere", "--method", method, "--width", "16384",
+                                "--height", "16384", "--out", "out", "--quiet"});
+        INFO(run.err);
+        CHECK(run.status == 2);
+        CHECK(sssval::test::LineCount(run.err) == 1);
+        CHECK_THAT(run.err,
+                   Catch::Contains("a 16384x16384 " + std::string(method) + " render") &&
+                       Catch::Contains("needs about") &&
+                       Catch::Contains("but this machine has " + render::FormatBytes(physical)));
+        CHECK(!fs::exists(scratch / "out"));
+    }
+    // An image that fits still renders.
+    CHECK(RunSssval(scratch, {"render", "furnace", "--width", "8", "--height", "8", "--spp", "1",
+                              "--out", "small", "--quiet"})
+              .status == 0);
 }
