@@ -7,6 +7,7 @@
 
 #include "render/exr_io.h"
 #include "render/mc_render_run.h"
+#include "render/memory_estimate.h"
 #include "tests/cli/cli_run.h"
 
 using namespace sssval;
@@ -89,6 +90,60 @@ TEST_CASE("render --resume continues to the same image as one uninterrupted rend
     }
 }
 
+// Issue 23, item 11: --resume without --spp stopped at the default 16 spp instead of the spp the
+// render was started with; it continues to the render's own stop rule, as `mc --resume` does.
+TEST_CASE("render --resume without --spp continues to the spp the render was started with",
+          "[cli][render]") {
+    ScratchDir scratch("render-resume-own-stop");
+    const std::vector<std::string> size = {"--width", "4", "--height", "4", "--quiet"};
+    auto args = [&](std::vector<std::string> a) {
+        a.insert(a.end(), size.begin(), size.end());
+        return a;
+    };
+    REQUIRE(RunSssval(scratch, args({"render", "skin-sphere", "--spp", "64", "--out", "whole"}))
+                .status == 0);
+    REQUIRE(RunSssval(scratch, args({"render", "skin-sphere", "--spp", "16", "--out", "part"}))
+                .status == 0);
+    // A render started with --spp 64 and stopped at 16 (as by a signal): the 64-spp render's
+    // header over the 16-spp sums of the same scene, size and seed.
+    const render::McRenderCheckpoint whole =
+        render::ReadMcRenderCheckpoint(scratch / "whole/checkpoint.bin");
+    const render::McRenderCheckpoint part =
+        render::ReadMcRenderCheckpoint(scratch / "part/checkpoint.bin");
+    REQUIRE(part.sums.samples == 16);
+    CHECK(whole.header.at("stop").at("spp") == 64);
+    render::WriteMcRenderCheckpoint(scratch / "part/checkpoint.bin", whole.header, part.sums,
+                                    part.wall_seconds);
+    const auto resumed = RunSssval(scratch, {"render", "--resume", "part", "--quiet"});
+    INFO(resumed.err);
+    REQUIRE(resumed.status == 0);
+    const auto summary =
+        nlohmann::json::parse(sssval::test::ReadWhole(scratch / "part/summary.json"));
+    CHECK(summary["spp"] == 64);
+    CHECK(summary["stop"]["reason"] == "spp");
+    const render::ExrFile a = render::ReadExr(scratch / "whole/render.exr");
+    const render::ExrFile b = render::ReadExr(scratch / "part/render.exr");
+    CHECK(a.image.Layer("beauty").mean == b.image.Layer("beauty").mean);
+    // A stop rule of its own on the command line still replaces the checkpoint's.
+    REQUIRE(RunSssval(scratch, args({"render", "skin-sphere", "--spp", "16", "--out", "again"}))
+                .status == 0);
+    render::WriteMcRenderCheckpoint(scratch / "again/checkpoint.bin", whole.header, part.sums,
+                                    part.wall_seconds);
+    REQUIRE(RunSssval(scratch, {"render", "--resume", "again", "--spp", "32", "--quiet"}).status ==
+            0);
+    CHECK(nlohmann::json::parse(sssval::test::ReadWhole(scratch / "again/summary.json"))["spp"] ==
+          32);
+    // A damaged stop rule in the header is bad input naming the file and the key.
+    nlohmann::json bad = whole.header;
+    bad["stop"]["spp"] = 0;
+    render::WriteMcRenderCheckpoint(scratch / "again/checkpoint.bin", bad, part.sums,
+                                    part.wall_seconds);
+    const auto refused = RunSssval(scratch, {"render", "--resume", "again", "--quiet"});
+    CHECK(refused.status == 2);
+    CHECK(sssval::test::LineCount(refused.err) == 1);
+    CHECK_THAT(refused.err, Catch::Contains("again/checkpoint.bin") && Catch::Contains("'stop'"));
+}
+
 TEST_CASE("render --resume of a checkpoint whose sums are of another size names the file",
           "[cli][render]") {
     ScratchDir scratch("render-resume-size");
@@ -161,4 +216,82 @@ TEST_CASE("render --list-scenes names every built-in scene", "[cli][render]") {
     REQUIRE(run.status == 0);
     for (const char* name : {"skin-sphere", "backlit-disc", "marble-cube", "furnace"})
         CHECK(run.out.find(name) != std::string::npos);
+}
+
+// Issue 23, item 4: a light inside a translucent object was dropped silently by both methods
+// (the image equalled the scene without it); it is refused by name when the scene is prepared.
+TEST_CASE("render refuses a light inside a translucent object, naming both", "[cli][render]") {
+    ScratchDir scratch("render-light-inside");
+    const std::string shape = R"({"type": "sphere", "radius": 2})";
+    struct Case {
+        std::string light, method, says;
+    };
+    const std::vector<Case> cases = {
+        {R"({"type": "sphere", "position": [0.5, 0, 0], "radius": 0.2, "radiance": 5})", "mc",
+         "lights[0] (sphere at (0.5, 0, 0), radius 0.2) lies inside object 'thing'"},
+        {R"({"type": "quad", "corner": [-0.5, -0.5, 0], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0],
+             "radiance": 5})",
+         "mc", "lights[0] (quad centred at (0, 0, 0)) lies inside object 'thing'"},
+        {R"({"type": "disc", "position": [0, 1, 0], "radius": 0.5, "normal": [0, 0, 1],
+             "radiance": 5})",
+         "diffusion", "lights[0] (disc at (0, 1, 0), radius 0.5) lies inside object 'thing'"},
+        {R"({"type": "point", "position": [0, 0, 1.5], "intensity": 5})", "diffusion",
+         "lights[0] (point at (0, 0, 1.5)) lies inside object 'thing'"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.light);
+        WriteText(scratch / "inside.json", OneObjectScene(shape, "[" + c.light + "]"));
+        std::vector<std::string> args = {"render", "inside.json", "--method", c.method,
+                                         "--out",  "out",         "--quiet"};
+        if (c.method == "mc") args.insert(args.end(), {"--spp", "1"});
+        const auto run = RunSssval(scratch, args);
+        INFO(run.err);
+        CHECK(run.status == 2);
+        CHECK(sssval::test::LineCount(run.err) == 1);
+        CHECK_THAT(run.err, Catch::Contains("inside.json: " + c.says) &&
+                                Catch::Contains("(translucent): a light inside a medium"));
+        CHECK(!fs::exists(scratch / "out"));
+    }
+    // The same light just outside the object renders.
+    WriteText(scratch / "outside.json",
+              OneObjectScene(shape, R"([{"type": "sphere", "position": [0, 0, 2.5],
+                                         "radius": 0.2, "radiance": 5}])"));
+    const auto outside =
+        RunSssval(scratch, {"render", "outside.json", "--spp", "1", "--out", "out", "--quiet"});
+    INFO(outside.err);
+    CHECK(outside.status == 0);
+}
+
+// Issue 23, item 7: the documented largest image (16384 x 16384) needed ~126 GB of sums alone
+// and ended in std::bad_alloc with exit 1 after the set-up; a render that cannot fit in this
+// machine's memory is refused up front, saying how much it needs and how much there is.
+TEST_CASE("render refuses an image that cannot fit in memory, before any work", "[cli][render]") {
+    ScratchDir scratch("render-memory");
+    const std::uint64_t pixels = std::uint64_t{16384} * 16384;
+    const std::uint64_t physical = render::PhysicalMemoryBytes();
+    if (physical == 0 || pixels * render::McRenderBytesPerPixel() <= physical) {
+        WARN("this machine could hold a 16384x16384 render; nothing to refuse");
+        return;
+    }
+    for (const char* method : {"mc", "diffusion"}) {
+        INFO(method);
+        if (std::string(method) == "diffusion" &&
+            pixels * render::DiffusionRenderBytesPerPixel() <= physical)
+            continue;
+        const auto run =
+            RunSssval(scratch, {"render", "skin-sphere", "--method", method, "--width", "16384",
+                                "--height", "16384", "--out", "out", "--quiet"});
+        INFO(run.err);
+        CHECK(run.status == 2);
+        CHECK(sssval::test::LineCount(run.err) == 1);
+        CHECK_THAT(run.err,
+                   Catch::Contains("a 16384x16384 " + std::string(method) + " render") &&
+                       Catch::Contains("needs about") &&
+                       Catch::Contains("but this machine has " + render::FormatBytes(physical)));
+        CHECK(!fs::exists(scratch / "out"));
+    }
+    // An image that fits still renders.
+    CHECK(RunSssval(scratch, {"render", "furnace", "--width", "8", "--height", "8", "--spp", "1",
+                              "--out", "small", "--quiet"})
+              .status == 0);
 }
