@@ -218,7 +218,8 @@ TEST_CASE("Welch's t-test rejects a 10 % bias when the per-pixel error is 1.3 %"
     ImageDiffOptions options;
     options.reference_dof = 63;
     options.test_dof = 15;
-    const ZTestResult& z = *Pooled(DiffImages(reference, theirs, options)).z;
+    const ImageDiffResult result = DiffImages(reference, theirs, options);  // outlives z
+    const ZTestResult& z = *Pooled(result).z;
     CHECK_FALSE(z.passed);
     CHECK(z.accepted_fraction < 0.8);
 }
