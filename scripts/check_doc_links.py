@@ -10,8 +10,9 @@ Checks, in the source tree (build directories and .git skipped):
     -1, -2, ... appended to repeated anchors);
   - every relative Markdown link and image in README.md and docs/*.md (`[text](target)`,
     `[text](#anchor)`), likewise;
-  - that no citation of the former private references remains (FORMULAS, RENDERING.md,
-    DESIGN.md, STYLE.md): they are not part of the repository, so nobody can follow them.
+  - that no citation of the private reference files the project was planned with remains (the
+    names OLD_CITATION matches): they are not part of the repository, so nobody can follow
+    them; docs/formulas.md, docs/rendering.md and docs/design.md replace them.
 Prints FILE:LINE: reference: problem for each failure and exits 1; exits 0 when all resolve.
 Standard library only.
 """
