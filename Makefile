@@ -50,7 +50,7 @@ python: configure
 demo: build
 	@bash scripts/demo.sh $(BUILD_DIR)
 
-# The README's two comparison plots (docs/compare_*_skin1_R.png), from the demo's MC cache.
+# The guide's two comparison plots (docs/compare_*_skin1_R.png), from the demo's MC cache.
 docs-figures: build
 	@bash scripts/docs_figures.sh $(BUILD_DIR)
 

@@ -397,7 +397,7 @@ Action AddMcCommand(CLI::App& app) {
     s->medium.AddTo(*sub);
     add("--config", s->config,
         "JSON file with layers, ambient indices, source, tallies, estimator, photons, seed, stop "
-        "(schema in README); command-line options override it, medium options replace its "
+        "(schema in docs/guide/mc.md); command-line options override it, medium options replace its "
         "layers and ambient indices",
         "none", "FILE", "Medium");
     add("--photons", s->photons,

@@ -46,7 +46,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Defaults, chosen by measurement (README "Diffusion pipeline: speed against error").
+/// Defaults, chosen by measurement (docs/guide/rendering.md, "Speed against error").
 constexpr double kDefaultMaxSolidAngle = 0.05;
 constexpr double kDefaultSpacingMfp = 0.25;
 

@@ -46,7 +46,7 @@ struct Pairing {
 };
 
 /// \brief The single-scattering model the "M+ss" rows add: the exact quadrature. It costs
-///        ~20x pbrt's estimator per R(r) (bench/bench_profiles, README), which the reports
+///        ~20x pbrt's estimator per R(r) (bench/bench_profiles, docs/guide/speed.md), which the reports
 ///        afford; the row keeps the name "M+ss" so gate specs and tables stay comparable.
 inline constexpr const char* kSingleScatteringModel = "ss-exact";
 /// \brief The suffix of the "M+ss" row ids.

@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
-"""The README's error-curve figure (docs/compare_relerr_skin1_R.png) drawn from Python.
+"""The error-curve figure of docs/guide/models.md (docs/compare_relerr_skin1_R.png) drawn from Python.
 
 Relative error (model - MC) / MC of every model against r, for the red channel of the Jensen
 2001 skin1 preset with eta = 1.3, in the three pairings of `sssval compare` (model alone vs the
 MC total; model + single scattering vs the MC total, ss vs the MC single; model vs the MC
 multiply scattered light), with the MC's +-2 sigma band shaded. The MC run is the one behind
-the README's figure (`make docs-figures`): seed 1, 100 logarithmic bins from 0.01 to 25 mean
-free paths, errors over 0.1-20 mfp; only the photon count is an option (the README's figure
+the guide's figure (`make docs-figures`): seed 1, 100 logarithmic bins from 0.01 to 25 mean
+free paths, errors over 0.1-20 mfp; only the photon count is an option (the guide's figure
 uses 2e7, about a minute on 2 cores). --mc DIR uses an existing `sssval mc` result instead.
 
 Usage (from the repository root, after `make python`):

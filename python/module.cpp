@@ -1,5 +1,5 @@
 // The `sssval` Python module (issue 12): profiles, Monte Carlo runs, comparisons and images as
-// NumPy arrays. Import it with PYTHONPATH=build/python (README, "Python").
+// NumPy arrays. Import it with PYTHONPATH=build/python (docs/guide/python.md).
 //
 // Errors: bad input (sssval::BadInput, core/errors.h: the CLI's UsageError, input-file errors)
 // is ValueError with the same one-line message, a BadParameter named as its keyword argument

@@ -39,7 +39,7 @@
 // (tests/render/test_profile_table.cpp, R = 0.25 mfp spacing): below 2e-4 relative for the
 // dipole; for single scattering 4.2e-3 at d = R, where the disc's rim crosses the profile's
 // 1/r peak (a kink in K the cubic rounds), and 7.6e-4 near 32 R. In a whole image the two
-// modes agree to 1e-6 (README).
+// modes agree to 1e-6 (docs/guide/rendering.md).
 
 #include <cstdint>
 #include <functional>

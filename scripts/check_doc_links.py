@@ -4,11 +4,11 @@
 Usage: check_doc_links.py [SOURCE_DIR]
 
 Checks, in the source tree (build directories and .git skipped):
-  - every `docs/NAME.md` and `docs/NAME.md#anchor` in source, scripts and docs: the file exists
+  - every `docs/NAME.md`, `docs/DIR/NAME.md` and `docs/NAME.md#anchor` in source, scripts and docs: the file exists
     and the anchor is a heading of it (GitHub's anchor rule: the heading's text lowercased,
     everything but letters, digits, '_', '-' and spaces dropped, spaces turned into '-', and
     -1, -2, ... appended to repeated anchors);
-  - every relative Markdown link and image in README.md and docs/*.md (`[text](target)`,
+  - every relative Markdown link and image in README.md and docs/**/*.md (`[text](target)`,
     `[text](#anchor)`), likewise;
   - that no citation of the private reference files the project was planned with remains (the
     names OLD_CITATION matches): they are not part of the repository, so nobody can follow
@@ -26,7 +26,7 @@ SOURCE_SUFFIXES = (".cpp", ".h", ".c", ".md", ".py", ".sh", ".txt", ".json", ".i
 SOURCE_NAMES = {"Makefile", "CMakeLists.txt", ".clang-format", "run"}
 SKIP_DIRS = {".git", "corpus"}
 
-DOC_REF = re.compile(r"(?<![\w./-])docs/([A-Za-z0-9_.-]+\.md)(#[A-Za-z0-9_-]*)?")
+DOC_REF = re.compile(r"(?<![\w./-])docs/((?:[A-Za-z0-9_.-]+/)*[A-Za-z0-9_.-]+\.md)(#[A-Za-z0-9_-]*)?")
 MD_LINK = re.compile(r"!?\[(?:[^\[\]]|\[[^\[\]]*\])*\]\(\s*<?([^)\s>]+)>?(?:\s+\"[^\"]*\")?\s*\)")
 OLD_CITATION = re.compile(r"\bFORMULAS\b|\bRENDERING(?:\.md)?\b|\bDESIGN\.md\b|\bSTYLE\.md\b")
 HEADING = re.compile(r"^ {0,3}(#{1,6})[ \t]+(.*?)[ \t]*#*[ \t]*$")

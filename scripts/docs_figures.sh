@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `make docs-figures`: regenerates the README's two comparison plots under docs/ from the demo's
+# `make docs-figures`: regenerates the guide's two comparison plots under docs/ from the demo's
 # red channel (skin1:R, eta = 1.3, the same photons and seed as `make demo`, so the MC comes
 # from the cache when the demo has run): docs/compare_rd_skin1_R.png and
 # docs/compare_relerr_skin1_R.png, drawn smaller than the report's and checked to stay under

@@ -3,7 +3,7 @@
 # gives Christensen-Burley's surface albedo A (diffusion/reference_total.h, issue 13). Runs
 # bench/study_reference_total (135 seeded half-space runs; about 10 minutes of CPU at the
 # default 10^6 photons per entry) and replaces the file atomically. Rebuild afterwards, then
-# regenerate data/model_errors.json and recalibrate the gates (make model-errors; README).
+# regenerate data/model_errors.json and recalibrate the gates (make model-errors; docs/guide/models.md).
 #
 # Usage: scripts/reference_total_table.sh [BUILD_DIR] [PHOTONS]
 set -euo pipefail

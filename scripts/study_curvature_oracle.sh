@@ -4,7 +4,7 @@
 # g 0, eta 1.3: 1 mfp = 1 mm, albedo' 0.99) in a constant environment, each through
 # `validate-render --oracle` with the dipole; prints the subsurface pair's split (total, profile,
 # method) per radius. Usage: scripts/study_curvature_oracle.sh BUILD_DIR [OUT_DIR]
-# (about 5 minutes on 2 cores; the README's table).
+# (about 5 minutes on 2 cores; the table in docs/guide/validate-render.md).
 set -euo pipefail
 build=${1:?usage: study_curvature_oracle.sh BUILD_DIR [OUT_DIR]}
 out=${2:-results/curvature}

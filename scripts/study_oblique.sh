@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The oblique-incidence study of the README (issue 26, section 1): `sssval compare
+# The oblique-incidence study of docs/guide/models.md (issue 26, section 1): `sssval compare
 # --incidence-angle` at theta = 0, 30, 60 and 75 degrees for skin1 (eta 1.3, all three
 # channels), every model against the MC's Rd(x, y) map. Usage:
 #   scripts/study_oblique.sh BUILD_DIR [OUT_DIR] [PHOTONS]

@@ -10,7 +10,7 @@ raised by 0.05 (sky-sphere), mus by 5 % (slab-angle) or the map's rotation of th
 
 Exit 77 (ctest: skipped) when `blender` is not on PATH.
 
-Statistics (compare/image/external_validation.h; measured numbers in the README, "Validate your
+Statistics (compare/image/external_validation.h; measured numbers in docs/guide/external.md, "Validate your
 renderer"): a correct pair is rejected with probability at most alpha = 0.01 per scene when both
 variance estimates are right. The
 perturbations are sized against the sample counts: measured, IOR + 0.05 moves sky-sphere's

@@ -1,4 +1,4 @@
-"""examples/error_curves.py runs headless and draws the README's error-curve figure."""
+"""examples/error_curves.py runs headless and draws the guide's error-curve figure."""
 import os
 import subprocess
 import sys
