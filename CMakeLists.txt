@@ -163,6 +163,53 @@ install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/sssval)
 install(FILES examples/plugin/dipole_plugin.c
         DESTINATION ${CMAKE_INSTALL_DATADIR}/sssval/examples/plugin)
 
+# The libraries a C++ program builds on (issue 25): sssval::core, sssval::diffusion and
+# sssval::mc through `find_package(sssval CONFIG)` (P/lib/cmake/sssval) or pkg-config's
+# `sssval`; their headers under P/include/sssval/{core,diffusion,mc}/, included as the
+# sources include them ("diffusion/profile.h"). examples/consumer/ is such a program.
+set(SSSVAL_EXPORTED_LIBRARIES sssval_core sssval_diffusion sssval_mc)
+foreach(library ${SSSVAL_EXPORTED_LIBRARIES})
+    string(REPLACE "sssval_" "" export_name ${library})
+    set_target_properties(${library} PROPERTIES EXPORT_NAME ${export_name})
+    install(DIRECTORY ${export_name}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sssval/${export_name}
+            FILES_MATCHING PATTERN "*.h" PATTERN "run" EXCLUDE PATTERN "external" EXCLUDE)
+endforeach()
+install(TARGETS ${SSSVAL_EXPORTED_LIBRARIES} EXPORT sssvalTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/sssval)
+set(SSSVAL_CMAKE_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/sssval)
+install(EXPORT sssvalTargets NAMESPACE sssval:: DESTINATION ${SSSVAL_CMAKE_PACKAGE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/sssvalConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/package/sssvalConfig.cmake
+                              INSTALL_DESTINATION ${SSSVAL_CMAKE_PACKAGE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/package/sssvalConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/package/sssvalConfig.cmake
+              ${CMAKE_BINARY_DIR}/package/sssvalConfigVersion.cmake
+        DESTINATION ${SSSVAL_CMAKE_PACKAGE_DIR})
+file(RELATIVE_PATH SSSVAL_PC_TO_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+configure_file(cmake/sssval.pc.in ${CMAKE_BINARY_DIR}/package/sssval.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/package/sssval.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# `cpack -G DEB` in the build directory (`make package`): a Debian package of everything above
+# under /usr, its run-time dependencies found by dpkg-shlibdeps from the binaries themselves.
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME sssval)
+set(CPACK_PACKAGE_VENDOR "the sssval developers")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "reference physics validator for subsurface scattering (MC ground truth, diffusion profiles)")
+set(CPACK_PACKAGE_CONTACT "the sssval developers <sssval@invalid>")
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+# The Python module needs NumPy at run time; the headers and static libraries need the -dev
+# packages of what they include and link (a C++ consumer's build, not the program's run).
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3-numpy")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libcerf-dev, nlohmann-json3-dev, librandom123-dev, pkg-config")
+include(CPack)
+
 if(SSSVAL_BUILD_TESTS)
     enable_testing()
     add_subdirectory(tests)

@@ -11,9 +11,10 @@ CMAKE_FLAGS ?=
 PACKAGES := cmake g++ make pkg-config libembree-dev libeigen3-dev libopenexr-dev catch2 \
 	libcli11-dev nlohmann-json3-dev libtinyobjloader-dev librandom123-dev libcerf-dev \
 	libtbb-dev libbenchmark-dev libpng-dev gnuplot-nox libopenmpi-dev openmpi-bin \
-	pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
+	pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib \
+	python3-pip python3-venv dpkg-dev file
 
-.PHONY: all deps configure build python demo docs-figures model-errors test test-fast test-sanitize fuzz \
+.PHONY: all deps configure build python install package demo docs-figures model-errors test test-fast test-sanitize fuzz \
 	bench format format-check clean
 
 all: build
@@ -45,6 +46,16 @@ build: configure
 # The Python module alone: build/python/sssval*.so (import with PYTHONPATH=build/python).
 python: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS) --target sssval_python
+
+# `make install PREFIX=P` (default /usr/local): the program, its data, the libraries with their
+# headers, CMake and pkg-config files, and the Python module (docs/guide/install.md).
+PREFIX ?= /usr/local
+install: build
+	cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
+# A Debian package in build/: sssval_VERSION_ARCH.deb.
+package: build
+	cd $(BUILD_DIR) && cpack -G DEB
 
 # The main job on a built-in default.
 demo: build

@@ -6,7 +6,7 @@ else()
     add_library(sssval_mc INTERFACE)
 endif()
 if(SSSVAL_MC_SOURCES)
-    target_include_directories(sssval_mc PUBLIC ${RANDOM123_INCLUDE_DIR})
+    target_include_directories(sssval_mc PUBLIC $<BUILD_INTERFACE:${RANDOM123_INCLUDE_DIR}>)
     # The transport kernel never reads errno: without math-errno, sqrt becomes one instruction
     # and log a pure function. Values are unchanged (IEEE results do not depend on errno).
     target_compile_options(sssval_mc PRIVATE -fno-math-errno)

@@ -142,6 +142,15 @@ if(TARGET sssval)
     set_tests_properties(install_fast PROPERTIES LABELS fast)
 endif()
 
+# The installed libraries, the pip-installed Python module and the Debian package
+# (scripts/test_package.sh): not in the sanitizer build (an instrumented library does not link
+# into an uninstrumented consumer, and that build has no Python module).
+if(TARGET sssval AND TARGET sssval_python)
+    add_test(NAME package_install
+             COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test_package.sh ${CMAKE_BINARY_DIR})
+    set_tests_properties(package_install PROPERTIES LABELS package)
+endif()
+
 # Blender's Cycles against the MC ground truth (tests/blender/test_cycles.py, issue 22): the
 # built-in test scenes exported with `sssval export --to blender`, rendered by Debian's
 # `blender` and checked with `sssval validate-external`. Label `blender`; skipped (77) without
