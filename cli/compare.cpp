@@ -25,6 +25,7 @@
 #include "cli/subcommands.h"
 #include "cli/user_models.h"
 #include "compare/comparison.h"
+#include "compare/html_report.h"
 #include "compare/mc_tallies.h"
 #include "compare/oblique.h"
 #include "compare/plots.h"
@@ -299,8 +300,9 @@ int RunCompare(const CompareSettings& s) {
     WriteFileAtomically("--out", (out / "errors.csv").string(), FormatErrorsCsv(media, context));
     WriteFileAtomically("--out", (out / "summary.json").string(),
                         SummaryJson(media, context).dump(2) + "\n");
-    WriteFileAtomically("--out", (out / "report.md").string(),
-                        FormatReportMarkdown(media, context));
+    const std::string markdown = FormatReportMarkdown(media, context);
+    WriteFileAtomically("--out", (out / "report.md").string(), markdown);
+    WriteHtmlReport(out.string(), markdown, "sssval compare");
     out_dir.Keep();
 
     std::string table = FormatErrorTable(media);

@@ -151,6 +151,20 @@ if(TARGET sssval AND TARGET sssval_python)
     set_tests_properties(package_install PROPERTIES LABELS package)
 endif()
 
+# report.html of compare, validate-render and validate-external (scripts/test_html_reports.sh):
+# well-formed, self-contained, every link and image resolving; and, label browser, the pages in
+# Debian's headless Chromium (skipped with 77 without it; .ci/run installs it as root).
+if(TARGET sssval)
+    add_test(NAME html_reports_fast
+             COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test_html_reports.sh ${CMAKE_BINARY_DIR})
+    set_tests_properties(html_reports_fast PROPERTIES LABELS fast)
+    add_test(NAME html_reports_browser
+             COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/test_html_reports.sh ${CMAKE_BINARY_DIR}
+                     browser)
+    set_tests_properties(html_reports_browser PROPERTIES LABELS browser SKIP_RETURN_CODE 77
+                         TIMEOUT 900)
+endif()
+
 # Blender's Cycles against the MC ground truth (tests/blender/test_cycles.py, issue 22): the
 # built-in test scenes exported with `sssval export --to blender`, rendered by Debian's
 # `blender` and checked with `sssval validate-external`. Label `blender`; skipped (77) without

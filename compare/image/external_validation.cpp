@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "compare/html_report.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
 #include "core/format.h"
@@ -314,8 +315,9 @@ void WriteExternalValidation(const std::string& dir, const ExternalValidation& v
     WriteImageDiffOutputs(dir, v.diff, ImageStripOptions{}, {reference_path, theirs_path});
     WriteFileAtomically((fs::path(dir) / "report.json").string(),
                         ExternalValidationJson(v, command_line).dump(2) + "\n");
-    WriteFileAtomically((fs::path(dir) / "report.md").string(),
-                        FormatExternalValidationMarkdown(v, command_line));
+    const std::string markdown = FormatExternalValidationMarkdown(v, command_line);
+    WriteFileAtomically((fs::path(dir) / "report.md").string(), markdown);
+    WriteHtmlReport(dir, markdown, "sssval validate-external: " + v.scene_name);
 }
 
 }  // namespace sssval

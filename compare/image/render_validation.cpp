@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "compare/html_report.h"
 #include "compare/oracle_model.h"
 #include "core/atomic_file.h"
 #include "core/errors.h"
@@ -664,8 +665,9 @@ void WriteRenderValidation(const std::string& dir, const RenderValidation& v,
     }
     WriteFileAtomically((fs::path(dir) / "report.json").string(),
                         RenderValidationJson(v, command_line).dump(2) + "\n");
-    WriteFileAtomically((fs::path(dir) / "report.md").string(),
-                        FormatRenderValidationMarkdown(v, command_line));
+    const std::string markdown = FormatRenderValidationMarkdown(v, command_line);
+    WriteFileAtomically((fs::path(dir) / "report.md").string(), markdown);
+    WriteHtmlReport(dir, markdown, "sssval validate-render: " + v.scene_name);
 }
 
 }  // namespace sssval
