@@ -48,8 +48,9 @@ struct McSettings {
     Value config, photons, seed, threads, r_max, bins, r_min, log_bins_flag, estimator, boundary,
         source, beam_radius, incidence_angle, angle_bins, xy_bins, xy_half_width, path_bins,
         path_max, target, r_range, time_limit, out, checkpoint_every, resume, mesh, entry,
-        entry_direction, z_bins, dz, alpha_bins, mci;
+        entry_direction, z_bins, dz, alpha_bins, mci, close_holes_flag;
     bool log_bins = false;
+    bool close_holes = false;
     bool quiet = false;
 
     // Options that change the physics or the tallies, which a resumed run must keep.
@@ -59,7 +60,7 @@ struct McSettings {
                 &source,  &beam_radius,   &incidence_angle, &angle_bins,
                 &xy_bins, &xy_half_width, &path_bins,       &path_max,
                 &mesh,    &entry,         &entry_direction, &z_bins,
-                &dz,      &alpha_bins};
+                &dz,      &alpha_bins,    &close_holes_flag};
     }
 };
 
@@ -204,8 +205,8 @@ void PrintResult(const McRunRecord& record, const std::string& dir) {
 // --mesh FILE --entry X,Y,Z --entry-direction DX,DY,DZ: the run's geometry (scene/mesh_run.h).
 void ApplyMeshFlags(const McSettings& s, McConfig& config) {
     if (!s.mesh.Given()) {
-        if (s.entry.Given() || s.entry_direction.Given())
-            throw UsageError("--entry, --entry-direction: need --mesh");
+        if (s.entry.Given() || s.entry_direction.Given() || s.close_holes)
+            throw UsageError("--entry, --entry-direction, --close-holes: need --mesh");
         return;
     }
     if (!s.entry.Given() || !s.entry_direction.Given())
@@ -218,7 +219,9 @@ void ApplyMeshFlags(const McSettings& s, McConfig& config) {
     };
     std::error_code error;
     const fs::path path = fs::absolute(s.mesh.text, error);
-    config.geometry = {{"shape", {{"type", "mesh"}, {"path", path.string()}}},
+    nlohmann::ordered_json shape = {{"type", "mesh"}, {"path", path.string()}};
+    if (s.close_holes) shape["close_holes"] = true;
+    config.geometry = {{"shape", shape},
                        {"entry", triple(s.entry)},
                        {"direction", triple(s.entry_direction)}};
 }
@@ -311,6 +314,8 @@ McSetup PrepareMc(const McSettings& s) {
     McRunControl control;
     if (!config.geometry.is_null()) {
         auto mesh = std::make_shared<const scene::MeshRun>(config.geometry, config.simulation);
+        if (!mesh->Repair().empty() && !s.quiet && Processes().IsRoot())
+            std::fprintf(stderr, "sssval mc: --mesh: %s\n", mesh->Repair().c_str());
         control.simulate = [mesh, simulation = config.simulation](
                                std::uint64_t first, std::uint64_t count, int threads,
                                const std::function<bool(std::uint64_t)>& keep_going) {
@@ -427,10 +432,15 @@ Action AddMcCommand(CLI::App& app) {
         "MCML), with sssval's outputs and standard errors in NAME.mco.sssval/",
         "none", "FILE", "Physics");
     add("--mesh", s->mesh,
-        "run in a closed triangle mesh (OBJ) instead of layers: the medium flags give its "
+        "run in a closed triangle mesh (OBJ, PLY, STL) instead of layers: the medium flags give its "
         "medium; Rd(r) by distance from the entry point (a config file's \"geometry\" takes "
         "procedural shapes too)",
         "none", "FILE", "Physics");
+    s->close_holes_flag.option =
+        sub->add_flag("--close-holes", s->close_holes,
+                      "with --mesh: fill the holes of a scanned mesh first (CGAL's hole "
+                      "filling; without it an open mesh is refused with its first open edge)")
+            ->group("Physics");
     add("--entry", s->entry, "with --mesh: the beam's entry point on the surface (mm)", "none",
         "X,Y,Z", "Physics");
     add("--entry-direction", s->entry_direction,

@@ -17,6 +17,7 @@
 #include "cli/user_models.h"
 #include "core/errors.h"
 #include "render/memory_estimate.h"
+#include "scene/procedural.h"
 #include "scene/scene_file.h"
 
 namespace sssval::cli {
@@ -32,6 +33,15 @@ scene::Scene LoadRenderScene(const RenderCommon& common) {
     if (!common.height.empty())
         s.camera.height = static_cast<int>(ParseInteger("--height", common.height, 1, max));
     s.source = scene::CanonicalSceneJson(s);  // provenance and checkpoints hold the size used
+    // A mesh whose holes are closed says how much surface was guessed; the renderers build the
+    // mesh again (the same patch: hole filling is deterministic).
+    for (std::size_t i = 0; i < s.objects.size() && !common.quiet; ++i) {
+        if (!s.objects[i].shape.close_holes) continue;
+        const std::string repair =
+            scene::BuildShape(s.objects[i].shape, s.objects[i].transform).repair;
+        std::fprintf(stderr, "sssval: objects[%zu] '%s': %s\n", i, s.objects[i].name.c_str(),
+                     repair.empty() ? "close_holes: the mesh has no hole" : repair.c_str());
+    }
     return s;
 }
 

@@ -53,6 +53,7 @@ MeshRun::MeshRun(const nlohmann::ordered_json& geometry, const mc::SimulationCon
     mc::OrthonormalBasis(d, s, t);
 
     TriangleMesh mesh = BuildShape(placed.shape, placed.transform);
+    repair_ = mesh.repair;
     for (Vec3& v : mesh.vertices) {
         const Vec3 q = v - entry;
         v = {Dot(q, s), Dot(q, t), Dot(q, d)};

@@ -44,8 +44,12 @@ class MeshRun {
     mc::Tally Simulate(const mc::SimulationConfig& config, std::uint64_t first, std::uint64_t count,
                        int threads, const std::function<bool(std::uint64_t)>& keep_going) const;
 
+    /// \brief What was changed to make the file's mesh closed ("closed 2 holes: ..."), or empty.
+    const std::string& Repair() const { return repair_; }
+
   private:
     std::shared_ptr<const EntryFrameGeometry> frame_;
+    std::string repair_;
 };
 
 }  // namespace sssval::scene

@@ -13,7 +13,8 @@
 
 #include "core/errors.h"
 #include "core/format.h"
-#include "scene/obj_loader.h"
+#include "scene/hole_filling.h"
+#include "scene/mesh_file.h"
 
 namespace sssval::scene {
 
@@ -243,7 +244,16 @@ TriangleMesh BuildShape(const Shape& shape, const Transform& transform) {
     TriangleMesh mesh;
     switch (shape.kind) {
         case Shape::Kind::kMeshFile:
-            mesh = LoadObj(shape.path);
+            mesh = LoadMeshFile(shape.path);
+            if (shape.close_holes) {
+                const HoleFilling filled = CloseHoles(mesh);
+                if (filled.holes > 0)
+                    mesh.repair = "closed " + std::to_string(filled.holes) + " hole" +
+                                  (filled.holes == 1 ? "" : "s") + ": " +
+                                  std::to_string(filled.triangles_added) + " triangles, " +
+                                  FormatSignificant(filled.area_added, 4) + " mm^2 added to " +
+                                  FormatSignificant(filled.area_before, 6) + " mm^2";
+            }
             break;
         case Shape::Kind::kSphere:
             RequirePositive("shape.radius", shape.radius);

@@ -66,7 +66,8 @@ struct Light {
 struct Shape {
     enum class Kind { kMeshFile, kSphere, kBox, kCylinder, kTorus, kDisc };
     Kind kind = Kind::kSphere;
-    std::string path;            ///< mesh file (OBJ), resolved relative to the scene file
+    std::string path;            ///< mesh file (OBJ, PLY, STL), resolved relative to the scene file
+    bool close_holes = false;    ///< mesh file: fill its boundary loops (hole_filling.h)
     double radius = 1.0;         ///< sphere, cylinder, disc; torus: major radius (mm)
     double minor_radius = 0.25;  ///< torus: tube radius (mm)
     double height = 1.0;         ///< cylinder: length along +-y/2; disc: thickness (mm)

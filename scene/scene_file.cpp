@@ -53,6 +53,8 @@ constexpr BuiltInEntry kBuiltIns[] = {
      "32x32, for other renderers' tests"},
     {"skin-sun45",
      "a skin1 block (24 x 8 x 24 mm) under a directional light 45 degrees from the vertical"},
+    {"holey-sphere",
+     "a scanned-looking skin1 sphere (PLY, three holes) whose holes close_holes fills"},
 };
 
 // Shortest round-trip form, integers without a trailing ".0" ("got 1", "got 0.25").
@@ -377,9 +379,10 @@ class SceneReader {
             shape.radius = Checked(p / "radius", Range::kPositive);
             shape.height = Checked(p / "thickness", Range::kPositive);
         } else {
-            doc_.CheckObject(p, {"type", "path"});
+            doc_.CheckObject(p, {"type", "path", "close_holes"});
             shape.kind = Shape::Kind::kMeshFile;
             shape.path = Path(p / "path");
+            if (doc_.Has(p / "close_holes")) shape.close_holes = doc_.Bool(p / "close_holes");
         }
         // The limits are procedural.h's, the builder's own (one statement of them).
         if (doc_.Has(resolution)) {
@@ -589,6 +592,7 @@ ordered_json ShapeJson(const Shape& s) {
         case Shape::Kind::kMeshFile:
             j["type"] = "mesh";
             j["path"] = s.path;
+            if (s.close_holes) j["close_holes"] = true;
             break;
     }
     const bool tessellated = s.kind != Shape::Kind::kBox && s.kind != Shape::Kind::kMeshFile;

@@ -19,6 +19,9 @@ struct TriangleMesh {
     std::vector<Vec3> vertices;                           ///< positions (mm)
     std::vector<std::array<std::uint32_t, 3>> triangles;  ///< counter-clockwise seen from outside
     std::string name;                                     ///< file or shape name, for messages
+    /// What was changed to make the file's mesh usable, in words ("closed 2 holes: ..."); empty
+    /// when nothing was (hole_filling.h).
+    std::string repair;
 };
 
 }  // namespace sssval::scene

@@ -1,0 +1,20 @@
+#include "scene/mesh_file.h"
+
+#include <cctype>
+#include <filesystem>
+
+#include "core/errors.h"
+#include "scene/obj_loader.h"
+#include "scene/ply_stl_loader.h"
+
+namespace sssval::scene {
+
+TriangleMesh LoadMeshFile(const std::string& path) {
+    std::string extension = std::filesystem::path(path).extension().string();
+    for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (extension == ".obj") return LoadObj(path);
+    if (extension == ".ply" || extension == ".stl") return LoadPlyOrStl(path);
+    throw BadInput(path + ": unknown mesh format '" + extension + "': OBJ, PLY or STL");
+}
+
+}  // namespace sssval::scene
