@@ -196,10 +196,10 @@ bool DeltaLights::InGroupTriangle(int object, const Plane& plane, const Vec3& p)
     return false;
 }
 
-void DeltaLights::Add(int object, int channel, const Plane& plane, std::uint32_t plane_index,
-                      const RefractedBeam& beam, const Vec3& v, const Vec3& incident, double power,
-                      const Vec3& to_light, double light_distance, double out[2],
-                      std::uint64_t& rays) const {
+void DeltaLights::Add(int object, const Plane& plane, std::uint32_t plane_index,
+                      const RefractedBeam& beam, const Vec3& v, const Vec3& incident,
+                      const scene::Rgb& power, const Vec3& to_light, double light_distance,
+                      scene::Rgb out[2], std::uint64_t& rays) const {
     const TranslucentObject& translucent = *scene_.Translucent(object);
     // The segment from v back along the beam must leave the object first through this plane
     // (InGroupTriangle has found x in one of its triangles: for a convex object that suffices).
@@ -219,39 +219,48 @@ void DeltaLights::Add(int object, int channel, const Plane& plane, std::uint32_t
         if (scene_.Surfaces().Occluded(x, to_light, light_distance, Facing::kAny, plane.normal))
             return;
     }
-    const mc::Medium& medium = translucent.channels[static_cast<std::size_t>(channel)].MediumOf(0);
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
-    const double phase = mc::HenyeyGreensteinPdf(medium.g, Dot(beam.direction, -1.0 * incident)) /
-                         (2.0 * std::numbers::pi);
-    const double value = power * beam.spread * std::exp(-medium.mut * inside) * phase / (eta * eta);
-    out[scene_.Camera().IsFront(x, plane.normal) ? 0 : 1] += value;
+    scene::Rgb& sum = out[scene_.Camera().IsFront(x, plane.normal) ? 0 : 1];
+    for (std::size_t c = 0; c < 3; ++c) {
+        if (!(power[c] > 0.0)) continue;
+        const mc::Medium& medium = translucent.channels[c].MediumOf(0);
+        const double phase =
+            mc::HenyeyGreensteinPdf(medium.g, Dot(beam.direction, -1.0 * incident)) /
+            (2.0 * std::numbers::pi);
+        sum[c] += power[c] * beam.spread * std::exp(-medium.mut * inside) * phase / (eta * eta);
+    }
 }
 
-void DeltaLights::AddDirect(int object, int channel, const Vec3& v, const Vec3& incident,
-                            double out[2], std::uint64_t& rays) const {
+namespace {
+
+bool AnyPositive(const scene::Rgb& x) { return x[0] > 0.0 || x[1] > 0.0 || x[2] > 0.0; }
+
+}  // namespace
+
+void DeltaLights::AddDirect(int object, const Vec3& v, const Vec3& incident, scene::Rgb out[2],
+                            std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
-    const std::size_t c = static_cast<std::size_t>(channel);
     for (std::size_t l = 0; l < lights_.size(); ++l) {
         const scene::Light& light = lights_[l];
         for (std::uint32_t k = 0; k < planes.planes.size(); ++k) {
             const Plane& plane = planes.planes[k];
             if (light.kind == Kind::kDirectional) {
-                if (!(light.irradiance[c] > 0.0) || !planes.beams[l][k]) continue;
+                if (!AnyPositive(light.irradiance) || !planes.beams[l][k]) continue;
                 RefractedBeam beam = *planes.beams[l][k];
                 const double h_v = plane.offset - Dot(plane.normal, v);
                 if (!(h_v > 0.0) || !LineNearSphere(v, beam.direction, plane)) continue;
                 beam.inside = h_v / -Dot(plane.normal, beam.direction);
                 beam.entry = v - beam.inside * beam.direction;
                 if (!InGroupTriangle(object, plane, beam.entry)) continue;
-                Add(object, channel, plane, k, beam, v, incident, light.irradiance[c],
-                    -1.0 * light.direction, kInfinity, out, rays);
+                Add(object, plane, k, beam, v, incident, light.irradiance, -1.0 * light.direction,
+                    kInfinity, out, rays);
             } else {
-                if (!(light.intensity[c] > 0.0) || !SegmentNearSphere(light.position, v, plane))
+                if (!AnyPositive(light.intensity) || !SegmentNearSphere(light.position, v, plane))
                     continue;
                 const auto beam = RefractPoint(light.position, v, plane.normal, plane.offset, eta);
                 if (!beam || !InGroupTriangle(object, plane, beam->entry)) continue;
-                Add(object, channel, plane, k, *beam, v, incident, light.intensity[c],
+                Add(object, plane, k, *beam, v, incident, light.intensity,
                     (1.0 / beam->outside) * (light.position - beam->entry),
                     beam->outside * (1.0 - 1e-9), out, rays);
             }
@@ -259,11 +268,11 @@ void DeltaLights::AddDirect(int object, int channel, const Vec3& v, const Vec3& 
     }
 }
 
-void DeltaLights::InScattered(int object, int channel, const Vec3& v, const Vec3& incident,
-                              double out[2], mc::PhotonRng& rng, std::uint64_t& rays) const {
-    out[0] = out[1] = 0.0;
+void DeltaLights::InScattered(int object, const Vec3& v, const Vec3& incident, scene::Rgb out[2],
+                              mc::PhotonRng& rng, std::uint64_t& rays) const {
+    out[0] = out[1] = scene::Rgb{0.0, 0.0, 0.0};
     if (lights_.empty()) return;
-    AddDirect(object, channel, v, incident, out, rays);
+    AddDirect(object, v, incident, out, rays);
     // Light reflected inside before it reaches v: chains of k >= 1 specular reflections, the
     // planes B_k (nearest v), ..., B_1 drawn backwards from v, each uniformly among the P planes,
     // and the chain continued with probability kContinue: a chain has probability
@@ -283,23 +292,21 @@ void DeltaLights::InScattered(int object, int channel, const Vec3& v, const Vec3
         weight *= count / kContinue;
         image = image - (2.0 * (Dot(plane.normal, image) - plane.offset)) * plane.normal;
         chain.push_back(b);
-        AddChain(object, channel, image, chain, weight, incident, out, rays);
+        AddChain(object, image, chain, weight, incident, out, rays);
     }
 }
 
-void DeltaLights::AddChain(int object, int channel, const Vec3& image,
-                           const std::vector<std::uint32_t>& chain, double weight,
-                           const Vec3& incident, double out[2], std::uint64_t& rays) const {
+void DeltaLights::AddChain(int object, const Vec3& image, const std::vector<std::uint32_t>& chain,
+                           double weight, const Vec3& incident, scene::Rgb out[2],
+                           std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
     const TranslucentObject& translucent = *scene_.Translucent(object);
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
-    const std::size_t c = static_cast<std::size_t>(channel);
-    const mc::Medium& medium = translucent.channels[c].MediumOf(0);
     for (std::size_t l = 0; l < lights_.size(); ++l) {
         const scene::Light& light = lights_[l];
         const bool directional = light.kind == Kind::kDirectional;
-        const double power = directional ? light.irradiance[c] : light.intensity[c];
-        if (!(power > 0.0)) continue;
+        const scene::Rgb& power = directional ? light.irradiance : light.intensity;
+        if (!AnyPositive(power)) continue;
         for (std::uint32_t k = 0; k < planes.planes.size(); ++k) {
             const Plane& entry = planes.planes[k];
             // The straight refraction through the entry plane to the image.
@@ -369,35 +376,41 @@ void DeltaLights::AddChain(int object, int channel, const Vec3& image,
                                                entry.normal))
                     continue;
             }
-            const double phase = mc::HenyeyGreensteinPdf(medium.g, Dot(d, -1.0 * incident)) /
-                                 (2.0 * std::numbers::pi);
-            out[scene_.Camera().IsFront(beam->entry, entry.normal) ? 0 : 1] +=
-                weight * power * beam->spread * reflectance * std::exp(-medium.mut * beam->inside) *
-                phase / (eta * eta);
+            scene::Rgb& sum = out[scene_.Camera().IsFront(beam->entry, entry.normal) ? 0 : 1];
+            for (std::size_t c = 0; c < 3; ++c) {
+                if (!(power[c] > 0.0)) continue;
+                const mc::Medium& medium = translucent.channels[c].MediumOf(0);
+                const double phase = mc::HenyeyGreensteinPdf(medium.g, Dot(d, -1.0 * incident)) /
+                                     (2.0 * std::numbers::pi);
+                sum[c] += weight * power[c] * beam->spread * reflectance *
+                          std::exp(-medium.mut * beam->inside) * phase / (eta * eta);
+            }
         }
     }
 }
 
-double DeltaLights::LambertIrradiance(const Vec3& x, const Vec3& n, int channel,
-                                      std::uint64_t& rays) const {
-    double sum = 0.0;
-    const std::size_t c = static_cast<std::size_t>(channel);
+scene::Rgb DeltaLights::LambertIrradiance(const Vec3& x, const Vec3& n,
+                                          std::uint64_t& rays) const {
+    scene::Rgb sum{0.0, 0.0, 0.0};
     for (const scene::Light& light : lights_) {
         if (light.kind == Kind::kDirectional) {
             const double cos_x = -Dot(light.direction, n);
-            if (!(cos_x > 0.0) || !(light.irradiance[c] > 0.0)) continue;
+            if (!(cos_x > 0.0) || !AnyPositive(light.irradiance)) continue;
             ++rays;
             if (!scene_.Surfaces().Occluded(x, -1.0 * light.direction, kInfinity, Facing::kAny, n))
-                sum += light.irradiance[c] * cos_x;
+                for (std::size_t c = 0; c < 3; ++c)
+                    if (light.irradiance[c] > 0.0) sum[c] += light.irradiance[c] * cos_x;
         } else {
             const Vec3 to = light.position - x;
             const double distance = Length(to);
             const Vec3 w = (1.0 / distance) * to;
             const double cos_x = Dot(w, n);
-            if (!(cos_x > 0.0) || !(light.intensity[c] > 0.0)) continue;
+            if (!(cos_x > 0.0) || !AnyPositive(light.intensity)) continue;
             ++rays;
             if (!scene_.Surfaces().Occluded(x, w, distance * (1.0 - 1e-9), Facing::kAny, n))
-                sum += light.intensity[c] * cos_x / (distance * distance);
+                for (std::size_t c = 0; c < 3; ++c)
+                    if (light.intensity[c] > 0.0)
+                        sum[c] += light.intensity[c] * cos_x / (distance * distance);
         }
     }
     return sum;

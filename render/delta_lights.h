@@ -73,17 +73,19 @@ class DeltaLights {
 
     bool Empty() const { return lights_.empty(); }
 
-    /// \brief Light of every delta light in channel c scattered at v (inside object `object`)
-    ///        towards -incident (the camera path arrives along `incident`), per unit weight:
-    ///        out[0] entered through faces in front of the camera, out[1] behind
+    /// \brief Light of every delta light scattered at v (inside object `object`) towards
+    ///        -incident (the camera path arrives along `incident`), per unit weight, in every
+    ///        channel (one geometric construction and one draw of reflection chains for all
+    ///        three: the channels differ only in the light's power, the attenuation and the phase
+    ///        function): out[0] entered through faces in front of the camera, out[1] behind
     ///        (CameraModel::IsFront). `rays` counts the rays traced.
     /// \param rng the path's own stream (the choice of reflection chains)
-    void InScattered(int object, int channel, const Vec3& v, const Vec3& incident, double out[2],
+    void InScattered(int object, const Vec3& v, const Vec3& incident, scene::Rgb out[2],
                      mc::PhotonRng& rng, std::uint64_t& rays) const;
 
-    /// \brief Irradiance of the delta lights in channel c on an opaque surface point x of
-    ///        outward normal n (shadow rays through every surface).
-    double LambertIrradiance(const Vec3& x, const Vec3& n, int channel, std::uint64_t& rays) const;
+    /// \brief Irradiance of the delta lights on an opaque surface point x of outward normal n,
+    ///        per channel (shadow rays through every surface).
+    scene::Rgb LambertIrradiance(const Vec3& x, const Vec3& n, std::uint64_t& rays) const;
 
   private:
     struct Plane {
@@ -103,14 +105,14 @@ class DeltaLights {
         bool convex = false;
     };
     bool InGroupTriangle(int object, const Plane& plane, const Vec3& p) const;
-    void AddDirect(int object, int channel, const Vec3& v, const Vec3& incident, double out[2],
+    void AddDirect(int object, const Vec3& v, const Vec3& incident, scene::Rgb out[2],
                    std::uint64_t& rays) const;
-    void AddChain(int object, int channel, const Vec3& image,
-                  const std::vector<std::uint32_t>& chain, double weight, const Vec3& incident,
-                  double out[2], std::uint64_t& rays) const;
-    void Add(int object, int channel, const Plane& plane, std::uint32_t plane_index,
-             const RefractedBeam& beam, const Vec3& v, const Vec3& incident, double power,
-             const Vec3& to_light, double light_distance, double out[2], std::uint64_t& rays) const;
+    void AddChain(int object, const Vec3& image, const std::vector<std::uint32_t>& chain,
+                  double weight, const Vec3& incident, scene::Rgb out[2],
+                  std::uint64_t& rays) const;
+    void Add(int object, const Plane& plane, std::uint32_t plane_index, const RefractedBeam& beam,
+             const Vec3& v, const Vec3& incident, const scene::Rgb& power, const Vec3& to_light,
+             double light_distance, scene::Rgb out[2], std::uint64_t& rays) const;
 
     const RenderScene& scene_;
     std::vector<scene::Light> lights_;

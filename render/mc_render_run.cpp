@@ -24,13 +24,16 @@ namespace sssval::render {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// Format 3: the sums, their second moments, the odd samples' sums and second moments (the half
+// Format 4: the sums, their second moments, the odd samples' sums and second moments (the half
 // images, mc_renderer.h), the geometry, and a SHA-256 digest (core/sha256.h) of everything
-// before it, as 64 hex digits at the end of the file, like the MC checkpoint's. Format 2 had no
-// odd-sample sums, format 1 had a 64-bit FNV-1a digest.
-constexpr char kMagic[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '3'};
+// before it, as 64 hex digits at the end of the file, like the MC checkpoint's; one path per
+// sample for all channels. Format 3 was the same layout with a path per channel (another
+// estimator: its samples cannot be continued bitwise), format 2 had no odd-sample sums, format 1
+// had a 64-bit FNV-1a digest.
+constexpr char kMagic[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '4'};
 constexpr char kMagicFormat1[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '1'};
 constexpr char kMagicFormat2[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '2'};
+constexpr char kMagicFormat3[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '3'};
 // Doubles per pixel in the sums: four radiance arrays and the geometry.
 constexpr std::uint64_t kSumsPerPixel = 4 * kRadianceAovs * 3 + 5;
 constexpr std::size_t kDigestChars = 64;
@@ -250,21 +253,20 @@ namespace {
 
 // The header and the sums of a checkpoint read back must describe a render that can have
 // happened (the digest proves only that the file is as written, not that its writer was
-// sssval): at least one sample (a checkpoint is written after one), a path per sample, pixel
-// and channel (RenderMcPass), no more lost paths than paths, and per pixel sums of radiance
-// and of its square >= 0 (radiance is never negative), a mask sum in [0, samples] and a depth
-// sum >= 0. A sum of 0 samples would divide the next samples' sums by too few, a negative one
-// would write a negative pixel.
+// sssval): at least one sample (a checkpoint is written after one), a path per sample and
+// pixel (RenderMcPass: one path for all channels), no more lost paths than paths, and per pixel
+// sums of radiance and of its square >= 0 (radiance is never negative), a mask sum in
+// [0, samples] and a depth sum >= 0. A sum of 0 samples would divide the next samples' sums by
+// too few, a negative one would write a negative pixel.
 void CheckSumsConsistent(const McRenderSums& sums, double wall_seconds) {
     if (sums.samples == 0) throw BadInput("samples = 0 (a checkpoint holds >= 1)");
     const std::uint64_t pixels =
         std::uint64_t{static_cast<unsigned>(sums.width)} * static_cast<unsigned>(sums.height);
-    if (sums.samples > std::numeric_limits<std::uint64_t>::max() / (3 * pixels) ||
-        sums.paths != sums.samples * pixels * 3)
+    if (sums.samples > std::numeric_limits<std::uint64_t>::max() / pixels ||
+        sums.paths != sums.samples * pixels)
         throw BadInput("paths = " + std::to_string(sums.paths) + " but samples " +
-                                    std::to_string(sums.samples) + " x pixels " +
-                                    std::to_string(pixels) +
-                                    " x 3 channels = " + std::to_string(sums.samples * pixels * 3));
+                       std::to_string(sums.samples) + " x pixels " + std::to_string(pixels) +
+                       " = " + std::to_string(sums.samples * pixels));
     if (sums.lost_paths > sums.paths)
         throw BadInput("lost_paths = " + std::to_string(sums.lost_paths) +
                                     " exceeds paths = " + std::to_string(sums.paths));
@@ -336,6 +338,10 @@ McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path) {
         if (bytes.size() >= sizeof kMagic && bytes.compare(0, sizeof kMagic, kMagicFormat2, 8) == 0)
             throw BadInput(
                 "a checkpoint of an older sssval (format 2, without the half images): render "
+                "again without --resume");
+        if (bytes.size() >= sizeof kMagic && bytes.compare(0, sizeof kMagic, kMagicFormat3, 8) == 0)
+            throw BadInput(
+                "a checkpoint of an older sssval (format 3, a path per colour channel): render "
                 "again without --resume");
         if (bytes.size() < sizeof kMagic + 8 + kDigestChars ||
             bytes.compare(0, sizeof kMagic, kMagic, 8) != 0)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <exception>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -17,6 +18,7 @@
 #include "mc/photon_abort.h"
 #include "mc/rng.h"
 #include "mc/transport.h"
+#include "render/chromatic_walk.h"
 #include "render/delta_lights.h"
 #include "render/sampling.h"
 
@@ -26,15 +28,18 @@ namespace {
 constexpr double kInvPi = 1.0 / std::numbers::pi;
 using scene::Facing;
 
-// What one medium visit of the kernel ended with (the kernel's record interface).
+// What one medium visit ended with: the kernel's record interface (a grey object, one weight
+// for every channel) and the chromatic walk's (render/chromatic_walk.h, a throughput per
+// channel).
 struct WalkRecord {
     bool reflected = false;  // Fresnel reflection at the entry: the path stays outside
     bool exited = false;
     Vec3 exit_point, exit_direction, exit_normal;
-    double weight = 0.0;
+    scene::Rgb weight{0.0, 0.0, 0.0};
     int scatters = 0;
     double absorbed = 0.0;
 
+    // The kernel's (mc/transport.h).
     void Specular(double) { reflected = true; }
     double& Absorbed(int) { return absorbed; }
     void RouletteGain(double) {}
@@ -46,24 +51,40 @@ struct WalkRecord {
     void Exit(bool, const Vec3& pos, double, double w, int scatters_so_far, double) {
         exited = true;
         exit_point = pos;
-        weight = w;
+        weight = {w, w, w};
+        scatters = scatters_so_far;
+    }
+    void Collision(const Vec3& pos, const Vec3& incident, double w, int n) {
+        Collision(pos, incident, scene::Rgb{w, w, w}, n);
+    }
+
+    // The chromatic walk's.
+    void Specular() { reflected = true; }
+    void Lost() {}
+    void Exit(const Vec3& pos, const Vec3& direction, const Vec3& normal, const scene::Rgb& t,
+              int scatters_so_far) {
+        exited = true;
+        exit_point = pos;
+        exit_direction = direction;
+        exit_normal = normal;
+        weight = t;
         scatters = scatters_so_far;
     }
 
     // Next-event estimation to the delta lights at every scattering event (render/delta_lights.h):
-    // sums of weight x in-scattered light, [single scattering on the whole path][front].
+    // sums of weight x in-scattered light, [single scattering on the whole path][front][channel].
     const DeltaLights* delta = nullptr;
     mc::PhotonRng* delta_rng = nullptr;
-    int object = 0, channel = 0, scatters_before = 0;
-    double delta_light[2][2] = {};
+    int object = 0, scatters_before = 0;
+    scene::Rgb delta_light[2][2] = {};
     std::uint64_t delta_rays = 0;
-    void Collision(const Vec3& pos, const Vec3& incident, double w, int n) {
+    void Collision(const Vec3& pos, const Vec3& incident, const scene::Rgb& w, int n) {
         if (!delta) return;
-        double light[2];
-        delta->InScattered(object, channel, pos, incident, light, *delta_rng, delta_rays);
+        scene::Rgb light[2];
+        delta->InScattered(object, pos, incident, light, *delta_rng, delta_rays);
         const int single = scatters_before + n == 1 ? 1 : 0;
-        delta_light[single][0] += w * light[0];
-        delta_light[single][1] += w * light[1];
+        for (int side = 0; side < 2; ++side)
+            for (std::size_t c = 0; c < 3; ++c) delta_light[single][side][c] += w[c] * light[side][c];
     }
 };
 
@@ -79,52 +100,70 @@ struct PathCounters {
     std::uint64_t rays = 0, steps = 0, lost = 0;
 };
 
+bool AnyPositive(const scene::Rgb& x) { return x[0] > 0.0 || x[1] > 0.0 || x[2] > 0.0; }
+
 class PathTracer {
   public:
     PathTracer(const RenderScene& scene, const McRenderOptions& options)
         : scene_(scene),
           options_(options),
           controls_{options.roulette.threshold, options.roulette.survival, options.max_steps},
-          delta_(scene) {}
-
-    void Sample(int px, int py, std::uint64_t path_id, SampleValues& out,
-                PathCounters& counters) const {
-        for (int c = 0; c < 3; ++c) TraceChannel(px, py, path_id, c, out, counters);
+          delta_(scene) {
+        for (std::size_t i = 0; i < scene.Scene().objects.size(); ++i) {
+            const TranslucentObject* object = scene.Translucent(static_cast<int>(i));
+            if (!object) {
+                media_.emplace_back();
+                continue;
+            }
+            media_.emplace_back(std::array<mc::Medium, 3>{object->channels[0].MediumOf(0),
+                                                          object->channels[1].MediumOf(0),
+                                                          object->channels[2].MediumOf(0)});
+        }
     }
 
-  private:
-    void TraceChannel(int px, int py, std::uint64_t path_id, int c, SampleValues& out,
-                      PathCounters& counters) const {
+    // One camera path for all three channels (docs/rendering.md#21-one-path-for-all-channels):
+    // an RGB throughput, the walk inside a grey object the kernel's, inside a chromatic one
+    // render/chromatic_walk.h's.
+    void Sample(int px, int py, std::uint64_t path_id, SampleValues& out,
+                PathCounters& counters) const {
         mc::PhotonRng outside(options_.seed, path_id, mc::kSourceStreamBlock);
         mc::EventRng walk(options_.seed, path_id);
         mc::PhotonRng reflections(options_.seed, path_id, kReflectionStreamBlock);
+        mc::PhotonRng choices(options_.seed, path_id, kChannelStreamBlock);
         const double jitter_x = outside.Uniform(), jitter_y = outside.Uniform();
         const Ray camera_ray = scene_.Camera().Generate(px, py, jitter_x, jitter_y);
         Vec3 o = camera_ray.origin, d = camera_ray.direction;
-        double throughput = 1.0;
+        scene::Rgb throughput{1.0, 1.0, 1.0};
         FirstHit first = FirstHit::kNothing;
         bool visited = false, front = false, count_lights = true;
         int scatters = 0;
 
         // Light reaching the camera along a path of this history (a delta light's next event
         // inside a medium brings its own scattering count and entry side).
-        auto add_as = [&](double value, bool in_medium, int scattered, bool entered_front) {
-            out.radiance[kBeauty][c] += value;
+        auto add_as = [&](const scene::Rgb& value, bool in_medium, int scattered,
+                          bool entered_front) {
+            auto to = [&](RadianceAov aov) {
+                for (int c = 0; c < 3; ++c) out.radiance[aov][c] += value[static_cast<std::size_t>(c)];
+            };
+            to(kBeauty);
             if (first == FirstHit::kOpaque) {
-                out.radiance[kOpaque][c] += value;
+                to(kOpaque);
             } else if (first == FirstHit::kTranslucent) {
                 if (!in_medium) {
-                    out.radiance[kSurface][c] += value;
+                    to(kSurface);
                 } else if (scattered == 0) {
-                    out.radiance[kUnscattered][c] += value;
+                    to(kUnscattered);
                 } else {
-                    out.radiance[kSubsurface][c] += value;
-                    out.radiance[scattered == 1 ? kSingle : kMultiple][c] += value;
-                    out.radiance[entered_front ? kFront : kBack][c] += value;
+                    to(kSubsurface);
+                    to(scattered == 1 ? kSingle : kMultiple);
+                    to(entered_front ? kFront : kBack);
                 }
             }
         };
-        auto add = [&](double value) { add_as(value, visited, scatters, front); };
+        auto add = [&](const scene::Rgb& value) { add_as(value, visited, scatters, front); };
+        auto times = [](const scene::Rgb& a, const scene::Rgb& b) {
+            return scene::Rgb{a[0] * b[0], a[1] * b[1], a[2] * b[2]};
+        };
 
         for (int vertex = 0;; ++vertex) {
             if (vertex == kMaxBounces) {
@@ -137,42 +176,45 @@ class PathTracer {
             const std::optional<LightHit> light =
                 scene_.Lights().Intersect(o, d, hit.Found() ? hit.distance : kInfinity);
             if (light) {
-                if (count_lights) add(throughput * light->radiance[c]);
+                if (count_lights) add(times(throughput, light->radiance));
                 return;
             }
             if (!hit.Found()) {
-                add(throughput * scene_.Environment().Radiance(d)[c]);
+                add(times(throughput, scene_.Environment().Radiance(d)));
                 return;
             }
             const Vec3 x = o + hit.distance * d;
             const TranslucentObject* object = scene_.Translucent(hit.object);
             if (vertex == 0) {
                 first = object ? FirstHit::kTranslucent : FirstHit::kOpaque;
-                if (c == 0) {
-                    out.geometry[0] = object ? 1.0 : 0.0;
-                    out.geometry[1] = hit.normal.x;
-                    out.geometry[2] = hit.normal.y;
-                    out.geometry[3] = hit.normal.z;
-                    out.geometry[4] = hit.distance;
-                }
+                out.geometry[0] = object ? 1.0 : 0.0;
+                out.geometry[1] = hit.normal.x;
+                out.geometry[2] = hit.normal.y;
+                out.geometry[3] = hit.normal.z;
+                out.geometry[4] = hit.distance;
             }
             if (object) {
-                // The medium visit is the MC kernel's (random Fresnel choices: one path).
+                // The medium visit (random Fresnel choices: one path).
                 WalkRecord record;
                 if (!delta_.Empty()) {
                     record.delta = &delta_;
                     record.delta_rng = &reflections;
                     record.object = hit.object;
-                    record.channel = c;
                     record.scatters_before = scatters;
                 }
-                counters.steps += mc::TracePhoton<true, false>(object->channels[c], controls_,
-                                                               mc::Entry{o, d}, walk, record);
+                const ChromaticMedium& medium = *media_[static_cast<std::size_t>(hit.object)];
+                if (medium.Grey())
+                    counters.steps += mc::TracePhoton<true, false>(object->channels[0], controls_,
+                                                                   mc::Entry{o, d}, walk, record);
+                else
+                    counters.steps +=
+                        TraceChromatic(*object->mesh, medium, controls_, mc::Entry{o, d},
+                                       throughput, walk, choices, record);
                 counters.rays += record.delta_rays;
                 for (int single = 0; single < 2; ++single)
                     for (int side = 0; side < 2; ++side)
-                        if (record.delta_light[single][side] != 0.0)
-                            add_as(throughput * record.delta_light[single][side], true,
+                        if (AnyPositive(record.delta_light[single][side]))
+                            add_as(times(throughput, record.delta_light[single][side]), true,
                                    single ? 1 : 2, side == 0);
                 if (record.reflected) {
                     o = x;
@@ -183,7 +225,7 @@ class PathTracer {
                 if (!record.exited) return;  // absorbed (roulette), or the step cap
                 visited = true;
                 scatters += record.scatters;
-                throughput *= record.weight;
+                throughput = times(throughput, record.weight);
                 front = scene_.Camera().IsFront(record.exit_point, record.exit_normal);
                 o = record.exit_point;
                 d = record.exit_direction;
@@ -196,36 +238,49 @@ class PathTracer {
             const double choice = outside.Uniform(), u1 = outside.Uniform(), u2 = outside.Uniform();
             if (const auto sample = scene_.Lights().Sample(x, choice, u1, u2)) {
                 const double cos_x = Dot(sample->direction, hit.normal);
-                if (cos_x > 0.0 && sample->radiance[c] > 0.0) {
+                if (cos_x > 0.0 && AnyPositive(sample->radiance)) {
                     ++counters.rays;
                     if (!scene_.Surfaces().Occluded(x, sample->direction,
                                                     sample->distance * (1.0 - 1e-9), Facing::kAny,
-                                                    hit.normal))
-                        add(throughput * albedo[c] * kInvPi * cos_x * sample->radiance[c] /
-                            sample->pdf);
+                                                    hit.normal)) {
+                        scene::Rgb value;
+                        for (std::size_t c = 0; c < 3; ++c)
+                            value[c] = throughput[c] * albedo[c] * kInvPi * cos_x *
+                                       sample->radiance[c] / sample->pdf;
+                        add(value);
+                    }
                 }
             }
-            if (!delta_.Empty())
-                add(throughput * albedo[c] * kInvPi *
-                    delta_.LambertIrradiance(x, hit.normal, c, counters.rays));
-            throughput *= albedo[c];
+            if (!delta_.Empty()) {
+                const scene::Rgb e = delta_.LambertIrradiance(x, hit.normal, counters.rays);
+                scene::Rgb value;
+                for (std::size_t c = 0; c < 3; ++c)
+                    value[c] = throughput[c] * albedo[c] * kInvPi * e[c];
+                add(value);
+            }
+            throughput = times(throughput, albedo);
             const double b1 = outside.Uniform(), b2 = outside.Uniform(), r = outside.Uniform();
             if (vertex + 1 >= kMinBounces) {
-                const double survive = std::min(0.95, throughput);
+                // Survival by the largest channel, so that no channel's weight grows by more
+                // than 1 / 0.95 per bounce.
+                const double survive =
+                    std::min(0.95, std::max(throughput[0], std::max(throughput[1], throughput[2])));
                 if (!(r < survive)) return;
-                throughput /= survive;
+                for (double& t : throughput) t /= survive;
             }
-            if (!(throughput > 0.0)) return;
+            if (!AnyPositive(throughput)) return;
             o = x;
             d = CosineHemisphere(hit.normal, b1, b2);
             count_lights = false;  // area lights were sampled at this vertex
         }
     }
 
+  private:
     const RenderScene& scene_;
     McRenderOptions options_;
     mc::TransportControls controls_;
     DeltaLights delta_;
+    std::vector<std::optional<ChromaticMedium>> media_;  ///< per scene object (opaque: none)
 };
 
 }  // namespace
@@ -330,7 +385,7 @@ bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std:
     sums.odd_sum2.swap(odd_sum2);
     sums.geometry.swap(geometry);
     sums.samples += count;
-    sums.paths += count * static_cast<std::uint64_t>(width) * share_rows * 3;
+    sums.paths += count * static_cast<std::uint64_t>(width) * share_rows;
     for (const PathCounters& k : counters) {
         sums.rays += k.rays;
         sums.steps += k.steps;

@@ -5,18 +5,20 @@
 // mesh geometry): free flights tau = -ln u, Henyey-Greenstein scattering, the weighted estimator
 // with Russian roulette, exact Fresnel reflection and refraction with total internal reflection.
 //
-// A camera path, per colour channel (the three channels use the same random numbers, as the
-// plane-parallel MC does, so colour noise is correlated but each channel is unbiased):
-//   - meets a translucent object: the kernel decides reflection (probability F_r) or
-//     refraction, walks inside and leaves through the boundary with its weight; the path goes
-//     on outside from the exit point, in the refracted direction;
+// A camera path serves all three colour channels with a throughput per channel
+// (docs/rendering.md#21-one-path-for-all-channels):
+//   - meets a translucent object: reflection (probability F_r) or refraction, a walk inside and
+//     an exit through the boundary with a weight per channel: a grey object's walk is the
+//     kernel's, traced once for all channels; a chromatic object's is sampled as one hero
+//     channel's and weights every channel by MIS over the channels (render/chromatic_walk.h);
+//     the path goes on outside from the exit point, in the refracted direction;
 //   - meets an opaque Lambert surface: next-event estimation towards one area light (shadow
 //     ray), then a cosine-sampled bounce with weight albedo; area lights found by a bounce from
 //     a Lambert surface are not counted again (they were sampled);
 //   - meets an area light or escapes to the environment: adds its radiance times the weight.
-// Russian roulette ends long opaque bounce chains after kMinBounces (survival = max throughput,
-// at most 0.95); a path reaching kMaxBounces outside vertices ends (its light is lost, counted
-// in the summary).
+// Russian roulette ends long opaque bounce chains after kMinBounces (survival = the largest
+// channel's throughput, at most 0.95); a path reaching kMaxBounces outside vertices ends (its
+// light is lost, counted in the summary).
 //
 // Radiance AOVs, each per pixel with its standard error from per-sample second moments:
 //   beauty       everything
@@ -42,7 +44,8 @@
 // any thread count and any split into passes, as the full image is.
 //
 // Determinism: sample s of pixel p draws from Philox streams keyed by (seed, p 2^32 + s) only
-// (the kernel's event stream, and the outside stream from block 2^63), and each pixel's samples
+// (the kernel's event stream, the outside stream from block 2^63, the chromatic walk's channel
+// choices and the delta lights' reflection chains further on), and each pixel's samples
 // are summed in order by one thread, so an image is bitwise the same for any thread count and
 // for any split of the samples into passes (a resumed run equals the uninterrupted one).
 
@@ -96,6 +99,7 @@ struct McRenderSums {
     std::vector<double> sum, sum2;          ///< [(pixel * kRadianceAovs + aov) * 3 + channel]
     std::vector<double> odd_sum, odd_sum2;  ///< the same over the odd samples only (half 1)
     std::vector<double> geometry;           ///< [pixel * 5 + k]: mask, normal x, y, z, depth
+    /// paths: camera paths traced, one per sample and pixel (for all channels)
     std::uint64_t paths = 0, rays = 0, steps = 0, lost_paths = 0;
 
     McRenderSums() = default;

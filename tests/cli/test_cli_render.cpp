@@ -185,7 +185,7 @@ TEST_CASE("render --resume of a checkpoint whose sums are of another size names 
     const render::McRenderCheckpoint c = render::ReadMcRenderCheckpoint(path);
     render::McRenderSums small(4, 4);
     small.samples = 1;
-    small.paths = 4 * 4 * 3;
+    small.paths = 4 * 4;
     render::WriteMcRenderCheckpoint(path, c.header, small, c.wall_seconds);
     const auto run = RunSssval(scratch, {"render", "--resume", "part", "--spp", "2", "--quiet"});
     CHECK(run.status == 2);

@@ -30,7 +30,7 @@ McRenderSums SmallSums() {
                            : i % 5 == 4 ? 0.25 * i
                                         : -0.5 * i;
     sums.samples = 7;
-    sums.paths = 7 * 6 * 3;  // a path per sample, pixel and channel
+    sums.paths = 7 * 6;  // a path per sample and pixel (all channels)
     sums.rays = 13;
     sums.steps = 17;
     sums.lost_paths = 1;
@@ -95,6 +95,11 @@ TEST_CASE("An altered, truncated, foreign or older render checkpoint is refused"
     WriteBytes(path, format2);
     CHECK_THAT(Refusal(path), Contains("older sssval (format 2"));
 
+    std::string format3 = bytes;  // a path per colour channel
+    format3[7] = '3';
+    WriteBytes(path, format3);
+    CHECK_THAT(Refusal(path), Contains("older sssval (format 3"));
+
     CHECK_THAT(Refusal((dir / "missing.bin").string()), Contains("missing.bin"));
     CHECK_THAT(Refusal(dir.string()), Contains("directory"));
 }
@@ -125,8 +130,8 @@ TEST_CASE("A checkpoint whose header and sums disagree is refused naming the fil
     const std::vector<Bad> bad = {
         {[](McRenderSums& s) { s.samples = 0; }, "samples = 0"},
         {[](McRenderSums& s) { s.paths = 11; }, "paths = 11 but samples 7 x pixels 6"},
-        {[](McRenderSums& s) { s.samples = 8; }, "paths = 126 but samples 8"},
-        {[](McRenderSums& s) { s.lost_paths = 127; }, "lost_paths = 127 exceeds paths = 126"},
+        {[](McRenderSums& s) { s.samples = 8; }, "paths = 42 but samples 8"},
+        {[](McRenderSums& s) { s.lost_paths = 43; }, "lost_paths = 43 exceeds paths = 42"},
         {[](McRenderSums& s) { s.sum[40] = -2.5e29; }, "radiance sum is negative (pixel 1)"},
         {[](McRenderSums& s) { s.sum2[3] = -1e-300; }, "radiance second moment is negative"},
         {[](McRenderSums& s) { s.odd_sum[30] = s.sum[30] * 2; },
