@@ -95,6 +95,36 @@ std::optional<LightHit> AreaLights::Intersect(const Vec3& o, const Vec3& d,
     return best;
 }
 
+Vec3 AreaLights::PointOn(const Emitter& e, double u1, double u2) {
+    const scene::Light& l = e.light;
+    if (l.kind == scene::Light::Kind::kQuad) return l.position + u1 * l.edge_u + u2 * l.edge_v;
+    // Concentric map of the unit square onto the disc [Shirley & Chiu 1997].
+    const double a = 2.0 * u1 - 1.0, b = 2.0 * u2 - 1.0;
+    double r = 0.0, phi = 0.0;
+    if (a != 0.0 || b != 0.0) {
+        if (std::abs(a) > std::abs(b)) {
+            r = a;
+            phi = 0.25 * kPi * (b / a);
+        } else {
+            r = b;
+            phi = 0.5 * kPi - 0.25 * kPi * (a / b);
+        }
+    }
+    Vec3 s, t;
+    OrthonormalBasis(e.normal, s, t);
+    return l.position + (l.radius * r * std::cos(phi)) * s + (l.radius * r * std::sin(phi)) * t;
+}
+
+bool AreaLights::IsPlanar(int i) const {
+    const scene::Light::Kind kind = lights_[static_cast<std::size_t>(i)].light.kind;
+    return kind == scene::Light::Kind::kQuad || kind == scene::Light::Kind::kDisc;
+}
+
+EmitterPoint AreaLights::SamplePoint(int i, double u1, double u2) const {
+    const Emitter& e = lights_[static_cast<std::size_t>(i)];
+    return EmitterPoint{PointOn(e, u1, u2), e.normal, e.area, e.light.radiance};
+}
+
 std::optional<LightSample> AreaLights::Sample(const Vec3& x, double choice, double u1,
                                               double u2) const {
     if (lights_.empty()) return std::nullopt;
@@ -124,26 +154,7 @@ std::optional<LightSample> AreaLights::Sample(const Vec3& x, double choice, doub
         if (!dist) return std::nullopt;  // grazing the rim: rounding
         return LightSample{dir, *dist, choose / (2.0 * kPi * one_minus_cos_max), l.radiance};
     }
-    Vec3 p;
-    if (l.kind == scene::Light::Kind::kQuad) {
-        p = l.position + u1 * l.edge_u + u2 * l.edge_v;
-    } else {
-        // Concentric map of the unit square onto the disc [Shirley & Chiu 1997].
-        const double a = 2.0 * u1 - 1.0, b = 2.0 * u2 - 1.0;
-        double r = 0.0, phi = 0.0;
-        if (a != 0.0 || b != 0.0) {
-            if (std::abs(a) > std::abs(b)) {
-                r = a;
-                phi = 0.25 * kPi * (b / a);
-            } else {
-                r = b;
-                phi = 0.5 * kPi - 0.25 * kPi * (a / b);
-            }
-        }
-        Vec3 s, t;
-        OrthonormalBasis(e.normal, s, t);
-        p = l.position + (l.radius * r * std::cos(phi)) * s + (l.radius * r * std::sin(phi)) * t;
-    }
+    const Vec3 p = PointOn(e, u1, u2);
     const Vec3 to = p - x;
     const double d2 = Dot(to, to);
     if (!(d2 > 0.0)) return std::nullopt;

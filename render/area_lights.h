@@ -29,6 +29,14 @@ struct LightHit {
     scene::Rgb radiance;  ///< emitted towards the ray's origin (zero from a back face)
 };
 
+/// A point sampled uniformly on the area of a quad or disc light.
+struct EmitterPoint {
+    Vec3 position;
+    Vec3 normal;  ///< the emitting side (unit)
+    double area;  ///< the light's area (mm^2): 1 / the point's density per unit area
+    scene::Rgb radiance;
+};
+
 struct LightSample {
     Vec3 direction;   ///< unit, from the shading point towards the light
     double distance;  ///< to the sampled point (mm)
@@ -51,12 +59,19 @@ class AreaLights {
     /// \brief A direction from x towards a light; `choice`, u1, u2 uniform in [0, 1).
     std::optional<LightSample> Sample(const Vec3& x, double choice, double u1, double u2) const;
 
+    /// \brief Whether light i is a quad or a disc (SamplePoint applies).
+    bool IsPlanar(int i) const;
+    /// \brief A point uniform in the area of quad or disc light i (u1, u2 uniform in [0, 1),
+    ///        the same maps as Sample).
+    EmitterPoint SamplePoint(int i, double u1, double u2) const;
+
   private:
     struct Emitter {
         scene::Light light;
         Vec3 normal;  ///< quad, disc: emitting side (unit)
         double area = 0.0;
     };
+    static Vec3 PointOn(const Emitter& e, double u1, double u2);
     std::vector<Emitter> lights_;
 };
 

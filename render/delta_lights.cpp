@@ -116,10 +116,12 @@ std::optional<RefractedBeam> RefractPoint(const Vec3& light, const Vec3& v, cons
     return beam;
 }
 
-DeltaLights::DeltaLights(const RenderScene& scene) : scene_(scene) {
+DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights) : scene_(scene) {
     for (const scene::Light& l : scene.Scene().lights)
         if (l.IsDelta()) lights_.push_back(l);
-    if (lights_.empty()) return;
+    for (int i = 0; planar_lights && i < scene.Lights().Count(); ++i)
+        if (scene.Lights().IsPlanar(i)) planar_.push_back(i);
+    if (Empty()) return;
     const scene::EmbreeScene& surfaces = scene.Surfaces();
     objects_.resize(static_cast<std::size_t>(surfaces.Objects()));
     const double scale = surfaces.SceneScale();
@@ -198,8 +200,12 @@ bool DeltaLights::InGroupTriangle(int object, const Plane& plane, const Vec3& p)
 
 void DeltaLights::Add(int object, const Plane& plane, std::uint32_t plane_index,
                       const RefractedBeam& beam, const Vec3& v, const Vec3& incident,
-                      const scene::Rgb& power, const Vec3& to_light, double light_distance,
-                      scene::Rgb out[2], std::uint64_t& rays) const {
+                      const scene::Light& light, bool area, const Vec3& to_light,
+                      double light_distance, scene::Rgb out[2], std::uint64_t& rays) const {
+    // A point of an area light emits I = L A cos theta_y from its side only (section 2.6).
+    const double cos_y = area ? -Dot(light.normal, to_light) : 1.0;
+    if (!(cos_y > 0.0)) return;
+    const scene::Rgb& power = light.kind == Kind::kDirectional ? light.irradiance : light.intensity;
     const TranslucentObject& translucent = *scene_.Translucent(object);
     // The segment from v back along the beam must leave the object first through this plane
     // (InGroupTriangle has found x in one of its triangles: for a convex object that suffices).
@@ -219,6 +225,7 @@ void DeltaLights::Add(int object, const Plane& plane, std::uint32_t plane_index,
         if (scene_.Surfaces().Occluded(x, to_light, light_distance, Facing::kAny, plane.normal))
             return;
     }
+    if (area && scene_.Lights().Intersect(x, to_light, light_distance)) return;  // a light between
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
     scene::Rgb& sum = out[scene_.Camera().IsFront(x, plane.normal) ? 0 : 1];
     for (std::size_t c = 0; c < 3; ++c) {
@@ -227,7 +234,8 @@ void DeltaLights::Add(int object, const Plane& plane, std::uint32_t plane_index,
         const double phase =
             mc::HenyeyGreensteinPdf(medium.g, Dot(beam.direction, -1.0 * incident)) /
             (2.0 * std::numbers::pi);
-        sum[c] += power[c] * beam.spread * std::exp(-medium.mut * inside) * phase / (eta * eta);
+        sum[c] += power[c] * cos_y * beam.spread * std::exp(-medium.mut * inside) * phase /
+                  (eta * eta);
     }
 }
 
@@ -237,12 +245,13 @@ bool AnyPositive(const scene::Rgb& x) { return x[0] > 0.0 || x[1] > 0.0 || x[2] 
 
 }  // namespace
 
-void DeltaLights::AddDirect(int object, const Vec3& v, const Vec3& incident, scene::Rgb out[2],
+void DeltaLights::AddDirect(int object, const std::vector<scene::Light>& lights, bool area,
+                            const Vec3& v, const Vec3& incident, scene::Rgb out[2],
                             std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
-    for (std::size_t l = 0; l < lights_.size(); ++l) {
-        const scene::Light& light = lights_[l];
+    for (std::size_t l = 0; l < lights.size(); ++l) {
+        const scene::Light& light = lights[l];
         for (std::uint32_t k = 0; k < planes.planes.size(); ++k) {
             const Plane& plane = planes.planes[k];
             if (light.kind == Kind::kDirectional) {
@@ -253,14 +262,14 @@ void DeltaLights::AddDirect(int object, const Vec3& v, const Vec3& incident, sce
                 beam.inside = h_v / -Dot(plane.normal, beam.direction);
                 beam.entry = v - beam.inside * beam.direction;
                 if (!InGroupTriangle(object, plane, beam.entry)) continue;
-                Add(object, plane, k, beam, v, incident, light.irradiance, -1.0 * light.direction,
+                Add(object, plane, k, beam, v, incident, light, false, -1.0 * light.direction,
                     kInfinity, out, rays);
             } else {
                 if (!AnyPositive(light.intensity) || !SegmentNearSphere(light.position, v, plane))
                     continue;
                 const auto beam = RefractPoint(light.position, v, plane.normal, plane.offset, eta);
                 if (!beam || !InGroupTriangle(object, plane, beam->entry)) continue;
-                Add(object, plane, k, *beam, v, incident, light.intensity,
+                Add(object, plane, k, *beam, v, incident, light, area,
                     (1.0 / beam->outside) * (light.position - beam->entry),
                     beam->outside * (1.0 - 1e-9), out, rays);
             }
@@ -271,8 +280,23 @@ void DeltaLights::AddDirect(int object, const Vec3& v, const Vec3& incident, sce
 void DeltaLights::InScattered(int object, const Vec3& v, const Vec3& incident, scene::Rgb out[2],
                               mc::PhotonRng& rng, std::uint64_t& rays) const {
     out[0] = out[1] = scene::Rgb{0.0, 0.0, 0.0};
-    if (lights_.empty()) return;
-    AddDirect(object, v, incident, out, rays);
+    if (Empty()) return;
+    // One point on every quad and disc light, uniform in its area, as a point light of
+    // intensity L A (times cos theta_y, applied in Add) (docs/rendering.md#26-area-lights-from-inside).
+    std::vector<scene::Light> points;
+    points.reserve(planar_.size());
+    for (const int i : planar_) {
+        const double u1 = rng.Uniform(), u2 = rng.Uniform();
+        const EmitterPoint e = scene_.Lights().SamplePoint(i, u1, u2);
+        scene::Light point;
+        point.kind = Kind::kPoint;
+        point.position = e.position;
+        point.normal = e.normal;
+        for (std::size_t c = 0; c < 3; ++c) point.intensity[c] = e.radiance[c] * e.area;
+        points.push_back(point);
+    }
+    AddDirect(object, lights_, false, v, incident, out, rays);
+    AddDirect(object, points, true, v, incident, out, rays);
     // Light reflected inside before it reaches v: chains of k >= 1 specular reflections, the
     // planes B_k (nearest v), ..., B_1 drawn backwards from v, each uniformly among the P planes,
     // and the chain continued with probability kContinue: a chain has probability
@@ -292,18 +316,20 @@ void DeltaLights::InScattered(int object, const Vec3& v, const Vec3& incident, s
         weight *= count / kContinue;
         image = image - (2.0 * (Dot(plane.normal, image) - plane.offset)) * plane.normal;
         chain.push_back(b);
-        AddChain(object, image, chain, weight, incident, out, rays);
+        AddChain(object, lights_, false, image, chain, weight, incident, out, rays);
+        AddChain(object, points, true, image, chain, weight, incident, out, rays);
     }
 }
 
-void DeltaLights::AddChain(int object, const Vec3& image, const std::vector<std::uint32_t>& chain,
+void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights, bool area,
+                           const Vec3& image, const std::vector<std::uint32_t>& chain,
                            double weight, const Vec3& incident, scene::Rgb out[2],
                            std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
     const TranslucentObject& translucent = *scene_.Translucent(object);
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
-    for (std::size_t l = 0; l < lights_.size(); ++l) {
-        const scene::Light& light = lights_[l];
+    for (std::size_t l = 0; l < lights.size(); ++l) {
+        const scene::Light& light = lights[l];
         const bool directional = light.kind == Kind::kDirectional;
         const scene::Rgb& power = directional ? light.irradiance : light.intensity;
         if (!AnyPositive(power)) continue;
@@ -366,23 +392,26 @@ void DeltaLights::AddChain(int object, const Vec3& image, const std::vector<std:
                     translucent.mesh->Scene().Intersect(p, d, remaining, Facing::kLeaving);
                 if (hit.Found()) continue;  // the last leg leaves the object before v
             }
+            const Vec3 to_light = directional
+                                      ? -1.0 * light.direction
+                                      : (1.0 / beam->outside) * (light.position - beam->entry);
+            const double distance = directional ? kInfinity : beam->outside * (1.0 - 1e-9);
+            const double cos_y = area ? -Dot(light.normal, to_light) : 1.0;
+            if (!(cos_y > 0.0)) continue;
             if (!alone_) {
                 ++rays;
-                const Vec3 to_light = directional
-                                          ? -1.0 * light.direction
-                                          : (1.0 / beam->outside) * (light.position - beam->entry);
-                const double distance = directional ? kInfinity : beam->outside * (1.0 - 1e-9);
                 if (scene_.Surfaces().Occluded(beam->entry, to_light, distance, Facing::kAny,
                                                entry.normal))
                     continue;
             }
+            if (area && scene_.Lights().Intersect(beam->entry, to_light, distance)) continue;
             scene::Rgb& sum = out[scene_.Camera().IsFront(beam->entry, entry.normal) ? 0 : 1];
             for (std::size_t c = 0; c < 3; ++c) {
                 if (!(power[c] > 0.0)) continue;
                 const mc::Medium& medium = translucent.channels[c].MediumOf(0);
                 const double phase = mc::HenyeyGreensteinPdf(medium.g, Dot(d, -1.0 * incident)) /
                                      (2.0 * std::numbers::pi);
-                sum[c] += weight * power[c] * beam->spread * reflectance *
+                sum[c] += weight * power[c] * cos_y * beam->spread * reflectance *
                           std::exp(-medium.mut * beam->inside) * phase / (eta * eta);
             }
         }

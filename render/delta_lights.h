@@ -69,9 +69,19 @@ class DeltaLights {
   public:
     /// \brief The scene's point and directional lights, and the face planes of every
     ///        translucent object (nothing when the scene has no delta light).
-    explicit DeltaLights(const RenderScene& scene);
+    /// \param planar_lights also reach the quad and disc lights from inside (InScattered)
+    explicit DeltaLights(const RenderScene& scene, bool planar_lights = false);
 
-    bool Empty() const { return lights_.empty(); }
+    /// No delta light and no quad or disc light: nothing to do at a scattering event.
+    bool Empty() const { return lights_.empty() && planar_.empty(); }
+    /// \brief Whether area light i (an index of RenderScene::Lights()) is reached from every
+    ///        scattering event inside a medium by InScattered (a quad or a disc): a camera path
+    ///        that leaves a medium after scattering must not count it again when it hits it.
+    bool CoversAreaLight(int i) const {
+        for (const int j : planar_)
+            if (j == i) return true;
+        return false;
+    }
 
     /// \brief Light of every delta light scattered at v (inside object `object`) towards
     ///        -incident (the camera path arrives along `incident`), per unit weight, in every
@@ -105,17 +115,21 @@ class DeltaLights {
         bool convex = false;
     };
     bool InGroupTriangle(int object, const Plane& plane, const Vec3& p) const;
-    void AddDirect(int object, const Vec3& v, const Vec3& incident, scene::Rgb out[2],
-                   std::uint64_t& rays) const;
-    void AddChain(int object, const Vec3& image, const std::vector<std::uint32_t>& chain,
-                  double weight, const Vec3& incident, scene::Rgb out[2],
-                  std::uint64_t& rays) const;
+    // `area`: the lights are points sampled on area lights (intensity L A in `intensity`, the
+    // emitting side in `normal`; weighted by cos theta_y, and shadowed by other area lights).
+    void AddDirect(int object, const std::vector<scene::Light>& lights, bool area, const Vec3& v,
+                   const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const;
+    void AddChain(int object, const std::vector<scene::Light>& lights, bool area,
+                  const Vec3& image, const std::vector<std::uint32_t>& chain, double weight,
+                  const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const;
     void Add(int object, const Plane& plane, std::uint32_t plane_index, const RefractedBeam& beam,
-             const Vec3& v, const Vec3& incident, const scene::Rgb& power, const Vec3& to_light,
-             double light_distance, scene::Rgb out[2], std::uint64_t& rays) const;
+             const Vec3& v, const Vec3& incident, const scene::Light& light, bool area,
+             const Vec3& to_light, double light_distance, scene::Rgb out[2],
+             std::uint64_t& rays) const;
 
     const RenderScene& scene_;
     std::vector<scene::Light> lights_;
+    std::vector<int> planar_;  ///< the quad and disc lights (indices of RenderScene::Lights())
     std::vector<ObjectPlanes> objects_;  ///< per scene object (empty for opaque ones)
     /// One convex object and nothing else: no surface can shadow a point of its boundary
     /// facing the light, so shadow rays are skipped (exactly).

@@ -108,7 +108,7 @@ class PathTracer {
         : scene_(scene),
           options_(options),
           controls_{options.roulette.threshold, options.roulette.survival, options.max_steps},
-          delta_(scene) {
+          delta_(scene, options.area_lights_from_inside) {
         for (std::size_t i = 0; i < scene.Scene().objects.size(); ++i) {
             const TranslucentObject* object = scene.Translucent(static_cast<int>(i));
             if (!object) {
@@ -136,6 +136,10 @@ class PathTracer {
         scene::Rgb throughput{1.0, 1.0, 1.0};
         FirstHit first = FirstHit::kNothing;
         bool visited = false, front = false, count_lights = true;
+        // The path has just left a medium in which it scattered: the quad and disc lights were
+        // reached from every scattering event (render/delta_lights.h), so a hit on one of them
+        // now is not counted again (docs/rendering.md#26-area-lights-from-inside).
+        bool left_scattered = false;
         int scatters = 0;
 
         // Light reaching the camera along a path of this history (a delta light's next event
@@ -176,7 +180,8 @@ class PathTracer {
             const std::optional<LightHit> light =
                 scene_.Lights().Intersect(o, d, hit.Found() ? hit.distance : kInfinity);
             if (light) {
-                if (count_lights) add(times(throughput, light->radiance));
+                if (count_lights && !(left_scattered && delta_.CoversAreaLight(light->light)))
+                    add(times(throughput, light->radiance));
                 return;
             }
             if (!hit.Found()) {
@@ -220,6 +225,7 @@ class PathTracer {
                     o = x;
                     d = mc::ReflectDirection(d, -hit.normal, -Dot(d, hit.normal));
                     count_lights = true;
+                    left_scattered = false;
                     continue;
                 }
                 if (!record.exited) return;  // absorbed (roulette), or the step cap
@@ -230,6 +236,7 @@ class PathTracer {
                 o = record.exit_point;
                 d = record.exit_direction;
                 count_lights = true;
+                left_scattered = record.scatters > 0;
                 continue;
             }
             // An opaque Lambert surface: next-event estimation to one area light, then a
@@ -272,6 +279,7 @@ class PathTracer {
             o = x;
             d = CosineHemisphere(hit.normal, b1, b2);
             count_lights = false;  // area lights were sampled at this vertex
+            left_scattered = false;
         }
     }
 

@@ -1,0 +1,96 @@
+// Quad and disc lights reached from inside a medium (docs/rendering.md#26-area-lights-from-inside):
+// next-event estimation from every scattering event through the boundary, against the estimator
+// it replaces (the paths that leave the medium and hit the light, McRenderOptions::
+// area_lights_from_inside = false), an independent estimate of the same image; and
+// reproducibility.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "tests/render/render_test_scenes.h"
+
+using namespace sssval;
+using namespace sssval::render;
+
+namespace {
+
+// A chromatic slab (10 x 10 x 2 mm, its faces at z = +-1) facing a pinhole camera on +z, lit
+// from behind by a quad light (8 x 8 mm at z = -5, emitting towards +z), from the side by a disc
+// light (radius 2 mm at x = 9, facing -x) and dimly by the environment.
+scene::Scene BackLitSlab(int pixels) {
+    const std::string json = R"({"camera": {"type": "pinhole", "position": [0, 0, 30],
+        "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_deg": 22, "width": )" +
+                             std::to_string(pixels) + R"(, "height": )" + std::to_string(pixels) +
+                             R"(},
+      "environment": {"type": "constant", "radiance": 0.1},
+      "lights": [
+        {"type": "quad", "corner": [-4, -4, -5], "edge_u": [8, 0, 0], "edge_v": [0, 8, 0],
+         "radiance": [6, 5, 4]},
+        {"type": "disc", "position": [9, 0, 0], "radius": 2, "normal": [-1, 0, 0],
+         "radiance": 3}],
+      "objects": [{"name": "slab", "shape": {"type": "box", "size": [10, 10, 2]},
+        "material": {"type": "translucent", "mua": [0.02, 0.06, 0.2], "mus": [1.5, 2.0, 3.0],
+                     "g": 0.3, "eta": 1.4}}]})";
+    return scene::ParseScene(json, "test-scene.json");
+}
+
+McRenderSums RenderWith(const RenderScene& scene, bool inside, std::uint64_t spp,
+                        std::uint64_t seed, int threads) {
+    McRenderOptions options;
+    options.seed = seed;
+    options.threads = threads;
+    options.area_lights_from_inside = inside;
+    McRenderSums sums(scene.Camera().Width(), scene.Camera().Height());
+    RenderMcPass(scene, options, spp, sums);
+    return sums;
+}
+
+}  // namespace
+
+TEST_CASE("Quad and disc lights from inside equal the paths that leave and hit them",
+          "[render][mc][area-lights]") {
+    // Two independent estimators of the same image (different seeds): the image means over the
+    // object of six AOVs per channel, z = difference / sqrt(se_a^2 + se_b^2) (pixels are
+    // independent). 18 comparisons at |z| <= 4: false failures with probability 18 x 6.3e-5 =
+    // 1.1e-3.
+    const RenderScene scene(BackLitSlab(8));
+    const std::uint64_t n_inside = 384, n_hits = 1536;
+    const McRenderSums inside = RenderWith(scene, true, n_inside, 31, 0);
+    const McRenderSums hits = RenderWith(scene, false, n_hits, 32, 0);
+    for (const RadianceAov aov : {kBeauty, kSubsurface, kSingle, kMultiple, kFront, kBack}) {
+        const AovMean a = MaskedMean(inside, aov), b = MaskedMean(hits, aov);
+        for (std::size_t c = 0; c < 3; ++c) {
+            const double se = std::hypot(a.std_error[c], b.std_error[c]);
+            INFO(AovName(aov) << " channel " << c << ": from inside " << a.mean[c] << " +- "
+                              << a.std_error[c] << ", by hits " << b.mean[c] << " +- "
+                              << b.std_error[c]);
+            CHECK(std::abs(a.mean[c] - b.mean[c]) <= 4.0 * se);
+            // Power: a 10 % difference of the whole and of the back-lit light is seen.
+            if (aov == kBeauty || aov == kBack) CHECK(4.0 * se < 0.10 * b.mean[c]);
+        }
+    }
+    // The light through the slab is what the estimator is for: its per-sample variance
+    // (se^2 x spp) is lower (measured about 4x lower; asked: at least 2x).
+    const AovMean a = MaskedMean(inside, kBack), b = MaskedMean(hits, kBack);
+    for (std::size_t c = 0; c < 3; ++c)
+        CHECK(a.std_error[c] * a.std_error[c] * static_cast<double>(n_inside) <
+              0.5 * b.std_error[c] * b.std_error[c] * static_cast<double>(n_hits));
+}
+
+TEST_CASE("Area lights from inside: bitwise the same for any thread count and split into passes",
+          "[render][mc][area-lights]") {
+    const RenderScene scene(BackLitSlab(6));
+    const McRenderSums one = RenderWith(scene, true, 4, 5, 1);
+    const McRenderSums two = RenderWith(scene, true, 4, 5, 2);
+    McRenderOptions options;
+    options.seed = 5;
+    options.threads = 2;
+    McRenderSums split(6, 6);
+    RenderMcPass(scene, options, 3, split);
+    RenderMcPass(scene, options, 1, split);
+    CHECK(one.sum == two.sum);
+    CHECK(one.sum2 == two.sum2);
+    CHECK(one.odd_sum == two.odd_sum);
+    CHECK(one.sum == split.sum);
+    CHECK(one.rays == split.rays);
+}
