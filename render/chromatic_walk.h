@@ -175,10 +175,10 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
             if (!(now[0] > 0.0 || now[1] > 0.0 || now[2] > 0.0)) break;  // absorbed everywhere
             record.Collision(pos, dir, now, scatters + 1);
             if (medium.same_g) {  // p_HG,c = p_HG,k: no weight
-                dir = mj.g == 0.0 ? mc::IsotropicDirection(draw.mu_u, draw.azimuth)
-                                  : mc::RotateAbout(dir,
-                                                    mc::SampleHenyeyGreenstein(mj.g, draw.mu_u),
-                                                    draw.azimuth);
+                dir = mj.g == 0.0
+                          ? mc::IsotropicDirection(draw.mu_u, draw.azimuth)
+                          : mc::RotateAbout(dir, mc::SampleHenyeyGreenstein(mj.g, draw.mu_u),
+                                            draw.azimuth);
             } else {
                 // The hero's HG (exactly 2u - 1 at g = 0); every channel's density at it.
                 const double cos_theta = mc::SampleHenyeyGreenstein(mj.g, draw.mu_u);

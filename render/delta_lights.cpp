@@ -234,14 +234,16 @@ void DeltaLights::Add(int object, const Plane& plane, std::uint32_t plane_index,
         const double phase =
             mc::HenyeyGreensteinPdf(medium.g, Dot(beam.direction, -1.0 * incident)) /
             (2.0 * std::numbers::pi);
-        sum[c] += power[c] * cos_y * beam.spread * std::exp(-medium.mut * inside) * phase /
-                  (eta * eta);
+        sum[c] +=
+            power[c] * cos_y * beam.spread * std::exp(-medium.mut * inside) * phase / (eta * eta);
     }
 }
 
 namespace {
 
-bool AnyPositive(const scene::Rgb& x) { return x[0] > 0.0 || x[1] > 0.0 || x[2] > 0.0; }
+bool AnyPositive(const scene::Rgb& x) {
+    return x[0] > 0.0 || x[1] > 0.0 || x[2] > 0.0;
+}
 
 }  // namespace
 
@@ -282,7 +284,8 @@ void DeltaLights::InScattered(int object, const Vec3& v, const Vec3& incident, s
     out[0] = out[1] = scene::Rgb{0.0, 0.0, 0.0};
     if (Empty()) return;
     // One point on every quad and disc light, uniform in its area, as a point light of
-    // intensity L A (times cos theta_y, applied in Add) (docs/rendering.md#26-area-lights-from-inside).
+    // intensity L A (times cos theta_y, applied in Add)
+    // (docs/rendering.md#26-area-lights-from-inside).
     std::vector<scene::Light> points;
     points.reserve(planar_.size());
     for (const int i : planar_) {
@@ -418,8 +421,7 @@ void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights, 
     }
 }
 
-scene::Rgb DeltaLights::LambertIrradiance(const Vec3& x, const Vec3& n,
-                                          std::uint64_t& rays) const {
+scene::Rgb DeltaLights::LambertIrradiance(const Vec3& x, const Vec3& n, std::uint64_t& rays) const {
     scene::Rgb sum{0.0, 0.0, 0.0};
     for (const scene::Light& light : lights_) {
         if (light.kind == Kind::kDirectional) {

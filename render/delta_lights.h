@@ -119,9 +119,9 @@ class DeltaLights {
     // emitting side in `normal`; weighted by cos theta_y, and shadowed by other area lights).
     void AddDirect(int object, const std::vector<scene::Light>& lights, bool area, const Vec3& v,
                    const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const;
-    void AddChain(int object, const std::vector<scene::Light>& lights, bool area,
-                  const Vec3& image, const std::vector<std::uint32_t>& chain, double weight,
-                  const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const;
+    void AddChain(int object, const std::vector<scene::Light>& lights, bool area, const Vec3& image,
+                  const std::vector<std::uint32_t>& chain, double weight, const Vec3& incident,
+                  scene::Rgb out[2], std::uint64_t& rays) const;
     void Add(int object, const Plane& plane, std::uint32_t plane_index, const RefractedBeam& beam,
              const Vec3& v, const Vec3& incident, const scene::Light& light, bool area,
              const Vec3& to_light, double light_distance, scene::Rgb out[2],

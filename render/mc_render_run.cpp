@@ -269,7 +269,7 @@ void CheckSumsConsistent(const McRenderSums& sums, double wall_seconds) {
                        " = " + std::to_string(sums.samples * pixels));
     if (sums.lost_paths > sums.paths)
         throw BadInput("lost_paths = " + std::to_string(sums.lost_paths) +
-                                    " exceeds paths = " + std::to_string(sums.paths));
+                       " exceeds paths = " + std::to_string(sums.paths));
     if (!(std::isfinite(wall_seconds) && wall_seconds >= 0))
         throw BadInput("wall_seconds must be finite and >= 0");
     auto first_negative = [](const std::vector<double>& v, std::size_t stride, std::size_t offset) {
@@ -284,22 +284,20 @@ void CheckSumsConsistent(const McRenderSums& sums, double wall_seconds) {
         const std::size_t i = first_negative(*values, 1, 0);
         if (i < values->size())
             throw BadInput("a " + std::string(name) + " is negative (pixel " +
-                                        std::to_string(i / (kRadianceAovs * 3)) + ")");
+                           std::to_string(i / (kRadianceAovs * 3)) + ")");
     }
     // Rounded addition is monotone, so a sum over all samples is never below the same sum over
     // the odd ones (the even half would be negative).
     for (std::size_t i = 0; i < sums.sum.size(); ++i)
         if (sums.odd_sum[i] > sums.sum[i] || sums.odd_sum2[i] > sums.sum2[i])
             throw BadInput("an odd-sample sum exceeds the full sum (pixel " +
-                                        std::to_string(i / (kRadianceAovs * 3)) + ")");
+                           std::to_string(i / (kRadianceAovs * 3)) + ")");
     const double samples = static_cast<double>(sums.samples);
     for (std::size_t p = 0; p < pixels; ++p) {
         const double mask = sums.geometry[p * 5], depth = sums.geometry[p * 5 + 4];
         if (!(mask >= 0 && mask <= samples))
-            throw BadInput("pixel " + std::to_string(p) +
-                                        ": mask sum outside [0, samples]");
-        if (depth < 0)
-            throw BadInput("pixel " + std::to_string(p) + ": depth sum is negative");
+            throw BadInput("pixel " + std::to_string(p) + ": mask sum outside [0, samples]");
+        if (depth < 0) throw BadInput("pixel " + std::to_string(p) + ": depth sum is negative");
     }
 }
 

@@ -84,7 +84,8 @@ struct WalkRecord {
         delta->InScattered(object, pos, incident, light, *delta_rng, delta_rays);
         const int single = scatters_before + n == 1 ? 1 : 0;
         for (int side = 0; side < 2; ++side)
-            for (std::size_t c = 0; c < 3; ++c) delta_light[single][side][c] += w[c] * light[side][c];
+            for (std::size_t c = 0; c < 3; ++c)
+                delta_light[single][side][c] += w[c] * light[side][c];
     }
 };
 
@@ -100,7 +101,9 @@ struct PathCounters {
     std::uint64_t rays = 0, steps = 0, lost = 0;
 };
 
-bool AnyPositive(const scene::Rgb& x) { return x[0] > 0.0 || x[1] > 0.0 || x[2] > 0.0; }
+bool AnyPositive(const scene::Rgb& x) {
+    return x[0] > 0.0 || x[1] > 0.0 || x[2] > 0.0;
+}
 
 class PathTracer {
   public:
@@ -147,7 +150,8 @@ class PathTracer {
         auto add_as = [&](const scene::Rgb& value, bool in_medium, int scattered,
                           bool entered_front) {
             auto to = [&](RadianceAov aov) {
-                for (int c = 0; c < 3; ++c) out.radiance[aov][c] += value[static_cast<std::size_t>(c)];
+                for (int c = 0; c < 3; ++c)
+                    out.radiance[aov][c] += value[static_cast<std::size_t>(c)];
             };
             to(kBeauty);
             if (first == FirstHit::kOpaque) {

@@ -35,8 +35,8 @@ std::string ChromaticMaterial(const scene::Rgb& mua, const scene::Rgb& mus, cons
 // `environment`, seen by a pinhole camera from above the floor: paths meet the medium, the
 // floor, and the medium again after a bounce. A cube has 6 face planes: the delta light's next
 // events (a construction per plane, render/delta_lights.h) stay cheap.
-std::string CubeOnFloor(const std::string& material, const std::string& floor,
-                        double environment, int pixels) {
+std::string CubeOnFloor(const std::string& material, const std::string& floor, double environment,
+                        int pixels) {
     return R"({"camera": {"type": "pinhole", "position": [3, 4, 12], "look_at": [0, 0, 0],
                  "up": [0, 1, 0], "fov_deg": 24, "width": )" +
            std::to_string(pixels) + R"(, "height": )" + std::to_string(pixels) + R"(},
@@ -59,7 +59,9 @@ scene::Scene WithPointLight(scene::Scene s, const scene::Rgb& intensity) {
     return s;
 }
 
-scene::Scene Parse(const std::string& json) { return scene::ParseScene(json, "test-scene.json"); }
+scene::Scene Parse(const std::string& json) {
+    return scene::ParseScene(json, "test-scene.json");
+}
 
 }  // namespace
 
@@ -97,13 +99,13 @@ TEST_CASE("A grey object renders three bitwise-equal channels (one walk for all)
 TEST_CASE("A chromatic object's channels equal the grey renders of each channel's medium",
           "[render][mc][chromatic]") {
     // The chromatic walk (a hero channel's flights and HG, MIS weights over the channels; the
-    // g differ, so the phase functions weigh in) against three renders of one channel's medium in all channels, which the
-    // plane-parallel kernel walks (one weight, no mixture). Same scene otherwise, with a point
-    // light (next events inside the medium weighted per channel) and a coloured floor. Different
-    // seeds: independent estimates. Compared: the image means over the object's pixels of
-    // beauty, single and multiple, z = difference / sqrt(se_a^2 + se_b^2) (pixels independent:
-    // each has its own Philox streams). 9 comparisons at |z| <= 4: false failures with
-    // probability 9 x 6.3e-5 = 6e-4.
+    // g differ, so the phase functions weigh in) against three renders of one channel's medium in
+    // all channels, which the plane-parallel kernel walks (one weight, no mixture). Same scene
+    // otherwise, with a point light (next events inside the medium weighted per channel) and a
+    // coloured floor. Different seeds: independent estimates. Compared: the image means over the
+    // object's pixels of beauty, single and multiple, z = difference / sqrt(se_a^2 + se_b^2)
+    // (pixels independent: each has its own Philox streams). 9 comparisons at |z| <= 4: false
+    // failures with probability 9 x 6.3e-5 = 6e-4.
     const scene::Rgb mua{0.02, 0.08, 0.3}, mus{1.2, 2.0, 2.6}, g{0.0, 0.5, 0.8};
     const double eta = 1.4;
     const scene::Rgb floor{0.7, 0.5, 0.3}, light{3.0, 2.0, 1.0};
@@ -116,14 +118,13 @@ TEST_CASE("A chromatic object's channels equal the grey renders of each channel'
     for (int c = 0; c < 3; ++c) {
         const std::size_t cc = static_cast<std::size_t>(c);
         const RenderScene grey(WithPointLight(
-            Parse(CubeOnFloor(Medium(mua[cc], mus[cc], g[cc], eta), floor_json, 0.7, 12)),
-            light));
+            Parse(CubeOnFloor(Medium(mua[cc], mus[cc], g[cc], eta), floor_json, 0.7, 12)), light));
         const McRenderSums b = Render(grey, spp, 22, 0);
         for (const RadianceAov aov : {kBeauty, kSingle, kMultiple}) {
             const AovMean ma = MaskedMean(a, aov), mb = MaskedMean(b, aov);
             const double se = std::hypot(ma.std_error[cc], mb.std_error[cc]);
-            INFO("channel " << c << ", " << AovName(aov) << ": chromatic " << ma.mean[cc]
-                            << " +- " << ma.std_error[cc] << ", grey " << mb.mean[cc] << " +- "
+            INFO("channel " << c << ", " << AovName(aov) << ": chromatic " << ma.mean[cc] << " +- "
+                            << ma.std_error[cc] << ", grey " << mb.mean[cc] << " +- "
                             << mb.std_error[cc]);
             CHECK(std::abs(ma.mean[cc] - mb.mean[cc]) <= k * se);
             // Power: the test resolves a 5 % difference of beauty.
@@ -171,9 +172,9 @@ TEST_CASE("A chromatic albedo-1 furnace: every sample's channel sum is 3 L, each
 TEST_CASE("A chromatic render is bitwise the same for any thread count and split into passes",
           "[render][mc][chromatic]") {
     const RenderScene scene(WithPointLight(
-        Parse(CubeOnFloor(ChromaticMaterial({0.02, 0.08, 0.3}, {1.2, 2.0, 2.6},
-                                              {0.0, 0.5, 0.8}, 1.4),
-                            "[0.7, 0.5, 0.3]", 0.7, 7)),
+        Parse(
+            CubeOnFloor(ChromaticMaterial({0.02, 0.08, 0.3}, {1.2, 2.0, 2.6}, {0.0, 0.5, 0.8}, 1.4),
+                        "[0.7, 0.5, 0.3]", 0.7, 7)),
         {3.0, 2.0, 1.0}));
     const McRenderSums one = Render(scene, 4, 9, 1);
     const McRenderSums two = Render(scene, 4, 9, 2);
