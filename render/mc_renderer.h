@@ -88,10 +88,12 @@ struct McRenderOptions {
     int threads = 0;                        ///< 0 = all cores
     mc::Roulette roulette;                  ///< inside media, as `sssval mc`
     std::uint64_t max_steps = 100'000'000;  ///< per medium visit, as `sssval mc`
-    /// Quad and disc lights by next-event estimation from every scattering event inside a
-    /// medium (docs/rendering.md#26-area-lights-from-inside); false: only by the paths that
-    /// leave the medium and hit them (the estimator before it, kept for tests and comparisons).
-    bool area_lights_from_inside = true;
+    /// Quad and disc lights also by next-event estimation from every scattering event inside a
+    /// medium (docs/rendering.md#26-area-lights-from-inside). Off by default: unbiased and
+    /// tested, but on a curved mesh (a construction per face plane per event) it costs more time
+    /// than it saves variance (measured in the docs); off, the paths that leave the medium and
+    /// hit the lights count them.
+    bool area_lights_from_inside = false;
 };
 
 /// The exact running sums of a render: per pixel, per radiance AOV and channel, the sum of the

@@ -85,6 +85,7 @@ TEST_CASE("Area lights from inside: bitwise the same for any thread count and sp
     McRenderOptions options;
     options.seed = 5;
     options.threads = 2;
+    options.area_lights_from_inside = true;
     McRenderSums split(6, 6);
     RenderMcPass(scene, options, 3, split);
     RenderMcPass(scene, options, 1, split);
