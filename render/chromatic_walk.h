@@ -88,8 +88,8 @@ inline int PickChannel(const scene::Rgb& q, double s, double u) {
 ///         incident, W, n) at every scattering event (W after the collision, n the event's
 ///         number on this walk), as the kernel's records do
 /// \param hero the channels' probabilities of being the hero, up to a factor (>= 0, sum > 0;
-///        a channel of 0 is never the hero, and its weight is then not an estimate: give 0
-///        only to a channel whose light does not matter)
+///        a channel of 0 is never the hero and gets weight 0: give 0 only to a channel whose
+///        light does not matter, e.g. of throughput 0)
 /// \return the number of collisions
 template <mc::Geometry G, class Record>
 std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
@@ -120,14 +120,16 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
     const int j = PickChannel(hero, hero_sum, choices.Uniform());
     const mc::Medium& mj = m[static_cast<std::size_t>(j)];
     scene::Rgb w{1.0, 1.0, 1.0}, r{1.0, 1.0, 1.0};
-    // One event: w_c *= f_c, r_k *= p_k, then both scaled so that max r = 1. False when no
-    // channel's density is left (r underflowed: a walk of probability < 1e-300).
+    // One event: w_c *= f_c, r_k *= p_k, then both scaled so that the largest r of a channel
+    // that can be the hero (q > 0) is 1, so that sum q r >= min q > 0. False when no such
+    // density is left (a walk of density < 1e-308 of the scale's: never in practice).
     auto update = [&](const scene::Rgb& f, const scene::Rgb& p) {
+        double largest = 0.0;
         for (std::size_t c = 0; c < 3; ++c) {
             w[c] *= f[c];
             r[c] *= p[c];
+            if (q[c] > 0.0) largest = std::max(largest, r[c]);
         }
-        const double largest = std::max(r[0], std::max(r[1], r[2]));
         if (!(largest > 0.0) || !std::isfinite(largest)) return false;
         const double scale = 1.0 / largest;
         for (std::size_t c = 0; c < 3; ++c) {
@@ -136,9 +138,16 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
         }
         return true;
     };
+    // W_c; a channel that cannot be the hero gets 0 (its throughput outside is 0: nothing to
+    // estimate, and its w and r may have left the range of doubles).
     auto weight = [&]() {
-        const double mixture = q[0] * r[0] + q[1] * r[1] + q[2] * r[2];
-        return scene::Rgb{w[0] / mixture, w[1] / mixture, w[2] / mixture};
+        double mixture = 0.0;
+        for (std::size_t c = 0; c < 3; ++c)
+            if (q[c] > 0.0) mixture += q[c] * r[c];
+        scene::Rgb out{0.0, 0.0, 0.0};
+        for (std::size_t c = 0; c < 3; ++c)
+            if (q[c] > 0.0) out[c] = w[c] / mixture;
+        return out;
     };
     const int region = first.beyond;
     int scatters = 0;

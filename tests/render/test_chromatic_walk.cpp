@@ -194,3 +194,20 @@ TEST_CASE("A chromatic render is bitwise the same for any thread count and split
     CHECK(one.paths == 4u * 7u * 7u);  // one path per sample and pixel
     CHECK(Render(scene, 4, 10, 2).sum != one.sum);
 }
+
+TEST_CASE("A channel of throughput 0 (a black floor channel) enters a chromatic object as 0",
+          "[render][mc][chromatic]") {
+    // After the floor (albedo 0 in blue) the path enters the cube with blue throughput 0: blue
+    // can never be the hero and its weight is 0, not 0 x inf (render/chromatic_walk.h). Every
+    // sum stays finite, and blue's opaque light (only through the floor) is exactly 0.
+    const RenderScene scene(Parse(CubeOnFloor(
+        ChromaticMaterial({0.02, 0.08, 0.3}, {1.2, 2.0, 2.6}, {0.0, 0.5, 0.8}, 1.4),
+        "[0.7, 0.5, 0.0]", 0.7, 8)));
+    const McRenderSums sums = Render(scene, 8, 4, 2);
+    for (std::size_t i = 0; i < sums.sum.size(); ++i) {
+        REQUIRE(std::isfinite(sums.sum[i]));
+        REQUIRE(std::isfinite(sums.sum2[i]));
+    }
+    CHECK(MaskedMean(sums, kOpaque).mean[2] == 0.0);
+    CHECK(MaskedMean(sums, kOpaque).mean[0] > 0.0);
+}
