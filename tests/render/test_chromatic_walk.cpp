@@ -200,9 +200,9 @@ TEST_CASE("A channel of throughput 0 (a black floor channel) enters a chromatic 
     // After the floor (albedo 0 in blue) the path enters the cube with blue throughput 0: blue
     // can never be the hero and its weight is 0, not 0 x inf (render/chromatic_walk.h). Every
     // sum stays finite, and blue's opaque light (only through the floor) is exactly 0.
-    const RenderScene scene(Parse(CubeOnFloor(
-        ChromaticMaterial({0.02, 0.08, 0.3}, {1.2, 2.0, 2.6}, {0.0, 0.5, 0.8}, 1.4),
-        "[0.7, 0.5, 0.0]", 0.7, 8)));
+    const RenderScene scene(Parse(
+        CubeOnFloor(ChromaticMaterial({0.02, 0.08, 0.3}, {1.2, 2.0, 2.6}, {0.0, 0.5, 0.8}, 1.4),
+                    "[0.7, 0.5, 0.0]", 0.7, 8)));
     const McRenderSums sums = Render(scene, 8, 4, 2);
     for (std::size_t i = 0; i < sums.sum.size(); ++i) {
         REQUIRE(std::isfinite(sums.sum[i]));
