@@ -24,13 +24,15 @@ namespace sssval::render {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// Format 3: the sums, their second moments, the odd samples' sums and second moments (the half
+// Format 4: the sums, their second moments, the odd samples' sums and second moments (the half
 // images, mc_renderer.h), the geometry, and a SHA-256 digest (core/sha256.h) of everything
-// before it, as 64 hex digits at the end of the file, like the MC checkpoint's. Format 2 had no
-// odd-sample sums, format 1 had a 64-bit FNV-1a digest.
-constexpr char kMagic[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '3'};
+// before it, as 64 hex digits at the end of the file, like the MC checkpoint's. Format 3 had
+// two AOVs fewer (no multiple_front, multiple_back), format 2 no odd-sample sums, format 1 a
+// 64-bit FNV-1a digest.
+constexpr char kMagic[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '4'};
 constexpr char kMagicFormat1[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '1'};
 constexpr char kMagicFormat2[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '2'};
+constexpr char kMagicFormat3[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '3'};
 // Doubles per pixel in the sums: four radiance arrays and the geometry.
 constexpr std::uint64_t kSumsPerPixel = 4 * kRadianceAovs * 3 + 5;
 constexpr std::size_t kDigestChars = 64;
@@ -337,6 +339,10 @@ McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path) {
             throw BadInput(
                 "a checkpoint of an older sssval (format 2, without the half images): render "
                 "again without --resume");
+        if (bytes.size() >= sizeof kMagic && bytes.compare(0, sizeof kMagic, kMagicFormat3, 8) == 0)
+            throw BadInput(
+                "a checkpoint of an older sssval (format 3, without the multiple_front and "
+                "multiple_back AOVs): render again without --resume");
         if (bytes.size() < sizeof kMagic + 8 + kDigestChars ||
             bytes.compare(0, sizeof kMagic, kMagic, 8) != 0)
             throw BadInput("not an sssval render checkpoint");

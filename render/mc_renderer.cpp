@@ -121,6 +121,8 @@ class PathTracer {
                     out.radiance[kSubsurface][c] += value;
                     out.radiance[scattered == 1 ? kSingle : kMultiple][c] += value;
                     out.radiance[entered_front ? kFront : kBack][c] += value;
+                    if (scattered > 1)
+                        out.radiance[entered_front ? kMultipleFront : kMultipleBack][c] += value;
                 }
             }
         };
@@ -231,9 +233,9 @@ class PathTracer {
 }  // namespace
 
 const char* AovName(RadianceAov aov) {
-    static constexpr const char* kNames[kRadianceAovs] = {"beauty", "surface",  "subsurface",
-                                                          "single", "multiple", "unscattered",
-                                                          "front",  "back",     "opaque"};
+    static constexpr const char* kNames[kRadianceAovs] = {
+        "beauty", "surface", "subsurface", "single",         "multiple",     "unscattered",
+        "front",  "back",    "opaque",     "multiple_front", "multiple_back"};
     return kNames[aov];
 }
 

@@ -31,6 +31,10 @@
 //                light (in the forward sense: where the light entered), by the camera's
 //                front/back rule (camera_model.h): front + back = subsurface
 //   opaque       first meets an opaque surface
+//   multiple_front, multiple_back
+//                front and back without the single-scattered light (>= 2 scattering events):
+//                what the diffusion pipeline's sss_front and sss_back model (its profiles are
+//                the multiply scattered light; docs/rendering.md#like-for-like-pairs)
 // and per pixel (no error): mask (fraction of samples whose first hit is translucent), normal
 // (mean first-hit normal, outward) and depth (mean first-hit distance; 0 where nothing is hit).
 //
@@ -69,6 +73,8 @@ enum RadianceAov : int {
     kFront,
     kBack,
     kOpaque,
+    kMultipleFront,
+    kMultipleBack,
     kRadianceAovs
 };
 

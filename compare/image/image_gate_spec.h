@@ -20,9 +20,11 @@
 //                        "sample_spacing_mfp": 0.25,   diffusion map spacing (default 0.25)
 //                        "irradiance_samples": 64 } ], diffusion light samples (default 64)
 //     "image_checks": [ { "case": "skin-sphere-24", "model": "bd",
-//                         "pair": "subsurface=sss+single",   or "front=sss_front",
-//                                                            "back=sss_back" (or just the MC
-//                                                            AOV: "subsurface", "front", "back")
+//                         "pair": "subsurface=sss+single",   or "multiple_front=sss_front",
+//                                                            "multiple_back=sss_back",
+//                                                            "single" (or just the MC
+//                                                            AOV: "subsurface", "multiple_front",
+//                                                            "multiple_back", "single")
 //                         "metric": "relmse",               relmse, bias_percent, p95,
 //                                                           fraction_z_above_3,
 //                                                           edge_bias_percent,

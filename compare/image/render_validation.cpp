@@ -196,7 +196,14 @@ std::vector<ErrorSplit> SplitErrors(const ModelRenderValidation& model,
 }  // namespace
 
 std::vector<ImageLayerPair> PhysicalAovPairs() {
-    return {{"subsurface", {"sss", "single"}}, {"front", {"sss_front"}}, {"back", {"sss_back"}}};
+    // Like for like (docs/rendering.md#like-for-like-pairs): the pipeline's sss_front and
+    // sss_back are its profiles' multiply scattered light, so they pair with the MC's light of
+    // two and more scattering events on each side; its single-scattering term pairs with the
+    // MC's single, and the whole subsurface light with both.
+    return {{"subsurface", {"sss", "single"}},
+            {"multiple_front", {"sss_front"}},
+            {"multiple_back", {"sss_back"}},
+            {"single", {"single"}}};
 }
 
 std::vector<std::string> RenderableModels() {
@@ -424,10 +431,11 @@ std::string FormatRenderValidationMarkdown(const RenderValidation& v,
           "render per model.\n\n";
     md << "- Produced by: `" << command_line << "` (sssval " << kVersion << ", git " << kGitRevision
        << ", scene hash " << v.scene_hash << ")\n";
-    md << "- Pairs (MC = diffusion): `subsurface = sss + single` (all light that scattered "
-          "inside), "
-          "`front = sss_front` (entered on the camera's side), `back = sss_back` (entered on the "
-          "far side, back-lit).\n";
+    md << "- Pairs (MC = diffusion), like for like: `subsurface = sss + single` (all light that "
+          "scattered inside), `multiple_front = sss_front` (scattered twice or more, entered on "
+          "the camera's side), `multiple_back = sss_back` (scattered twice or more, entered on the "
+          "far side: back-lit), `single` (scattered once; the pipeline's first-order "
+          "term of a flat half-space; off for a model of the total light, such as burley).\n";
     md << "- Metrics over the MC's object mask, R, G, B pooled: relMSE = mean (t - r)^2 / (r^2 + "
           "eps), eps = "
        << FormatSignificant(v.eps, 3)
@@ -490,12 +498,13 @@ std::string FormatRenderValidationMarkdown(const RenderValidation& v,
     }
 
     md << "\n## Front-lit and back-lit parts\n\n";
+    md << "Multiply scattered light (the part the profiles model), by where it entered.\n\n";
     md << "| model | front relMSE | front bias % | front p95 | back relMSE | back bias % | back "
           "p95 |\n|---|---|---|---|---|---|---|\n";
     for (const ModelRenderValidation& m : v.models) {
         if (!m.error.empty()) continue;
         md << "| " << m.model;
-        for (const char* label : {"front=sss_front", "back=sss_back"}) {
+        for (const char* label : {"multiple_front=sss_front", "multiple_back=sss_back"}) {
             const PairSummary* p = FindPair(m, label);
             if (!p) {
                 md << " | - | - | -";

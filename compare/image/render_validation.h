@@ -6,9 +6,14 @@
 // model. Both come through the render cache (compare/image/render_cache.h).
 //
 // The AOVs compared (PhysicalAovPairs), reference (MC) = test (diffusion):
-//   subsurface = sss + single   all light that scattered inside the medium
-//   front      = sss_front      the part that entered on the camera's side
-//   back       = sss_back       the part that entered on the far side (back-lit)
+//   subsurface     = sss + single   all light that scattered inside the medium
+//   multiple_front = sss_front      scattered twice or more, entered on the camera's side
+//   multiple_back  = sss_back       scattered twice or more, entered on the far side (back-lit)
+//   single         = single         scattered once (the pipeline's first-order term)
+// Like for like (docs/rendering.md#like-for-like-pairs): the profiles, the oracle's included,
+// are the multiply scattered light, so the front/back split is of the MC's multiply scattered
+// light; the MC's front and back AOVs hold single scattering too (a third of the backlit disc's
+// front-lit light), which no profile models.
 // over the MC's object mask (pixels whose first hit is translucent), with the image metrics of
 // compare/image/image_diff.h on the pooled R, G, B values ("rgb"). The Fresnel mirror reflection
 // (the MC's `surface`) and unscattered light are in neither side of a pair.
@@ -45,7 +50,8 @@
 
 namespace sssval {
 
-/// \brief subsurface=sss+single, front=sss_front, back=sss_back.
+/// \brief subsurface=sss+single, multiple_front=sss_front, multiple_back=sss_back,
+///        single (the same layer on both sides).
 std::vector<ImageLayerPair> PhysicalAovPairs();
 
 /// \brief Every profile model the diffusion renderer supports (the non-single-scattering

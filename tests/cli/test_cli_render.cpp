@@ -46,7 +46,7 @@ TEST_CASE("render --method mc writes render.exr, beauty.png and summary.json", "
     CHECK(exr.image.Width() == 8);
     CHECK(exr.image.Height() == 6);
     for (const char* layer : {"beauty", "surface", "subsurface", "single", "multiple", "front",
-                              "back", "opaque", "unscattered"}) {
+                              "back", "opaque", "unscattered", "multiple_front", "multiple_back"}) {
         INFO(layer);
         REQUIRE(exr.image.HasLayer(layer));
         CHECK(exr.image.Layer(layer).HasStdError());

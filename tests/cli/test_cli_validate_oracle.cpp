@@ -24,9 +24,30 @@ const char* const kFlatBlock = R"({
                             "eta": 1.3}}]
 })";
 
+// A wide, thin slab (docs/rendering.md#like-for-like-pairs): 2 transport mfp thick (1/sigma_t'
+// = 1 mm), 24 mm = 24 mfp wide (the diffusion length 1/sigma_tr is 1.8 mm, so the sides are 6
+// of them from the view), lit on both faces by a constant environment and seen from above at
+// its middle: there a laterally infinite slab is exact, so the MC's own slab R and T rendered
+// by the pipeline (oracle@auto-thickness) must give the MC render's multiply scattered light on
+// both sides, and the semi-infinite oracle must not.
+const char* const kThinSlab = R"({
+  "camera": {"type": "orthographic", "position": [0, 60, 0], "look_at": [0, 0, 0],
+             "up": [0, 0, -1], "view_width": 4, "width": 12, "height": 12},
+  "environment": {"type": "constant", "radiance": 1},
+  "objects": [{"name": "slab", "shape": {"type": "box", "size": [24, 2, 24]},
+               "material": {"type": "translucent", "mua": 0.1, "mus": 0.9, "g": 0,
+                            "eta": 1.3}}]
+})";
+
 const nlohmann::json* Row(const nlohmann::json& report, const std::string& model) {
     for (const auto& m : report["models"])
         if (m["model"] == model) return &m;
+    return nullptr;
+}
+
+const nlohmann::json* Pair(const nlohmann::json& row, const std::string& pair) {
+    for (const auto& p : row["pairs"])
+        if (p["pair"] == pair) return &p;
     return nullptr;
 }
 
@@ -74,6 +95,14 @@ TEST_CASE("validate-render --oracle: no method error on a flat block; the split 
     INFO("method error " << method << " +- " << noise << " %");
     CHECK(noise > 0.0);
     CHECK(std::abs(method) <= 3.0 * noise + 0.5);
+    // The same for the multiply scattered light alone (the front-lit part: the pair the
+    // profiles model, docs/rendering.md#like-for-like-pairs).
+    const nlohmann::json* front = Pair(*oracle, "multiple_front=sss_front");
+    REQUIRE(front != nullptr);
+    const double front_method = (*front)["bias_percent"],
+                 front_noise = (*front)["oracle_noise"]["bias_percent"];
+    INFO("multiple_front method error " << front_method << " +- " << front_noise << " %");
+    CHECK(std::abs(front_method) <= 3.0 * front_noise + 0.5);
     // bd's error on this flat medium is the profile's: the split says so, and its parts
     // compose to the total ((1 + total) = (1 + profile)(1 + method), in ratios).
     const auto& split = (*bd)["error_split"][0];
@@ -93,6 +122,58 @@ TEST_CASE("validate-render --oracle: no method error on a flat block; the split 
     const auto report2 = nlohmann::json::parse(test::ReadWhole(s / "v/report.json"));
     CHECK((*Row(report2, "oracle"))["cache_hit"] == true);
     CHECK((*Row(report2, "oracle"))["pairs"] == (*oracle)["pairs"]);
+}
+
+TEST_CASE("validate-render --oracle: no method error inside a wide thin slab with auto thickness",
+          "[cli][oracle]") {
+    test::ScratchDir s("validate-oracle-slab");
+    std::ofstream(s / "slab.json") << kThinSlab;
+    const auto run = test::RunSssval(s, {"validate-render",
+                                         "slab.json",
+                                         "--models",
+                                         "qd@auto-thickness",
+                                         "--oracle",
+                                         "--oracle-photons",
+                                         "100000",
+                                         "--spp",
+                                         "256",
+                                         "--pixel-samples",
+                                         "1",
+                                         "--sample-spacing",
+                                         "0.5",
+                                         "--irradiance-samples",
+                                         "64",
+                                         "--out",
+                                         "v",
+                                         "--cache-dir",
+                                         "c",
+                                         "--quiet"});
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    const auto report = nlohmann::json::parse(test::ReadWhole(s / "v/report.json"));
+    const nlohmann::json* slab = Row(report, "oracle@auto-thickness");
+    const nlohmann::json* semi = Row(report, "oracle");
+    REQUIRE(slab != nullptr);
+    REQUIRE(semi != nullptr);
+    for (const char* name : {"multiple_front=sss_front", "multiple_back=sss_back"}) {
+        INFO(name);
+        const nlohmann::json* pair = Pair(*slab, name);
+        REQUIRE(pair != nullptr);
+        // Within 3 standard errors (the MC render's, about 0.8 %, dominates the oracle splits'
+        // spread) plus the 0.5 % the pipeline's quadrature is allowed at a map spacing of 0.5
+        // mfp, as on the flat block: a two-sided 3-sigma bound fails about 0.3 % of seeds per
+        // pair for an exact method, 0.5 % for the two. Measured: +0.34 +- 0.8 % (front), -0.01
+        // +- 0.9 % (back).
+        const double method = (*pair)["bias_percent"];
+        const double noise = (*pair)["oracle_noise"]["bias_percent"];
+        INFO("method error " << method << " +- " << noise << " %");
+        CHECK(noise > 0.0);
+        CHECK(std::abs(method) <= 3.0 * noise + 0.5);
+    }
+    // The test can tell: the semi-infinite profiles put the back-lit light along the surface
+    // and reflect what the slab transmits (measured +12 % front, -48 % back).
+    CHECK((*Pair(*semi, "multiple_front=sss_front"))["bias_percent"].get<double>() > 6.0);
+    CHECK((*Pair(*semi, "multiple_back=sss_back"))["bias_percent"].get<double>() < -30.0);
 }
 
 TEST_CASE("validate-render --oracle: bad options exit 2", "[cli][oracle]") {

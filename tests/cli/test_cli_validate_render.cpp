@@ -76,9 +76,9 @@ TEST_CASE("CLI validate-render: report, strips, and the cached second run") {
     INFO(first.err);
     REQUIRE(first.status == 0);
     CHECK(first.out.empty());  // --quiet
-    for (const char* f :
-         {"v/report.md", "v/report.json", "v/reference.exr", "v/bd/render.exr", "v/bd/metrics.json",
-          "v/bd/strip_subsurface_vs_sss_single.png", "v/dipole/strip_front_vs_sss_front.png"})
+    for (const char* f : {"v/report.md", "v/report.json", "v/reference.exr", "v/bd/render.exr",
+                          "v/bd/metrics.json", "v/bd/strip_subsurface_vs_sss_single.png",
+                          "v/dipole/strip_multiple_front_vs_sss_front.png"})
         CHECK(std::filesystem::exists(scratch / f));
     const auto report = nlohmann::json::parse(ReadWhole(scratch / "v/report.json"));
     CHECK(report["mc"]["cache_hit"] == false);

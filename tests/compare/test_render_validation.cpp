@@ -78,10 +78,11 @@ TEST_CASE("render validation: rows, finite values, and the cache hit of a second
         INFO(m.model);
         REQUIRE(m.error.empty());
         CHECK_FALSE(m.cache_hit);
-        REQUIRE(m.pairs.size() == 3);
+        REQUIRE(m.pairs.size() == 4);
         CHECK(m.pairs[0].pair == "subsurface=sss+single");
-        CHECK(m.pairs[1].pair == "front=sss_front");
-        CHECK(m.pairs[2].pair == "back=sss_back");
+        CHECK(m.pairs[1].pair == "multiple_front=sss_front");
+        CHECK(m.pairs[2].pair == "multiple_back=sss_back");
+        CHECK(m.pairs[3].pair == "single");
         for (const PairSummary& p : m.pairs) {
             CHECK(std::isfinite(p.relmse));
             CHECK(p.relmse >= 0.0);
@@ -128,7 +129,7 @@ TEST_CASE("render validation: rows, finite values, and the cache hit of a second
     WriteRenderValidation(out.string(), first, "test");
     for (const char* f :
          {"report.md", "report.json", "reference.exr", "bd/render.exr",
-          "bd/strip_subsurface_vs_sss_single.png", "dipole/strip_back_vs_sss_back.png"})
+          "bd/strip_subsurface_vs_sss_single.png", "dipole/strip_multiple_back_vs_sss_back.png"})
         CHECK(fs::exists(out / f));
     std::ifstream in(out / "report.json");
     const nlohmann::json j = nlohmann::json::parse(in);

@@ -95,6 +95,11 @@ TEST_CASE("An altered, truncated, foreign or older render checkpoint is refused"
     WriteBytes(path, format2);
     CHECK_THAT(Refusal(path), Contains("older sssval (format 2"));
 
+    std::string format3 = bytes;  // before multiple_front and multiple_back
+    format3[7] = '3';
+    WriteBytes(path, format3);
+    CHECK_THAT(Refusal(path), Contains("older sssval (format 3"));
+
     CHECK_THAT(Refusal((dir / "missing.bin").string()), Contains("missing.bin"));
     CHECK_THAT(Refusal(dir.string()), Contains("directory"));
 }
@@ -129,7 +134,7 @@ TEST_CASE("A checkpoint whose header and sums disagree is refused naming the fil
         {[](McRenderSums& s) { s.lost_paths = 127; }, "lost_paths = 127 exceeds paths = 126"},
         {[](McRenderSums& s) { s.sum[40] = -2.5e29; }, "radiance sum is negative (pixel 1)"},
         {[](McRenderSums& s) { s.sum2[3] = -1e-300; }, "radiance second moment is negative"},
-        {[](McRenderSums& s) { s.odd_sum[30] = s.sum[30] * 2; },
+        {[](McRenderSums& s) { s.odd_sum[45] = s.sum[45] * 2; },
          "odd-sample sum exceeds the full sum (pixel 1)"},
         {[](McRenderSums& s) { s.odd_sum2[3] = -1e-300; }, "odd-sample radiance second moment"},
         {[](McRenderSums& s) { s.geometry[10] = 8; }, "pixel 2: mask sum outside [0, samples]"},

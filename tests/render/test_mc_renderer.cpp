@@ -77,6 +77,11 @@ TEST_CASE("The AOVs add up: beauty = surface + subsurface + unscattered + opaque
             if (covered == 0.0) continue;  // background pixels see the environment directly
             CHECK(v(kSubsurface) == Approx(v(kSingle) + v(kMultiple)).epsilon(1e-12));
             CHECK(v(kSubsurface) == Approx(v(kFront) + v(kBack)).epsilon(1e-12));
+            // The multiply scattered part of each side, as the diffusion pipeline's sss_front
+            // and sss_back (docs/rendering.md#like-for-like-pairs).
+            CHECK(v(kMultiple) == Approx(v(kMultipleFront) + v(kMultipleBack)).epsilon(1e-12));
+            CHECK(v(kMultipleFront) <= v(kFront));
+            CHECK(v(kMultipleBack) <= v(kBack));
         }
     const AovMean beauty = MaskedMean(sums, kBeauty), surface = MaskedMean(sums, kSurface);
     // The Fresnel reflection of a constant environment at eta 1.4 over the visible disc: between
