@@ -118,9 +118,13 @@ double ProfileSet::DiscMean(std::size_t k, double d) const {
     // cos theta = (r^2 + d^2 - R^2) / (2 r d); for d < R the disc holds the whole circle for
     // r < R - d [e.g. the "disc overlap" integral of Jensen & Buhler 2002's near field].
     const double radius = sample_radius_, r2 = radius * radius;
+    // Table mode: the table (below r_min it is held at r_min, as here).
+    const bool table = eval_ == ProfileEval::kTable && !log_r_.empty();
     const Function& f = direct_[k];
     const double lo = r_min_;
-    auto rd = [&f, lo](double r) { return f(std::max(r, lo)); };
+    auto rd = [this, table, &f, k, lo](double r) {
+        return table ? One(k, std::max(r, lo)) : f(std::max(r, lo));
+    };
     auto full = [&rd](double r) { return rd(r) * 2.0 * std::numbers::pi * r; };
     auto arc = [&rd, d, r2](double r) {
         if (!(r > 0.0)) return 0.0;
@@ -175,6 +179,22 @@ void ProfileSet::Evaluate(double r, double* out) const {
         const double v = h00 * y[0] + h10 * step_ * m[0] + h01 * y[1] + h11 * step_ * m[1];
         out[k] = logarithmic_[k] ? std::exp(v) : v;
     }
+}
+
+double ProfileSet::One(std::size_t k, double r) const {
+    if (!(r > r_min_)) return at_r_min_[k];
+    if (eval_ == ProfileEval::kDirect || !(r < r_max_)) return direct_[k](r);
+    const std::size_t nodes = log_r_.size();
+    const double s = (std::log(r) - log_r_min_) * inv_step_;
+    const auto j = std::min(static_cast<std::size_t>(s), nodes - 2);
+    const double t = s - static_cast<double>(j);
+    const double t2 = t * t, t3 = t2 * t;
+    const double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
+    const double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
+    const double* y = &y_[k * nodes + j];
+    const double* m = &m_[k * nodes + j];
+    const double v = h00 * y[0] + h10 * step_ * m[0] + h01 * y[1] + h11 * step_ * m[1];
+    return logarithmic_[k] ? std::exp(v) : v;
 }
 
 void ProfileSet::Mass(double rho, double* out) const {

@@ -31,7 +31,11 @@
 // disc of radius R centred on it,
 //   K(d) = (1 / pi R^2) integral over the disc of Rd(|x|) dA
 // (one radial integral, DiscMean), exact for any profile when the shading point's surroundings
-// are flat and the samples tile it with discs. For d >= 8 R the disc mean is Rd(d) (relative
+// are flat and the samples tile it with discs. In table mode the integral is of the profile's
+// table (its interpolation error, ~1e-6, is far below the kernel table's): the ~170 profile
+// values each kernel node's quadrature takes cost table look-ups, not model evaluations
+// (the classical multipole's slab R and T, a mode sum of Bessel functions near the source,
+// took 97 s of kernel building for the backlit disc's two auto-thickness nodes before). For d >= 8 R the disc mean is Rd(d) (relative
 // difference ~ R^2 laplacian(Rd) / (8 Rd), below 1e-3 there for R <= 0.2 mfp); below R / 100 it
 // is held at its value at R / 100 (it changes like (d / R)^2). Table mode tabulates ln K on its
 // own log grid [R / 100, 8 R] (kNodesPerDecade per decade, the same monotone cubic); direct mode
@@ -101,6 +105,8 @@ class ProfileSet {
     std::size_t kernel_nodes_ = 0;
     std::vector<double> ky_, km_;
     double DiscMean(std::size_t k, double d) const;
+    /// Profile k at r as Evaluate gives it (the table in table mode).
+    double One(std::size_t k, double r) const;
     std::vector<double> at_r_min_;
 };
 
