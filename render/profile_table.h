@@ -35,11 +35,12 @@
 // table (its interpolation error, ~1e-6, is far below the kernel table's): the ~170 profile
 // values each kernel node's quadrature takes cost table look-ups, not model evaluations
 // (the classical multipole's slab R and T, a mode sum of Bessel functions near the source,
-// took 97 s of kernel building for the backlit disc's two auto-thickness nodes before). For d >= 8 R the disc mean is Rd(d) (relative
-// difference ~ R^2 laplacian(Rd) / (8 Rd), below 1e-3 there for R <= 0.2 mfp); below R / 100 it
-// is held at its value at R / 100 (it changes like (d / R)^2). Table mode tabulates ln K on its
-// own log grid [R / 100, 8 R] (kNodesPerDecade per decade, the same monotone cubic); direct mode
-// integrates each time. R = 0 gives the point kernel K(d) = Rd(d). Table against direct
+// took 122 s of kernel building for the backlit disc's two auto-thickness nodes before, 1 s now).
+// For d >= 8 R the disc mean is Rd(d) (relative difference ~ R^2 laplacian(Rd) / (8 Rd),
+// below 1e-3 there for R <= 0.2 mfp); below R / 100 it is held at its value at R / 100 (it
+// changes like (d / R)^2). Table mode tabulates ln K on its own log grid [R / 100, 8 R]
+// (kNodesPerDecade per decade, the same monotone cubic); direct mode integrates each time.
+// R = 0 gives the point kernel K(d) = Rd(d). Table against direct
 // (tests/render/test_profile_table.cpp, R = 0.25 mfp spacing): below 2e-4 relative for the
 // dipole; for single scattering 4.2e-3 at d = R, where the disc's rim crosses the profile's
 // 1/r peak (a kink in K the cubic rounds), and 7.6e-4 near 32 R. In a whole image the two
