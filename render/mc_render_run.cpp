@@ -24,16 +24,18 @@ namespace sssval::render {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// Format 4: the sums, their second moments, the odd samples' sums and second moments (the half
+// Format 5: the sums, their second moments, the odd samples' sums and second moments (the half
 // images, mc_renderer.h), the geometry, and a SHA-256 digest (core/sha256.h) of everything
 // before it, as 64 hex digits at the end of the file, like the MC checkpoint's; one path per
-// sample for all channels. Format 3 was the same layout with a path per channel (another
-// estimator: its samples cannot be continued bitwise), format 2 had no odd-sample sums, format 1
-// had a 64-bit FNV-1a digest.
-constexpr char kMagic[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '4'};
+// sample for all channels, with the multiple_front and multiple_back AOVs. Format 4 had one of
+// the two (a path per sample without those AOVs, or those AOVs with a path per channel: another
+// estimator, whose samples cannot be continued bitwise), format 3 neither, format 2 no
+// odd-sample sums, format 1 a 64-bit FNV-1a digest.
+constexpr char kMagic[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '5'};
 constexpr char kMagicFormat1[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '1'};
 constexpr char kMagicFormat2[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '2'};
 constexpr char kMagicFormat3[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '3'};
+constexpr char kMagicFormat4[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '4'};
 // Doubles per pixel in the sums: four radiance arrays and the geometry.
 constexpr std::uint64_t kSumsPerPixel = 4 * kRadianceAovs * 3 + 5;
 constexpr std::size_t kDigestChars = 64;
@@ -339,8 +341,12 @@ McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path) {
                 "again without --resume");
         if (bytes.size() >= sizeof kMagic && bytes.compare(0, sizeof kMagic, kMagicFormat3, 8) == 0)
             throw BadInput(
-                "a checkpoint of an older sssval (format 3, a path per colour channel): render "
-                "again without --resume");
+                "a checkpoint of an older sssval (format 3, a path per colour channel, without "
+                "the multiple_front and multiple_back AOVs): render again without --resume");
+        if (bytes.size() >= sizeof kMagic && bytes.compare(0, sizeof kMagic, kMagicFormat4, 8) == 0)
+            throw BadInput(
+                "a checkpoint of an older sssval (format 4, a path per colour channel or no "
+                "multiple_front and multiple_back AOVs): render again without --resume");
         if (bytes.size() < sizeof kMagic + 8 + kDigestChars ||
             bytes.compare(0, sizeof kMagic, kMagic, 8) != 0)
             throw BadInput("not an sssval render checkpoint");

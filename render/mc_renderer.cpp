@@ -165,6 +165,7 @@ class PathTracer {
                     to(kSubsurface);
                     to(scattered == 1 ? kSingle : kMultiple);
                     to(entered_front ? kFront : kBack);
+                    if (scattered > 1) to(entered_front ? kMultipleFront : kMultipleBack);
                 }
             }
         };
@@ -298,9 +299,9 @@ class PathTracer {
 }  // namespace
 
 const char* AovName(RadianceAov aov) {
-    static constexpr const char* kNames[kRadianceAovs] = {"beauty", "surface",  "subsurface",
-                                                          "single", "multiple", "unscattered",
-                                                          "front",  "back",     "opaque"};
+    static constexpr const char* kNames[kRadianceAovs] = {
+        "beauty", "surface", "subsurface", "single",         "multiple",     "unscattered",
+        "front",  "back",    "opaque",     "multiple_front", "multiple_back"};
     return kNames[aov];
 }
 
