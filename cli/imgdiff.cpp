@@ -6,6 +6,8 @@
 // "spp" attributes), others --reference-dof / --test-dof; with any dof the z test is Welch's
 // t-test. --require-agreement: exit 1 unless the per-value test and the region bias pass, each
 // at alpha / 2 (false-failure rate <= alpha).
+// --metric flip adds HDR-FLIP (docs/rendering.md#41-flip) at --ppd pixels per degree: its
+// numbers in the metrics files and the summary, its map in errors.exr and a magma strip panel.
 //
 // Every input is checked (files, sizes, layers, crop, mask, finite values, option values)
 // before DIR is touched; then DIR gets metrics.json, metrics.csv, errors.exr and one strip
@@ -31,7 +33,8 @@ struct ImgdiffSettings {
     std::string reference, test, out = "imgdiff_out";
     std::string layers, mask, crop, eps, alpha, rel_range, exposure;
     std::string max_relmse, max_bias, max_p95, max_z3_fraction, reference_dof, test_dof;
-    std::vector<std::string> halves, test_renders;
+    std::vector<std::string> halves, test_renders, metrics;
+    std::string ppd;
     bool require_agreement = false;
 };
 
@@ -109,6 +112,16 @@ int RunImgdiff(const ImgdiffSettings& s) {
         if (!(options.alpha > 0 && options.alpha < 1))
             throw UsageError(DescribeBadValue("--alpha", s.alpha, "must be in (0, 1)"));
     }
+    for (const std::string& m : s.metrics) {
+        if (m != "flip")
+            throw UsageError(DescribeBadValue("--metric", m,
+                                              "unknown metric (the one there is: flip; the "
+                                              "others are always computed)"));
+        options.flip = true;
+    }
+    if (!s.ppd.empty() && !options.flip)
+        throw UsageError(DescribeBadValue("--ppd", s.ppd, "only with --metric flip"));
+    options.flip_ppd = PositiveNumber("--ppd", s.ppd, options.flip_ppd);
     options.region_alpha = options.alpha;
     if (s.require_agreement) options.alpha = options.region_alpha = 0.5 * options.alpha;
     ImageStripOptions strip;
@@ -199,6 +212,12 @@ Action AddImgdiffCommand(CLI::App& app) {
                     "renders with other seeds): the reference's noise floor (an MC render has "
                     "halves of its own, <aov>_half0/1: these replace them)")
         ->expected(2);
+    sub->add_option("--metric", s->metrics,
+                    "Extra metric: 'flip' (HDR-FLIP of each pair's RGB, NVIDIA's perceptual "
+                    "difference; the other metrics are always computed)");
+    sub->add_option("--ppd", s->ppd,
+                    "FLIP: pixels per degree of the viewing setup [default 67.02: 0.7 m from a "
+                    "0.7 m wide 3840-pixel monitor]");
     sub->add_option("--max-relmse", s->max_relmse, "Gate: rgb relmse bound (exit 1 above)");
     sub->add_option("--max-bias", s->max_bias, "Gate: |bias| bound in percent");
     sub->add_option("--max-p95", s->max_p95, "Gate: p95 of |relative error| bound (fraction)");

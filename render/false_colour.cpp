@@ -19,6 +19,14 @@ constexpr Rgb8 kViridis[17] = {
     {44, 114, 142}, {38, 130, 142}, {33, 145, 140}, {31, 160, 136}, {40, 174, 128}, {63, 188, 115},
     {94, 201, 98},  {132, 212, 75}, {173, 220, 48}, {216, 226, 25}, {253, 231, 37}};
 
+// magma (van der Walt and Smith, CC0), the map the FLIP papers show their error maps in: 17
+// samples of matplotlib's 256-entry table (entries round(k 255 / 16)), #000004 to #fcfdbf.
+constexpr Rgb8 kMagma[17] = {
+    {0, 0, 4},       {10, 8, 34},     {29, 17, 71},    {54, 16, 107},   {81, 18, 124},
+    {106, 28, 129},  {131, 38, 129},  {156, 46, 127},  {183, 55, 121},  {207, 64, 112},
+    {229, 80, 100},  {244, 105, 92},  {251, 135, 97},  {254, 165, 113}, {254, 194, 135},
+    {253, 224, 161}, {252, 253, 191}};
+
 template <std::size_t N>
 Rgb8 Interpolate(const Rgb8 (&table)[N], double t) {
     t = std::clamp(t, 0.0, 1.0);
@@ -41,6 +49,10 @@ Rgb8 DivergingColour(double t) {
 
 Rgb8 ViridisColour(double t) {
     return Interpolate(kViridis, std::isnan(t) ? 0.0 : t);
+}
+
+Rgb8 MagmaColour(double t) {
+    return Interpolate(kMagma, std::isnan(t) ? 0.0 : t);
 }
 
 Rgb8 SignedErrorColour(double v, double range) {

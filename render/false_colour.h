@@ -8,6 +8,8 @@
 //     is red.
 //   Sequential (|z|, |error|): viridis (van der Walt and Smith, CC0; 17 evenly spaced samples
 //     of matplotlib's 256-entry table, from #440154 at 0 to #fde725 at 1).
+//   Sequential (FLIP, in [0, 1]): magma (same authors and licence, 17 samples, #000004 at 0
+//     to #fcfdbf at 1), the map of the FLIP papers.
 // Between control points the sRGB bytes are interpolated linearly; values outside the range
 // clamp to its ends (so the ends of a colour bar mean "at least").
 
@@ -23,6 +25,9 @@ Rgb8 DivergingColour(double t);
 
 /// \brief viridis at t in [0, 1]; clamped; NaN -> 0.
 Rgb8 ViridisColour(double t);
+
+/// \brief magma at t in [0, 1]; clamped; NaN -> 0.
+Rgb8 MagmaColour(double t);
 
 /// \brief Signed value v on the symmetric range [-range, +range] -> DivergingColour.
 /// \param range > 0

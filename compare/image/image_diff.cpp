@@ -376,6 +376,24 @@ void CheckOptions(const ImageDiffOptions& o) {
     for (const auto& [dof, option] :
          {std::pair{o.reference_dof, "reference-dof"}, {o.test_dof, "test-dof"}})
         if (dof && !(*dof > 0)) throw BadParameter(option, "'" + text(*dof) + "': must be > 0");
+    if (!(std::isfinite(o.flip_ppd) && o.flip_ppd > 0))
+        throw BadParameter("ppd", "'" + text(o.flip_ppd) + "': must be a finite number > 0");
+}
+
+// HDR-FLIP of a pair's crop values (docs/rendering.md#41-flip): sssval's images are linear
+// and unbounded, so HDR-FLIP, with the exposures from the reference; rows on every core (the
+// map does not depend on the thread count).
+PairFlip FlipOfPair(const std::vector<double>& reference, const std::vector<double>& test,
+                    int width, int height, const std::vector<std::size_t>& all_pixels,
+                    const std::vector<std::size_t>* mask_pixels, double ppd) {
+    const HdrFlipResult hdr = HdrFlip(reference, test, width, height, ppd, 0);
+    PairFlip f;
+    f.exposures = hdr.exposures;
+    f.all = FlipStatistics(hdr.error, all_pixels);
+    if (mask_pixels != nullptr) f.in_mask = FlipStatistics(hdr.error, *mask_pixels);
+    f.map.assign(hdr.error.begin(), hdr.error.end());
+    f.exposure_map.assign(hdr.exposure.begin(), hdr.exposure.end());
+    return f;
 }
 
 std::vector<ImageLayerPair> DefaultPairs(const AovImage& reference, const AovImage& test) {
@@ -686,6 +704,9 @@ ImageDiffResult DiffImages(const AovImage& reference, const AovImage& test,
                 diff.luminance_z_defined[i] = 1.0f;
             }
         }
+        if (options.flip)
+            diff.flip = FlipOfPair(ref.mean, tst.mean, result.width, result.height, all_pixels,
+                                   mask != nullptr ? &mask_pixels : nullptr, options.flip_ppd);
         result.pairs.push_back(std::move(diff));
     }
     return result;

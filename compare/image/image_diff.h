@@ -79,6 +79,7 @@
 #include <string_view>
 #include <vector>
 
+#include "compare/image/flip.h"
 #include "core/errors.h"
 #include "render/exr_io.h"
 #include "render/image.h"
@@ -127,6 +128,10 @@ struct ImageDiffOptions {
     /// renders); absent = exact (the normal z test). Any present: Welch's t-test per value.
     std::optional<double> reference_dof, test_dof;
     double region_alpha = 0.01;  ///< family-wise significance of the region bias, in (0, 1)
+    /// HDR-FLIP of every pair's RGB over the crop (compare/image/flip.h), at flip_ppd pixels
+    /// per degree (finite, > 0); off by default (it costs a filtered LDR-FLIP per exposure).
+    bool flip = false;
+    double flip_ppd = kFlipDefaultPpd;
 };
 
 /// Width of the edge band of a mask, in pixels (Chebyshev distance to the nearest pixel outside).
@@ -212,6 +217,16 @@ struct ChannelDiff {
 /// Channel names in the order of PairDiff::channels.
 inline constexpr const char* kImageDiffChannels[5] = {"r", "g", "b", "y", "rgb"};
 
+/// HDR-FLIP of one pair (docs/rendering.md#41-flip), over the crop.
+struct PairFlip {
+    HdrFlipExposures exposures;
+    FlipStats all;                    ///< every pixel of the crop
+    std::optional<FlipStats> in_mask;  ///< the crop's pixels inside the mask
+    /// Per pixel (width x height): the FLIP value in [0, 1], and the exposure of its maximum as
+    /// k / (count - 1) (0 = the start exposure, 1 = the stop exposure).
+    std::vector<float> map, exposure_map;
+};
+
 /// The comparison of one pair, with per-pixel error maps over the crop (width x height x 3,
 /// row-major from the crop's top-left, finite everywhere).
 struct PairDiff {
@@ -229,6 +244,7 @@ struct PairDiff {
     /// Per pixel (width x height) for the strip's false-colour panels: the luminance's signed
     /// relative error (Y_t - Y_r) / (|Y_r| + eps) and z (0 where undefined), with z_defined.
     std::vector<float> luminance_signed_rel, luminance_z, luminance_z_defined;
+    std::optional<PairFlip> flip;  ///< with ImageDiffOptions::flip
 };
 
 struct ImageDiffResult {
@@ -294,8 +310,9 @@ std::string ImageDiffMetricsJson(const ImageDiffResult& result, const ImageStrip
 
 /// \brief Writes into dir (which must exist), each file atomically: metrics.json,
 ///        metrics.csv (tidy: layer,channel,region,metric,value), errors.exr (layers
-///        "<pair>_abs", "<pair>_rel", "<pair>_signed_rel", "<pair>_z", "<pair>_z_defined"),
-///        and strip_<pair>.png per pair: reference | test | signed relative error | |z|.
+///        "<pair>_abs", "<pair>_rel", "<pair>_signed_rel", "<pair>_z", "<pair>_z_defined", with
+///        FLIP "<pair>_flip" and "<pair>_flip_exposure"), and strip_<pair>.png per pair:
+///        reference | test | signed relative error | |z| (| HDR-FLIP, magma).
 /// \throw std::runtime_error "cannot write PATH: reason"
 void WriteImageDiffOutputs(const std::string& dir, const ImageDiffResult& result,
                            const ImageStripOptions& strip, const ImageDiffSources& sources);

@@ -150,6 +150,10 @@ std::string ImageDiffSummaryLine(const ImageDiffResult& result) {
                     Format(100.0 * *regions[0].bias, "%+.3g") + " % +- " +
                     Format(100.0 * regions[0].std_error, "%.2g") + " %, region test " +
                     (p.region_bias.passed ? "pass" : "FAIL");
+        if (p.flip) {  // over the mask when there is one, like the metrics above
+            const FlipStats& f = p.flip->in_mask ? *p.flip->in_mask : p.flip->all;
+            if (f.values > 0) line += ", HDR-FLIP mean " + Format(f.mean);
+        }
     }
     return line;
 }

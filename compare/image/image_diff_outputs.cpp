@@ -114,6 +114,29 @@ std::vector<std::pair<std::string, const ErrorMetrics*>> Regions(const ChannelDi
     return out;
 }
 
+// FLIP's statistics over a region: null members when the region has no pixel.
+ordered_json FlipStatsJson(const FlipStats& f) {
+    auto v = [&](double x) { return f.values > 0 ? ordered_json(x) : ordered_json(); };
+    return {{"values", f.values}, {"mean", v(f.mean)}, {"p50", v(f.p50)},
+            {"p95", v(f.p95)},    {"max", v(f.max)}};
+}
+
+ordered_json FlipJson(const PairDiff& p, double ppd) {
+    if (!p.flip) return nullptr;
+    const PairFlip& f = *p.flip;
+    ordered_json j;
+    j["variant"] = "HDR-FLIP";
+    j["ppd"] = ppd;
+    j["tone_mapper"] = "ACES (Narkowicz's fit, 0.6 pre-exposure)";
+    j["start_exposure"] = f.exposures.start;
+    j["stop_exposure"] = f.exposures.stop;
+    j["exposures"] = f.exposures.count;
+    j["stop_exposure_from"] = f.exposures.stop_source;
+    j["all"] = FlipStatsJson(f.all);
+    if (f.in_mask) j["mask"] = FlipStatsJson(*f.in_mask);
+    return j;
+}
+
 ordered_json RegionBiasJson(const RegionBiasTest& t) {
     ordered_json regions = ordered_json::array();
     for (const RegionBias& r : t.regions) {
@@ -161,6 +184,21 @@ std::string MetricsCsvText(const ImageDiffResult& result) {
                 out << PairFileName(p.pair) << ",rgb," << r.region << ',' << name << ','
                     << Format(v, "%.17g") << ',' << eps << '\n';
         }
+    for (const PairDiff& p : result.pairs) {
+        if (!p.flip) continue;
+        std::vector<std::pair<const char*, const FlipStats*>> regions = {{"all", &p.flip->all}};
+        if (p.flip->in_mask) regions.emplace_back("mask", &*p.flip->in_mask);
+        for (const auto& [region, f] : regions) {
+            if (f->values == 0) continue;
+            for (const auto& [name, v] :
+                 {std::pair<const char*, double>{"flip_mean", f->mean},
+                  {"flip_p50", f->p50},
+                  {"flip_p95", f->p95},
+                  {"flip_max", f->max}})
+                out << PairFileName(p.pair) << ",flip," << region << ',' << name << ','
+                    << Format(v, "%.17g") << ',' << eps << '\n';
+        }
+    }
     return out.str();
 }
 
@@ -174,6 +212,15 @@ render::AovImage ErrorImage(const ImageDiffResult& result) {
         if (p.has_z) {
             image.AddLayer(name + "_z", false).mean = p.z;
             image.AddLayer(name + "_z_defined", false).mean = p.z_defined;
+        }
+        if (p.flip) {  // one value per pixel, repeated in R, G and B
+            std::vector<float>& flip = image.AddLayer(name + "_flip", false).mean;
+            std::vector<float>& exposure = image.AddLayer(name + "_flip_exposure", false).mean;
+            for (std::size_t i = 0; i < p.flip->map.size(); ++i)
+                for (int c = 0; c < 3; ++c) {
+                    flip[3 * i + c] = p.flip->map[i];
+                    exposure[3 * i + c] = p.flip->exposure_map[i];
+                }
         }
     }
     return image;
@@ -212,6 +259,13 @@ render::Canvas Strip(const PairDiff& p, const ImageDiffResult& result,
             z.pixels[i] = render::MagnitudeColour(std::abs(p.luminance_z[i]), strip.z_range);
     for (int i = 0; i < 64; ++i) z.bar.push_back(render::ViridisColour(i / 63.0));
     panels.push_back(std::move(z));
+    if (p.flip) {
+        StripPanel f{"HDR-FLIP (" + Format(result.options.flip_ppd, "%.4g") + " ppd)",
+                     w, h, std::vector<render::Rgb8>(n), {}, "0", "0.5", "1"};
+        for (std::size_t i = 0; i < n; ++i) f.pixels[i] = render::MagmaColour(p.flip->map[i]);
+        for (int i = 0; i < 64; ++i) f.bar.push_back(render::MagmaColour(i / 63.0));
+        panels.push_back(std::move(f));
+    }
     const std::string caption = p.pair.Label() + "   exposure " + Format(exposure, "%.3g") +
                                 " stops (shared)   eps " + Format(result.options.eps, "%.3g") +
                                 "   rel err = (t - r) / (|r| + eps)";
@@ -251,7 +305,12 @@ std::string ImageDiffMetricsJson(const ImageDiffResult& result, const ImageStrip
          "R, G, B pooled over a region: bias = sum t / sum r - 1, se by the delta method from "
          "per-pixel variances (sum_c s_c)^2, pixels independent; Welch-Satterthwaite dof; Sidak "
          "over the tested regions at region_alpha; rejects when |bias| > k se; "
-         "detectable_bias_90 = (k + 1.2816) se"}};
+         "detectable_bias_90 = (k + 1.2816) se"},
+        {"flip",
+         "HDR-FLIP (Andersson et al. 2020, 2021) of the pair's RGB over the crop: per pixel the "
+         "maximum over exposures start..stop (from the reference's luminance) of LDR-FLIP of "
+         "the ACES-tone-mapped images; negative values taken as 0; mean, nearest-rank p50/p95 "
+         "and max over the region"}};
     auto dof = [](const std::optional<double>& v) { return v ? ordered_json(*v) : ordered_json(); };
     j["z_test"] = {{"alpha", result.options.alpha},
                    {"min_accepted_fraction", result.options.min_accepted_fraction},
@@ -281,6 +340,7 @@ std::string ImageDiffMetricsJson(const ImageDiffResult& result, const ImageStrip
         }
         pj["channels"] = channels;
         pj["region_bias"] = RegionBiasJson(p.region_bias);
+        pj["flip"] = FlipJson(p, result.options.flip_ppd);
         pairs.push_back(pj);
     }
     j["pairs"] = pairs;

@@ -110,6 +110,9 @@ TEST_CASE("imgdiff bad input exits 2 with one line and writes nothing", "[cli][i
         {{"ref.exr", "test.exr", "--max-relmse", "-1"}, "--max-relmse"},
         {{"ref.exr", "test.exr", "--rel-range", "abc"}, "--rel-range"},
         {{"ref.exr", "test.exr", "--alpha", "1"}, "--alpha"},
+        {{"ref.exr", "test.exr", "--metric", "ssim"}, "--metric 'ssim'"},
+        {{"ref.exr", "test.exr", "--metric", "flip", "--ppd", "0"}, "--ppd"},
+        {{"ref.exr", "test.exr", "--ppd", "30"}, "--ppd '30': only with --metric flip"},
     };
     for (const Case& c : cases) {
         std::vector<std::string> args = {"imgdiff"};
@@ -178,4 +181,39 @@ TEST_CASE("imgdiff over an empty mask fails its gates and writes no metric", "[c
     CHECK(json["pairs"][0]["channels"]["rgb"]["all"]["relmse"].get<double>() > 1);
     const std::string csv = sssval::test::ReadWhole(scratch.dir / "out/metrics.csv");
     CHECK_THAT(csv, Contains("beauty,rgb,mask,values,0,") && !Contains("beauty,rgb,mask,relmse"));
+}
+
+TEST_CASE("imgdiff --metric flip adds HDR-FLIP to the files, the strip and the summary",
+          "[cli][imgdiff][flip]") {
+    ScratchDir scratch("imgdiff-flip");
+    WriteImages(scratch, 2.0);  // uniform grey 0.5 against 1.0
+    const auto plain = RunSssval(scratch, {"imgdiff", "ref.exr", "test.exr", "--out", "plain"});
+    REQUIRE(plain.status == 0);
+    const auto run = RunSssval(scratch, {"imgdiff", "ref.exr", "test.exr", "--out", "out",
+                                         "--mask", "mask", "--metric", "flip"});
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    CHECK_THAT(run.out, Contains("HDR-FLIP mean 0.1448"));
+    // The uniform pair of tests/compare/test_flip.cpp: 0.1447526 at every pixel, derived there
+    // by hand from the exposures, the tone curve and the colour pipeline.
+    const auto json = nlohmann::json::parse(sssval::test::ReadWhole(scratch.dir / "out/metrics.json"));
+    const auto& flip = json["pairs"][0]["flip"];
+    CHECK(flip["variant"] == "HDR-FLIP");
+    CHECK(flip["exposures"] == 2);
+    CHECK(flip["all"]["mean"].get<double>() == Approx(0.1447526).margin(2e-6));
+    CHECK(flip["mask"]["values"] == 64);
+    CHECK(flip["mask"]["max"].get<double>() == Approx(0.1447526).margin(2e-6));
+    const auto plain_json =
+        nlohmann::json::parse(sssval::test::ReadWhole(scratch.dir / "plain/metrics.json"));
+    CHECK(plain_json["pairs"][0]["flip"].is_null());
+    CHECK_THAT(sssval::test::ReadWhole(scratch.dir / "out/metrics.csv"),
+               Contains("beauty,flip,mask,flip_mean,"));
+    const render::ExrFile errors = render::ReadExr(scratch / "out/errors.exr");
+    REQUIRE(errors.image.HasLayer("beauty_flip"));
+    CHECK(errors.image.Mean("beauty_flip", 3, 3)[1] == Approx(0.1447526).margin(2e-6));
+    CHECK(errors.image.HasLayer("beauty_flip_exposure"));
+    // One panel more than without FLIP.
+    const int with = render::ReadPngRgba8(scratch / "out/strip_beauty.png").width;
+    const int without = render::ReadPngRgba8(scratch / "plain/strip_beauty.png").width;
+    CHECK(with > without);
 }
