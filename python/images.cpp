@@ -50,7 +50,7 @@ py::object ImageDiff(const std::string& reference, const std::string& test,
                      const std::optional<std::string>& out,
                      const std::optional<std::string>& layers,
                      const std::optional<std::string>& mask, const std::optional<std::string>& crop,
-                     double eps, double alpha) {
+                     double eps, double alpha, bool flip, double ppd) {
     ImageDiffOptions options;
     if (layers) options.pairs = ParseImageLayerPairs(*layers);
     if (mask) options.mask = *mask;
@@ -60,6 +60,8 @@ py::object ImageDiff(const std::string& reference, const std::string& test,
     options.eps = eps;
     options.alpha = alpha;
     options.region_alpha = alpha;  // as `sssval imgdiff`
+    options.flip = flip;
+    options.flip_ppd = ppd;  // checked by DiffImages
     const ImageStripOptions strip;
     std::string json;
     {
@@ -89,13 +91,14 @@ void BindImages(py::module_& m) {
           "and 'width', 'height'. A bad file raises ValueError 'PATH: problem'.");
     m.def("imgdiff", &ImageDiff, "reference"_a, "test"_a, "out"_a = py::none(),
           "layers"_a = py::none(), "mask"_a = py::none(), "crop"_a = py::none(), "eps"_a = 1e-2,
-          "alpha"_a = 0.01,
+          "alpha"_a = 0.01, "flip"_a = false, "ppd"_a = kFlipDefaultPpd,
           "Error metrics of a test EXR against a reference EXR, as `sssval imgdiff` computes "
           "them: returns the content of its metrics.json (per layer pair, channel r/g/b/y/rgb "
           "and region: means, bias %, MAE, RMSE, relMSE, MRSE, SMAPE, MAPE, percentiles, the "
           "z test, Welch's t-test with an sssval MC render's spp - 1 dof, the region bias). "
           "layers: 'beauty' or 'subsurface=sss+single,...'; mask: a reference layer; "
-          "crop: 'x0,y0,x1,y1'. With out=DIR also writes metrics.csv, errors.exr and the PNG "
+          "crop: 'x0,y0,x1,y1'. flip=True adds HDR-FLIP per pair (its 'flip' entry; ppd: "
+          "pixels per degree of the viewing setup, default 67.02). With out=DIR also writes metrics.csv, errors.exr and the PNG "
           "strips there. Bad input raises ValueError with the CLI's message.");
 }
 

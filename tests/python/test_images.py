@@ -56,6 +56,13 @@ def test_imgdiff_equals_the_cli(tmp_path):
     assert relmse and all(v == 0 for v in relmse)
     assert any(v > 0 for v in values_of(same, "relmse"))
     assert any(v > 0 for v in values_of(py, "relmse"))
+    # FLIP through Python is the CLI's --metric flip.
+    run_cli("imgdiff", ref, test, "--layers", "beauty", "--metric", "flip", "--ppd", "30",
+            "--out", tmp_path / "cli_flip")
+    py_flip = sssval.imgdiff(ref, test, layers="beauty", flip=True, ppd=30)
+    assert py_flip == json.loads((tmp_path / "cli_flip" / "metrics.json").read_text())
+    assert py_flip["pairs"][0]["flip"]["ppd"] == 30
+    assert 0 < py_flip["pairs"][0]["flip"]["all"]["mean"] < 1
 
 
 def without_noise_floor(tree):
