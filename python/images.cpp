@@ -98,7 +98,8 @@ void BindImages(py::module_& m) {
           "z test, Welch's t-test with an sssval MC render's spp - 1 dof, the region bias). "
           "layers: 'beauty' or 'subsurface=sss+single,...'; mask: a reference layer; "
           "crop: 'x0,y0,x1,y1'. flip=True adds HDR-FLIP per pair (its 'flip' entry; ppd: "
-          "pixels per degree of the viewing setup, default 67.02). With out=DIR also writes metrics.csv, errors.exr and the PNG "
+          "pixels per degree of the viewing setup, default 67.02). With out=DIR also writes "
+          "metrics.csv, errors.exr and the PNG "
           "strips there. Bad input raises ValueError with the CLI's message.");
 }
 

@@ -5,12 +5,15 @@
 //   g++ -O2 -std=c++17 -I flip/src/cpp scripts/flip_reference.cpp -o flip_reference
 //   ./flip_reference                           # pairs A (LDR and HDR) and B
 //   ./flip_reference 0.488093790 0.625597313   # and pair C at sssval's exposures
-#include "FLIP.h"
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+
+#include "FLIP.h"
 constexpr int W = 40, H = 32;
-struct RGB { double r, g, b; };
+struct RGB {
+    double r, g, b;
+};
 RGB PairA(int x, int y, bool test) {
     RGB v{x / double(W - 1), y / double(H - 1), ((x / 4 + y / 4) % 2) ? 0.8 : 0.2};
     if (test) {
@@ -57,10 +60,15 @@ void Run(const char* name, F f, bool hdr, float start = INFINITY, float stop = I
     FLIP::evaluate(ref, tst, hdr, p, err);
     double sum = 0, mx = 0;
     for (int y = 0; y < H; ++y)
-        for (int x = 0; x < W; ++x) { sum += err.get(x, y); mx = std::max(mx, double(err.get(x, y))); }
-    std::printf("%s %s mean %.7f max %.7f ppd %.6f start %.6f stop %.6f n %d  px(15,12) %.7f px(30,20) %.7f\n",
-                name, hdr ? "HDR" : "LDR", sum / (W * H), mx, p.PPD, p.startExposure, p.stopExposure,
-                p.numExposures, err.get(15, 12), err.get(30, 20));
+        for (int x = 0; x < W; ++x) {
+            sum += err.get(x, y);
+            mx = std::max(mx, double(err.get(x, y)));
+        }
+    std::printf(
+        "%s %s mean %.7f max %.7f ppd %.6f start %.6f stop %.6f n %d  px(15,12) %.7f px(30,20) "
+        "%.7f\n",
+        name, hdr ? "HDR" : "LDR", sum / (W * H), mx, p.PPD, p.startExposure, p.stopExposure,
+        p.numExposures, err.get(15, 12), err.get(30, 20));
 }
 int main(int argc, char** argv) {
     Run("A", PairA, false);

@@ -20,12 +20,10 @@ using Mat3 = std::array<Vec3, 3>;
 // Linear sRGB -> CIE XYZ (D65), the exact rational form of the sRGB matrix
 // (docs/rendering.md#41-flip, step 1). Its row sums are the white point: RGB (1, 1, 1) is the
 // reference white, with Cx = Cz = 0 and a* = b* = 0.
-constexpr Mat3 kRgbToXyz = {{{10135552.0 / 24577794.0, 8788810.0 / 24577794.0,
-                              4435075.0 / 24577794.0},
-                             {2613072.0 / 12288897.0, 8788810.0 / 12288897.0,
-                              887015.0 / 12288897.0},
-                             {1425312.0 / 73733382.0, 8788810.0 / 73733382.0,
-                              70074185.0 / 73733382.0}}};
+constexpr Mat3 kRgbToXyz = {
+    {{10135552.0 / 24577794.0, 8788810.0 / 24577794.0, 4435075.0 / 24577794.0},
+     {2613072.0 / 12288897.0, 8788810.0 / 12288897.0, 887015.0 / 12288897.0},
+     {1425312.0 / 73733382.0, 8788810.0 / 73733382.0, 70074185.0 / 73733382.0}}};
 
 Vec3 Multiply(const Mat3& m, const Vec3& v) {
     return {m[0][0] * v[0] + m[0][1] * v[1] + m[0][2] * v[2],
@@ -241,12 +239,12 @@ Features DetectFeatures(const std::vector<double>& grey, int width, int height,
     return f;
 }
 
-void CheckInputs(const std::vector<double>& reference, const std::vector<double>& test,
-                 int width, int height, double ppd) {
+void CheckInputs(const std::vector<double>& reference, const std::vector<double>& test, int width,
+                 int height, double ppd) {
     if (!(std::isfinite(ppd) && ppd > 0)) throw BadParameter("ppd", "must be a finite number > 0");
     if (width < 1 || height < 1)
-        throw BadInput("FLIP: image size " + std::to_string(width) + "x" +
-                       std::to_string(height) + " is empty");
+        throw BadInput("FLIP: image size " + std::to_string(width) + "x" + std::to_string(height) +
+                       " is empty");
     const std::size_t n = static_cast<std::size_t>(width) * height * 3;
     if (reference.size() != n || test.size() != n)
         throw BadInput("FLIP: the images do not have 3 x " + std::to_string(width) + " x " +
@@ -306,7 +304,8 @@ std::vector<double> LdrFlipClamped(const std::vector<double>& reference,
     // Step 6: FLIP = colour error ^ (1 - feature error).
     std::vector<double> flip(pixels);
     for (std::size_t p = 0; p < pixels; ++p) {
-        const double colour = CompressColourError(HyAB(hunt_lab(ref_f, p), hunt_lab(test_f, p)), cmax);
+        const double colour =
+            CompressColourError(HyAB(hunt_lab(ref_f, p), hunt_lab(test_f, p)), cmax);
         const double edge = std::abs(ref_features.edge[p] - test_features.edge[p]);
         const double point = std::abs(ref_features.point[p] - test_features.point[p]);
         const double feature = std::pow(std::max(edge, point) / std::sqrt(2.0), kQf);
@@ -361,8 +360,7 @@ std::vector<double> LdrFlip(const std::vector<double>& reference, const std::vec
     return LdrFlipClamped(r, t, width, height, ppd, 1);
 }
 
-HdrFlipExposures HdrFlipExposureRange(const std::vector<double>& reference, int width,
-                                      int height) {
+HdrFlipExposures HdrFlipExposureRange(const std::vector<double>& reference, int width, int height) {
     const std::size_t pixels = static_cast<std::size_t>(width) * height;
     std::vector<double> y(pixels), lit;
     for (std::size_t p = 0; p < pixels; ++p) {

@@ -64,8 +64,8 @@ HdrFlipResult HdrFlip(const std::vector<double>& reference, const std::vector<do
 
 /// Statistics of a FLIP map over a set of pixels.
 struct FlipStats {
-    std::size_t values = 0;  ///< pixels; 0 = every other member undefined
-    double mean = 0.0;       ///< the paper's summary number
+    std::size_t values = 0;                  ///< pixels; 0 = every other member undefined
+    double mean = 0.0;                       ///< the paper's summary number
     double p50 = 0.0, p95 = 0.0, max = 0.0;  ///< nearest-rank percentiles and the maximum
 };
 

@@ -220,7 +220,7 @@ inline constexpr const char* kImageDiffChannels[5] = {"r", "g", "b", "y", "rgb"}
 /// HDR-FLIP of one pair (docs/rendering.md#41-flip), over the crop.
 struct PairFlip {
     HdrFlipExposures exposures;
-    FlipStats all;                    ///< every pixel of the crop
+    FlipStats all;                     ///< every pixel of the crop
     std::optional<FlipStats> in_mask;  ///< the crop's pixels inside the mask
     /// Per pixel (width x height): the FLIP value in [0, 1], and the exposure of its maximum as
     /// k / (count - 1) (0 = the start exposure, 1 = the stop exposure).

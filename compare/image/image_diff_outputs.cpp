@@ -117,8 +117,11 @@ std::vector<std::pair<std::string, const ErrorMetrics*>> Regions(const ChannelDi
 // FLIP's statistics over a region: null members when the region has no pixel.
 ordered_json FlipStatsJson(const FlipStats& f) {
     auto v = [&](double x) { return f.values > 0 ? ordered_json(x) : ordered_json(); };
-    return {{"values", f.values}, {"mean", v(f.mean)}, {"p50", v(f.p50)},
-            {"p95", v(f.p95)},    {"max", v(f.max)}};
+    return {{"values", f.values},
+            {"mean", v(f.mean)},
+            {"p50", v(f.p50)},
+            {"p95", v(f.p95)},
+            {"max", v(f.max)}};
 }
 
 ordered_json FlipJson(const PairDiff& p, double ppd) {
@@ -190,11 +193,10 @@ std::string MetricsCsvText(const ImageDiffResult& result) {
         if (p.flip->in_mask) regions.emplace_back("mask", &*p.flip->in_mask);
         for (const auto& [region, f] : regions) {
             if (f->values == 0) continue;
-            for (const auto& [name, v] :
-                 {std::pair<const char*, double>{"flip_mean", f->mean},
-                  {"flip_p50", f->p50},
-                  {"flip_p95", f->p95},
-                  {"flip_max", f->max}})
+            for (const auto& [name, v] : {std::pair<const char*, double>{"flip_mean", f->mean},
+                                          {"flip_p50", f->p50},
+                                          {"flip_p95", f->p95},
+                                          {"flip_max", f->max}})
                 out << PairFileName(p.pair) << ",flip," << region << ',' << name << ','
                     << Format(v, "%.17g") << ',' << eps << '\n';
         }
@@ -261,7 +263,13 @@ render::Canvas Strip(const PairDiff& p, const ImageDiffResult& result,
     panels.push_back(std::move(z));
     if (p.flip) {
         StripPanel f{"HDR-FLIP (" + Format(result.options.flip_ppd, "%.4g") + " ppd)",
-                     w, h, std::vector<render::Rgb8>(n), {}, "0", "0.5", "1"};
+                     w,
+                     h,
+                     std::vector<render::Rgb8>(n),
+                     {},
+                     "0",
+                     "0.5",
+                     "1"};
         for (std::size_t i = 0; i < n; ++i) f.pixels[i] = render::MagmaColour(p.flip->map[i]);
         for (int i = 0; i < 64; ++i) f.bar.push_back(render::MagmaColour(i / 63.0));
         panels.push_back(std::move(f));

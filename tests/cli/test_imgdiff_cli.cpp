@@ -189,14 +189,15 @@ TEST_CASE("imgdiff --metric flip adds HDR-FLIP to the files, the strip and the s
     WriteImages(scratch, 2.0);  // uniform grey 0.5 against 1.0
     const auto plain = RunSssval(scratch, {"imgdiff", "ref.exr", "test.exr", "--out", "plain"});
     REQUIRE(plain.status == 0);
-    const auto run = RunSssval(scratch, {"imgdiff", "ref.exr", "test.exr", "--out", "out",
-                                         "--mask", "mask", "--metric", "flip"});
+    const auto run = RunSssval(scratch, {"imgdiff", "ref.exr", "test.exr", "--out", "out", "--mask",
+                                         "mask", "--metric", "flip"});
     INFO(run.err);
     REQUIRE(run.status == 0);
     CHECK_THAT(run.out, Contains("HDR-FLIP mean 0.1448"));
     // The uniform pair of tests/compare/test_flip.cpp: 0.1447526 at every pixel, derived there
     // by hand from the exposures, the tone curve and the colour pipeline.
-    const auto json = nlohmann::json::parse(sssval::test::ReadWhole(scratch.dir / "out/metrics.json"));
+    const auto json =
+        nlohmann::json::parse(sssval::test::ReadWhole(scratch.dir / "out/metrics.json"));
     const auto& flip = json["pairs"][0]["flip"];
     CHECK(flip["variant"] == "HDR-FLIP");
     CHECK(flip["exposures"] == 2);

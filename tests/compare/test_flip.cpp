@@ -1,9 +1,9 @@
 // FLIP (compare/image/flip.h, docs/rendering.md#41-flip): hand-derived values on uniform
 // images, identity, symmetry and range, and values of NVIDIA's reference implementation on
 // small synthetic images.
-#include <catch2/catch.hpp>
 #include <algorithm>
 #include <array>
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <functional>
 #include <numeric>
@@ -30,8 +30,8 @@ Pair MakePair(const std::function<std::array<double, 3>(int, int, bool)>& value)
         for (int x = 0; x < kW; ++x)
             for (bool t : {false, true}) {
                 const std::array<double, 3> v = value(x, y, t);
-                (t ? p.test : p.reference).insert((t ? p.test : p.reference).end(), v.begin(),
-                                                  v.end());
+                (t ? p.test : p.reference)
+                    .insert((t ? p.test : p.reference).end(), v.begin(), v.end());
             }
     return p;
 }
@@ -106,8 +106,7 @@ TEST_CASE("FLIP's default viewing setup is 67.02 pixels per degree", "[flip]") {
 
 TEST_CASE("FLIP of identical images is 0 at every pixel", "[flip]") {
     for (const Pair& p : {PairA(), PairB(), PairC()}) {
-        for (double v : LdrFlip(p.reference, p.reference, kW, kH, kFlipDefaultPpd))
-            CHECK(v == 0.0);
+        for (double v : LdrFlip(p.reference, p.reference, kW, kH, kFlipDefaultPpd)) CHECK(v == 0.0);
         for (double v : HdrFlip(p.test, p.test, kW, kH, kFlipDefaultPpd).error) CHECK(v == 0.0);
     }
 }
@@ -129,8 +128,7 @@ TEST_CASE("LDR-FLIP of black against white follows from the colour pipeline alon
         CHECK(v == Approx(0.967380).margin(1e-5));
 }
 
-TEST_CASE("HDR-FLIP of two uniform greys follows from the exposures and the tone curve",
-          "[flip]") {
+TEST_CASE("HDR-FLIP of two uniform greys follows from the exposures and the tone curve", "[flip]") {
     // Reference grey 0.5, test grey 1.0 (R = G = B): Y = 0.5 everywhere, so max = median and
     // start = stop = log2(x / 0.5) with x solving t(x) = 0.85 for the tone curve
     // t(x) = (0.9036 x^2 + 0.018 x) / (0.8748 x^2 + 0.354 x + 0.14):
@@ -209,8 +207,7 @@ TEST_CASE("FLIP agrees with NVIDIA's reference implementation on synthetic image
     CHECK(At(hdr_c.error, 15, 12) == Approx(0.0537248).margin(1e-5));
 }
 
-TEST_CASE("HDR-FLIP of an object on black takes the stop exposure from the lit pixels",
-          "[flip]") {
+TEST_CASE("HDR-FLIP of an object on black takes the stop exposure from the lit pixels", "[flip]") {
     // 317 of the 1280 pixels are lit: the median luminance is 0 (the reference implementation
     // then has an infinite stop exposure); sssval takes the median over the lit pixels.
     const Pair c = PairC();

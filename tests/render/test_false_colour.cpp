@@ -42,6 +42,22 @@ TEST_CASE("viridis has matplotlib's ends and midpoint", "[colour]") {
     }
 }
 
+TEST_CASE("magma has matplotlib's ends and midpoint and brightens monotonically", "[colour]") {
+    CHECK(MagmaColour(0.0) == Rgb8{0, 0, 4});        // #000004
+    CHECK(MagmaColour(0.5) == Rgb8{183, 55, 121});   // #b73779, matplotlib's entry 128
+    CHECK(MagmaColour(1.0) == Rgb8{252, 253, 191});  // #fcfdbf
+    CHECK(MagmaColour(-1.0) == MagmaColour(0.0));
+    CHECK(MagmaColour(2.0) == MagmaColour(1.0));
+    CHECK(MagmaColour(std::nan("")) == MagmaColour(0.0));
+    double previous = -1;
+    for (int i = 0; i <= 64; ++i) {
+        const Rgb8 c = MagmaColour(i / 64.0);
+        const double y = 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        CHECK(y > previous);
+        previous = y;
+    }
+}
+
 TEST_CASE("the bitmap font draws known glyphs", "[colour]") {
     CHECK(GlyphPixel('-', 0, 3));
     CHECK_FALSE(GlyphPixel('-', 0, 2));
