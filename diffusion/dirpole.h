@@ -24,7 +24,9 @@
 //
 // References: [Frisvad2014]; the authors' published sample code (smallpt-based, also in
 // Mitsuba's dirpole plugin) fixes D = 1/(3 sigma_t') and sigma_t (not sigma_t') in the
-// back-lit near-field term, which the paper's text leaves open; sssval follows it.
+// back-lit near-field term, which the paper's text leaves open; sssval follows it. Its
+// normalisation is checked against a hand-derived plane integral, and its excess over the MC
+// traced to the real source's near field, in docs/formulas.md#191-normalisation-check-and-where-the-excess-comes-from.
 
 #include <memory>
 

@@ -237,3 +237,99 @@ TEST_CASE("dirpole without scattering reflects nothing, flagged", "[dirpole]") {
     CHECK(profile->ReflectanceAt(0.5, 0.1, 1.0).value == 0.0);
     CHECK(profile->TotalReflectance().value == 0.0);
 }
+
+namespace {
+
+// docs/formulas.md#19-directional-dipole (19.10), derived by hand: the virtual ray source of
+// the plane at normal incidence (height h = 2 A d_e, w_v = +n) integrated over the exit plane.
+// With d^2 = r^2 + h^2 and 2 pi r dr = 2 pi d dd, the three integrals it needs are
+//   int e^{-s d} / (4 pi D d) dA = e^{-s h} / (2 D s),  int h (1 + s d) e^{-s d} / (4 pi d^3) dA
+//   = e^{-s h} / 2,  int h^2 (3 (1 + s d) + (s d)^2) e^{-s d} / (4 pi d^5) dA = (1 + s h)
+//   e^{-s h} / (2 h)   (the last integrand is -d/dd of (1 + s d) e^{-s d} / d^3, over 2 pi d),
+// which give e^{-s h} [C_phi (1/(2 D s) - 3/2) - C_E (1/2 - 3 D s / 2)].
+double VirtualTotalClosedForm(const DirpoleCoeffs& c) {
+    const double s = c.sigma_tr, D = c.diffusion, h = 2.0 * c.a * c.d_e;
+    return std::exp(-s * h) * (c.c_phi * (1.0 / (2.0 * D * s) - 1.5) - c.c_e * (0.5 - 1.5 * D * s));
+}
+
+// (19.11): the exact ray source that (19.2) expands to first order, under the same image
+// construction: point sources of density alpha' sigma_t' e^{-sigma_t' z} along the refracted
+// normal ray, each with its negative image at height z + 2 z_b (z_b = A d_e); a pair at depth z
+// sends out C_phi (e^{-s z} - e^{-s (z + 2 z_b)}) / (2 D s) + C_E (e^{-s z} + e^{-s (z + 2 z_b)}) /
+// 2 (the first two integrals above), and the depth integral is alpha' sigma_t' / (sigma_t' + s).
+double ExactRaySourceTotal(const DirpoleCoeffs& c) {
+    const double s = c.sigma_tr, D = c.diffusion, zb = c.a * c.d_e;
+    const double image = std::exp(-2.0 * s * zb);
+    return c.alpha_prime * c.sigma_t_prime / (c.sigma_t_prime + s) *
+           (c.c_phi * (1.0 - image) / (2.0 * D * s) + c.c_e * (1.0 + image) / 2.0);
+}
+
+}  // namespace
+
+TEST_CASE(
+    "dirpole normalisation: the virtual source's plane integral equals its closed form "
+    "(docs/formulas.md#19-directional-dipole)",
+    "[dirpole]") {
+    // Pins every factor of (19.2) and (19.8) the published code uses: 1/(4 pi^2), 1/(1 -
+    // 2 C1(1/eta)) against the pi (1 - 2 C1(1/eta)) of the exit hemisphere, the fluence
+    // r^2/D + 3 (1 + s r) x.w and the flux terms with their signs, against an integral done by
+    // hand. A wrong factor of pi, 4 or D fails by far more than the tolerance.
+    for (double eta : {1.0, 1.3, 1.5}) {
+        for (const auto& [mua, musp] : {std::pair{0.032, 0.74}, std::pair{0.2, 0.8}}) {
+            const DirpoleCoeffs c = DeriveDirpole(FromReduced(mua, musp, eta), MomentMethod::Exact);
+            const DirpoleVec n{0.0, 0.0, 1.0}, up{0.0, 0.0, 1.0};
+            const double h = 2.0 * c.a * c.d_e;
+            auto integrand = [&](double r) {
+                const DirpoleVec x{r, 0.0, -h};  // x_o - x_v
+                return 2.0 * kPi * r * kPi * c.exit_norm *
+                       DirpoleRaySource(x, up, std::hypot(r, h), n, c);
+            };
+            const QuadratureResult q =
+                IntegratePiecewise(integrand, {0.0, h, 10.0 * h, 100.0 * h}, true, 1e-12);
+            CAPTURE(eta, mua, musp);
+            REQUIRE(q.converged);
+            CHECK_THAT(q.value, WithinRel(VirtualTotalClosedForm(c), 1e-9));
+        }
+    }
+}
+
+TEST_CASE(
+    "dirpole's excess is its near field: the exact ray source under the same images is 40 % "
+    "lower (docs/formulas.md#19-directional-dipole)",
+    "[dirpole]") {
+    // The finding of issue 26, pinned so that a change to the model or to its coefficients shows
+    // here: (a) the first-order ray source of the paper, integrated over the plane, splits into
+    // the virtual part (closed form above) and the real part, and the real part is where the
+    // light comes from (its flux term uses the ray's first moment 3D at the near-field distance
+    // d_r, whose depth is D mu_0 = 1/(3 sigma_t'), a third of that moment); (b) the exact ray
+    // source that (19.2) approximates, under the same boundary images, gives 0.4537 for skin1
+    // red, 3 % above the MC's 0.4396 (docs/formulas.md#13-reference-totals; checked against a
+    // fresh MC in tests/mc/test_dirpole_against_mc.cpp), while the model gives 0.6359.
+    const DirpoleCoeffs c = DeriveDirpole(Skin1Red(), MomentMethod::Exact);
+    const double model = RdDirpoleTotal(c, 1e-10).value;
+    const double exact_ray = ExactRaySourceTotal(c);
+    CHECK_THAT(exact_ray, WithinRel(0.45365, 1e-4));  // hand-evaluated from (19.11)
+    CHECK_THAT(model, WithinRel(0.63589, 1e-4));
+    CHECK(model > 1.35 * exact_ray);
+    // Split into the real source and its image: the images agree within 10 % (0.0813 against
+    // 0.0890), the real sources do not (0.717 against 0.543).
+    const double s = c.sigma_tr,
+                 depth_factor = c.alpha_prime * c.sigma_t_prime / (c.sigma_t_prime + s);
+    const double exact_real = depth_factor * (c.c_phi / (2.0 * c.diffusion * s) + c.c_e / 2.0);
+    const double exact_virtual = exact_real - exact_ray;
+    const double model_virtual = VirtualTotalClosedForm(c);
+    const double model_real = model + model_virtual;
+    CAPTURE(model_real, exact_real, model_virtual, exact_virtual);
+    CHECK(std::abs(model_virtual / exact_virtual - 1.0) < 0.1);
+    CHECK(model_real > 1.25 * exact_real);
+    // Index-matched, the exact ray source is within 8 % of the exact transport total at every
+    // albedo (docs/formulas.md#14-h-function), the model 30-200 % above it.
+    for (double alpha : {0.5, 0.9, 0.99}) {
+        const DirpoleCoeffs m =
+            DeriveDirpole(FromReduced(1.0 - alpha, alpha, 1.0), MomentMethod::Exact);
+        const double transport = IsotropicHalfSpaceReflectance(1.0, alpha);
+        CAPTURE(alpha, transport, ExactRaySourceTotal(m), RdDirpoleTotal(m, 1e-10).value);
+        CHECK(std::abs(ExactRaySourceTotal(m) / transport - 1.0) < 0.08);
+        CHECK(RdDirpoleTotal(m, 1e-10).value > 1.3 * transport);
+    }
+}
