@@ -11,8 +11,10 @@
 //   - validated error of a row in a channel: the worst over the sweep cases that bracket the
 //     channel's medium; over the three channels the worst of the three, and the cost (ns per
 //     evaluation) the largest of the three;
-//   - a layer with a thickness can only take a slab model (handles_slab); the shipped table is
-//     semi-infinite only, so such a layer is not validated there and auto fails for it.
+//   - a layer with a thickness can only take a slab model (handles_slab): its channels are
+//     located on the table's thickness grid (d sigma_t = 0.5-20 mfp and the half-space in the
+//     shipped table) and only slab rows are validated there (compare/model_selection.h); a
+//     layer with "thickness": "auto" is chosen on the half-space cases, among slab models.
 // A layer that no model qualifies for is an input error (exit 2) naming the scene file, the
 // line and the key of its "model", the closest row and its error.
 

@@ -10,9 +10,12 @@
 #include "core/errors.h"
 #include "core/format.h"
 #include "core/json_locate.h"
+#include "diffusion/profile.h"
 
 namespace sssval {
 namespace {
+
+const std::string kNotForSlab = "not for a slab: ";
 
 const char* const kBaseMetrics[] = {"total_rel_error", "integral_rel_error", "l1", "l2",
                                     "max_rel_error"};
@@ -206,6 +209,14 @@ std::string Selection::Describe() const {
                               : c.note)
             << ", " << FormatSignificant(c.ns_per_eval, 4) << " ns/eval)\n";
     }
+    // The rows a slab excludes, however cheap or accurate: one line, so a reader sees why the
+    // half-space's choice is not taken.
+    std::string semi_infinite;
+    for (const SelectionCandidate& c : candidates)
+        if (c.note.rfind(kNotForSlab, 0) == 0)
+            semi_infinite += (semi_infinite.empty() ? "" : ", ") + c.row;
+    if (!semi_infinite.empty())
+        out << "  not for a slab (semi-infinite models): " << semi_infinite << "\n";
     for (const std::string& e : evidence) out << "  evidence: " << e << "\n";
     return out.str();
 }
@@ -274,12 +285,23 @@ Selection SelectModel(const ErrorTable& table, const OpticalParams& medium,
                              std::to_string(c->photons) + " photons, seed " +
                              std::to_string(c->seed) + ")");
 
+    // A slab needs a row whose every model computes a finite thickness: a semi-infinite model
+    // evaluated on a slab is flagged kSemiInfiniteOnly, and its measured error at one thickness
+    // says nothing about its error at the next (it does not see the thickness at all).
+    const bool slab = !std::isinf(x[3]);
     for (const Pairing& p : MakePairings(AllModelNames())) {
         if (std::string(ToString(p.tally)) != request.light) continue;
         SelectionCandidate cand;
         cand.row = p.id;
+        std::string semi_infinite;
+        if (slab)
+            for (const std::string& m : p.models)
+                if (const ModelInfo* info = FindModel(m); info && !info->handles_slab)
+                    semi_infinite = m;
         if (!s.validated_region) {
             cand.note = "not validated: " + s.region_note;
+        } else if (!semi_infinite.empty()) {
+            cand.note = kNotForSlab + semi_infinite + " is semi-infinite only";
         } else {
             double worst = 0.0, cost = 0.0;
             for (const ErrorTableCase* c : corners) {

@@ -1,5 +1,6 @@
 // --model auto: the cheapest row whose validated (bracketing worst-case) error is <= E.
 #include <catch2/catch.hpp>
+#include <cstdio>
 #include <string>
 
 #include "compare/model_selection.h"
@@ -139,4 +140,86 @@ TEST_CASE("An error table round-trips through JSON and bad tables name key and l
     CHECK_THROWS_WITH(sssval::ParseErrorTable(bad, "t.json"),
                       Catch::Contains("t.json:11: key 'cases[0].rows.bdz'") &&
                           Catch::Contains("unknown model row"));
+}
+
+namespace {
+
+// Slab cases at 1 and 2 mfp (and the half-space) for albedo 0.9 and 0.99: the semi-infinite
+// better dipole measures best on the thin slab (synthetic numbers, chosen so that a selection
+// by error alone would take it), qd and the multipole handle a slab. Multiple-scattering rows.
+std::string SlabCase(double albedo, const char* thickness, double bd, double qd, double mp) {
+    char buf[1024];
+    std::snprintf(buf, sizeof buf,
+                  R"({"albedo": %g, "g": 0, "eta": 1.3, "thickness_mfp": %s, "photons": 1000,
+      "seed": 1, "rows": {
+       "bd": {"tally": "multiple", "ns_per_eval": 40, "precompute_us": 1, "metrics": {"l1": %g}},
+       "qd": {"tally": "multiple", "ns_per_eval": 900, "precompute_us": 50, "metrics": {"l1": %g}},
+       "multipole": {"tally": "multiple", "ns_per_eval": 300, "precompute_us": 5,
+                     "metrics": {"l1": %g}}}})",
+                  albedo, thickness, bd, qd, mp);
+    return buf;
+}
+
+std::string SlabTable() {
+    std::string cases;
+    for (double a : {0.9, 0.99}) {
+        for (const char* d : {"1", "2", "\"inf\""}) {
+            const bool inf = d[0] == '"';
+            // bd: 0.01 everywhere; qd: 0.04 on slabs; multipole: 0.2 on the 1-mfp slab, 0.03 on
+            // the 2-mfp one; on the half-space all three are good.
+            const double mp = inf ? 0.02 : (d[0] == '1' ? 0.2 : 0.03);
+            cases += (cases.empty() ? "" : ",\n") + SlabCase(a, d, 0.01, inf ? 0.02 : 0.04, mp);
+        }
+    }
+    return R"({"_provenance": {"generated_by": "hand-written for the test"},
+  "range_mfp": [0.1, 20], "cases": [)" +
+           cases + "]}";
+}
+
+}  // namespace
+
+TEST_CASE("model auto on a slab takes a slab model, by thickness, and explains a refusal",
+          "[auto]") {
+    const ErrorTable table = sssval::ParseErrorTable(SlabTable(), "slabs.json");
+    SelectionRequest request = Request(0.05);
+    request.light = "multiple";
+    OpticalParams slab = Medium();  // albedo 0.95, sigma_t = 2 /mm
+    slab.thickness = 0.75;          // 1.5 mfp: between the 1- and 2-mfp cases
+    auto s = sssval::SelectModel(table, slab, request);
+    REQUIRE(s.validated_region);
+    CHECK(s.evidence.size() == 4);
+    REQUIRE(s.chosen.has_value());
+    // bd has the smallest error (0.01) and is the cheapest, but is semi-infinite only; the
+    // multipole's 0.2 at 1 mfp rules it out; qd is the cheapest slab row that qualifies.
+    CHECK(s.chosen->row == "qd");
+    CHECK(*s.chosen->worst_error == 0.04);
+    CHECK_THAT(s.Describe(),
+               Catch::Contains("not for a slab (semi-infinite models): dipole, bd, pbd"));
+    CHECK_THAT(s.Describe(), Catch::Contains("rejected: multipole (l1 0.2 > 0.05"));
+    CHECK_THAT(s.Describe(), Catch::Contains("d=1.5 mfp"));
+
+    // At 2 mfp only that case counts: the multipole (0.03, cheaper than qd) qualifies.
+    slab.thickness = 1.0;
+    CHECK(sssval::SelectModel(table, slab, request).chosen->row == "multipole");
+
+    // The half-space at the same albedo: bd, the cheapest, is allowed again.
+    CHECK(sssval::SelectModel(table, Medium(), request).chosen->row == "bd");
+
+    // A bound no slab row meets: refused, with the closest slab row named.
+    slab.thickness = 0.75;
+    request.max_error = 0.035;
+    s = sssval::SelectModel(table, slab, request);
+    CHECK_FALSE(s.chosen.has_value());
+    REQUIRE(s.closest.has_value());
+    CHECK(s.closest->row == "qd");
+    CHECK_THAT(s.Describe(),
+               Catch::Contains("no model qualifies; closest: qd (worst l1 0.04 > 0.035"));
+
+    // Thicker than the thickest slab: bracketed by 2 mfp and the half-space, the worse decides.
+    slab.thickness = 5.0;  // 10 mfp
+    request.max_error = 0.05;
+    s = sssval::SelectModel(table, slab, request);
+    REQUIRE(s.chosen.has_value());
+    CHECK(s.chosen->row == "multipole");
+    CHECK(*s.chosen->worst_error == 0.03);
 }
