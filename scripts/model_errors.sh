@@ -1,18 +1,26 @@
 #!/usr/bin/env bash
 # `make model-errors`: regenerates data/model_errors.json, the table of measured model errors
-# that `sssval profile --model auto --max-error E` chooses from (compare/model_selection.h).
+# that `sssval profile --model auto --max-error E` and a swiss layer's "model": "auto" choose
+# from (compare/model_selection.h).
 #
-# One `sssval sweep` over semi-infinite media: albedo 0.5 ... 0.9999 x g 0, 0.5, 0.9 x eta 1.0,
-# 1.3, 1.5 (90 cases),
-# sigma_t = 1/mm (the table is in mean free paths, so any sigma_t maps onto it), every model,
-# metrics over 0.1-20 transport mean free paths, each case's Monte Carlo run afresh (--no-cache:
-# the table measures the code as built, never a cached run of another build). Photons per case
-# (default 1000000) were chosen from the sweep's own numbers (albedo 0.9, eta 1.3): at 2*10^5
-# the far-band L1 of the good models is inflated by MC noise (pbd+ss 0.037, qd@total 0.034,
-# against 0.026 and 0.021 at 10^6); at 10^6 two seeds agree to about 0.001 in L1 and 0.008 in
-# far-band L1 (absolute), well below the differences between models. The whole run takes
-# about 6 minutes of CPU (3.5 minutes wall on two cores; the g = 0.9 cases, whose photons take
-# ~10x more steps, are most of it).
+# Two `sssval sweep` runs, merged into one table (jq):
+#  1. semi-infinite media: albedo 0.5 ... 0.9999 x g 0, 0.5, 0.9 x eta 1.0, 1.3, 1.5 (90 cases),
+#     every model;
+#  2. slabs (issue 26): the same albedos and etas x g 0, 0.5 x thickness d sigma_t = 0.5, 1, 2, 5,
+#     10, 20 mfp (360 cases; for g = 0 that is d sigma_t' = 0.5-20, for g = 0.5 half of it), every
+#     model but ext. The grid is in d sigma_t, the coordinate the selection brackets; a slab
+#     thicker than 20 mfp is bracketed by the 20-mfp case and the half-space. Left out, and so not
+#     validated on a slab: g = 0.9 (its photons take ~10x more steps) and ext (its exact slab
+#     quadrature is 12 s per case, three times all the other models together).
+# sigma_t = 1/mm (the table is in mean free paths, so any sigma_t maps onto it), metrics over
+# 0.1-20 transport mean free paths, each case's Monte Carlo run afresh (--no-cache: the table
+# measures the code as built, never a cached run of another build). Photons per case (default
+# 1000000) were chosen from the sweep's own numbers (albedo 0.9, eta 1.3): at 2*10^5 the far-band
+# L1 of the good models is inflated by MC noise (pbd+ss 0.037, qd@total 0.034, against 0.026 and
+# 0.021 at 10^6); at 10^6 two seeds agree to about 0.001 in L1 and 0.008 in far-band L1
+# (absolute), well below the differences between models. Part 1 takes about 6 minutes of CPU
+# (3.5 minutes wall on two cores; the g = 0.9 cases, whose photons take ~10x more steps, are most
+# of it); part 2's time is in docs/guide/models.md (the comparisons, not the MC, dominate it).
 #
 # Writes data/model_errors.json atomically (a temporary file in data/, then mv), and sweep.csv,
 # the error curves and the MC runs into results/model_errors/ (evidence, not committed). The
@@ -20,7 +28,9 @@
 #
 # Usage: scripts/model_errors.sh [BUILD_DIR]   (default build; run from anywhere: BUILD_DIR,
 # data/ and results/ are taken relative to the source tree, or give BUILD_DIR absolute)
-# Environment: MODEL_ERRORS_PHOTONS (photons per case), MODEL_ERRORS_SEED (default 1).
+# Environment: MODEL_ERRORS_PHOTONS (photons per case), MODEL_ERRORS_SEED (default 1),
+# MODEL_ERRORS_SEMI_TABLE=FILE: take part 1 from FILE (an earlier table's semi-infinite cases)
+# instead of running it, to regenerate the slabs alone; the merged provenance says so.
 set -euo pipefail
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -29,6 +39,10 @@ build_dir=${1:-build}
 cli="$build_dir/sssval"
 if [ ! -x "$cli" ]; then
     echo "model_errors.sh: $cli not found; build first (make build)" >&2
+    exit 2
+fi
+if ! command -v jq >/dev/null; then
+    echo "model_errors.sh: jq not found (it merges the two sweeps); sudo apt-get install -y jq" >&2
     exit 2
 fi
 photons=${MODEL_ERRORS_PHOTONS:-1000000}
@@ -42,13 +56,30 @@ if git rev-parse --git-dir >/dev/null 2>&1 &&
 fi
 
 out=results/model_errors
-mkdir -p "$out"
+mkdir -p "$out/semi" "$out/slab"
+common=(--sigma-t 1 --r-range 0.1,20 --photons "$photons" --seed "$seed" --no-cache --jobs 1)
 # --jobs 1: the cost column is timed with nothing else of ours running.
+if [ -n "${MODEL_ERRORS_SEMI_TABLE:-}" ]; then
+    jq '{_provenance: (._provenance + {reused_from: $f}), range_mfp,
+         cases: [.cases[] | select(.thickness_mfp == "inf")]}' \
+        --arg f "$MODEL_ERRORS_SEMI_TABLE" "$MODEL_ERRORS_SEMI_TABLE" >"$out/semi/model_errors.json"
+else
+    "$cli" sweep \
+        --albedo 0.5,0.7,0.8,0.9,0.95,0.98,0.99,0.995,0.999,0.9999 --g 0,0.5,0.9 --eta 1.0,1.3,1.5 \
+        --thickness inf --models all "${common[@]}" \
+        --out "$out/semi" --error-table "$out/semi/model_errors.json"
+fi
 "$cli" sweep \
-    --albedo 0.5,0.7,0.8,0.9,0.95,0.98,0.99,0.995,0.999,0.9999 --g 0,0.5,0.9 --eta 1.0,1.3,1.5 \
-    --thickness inf --sigma-t 1 --models all --r-range 0.1,20 \
-    --photons "$photons" --seed "$seed" --no-cache --jobs 1 \
-    --out "$out" --error-table "$out/model_errors.json"
+    --albedo 0.5,0.7,0.8,0.9,0.95,0.98,0.99,0.995,0.999,0.9999 --g 0,0.5 --eta 1.0,1.3,1.5 \
+    --thickness 0.5,1,2,5,10,20 \
+    --models dipole,bd,qd,multipole,pbd,burley,burley-bd,burley-dt,burley-dmfp,dirpole,ss,ss-exact \
+    "${common[@]}" --out "$out/slab" --error-table "$out/slab/model_errors.json"
+# One table: both parts' provenance, the cases one after the other (the ranges must agree).
+jq -s 'if .[0].range_mfp != .[1].range_mfp then error("the two parts have different ranges")
+       else {_provenance: {generated_by: "scripts/model_errors.sh",
+                           parts: [.[0]._provenance, .[1]._provenance]},
+             range_mfp: .[0].range_mfp, cases: (.[0].cases + .[1].cases)} end' \
+    "$out/semi/model_errors.json" "$out/slab/model_errors.json" >"$out/model_errors.json"
 # Into data/ atomically: a temporary file on the same file system, then one rename.
 tmp=$(mktemp --suffix=.tmp data/.model_errors.json.XXXXXX)
 trap 'rm -f "$tmp"' EXIT
