@@ -7,11 +7,14 @@
 #  1. semi-infinite media: albedo 0.5 ... 0.9999 x g 0, 0.5, 0.9 x eta 1.0, 1.3, 1.5 (90 cases),
 #     every model;
 #  2. slabs (issue 26): the same albedos and etas x g 0, 0.5 x thickness d sigma_t = 0.5, 1, 2, 5,
-#     10, 20 mfp (360 cases; for g = 0 that is d sigma_t' = 0.5-20, for g = 0.5 half of it), every
-#     model but ext. The grid is in d sigma_t, the coordinate the selection brackets; a slab
-#     thicker than 20 mfp is bracketed by the 20-mfp case and the half-space. Left out, and so not
-#     validated on a slab: g = 0.9 (its photons take ~10x more steps) and ext (its exact slab
-#     quadrature is 12 s per case, three times all the other models together).
+#     10, 20 mfp (360 cases; for g = 0 that is d sigma_t' = 0.5-20, for g = 0.5 half of it), the
+#     slab models qd and multipole only: a slab takes only rows whose every model handles one
+#     (compare/model_selection.h), so measuring the semi-infinite models there would be time
+#     spent on rows that can never be chosen. The grid is in d sigma_t, the coordinate the
+#     selection brackets; a slab thicker than 20 mfp is bracketed by the 20-mfp case and the
+#     half-space. Left out, and so not validated on a slab: g = 0.9 (its photons take ~10x more
+#     steps) and ext (its exact slab quadrature is 12 s per case, three times all the other
+#     models together).
 # sigma_t = 1/mm (the table is in mean free paths, so any sigma_t maps onto it), metrics over
 # 0.1-20 transport mean free paths, each case's Monte Carlo run afresh (--no-cache: the table
 # measures the code as built, never a cached run of another build). Photons per case (default
@@ -72,7 +75,7 @@ fi
 "$cli" sweep \
     --albedo 0.5,0.7,0.8,0.9,0.95,0.98,0.99,0.995,0.999,0.9999 --g 0,0.5 --eta 1.0,1.3,1.5 \
     --thickness 0.5,1,2,5,10,20 \
-    --models dipole,bd,qd,multipole,pbd,burley,burley-bd,burley-dt,burley-dmfp,dirpole,ss,ss-exact \
+    --models qd,multipole \
     "${common[@]}" --out "$out/slab" --error-table "$out/slab/model_errors.json"
 # One table: both parts' provenance, the cases one after the other (the ranges must agree).
 jq -s 'if .[0].range_mfp != .[1].range_mfp then error("the two parts have different ranges")
