@@ -23,7 +23,8 @@
 # 0.021 at 10^6); at 10^6 two seeds agree to about 0.001 in L1 and 0.008 in far-band L1
 # (absolute), well below the differences between models. Part 1 takes about 6 minutes of CPU
 # (3.5 minutes wall on two cores; the g = 0.9 cases, whose photons take ~10x more steps, are most
-# of it); part 2's time is in docs/guide/models.md (the comparisons, not the MC, dominate it).
+# of it); part 2 took 671 s of CPU (44 minutes of wall time on the shared two-core machine,
+# 2026-12-24; the comparisons, not the MC, are most of it).
 #
 # Writes data/model_errors.json atomically (a temporary file in data/, then mv), and sweep.csv,
 # the error curves and the MC runs into results/model_errors/ (evidence, not committed). The

@@ -578,3 +578,25 @@ TEST_CASE("CLI profile --model auto with the shipped error table", "[auto]") {
             if (column != "r" && column != "medium" && column.find("_flags") == std::string::npos)
                 CHECK(Number(cell) >= 0);  // Number() requires a finite value
 }
+
+// The shipped table's slab part (issue 26): skin1 as a 2 mm slab (1.5 mfp in red, between the
+// 1- and 2-mfp cases) with a generous bound gets a slab model in every channel, never a
+// semi-infinite one, and says which rows a slab excludes.
+TEST_CASE("CLI profile --model auto on a slab with the shipped error table", "[auto]") {
+    cli_run::ScratchDir scratch("profile-auto-shipped-slab");
+    const fs::path source = fs::weakly_canonical(SSSVAL_SOURCE_DIR);
+    const auto r = cli_run::RunSssval(
+        scratch, {"profile", "--model", "auto", "--max-error", "0.5", "--material", "skin1",
+                  "--thickness", "2", "--r", "0.1,1,3", "--total", "--error-table",
+                  (source / "data/model_errors.json").string()});
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.err, Contains("not for a slab (semi-infinite models)"));
+    const Csv csv = ParseCsv(r.out);
+    for (int channel = 0; channel < 3; ++channel) {
+        const std::string line = csv.Provenance("model_auto[" + std::to_string(channel) + "]");
+        INFO(line);
+        CHECK((line.find("-> qd@total ") != std::string::npos ||
+               line.find("-> multipole@total ") != std::string::npos));
+    }
+}
