@@ -15,8 +15,9 @@
 // the error is assumed to stay within its neighbours' values; a medium outside the grid (or
 // with eta_below != eta, or a parameter the grid does not vary set differently) is not
 // validated, and the selection says so. A medium of finite thickness takes only rows whose every
-// model handles a slab (ModelInfo::handles_slab); the others are listed as "not for a slab". Cost is the measured time per evaluation of the row's
-// models (the worst over the same cases), so "cheapest" is what a renderer pays per lookup.
+// model handles a slab (ModelInfo::handles_slab); the others are listed as "not for a slab".
+// Cost is the measured time per evaluation of the row's models (the worst over the same cases),
+// so "cheapest" is what a renderer pays per lookup.
 
 #include <cstdint>
 #include <map>

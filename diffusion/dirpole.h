@@ -26,7 +26,8 @@
 // Mitsuba's dirpole plugin) fixes D = 1/(3 sigma_t') and sigma_t (not sigma_t') in the
 // back-lit near-field term, which the paper's text leaves open; sssval follows it. Its
 // normalisation is checked against a hand-derived plane integral, and its excess over the MC
-// traced to the real source's near field, in docs/formulas.md#191-normalisation-check-and-where-the-excess-comes-from.
+// traced to the real source's near field, in
+// docs/formulas.md#191-normalisation-check-and-where-the-excess-comes-from.
 
 #include <memory>
 
