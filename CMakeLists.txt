@@ -52,7 +52,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CERF REQUIRED IMPORTED_TARGET libcerf)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(TBB REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 find_package(Threads REQUIRED)
 # MPI (dist/): `mpirun -np N sssval ...` spreads runs over processes, bitwise the one-process

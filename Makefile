@@ -10,7 +10,7 @@ CMAKE_FLAGS ?=
 
 PACKAGES := cmake g++ make pkg-config libembree-dev libeigen3-dev libopenexr-dev catch2 \
 	libcli11-dev nlohmann-json3-dev libtinyobjloader-dev librandom123-dev libcerf-dev \
-	libtbb-dev libbenchmark-dev libpng-dev libcmark-gfm-dev libcmark-gfm-extensions-dev libassimp-dev libcgal-dev gnuplot-nox libopenmpi-dev openmpi-bin \
+	libbenchmark-dev libpng-dev libcmark-gfm-dev libcmark-gfm-extensions-dev libassimp-dev libcgal-dev gnuplot-nox libopenmpi-dev openmpi-bin \
 	pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib \
 	python3-pip python3-venv dpkg-dev file
 

@@ -9,8 +9,8 @@
 
 #include "compare/check_table.h"
 #include "compare/pairing.h"
-#include "compare/parallel_for.h"
 #include "core/format.h"
+#include "core/parallel_loop.h"
 
 namespace sssval {
 namespace {
@@ -152,7 +152,8 @@ GateResult RunGate(const GateSpec& spec, const McReferenceProvider& provider,
         references.push_back(c.mco_tallies ? *c.mco_tallies : provider(c.medium, c.mc, c.id));
     }
     result.cases.resize(spec.cases.size());
-    ParallelFor(spec.cases.size(), jobs, [&](std::size_t i) {
+    const std::size_t cases = spec.cases.size();
+    ParallelItems(cases, ParallelWorkers(jobs, cases), [&](unsigned, std::size_t i) {
         const GateCase& c = spec.cases[i];
         CompareOptions options;
         options.models = ModelsForCase(spec, i);

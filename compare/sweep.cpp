@@ -13,9 +13,9 @@
 #include <stdexcept>
 
 #include "compare/line_plot.h"
-#include "compare/parallel_for.h"
 #include "core/errors.h"
 #include "core/format.h"
+#include "core/parallel_loop.h"
 
 namespace sssval {
 namespace {
@@ -118,7 +118,7 @@ SweepResult RunSweep(const SweepGrid& grid, const SweepOptions& options,
     std::atomic<std::size_t> done{0};
     std::mutex progress_mutex;
     const auto compare_start = std::chrono::steady_clock::now();
-    ParallelFor(n, options.jobs, [&](std::size_t i) {
+    ParallelItems(n, ParallelWorkers(options.jobs, n), [&](unsigned, std::size_t i) {
         SweepCaseResult& out = result.cases[i];
         out.sweep_case = cases[i];
         out.comparison = CompareMedium(cases[i].label, cases[i].params, references[i], compare);

@@ -5,4 +5,5 @@ file(GLOB SSSVAL_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_library(sssval_core STATIC ${SSSVAL_CORE_SOURCES})
 target_include_directories(sssval_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
                            $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)
-target_link_libraries(sssval_core PUBLIC PkgConfig::CERF nlohmann_json::nlohmann_json)
+target_link_libraries(sssval_core PUBLIC PkgConfig::CERF nlohmann_json::nlohmann_json
+                      Threads::Threads)

@@ -12,14 +12,14 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <exception>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "core/errors.h"
+#include "core/parallel_loop.h"
 #include "mc/event_rng.h"
 #include "mc/geometry.h"
 #include "mc/photon_abort.h"
@@ -95,51 +95,35 @@ Tally SimulateGeometry(const G& geometry, const SimulationConfig& config,
                                                 : detail::RunPhotonChunk<false, false, false, G>));
 
     const std::uint64_t chunks = (count + kChunkPhotons - 1) / kChunkPhotons;
-    unsigned workers = threads > 0 ? static_cast<unsigned>(threads)
-                                   : std::max(1u, std::thread::hardware_concurrency());
-    workers = static_cast<unsigned>(std::min<std::uint64_t>(workers, chunks));
+    const unsigned workers = ParallelWorkers(threads, chunks);
 
-    // Chunks are handed out in increasing order and every chunk handed out is finished, so
-    // after a stop the finished chunks are exactly [0, next_chunk): a contiguous prefix.
-    std::atomic<std::uint64_t> next_chunk{0};
+    // One item per chunk (core/parallel_loop.h): chunks are handed out in increasing order and
+    // every chunk handed out is finished, so after a stop the finished chunks are a
+    // contiguous prefix of the range.
     std::atomic<std::uint64_t> done{0};
-    std::atomic<bool> stop{false};
     std::vector<Tally> tallies(workers, Tally(layout));
-    std::vector<std::exception_ptr> errors(workers);
+    std::vector<std::optional<PhotonRecord>> records(workers);
 
     using Clock = std::chrono::steady_clock;
     auto last_report = Clock::now();
-    auto work = [&](unsigned id, bool reports) {
-        try {
-            PhotonRecord record(layout, config.tallies);
-            if constexpr (HasRadialCenter<G>) record.MeasureRadiusFrom(geometry.RadialCenter());
-            while (!stop.load(std::memory_order_relaxed)) {
-                const std::uint64_t chunk = next_chunk.fetch_add(1);
-                if (chunk >= chunks) break;
-                const std::uint64_t begin = first_photon + chunk * kChunkPhotons;
-                const std::uint64_t end = std::min(begin + kChunkPhotons, first_photon + count);
-                run(geometry, source, config.seed, controls, begin, end, record, tallies[id]);
-                done.fetch_add(end - begin);
-                if (reports && keep_going &&
-                    Clock::now() - last_report > std::chrono::milliseconds(100)) {
-                    last_report = Clock::now();
-                    if (!keep_going(done.load())) stop.store(true);
-                }
-            }
-        } catch (...) {
-            errors[id] = std::current_exception();
-            stop.store(true);
-        }
-    };
-
-    // The calling thread is worker 0 and the only one that calls keep_going.
     const std::uint64_t aborted_before = AbortedPhotons();
-    std::vector<std::thread> pool;
-    for (unsigned id = 1; id < workers; ++id) pool.emplace_back(work, id, false);
-    work(0, true);
-    for (std::thread& t : pool) t.join();
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
+    ParallelItems(chunks, workers, [&](unsigned id, std::size_t chunk) {
+        if (!records[id]) {
+            records[id].emplace(layout, config.tallies);
+            if constexpr (HasRadialCenter<G>)
+                records[id]->MeasureRadiusFrom(geometry.RadialCenter());
+        }
+        const std::uint64_t begin = first_photon + chunk * kChunkPhotons;
+        const std::uint64_t end = std::min(begin + kChunkPhotons, first_photon + count);
+        run(geometry, source, config.seed, controls, begin, end, *records[id], tallies[id]);
+        done.fetch_add(end - begin);
+        // The calling thread (worker 0) is the only one that calls keep_going.
+        if (id == 0 && keep_going && Clock::now() - last_report > std::chrono::milliseconds(100)) {
+            last_report = Clock::now();
+            return keep_going(done.load());
+        }
+        return true;
+    });
     if (aborted_before != AbortedPhotons())
         throw PhotonsAborted("photons abandoned on a stop request; the range has no tally");
 

@@ -10,9 +10,9 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/parallel_loop.h"
 #include "mc/rng.h"
 #include "render/memory_estimate.h"
-#include "render/parallel_rows.h"
 #include "render/phong_lighting.h"
 #include "render/surface_irradiance.h"
 #include "scene/local_thickness.h"
@@ -190,7 +190,8 @@ DiffusionRender RenderDiffusion(const RenderScene& scene,
         pixels * DiffusionRenderBytesPerPixel() + out.stats.points * IlluminationPointBytes());
     std::vector<PixelValues> values(pixels);
     const Shader shader(scene, sss, options);
-    const unsigned workers = Workers(options.subsurface.threads, static_cast<std::size_t>(height));
+    const unsigned workers =
+        ParallelWorkers(options.subsurface.threads, static_cast<std::size_t>(height));
     std::vector<Counters> counters(workers);
     std::atomic<int> rows_done{0};
     auto last = Clock::now();

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "core/errors.h"
-#include "render/parallel_rows.h"
+#include "core/parallel_loop.h"
 #include "render/surface_irradiance.h"
 
 namespace sssval::render {
@@ -76,7 +76,7 @@ IlluminationMap BuildIlluminationMap(const RenderScene& scene, int object,
     }
 
     // Irradiance, in parallel: point i draws only from stream (seed, i).
-    const unsigned workers = Workers(options.threads, map.points.size());
+    const unsigned workers = ParallelWorkers(options.threads, map.points.size());
     std::vector<std::uint64_t> rays(workers, 0);
     ParallelItems(map.points.size(), workers, [&](unsigned id, std::size_t i) {
         IlluminationPoint& p = map.points[i];

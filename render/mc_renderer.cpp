@@ -4,14 +4,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <numbers>
 #include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "core/errors.h"
+#include "core/parallel_loop.h"
 #include "mc/event_rng.h"
 #include "mc/fresnel_boundary.h"
 #include "mc/photon_abort.h"
@@ -267,60 +266,42 @@ bool RenderMcPass(const RenderScene& scene, const McRenderOptions& options, std:
     const std::uint64_t first_sample = sums.samples;
     const std::uint64_t aborted_before = mc::AbortedPhotons();
 
-    unsigned workers = options.threads > 0 ? static_cast<unsigned>(options.threads)
-                                           : std::max(1u, std::thread::hardware_concurrency());
-    workers = std::min<unsigned>(workers, static_cast<unsigned>(std::max(1, share_rows)));
-    std::atomic<int> next_row{0}, rows_done{0};
-    std::atomic<bool> stop{false};
+    const unsigned workers =
+        ParallelWorkers(options.threads, static_cast<std::size_t>(std::max(1, share_rows)));
+    std::atomic<int> rows_done{0};
     std::vector<PathCounters> counters(workers);
-    std::vector<std::exception_ptr> errors(workers);
     using Clock = std::chrono::steady_clock;
     auto last_report = Clock::now();
 
-    auto work = [&](unsigned id, bool reports) {
-        try {
-            while (!stop.load(std::memory_order_relaxed)) {
-                const int row = next_row.fetch_add(1);
-                if (row >= share_rows) break;
-                const int y = rows.offset + row * rows.stride;
-                for (int x = 0; x < width; ++x) {
-                    const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
-                    for (std::uint64_t s = first_sample; s < first_sample + count; ++s) {
-                        SampleValues v;
-                        tracer.Sample(x, y, (static_cast<std::uint64_t>(pixel) << 32) | s, v,
-                                      counters[id]);
-                        for (int a = 0; a < kRadianceAovs; ++a)
-                            for (int c = 0; c < 3; ++c) {
-                                const double value = v.radiance[a][c];
-                                const std::size_t i = sums.Index(pixel, a, c);
-                                sum[i] += value;
-                                sum2[i] += value * value;
-                                if (s & 1) {  // half 1 (see the header)
-                                    odd_sum[i] += value;
-                                    odd_sum2[i] += value * value;
-                                }
-                            }
-                        for (int k = 0; k < 5; ++k) geometry[pixel * 5 + k] += v.geometry[k];
+    // One item per row of this process's share (core/parallel_loop.h).
+    ParallelItems(static_cast<std::size_t>(share_rows), workers, [&](unsigned id, std::size_t row) {
+        const int y = rows.offset + static_cast<int>(row) * rows.stride;
+        for (int x = 0; x < width; ++x) {
+            const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
+            for (std::uint64_t s = first_sample; s < first_sample + count; ++s) {
+                SampleValues v;
+                tracer.Sample(x, y, (static_cast<std::uint64_t>(pixel) << 32) | s, v, counters[id]);
+                for (int a = 0; a < kRadianceAovs; ++a)
+                    for (int c = 0; c < 3; ++c) {
+                        const double value = v.radiance[a][c];
+                        const std::size_t i = sums.Index(pixel, a, c);
+                        sum[i] += value;
+                        sum2[i] += value * value;
+                        if (s & 1) {  // half 1 (see the header)
+                            odd_sum[i] += value;
+                            odd_sum2[i] += value * value;
+                        }
                     }
-                }
-                rows_done.fetch_add(1);
-                if (reports && keep_going &&
-                    Clock::now() - last_report > std::chrono::milliseconds(100)) {
-                    last_report = Clock::now();
-                    if (!keep_going(rows_done.load())) stop.store(true);
-                }
+                for (int k = 0; k < 5; ++k) geometry[pixel * 5 + k] += v.geometry[k];
             }
-        } catch (...) {
-            errors[id] = std::current_exception();
-            stop.store(true);
         }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned id = 1; id < workers; ++id) pool.emplace_back(work, id, false);
-    work(0, true);
-    for (std::thread& t : pool) t.join();
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
+        rows_done.fetch_add(1);
+        if (id == 0 && keep_going && Clock::now() - last_report > std::chrono::milliseconds(100)) {
+            last_report = Clock::now();
+            return keep_going(rows_done.load());
+        }
+        return true;
+    });
     // A photon cut short by a stop request (mc/photon_abort.h) would bias the pass: drop it.
     if (rows_done.load() < share_rows || mc::AbortedPhotons() > aborted_before) return false;
 
