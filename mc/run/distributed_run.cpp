@@ -12,6 +12,7 @@
 #include "core/errors.h"
 #include "core/stop_signals.h"
 #include "mc/photon_abort.h"
+#include "mc/run/stop_rule.h"
 #include "mc/simulation.h"
 #include "mc/tally_reduce.h"
 
@@ -107,9 +108,9 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
     mc::ResetPhotonAbort();
     const StopSignals signals(control.handle_signals, &mc::RequestPhotonAbort);
     PrepareMcRun(config, state, control, root);
-    const McStopRule& stop = config.stop;
-    const std::uint64_t total = config.ResolvedPhotons();
     const Clock::time_point start = Clock::now();
+    const McStopCheck rule(config, start);
+    const std::uint64_t total = rule.Total();
     const double wall_before = state.wall_seconds;
     const auto period = std::chrono::duration_cast<Clock::duration>(
         std::chrono::duration<double>(control.checkpoint_every));
@@ -119,11 +120,6 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
     const std::uint64_t min_batch = processes * mc::kChunkPhotons;
     std::uint64_t batch = kFirstBatchChunksPerProcess * min_batch;
 
-    auto target_met = [&] {
-        const std::optional<double> worst =
-            McWorstRelativeError(mc::Summarize(state.tally, config.simulation), stop);
-        return worst && *worst <= *stop.target_rel_error;
-    };
     // A share stops early only for a signal; the batch is then dropped on every process.
     auto simulate = [&](const PhotonShare& share) {
         const auto keep_going = [](std::uint64_t) { return StopSignalReceived() == 0; };
@@ -144,8 +140,7 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
         words[kSignal] = static_cast<std::uint64_t>(StopSignalReceived());
         if (root) {
             const Clock::time_point now = Clock::now();
-            words[kTimeUp] =
-                stop.time_limit_seconds && Seconds(now - start) >= *stop.time_limit_seconds;
+            words[kTimeUp] = rule.TimeUp(now);
             words[kCheckpoint] = periodic && now >= next_checkpoint;
             words[kBatchPhotons] = batch;
         }
@@ -158,10 +153,8 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
     std::uint64_t cycle_photons = 0;  // of the batch that started at cycle_start; 0: none yet
 
     McStopReason reason = McStopReason::kPhotons;
-    bool finished = state.tally.photons() >= total;
-    // As RunMc: a run resumed exactly at a met check point stops there.
-    if (!finished && stop.target_rel_error && McIsCheckPoint(state.tally.photons()) &&
-        target_met()) {
+    bool finished = rule.Done(state.tally.photons());
+    if (!finished && rule.MetAtResume(state.tally)) {
         reason = McStopReason::kTargetReached;
         finished = true;
     }
@@ -188,8 +181,7 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
             weights.assign(words.begin() + kWords, words.end());
 
         const std::uint64_t done = state.tally.photons();
-        const std::uint64_t until =
-            stop.target_rel_error ? std::min(McNextCheck(done), total) : total;
+        const std::uint64_t until = rule.SegmentEnd(done);
         const std::uint64_t count = std::min(until - done, words[kBatchPhotons]);
         const PhotonShare share = ShareOfBatch(done, count, group.Rank(), weights);
         const Clock::time_point batch_start = Clock::now();
@@ -224,8 +216,7 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
             // by the time limit or the next checkpoint.
             const Clock::time_point now = Clock::now();
             double horizon = kBatchSeconds;
-            if (stop.time_limit_seconds)
-                horizon = std::min(horizon, *stop.time_limit_seconds - Seconds(now - start));
+            horizon = std::min(horizon, rule.SecondsLeft(now));
             if (periodic) horizon = std::min(horizon, Seconds(next_checkpoint - now));
             batch = NextBatchPhotons(horizon, {count, simulated}, last_cycle, min_batch);
         }
@@ -253,11 +244,11 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
                          seconds > 0 ? static_cast<double>(count) / seconds : 0.0);
             std::fflush(stderr);
         }
-        if (stop.target_rel_error && state.tally.photons() == until && target_met()) {
+        if (rule.MetAtSegmentEnd(state.tally, until)) {
             reason = McStopReason::kTargetReached;
             break;
         }
-        if (state.tally.photons() >= total) break;
+        if (rule.Done(state.tally.photons())) break;
     }
     if (root && control.progress) std::fputc('\n', stderr);
     state.wall_seconds = wall_before + Seconds(Clock::now() - start);

@@ -28,7 +28,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr std::uint64_t kFirstCheckChunks = 8;
 constexpr double kProgressRefreshSeconds = 0.25;
 // In target mode the worst error shown is refreshed by ending a Simulate call this often.
 constexpr double kErrorRefreshSeconds = 2.0;
@@ -123,39 +122,6 @@ class ProgressLine {
 
 }  // namespace
 
-std::uint64_t McNextCheck(std::uint64_t done) {
-    std::uint64_t chunks = kFirstCheckChunks;
-    const std::uint64_t max_chunks = mc::kMaxPhotons / mc::kChunkPhotons;
-    while (chunks * mc::kChunkPhotons <= done) {
-        chunks += std::max(kFirstCheckChunks, chunks / 8);
-        if (chunks >= max_chunks) return mc::kMaxPhotons - 1;
-    }
-    return chunks * mc::kChunkPhotons;
-}
-
-bool McIsCheckPoint(std::uint64_t done) {
-    return done > 0 && McNextCheck(done - 1) == done;
-}
-
-std::optional<double> McWorstRelativeError(const mc::Results& results, const McStopRule& stop) {
-    std::optional<double> worst;
-    for (std::size_t i = 0; i < results.rd.size(); ++i) {
-        if (!(results.r_lo[i] < stop.r_range_hi && results.r_hi[i] > stop.r_range_lo)) continue;
-        const mc::Estimate& e = results.rd[i];
-        const double rel =
-            e.mean > 0 ? e.std_error / e.mean : std::numeric_limits<double>::infinity();
-        worst = std::max(worst.value_or(0.0), rel);
-    }
-    return worst;
-}
-
-bool McRangeHasBins(const McConfig& config) {
-    const std::vector<double> edges = config.simulation.tallies.radial.Edges();
-    for (std::size_t i = 0; i + 1 < edges.size(); ++i)
-        if (edges[i] < config.stop.r_range_hi && edges[i + 1] > config.stop.r_range_lo) return true;
-    return false;
-}
-
 McRunRecord MakeMcRecord(const McConfig& config, const McRunState& state, McStopReason reason) {
     McRunRecord record;
     record.config = config;
@@ -193,40 +159,25 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
     const StopSignals signals(control.handle_signals, &mc::RequestPhotonAbort);
     PrepareMcRun(config, state, control, true);
     const McStopRule& stop = config.stop;
-    const std::uint64_t total = config.ResolvedPhotons();
     const Clock::time_point start = Clock::now();
+    const McStopCheck rule(config, start);
     const double wall_before = state.wall_seconds;
     Clock::time_point next_checkpoint =
         start + std::chrono::duration_cast<Clock::duration>(
                     std::chrono::duration<double>(control.checkpoint_every));
     const bool periodic = control.checkpoint_every > 0 && !control.checkpoint_path.empty();
     const bool show_error =
-        stop.target_rel_error || stop.r_range_lo > 0 || std::isfinite(stop.r_range_hi);
+        rule.HasTarget() || stop.r_range_lo > 0 || std::isfinite(stop.r_range_hi);
     ProgressLine progress(config, control.progress, state.tally.photons());
-
-    auto worst_now = [&]() -> std::optional<double> {
-        if (state.tally.photons() == 0) return std::nullopt;
-        return McWorstRelativeError(mc::Summarize(state.tally, config.simulation), stop);
-    };
-    auto time_up = [&] {
-        return stop.time_limit_seconds && Seconds(Clock::now() - start) >= *stop.time_limit_seconds;
-    };
-    auto target_met = [&] {
-        const std::optional<double> worst = worst_now();
-        return worst && *worst <= *stop.target_rel_error;
-    };
 
     auto interrupted = [&] {
         return StopSignalReceived() != 0 || (control.stop_requested && control.stop_requested());
     };
 
     McStopReason reason = McStopReason::kPhotons;
-    std::optional<double> worst = show_error ? worst_now() : std::nullopt;
-    bool finished = state.tally.photons() >= total;
-    // A resumed run that had stopped exactly at a check point re-checks it: an uninterrupted
-    // run would have stopped there if the target was met.
-    if (!finished && stop.target_rel_error && McIsCheckPoint(state.tally.photons()) &&
-        target_met()) {
+    std::optional<double> worst = show_error ? rule.WorstError(state.tally) : std::nullopt;
+    bool finished = rule.Done(state.tally.photons());
+    if (!finished && rule.MetAtResume(state.tally)) {
         reason = McStopReason::kTargetReached;
         finished = true;
     }
@@ -235,18 +186,17 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
             reason = McStopReason::kInterrupted;
             break;
         }
-        if (time_up()) {
+        if (rule.TimeUp(Clock::now())) {
             reason = McStopReason::kTimeLimit;
             break;
         }
         const std::uint64_t done = state.tally.photons();
-        const std::uint64_t until =
-            stop.target_rel_error ? std::min(McNextCheck(done), total) : total;
+        const std::uint64_t until = rule.SegmentEnd(done);
         const Clock::time_point segment_start = Clock::now();
         bool checkpoint_due = false;
         auto keep_going = [&](std::uint64_t segment_done) {
             progress.Show(done + segment_done, worst);
-            if (interrupted() || time_up()) return false;
+            if (interrupted() || rule.TimeUp(Clock::now())) return false;
             const Clock::time_point now = Clock::now();
             if (periodic && now >= next_checkpoint) {
                 checkpoint_due = true;
@@ -267,13 +217,13 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
             break;
         }
         state.wall_seconds = wall_before + Seconds(Clock::now() - start);
-        if (show_error) worst = worst_now();
+        if (show_error) worst = rule.WorstError(state.tally);
         progress.Show(state.tally.photons(), worst, true);
-        if (stop.target_rel_error && state.tally.photons() == until && target_met()) {
+        if (rule.MetAtSegmentEnd(state.tally, until)) {
             reason = McStopReason::kTargetReached;
             break;
         }
-        if (state.tally.photons() >= total) break;
+        if (rule.Done(state.tally.photons())) break;
         if (checkpoint_due) {
             WriteMcCheckpoint(control.checkpoint_path, config, state);
             next_checkpoint =

@@ -26,6 +26,7 @@
 #include "core/process_group.h"
 #include "mc/run/config.h"
 #include "mc/run/output.h"
+#include "mc/run/stop_rule.h"
 #include "mc/tally.h"
 
 namespace sssval {
@@ -65,20 +66,6 @@ struct McRunOutcome {
     McRunRecord record;  ///< valid when state.tally.photons() > 0
     int signal = 0;      ///< the signal that stopped the run, or 0
 };
-
-/// \brief The fixed photon counts at which a target error is checked: multiples of
-///        mc::kChunkPhotons growing by about 12.5% per step from 8 chunks.
-/// \return the smallest such count > done
-std::uint64_t McNextCheck(std::uint64_t done);
-/// \brief Whether done is one of those counts.
-bool McIsCheckPoint(std::uint64_t done);
-
-/// \brief Largest relative standard error of Rd(r) over the bins that overlap the stop rule's
-///        r range (r_lo < b and r_hi > a; an empty bin counts as infinite relative error).
-/// \return nullopt when no bin overlaps the range
-std::optional<double> McWorstRelativeError(const mc::Results& results, const McStopRule& stop);
-/// \brief Whether any radial bin of the configuration overlaps its stop rule's r range.
-bool McRangeHasBins(const McConfig& config);
 
 /// \brief Continues a run (an empty state starts one) until the photon count, the target
 ///        error, the time limit or a signal stops it. Writes checkpoints as control says,
