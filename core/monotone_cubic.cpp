@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/cubic_hermite.h"
 #include "core/errors.h"
 
 namespace sssval {
@@ -86,11 +87,7 @@ double MonotoneCubic::operator()(double t) const {
         x_.size() - 2);
     const double h = x_[j + 1] - x_[j];
     const double s = (t - x_[j]) / h;
-    // Cubic Hermite basis on [x_j, x_j+1] in s = (t - x_j) / h.
-    const double s2 = s * s, s3 = s2 * s;
-    const double h00 = 2.0 * s3 - 3.0 * s2 + 1.0, h10 = s3 - 2.0 * s2 + s;
-    const double h01 = -2.0 * s3 + 3.0 * s2, h11 = s3 - s2;
-    return h00 * y_[j] + h10 * h * slope_[j] + h01 * y_[j + 1] + h11 * h * slope_[j + 1];
+    return CubicHermite(s)(y_[j], slope_[j], y_[j + 1], slope_[j + 1], h);
 }
 
 }  // namespace sssval

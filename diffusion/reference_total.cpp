@@ -17,6 +17,9 @@ namespace {
 // Monotone piecewise-cubic Hermite interpolation (Fritsch & Carlson 1980, with the harmonic-mean
 // slopes of Fritsch & Butland 1984): no overshoot between the tabulated MC values, exact at the
 // nodes, C1. x strictly increasing, x.front() <= t <= x.back().
+// The basis stays in its factored form rather than core/cubic_hermite.h's expanded one: the two
+// round differently, and moving would change this model's values in the last digits
+// (docs/formulas.md#cubic-hermite-interpolation).
 double MonotoneCubic(std::span<const double> x, std::span<const double> y, double t) {
     const std::size_t n = x.size();
     std::size_t k = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), t) - x.begin());

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/cubic_hermite.h"
 #include "core/errors.h"
 #include "core/quadrature.h"
 
@@ -165,14 +166,11 @@ void ProfileSet::Evaluate(double r, double* out) const {
     const double s = (std::log(r) - log_r_min_) * inv_step_;
     const auto j = std::min(static_cast<std::size_t>(s), nodes - 2);
     const double t = s - static_cast<double>(j);
-    // Cubic Hermite basis on [j, j + 1] (t in [0, 1]).
-    const double t2 = t * t, t3 = t2 * t;
-    const double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
-    const double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
+    const CubicHermite piece(t);  // on [j, j + 1], shared by every profile
     for (std::size_t k = 0; k < n; ++k) {
         const double* y = &y_[k * nodes + j];
         const double* m = &m_[k * nodes + j];
-        const double v = h00 * y[0] + h10 * step_ * m[0] + h01 * y[1] + h11 * step_ * m[1];
+        const double v = piece(y[0], m[0], y[1], m[1], step_);
         out[k] = logarithmic_[k] ? std::exp(v) : v;
     }
 }
@@ -207,14 +205,11 @@ void ProfileSet::Kernel(double d, double* out) const {
         (std::max(std::log(std::max(d, 1e-300)), kernel_lo_) - kernel_lo_) / kernel_step_;
     const auto j = std::min(static_cast<std::size_t>(s), kernel_nodes_ - 2);
     const double t = s - static_cast<double>(j);
-    const double t2 = t * t, t3 = t2 * t;
-    const double h00 = 2.0 * t3 - 3.0 * t2 + 1.0, h10 = t3 - 2.0 * t2 + t;
-    const double h01 = -2.0 * t3 + 3.0 * t2, h11 = t3 - t2;
+    const CubicHermite piece(t);
     for (std::size_t k = 0; k < n; ++k) {
         const double* y = &ky_[k * kernel_nodes_ + j];
         const double* m = &km_[k * kernel_nodes_ + j];
-        const double v =
-            h00 * y[0] + h10 * kernel_step_ * m[0] + h01 * y[1] + h11 * kernel_step_ * m[1];
+        const double v = piece(y[0], m[0], y[1], m[1], kernel_step_);
         out[k] = logarithmic_[n + k] ? std::exp(v) : v;
     }
 }
