@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "core/atomic_file.h"
 #include "sssval/version.h"
@@ -21,25 +23,6 @@ std::string Num(double x) {
     char buffer[64];
     const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
     return std::string(buffer, result.ptr);
-}
-
-// One CSV line: the cells in shortest round-trip form, comma-separated.
-void Row(std::ostringstream& out, std::initializer_list<double> cells) {
-    const char* separator = "";
-    for (double x : cells) {
-        out << separator << Num(x);
-        separator = ",";
-    }
-    out << '\n';
-}
-
-void Header(std::ostringstream& out, const std::vector<std::string>& names) {
-    const char* separator = "";
-    for (const std::string& name : names) {
-        out << separator << name;
-        separator = ",";
-    }
-    out << '\n';
 }
 
 Json EstimateJson(const mc::Estimate& e) {
@@ -81,171 +64,286 @@ void ProvenanceBlock(std::ostringstream& out, const McRunRecord& record, const s
     Provenance(out, "stderr", "standard error of the mean from per-photon second moments");
 }
 
-std::string RadialCsv(const McRunRecord& record, bool transmission) {
-    const mc::Results& r = record.results;
+// The CSV outputs are tables (docs/design.md#file-contracts): the provenance block, the
+// quantity's own provenance lines, a header row of column names, then one row per bin. Each
+// output below is only its table: what it is, and which column holds what.
+
+// One column: its name and its value in every row.
+struct Column {
+    std::string name;
+    std::vector<double> values;
+};
+
+// A CSV output: the "quantity" provenance line, further provenance lines, and the columns (of
+// equal length).
+struct CsvTable {
+    std::string quantity;
+    std::vector<std::pair<std::string, std::string>> notes;
+    std::vector<Column> columns;
+};
+
+std::string Csv(const McRunRecord& record, const CsvTable& table) {
     std::ostringstream out;
+    ProvenanceBlock(out, record, table.quantity);
+    for (const auto& [key, value] : table.notes) Provenance(out, key, value);
+    const char* separator = "";
+    for (const Column& column : table.columns) {
+        out << separator << column.name;
+        separator = ",";
+    }
+    out << '\n';
+    const std::size_t rows = table.columns.empty() ? 0 : table.columns.front().values.size();
+    for (std::size_t k = 0; k < rows; ++k) {
+        separator = "";
+        for (const Column& column : table.columns) {
+            out << separator << Num(column.values[k]);  // shortest round-trip form
+            separator = ",";
+        }
+        out << '\n';
+    }
+    return out.str();
+}
+
+// The rows of a binned tally, outer bin by outer bin and the inner bins within each: row k is
+// cell (outer[k], inner[k]). A one-dimensional tally has outer[k] = inner[k] = k.
+struct Rows {
+    std::vector<std::size_t> outer, inner;
+    std::vector<mc::Estimate> cells;
+
+    explicit Rows(const std::vector<mc::Estimate>& bins) : cells(bins) {
+        for (std::size_t k = 0; k < bins.size(); ++k) {
+            outer.push_back(k);
+            inner.push_back(k);
+        }
+    }
+    explicit Rows(const std::vector<std::vector<mc::Estimate>>& grid) {
+        for (std::size_t i = 0; i < grid.size(); ++i)
+            for (std::size_t j = 0; j < grid[i].size(); ++j) {
+                outer.push_back(i);
+                inner.push_back(j);
+                cells.push_back(grid[i][j]);
+            }
+    }
+
+    // A column of the outer (Outer) or inner (Inner) bins' values.
+    Column Outer(std::string name, const std::vector<double>& v) const {
+        return Pick(name, v, outer);
+    }
+    Column Inner(std::string name, const std::vector<double>& v) const {
+        return Pick(name, v, inner);
+    }
+    // The cells' means and standard errors: columns NAME and NAME_stderr.
+    std::vector<Column> Estimates(const std::string& name) const {
+        Column mean{name, {}}, error{name + "_stderr", {}};
+        for (const mc::Estimate& e : cells) {
+            mean.values.push_back(e.mean);
+            error.values.push_back(e.std_error);
+        }
+        return {mean, error};
+    }
+
+  private:
+    static Column Pick(std::string name, const std::vector<double>& v,
+                       const std::vector<std::size_t>& index) {
+        Column column{std::move(name), {}};
+        for (std::size_t i : index) column.values.push_back(v[i]);
+        return column;
+    }
+};
+
+// The lower and upper edges of the bins between consecutive `edges`.
+std::vector<double> Lower(const std::vector<double>& edges) {
+    return {edges.begin(), edges.end() - (edges.empty() ? 0 : 1)};
+}
+std::vector<double> Upper(const std::vector<double>& edges) {
+    return {edges.begin() + (edges.empty() ? 0 : 1), edges.end()};
+}
+
+std::vector<Column> Join(std::initializer_list<std::vector<Column>> parts) {
+    std::vector<Column> all;
+    for (const std::vector<Column>& part : parts) all.insert(all.end(), part.begin(), part.end());
+    return all;
+}
+
+// rd.csv, tt.csv: Rd(r) or T(r) with its single and multiple scattering parts.
+CsvTable RadialTable(const McRunRecord& record, bool transmission) {
+    const mc::Results& r = record.results;
     const std::string q = transmission ? "tt" : "rd";
-    ProvenanceBlock(out, record,
-                    transmission
-                        ? "transmittance T(r): power leaving the bottom surface per unit area per "
-                          "unit incident power (mm^-2)"
-                        : "diffuse reflectance Rd(r): power leaving the top surface per unit area "
-                          "per unit incident power (mm^-2)");
-    Provenance(out, "columns",
-               "r_lo, r_hi: annulus edges (mm); r: bin midpoint (linear bins) or geometric mean "
-               "(log bins); " +
-                   q + ": all light, " + q + "_single: after exactly one scattering, " + q +
-                   "_multiple: after two or more (" + q + " - " + q + "_single - " + q +
-                   "_multiple is the unscattered part); *_stderr: standard errors");
+    CsvTable table;
+    table.quantity = transmission
+                         ? "transmittance T(r): power leaving the bottom surface per unit area per "
+                           "unit incident power (mm^-2)"
+                         : "diffuse reflectance Rd(r): power leaving the top surface per unit "
+                           "area per unit incident power (mm^-2)";
+    table.notes.emplace_back(
+        "columns",
+        "r_lo, r_hi: annulus edges (mm); r: bin midpoint (linear bins) or geometric mean "
+        "(log bins); " +
+            q + ": all light, " + q + "_single: after exactly one scattering, " + q +
+            "_multiple: after two or more (" + q + " - " + q + "_single - " + q +
+            "_multiple is the unscattered part); *_stderr: standard errors");
     if (transmission) {
-        Provenance(out, "Tt", Describe(r.tt_total));
-        Provenance(out, "Tt_unscattered", Describe(r.tt_unscattered));
-        Provenance(out, "Tt_overflow", Describe(r.tt_overflow) + ", beyond r_max, not binned");
+        table.notes.emplace_back("Tt", Describe(r.tt_total));
+        table.notes.emplace_back("Tt_unscattered", Describe(r.tt_unscattered));
+        table.notes.emplace_back("Tt_overflow",
+                                 Describe(r.tt_overflow) + ", beyond r_max, not binned");
     } else {
-        Provenance(out, "Rd", Describe(r.rd_total));
-        Provenance(out, "Rd_overflow", Describe(r.rd_overflow) + ", beyond r_max, not binned");
+        table.notes.emplace_back("Rd", Describe(r.rd_total));
+        table.notes.emplace_back("Rd_overflow",
+                                 Describe(r.rd_overflow) + ", beyond r_max, not binned");
     }
-    const std::array<std::string, 9> columns = McRadialColumns(q);
-    Header(out, std::vector<std::string>(columns.begin(), columns.end()));
-    const auto& total = transmission ? r.tt : r.rd;
-    const auto& single = transmission ? r.tt_single_r : r.rd_single_r;
-    const auto& multiple = transmission ? r.tt_multiple_r : r.rd_multiple_r;
-    for (std::size_t i = 0; i < r.r_lo.size(); ++i) {
-        Row(out, {r.r_lo[i], r.r_hi[i], r.r_mid[i], total[i].mean, total[i].std_error,
-                  single[i].mean, single[i].std_error, multiple[i].mean, multiple[i].std_error});
-    }
-    return out.str();
+    const Rows rows(transmission ? r.tt : r.rd);
+    table.columns =
+        Join({{rows.Outer("r_lo", r.r_lo), rows.Outer("r_hi", r.r_hi), rows.Outer("r", r.r_mid)},
+              rows.Estimates(q),
+              Rows(transmission ? r.tt_single_r : r.rd_single_r).Estimates(q + "_single"),
+              Rows(transmission ? r.tt_multiple_r : r.rd_multiple_r).Estimates(q + "_multiple")});
+    return table;
 }
 
-std::string AngleCsv(const McRunRecord& record) {
+// rd_angle.csv: Rd(r, theta_exit).
+CsvTable AngleTable(const McRunRecord& record) {
     const mc::Results& r = record.results;
-    std::ostringstream out;
-    ProvenanceBlock(out, record,
-                    "angle-resolved diffuse reflectance Rd(r, theta_exit) (mm^-2 sr^-1); theta is "
-                    "the exit polar angle in the medium above (radians)");
-    Header(out, {"r_lo", "r_hi", "theta_lo", "theta_hi", "rd", "rd_stderr"});
-    for (std::size_t i = 0; i < r.rd_angle.size(); ++i)
-        for (std::size_t j = 0; j < r.rd_angle[i].size(); ++j)
-            Row(out, {r.r_lo[i], r.r_hi[i], r.theta_lo[j], r.theta_hi[j], r.rd_angle[i][j].mean,
-                      r.rd_angle[i][j].std_error});
-    return out.str();
+    const Rows rows(r.rd_angle);
+    return {
+        "angle-resolved diffuse reflectance Rd(r, theta_exit) (mm^-2 sr^-1); theta is the "
+        "exit polar angle in the medium above (radians)",
+        {},
+        Join({{rows.Outer("r_lo", r.r_lo), rows.Outer("r_hi", r.r_hi),
+               rows.Inner("theta_lo", r.theta_lo), rows.Inner("theta_hi", r.theta_hi)},
+              rows.Estimates("rd")})};
 }
 
-std::string XyCsv(const McRunRecord& record) {
+// rd_xy.csv: Rd(x, y), rows by y then x.
+CsvTable XyTable(const McRunRecord& record) {
     const mc::Results& r = record.results;
-    std::ostringstream out;
-    ProvenanceBlock(out, record,
-                    "diffuse reflectance Rd(x, y) on the top surface (mm^-2); the beam tilts "
-                    "towards +x");
-    Header(out, {"x_lo", "x_hi", "y_lo", "y_hi", "rd", "rd_stderr"});
-    for (std::size_t iy = 0; iy < r.rd_xy.size(); ++iy)
-        for (std::size_t ix = 0; ix < r.rd_xy[iy].size(); ++ix)
-            Row(out, {r.xy_edges[ix], r.xy_edges[ix + 1], r.xy_edges[iy], r.xy_edges[iy + 1],
-                      r.rd_xy[iy][ix].mean, r.rd_xy[iy][ix].std_error});
-    return out.str();
+    const Rows rows(r.rd_xy);
+    return {"diffuse reflectance Rd(x, y) on the top surface (mm^-2); the beam tilts towards +x",
+            {},
+            Join({{rows.Inner("x_lo", Lower(r.xy_edges)), rows.Inner("x_hi", Upper(r.xy_edges)),
+                   rows.Outer("y_lo", Lower(r.xy_edges)), rows.Outer("y_hi", Upper(r.xy_edges))},
+                  rows.Estimates("rd")})};
 }
 
-std::string PathCsv(const McRunRecord& record) {
+// rd_path.csv: Rd by path length.
+CsvTable PathTable(const McRunRecord& record) {
     const mc::Results& r = record.results;
-    std::ostringstream out;
-    ProvenanceBlock(out, record,
-                    "diffuse reflectance by total path length in the medium (per mm of path; "
-                    "time = path / (c / n))");
-    Header(out, {"path_lo", "path_hi", "rd", "rd_stderr"});
-    for (std::size_t i = 0; i < r.rd_path.size(); ++i)
-        Row(out, {r.path_edges[i], r.path_edges[i + 1], r.rd_path[i].mean, r.rd_path[i].std_error});
-    return out.str();
+    const Rows rows(r.rd_path);
+    return {
+        "diffuse reflectance by total path length in the medium (per mm of path; time = "
+        "path / (c / n))",
+        {},
+        Join({{rows.Outer("path_lo", Lower(r.path_edges)),
+               rows.Outer("path_hi", Upper(r.path_edges))},
+              rows.Estimates("rd")})};
 }
 
-// A(z) per mm of depth (tallies.z_bins).
-std::string DepthCsv(const McRunRecord& record) {
+// a_z.csv: A(z) per mm of depth (tallies.z_bins).
+CsvTable DepthTable(const McRunRecord& record) {
     const mc::Results& r = record.results;
-    std::ostringstream out;
-    ProvenanceBlock(out, record,
-                    "absorption by depth A(z): power absorbed per mm of depth per unit incident "
-                    "power (mm^-1); sums with A_overflow to A");
-    Provenance(out, "A", Describe(r.absorbed));
-    Provenance(out, "A_overflow",
-               Describe(r.a_z_overflow) +
-                   ", absorbed below z_hi of the last "
-                   "bin, not binned");
-    Header(out, {"z_lo", "z_hi", "a_z", "a_z_stderr"});
-    for (std::size_t i = 0; i < r.a_z.size(); ++i)
-        Row(out, {r.z_edges[i], r.z_edges[i + 1], r.a_z[i].mean, r.a_z[i].std_error});
-    return out.str();
+    const Rows rows(r.a_z);
+    return {
+        "absorption by depth A(z): power absorbed per mm of depth per unit incident power "
+        "(mm^-1); sums with A_overflow to A",
+        {{"A", Describe(r.absorbed)},
+         {"A_overflow", Describe(r.a_z_overflow) + ", absorbed below z_hi of the last bin, "
+                                                   "not binned"}},
+        Join({{rows.Outer("z_lo", Lower(r.z_edges)), rows.Outer("z_hi", Upper(r.z_edges))},
+              rows.Estimates("a_z")})};
 }
 
-// A(r, z) per mm^3 (tallies.z_bins), then the r overflow row as fractions.
-std::string RadialDepthCsv(const McRunRecord& record) {
+// a_rz.csv: A(r, z) per mm^3 (tallies.z_bins), then one more outer row, r in [r_max, inf),
+// of the fractions absorbed beyond r_max.
+CsvTable RadialDepthTable(const McRunRecord& record) {
     const mc::Results& r = record.results;
-    std::ostringstream out;
-    ProvenanceBlock(out, record,
-                    "absorption A(r, z): power absorbed per unit volume per unit incident power "
-                    "(mm^-3), r the lateral distance from the beam axis");
-    Provenance(out, "beyond r_max",
-               "the rows with r_lo = r_max, r_hi = inf hold the fraction absorbed at r >= "
-               "r_max in each z bin (dimensionless, not per volume)");
-    Header(out, {"r_lo", "r_hi", "z_lo", "z_hi", "a_rz", "a_rz_stderr"});
-    for (std::size_t i = 0; i < r.a_rz.size(); ++i)
-        for (std::size_t j = 0; j < r.a_rz[i].size(); ++j)
-            Row(out, {r.r_lo[i], r.r_hi[i], r.z_edges[j], r.z_edges[j + 1], r.a_rz[i][j].mean,
-                      r.a_rz[i][j].std_error});
-    const double r_max = r.r_hi.empty() ? 0.0 : r.r_hi.back();
-    const double beyond = std::numeric_limits<double>::infinity();  // written "inf"
-    for (std::size_t j = 0; j < r.a_rz_r_overflow.size(); ++j)
-        Row(out, {r_max, beyond, r.z_edges[j], r.z_edges[j + 1], r.a_rz_r_overflow[j].mean,
-                  r.a_rz_r_overflow[j].std_error});
-    return out.str();
+    std::vector<std::vector<mc::Estimate>> grid = r.a_rz;
+    grid.push_back(r.a_rz_r_overflow);
+    std::vector<double> r_lo(r.r_lo.begin(),
+                             r.r_lo.begin() + static_cast<std::ptrdiff_t>(r.a_rz.size()));
+    std::vector<double> r_hi(r.r_hi.begin(),
+                             r.r_hi.begin() + static_cast<std::ptrdiff_t>(r.a_rz.size()));
+    r_lo.push_back(r.r_hi.empty() ? 0.0 : r.r_hi.back());
+    r_hi.push_back(std::numeric_limits<double>::infinity());  // written "inf"
+    const Rows rows(grid);
+    return {
+        "absorption A(r, z): power absorbed per unit volume per unit incident power "
+        "(mm^-3), r the lateral distance from the beam axis",
+        {{"beyond r_max",
+          "the rows with r_lo = r_max, r_hi = inf hold the fraction absorbed at r >= r_max "
+          "in each z bin (dimensionless, not per volume)"}},
+        Join({{rows.Outer("r_lo", r_lo), rows.Outer("r_hi", r_hi),
+               rows.Inner("z_lo", Lower(r.z_edges)), rows.Inner("z_hi", Upper(r.z_edges))},
+              rows.Estimates("a_rz")})};
 }
 
-// Rd(alpha) or Tt(alpha) per sr (tallies.alpha_bins).
-std::string AlphaCsv(const McRunRecord& record, bool transmission) {
+// rd_alpha.csv, tt_alpha.csv: Rd(alpha) or Tt(alpha) per sr (tallies.alpha_bins).
+CsvTable AlphaTable(const McRunRecord& record, bool transmission) {
     const mc::Results& r = record.results;
-    std::ostringstream out;
     const std::string q = transmission ? "tt" : "rd";
-    ProvenanceBlock(out, record,
-                    std::string(transmission ? "transmittance" : "diffuse reflectance") +
-                        " by exit angle alpha outside the medium, all radii: power per sr per "
-                        "unit incident power (sr^-1); solid angle 2 pi (cos alpha_lo - cos "
-                        "alpha_hi)");
-    Header(out, {"alpha_lo", "alpha_hi", q, q + "_stderr"});
-    const auto& values = transmission ? r.tt_alpha : r.rd_alpha;
-    for (std::size_t i = 0; i < values.size(); ++i)
-        Row(out, {r.alpha_edges[i], r.alpha_edges[i + 1], values[i].mean, values[i].std_error});
-    return out.str();
+    const Rows rows(transmission ? r.tt_alpha : r.rd_alpha);
+    return {std::string(transmission ? "transmittance" : "diffuse reflectance") +
+                " by exit angle alpha outside the medium, all radii: power per sr per unit "
+                "incident power (sr^-1); solid angle 2 pi (cos alpha_lo - cos alpha_hi)",
+            {},
+            Join({{rows.Outer("alpha_lo", Lower(r.alpha_edges)),
+                   rows.Outer("alpha_hi", Upper(r.alpha_edges))},
+                  rows.Estimates(q)})};
 }
 
-// Rd(r, alpha) or Tt(r, alpha) per mm^2 per sr (tallies.alpha_bins).
-std::string RadialAlphaCsv(const McRunRecord& record, bool transmission) {
+// rd_r_alpha.csv, tt_r_alpha.csv: Rd(r, alpha) or Tt(r, alpha) per mm^2 per sr.
+CsvTable RadialAlphaTable(const McRunRecord& record, bool transmission) {
     const mc::Results& r = record.results;
-    std::ostringstream out;
     const std::string q = transmission ? "tt" : "rd";
-    ProvenanceBlock(out, record,
-                    std::string(transmission ? "transmittance" : "diffuse reflectance") +
-                        " by radius and exit angle alpha outside: power per mm^2 per sr per "
-                        "unit incident power (mm^-2 sr^-1); the light beyond r_max is only in " +
-                        q + "_alpha.csv");
-    Header(out, {"r_lo", "r_hi", "alpha_lo", "alpha_hi", q, q + "_stderr"});
-    const auto& values = transmission ? r.tt_r_alpha : r.rd_r_alpha;
-    for (std::size_t i = 0; i < values.size(); ++i)
-        for (std::size_t j = 0; j < values[i].size(); ++j)
-            Row(out, {r.r_lo[i], r.r_hi[i], r.alpha_edges[j], r.alpha_edges[j + 1],
-                      values[i][j].mean, values[i][j].std_error});
-    return out.str();
+    const Rows rows(transmission ? r.tt_r_alpha : r.rd_r_alpha);
+    return {std::string(transmission ? "transmittance" : "diffuse reflectance") +
+                " by radius and exit angle alpha outside: power per mm^2 per sr per unit "
+                "incident power (mm^-2 sr^-1); the light beyond r_max is only in " +
+                q + "_alpha.csv",
+            {},
+            Join({{rows.Outer("r_lo", r.r_lo), rows.Outer("r_hi", r.r_hi),
+                   rows.Inner("alpha_lo", Lower(r.alpha_edges)),
+                   rows.Inner("alpha_hi", Upper(r.alpha_edges))},
+                  rows.Estimates(q)})};
 }
 
-std::string RdAlphaCsv(const McRunRecord& record) {
-    return AlphaCsv(record, false);
+// Every CSV output of a run: its file, whether this run writes it, and its table.
+struct CsvOutput {
+    const char* file;
+    bool (*written)(const McRunRecord&);
+    CsvTable (*table)(const McRunRecord&);
+};
+
+bool IsSlab(const McRunRecord& record) {
+    return !record.config.simulation.stack.IsSemiInfinite();
 }
-std::string TtAlphaCsv(const McRunRecord& record) {
-    return AlphaCsv(record, true);
+const mc::TallyOptions& Tallies(const McRunRecord& record) {
+    return record.config.simulation.tallies;
 }
-std::string RdRadialAlphaCsv(const McRunRecord& record) {
-    return RadialAlphaCsv(record, false);
-}
-std::string TtRadialAlphaCsv(const McRunRecord& record) {
-    return RadialAlphaCsv(record, true);
-}
+
+// In the order they are written; rd.csv always.
+constexpr CsvOutput kCsvOutputs[] = {
+    {"rd.csv", [](const McRunRecord&) { return true; },
+     [](const McRunRecord& record) { return RadialTable(record, false); }},
+    {"tt.csv", IsSlab, [](const McRunRecord& record) { return RadialTable(record, true); }},
+    {"rd_angle.csv", [](const McRunRecord& record) { return Tallies(record).angle_bins > 0; },
+     AngleTable},
+    {"rd_xy.csv", [](const McRunRecord& record) { return Tallies(record).xy_bins > 0; }, XyTable},
+    {"rd_path.csv", [](const McRunRecord& record) { return Tallies(record).path_bins > 0; },
+     PathTable},
+    {"a_z.csv", [](const McRunRecord& record) { return Tallies(record).z_bins > 0; }, DepthTable},
+    {"a_rz.csv", [](const McRunRecord& record) { return Tallies(record).z_bins > 0; },
+     RadialDepthTable},
+    {"rd_alpha.csv", [](const McRunRecord& record) { return Tallies(record).alpha_bins > 0; },
+     [](const McRunRecord& record) { return AlphaTable(record, false); }},
+    {"rd_r_alpha.csv", [](const McRunRecord& record) { return Tallies(record).alpha_bins > 0; },
+     [](const McRunRecord& record) { return RadialAlphaTable(record, false); }},
+    {"tt_alpha.csv",
+     [](const McRunRecord& record) { return IsSlab(record) && Tallies(record).alpha_bins > 0; },
+     [](const McRunRecord& record) { return AlphaTable(record, true); }},
+    {"tt_r_alpha.csv",
+     [](const McRunRecord& record) { return IsSlab(record) && Tallies(record).alpha_bins > 0; },
+     [](const McRunRecord& record) { return RadialAlphaTable(record, true); }},
+};
 
 }  // namespace
 
@@ -330,36 +428,23 @@ std::array<std::string, 9> McRadialColumns(const std::string& q) {
 }
 
 std::string McRdCsv(const McRunRecord& record) {
-    return RadialCsv(record, false);
+    return Csv(record, RadialTable(record, false));
 }
 std::string McTtCsv(const McRunRecord& record) {
-    return RadialCsv(record, true);
+    return Csv(record, RadialTable(record, true));
 }
 
 void WriteMcOutputs(const std::string& dir, const McRunRecord& record) {
-    const mc::TallyOptions& tallies = record.config.simulation.tallies;
-    const bool slab = !record.config.simulation.stack.IsSemiInfinite();
     // Files a previous run in the same directory may have left and this one does not produce
     // are removed, so the directory never mixes two runs.
-    auto optional = [&](const char* name, bool on, std::string (*make)(const McRunRecord&)) {
-        const std::string path = dir + "/" + name;
-        if (on) {
-            WriteFileAtomically(path, make(record));
+    for (const CsvOutput& output : kCsvOutputs) {
+        const std::string path = dir + "/" + output.file;
+        if (output.written(record)) {
+            WriteFileAtomically(path, Csv(record, output.table(record)));
         } else {
             std::remove(path.c_str());
         }
-    };
-    WriteFileAtomically(dir + "/rd.csv", McRdCsv(record));
-    optional("tt.csv", slab, &McTtCsv);
-    optional("rd_angle.csv", tallies.angle_bins > 0, &AngleCsv);
-    optional("rd_xy.csv", tallies.xy_bins > 0, &XyCsv);
-    optional("rd_path.csv", tallies.path_bins > 0, &PathCsv);
-    optional("a_z.csv", tallies.z_bins > 0, &DepthCsv);
-    optional("a_rz.csv", tallies.z_bins > 0, &RadialDepthCsv);
-    optional("rd_alpha.csv", tallies.alpha_bins > 0, &RdAlphaCsv);
-    optional("rd_r_alpha.csv", tallies.alpha_bins > 0, &RdRadialAlphaCsv);
-    optional("tt_alpha.csv", slab && tallies.alpha_bins > 0, &TtAlphaCsv);
-    optional("tt_r_alpha.csv", slab && tallies.alpha_bins > 0, &TtRadialAlphaCsv);
+    }
     // Written last: a complete summary.json means the other files are there.
     WriteFileAtomically(dir + "/summary.json", McSummaryJson(record).dump(2) + "\n");
 }
