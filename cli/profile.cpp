@@ -72,10 +72,7 @@ std::vector<double> ResolveRadii(const ProfileSettings& s) {
                                               "cannot be combined with --r-min, --r-max, --bins "
                                               "or --log (give a list or a range)"));
         std::vector<double> radii = ParseNumberList("--r", s.r_list);
-        for (double r : radii)
-            if (r < 0)
-                throw UsageError(DescribeBadValue(
-                    "--r", s.r_list, "radius " + FormatNumber(r) + " must be >= 0 (mm)"));
+        for (double r : radii) CheckProfileRadius("r", r, s.r_list);
         return radii;
     }
     if (!range) return s.total ? std::vector<double>{} : std::vector<double>{0.01, 0.1, 1.0, 10.0};

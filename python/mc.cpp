@@ -2,7 +2,7 @@
 //
 // sssval.mc builds an MC configuration in the schema of `sssval mc --config FILE`
 // (mc/run/config.h) from its keywords, or a one-layer medium from the CLI's medium keywords
-// (python/medium_args.h), and runs it with RunMc as `sssval mc` does: the same seed and photon
+// (python/medium_keywords.h), and runs it with RunMc as `sssval mc` does: the same seed and photon
 // count give bitwise the CLI's numbers, for any thread count. The result is read back through
 // the texts of summary.json, rd.csv and tt.csv (ParseMcResult), exactly as `sssval compare`
 // reads a result directory.
@@ -31,7 +31,7 @@
 #include "mc/run/run_loop.h"
 #include "python/bindings.h"
 #include "python/mc_result.h"
-#include "python/medium_args.h"
+#include "python/medium_keywords.h"
 #include "resolve/value_text.h"
 
 namespace sssval::python {
@@ -157,7 +157,7 @@ McConfig BuildConfig(const py::kwargs& kwargs) {
         if (kwargs.contains(k[0]) && !kwargs[k[0]].is_none())
             json["stop"][k[1]] = ToJson(kwargs[k[0]], k[0]);
 
-    MediumArgs medium;
+    MediumRequest medium;
     bool medium_given = false;
     for (const NumericMediumKeyword& k : kNumericMediumKeywords) {
         if (!kwargs.contains(k.name) || kwargs[k.name].is_none()) continue;
@@ -179,7 +179,7 @@ McConfig BuildConfig(const py::kwargs& kwargs) {
         JsonDocument::Parse(json.dump(2), "sssval.mc", kMcConfigFileLimits.max_depth);
     ReadMcConfig(doc, JsonPointer(""), config);
     if (medium_given) {
-        SetSingleMedium(ResolveMedium(medium).params, config.simulation);
+        SetSingleMedium(ResolveSingleMedium(medium).params, config.simulation);
     } else if (config.simulation.stack.layers.empty()) {
         throw BadInput(
             "no medium: give mua with mus (or sigma_s_prime, or material='NAME:C'), or layers");

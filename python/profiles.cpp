@@ -1,6 +1,6 @@
 // sssval.profile / sssval.total: the analytic models of diffusion/profile.h evaluated over NumPy
 // arrays, exactly as `sssval profile` evaluates them (cli/profile.cpp): the same medium
-// (python/medium_args.h), the same MakeProfile and options, the same kSemiInfiniteOnly flag for
+// (python/medium_keywords.h), the same MakeProfile and options, the same kSemiInfiniteOnly flag for
 // a model that does not treat slabs, and the same messages for bad arguments.
 //
 // Broadcasting: r and every medium keyword may be arrays; they broadcast as NumPy does, and the
@@ -21,7 +21,7 @@
 #include "core/materials.h"
 #include "diffusion/profile.h"
 #include "python/bindings.h"
-#include "python/medium_args.h"
+#include "python/medium_keywords.h"
 #include "resolve/model_request.h"
 #include "resolve/value_text.h"
 
@@ -85,7 +85,7 @@ py::tuple EvaluateModel(const ModelInfo& model, const std::optional<py::object>&
         py::gil_scoped_release release;
         const size_t first_keyword = r ? 1 : 0;
         auto args_at = [&](py::ssize_t i) {
-            MediumArgs args;
+            MediumRequest args;
             args.material = material;
             for (size_t s = 0; s < slots.size(); ++s)
                 args.*kNumericMediumKeywords[slots[s]].member = in[first_keyword + s][i];
@@ -94,10 +94,10 @@ py::tuple EvaluateModel(const ModelInfo& model, const std::optional<py::object>&
         // Runs of equal consecutive media: one prepared model and one call for the run's
         // radii (a model evaluated outside C++, a Python function, is called once per run).
         for (py::ssize_t begin = 0; begin < n;) {
-            const MediumArgs args = args_at(begin);
+            const MediumRequest args = args_at(begin);
             py::ssize_t end = begin + 1;
             while (end < n && args_at(end) == args) ++end;
-            const NamedMedium medium = ResolveMedium(args);
+            const NamedMedium medium = ResolveSingleMedium(args);
             if (transmittance) CheckTransmittanceMedium(medium);
             const std::unique_ptr<Profile> profile = PrepareProfile(model, medium, options);
             std::vector<Evaluation> e(static_cast<size_t>(end - begin));
@@ -105,12 +105,7 @@ py::tuple EvaluateModel(const ModelInfo& model, const std::optional<py::object>&
             if (r) {
                 for (py::ssize_t i = begin; i < end; ++i) {
                     const double radius = in[0][i];
-                    if (!std::isfinite(radius))
-                        throw BadParameter("r", QuoteValue(FormatNumber(radius)) +
-                                                    "must be a finite number");
-                    if (radius < 0)
-                        throw BadParameter("r", QuoteValue(FormatNumber(radius)) + "radius " +
-                                                    FormatNumber(radius) + " must be >= 0 (mm)");
+                    CheckProfileRadius("r", radius, FormatNumber(radius));
                     radii.push_back(radius);
                 }
                 if (transmittance)

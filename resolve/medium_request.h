@@ -32,6 +32,8 @@ struct MediumRequest {
     std::optional<double> thickness;      ///< mm; infinity: semi-infinite (the default)
     std::optional<double> eta_below;      ///< n_medium / n_below (a slab only)
     std::string custom_source = "command line";  ///< NamedMedium::source of a custom medium
+
+    bool operator==(const MediumRequest&) const = default;
 };
 
 /// \brief The media of a request: one for a custom medium or a preset with a channel, three

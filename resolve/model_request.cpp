@@ -1,5 +1,7 @@
 #include "resolve/model_request.h"
 
+#include <cmath>
+
 #include "core/errors.h"
 #include "resolve/value_text.h"
 
@@ -44,6 +46,14 @@ std::unique_ptr<Profile> PrepareProfile(const ModelInfo& model, const NamedMediu
         throw BadParameter("model",
                            "'" + model.name + "' for medium " + medium.label + ": " + e.what());
     }
+}
+
+void CheckProfileRadius(const std::string& parameter, double r, std::string_view text) {
+    if (!std::isfinite(r))
+        throw BadParameter(parameter, QuoteValue(text) + "must be a finite number");
+    if (r < 0)
+        throw BadParameter(parameter,
+                           QuoteValue(text) + "radius " + FormatNumber(r) + " must be >= 0 (mm)");
 }
 
 void CheckTransmittanceMedium(const NamedMedium& medium) {

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "diffusion/profile.h"
@@ -28,6 +29,12 @@ MomentMethod ResolveMomentMethod(const std::string& text);
 /// \throws BadParameter("model", "'NAME' for medium LABEL: why") when the model rejects it
 std::unique_ptr<Profile> PrepareProfile(const ModelInfo& model, const NamedMedium& medium,
                                         const ModelOptions& options);
+
+/// \brief A radius to evaluate a profile at: finite and >= 0 (mm).
+/// \param text the value as given (the whole list's text for a list), quoted in the message
+/// \throws BadParameter(parameter, "'TEXT': must be a finite number") or
+///         BadParameter(parameter, "'TEXT': radius R must be >= 0 (mm)")
+void CheckProfileRadius(const std::string& parameter, double r, std::string_view text);
 
 /// \brief A transmittance needs a slab.
 /// \throws BadParameter("transmittance", ...) for a semi-infinite medium
