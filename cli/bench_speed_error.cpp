@@ -66,7 +66,7 @@ std::vector<StudyMedium> ResolveMedia(const SpeedErrorSettings& s) {
 int RunSpeedErrorCommand(const SpeedErrorSettings& s) {
     const std::vector<StudyMedium> media = ResolveMedia(s);
     SpeedErrorOptions options;
-    if (s.models != "all") options.models = ParseModelNames("--models", s.models);
+    if (s.models != "all") options.models = ParseModelList("--models", s.models);
     const std::vector<std::string> keys = ErrorTableMetricKeys();
     if (std::find(keys.begin(), keys.end(), s.metric) == keys.end()) {
         std::string list;

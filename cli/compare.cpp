@@ -225,7 +225,7 @@ std::vector<Reference> RunReferences(const CompareSettings& s, const RunPlan& pl
 int RunCompare(const CompareSettings& s) {
     const auto start = std::chrono::steady_clock::now();
     CompareOptions options;
-    options.models = ParseModelNames("--models", s.models);
+    options.models = ParseModelList("--models", s.models);
     options.range_mfp = ResolveRange(s.r_range);
     options.max_mc_rel_stderr = ParseNumber("--max-mc-rel-stderr", s.max_mc_rel_stderr);
     if (!(options.max_mc_rel_stderr > 0))

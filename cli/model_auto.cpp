@@ -90,7 +90,7 @@ std::vector<const ModelInfo*> ModelAutoOptions::Resolve(std::span<const NamedMed
                          "(scripts/model_errors.sh makes it)");
     const ErrorTable table = LoadErrorTable(path);  // JsonInputError names file and line
 
-    std::vector<std::string> chosen;
+    std::vector<const ModelInfo*> chosen;
     std::string failures;
     provenance_.clear();
     for (const NamedMedium& medium : media) {
@@ -110,14 +110,14 @@ std::vector<const ModelInfo*> ModelAutoOptions::Resolve(std::span<const NamedMed
         provenance_.push_back(medium.label + " -> " + selection.chosen->row + " (worst " + metric_ +
                               " " + FormatNumber(*selection.chosen->worst_error) +
                               " <= " + max_error_ + " in " + path + ")");
-        for (const std::string& m : selection.ChosenModels())
+        for (const ModelInfo* m : selection.ChosenModels())
             if (std::find(chosen.begin(), chosen.end(), m) == chosen.end()) chosen.push_back(m);
     }
     if (!failures.empty()) throw std::runtime_error(failures + "; nothing written");
+    // In report order, whatever order the media chose them in.
     std::vector<const ModelInfo*> models;
     for (const ModelInfo& info : AllModels())
-        if (std::find(chosen.begin(), chosen.end(), std::string(info.name)) != chosen.end())
-            models.push_back(&info);
+        if (std::find(chosen.begin(), chosen.end(), &info) != chosen.end()) models.push_back(&info);
     return models;
 }
 

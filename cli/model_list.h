@@ -16,7 +16,4 @@ namespace sssval::cli {
 ///         a name listed twice, an empty item
 std::vector<const ModelInfo*> ParseModelList(std::string_view option, const std::string& text);
 
-/// \brief ParseModelList's models by name.
-std::vector<std::string> ParseModelNames(std::string_view option, const std::string& text);
-
 }  // namespace sssval::cli

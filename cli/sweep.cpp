@@ -129,7 +129,7 @@ int RunSweepCommand(const SweepSettings& s) {
             throw UsageError("--albedo: the grid has " + std::to_string(cases) +
                              " cases; at most 10000");
 
-        if (s.models != "all") options.models = ParseModelNames("--models", s.models);
+        if (s.models != "all") options.models = ParseModelList("--models", s.models);
         const std::vector<double> range = ParseNumberList("--r-range", s.r_range);
         if (range.size() != 2 || !(range[0] >= 0) || !(range[1] > range[0]))
             throw UsageError(DescribeBadValue(

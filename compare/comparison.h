@@ -55,7 +55,7 @@ struct McTallies {
 
 /// Options of a comparison (CLI: sssval compare).
 struct CompareOptions {
-    std::vector<std::string> models = AllModelNames();  ///< registry names
+    std::vector<const ModelInfo*> models = AllModelInfos();  ///< resolved registry models
     RadialRange range_mfp{0.1, 20.0};  ///< declared range in mean free paths 1 / sigma_t'
     double max_mc_rel_stderr = 0.1;    ///< bins noisier than this are not "resolved"
     double quadrature_rel_tol = 1e-8;  ///< of the annulus averages

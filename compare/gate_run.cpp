@@ -29,28 +29,25 @@ const RangeMetrics& Band(const ProfileMetrics& m, GateBand band) {
     return m.all;
 }
 
-const Pairing* FindRow(const std::string& id) {
-    static const std::vector<Pairing> rows = MakePairings(AllModelNames());
-    for (const Pairing& p : rows)
-        if (p.id == id) return &p;
-    return nullptr;
-}
-
 }  // namespace
 
-std::vector<std::string> ModelsForCase(const GateSpec& spec, std::size_t index) {
-    std::vector<std::string> models;
+std::vector<const ModelInfo*> ModelsForCase(const GateSpec& spec, std::size_t index) {
+    // The rows of the registry as it is now (it holds the user models of this run: a gate
+    // spec's tables), so not cached.
+    const std::vector<Pairing> rows = MakePairings(AllModelInfos());
+    std::vector<const ModelInfo*> models;
     for (const GateCheck& check : spec.checks) {
         if (check.case_index != index) continue;
-        const Pairing* row = FindRow(check.model);
-        if (!row) continue;  // the spec reader rejects unknown rows
-        for (const std::string& m : row->models)
-            if (std::find(models.begin(), models.end(), m) == models.end()) models.push_back(m);
+        for (const Pairing& row : rows) {
+            if (row.id != check.model) continue;  // the spec reader rejects unknown rows
+            for (const ModelInfo* m : row.models)
+                if (std::find(models.begin(), models.end(), m) == models.end()) models.push_back(m);
+        }
     }
     // Report order, so that the comparison's rows come out in a stable order.
-    std::vector<std::string> ordered;
-    for (const std::string& name : AllModelNames())
-        if (std::find(models.begin(), models.end(), name) != models.end()) ordered.push_back(name);
+    std::vector<const ModelInfo*> ordered;
+    for (const ModelInfo* info : AllModelInfos())
+        if (std::find(models.begin(), models.end(), info) != models.end()) ordered.push_back(info);
     return ordered;
 }
 

@@ -45,7 +45,7 @@ struct GateResult {
 };
 
 /// \brief The registry models the checks of case `index` need (the models of their rows).
-std::vector<std::string> ModelsForCase(const GateSpec& spec, std::size_t index);
+std::vector<const ModelInfo*> ModelsForCase(const GateSpec& spec, std::size_t index);
 
 /// \brief Evaluates one check against the comparison of its case.
 GateCheckResult EvaluateCheck(const GateCheck& check, const GateCase& gate_case,

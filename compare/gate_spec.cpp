@@ -280,7 +280,7 @@ class SpecReader {
         check.model = doc_.String(at / "model");
         std::string known;
         bool valid_model = false;
-        for (const Pairing& row : MakePairings(AllModelNames())) {
+        for (const Pairing& row : MakePairings(AllModelInfos())) {
             valid_model = valid_model || row.id == check.model;
             known += (known.empty() ? "" : ", ") + row.id;
         }
@@ -313,10 +313,10 @@ class SpecReader {
                 doc_.Fail(at / "quantity",
                           "T needs a slab, but case \"" + case_id + "\" is semi-infinite");
             bool slab_model = false;
-            for (const Pairing& row : MakePairings(AllModelNames()))
+            for (const Pairing& row : MakePairings(AllModelInfos()))
                 if (row.id == check.model)
-                    for (const std::string& m : row.models)
-                        slab_model = slab_model || FindModel(m)->handles_slab;
+                    for (const ModelInfo* m : row.models)
+                        slab_model = slab_model || m->handles_slab;
             if (!slab_model)
                 doc_.Fail(at / "quantity",
                           "model \"" + check.model + "\" does not model slab transmittance");

@@ -78,7 +78,7 @@ ErrorTable ReadErrorTable(const JsonDocument& doc) {
     if (!(table.range_mfp.min >= 0 && table.range_mfp.max > table.range_mfp.min))
         doc.Fail(range, "must satisfy 0 <= min < max");
 
-    const std::vector<Pairing> pairings = MakePairings(AllModelNames());
+    const std::vector<Pairing> pairings = MakePairings(AllModelInfos());
     const std::vector<std::string> metric_keys = ErrorTableMetricKeys();
     const std::size_t n = doc.ArraySize(root / "cases");
     for (std::size_t i = 0; i < n; ++i) {
@@ -168,9 +168,9 @@ nlohmann::json ErrorTableToJson(const ErrorTable& table) {
     return out;
 }
 
-std::vector<std::string> Selection::ChosenModels() const {
+std::vector<const ModelInfo*> Selection::ChosenModels() const {
     if (!chosen) return {};
-    for (const Pairing& p : MakePairings(AllModelNames()))
+    for (const Pairing& p : MakePairings(AllModelInfos()))
         if (p.id == chosen->row) return p.models;
     return {};
 }
@@ -274,7 +274,7 @@ Selection SelectModel(const ErrorTable& table, const OpticalParams& medium,
                              std::to_string(c->photons) + " photons, seed " +
                              std::to_string(c->seed) + ")");
 
-    for (const Pairing& p : MakePairings(AllModelNames())) {
+    for (const Pairing& p : MakePairings(AllModelInfos())) {
         if (std::string(ToString(p.tally)) != request.light) continue;
         SelectionCandidate cand;
         cand.row = p.id;

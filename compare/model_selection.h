@@ -98,7 +98,7 @@ struct Selection {
     RadialRange range_mfp;
 
     /// \brief The registry models of the chosen row ("bd+ss" -> {"bd", "ss"}); empty if none.
-    std::vector<std::string> ChosenModels() const;
+    std::vector<const ModelInfo*> ChosenModels() const;
     /// \brief A few lines: the choice (or that nothing qualifies and the closest), the
     ///        evidence, and each cheaper row that was rejected with its error.
     std::string Describe() const;

@@ -70,7 +70,7 @@ void Provenance(std::ostringstream& out, const ObliqueComparison& c,
 
 ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, double theta_i,
                                  double entry_transmittance, McXyMap map,
-                                 const std::vector<std::string>& models, RadialRange range_mfp,
+                                 const std::vector<const ModelInfo*>& models, RadialRange range_mfp,
                                  double rd_total, double rd_single_total,
                                  const ModelOptions& model_options) {
     CheckIncidence(theta_i);
@@ -111,12 +111,10 @@ ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, 
     c.mc_forward_share = forward + backward > 0 ? forward / (forward + backward) : 0.0;
     c.noise_floor_l1 = c.mc_in_range > 0 ? noise / c.mc_in_range : 0.0;
 
-    for (const std::string& model : models) {
-        const ModelInfo* info = FindModel(model);
-        if (!info) throw BadInput("unknown model '" + model + "'");
+    for (const ModelInfo* info : models) {
         if (info->part == LightPart::kSingle) continue;  // no oblique single-scattering model
         ObliqueRow row;
-        row.model = model;
+        row.model = info->name;
         row.part = info->part;
         std::unique_ptr<Profile> profile;
         try {

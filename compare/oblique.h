@@ -58,13 +58,13 @@ struct ObliqueComparison {
     std::vector<ObliqueRow> rows;
 };
 
-/// \brief Compares every model of `models` (registry names) with the map.
+/// \brief Compares every model of `models` (resolved registry models) with the map.
 /// \param theta_i the run's incidence angle (radians)
 /// \param rd_total, rd_single_total the run's totals, for the singly scattered share
 /// A model that rejects the medium gives a row with `error` set, not an exception.
 ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, double theta_i,
                                  double entry_transmittance, McXyMap map,
-                                 const std::vector<std::string>& models, RadialRange range_mfp,
+                                 const std::vector<const ModelInfo*>& models, RadialRange range_mfp,
                                  double rd_total, double rd_single_total,
                                  const ModelOptions& model_options);
 

@@ -18,29 +18,46 @@ const char* ToString(McTally tally) {
     return "?";
 }
 
+std::vector<const ModelInfo*> AllModelInfos() {
+    std::vector<const ModelInfo*> models;
+    for (const ModelInfo& info : AllModels()) models.push_back(&info);
+    return models;
+}
+
 std::vector<std::string> AllModelNames() {
+    return ModelNames(AllModelInfos());
+}
+
+std::vector<std::string> ModelNames(std::span<const ModelInfo* const> models) {
     std::vector<std::string> names;
-    for (const ModelInfo& info : AllModels()) names.emplace_back(info.name);
+    for (const ModelInfo* info : models) names.emplace_back(info->name);
     return names;
 }
 
-std::vector<Pairing> MakePairings(std::span<const std::string> models) {
+std::string JoinModelNames(std::span<const ModelInfo* const> models) {
+    std::string out;
+    for (const ModelInfo* info : models) out += (out.empty() ? "" : "+") + info->name;
+    return out;
+}
+
+std::vector<Pairing> MakePairings(std::span<const ModelInfo* const> models) {
+    const ModelInfo* single = FindModel(kSingleScatteringModel);
+    if (!single) throw std::logic_error("the single-scattering model is not registered");
     std::vector<Pairing> rows;
-    for (const std::string& name : models) {
-        const ModelInfo* info = FindModel(name);
-        if (!info) throw BadInput("unknown model '" + name + "'");
+    for (const ModelInfo* info : models) {
+        const std::string& name = info->name;
         switch (info->part) {
             case LightPart::kMultiple:
                 rows.push_back({name,
-                                {name},
+                                {info},
                                 McTally::kMultiple,
                                 "multiple-scattering model vs MC multiply-scattered light"});
                 rows.push_back({name + kSingleScatteringSuffix,
-                                {name, kSingleScatteringModel},
+                                {info, single},
                                 McTally::kTotal,
                                 "model + exact single-scattering term (ss-exact) vs MC total"});
                 rows.push_back({name + "@total",
-                                {name},
+                                {info},
                                 McTally::kTotal,
                                 name == "dipole"
                                     ? "classical dipole alone vs MC total, as the thesis used it"
@@ -48,12 +65,12 @@ std::vector<Pairing> MakePairings(std::span<const std::string> models) {
                 break;
             case LightPart::kSingle:
                 rows.push_back({name,
-                                {name},
+                                {info},
                                 McTally::kSingle,
                                 "single-scattering term vs MC singly-scattered light"});
                 break;
             case LightPart::kTotal:
-                rows.push_back({name, {name}, McTally::kTotal, "total-light model vs MC total"});
+                rows.push_back({name, {info}, McTally::kTotal, "total-light model vs MC total"});
                 break;
         }
     }
@@ -62,11 +79,10 @@ std::vector<Pairing> MakePairings(std::span<const std::string> models) {
 
 CombinedProfile::CombinedProfile(const Pairing& pairing, const OpticalParams& params,
                                  const ModelOptions& options) {
-    for (const std::string& name : pairing.models) {
-        profiles_.push_back(MakeProfile(name, params, options));
-        const ModelInfo* info = FindModel(name);
-        extra_flags_.push_back(
-            !params.IsSemiInfinite() && info && !info->handles_slab ? kSemiInfiniteOnly : kValid);
+    for (const ModelInfo* info : pairing.models) {
+        profiles_.push_back(MakeProfile(*info, params, options));
+        extra_flags_.push_back(!params.IsSemiInfinite() && !info->handles_slab ? kSemiInfiniteOnly
+                                                                               : kValid);
     }
 }
 

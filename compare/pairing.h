@@ -40,7 +40,7 @@ const char* ToString(McTally tally);
 /// One report row: models summed, and the MC tally they are compared against.
 struct Pairing {
     std::string id;                   ///< CSV-safe row name, e.g. "bd", "bd+ss", "dipole@total"
-    std::vector<std::string> models;  ///< registry names, summed
+    std::vector<const ModelInfo*> models;  ///< registry models, summed
     McTally tally = McTally::kTotal;
     std::string description;  ///< one line for the report
 };
@@ -53,11 +53,17 @@ inline constexpr const char* kSingleScatteringModel = "ss-exact";
 inline constexpr const char* kSingleScatteringSuffix = "+ss";
 
 /// \brief The rows for the given models, in the order given (rules in the file comment).
-/// \param models registry names; unknown names throw BadInput naming them
-std::vector<Pairing> MakePairings(std::span<const std::string> models);
+/// \param models resolved once from what the user named (resolve/model_request.h)
+std::vector<Pairing> MakePairings(std::span<const ModelInfo* const> models);
 
+/// \brief Every registry model, in report order.
+std::vector<const ModelInfo*> AllModelInfos();
 /// \brief Every registry name, in report order.
 std::vector<std::string> AllModelNames();
+/// \brief The names of models ("bd", "ss-exact").
+std::vector<std::string> ModelNames(std::span<const ModelInfo* const> models);
+/// \brief The names of models joined by '+' ("bd+ss-exact"), as reports write a row's models.
+std::string JoinModelNames(std::span<const ModelInfo* const> models);
 
 /// The models of one row prepared for one medium, evaluated as their sum.
 class CombinedProfile {

@@ -139,9 +139,9 @@ bool PanelUsesMcMultiple(int panel) {
 
 std::string Style(const RowComparison& row) {
     const Pairing& p = row.pairing;
-    std::string style = "lw 2 lc rgb " + Quote(ModelColour(p.models.front()));
+    std::string style = "lw 2 lc rgb " + Quote(ModelColour(p.models.front()->name));
     // The semi-infinite multipole is the dipole: dashed, so the dipole under it shows.
-    if (p.models.front() == "multipole") style += " dt 4";
+    if (p.models.front()->name == "multipole") style += " dt 4";
     if (p.tally == McTally::kSingle) style += " dt 3";
     return style;
 }

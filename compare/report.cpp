@@ -58,9 +58,7 @@ const char* Band(double r_mfp) {
 }
 
 std::string JoinModels(const Pairing& p) {
-    std::string out;
-    for (const std::string& m : p.models) out += (out.empty() ? "" : "+") + m;
-    return out;
+    return JoinModelNames(p.models);
 }
 
 std::string DescribeMedium(const MediumComparison& m) {
@@ -264,7 +262,7 @@ json SummaryJson(std::span<const MediumComparison> media, const ReportContext& c
         json rows = json::array();
         for (const RowComparison& row : m.rows) {
             json r = {{"id", row.pairing.id},
-                      {"models", row.pairing.models},
+                      {"models", ModelNames(row.pairing.models)},
                       {"mc_tally", ToString(row.pairing.tally)},
                       {"pairing", row.pairing.description},
                       {"error", row.error.empty() ? json(nullptr) : json(row.error)},
@@ -284,7 +282,7 @@ json SummaryJson(std::span<const MediumComparison> media, const ReportContext& c
                {"eta_below", Json(p.EtaBelow())},
                {"mfp_mm", Json(m.MeanFreePath())}}},
              {"options",
-              {{"models", m.options.models},
+              {{"models", ModelNames(m.options.models)},
                {"r_range_mfp", {Json(m.options.range_mfp.min), Json(m.options.range_mfp.max)}},
                {"max_mc_rel_stderr", Json(m.options.max_mc_rel_stderr)},
                {"quadrature_rel_tol", Json(m.options.quadrature_rel_tol)}}},

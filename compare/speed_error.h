@@ -81,7 +81,7 @@ struct McConvergence {
 struct SpeedErrorOptions {
     std::string metric = "l1";  ///< one of ErrorTableMetricKeys()
     RadialRange range_mfp{0.1, 20.0};
-    std::vector<std::string> models = AllModelNames();
+    std::vector<const ModelInfo*> models = AllModelInfos();
     McReferenceSettings reference;        ///< reference MC of each medium
     std::uint64_t mc_min_photons = 4096;  ///< first convergence run
     int mc_steps = 6;                     ///< convergence runs: min_photons * 2^k, k < steps

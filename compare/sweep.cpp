@@ -173,9 +173,7 @@ std::string FormatSweepCsv(const SweepResult& result, const std::vector<std::str
             for (int quantity = 0; quantity < 2; ++quantity) {
                 if (quantity == 1 && !row.has_transmittance) continue;
                 const QuantityComparison& q = quantity == 0 ? row.reflectance : row.transmittance;
-                std::string models;
-                for (const std::string& m : row.pairing.models)
-                    models += (models.empty() ? "" : "+") + m;
+                const std::string models = JoinModelNames(row.pairing.models);
                 out << s.index << "," << FormatExact(s.albedo) << "," << FormatExact(s.g) << ","
                     << FormatExact(s.eta) << "," << FormatExact(s.thickness) << ","
                     << FormatExact(s.thickness * result.grid.sigma_t) << ","

@@ -47,7 +47,7 @@ struct SweepCaseResult {
 };
 
 struct SweepOptions {
-    std::vector<std::string> models = AllModelNames();
+    std::vector<const ModelInfo*> models = AllModelInfos();
     RadialRange range_mfp{0.1, 20.0};
     McReferenceSettings mc;
     int jobs = 0;              ///< comparison threads, 0 = all cores

@@ -110,8 +110,13 @@ std::unique_ptr<Profile> MakeProfile(std::string_view name, const OpticalParams&
                                      const ModelOptions& options) {
     const ModelInfo* info = FindModel(name);
     if (!info) throw BadInput("unknown model '" + std::string(name) + "'");
+    return MakeProfile(*info, params, options);
+}
+
+std::unique_ptr<Profile> MakeProfile(const ModelInfo& model, const OpticalParams& params,
+                                     const ModelOptions& options) {
     params.Validate();
-    return info->make(params, options);
+    return model.make(params, options);
 }
 
 }  // namespace sssval

@@ -134,6 +134,10 @@ const ModelInfo* FindModel(std::string_view name);
 ///        invalid parameters (the message names them).
 std::unique_ptr<Profile> MakeProfile(std::string_view name, const OpticalParams& params,
                                      const ModelOptions& options = {});
+/// \brief Prepares a model already resolved (ResolveModelList, FindModel); throws BadInput
+///        for invalid parameters.
+std::unique_ptr<Profile> MakeProfile(const ModelInfo& model, const OpticalParams& params,
+                                     const ModelOptions& options = {});
 
 /// \brief Adds a model from outside the library (a table, a plugin, a Python function) to
 ///        AllModels(), after the built-in ones; every subcommand then takes it by name.

@@ -77,7 +77,7 @@ py::dict Row(const MediumComparison& m, const RowComparison& row, bool transmitt
     py::dict d;
     d["medium"] = m.name;
     d["row"] = row.pairing.id;
-    d["models"] = row.pairing.models;
+    d["models"] = ModelNames(row.pairing.models);
     d["mc_tally"] = ToString(row.pairing.tally);
     d["quantity"] = transmittance ? "T" : "R";
     d["description"] = row.pairing.description;
@@ -100,16 +100,14 @@ py::dict Row(const MediumComparison& m, const RowComparison& row, bool transmitt
 }
 
 // A string ("all" or a comma-separated list) or a list of names, checked as --models is.
-std::vector<std::string> ResolveModels(const py::object& models) {
+std::vector<const ModelInfo*> ResolveModels(const py::object& models) {
     std::string text;
     if (py::isinstance<py::str>(models))
         text = models.cast<std::string>();
     else
         for (const std::string& name : models.cast<std::vector<std::string>>())
             text += (text.empty() ? "" : ",") + name;
-    std::vector<std::string> names;
-    for (const ModelInfo* info : ResolveModelList("models", text)) names.emplace_back(info->name);
-    return names;
+    return ResolveModelList("models", text);
 }
 
 py::list Compare(const McResultObject& result, const py::object& models,

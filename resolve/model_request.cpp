@@ -39,7 +39,7 @@ MomentMethod ResolveMomentMethod(const std::string& text) {
 std::unique_ptr<Profile> PrepareProfile(const ModelInfo& model, const NamedMedium& medium,
                                         const ModelOptions& options) {
     try {
-        return MakeProfile(model.name, medium.params, options);
+        return MakeProfile(model, medium.params, options);
     } catch (const BadParameter&) {
         throw;  // about an option of the model, not this medium
     } catch (const BadInput& e) {

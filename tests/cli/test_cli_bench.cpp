@@ -21,7 +21,8 @@ TEST_CASE("bench speed-error reports cost, error and the MC convergence", "[benc
     INFO(r.out << r.err);
     REQUIRE(r.status == 0);
     const auto j = nlohmann::json::parse(ReadWhole(scratch / "out/speed_error.json"));
-    const std::vector<std::string> models = {"dipole", "bd"};
+    const std::vector<const sssval::ModelInfo*> models = {sssval::FindModel("dipole"),
+                                                          sssval::FindModel("bd")};
     REQUIRE(j["rows"].size() == sssval::MakePairings(models).size());  // every report row
     for (const auto& row : j["rows"]) {
         CHECK(row["mean_ns_per_eval"].get<double>() > 0);

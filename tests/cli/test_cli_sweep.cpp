@@ -60,7 +60,8 @@ TEST_CASE("sweep writes one CSV row per case and row, independent of --jobs", "[
     REQUIRE(r2.status == 0);
     const auto rows = DataRowsWithoutCost(ReadWhole(scratch / "two/sweep.csv"));
     // Header + 2 albedos x the report rows of dipole and bd (compare/pairing.h), R only.
-    const std::vector<std::string> models = {"dipole", "bd"};
+    const std::vector<const sssval::ModelInfo*> models = {sssval::FindModel("dipole"),
+                                                          sssval::FindModel("bd")};
     REQUIRE(rows.size() == 1 + 2 * sssval::MakePairings(models).size());
     CHECK_THAT(rows[0], Catch::StartsWith("case,albedo,g,eta,thickness_mm"));
     CHECK_THAT(ReadWhole(scratch / "two/sweep.csv"), Catch::Contains("# command: sssval sweep"));

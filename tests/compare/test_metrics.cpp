@@ -241,8 +241,9 @@ TEST_CASE(
     "Pairings: multiple-scattering models vs MC multiple, +ss vs total, dipole as the "
     "thesis used it",
     "[metrics]") {
-    const std::vector<std::string> names = {"dipole", "bd", "burley", "ss"};
-    const std::vector<Pairing> rows = MakePairings(names);
+    const std::vector<const ModelInfo*> models = {FindModel("dipole"), FindModel("bd"),
+                                                  FindModel("burley"), FindModel("ss")};
+    const std::vector<Pairing> rows = MakePairings(models);
     REQUIRE(rows.size() == 8);
     const std::vector<std::pair<std::string, McTally>> expected = {
         {"dipole", McTally::kMultiple},    {"dipole+ss", McTally::kTotal},
@@ -254,10 +255,8 @@ TEST_CASE(
         CHECK(rows[i].tally == expected[i].second);
         CHECK_FALSE(rows[i].description.empty());
     }
-    CHECK(rows[4].models == std::vector<std::string>{"bd", "ss-exact"});
+    CHECK(ModelNames(rows[4].models) == std::vector<std::string>{"bd", "ss-exact"});
     CHECK(rows[2].description.find("thesis") != std::string::npos);
-    const std::vector<std::string> unknown = {"bd", "nosuchmodel"};
-    CHECK_THROWS_WITH(MakePairings(unknown), Catch::Contains("nosuchmodel"));
 }
 
 TEST_CASE("Each row is compared against the tally its pairing names", "[metrics]") {
@@ -271,7 +270,7 @@ TEST_CASE("Each row is compared against the tally its pairing names", "[metrics]
     mc.rd_multiple_total = {2.0, 0.01};
     mc.rd_single_total = {3.0, 0.01};
     CompareOptions options;
-    options.models = {"dipole", "ss"};
+    options.models = {FindModel("dipole"), FindModel("ss")};
     options.range_mfp = {0.0, 100.0};
     const OpticalParams skin1_red = FromReduced(0.032, 0.74, 1.3);
     const MediumComparison c = CompareMedium("skin1:R", skin1_red, mc, options);
@@ -292,7 +291,7 @@ TEST_CASE("A semi-infinite-only model is flagged for a slab; a slab model is not
     mc.rd = mc.rd_multiple = mc.rd_single = mc.tt = mc.tt_multiple = {{0.0, 1.0, 1.0, 0.01}};
     mc.rd_total = mc.rd_multiple_total = mc.tt_total = mc.tt_multiple_total = {1.0, 0.01};
     CompareOptions options;
-    options.models = {"dipole", "qd"};
+    options.models = {FindModel("dipole"), FindModel("qd")};
     options.range_mfp = {0.0, 100.0};
     OpticalParams slab = FromReduced(0.05, 2.0, 1.3);
     slab.thickness = 1.0;
@@ -315,7 +314,7 @@ TEST_CASE("Models are compared per incident photon: scaled by the entry transmit
     mc.rd = mc.rd_multiple = mc.rd_single = {{0.5, 1.0, 0.01, 0.001}};
     mc.rd_total = mc.rd_multiple_total = mc.rd_single_total = {0.5, 0.01};
     CompareOptions options;
-    options.models = {"bd"};
+    options.models = {FindModel("bd")};
     options.range_mfp = {0.0, 100.0};
     const OpticalParams skin1_red = FromReduced(0.032, 0.74, 1.3);
     const MediumComparison whole = CompareMedium("skin1:R", skin1_red, mc, options);

@@ -3,8 +3,10 @@
 #include <string>
 
 #include "compare/model_selection.h"
+#include "compare/pairing.h"
 
 using sssval::ErrorTable;
+using sssval::ModelNames;
 using sssval::OpticalParams;
 using sssval::SelectionRequest;
 
@@ -62,7 +64,7 @@ TEST_CASE("model auto picks the cheaper row when both qualify", "[auto]") {
     CHECK(*s.chosen->worst_error == 0.12);  // worst of the two bracketing cases
     CHECK(s.chosen->ns_per_eval == 12);     // worst cost of the two
     CHECK(s.evidence.size() == 2);
-    CHECK(s.ChosenModels() == std::vector<std::string>{"dipole"});
+    CHECK(ModelNames(s.ChosenModels()) == std::vector<std::string>{"dipole"});
 }
 
 TEST_CASE("model auto picks the more accurate row when only it qualifies", "[auto]") {
@@ -71,7 +73,7 @@ TEST_CASE("model auto picks the more accurate row when only it qualifies", "[aut
     REQUIRE(s.chosen.has_value());
     CHECK(s.chosen->row == "bd+ss");
     CHECK(*s.chosen->worst_error == 0.03);
-    CHECK(s.ChosenModels() == std::vector<std::string>{"bd", "ss-exact"});
+    CHECK(ModelNames(s.ChosenModels()) == std::vector<std::string>{"bd", "ss-exact"});
     const std::string text = s.Describe();
     CHECK_THAT(text, Catch::Contains("chosen: bd+ss"));
     CHECK_THAT(text, Catch::Contains("rejected: dipole@total (l1 0.12 > 0.05"));

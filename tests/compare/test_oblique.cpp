@@ -46,8 +46,8 @@ TEST_CASE("oblique comparison: a map made of a model gives that model no error",
         const auto profile = MakeProfile(model, p);
         // Odd bin count: no cell corner on the entry point (bd is smooth there anyway).
         const McXyMap map = ExactMap(*profile, theta, t, 9, 4.0);
-        const ObliqueComparison c =
-            CompareOblique("synthetic", p, theta, t, map, {model}, {0.1, 20.0}, 0.5, 0.05, {});
+        const ObliqueComparison c = CompareOblique("synthetic", p, theta, t, map,
+                                                   {FindModel(model)}, {0.1, 20.0}, 0.5, 0.05, {});
         REQUIRE(c.rows.size() == 1);
         const ObliqueRow& row = c.rows[0];
         CAPTURE(model, row.total_error, row.l1);
@@ -66,8 +66,9 @@ TEST_CASE("oblique comparison: forward shares, errors and left-out rows", "[obli
     const double theta = 60.0 * std::numbers::pi / 180.0;
     const auto dirpole = MakeProfile("dirpole", p);
     const McXyMap map = ExactMap(*dirpole, theta, 1.0, 9, 4.0);
-    const ObliqueComparison c = CompareOblique("synthetic", p, theta, 1.0, map,
-                                               {"bd", "ss", "dirpole"}, {0.1, 20.0}, 0.5, 0.0, {});
+    const ObliqueComparison c = CompareOblique(
+        "synthetic", p, theta, 1.0, map, {FindModel("bd"), FindModel("ss"), FindModel("dirpole")},
+        {0.1, 20.0}, 0.5, 0.0, {});
     // ss (single scattering only) has no oblique form: left out.
     REQUIRE(c.rows.size() == 2);
     CHECK(c.rows[0].model == "bd");
@@ -80,10 +81,11 @@ TEST_CASE("oblique comparison: forward shares, errors and left-out rows", "[obli
     // A map scaled by 2 against the same model: total error -50 %, L1 50 %.
     McXyMap doubled = map;
     for (mc::Estimate& e : doubled.cells) e.mean *= 2.0;
-    const ObliqueComparison d =
-        CompareOblique("doubled", p, theta, 1.0, doubled, {"dirpole"}, {0.1, 20.0}, 0.5, 0.0, {});
+    const ObliqueComparison d = CompareOblique("doubled", p, theta, 1.0, doubled,
+                                               {FindModel("dirpole")}, {0.1, 20.0}, 0.5, 0.0, {});
     CHECK_THAT(d.rows[0].total_error, WithinAbs(-0.5, 1e-3));
     CHECK_THAT(d.rows[0].l1, WithinAbs(0.5, 1e-3));
-    CHECK_THROWS_AS(CompareOblique("bad", p, 2.0, 1.0, map, {"bd"}, {0.1, 20.0}, 0.5, 0.0, {}),
-                    std::invalid_argument);
+    CHECK_THROWS_AS(
+        CompareOblique("bad", p, 2.0, 1.0, map, {FindModel("bd")}, {0.1, 20.0}, 0.5, 0.0, {}),
+        std::invalid_argument);
 }
