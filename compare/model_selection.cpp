@@ -81,7 +81,7 @@ ErrorTable ReadErrorTable(const JsonDocument& doc) {
     if (!(table.range_mfp.min >= 0 && table.range_mfp.max > table.range_mfp.min))
         doc.Fail(range, "must satisfy 0 <= min < max");
 
-    const std::vector<Pairing> pairings = MakePairings(AllModelNames());
+    const std::vector<Pairing> pairings = MakePairings(AllModelInfos());
     const std::vector<std::string> metric_keys = ErrorTableMetricKeys();
     const std::size_t n = doc.ArraySize(root / "cases");
     for (std::size_t i = 0; i < n; ++i) {
@@ -171,9 +171,9 @@ nlohmann::json ErrorTableToJson(const ErrorTable& table) {
     return out;
 }
 
-std::vector<std::string> Selection::ChosenModels() const {
+std::vector<const ModelInfo*> Selection::ChosenModels() const {
     if (!chosen) return {};
-    for (const Pairing& p : MakePairings(AllModelNames()))
+    for (const Pairing& p : MakePairings(AllModelInfos()))
         if (p.id == chosen->row) return p.models;
     return {};
 }
@@ -289,15 +289,14 @@ Selection SelectModel(const ErrorTable& table, const OpticalParams& medium,
     // evaluated on a slab is flagged kSemiInfiniteOnly, and its measured error at one thickness
     // says nothing about its error at the next (it does not see the thickness at all).
     const bool slab = !std::isinf(x[3]);
-    for (const Pairing& p : MakePairings(AllModelNames())) {
+    for (const Pairing& p : MakePairings(AllModelInfos())) {
         if (std::string(ToString(p.tally)) != request.light) continue;
         SelectionCandidate cand;
         cand.row = p.id;
         std::string semi_infinite;
         if (slab)
-            for (const std::string& m : p.models)
-                if (const ModelInfo* info = FindModel(m); info && !info->handles_slab)
-                    semi_infinite = m;
+            for (const ModelInfo* m : p.models)
+                if (!m->handles_slab) semi_infinite = m->name;
         if (!s.validated_region) {
             cand.note = "not validated: " + s.region_note;
         } else if (!semi_infinite.empty()) {
