@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "compare/parallel_for.h"
+#include "core/parallel_loop.h"
 
 namespace sssval {
 
@@ -149,8 +149,9 @@ SeparableSum CsfKernel(const std::vector<CsfTerm>& terms, int radius, double ppd
 
 template <typename Body>
 void Rows(int height, int jobs, const Body& body) {
-    ParallelFor(static_cast<std::size_t>(height), jobs,
-                [&](std::size_t y) { body(static_cast<int>(y)); });
+    const auto rows = static_cast<std::size_t>(height);
+    ParallelItems(rows, ParallelWorkers(jobs, rows),
+                  [&](unsigned, std::size_t y) { body(static_cast<int>(y)); });
 }
 
 // out = in convolved with kernel along x (axis 0) or y (axis 1); the border clamps to the
