@@ -9,6 +9,17 @@
 
 namespace sssval::scene {
 
+void FailMeshFile(const std::string& path, const std::string& reason) {
+    throw BadInput(path + ": " + reason);
+}
+
+std::string OneLine(std::string text) {
+    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+    for (char& c : text)
+        if (c == '\n' || c == '\r') c = ' ';
+    return text;
+}
+
 TriangleMesh LoadMeshFile(const std::string& path) {
     std::string extension = std::filesystem::path(path).extension().string();
     for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

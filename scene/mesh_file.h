@@ -11,4 +11,11 @@ namespace sssval::scene {
 /// \throw BadInput "FILE: unknown mesh format '.EXT': OBJ, PLY or STL" and the loaders' errors
 TriangleMesh LoadMeshFile(const std::string& path);
 
+/// \brief The loaders' error: BadInput "FILE: reason".
+[[noreturn]] void FailMeshFile(const std::string& path, const std::string& reason);
+
+/// \brief A library's message on one line (the project's errors are one line): trailing line
+///        ends dropped, inner ones turned into spaces.
+std::string OneLine(std::string text);
+
 }  // namespace sssval::scene

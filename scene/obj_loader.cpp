@@ -14,22 +14,11 @@
 
 #include "core/bounded_read.h"
 #include "core/errors.h"
+#include "scene/mesh_file.h"
 
 namespace sssval::scene {
 
 namespace {
-
-[[noreturn]] void Fail(const std::string& path, const std::string& reason) {
-    throw BadInput(path + ": " + reason);
-}
-
-// tinyobjloader's messages may span lines; the project's errors are one line.
-std::string OneLine(std::string text) {
-    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-    for (char& c : text)
-        if (c == '\n' || c == '\r') c = ' ';
-    return text;
-}
 
 bool IsBlank(char c) {
     return c == ' ' || c == '\t';
@@ -137,7 +126,7 @@ TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
     tinyobj::ObjReader reader;  // materials are not used: a missing .mtl is only a warning
     if (!reader.ParseFromString(text, "", config)) {
         const std::string error = OneLine(reader.Error());
-        Fail(path, error.empty() ? "malformed OBJ" : "malformed OBJ: " + error);
+        FailMeshFile(path, error.empty() ? "malformed OBJ" : "malformed OBJ: " + error);
     }
 
     const std::vector<tinyobj::real_t>& xyz = reader.GetAttrib().vertices;
@@ -149,7 +138,7 @@ TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
         const Vec3 v{static_cast<double>(xyz[3 * i]), static_cast<double>(xyz[3 * i + 1]),
                      static_cast<double>(xyz[3 * i + 2])};
         if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
-            Fail(path, "vertex " + std::to_string(i + 1) + " is not finite");
+            FailMeshFile(path, "vertex " + std::to_string(i + 1) + " is not finite");
         mesh.vertices.push_back(v);
     }
 
@@ -157,14 +146,14 @@ TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
     for (const tinyobj::shape_t& shape : reader.GetShapes())
         triangles += shape.mesh.num_face_vertices.size();
     if (triangles > limits.max_triangles)
-        Fail(path, std::to_string(triangles) + " triangles, above the limit of " +
+        FailMeshFile(path, std::to_string(triangles) + " triangles, above the limit of " +
                        std::to_string(limits.max_triangles) + " triangles");
     mesh.triangles.reserve(triangles);
     for (const tinyobj::shape_t& shape : reader.GetShapes()) {
         std::size_t next = 0;
         for (const unsigned char corners : shape.mesh.num_face_vertices) {
             if (corners != 3)  // triangulation leaves only triangles, unless a face is broken
-                Fail(path,
+                FailMeshFile(path,
                      "face with " + std::to_string(corners) + " vertices after triangulation");
             std::array<std::uint32_t, 3> t{};
             for (int k = 0; k < 3; ++k) {
@@ -172,7 +161,7 @@ TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
                 // Negative (relative) indices are resolved by tinyobjloader; what remains out of
                 // range refers to a vertex that does not exist.
                 if (index < 0 || static_cast<std::size_t>(index) >= vertex_count)
-                    Fail(path, "triangle " + std::to_string(mesh.triangles.size() + 1) +
+                    FailMeshFile(path, "triangle " + std::to_string(mesh.triangles.size() + 1) +
                                    " refers to vertex " + std::to_string(index + 1) + " of " +
                                    std::to_string(vertex_count));
                 t[static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(index);
@@ -180,7 +169,7 @@ TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
             mesh.triangles.push_back(t);
         }
     }
-    if (mesh.triangles.empty()) Fail(path, "no triangles");
+    if (mesh.triangles.empty()) FailMeshFile(path, "no triangles");
     return mesh;
 }
 

@@ -12,23 +12,9 @@
 
 #include "core/bounded_read.h"
 #include "core/errors.h"
+#include "scene/mesh_file.h"
 
 namespace sssval::scene {
-
-namespace {
-
-[[noreturn]] void Fail(const std::string& path, const std::string& reason) {
-    throw BadInput(path + ": " + reason);
-}
-
-std::string OneLine(std::string text) {
-    while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
-    for (char& c : text)
-        if (c == '\n' || c == '\r') c = ' ';
-    return text;
-}
-
-}  // namespace
 
 TriangleMesh LoadPlyOrStl(const std::string& path, const ObjLimits& limits) {
     const std::string bytes = ReadFileBounded(path, limits.max_file_bytes, "mesh file");
@@ -39,7 +25,7 @@ TriangleMesh LoadPlyOrStl(const std::string& path, const ObjLimits& limits) {
     // compares normals too, which would keep an STL's shared corners apart).
     const aiScene* scene = importer.ReadFileFromMemory(bytes.data(), bytes.size(),
                                                        aiProcess_Triangulate, hint.c_str());
-    if (scene == nullptr) Fail(path, "not a readable mesh: " + OneLine(importer.GetErrorString()));
+    if (scene == nullptr) FailMeshFile(path, "not a readable mesh: " + OneLine(importer.GetErrorString()));
 
     TriangleMesh mesh;
     mesh.name = path;
@@ -51,7 +37,7 @@ TriangleMesh LoadPlyOrStl(const std::string& path, const ObjLimits& limits) {
             const std::array<double, 3> p = {in.mVertices[v].x, in.mVertices[v].y,
                                              in.mVertices[v].z};
             if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-                Fail(path, "vertex " + std::to_string(v) + " is not finite");
+                FailMeshFile(path, "vertex " + std::to_string(v) + " is not finite");
             const auto [at, inserted] =
                 welded.emplace(p, static_cast<std::uint32_t>(mesh.vertices.size()));
             if (inserted) mesh.vertices.push_back({p[0], p[1], p[2]});
@@ -60,21 +46,21 @@ TriangleMesh LoadPlyOrStl(const std::string& path, const ObjLimits& limits) {
         for (unsigned f = 0; f < in.mNumFaces; ++f) {
             const aiFace& face = in.mFaces[f];
             if (face.mNumIndices != 3)
-                Fail(path, "face " + std::to_string(f) + " has " +
+                FailMeshFile(path, "face " + std::to_string(f) + " has " +
                                std::to_string(face.mNumIndices) +
                                " corners: points and lines are not a surface");
             std::array<std::uint32_t, 3> t{};
             for (int k = 0; k < 3; ++k) {
                 if (face.mIndices[k] >= in.mNumVertices)
-                    Fail(path, "face " + std::to_string(f) + ": vertex index out of range");
+                    FailMeshFile(path, "face " + std::to_string(f) + ": vertex index out of range");
                 t[k] = index[face.mIndices[k]];
             }
             mesh.triangles.push_back(t);
             if (mesh.triangles.size() > limits.max_triangles)
-                Fail(path, "more than " + std::to_string(limits.max_triangles) + " triangles");
+                FailMeshFile(path, "more than " + std::to_string(limits.max_triangles) + " triangles");
         }
     }
-    if (mesh.triangles.empty()) Fail(path, "no triangle");
+    if (mesh.triangles.empty()) FailMeshFile(path, "no triangle");
     return mesh;
 }
 
