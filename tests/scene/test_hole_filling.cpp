@@ -68,11 +68,13 @@ TEST_CASE("CloseHoles: a sphere with three caps cut out is closed again", "[scen
     CHECK(filled.area_before == Approx(full - cut).epsilon(1e-12));
     CHECK_NOTHROW(ValidateClosedMesh(m));
     CHECK(SignedVolume(m) > 0.0);
-    // A faired patch continues the sphere: its area is the cut caps' to within a few percent
-    // (a flat cap would lack the caps' bulge: 1 - cos(20 deg)/... about 3 % less for the
-    // largest); measured 0.97-1.0 of the cut area here.
-    CHECK(filled.area_added == Approx(cut).epsilon(0.05));
-    CHECK(Area(m) == Approx(full).epsilon(0.01));
+    // A faired patch continues the sphere; a flat one would not. A flat cap over the 20 degree
+    // hole lies up to R (1 - cos 20 deg) = 0.60 mm inside the sphere and has 3 % less area
+    // than the cap it replaces (pi sin^2 20 against 2 pi (1 - cos 20)); measured here: the
+    // patches' area 0.9991 of the cut area, every vertex within 0.018 mm of the sphere.
+    CHECK(filled.area_added == Approx(cut).epsilon(0.01));
+    for (const Vec3& v : m.vertices) CHECK(std::abs(Length(v) - 10.0) < 0.1);
+    CHECK(Area(m) == Approx(full).epsilon(0.005));
     // Deterministic: the same input gives the same patch, bitwise.
     TriangleMesh again = Sphere(10.0);
     CutCap(again, {1, 0.3, 0.2}, 20);
