@@ -5,7 +5,8 @@
 
 #include "core/errors.h"
 #include "scene/obj_loader.h"
-#include "scene/ply_stl_loader.h"
+#include "scene/ply_loader.h"
+#include "scene/stl_loader.h"
 
 namespace sssval::scene {
 
@@ -24,7 +25,8 @@ TriangleMesh LoadMeshFile(const std::string& path) {
     std::string extension = std::filesystem::path(path).extension().string();
     for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     if (extension == ".obj") return LoadObj(path);
-    if (extension == ".ply" || extension == ".stl") return LoadPlyOrStl(path);
+    if (extension == ".ply") return LoadPly(path);
+    if (extension == ".stl") return LoadStl(path);
     throw BadInput(path + ": unknown mesh format '" + extension + "': OBJ, PLY or STL");
 }
 

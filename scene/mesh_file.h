@@ -1,6 +1,6 @@
 #pragma once
-// A mesh file by its extension: .obj (obj_loader.h, tinyobjloader), .ply and .stl
-// (ply_stl_loader.h, assimp); the extension's case does not matter.
+// A mesh file by its extension: .obj (obj_loader.h, tinyobjloader), .ply (ply_loader.h) and
+// .stl (stl_loader.h); the extension's case does not matter.
 
 #include <string>
 
