@@ -10,7 +10,7 @@ CMAKE_FLAGS ?=
 
 PACKAGES := cmake g++ make pkg-config libembree-dev libeigen3-dev libopenexr-dev catch2 \
 	libcli11-dev nlohmann-json3-dev libtinyobjloader-dev librandom123-dev libcerf-dev \
-	libbenchmark-dev libpng-dev libcmark-gfm-dev libcmark-gfm-extensions-dev libassimp-dev libcgal-dev gnuplot-nox libopenmpi-dev openmpi-bin \
+	libbenchmark-dev libpng-dev libcmark-gfm-dev libcmark-gfm-extensions-dev libcgal-dev gnuplot-nox libopenmpi-dev openmpi-bin \
 	pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib \
 	python3-pip python3-venv dpkg-dev file
 
@@ -89,16 +89,17 @@ test-sanitize:
 	  ctest --output-on-failure -j $(JOBS) -L fast
 
 # libFuzzer over every parser (fuzz/fuzz_target.h), FUZZ_SECONDS per target, FUZZ_JOBS targets
-# at a time, in its own clang build directory (the gcc build is untouched). The corpora also run
+# at a time (FUZZ_TARGETS="ply stl" runs only those; empty runs every one), in its own clang build directory (the gcc build is untouched). The corpora also run
 # in every `make test` (tests/fuzz, through the normal build).
 FUZZ_BUILD_DIR ?= build-fuzz
 FUZZ_SECONDS ?= 60
 FUZZ_JOBS ?= 1
+FUZZ_TARGETS ?=
 fuzz: deps
 	cmake -S . -B $(FUZZ_BUILD_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
 	  -DSSSVAL_FUZZ=ON -DSSSVAL_BUILD_TESTS=OFF -DSSSVAL_BUILD_BENCH=OFF $(CMAKE_FLAGS)
 	cmake --build $(FUZZ_BUILD_DIR) -j $(JOBS) --target fuzz_targets
-	@bash scripts/fuzz.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS) $(FUZZ_JOBS)
+	@bash scripts/fuzz.sh $(FUZZ_BUILD_DIR) $(FUZZ_SECONDS) $(FUZZ_JOBS) $(FUZZ_TARGETS)
 
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)

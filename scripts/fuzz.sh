@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `make fuzz`: runs every libFuzzer target (fuzz/fuzz_target.h) for FUZZ_SECONDS seconds,
 # starting from its seed corpus fuzz/corpus/NAME/ (read only: new inputs go to a working
-# corpus in the build directory), FUZZ_JOBS targets at a time. Exit status 1 when any target
+# corpus in the build directory), FUZZ_JOBS targets at a time; names after the third argument
+# select targets (default: every one). Exit status 1 when any target
 # found a crash, a leak, a timeout or an out-of-memory; its input is in BUILD/artifacts/. Turn
 # every such input into a regression test by copying it into fuzz/corpus/NAME/ (tests/fuzz
 # runs them all) and fixing the parser.
@@ -9,6 +10,8 @@ set -uo pipefail
 build=${1:-build-fuzz}
 seconds=${2:-60}
 jobs=${3:-1}
+shift $(($# < 3 ? $# : 3))
+selected=" $* "
 root="$(cd "$(dirname "$0")/.." && pwd)"
 mkdir -p "$build/artifacts"
 
@@ -32,6 +35,7 @@ status=0
 running=0
 for binary in "$build"/fuzz/fuzz_*; do
     [ -x "$binary" ] || continue
+    if [ "$selected" != "  " ] && [[ "$selected" != *" ${binary##*/fuzz_} "* ]]; then continue; fi
     if [ "$running" -ge "$jobs" ]; then
         wait -n || status=1
         running=$((running - 1))
