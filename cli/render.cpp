@@ -33,15 +33,10 @@ scene::Scene LoadRenderScene(const RenderCommon& common) {
     if (!common.height.empty())
         s.camera.height = static_cast<int>(ParseInteger("--height", common.height, 1, max));
     s.source = scene::CanonicalSceneJson(s);  // provenance and checkpoints hold the size used
-    // A mesh whose holes are closed says how much surface was guessed; the renderers build the
-    // mesh again (the same patch: hole filling is deterministic).
-    for (std::size_t i = 0; i < s.objects.size() && !common.quiet; ++i) {
-        if (!s.objects[i].shape.close_holes) continue;
-        const std::string repair =
-            scene::BuildShape(s.objects[i].shape, s.objects[i].transform).repair;
-        std::fprintf(stderr, "sssval: objects[%zu] '%s': %s\n", i, s.objects[i].name.c_str(),
-                     repair.empty() ? "close_holes: the mesh has no hole" : repair.c_str());
-    }
+    // Each mesh file is read (and repaired) once, here; a mesh whose holes are closed says how
+    // much surface was guessed.
+    for (const std::string& repair : scene::LoadMeshFiles(s))
+        if (!common.quiet) std::fprintf(stderr, "sssval: %s\n", repair.c_str());
     return s;
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -223,6 +224,25 @@ Vec3 ApplyTransform(const Transform& t, const Vec3& p) {
     return q + t.translate;
 }
 
+namespace {
+
+/// A mesh file's mesh in its own coordinates, its holes closed when the shape asks.
+TriangleMesh ReadMeshShape(const Shape& shape) {
+    TriangleMesh mesh = LoadMeshFile(shape.path);
+    if (shape.close_holes) {
+        const HoleFilling filled = CloseHoles(mesh);
+        if (filled.holes > 0)
+            mesh.repair = "closed " + std::to_string(filled.holes) + " hole" +
+                          (filled.holes == 1 ? "" : "s") + ": " +
+                          std::to_string(filled.triangles_added) + " triangles, " +
+                          FormatSignificant(filled.area_added, 4) + " mm^2 added to " +
+                          FormatSignificant(filled.area_before, 6) + " mm^2";
+    }
+    return mesh;
+}
+
+}  // namespace
+
 const ResolutionLimits* ResolutionLimitsOf(Shape::Kind kind) {
     switch (kind) {
         case Shape::Kind::kSphere:
@@ -239,21 +259,32 @@ const ResolutionLimits* ResolutionLimitsOf(Shape::Kind kind) {
     return nullptr;
 }
 
+std::vector<std::string> LoadMeshFiles(Scene& scene) {
+    std::vector<std::string> repairs;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        Shape& shape = scene.objects[i].shape;
+        if (shape.kind != Shape::Kind::kMeshFile || shape.mesh) continue;
+        const std::string label =
+            "objects[" + std::to_string(i) + "] '" + scene.objects[i].name + "': ";
+        try {
+            shape.mesh = std::make_shared<const TriangleMesh>(ReadMeshShape(shape));
+        } catch (const BadInput& e) {
+            throw BadInput(label + e.what());
+        }
+        if (shape.close_holes)
+            repairs.push_back(label + (shape.mesh->repair.empty()
+                                           ? "close_holes: the mesh has no hole"
+                                           : shape.mesh->repair));
+    }
+    return repairs;
+}
+
 TriangleMesh BuildShape(const Shape& shape, const Transform& transform) {
     ValidateTransform(transform);
     TriangleMesh mesh;
     switch (shape.kind) {
         case Shape::Kind::kMeshFile:
-            mesh = LoadMeshFile(shape.path);
-            if (shape.close_holes) {
-                const HoleFilling filled = CloseHoles(mesh);
-                if (filled.holes > 0)
-                    mesh.repair = "closed " + std::to_string(filled.holes) + " hole" +
-                                  (filled.holes == 1 ? "" : "s") + ": " +
-                                  std::to_string(filled.triangles_added) + " triangles, " +
-                                  FormatSignificant(filled.area_added, 4) + " mm^2 added to " +
-                                  FormatSignificant(filled.area_before, 6) + " mm^2";
-            }
+            mesh = shape.mesh ? *shape.mesh : ReadMeshShape(shape);
             break;
         case Shape::Kind::kSphere:
             RequirePositive("shape.radius", shape.radius);

@@ -57,6 +57,14 @@ const ResolutionLimits* ResolutionLimitsOf(Shape::Kind kind);
 ///        "transform.scale.x = 0: ...") or the mesh file (obj_loader.h's messages)
 TriangleMesh BuildShape(const Shape& shape, const Transform& transform);
 
+/// \brief Reads every mesh file of the scene once, closing its holes where the shape asks, into
+///        its shape (Shape::mesh), so that the renderers, the export and the report all use
+///        that one mesh instead of reading and repairing the file again.
+/// \return a line per shape with close_holes: "objects[I] 'NAME': closed ..." or "...: the
+///         mesh has no hole"
+/// \throw BadInput "objects[I] 'NAME': " and the loader's message
+std::vector<std::string> LoadMeshFiles(Scene& scene);
+
 /// \brief The point p moved by `transform` (scale, rotate x, y, z, translate).
 Vec3 ApplyTransform(const Transform& transform, const Vec3& p);
 

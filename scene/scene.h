@@ -5,6 +5,7 @@
 // renderers (render/) read a Scene; neither parses anything.
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,8 @@ namespace sssval::scene {
 
 using mc::Vec3;
 using Rgb = std::array<double, 3>;  ///< per channel R, G, B
+
+struct TriangleMesh;  // scene/triangle_mesh.h
 
 enum class Projection { kPinhole, kOrthographic };
 
@@ -68,6 +71,9 @@ struct Shape {
     Kind kind = Kind::kSphere;
     std::string path;            ///< mesh file (OBJ, PLY, STL), resolved relative to the scene file
     bool close_holes = false;    ///< mesh file: fill its boundary loops (hole_filling.h)
+    /// Mesh file: its mesh (holes closed when asked), read once by LoadMeshFiles
+    /// (procedural.h) so that every later BuildShape uses it; null: BuildShape reads the file.
+    std::shared_ptr<const TriangleMesh> mesh;
     double radius = 1.0;         ///< sphere, cylinder, disc; torus: major radius (mm)
     double minor_radius = 0.25;  ///< torus: tube radius (mm)
     double height = 1.0;         ///< cylinder: length along +-y/2; disc: thickness (mm)
