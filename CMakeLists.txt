@@ -99,40 +99,6 @@ foreach(git_file ${CMAKE_SOURCE_DIR}/.git/HEAD ${CMAKE_SOURCE_DIR}/.git/logs/HEA
         set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${git_file})
     endif()
 endforeach()
-# Hash of every source that determines Monte Carlo results (mc/ and core/), part of the MC
-# cache key (mc/run/cache.h): a cached result is never reused across a change of the
-# transport code, committed or not. Editing one of these files re-runs this configuration.
-file(GLOB SSSVAL_MC_HASHED_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_SOURCE_DIR}/mc/*.h ${CMAKE_SOURCE_DIR}/mc/*.cpp
-     ${CMAKE_SOURCE_DIR}/core/*.h ${CMAKE_SOURCE_DIR}/core/*.cpp)
-list(SORT SSSVAL_MC_HASHED_SOURCES)
-set(mc_source_hashes "")
-foreach(source ${SSSVAL_MC_HASHED_SOURCES})
-    file(SHA256 ${source} source_hash)
-    file(RELATIVE_PATH source_name ${CMAKE_SOURCE_DIR} ${source})
-    string(APPEND mc_source_hashes "${source_name} ${source_hash}\n")
-endforeach()
-string(SHA256 SSSVAL_MC_SOURCE_HASH "${mc_source_hashes}")
-string(SUBSTRING ${SSSVAL_MC_SOURCE_HASH} 0 16 SSSVAL_MC_SOURCE_HASH)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSSVAL_MC_HASHED_SOURCES})
-# Hash of every source that determines a rendered image (the MC hashed sources plus diffusion/,
-# scene/ and render/), part of the render cache key (compare/image/render_cache.h).
-file(GLOB SSSVAL_RENDER_HASHED_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_SOURCE_DIR}/diffusion/*.h ${CMAKE_SOURCE_DIR}/diffusion/*.cpp
-     ${CMAKE_SOURCE_DIR}/scene/*.h ${CMAKE_SOURCE_DIR}/scene/*.cpp
-     ${CMAKE_SOURCE_DIR}/render/*.h ${CMAKE_SOURCE_DIR}/render/*.cpp)
-list(SORT SSSVAL_RENDER_HASHED_SOURCES)
-set(render_source_hashes "${mc_source_hashes}")
-foreach(source ${SSSVAL_RENDER_HASHED_SOURCES})
-    file(SHA256 ${source} source_hash)
-    file(RELATIVE_PATH source_name ${CMAKE_SOURCE_DIR} ${source})
-    string(APPEND render_source_hashes "${source_name} ${source_hash}\n")
-endforeach()
-string(SHA256 SSSVAL_RENDER_SOURCE_HASH "${render_source_hashes}")
-string(SUBSTRING ${SSSVAL_RENDER_SOURCE_HASH} 0 16 SSSVAL_RENDER_SOURCE_HASH)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SSSVAL_RENDER_HASHED_SOURCES})
-configure_file(cmake/render_source_hash.h.in
-               ${CMAKE_BINARY_DIR}/generated/sssval/render_source_hash.h @ONLY)
 configure_file(cmake/version.h.in ${CMAKE_BINARY_DIR}/generated/sssval/version.h @ONLY)
 
 # One library per folder; dependencies flow one way:

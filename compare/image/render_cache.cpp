@@ -9,10 +9,10 @@
 #include "core/bounded_read.h"
 #include "core/cache_entry.h"
 #include "core/errors.h"
+#include "core/results_version.h"
 #include "diffusion/profile.h"
 #include "render/exr_io.h"
 #include "scene/scene_file.h"
-#include "sssval/render_source_hash.h"
 #include "sssval/version.h"
 
 namespace sssval {
@@ -117,9 +117,8 @@ std::string RenderCacheKeyText(const std::string& method, const scene::Scene& sc
     key["method"] = method;
     key["scene"] = nlohmann::ordered_json::parse(scene::CanonicalSceneJson(scene));
     key["settings"] = settings;
-    key["version"] = kVersion;
-    key["git"] = kGitRevision;
-    key["render_sources"] = kRenderSourceHash;
+    key["mc_results_version"] = kMcResultsVersion;
+    key["render_results_version"] = kRenderResultsVersion;
     return key.dump(2) + "\n";
 }
 

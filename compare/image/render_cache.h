@@ -6,9 +6,8 @@
 // Key: one canonical JSON text of the method ("mc" or "diffusion"), the canonical scene JSON
 // (scene::CanonicalSceneJson, with the size actually rendered), the resolved render settings
 // (stop rule and seed; for the diffusion pipeline the model and every pipeline option), the
-// program version, git revision and a hash of every source that determines an image
-// (kRenderSourceHash: core/, mc/, diffusion/, scene/, render/; an uncommitted edit is a miss
-// too). The thread count is not in the key: images are bitwise the same for any.
+// Monte Carlo and render results versions (core/results_version.h; a release or an edit that
+// changes no image keeps the cache). The thread count is not in the key: images are bitwise the same for any.
 // The entry is CACHE_DIR/render/<16 hex digits of the FNV-1a 64-bit hash of the key>/ holding
 // render.exr (every AOV, with standard errors for the MC), meta.json (wall time, samples, stop
 // rule) and cache_key.json, the full key text: a hit requires it to equal the key exactly.

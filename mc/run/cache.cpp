@@ -10,7 +10,7 @@
 #include "core/cache_entry.h"
 #include "core/errors.h"
 #include "core/fnv1a.h"
-#include "sssval/version.h"
+#include "core/results_version.h"
 
 namespace sssval {
 namespace {
@@ -57,9 +57,7 @@ McResultFile RunInto(const McConfig& config, const fs::path& dir, const McRunCon
 std::string McCacheKeyText(const McConfig& config) {
     nlohmann::ordered_json key;
     key["config"] = McConfigToJson(config);
-    key["version"] = kVersion;
-    key["git"] = kGitRevision;
-    key["mc_sources"] = kMcSourceHash;
+    key["mc_results_version"] = kMcResultsVersion;
     return key.dump(2) + "\n";
 }
 

@@ -3,9 +3,10 @@
 // a gate is instant.
 //
 // Key: the full resolved configuration (McConfigToJson: medium, source, bins, estimator,
-// boundary mode, roulette, stop rule, photon count and seed) together with the program version,
-// git revision and a hash of the mc/ and core/ sources (sssval/version.h; so an uncommitted
-// edit of the transport code is a miss too), as one canonical JSON text. The entry lives in
+// boundary mode, roulette, stop rule, photon count and seed) together with the Monte Carlo
+// results version (core/results_version.h: not the program version, git revision or source
+// bytes, so a release or an edit that changes no result keeps the cache), as one canonical
+// JSON text. The entry lives in
 // CACHE_DIR/<16 hex digits of the FNV-1a 64-bit hash of that text>/ and holds the result files
 // of `sssval mc` (summary.json, rd.csv, tt.csv) plus cache_key.json, the full key text: a hit
 // requires the stored text to equal the key exactly, so a hash collision is a miss, never a
@@ -31,7 +32,7 @@ namespace sssval {
 /// Default cache directory, relative to the working directory.
 inline constexpr const char* kDefaultMcCacheDir = "results/cache";
 
-/// \brief The canonical key text of a configuration (JSON: config, version, git).
+/// \brief The canonical key text of a configuration (JSON: config, mc_results_version).
 std::string McCacheKeyText(const McConfig& config);
 
 /// \brief 16 lower-case hex digits: the FNV-1a 64-bit hash of McCacheKeyText(config).

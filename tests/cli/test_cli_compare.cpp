@@ -12,6 +12,8 @@
 #include <sstream>
 #include <string>
 
+#include "core/results_version.h"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -124,13 +126,13 @@ TEST_CASE("compare runs the MC once, then reuses the cached result", "[cli][comp
     CHECK(CountEntries(s.dir / "cache") == 1);
     CHECK(Rows(summary_b2) == Rows(summary_a));
 
-    // An entry made by other Monte Carlo sources (mc/, core/: another build, or an uncommitted
-    // edit) is a miss, even with the same git revision.
+    // An entry made under another results version (core/results_version.h: a build whose
+    // Monte Carlo results differ) is a miss.
     for (const auto& entry : fs::directory_iterator(s.dir / "cache")) {
         auto key = nlohmann::json::parse(ReadFile(entry.path() / "cache_key.json"));
-        REQUIRE(key["mc_sources"].is_string());
-        CHECK(key["mc_sources"].get<std::string>().size() == 16);
-        key["mc_sources"] = "0000000000000000";
+        REQUIRE(key["mc_results_version"].is_number_integer());
+        CHECK(key["mc_results_version"] == sssval::kMcResultsVersion);
+        key["mc_results_version"] = sssval::kMcResultsVersion - 1;
         std::ofstream(entry.path() / "cache_key.json") << key.dump(2) << "\n";
     }
     const CliResult rebuilt =

@@ -1,0 +1,22 @@
+#pragma once
+// The versions of sssval's results: what the Monte Carlo cache (mc/run/cache.h) and the render
+// cache (compare/image/render_cache.h) key on in place of the program's version, its git
+// revision or a hash of its source bytes (docs/design.md#file-contracts, "Results versions").
+//
+// A cache entry is reused exactly when its inputs and these numbers are equal, so a reformat,
+// a comment, a refactor or a new release that leaves every number unchanged keeps every cached
+// result, and a change of any result must come with a new number here. The test
+// tests/cli/test_results_version.cpp holds each number to a fingerprint of results (a layered
+// slab, a mesh run, renders of the built-in scenes by both methods) recorded in
+// data/results_fingerprints.json: change a result without a new number and it fails.
+
+namespace sssval {
+
+/// Monte Carlo results of `sssval mc` (mc/, core/): every tally of every configuration.
+inline constexpr int kMcResultsVersion = 1;
+
+/// Rendered images (scene/, render/, diffusion/, and the MC kernel they run on): an MC render
+/// depends on kMcResultsVersion too, and its cache keys on both.
+inline constexpr int kRenderResultsVersion = 1;
+
+}  // namespace sssval
