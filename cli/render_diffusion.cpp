@@ -160,6 +160,10 @@ void WriteOutputs(const std::string& out, const scene::Scene& scene, const std::
                                  {"tree", st.tree_seconds},
                                  {"profile_tables", st.profile_seconds},
                                  {"shading", st.shading_seconds}};
+    // CPU time (every thread; the map's includes its octree): what a loaded machine leaves be.
+    summary["stages_cpu_seconds"] = {{"illumination_map", st.map_cpu_seconds},
+                                     {"profile_tables", st.profile_cpu_seconds},
+                                     {"shading", st.shading_cpu_seconds}};
     const double per = st.translucent_samples > 0 ? 1.0 / st.translucent_samples : 0.0;
     summary["points"] = st.points;
     summary["tree_nodes"] = st.tree_nodes;

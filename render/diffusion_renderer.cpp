@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/cpu_time.h"
 #include "core/errors.h"
 #include "core/parallel_loop.h"
 #include "mc/rng.h"
@@ -167,7 +168,7 @@ DiffusionRender RenderDiffusion(const RenderScene& scene,
             "objects[" + std::to_string(i) + "] '" + scene.Scene().objects[i].name + "': ";
         try {
             sss[i] = std::make_unique<SubsurfaceExitance>(scene, static_cast<int>(i), *materials[i],
-                                                          options.subsurface);
+                                                          options.subsurface, options.maps.get());
         } catch (const BadParameter&) {
             throw;  // about a render option, not this object
         } catch (const BadInput& e) {
@@ -176,9 +177,12 @@ DiffusionRender RenderDiffusion(const RenderScene& scene,
         out.stats.map_seconds += sss[i]->MapSeconds();
         out.stats.tree_seconds += sss[i]->TreeSeconds();
         out.stats.profile_seconds += sss[i]->ProfileSeconds();
+        out.stats.map_cpu_seconds += sss[i]->MapCpuSeconds();
+        out.stats.profile_cpu_seconds += sss[i]->ProfileCpuSeconds();
+        if (sss[i]->MapReused()) ++out.stats.maps_reused;
         out.stats.points += sss[i]->Map().points.size();
         out.stats.tree_nodes += sss[i]->Tree().Nodes();
-        out.stats.rays += sss[i]->Map().rays;
+        if (!sss[i]->MapReused()) out.stats.rays += sss[i]->Map().rays;  // traced here
     }
 
     const int width = scene.Camera().Width(), height = scene.Camera().Height();
@@ -196,6 +200,7 @@ DiffusionRender RenderDiffusion(const RenderScene& scene,
     std::atomic<int> rows_done{0};
     auto last = Clock::now();
     const auto begin = Clock::now();
+    const double cpu = ProcessCpuSeconds();
     ParallelItems(static_cast<std::size_t>(height), workers, [&](unsigned id, std::size_t row) {
         const int y = static_cast<int>(row);
         for (int x = 0; x < width; ++x) {
@@ -213,6 +218,7 @@ DiffusionRender RenderDiffusion(const RenderScene& scene,
         }
     });
     out.stats.shading_seconds = Seconds(Clock::now() - begin);
+    out.stats.shading_cpu_seconds = ProcessCpuSeconds() - cpu;
     if (options.progress) options.progress(height);
     for (const Counters& k : counters) {
         out.stats.translucent_samples += k.translucent;

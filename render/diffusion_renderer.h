@@ -25,10 +25,12 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "core/errors.h"
+#include "render/illumination_cache.h"
 #include "render/image.h"
 #include "render/render_scene.h"
 #include "render/subsurface_exitance.h"
@@ -59,11 +61,17 @@ struct DiffusionRenderOptions {
     double max_solid_angle = 0.05;                ///< the octree's epsilon; 0 = brute force
     int pixel_samples = 4;                        ///< jittered camera samples per pixel
     std::function<void(int rows_done)> progress;  ///< from the calling thread, about every 0.1 s
+    /// The illumination maps shared by several renders of one scene (illumination_cache.h;
+    /// null: each render builds its own). Not part of what determines the image.
+    std::shared_ptr<IlluminationCache> maps;
 };
 
 struct DiffusionRenderStats {
     double map_seconds = 0.0, tree_seconds = 0.0, profile_seconds = 0.0, shading_seconds = 0.0;
+    /// Process CPU seconds (every thread): the map and octree, the profile tables, the shading.
+    double map_cpu_seconds = 0.0, profile_cpu_seconds = 0.0, shading_cpu_seconds = 0.0;
     std::uint64_t points = 0, tree_nodes = 0;
+    std::uint64_t maps_reused = 0;  ///< objects whose map came from options.maps
     std::uint64_t translucent_samples = 0;  ///< camera samples that hit a translucent object
     std::uint64_t nodes_visited = 0, profile_evaluations = 0, rays = 0;
 };

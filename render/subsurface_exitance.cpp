@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/cpu_time.h"
 #include "core/errors.h"
 #include "core/fresnel.h"
 #include "diffusion/profile.h"
@@ -34,7 +35,8 @@ double ExitantRadianceFactor(double cos_o, double eta) {
 
 SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                                        const SwissMaterial& material,
-                                       const SubsurfaceOptions& options)
+                                       const SubsurfaceOptions& options,
+                                       IlluminationCache* maps)
     : material_(material) {
     std::vector<ProfileSet::Function> functions, single;
     std::vector<std::vector<ProfileSet::Function>> transmit;  // per active slab layer
@@ -106,20 +108,19 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
     single_ = !single.empty();
     spacing_mm_ = options.spacing_mfp * top_mfp;
 
-    auto t = Clock::now();
+    double cpu = ProcessCpuSeconds();
     IlluminationMapOptions map_options;
     map_options.spacing = spacing_mm_;
     map_options.irradiance_samples = options.irradiance_samples;
     map_options.seed = options.seed;
     map_options.threads = options.threads;
-    map_ = BuildIlluminationMap(scene, object, map_options);
-    map_seconds_ = Since(t);
+    if (maps)
+        lit_ = maps->Get(scene, object, map_options, &map_reused_);
+    else
+        lit_ = BuildLitSurface(scene, object, map_options);
+    map_cpu_seconds_ = ProcessCpuSeconds() - cpu;
 
-    t = Clock::now();
-    tree_ = std::make_unique<IrradianceOctree>(map_.points);
-    tree_seconds_ = Since(t);
-
-    // The range: a thousandth of the smallest mean free path to the object's diagonal.
+    // The range: 1e-5 of the smallest mean free path to the object's diagonal.
     const scene::TriangleMesh& mesh = scene.Surfaces().Mesh(object);
     Vec3 lo = mesh.vertices.front(), hi = lo;
     for (const Vec3& v : mesh.vertices) {
@@ -128,9 +129,11 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
     }
     const double r_min = 1e-5 * min_mfp;
     const double sample_radius =
-        map_.points.empty() ? 0.0 : std::sqrt(map_.points.front().area / std::numbers::pi);
+        lit_->map.points.empty() ? 0.0
+                                 : std::sqrt(lit_->map.points.front().area / std::numbers::pi);
     const double r_max = std::max(1.01 * Length(hi - lo), 10.0 * r_min);
-    t = Clock::now();
+    const auto t = Clock::now();
+    cpu = ProcessCpuSeconds();
     // The tables' settings close every key.
     auto settings = [&](ProfileEval eval) {
         return std::string(" | ") + ProfileKeyNumber(r_min) + " " + ProfileKeyNumber(r_max) + " " +
@@ -193,6 +196,7 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         if (near_radius_ > 0.0) single_profiles_->Mass(near_radius_, single_near_mass_.data());
     }
     profile_seconds_ = Since(t);
+    profile_cpu_seconds_ = ProcessCpuSeconds() - cpu;
 }
 
 bool SubsurfaceExitance::AutoThickness() const {
@@ -293,7 +297,7 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon, double thicknes
                 for (int c = 0; c < 3; ++c) single_near_weight[c] += w * ss[c] * area;
         }
     };
-    e.nodes_visited = tree_->Traverse(x_o, epsilon, [&](const ClusterSum& s) {
+    e.nodes_visited = lit_->tree.Traverse(x_o, epsilon, [&](const ClusterSum& s) {
         // The area counts once per cluster (both sides share it): with the front side, or the
         // back side when there is no front.
         if (s.has_front) add(s.front_distance, s.front, true, s.area, true);

@@ -49,6 +49,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "render/illumination_cache.h"
 #include "render/illumination_map.h"
 #include "render/irradiance_octree.h"
 #include "render/profile_table.h"
@@ -82,10 +83,12 @@ struct SubsurfaceOptions {
 
 class SubsurfaceExitance {
   public:
+    /// \param maps the illumination maps shared with other renders of the scene
+    ///        (illumination_cache.h), or nullptr to build this object's own
     /// \throw BadInput naming the layer and the problem (unknown model, bad
     ///        coefficients, no layer on), or the spacing
     SubsurfaceExitance(const RenderScene& scene, int object, const SwissMaterial& material,
-                       const SubsurfaceOptions& options);
+                       const SubsurfaceOptions& options, IlluminationCache* maps = nullptr);
 
     /// \brief The exitance at x_o.
     /// \param thickness the object's local thickness at x_o (mm, scene/local_thickness.h), for
@@ -98,21 +101,28 @@ class SubsurfaceExitance {
     /// \brief The auto-thickness slab tables built so far (slab_profile_grid.h: on first use).
     std::size_t SlabNodesBuilt() const;
 
-    const IlluminationMap& Map() const { return map_; }
-    const IrradianceOctree& Tree() const { return *tree_; }
+    const IlluminationMap& Map() const { return lit_->map; }
+    const IrradianceOctree& Tree() const { return lit_->tree; }
     const SwissMaterial& Material() const { return material_; }
     double SpacingMm() const { return spacing_mm_; }
-    double MapSeconds() const { return map_seconds_; }
-    double TreeSeconds() const { return tree_seconds_; }
+    /// Whether the map came from the cache (then MapSeconds and TreeSeconds are 0: nothing
+    /// was built).
+    bool MapReused() const { return map_reused_; }
+    double MapSeconds() const { return map_reused_ ? 0.0 : lit_->map_seconds; }
+    double TreeSeconds() const { return map_reused_ ? 0.0 : lit_->tree_seconds; }
     double ProfileSeconds() const { return profile_seconds_; }
+    /// CPU seconds of the process (every thread) in the map and octree stage and in the
+    /// profile stage (core/cpu_time.h): the figures that a shared machine's load leaves alone.
+    double MapCpuSeconds() const { return map_cpu_seconds_; }
+    double ProfileCpuSeconds() const { return profile_cpu_seconds_; }
 
   private:
     SwissMaterial material_;
     std::vector<int> active_;  ///< layers with weight != 0, in order
     bool single_ = false;
     double spacing_mm_ = 0.0;
-    IlluminationMap map_;
-    std::unique_ptr<IrradianceOctree> tree_;
+    std::shared_ptr<const LitSurface> lit_;  ///< the map and its octree
+    bool map_reused_ = false;
     // Shared within the process (profile_table_cache.h).
     std::shared_ptr<const ProfileSet> profiles_;  ///< active layer a, channel c at 3 a + c
     std::shared_ptr<const ProfileSet> single_profiles_;
@@ -123,7 +133,7 @@ class SubsurfaceExitance {
     std::vector<std::unique_ptr<SlabProfileGrid>> grids_;
     double near_radius_ = 0.0;                          ///< rho (mm); 0 = no renormalisation
     std::vector<double> near_mass_, single_near_mass_;  ///< W per profile
-    double map_seconds_ = 0.0, tree_seconds_ = 0.0, profile_seconds_ = 0.0;
+    double profile_seconds_ = 0.0, map_cpu_seconds_ = 0.0, profile_cpu_seconds_ = 0.0;
 };
 
 }  // namespace sssval::render

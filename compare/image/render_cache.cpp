@@ -240,6 +240,10 @@ CachedRender RunOrLoadDiffusionRender(const scene::Scene& scene,
                               {"tree", r.stats.tree_seconds},
                               {"profile_tables", r.stats.profile_seconds},
                               {"shading", r.stats.shading_seconds}};
+    meta["stages_cpu_seconds"] = {{"illumination_map", r.stats.map_cpu_seconds},
+                                  {"profile_tables", r.stats.profile_cpu_seconds},
+                                  {"shading", r.stats.shading_cpu_seconds}};
+    meta["maps_reused"] = r.stats.maps_reused;
     out.meta = meta;
     if (use_cache) {
         CreateCacheDir(entry.parent_path());

@@ -368,6 +368,9 @@ RenderValidation RunRenderValidation(const scene::Scene& scene,
 
     render::DiffusionRenderOptions diffusion = options.diffusion;
     diffusion.progress = nullptr;
+    // Every model's render (and the oracle's splits) lights the same points of this scene: the
+    // maps are built once (render/illumination_cache.h; the images are bitwise the same).
+    diffusion.maps = std::make_shared<render::IlluminationCache>(prepared);
     v.diffusion_settings = DiffusionRenderSettingsJson("MODEL", diffusion);
     ImageDiffOptions diff_options;
     diff_options.pairs = PhysicalAovPairs();

@@ -1,0 +1,16 @@
+#pragma once
+// CPU time of the process (every thread, user + system), for stage timings that stay meaningful
+// on a shared machine, where wall time depends on the other processes' load.
+
+#include <ctime>
+
+namespace sssval {
+
+/// \brief CPU seconds used by this process so far (CLOCK_PROCESS_CPUTIME_ID).
+inline double ProcessCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace sssval
