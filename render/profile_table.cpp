@@ -8,6 +8,7 @@
 
 #include "core/cubic_hermite.h"
 #include "core/errors.h"
+#include "core/parallel_loop.h"
 #include "core/quadrature.h"
 
 namespace sssval::render {
@@ -35,7 +36,7 @@ const char* ToString(ProfileEval eval) {
 }
 
 ProfileSet::ProfileSet(std::vector<Function> profiles, double r_min, double r_max, ProfileEval eval,
-                       double sample_radius)
+                       double sample_radius, int threads)
     : direct_(std::move(profiles)),
       eval_(eval),
       r_min_(r_min),
@@ -64,17 +65,19 @@ ProfileSet::ProfileSet(std::vector<Function> profiles, double r_min, double r_ma
     y_.resize(direct_.size() * nodes);
     m_.resize(y_.size());
     logarithmic_.resize(direct_.size());
+    // The values, item k * nodes + j for profile k at node j (in parallel: each its own slot).
+    ParallelItems(y_.size(), ParallelWorkers(threads, y_.size()), [&](unsigned, std::size_t i) {
+        const std::size_t k = i / nodes, j = i % nodes;
+        const double r = j == 0 ? r_min : (j + 1 == nodes ? r_max : std::exp(log_r_[j]));
+        y_[i] = direct_[k](r);
+        if (!std::isfinite(y_[i]))
+            throw BadInput(
+                "profile table: a profile is not finite at r = " + std::to_string(r) + " mm");
+    });
     for (std::size_t k = 0; k < direct_.size(); ++k) {
         double* y = &y_[k * nodes];
         bool positive = true;
-        for (std::size_t j = 0; j < nodes; ++j) {
-            const double r = j == 0 ? r_min : (j + 1 == nodes ? r_max : std::exp(log_r_[j]));
-            y[j] = direct_[k](r);
-            if (!std::isfinite(y[j]))
-                throw BadInput(
-                    "profile table: a profile is not finite at r = " + std::to_string(r) + " mm");
-            positive = positive && y[j] > 0.0;
-        }
+        for (std::size_t j = 0; j < nodes; ++j) positive = positive && y[j] > 0.0;
         logarithmic_[k] = positive ? 1 : 0;
         if (positive)
             for (std::size_t j = 0; j < nodes; ++j) y[j] = std::log(y[j]);
@@ -93,17 +96,15 @@ ProfileSet::ProfileSet(std::vector<Function> profiles, double r_min, double r_ma
     km_.resize(ky_.size());
     // logarithmic_ holds the kernels' flags after the profiles' (k + Size()).
     logarithmic_.resize(2 * direct_.size(), 1);
+    ParallelItems(ky_.size(), ParallelWorkers(threads, ky_.size()), [&](unsigned, std::size_t i) {
+        const std::size_t k = i / knodes, j = i % knodes;
+        ky_[i] = DiscMean(k, std::exp(kernel_lo_ + kernel_step_ * static_cast<double>(j)));
+        if (!std::isfinite(ky_[i])) throw BadInput("profile table: a disc mean is not finite");
+    });
     for (std::size_t k = 0; k < direct_.size(); ++k) {
         double* y = &ky_[k * knodes];
         bool positive = true;
-        for (std::size_t j = 0; j < knodes; ++j) {
-            const double v =
-                DiscMean(k, std::exp(kernel_lo_ + kernel_step_ * static_cast<double>(j)));
-            if (!std::isfinite(v))
-                throw BadInput("profile table: a disc mean is not finite");
-            y[j] = v;
-            positive = positive && v > 0.0;
-        }
+        for (std::size_t j = 0; j < knodes; ++j) positive = positive && y[j] > 0.0;
         // As the profile itself: in ln K, or in K where a disc mean is <= 0 (a table model that
         // is 0 beyond its radii, the classical multipole's T where it goes negative).
         logarithmic_[direct_.size() + k] = positive ? 1 : 0;

@@ -70,9 +70,13 @@ class ProfileSet {
 
     /// \param r_min, r_max the range (mm), 0 < r_min < r_max
     /// \param sample_radius R = sqrt(A / pi) of one illumination point (mm), >= 0
+    /// \param threads the table's values are computed on this many threads (0 = all cores;
+    ///        core/parallel_loop.h): each node's value is its own, so the set is bitwise the
+    ///        same for any count, and a failure names the same node (the profiles must then be
+    ///        callable from several threads at once, as the renderer's direct mode needs too)
     /// \throw BadInput for a bad range, or a profile value that is not finite
     ProfileSet(std::vector<Function> profiles, double r_min, double r_max, ProfileEval eval,
-               double sample_radius = 0.0);
+               double sample_radius = 0.0, int threads = 1);
 
     std::size_t Size() const { return direct_.size(); }
     ProfileEval Eval() const { return eval_; }

@@ -53,6 +53,8 @@ SlabProfileGrid::SlabProfileGrid(const Settings& s) : settings_(s) {
 
 const SlabProfileGrid::Node& SlabProfileGrid::Built(std::size_t k) const {
     Node& node = *nodes_[k];
+    // Built on one thread each (ProfileSet's default): a node is first needed from inside the
+    // renderer's parallel shading loop.
     std::call_once(node.built, [&] {
         const Settings& s = settings_;
         for (const OpticalParams& p : node.params) node.profiles.push_back(MakeProfile(s.model, p));

@@ -142,12 +142,12 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
     };
     profiles_ = CachedProfileSet(key + settings(options.eval), [&] {
         return std::make_unique<ProfileSet>(std::move(functions), r_min, r_max, options.eval,
-                                            sample_radius);
+                                            sample_radius, options.threads);
     });
     if (single_)
         single_profiles_ = CachedProfileSet(single_key + settings(ProfileEval::kTable), [&] {
             return std::make_unique<ProfileSet>(std::move(single), r_min, r_max,
-                                                ProfileEval::kTable, sample_radius);
+                                                ProfileEval::kTable, sample_radius, options.threads);
         });
     near_radius_ = kNearFieldRadii * sample_radius;
     near_mass_.resize(profiles_->Size());
@@ -160,7 +160,7 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         if (transmit[a].empty()) continue;
         transmit_[a] = CachedProfileSet(transmit_key[a] + settings(options.eval), [&] {
             return std::make_unique<ProfileSet>(std::move(transmit[a]), r_min, r_max, options.eval,
-                                                sample_radius);
+                                                sample_radius, options.threads);
         });
         if (near_radius_ > 0.0) transmit_[a]->Mass(near_radius_, transmit_mass_[a].data());
     }

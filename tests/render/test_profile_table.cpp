@@ -2,9 +2,12 @@
 // nodes, and within the stated interpolation error between them.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
+#include "core/errors.h"
 #include "diffusion/profile.h"
 #include "diffusion/single_scattering.h"
 #include "render/profile_table.h"
@@ -162,6 +165,57 @@ TEST_CASE("sample kernel: a profile that is 0 beyond its radii is tabulated in K
     double beyond;
     table.Kernel(3.0, &beyond);
     CHECK(std::abs(beyond) <= 1e-6);
+}
+
+}  // namespace sssval::render
+
+namespace sssval::render {
+
+TEST_CASE("profile table: built on several threads, bitwise the one of one thread",
+          "[profile_table]") {
+    // Every node (and kernel node) is its own item of the parallel loop: the values, hence
+    // every interpolated value, are the same for any thread count; a non-finite value is
+    // reported at the same radius (the lowest failing node, core/parallel_loop.h).
+    OpticalParams p;
+    p.sigma_a = 0.032;
+    p.sigma_s = 0.74;
+    p.eta = 1.3;
+    std::vector<ProfileSet::Function> f;
+    for (const char* model : {"bd", "qd"}) {
+        std::shared_ptr<const Profile> profile = MakeProfile(model, p);
+        f.push_back([profile](double r) { return profile->Reflectance(r).value; });
+    }
+    f.push_back([p](double r) { return RdSingleScatteringExact(p, r, 1e-9).value; });
+    const double radius = 0.3;
+    const ProfileSet one(f, 1e-5, 30.0, ProfileEval::kTable, radius, 1);
+    const ProfileSet three(f, 1e-5, 30.0, ProfileEval::kTable, radius, 3);
+    REQUIRE(one.GridNodes() == three.GridNodes());
+    for (double r = 1.1e-5; r < 30.0; r *= 1.37) {
+        double a[3], b[3], ka[3], kb[3];
+        one.Evaluate(r, a);
+        three.Evaluate(r, b);
+        one.Kernel(r, ka);
+        three.Kernel(r, kb);
+        for (int k = 0; k < 3; ++k) {
+            INFO("profile " << k << " at r = " << r);
+            REQUIRE(a[k] == b[k]);
+            REQUIRE(ka[k] == kb[k]);
+        }
+    }
+    // A profile that fails beyond 1 mm fails at the same node for 1 and 3 threads.
+    const ProfileSet::Function failing = [](double r) {
+        return r > 1.0 ? std::numeric_limits<double>::quiet_NaN() : 1.0 / r;
+    };
+    std::string message[2];
+    for (int i = 0; i < 2; ++i) {
+        try {
+            ProfileSet({failing}, 1e-3, 30.0, ProfileEval::kTable, 0.0, i == 0 ? 1 : 3);
+        } catch (const BadInput& e) {
+            message[i] = e.what();
+        }
+    }
+    CHECK(message[0].find("not finite at r = 1.0") != std::string::npos);
+    CHECK(message[0] == message[1]);
 }
 
 }  // namespace sssval::render
