@@ -71,7 +71,7 @@ struct DiffusionRenderStats {
     /// Process CPU seconds (every thread): the map and octree, the profile tables, the shading.
     double map_cpu_seconds = 0.0, profile_cpu_seconds = 0.0, shading_cpu_seconds = 0.0;
     std::uint64_t points = 0, tree_nodes = 0;
-    std::uint64_t maps_reused = 0;  ///< objects whose map came from options.maps
+    std::uint64_t maps_reused = 0;          ///< objects whose map came from options.maps
     std::uint64_t translucent_samples = 0;  ///< camera samples that hit a translucent object
     std::uint64_t nodes_visited = 0, profile_evaluations = 0, rays = 0;
 };

@@ -28,8 +28,8 @@ std::shared_ptr<const LitSurface> IlluminationCache::Get(const RenderScene& scen
                                                          bool* hit) {
     if (&scene != scene_)
         throw std::logic_error("illumination cache: asked for another scene than its own");
-    const Key key{object, std::bit_cast<std::uint64_t>(options.spacing),
-                  options.irradiance_samples, options.seed, options.max_points};
+    const Key key{object, std::bit_cast<std::uint64_t>(options.spacing), options.irradiance_samples,
+                  options.seed, options.max_points};
     std::shared_ptr<Entry> entry;
     {
         const std::lock_guard<std::mutex> lock(mutex_);

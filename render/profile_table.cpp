@@ -71,8 +71,8 @@ ProfileSet::ProfileSet(std::vector<Function> profiles, double r_min, double r_ma
         const double r = j == 0 ? r_min : (j + 1 == nodes ? r_max : std::exp(log_r_[j]));
         y_[i] = direct_[k](r);
         if (!std::isfinite(y_[i]))
-            throw BadInput(
-                "profile table: a profile is not finite at r = " + std::to_string(r) + " mm");
+            throw BadInput("profile table: a profile is not finite at r = " + std::to_string(r) +
+                           " mm");
     });
     for (std::size_t k = 0; k < direct_.size(); ++k) {
         double* y = &y_[k * nodes];

@@ -35,8 +35,7 @@ double ExitantRadianceFactor(double cos_o, double eta) {
 
 SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                                        const SwissMaterial& material,
-                                       const SubsurfaceOptions& options,
-                                       IlluminationCache* maps)
+                                       const SubsurfaceOptions& options, IlluminationCache* maps)
     : material_(material) {
     std::vector<ProfileSet::Function> functions, single;
     std::vector<std::vector<ProfileSet::Function>> transmit;  // per active slab layer
@@ -52,22 +51,22 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         const ModelInfo* info = FindModel(layer.model);
         if (layer.model == "auto")
             throw BadInput(label +
-                                        "model auto must be resolved before rendering "
-                                        "(cli/swiss_auto.h)");
+                           "model auto must be resolved before rendering "
+                           "(cli/swiss_auto.h)");
         if (!info) throw BadInput(label + "unknown model '" + layer.model + "'");
         const bool slab = std::isfinite(layer.thickness);
         if (layer.auto_thickness && slab)
             throw BadInput(label + "thickness is either a number or auto, not both");
         if (layer.auto_thickness && !info->handles_slab)
             throw BadInput(label + "model " + layer.model +
-                                        " is semi-infinite; thickness auto needs a slab model "
-                                        "(multipole, qd, ext)");
+                           " is semi-infinite; thickness auto needs a slab model "
+                           "(multipole, qd, ext)");
         if (slab && !(layer.thickness > 0.0))
             throw BadInput(label + "the thickness must be > 0 mm");
         if (slab && !info->handles_slab)
             throw BadInput(label + "model " + layer.model +
-                                        " is semi-infinite; a layer with a thickness needs a "
-                                        "slab model (multipole, qd, ext)");
+                           " is semi-infinite; a layer with a thickness needs a "
+                           "slab model (multipole, qd, ext)");
         // A user model by what its values come from (a table's digest, a Python function's
         // registration), so that a model redefined in a process gets tables of its own.
         const std::string model_key =
@@ -128,9 +127,9 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         hi = {std::max(hi.x, v.x), std::max(hi.y, v.y), std::max(hi.z, v.z)};
     }
     const double r_min = 1e-5 * min_mfp;
-    const double sample_radius =
-        lit_->map.points.empty() ? 0.0
-                                 : std::sqrt(lit_->map.points.front().area / std::numbers::pi);
+    const double sample_radius = lit_->map.points.empty()
+                                     ? 0.0
+                                     : std::sqrt(lit_->map.points.front().area / std::numbers::pi);
     const double r_max = std::max(1.01 * Length(hi - lo), 10.0 * r_min);
     const auto t = Clock::now();
     cpu = ProcessCpuSeconds();
@@ -147,7 +146,8 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
     if (single_)
         single_profiles_ = CachedProfileSet(single_key + settings(ProfileEval::kTable), [&] {
             return std::make_unique<ProfileSet>(std::move(single), r_min, r_max,
-                                                ProfileEval::kTable, sample_radius, options.threads);
+                                                ProfileEval::kTable, sample_radius,
+                                                options.threads);
         });
     near_radius_ = kNearFieldRadii * sample_radius;
     near_mass_.resize(profiles_->Size());
@@ -188,7 +188,7 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
             grids_[a] = std::make_unique<SlabProfileGrid>(g);
         } catch (const BadInput& e) {
             throw BadInput(std::string("layer '") + LayerName(active_[a]) +
-                                        "': thickness auto: " + e.what());
+                           "': thickness auto: " + e.what());
         }
     }
     if (single_) {

@@ -131,8 +131,7 @@ CachedRender RunOrLoadMcRender(const scene::Scene& scene, const render::RenderSc
                                const render::McRenderStop& stop,
                                const RenderCacheControl& control) {
     if (stop.time_limit > 0.0)
-        throw BadInput(
-            "a render cut by a time limit depends on timing and cannot be cached");
+        throw BadInput("a render cut by a time limit depends on timing and cannot be cached");
     const nlohmann::ordered_json settings = McRenderSettingsJson(options, stop);
     const std::string key_text = RenderCacheKeyText("mc", scene, settings);
     const fs::path entry = EntryOf(control, key_text);

@@ -247,8 +247,8 @@ McGroundTruth RunMcGroundTruth(const scene::Scene& scene, const render::RenderSc
     // Every metric is over the mask: with no pixel in it, none is defined (and none may pass).
     if (std::none_of(g.mask.begin(), g.mask.end(), [](char in) { return in != 0; }))
         throw BadInput(scene.name +
-                                    ": no translucent object is in view (the Monte Carlo "
-                                    "render's object mask has 0 pixels): nothing to compare");
+                       ": no translucent object is in view (the Monte Carlo "
+                       "render's object mask has 0 pixels): nothing to compare");
     return g;
 }
 
@@ -263,8 +263,7 @@ ModelRenderValidation RenderOracle(const scene::Scene& scene, const render::Rend
                                    const ImageDiffOptions& diff_options,
                                    const std::function<void(const std::string&)>& progress,
                                    bool auto_thickness = false) {
-    if (oracle.splits < 2)
-        throw BadInput("the oracle needs at least 2 independent splits");
+    if (oracle.splits < 2) throw BadInput("the oracle needs at least 2 independent splits");
     // With auto_thickness, the oracle's layer measures the thickness too (the MC's own slab
     // R and T where thin): the reference of the auto-thickness variants.
     const std::string variant = auto_thickness ? render::kAutoThicknessSuffix : "";
