@@ -48,19 +48,38 @@ struct McSettings {
     Value config, photons, seed, threads, r_max, bins, r_min, log_bins_flag, estimator, boundary,
         source, beam_radius, incidence_angle, angle_bins, xy_bins, xy_half_width, path_bins,
         path_max, target, r_range, time_limit, out, checkpoint_every, resume, mesh, entry,
-        entry_direction, z_bins, dz, alpha_bins, mci, close_holes_flag;
+        entry_direction, z_bins, dz, alpha_bins, mci, close_holes_flag, xy_multiple_flag;
     bool log_bins = false;
+    bool xy_multiple = false;
     bool close_holes = false;
     bool quiet = false;
 
     // Options that change the physics or the tallies, which a resumed run must keep.
     std::vector<const Value*> Fixed() const {
-        return {&config,  &seed,          &r_max,           &bins,
-                &r_min,   &log_bins_flag, &estimator,       &boundary,
-                &source,  &beam_radius,   &incidence_angle, &angle_bins,
-                &xy_bins, &xy_half_width, &path_bins,       &path_max,
-                &mesh,    &entry,         &entry_direction, &z_bins,
-                &dz,      &alpha_bins,    &close_holes_flag};
+        return {&config,
+                &seed,
+                &r_max,
+                &bins,
+                &r_min,
+                &log_bins_flag,
+                &estimator,
+                &boundary,
+                &source,
+                &beam_radius,
+                &incidence_angle,
+                &angle_bins,
+                &xy_bins,
+                &xy_half_width,
+                &path_bins,
+                &path_max,
+                &mesh,
+                &entry,
+                &entry_direction,
+                &z_bins,
+                &dz,
+                &alpha_bins,
+                &close_holes_flag,
+                &xy_multiple_flag};
     }
 };
 
@@ -169,6 +188,9 @@ McConfig ResolveConfig(const McSettings& s) {
             Positive(s.xy_half_width, "--xy-half-width", "must be > 0 (mm)");
     if (sim.tallies.xy_bins > 0 && !(sim.tallies.xy_half_width > 0))
         throw UsageError("--xy-bins (tallies.xy_bins): needs --xy-half-width > 0 (mm)");
+    if (s.xy_multiple_flag.Given()) sim.tallies.xy_multiple = true;
+    if (sim.tallies.xy_multiple && sim.tallies.xy_bins == 0)
+        throw UsageError("--xy-multiple (tallies.xy_multiple): needs --xy-bins > 0");
     if (s.path_bins.Given()) sim.tallies.path_bins = Count(s.path_bins, "--path-bins", 0);
     if (s.path_max.Given())
         sim.tallies.path_max = Positive(s.path_max, "--path-max", "must be > 0 (mm)");
@@ -221,9 +243,8 @@ void ApplyMeshFlags(const McSettings& s, McConfig& config) {
     const fs::path path = fs::absolute(s.mesh.text, error);
     nlohmann::ordered_json shape = {{"type", "mesh"}, {"path", path.string()}};
     if (s.close_holes) shape["close_holes"] = true;
-    config.geometry = {{"shape", shape},
-                       {"entry", triple(s.entry)},
-                       {"direction", triple(s.entry_direction)}};
+    config.geometry = {
+        {"shape", shape}, {"entry", triple(s.entry)}, {"direction", triple(s.entry_direction)}};
 }
 
 // --mci FILE: the runs of an MCML input file (cli/mc_mci.h); the file gives the medium, the
@@ -402,7 +423,8 @@ Action AddMcCommand(CLI::App& app) {
     s->medium.AddTo(*sub);
     add("--config", s->config,
         "JSON file with layers, ambient indices, source, tallies, estimator, photons, seed, stop "
-        "(schema in docs/guide/mc.md); command-line options override it, medium options replace its "
+        "(schema in docs/guide/mc.md); command-line options override it, medium options replace "
+        "its "
         "layers and ambient indices",
         "none", "FILE", "Medium");
     add("--photons", s->photons,
@@ -432,7 +454,8 @@ Action AddMcCommand(CLI::App& app) {
         "MCML), with sssval's outputs and standard errors in NAME.mco.sssval/",
         "none", "FILE", "Physics");
     add("--mesh", s->mesh,
-        "run in a closed triangle mesh (OBJ, PLY, STL) instead of layers: the medium flags give its "
+        "run in a closed triangle mesh (OBJ, PLY, STL) instead of layers: the medium flags give "
+        "its "
         "medium; Rd(r) by distance from the entry point (a config file's \"geometry\" takes "
         "procedural shapes too)",
         "none", "FILE", "Physics");
@@ -466,6 +489,11 @@ Action AddMcCommand(CLI::App& app) {
         "Tallies");
     add("--xy-half-width", s->xy_half_width, "half width of the Rd(x, y) map (mm)", "none", "MM",
         "Tallies");
+    s->xy_multiple_flag.option =
+        sub->add_flag("--xy-multiple", s->xy_multiple,
+                      "a second Rd(x, y) map of the multiply scattered light only (columns "
+                      "rd_multiple, rd_multiple_stderr of rd_xy.csv; default: off)")
+            ->group("Tallies");
     add("--path-bins", s->path_bins, "bins of path length for Rd by path (0 = off)", "0", "N",
         "Tallies");
     add("--path-max", s->path_max, "largest path length binned (mm)", "none", "MM", "Tallies");

@@ -80,8 +80,11 @@ void PhotonRecord::Exit(bool transmitted, const Vec3& pos, double cos_exit, doub
     if (layout_.xy_bins > 0) {
         const double fx = (x + options_.xy_half_width) * inv_xy_width_;
         const double fy = (y + options_.xy_half_width) * inv_xy_width_;
-        if (fx >= 0 && fy >= 0 && fx < layout_.xy_bins && fy < layout_.xy_bins)
-            Add(layout_.XyIndex(static_cast<int>(fx), static_cast<int>(fy)), w);
+        if (fx >= 0 && fy >= 0 && fx < layout_.xy_bins && fy < layout_.xy_bins) {
+            const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+            Add(layout_.XyIndex(ix, iy), w);
+            if (layout_.xy_multiple && part == 2) Add(layout_.XyMultipleIndex(ix, iy), w);
+        }
     }
     if (layout_.path_bins > 0) {
         const double f = path * inv_path_width_;

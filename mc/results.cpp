@@ -33,8 +33,7 @@ Results Summarize(const Tally& tally, const SimulationConfig& config) {
     const int layers = static_cast<int>(config.stack.layers.size());
     const TallyLayout& layout = tally.layout();
     if (!(layout == LayoutFor(options, layers)))
-        throw BadInput(
-            "Summarize: the tally's layout does not match the configuration");
+        throw BadInput("Summarize: the tally's layout does not match the configuration");
 
     Results r;
     r.photons = tally.photons();
@@ -103,6 +102,14 @@ Results Summarize(const Tally& tally, const SimulationConfig& config) {
                     Scaled(CellEstimate(tally, layout.XyIndex(ix, iy)), 1.0 / (width * width)));
             r.rd_xy.push_back(std::move(row));
         }
+        if (layout.xy_multiple)
+            for (int iy = 0; iy < options.xy_bins; ++iy) {
+                std::vector<Estimate> row;
+                for (int ix = 0; ix < options.xy_bins; ++ix)
+                    row.push_back(Scaled(CellEstimate(tally, layout.XyMultipleIndex(ix, iy)),
+                                         1.0 / (width * width)));
+                r.rd_xy_multiple.push_back(std::move(row));
+            }
     }
     if (options.path_bins > 0) {
         const double width = options.path_max / options.path_bins;

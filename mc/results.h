@@ -43,8 +43,10 @@ struct Results {
     std::vector<std::vector<Estimate>> rd_angle;  ///< [radial bin][angle bin], mm^-2 sr^-1
     std::vector<double> xy_edges;                 ///< xy_bins + 1 edges (mm), for x and y
     std::vector<std::vector<Estimate>> rd_xy;     ///< [iy][ix], mm^-2
-    std::vector<double> path_edges;               ///< path_bins + 1 edges (mm)
-    std::vector<Estimate> rd_path;                ///< per mm of path length in the medium
+    /// [iy][ix], mm^-2: the multiply scattered part of rd_xy (TallyOptions::xy_multiple)
+    std::vector<std::vector<Estimate>> rd_xy_multiple;
+    std::vector<double> path_edges;  ///< path_bins + 1 edges (mm)
+    std::vector<Estimate> rd_path;   ///< per mm of path length in the medium
 
     // Absorption by depth (TallyOptions::z_bins; empty when off).
     std::vector<double> z_edges;  ///< z_bins + 1 edges (mm)

@@ -155,9 +155,8 @@ constexpr int kMaxBins = 10'000'000;
 
 void CheckCount(const char* field, int value, int min, int max) {
     if (value < min || value > max) {
-        throw BadInput(std::string(field) + " = " + std::to_string(value) +
-                                    ": must be in [" + std::to_string(min) + ", " +
-                                    std::to_string(max) + "]");
+        throw BadInput(std::string(field) + " = " + std::to_string(value) + ": must be in [" +
+                       std::to_string(min) + ", " + std::to_string(max) + "]");
     }
 }
 
@@ -177,9 +176,11 @@ void TallyOptions::Validate() const {
     CheckCount("tallies.angle_bins", angle_bins, 0, 100'000);
     if (static_cast<double>(angle_bins) * radial.bins > kMaxBins)
         throw BadInput("tallies.angle_bins = " + std::to_string(angle_bins) +
-                                    ": angle_bins * radial bins must be <= 10000000");
+                       ": angle_bins * radial bins must be <= 10000000");
     CheckCount("tallies.xy_bins", xy_bins, 0, 3000);
     if (xy_bins > 0) CheckExtent("tallies.xy_half_width", xy_half_width);
+    if (xy_multiple && xy_bins == 0)
+        throw BadInput("tallies.xy_multiple: needs xy_bins > 0 (a map to split)");
     CheckCount("tallies.path_bins", path_bins, 0, kMaxBins);
     if (path_bins > 0) CheckExtent("tallies.path_max", path_max);
     CheckCount("tallies.z_bins", z_bins, 0, kMaxBins);
@@ -187,12 +188,12 @@ void TallyOptions::Validate() const {
         CheckExtent("tallies.dz", dz);
         if ((radial.bins + 1.0) * (z_bins + 1.0) > kMaxBins)
             throw BadInput("tallies.z_bins = " + std::to_string(z_bins) +
-                                        ": (z_bins + 1) * (radial bins + 1) must be <= 10000000");
+                           ": (z_bins + 1) * (radial bins + 1) must be <= 10000000");
     }
     CheckCount("tallies.alpha_bins", alpha_bins, 0, 100'000);
     if ((radial.bins + 1.0) * alpha_bins > kMaxBins)
         throw BadInput("tallies.alpha_bins = " + std::to_string(alpha_bins) +
-                                    ": alpha_bins * (radial bins + 1) must be <= 10000000");
+                       ": alpha_bins * (radial bins + 1) must be <= 10000000");
 }
 
 TallyLayout LayoutFor(const TallyOptions& options, int layers) {
@@ -201,6 +202,7 @@ TallyLayout LayoutFor(const TallyOptions& options, int layers) {
     layout.radial_bins = options.radial.bins;
     layout.angle_bins = options.angle_bins;
     layout.xy_bins = options.xy_bins;
+    layout.xy_multiple = options.xy_multiple && options.xy_bins > 0;
     layout.path_bins = options.path_bins;
     layout.z_bins = options.z_bins;
     layout.alpha_bins = options.alpha_bins;
@@ -263,8 +265,7 @@ void FromHex(const nlohmann::json& value, const std::string& key, std::uint64_t 
     if (!value.is_string()) throw BadInput(key + ": must be a hex string");
     const std::string& text = value.get_ref<const std::string&>();
     if (text.empty() || text.size() > 16 * N)
-        throw BadInput(key + ": must hold 1 to " + std::to_string(16 * N) +
-                                    " hex digits");
+        throw BadInput(key + ": must hold 1 to " + std::to_string(16 * N) + " hex digits");
     for (int i = 0; i < N; ++i) limbs[i] = 0;
     for (char c : text) {
         std::uint64_t digit;
@@ -296,9 +297,8 @@ std::uint64_t Unsigned(const nlohmann::json& json, const char* key) {
 int Count(const nlohmann::json& json, const char* key, int min) {
     const nlohmann::json& v = Field(json, key);
     if (!v.is_number_integer() || v.get<long long>() < min || v.get<long long>() > kMaxBins)
-        throw BadInput(std::string("tally.layout.") + key +
-                                    ": must be an integer in [" + std::to_string(min) + ", " +
-                                    std::to_string(kMaxBins) + "]");
+        throw BadInput(std::string("tally.layout.") + key + ": must be an integer in [" +
+                       std::to_string(min) + ", " + std::to_string(kMaxBins) + "]");
     return static_cast<int>(v.get<long long>());
 }
 
@@ -315,6 +315,7 @@ nlohmann::json Tally::ToJson() const {
     // Written only when on, so the checkpoints of runs without them keep their text.
     if (layout_.z_bins > 0) json["layout"]["z_bins"] = layout_.z_bins;
     if (layout_.alpha_bins > 0) json["layout"]["alpha_bins"] = layout_.alpha_bins;
+    if (layout_.xy_multiple) json["layout"]["xy_multiple"] = true;
     json["photons"] = photons_;
     json["events"] = events_;
     nlohmann::json sums = nlohmann::json::array();
@@ -341,8 +342,13 @@ Tally Tally::FromJson(const nlohmann::json& json) {
     layout.path_bins = Count(l, "path_bins", 0);
     if (l.contains("z_bins")) layout.z_bins = Count(l, "z_bins", 1);
     if (l.contains("alpha_bins")) layout.alpha_bins = Count(l, "alpha_bins", 1);
+    if (l.contains("xy_multiple")) {
+        if (!l["xy_multiple"].is_boolean() || !l["xy_multiple"].get<bool>() || layout.xy_bins == 0)
+            throw BadInput("tally.layout.xy_multiple: must be true, with xy_bins > 0");
+        layout.xy_multiple = true;
+    }
     if (static_cast<double>(layout.radial_bins) * (kArrayCells + layout.angle_bins) +
-            static_cast<double>(layout.xy_bins) * layout.xy_bins + layout.path_bins +
+            (layout.xy_multiple ? 2.0 : 1.0) * layout.xy_bins * layout.xy_bins + layout.path_bins +
             layout.layers + (layout.radial_bins + 2.0) * (layout.z_bins + 1.0) +
             2.0 * (layout.radial_bins + 2.0) * layout.alpha_bins >
         1e8)
@@ -356,7 +362,7 @@ Tally Tally::FromJson(const nlohmann::json& json) {
         const nlohmann::json& array = Field(json, key);
         if (!array.is_array() || array.size() != tally.cells_.size())
             throw BadInput(std::string("tally.") + key + ": must be an array of " +
-                                        std::to_string(tally.cells_.size()) + " hex strings");
+                           std::to_string(tally.cells_.size()) + " hex strings");
     }
     for (std::size_t i = 0; i < tally.cells_.size(); ++i) {
         // Built with append: GCC 12 warns falsely (-Wrestrict) on "literal" + std::string.

@@ -53,6 +53,10 @@ struct TallyOptions {
     /// light outside the square is not binned (the radial overflow reports it).
     int xy_bins = 0;
     double xy_half_width = 0.0;  ///< mm, > 0 when xy_bins > 0
+    /// A second Rd(x, y) map of the multiply scattered light only (two or more scattering
+    /// events), on the same cells: what a diffusion model of LightPart::kMultiple describes
+    /// (docs/rendering.md#like-for-like-pairs). Off by default: it doubles the map's cells.
+    bool xy_multiple = false;
     /// Reflectance by total path length travelled inside the medium (mm): path_bins uniform
     /// bins on [0, path_max] (per mm of path; divide by c/n for time); beyond path_max is not
     /// binned.
@@ -128,6 +132,7 @@ struct TallyLayout {
     int radial_bins = 0;
     int angle_bins = 0;
     int xy_bins = 0;
+    bool xy_multiple = false;  ///< a second xy map, of the multiply scattered light
     int path_bins = 0;
     int z_bins = 0;      ///< A(z): z_bins + 1 cells (the last is z overflow)
     int alpha_bins = 0;  ///< Rd(alpha), Tt(alpha), Rd(r, alpha), Tt(r, alpha)
@@ -143,6 +148,10 @@ struct TallyLayout {
         return ArrayEnd() + radial_bin * angle_bins + angle_bin;
     }
     int XyIndex(int ix, int iy) const { return AngleEnd() + iy * xy_bins + ix; }
+    /// The multiply-scattered map's cell (xy_multiple only).
+    int XyMultipleIndex(int ix, int iy) const {
+        return AngleEnd() + xy_bins * xy_bins + iy * xy_bins + ix;
+    }
     int PathIndex(int bin) const { return XyEnd() + bin; }
     /// iz in [0, z_bins]; z_bins is the overflow bin.
     int DepthIndex(int iz) const { return PathEnd() + iz; }
@@ -162,7 +171,7 @@ struct TallyLayout {
   private:
     int ArrayEnd() const { return kScalarCells + layers + kArrayCells * radial_bins; }
     int AngleEnd() const { return ArrayEnd() + radial_bins * angle_bins; }
-    int XyEnd() const { return AngleEnd() + xy_bins * xy_bins; }
+    int XyEnd() const { return AngleEnd() + (xy_multiple ? 2 : 1) * xy_bins * xy_bins; }
     int PathEnd() const { return XyEnd() + path_bins; }
     int DepthEnd() const { return PathEnd() + (z_bins > 0 ? z_bins + 1 : 0); }
     int RadialDepthEnd() const {

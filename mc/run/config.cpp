@@ -156,7 +156,7 @@ class Reader {
         const JsonPointer p = Key("tallies");
         doc_.CheckObject(
             p, {"r_max", "bins", "log_bins", "r_min", "angle_bins", "xy_bins", "xy_half_width",
-                "path_bins", "path_max", "z_bins", "dz", "alpha_bins"});
+                "xy_multiple", "path_bins", "path_max", "z_bins", "dz", "alpha_bins"});
         mc::RadialBins& radial = tallies.radial;
         if (doc_.Has(p / "r_max")) radial.r_max = Positive(p / "r_max");
         if (doc_.Has(p / "bins")) radial.bins = Count(p / "bins", 1);
@@ -173,6 +173,7 @@ class Reader {
         if (doc_.Has(p / "angle_bins")) tallies.angle_bins = Count(p / "angle_bins", 0);
         if (doc_.Has(p / "xy_bins")) tallies.xy_bins = Count(p / "xy_bins", 0);
         if (doc_.Has(p / "xy_half_width")) tallies.xy_half_width = NonNegative(p / "xy_half_width");
+        if (doc_.Has(p / "xy_multiple")) tallies.xy_multiple = doc_.Bool(p / "xy_multiple");
         if (doc_.Has(p / "path_bins")) tallies.path_bins = Count(p / "path_bins", 0);
         if (doc_.Has(p / "path_max")) tallies.path_max = NonNegative(p / "path_max");
         if (doc_.Has(p / "z_bins")) tallies.z_bins = Count(p / "z_bins", 0);
@@ -181,6 +182,8 @@ class Reader {
         if (tallies.z_bins > 0 && !(tallies.dz > 0)) doc_.Fail(p / "z_bins", "needs dz > 0 mm");
         if (tallies.xy_bins > 0 && !(tallies.xy_half_width > 0))
             doc_.Fail(p / "xy_bins", "needs xy_half_width > 0 mm");
+        if (tallies.xy_multiple && tallies.xy_bins == 0)
+            doc_.Fail(p / "xy_multiple", "needs xy_bins > 0 (a map to split)");
         if (tallies.path_bins > 0 && !(tallies.path_max > 0))
             doc_.Fail(p / "path_bins", "needs path_max > 0 mm");
     }
@@ -285,6 +288,7 @@ nlohmann::ordered_json McConfigToJson(const McConfig& config) {
         tallies["dz"] = sim.tallies.dz;
     }
     if (sim.tallies.alpha_bins > 0) tallies["alpha_bins"] = sim.tallies.alpha_bins;
+    if (sim.tallies.xy_multiple) tallies["xy_multiple"] = true;
     json stop = json::object();
     if (config.stop.target_rel_error) {
         stop["target_rel_error"] = *config.stop.target_rel_error;
@@ -322,22 +326,21 @@ void ValidateMcConfig(const McConfig& config) {
     const mc::LayerStack& stack = config.simulation.stack;
     if (stack.IsSemiInfinite() && !(stack.layers.back().Mut() > 0)) {
         const std::string layer = "stack.layers[" + std::to_string(stack.layers.size() - 1) + "]";
-        throw BadInput(layer + ".mua + " + layer +
-                                    ".mus = 0: a semi-infinite layer must interact");
+        throw BadInput(layer + ".mua + " + layer + ".mus = 0: a semi-infinite layer must interact");
     }
     mc::ValidatePhotonCount(config.ResolvedPhotons());
     const McStopRule& stop = config.stop;
     if (stop.target_rel_error &&
         !(*stop.target_rel_error > 0 && std::isfinite(*stop.target_rel_error)))
         throw BadInput("stop.target_rel_error = " + Show(*stop.target_rel_error) +
-                                    ": must be finite and > 0");
+                       ": must be finite and > 0");
     if (!(stop.r_range_lo >= 0 && stop.r_range_hi > stop.r_range_lo))
-        throw BadInput("stop.r_range = [" + Show(stop.r_range_lo) + ", " +
-                                    Show(stop.r_range_hi) + "]: must satisfy 0 <= r_lo < r_hi");
+        throw BadInput("stop.r_range = [" + Show(stop.r_range_lo) + ", " + Show(stop.r_range_hi) +
+                       "]: must satisfy 0 <= r_lo < r_hi");
     if (stop.time_limit_seconds &&
         !(*stop.time_limit_seconds > 0 && std::isfinite(*stop.time_limit_seconds)))
         throw BadInput("stop.time_limit_seconds = " + Show(*stop.time_limit_seconds) +
-                                    ": must be finite and > 0");
+                       ": must be finite and > 0");
 }
 
 // Unit conversion only. The search makes the echoed degrees read back to the

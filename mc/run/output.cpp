@@ -218,11 +218,21 @@ CsvTable AngleTable(const McRunRecord& record) {
 CsvTable XyTable(const McRunRecord& record) {
     const mc::Results& r = record.results;
     const Rows rows(r.rd_xy);
-    return {"diffuse reflectance Rd(x, y) on the top surface (mm^-2); the beam tilts towards +x",
-            {},
-            Join({{rows.Inner("x_lo", Lower(r.xy_edges)), rows.Inner("x_hi", Upper(r.xy_edges)),
-                   rows.Outer("y_lo", Lower(r.xy_edges)), rows.Outer("y_hi", Upper(r.xy_edges))},
-                  rows.Estimates("rd")})};
+    CsvTable table{
+        "diffuse reflectance Rd(x, y) on the top surface (mm^-2); the beam tilts towards +x",
+        {},
+        Join({{rows.Inner("x_lo", Lower(r.xy_edges)), rows.Inner("x_hi", Upper(r.xy_edges)),
+               rows.Outer("y_lo", Lower(r.xy_edges)), rows.Outer("y_hi", Upper(r.xy_edges))},
+              rows.Estimates("rd")})};
+    // tallies.xy_multiple: the multiply scattered part on the same cells, as rd.csv has it.
+    if (!r.rd_xy_multiple.empty()) {
+        table.notes.emplace_back("columns",
+                                 "rd: all light; rd_multiple: after two or more scattering "
+                                 "events; *_stderr: standard errors");
+        const std::vector<Column> multiple = Rows(r.rd_xy_multiple).Estimates("rd_multiple");
+        table.columns.insert(table.columns.end(), multiple.begin(), multiple.end());
+    }
+    return table;
 }
 
 // rd_path.csv: Rd by path length.

@@ -112,6 +112,9 @@ struct McXyMap {
     double half_width = 0.0;          ///< the map covers [-half_width, half_width]^2 (mm)
     std::vector<double> edges;        ///< bins + 1 edges (mm), for x and y alike
     std::vector<mc::Estimate> cells;  ///< [iy * bins + ix], mm^-2 per incident photon
+    /// The multiply scattered part of cells, same indexing, when the run tallied it
+    /// (tallies.xy_multiple; columns rd_multiple, rd_multiple_stderr); empty otherwise.
+    std::vector<mc::Estimate> multiple;
 
     const mc::Estimate& At(int ix, int iy) const { return cells[iy * bins + ix]; }
 };

@@ -31,7 +31,11 @@ McXyMap ParseMcXyMap(const McResultFile& result, const std::string& path,
     map.half_width = tallies.xy_half_width;
     for (int i = 0; i <= map.bins; ++i)
         map.edges.push_back(-map.half_width + i * (2.0 * map.half_width / map.bins));
-    const std::string header = "x_lo,x_hi,y_lo,y_hi,rd,rd_stderr";
+    // With tallies.xy_multiple the multiply scattered part follows in two more columns.
+    const bool with_multiple = tallies.xy_multiple;
+    const int columns = with_multiple ? 8 : 6;
+    const std::string header = std::string("x_lo,x_hi,y_lo,y_hi,rd,rd_stderr") +
+                               (with_multiple ? ",rd_multiple,rd_multiple_stderr" : "");
     const ProvenanceCsv csv = SplitProvenanceCsv(path, content, header);
     for (const auto& [key, expected] :
          {std::pair<std::string, std::string>{"seed", std::to_string(result.seed)},
@@ -53,18 +57,20 @@ McXyMap ParseMcXyMap(const McResultFile& result, const std::string& path,
             FailAtCsvLine(
                 path, line,
                 "more than the configuration's " + std::to_string(expected_cells) + " cells");
-        double v[6];
+        double v[8];
         std::string_view rest = text;
-        for (int i = 0; i < 6; ++i) {
-            const std::size_t comma = i < 5 ? rest.find(',') : std::string_view::npos;
-            if (i < 5 && comma == std::string_view::npos)
-                FailAtCsvLine(path, line, "expected 6 comma-separated numbers");
+        for (int i = 0; i < columns; ++i) {
+            const bool last = i + 1 == columns;
+            const std::size_t comma = !last ? rest.find(',') : std::string_view::npos;
+            if (!last && comma == std::string_view::npos)
+                FailAtCsvLine(path, line,
+                              "expected " + std::to_string(columns) + " comma-separated numbers");
             const std::string_view cell = rest.substr(0, comma);
             if (!ParseWholeDouble(cell, v[i]) || !std::isfinite(v[i]))
                 FailAtCsvLine(path, line,
                               "column " + std::to_string(i + 1) + ": not a finite number: \"" +
                                   std::string(cell) + "\"");
-            if (i < 5) rest.remove_prefix(comma + 1);
+            if (!last) rest.remove_prefix(comma + 1);
         }
         const int ix = static_cast<int>(map.cells.size() % map.bins);
         const int iy = static_cast<int>(map.cells.size() / map.bins);
@@ -77,6 +83,13 @@ McXyMap ParseMcXyMap(const McResultFile& result, const std::string& path,
                               std::to_string(ix) + ", iy " + std::to_string(iy) + ")");
         if (!(v[4] >= 0 && v[5] >= 0)) FailAtCsvLine(path, line, "rd and rd_stderr must be >= 0");
         map.cells.push_back({v[4], v[5]});
+        if (with_multiple) {
+            // A part of the light in the cell: never negative, never more than all of it
+            // (up to the rounding of the two written numbers).
+            if (!(v[6] >= 0 && v[7] >= 0 && v[6] <= v[4] * (1 + 1e-12)))
+                FailAtCsvLine(path, line, "rd_multiple must be in [0, rd], its stderr >= 0");
+            map.multiple.push_back({v[6], v[7]});
+        }
     }
     if (map.cells.size() != expected_cells)
         FailAtCsvLine(path, csv.lines,

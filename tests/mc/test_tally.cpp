@@ -17,7 +17,7 @@ namespace {
 
 // A tally of `values`, one photon each, in scalar cell kRdTotal.
 Tally TallyOf(const std::vector<double>& values) {
-    Tally t(TallyLayout{1, 4, 0, 0, 0});
+    Tally t(TallyLayout{.layers = 1, .radial_bins = 4});
     const int cell = kRdTotal;
     for (double v : values) {
         std::vector<double> x(static_cast<std::size_t>(t.layout().Cells()), 0.0);
@@ -108,7 +108,7 @@ TEST_CASE("Tally JSON is lossless and rejects malformed data with the key named"
     CHECK_THROWS_WITH(Tally::FromJson(bad), Contains("tally.format"));
     CHECK_THROWS_AS(Tally::FromJson(nlohmann::json::array()), std::invalid_argument);
 
-    Tally other(TallyLayout{2, 8, 0, 0, 3});
+    Tally other(TallyLayout{.layers = 2, .radial_bins = 8, .path_bins = 3});
     Tally copy = t;
     CHECK_THROWS_AS(copy.Merge(other), std::invalid_argument);
 }
