@@ -10,6 +10,7 @@
 // Everything is computed before the report files are written; each is written atomically.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +20,7 @@
 #include <stdexcept>
 
 #include "cli/medium_options.h"
+#include "cli/model_auto.h"
 #include "cli/model_list.h"
 #include "cli/output.h"
 #include "cli/parse.h"
@@ -63,6 +65,7 @@ struct CompareSettings {
     std::string plot_size =
         std::to_string(PlotOptions{}.width) + "x" + std::to_string(PlotOptions{}.height);
     bool quiet = false;
+    ModelAutoOptions model_auto;  // --models auto
 };
 
 // "WIDTHxHEIGHT" in pixels.
@@ -222,10 +225,40 @@ std::vector<Reference> RunReferences(const CompareSettings& s, const RunPlan& pl
     return refs;
 }
 
-int RunCompare(const CompareSettings& s) {
+// --models auto: per medium, the rows validated at the case's incidence angle (the run's, or
+// --incidence-angle's), compared as any listed models would be (cli/model_auto.h).
+std::vector<const ModelInfo*> ResolveAutoModels(CompareSettings& s, const RunPlan& plan,
+                                                const std::vector<Reference>& refs) {
+    std::vector<const ModelInfo*> chosen;
+    auto add = [&chosen](const std::vector<const ModelInfo*>& models) {
+        for (const ModelInfo* m : models)
+            if (std::find(chosen.begin(), chosen.end(), m) == chosen.end()) chosen.push_back(m);
+    };
+    if (!plan.media.empty()) {
+        double deg = 0.0;
+        if (!s.incidence_angle.empty())
+            deg = DegreesOf(plan.configs[0].simulation.source.polar_angle);
+        add(s.model_auto.Resolve(plan.media, deg));
+    }
+    for (const Reference& ref : refs) {
+        const NamedMedium medium{ref.label, "--mc", ref.params};
+        add(s.model_auto.Resolve(std::span<const NamedMedium>(&medium, 1), DegreesOf(ref.theta_i)));
+    }
+    // In report order, whatever order the media chose them in.
+    std::vector<const ModelInfo*> models;
+    for (const ModelInfo* m : AllModelInfos())
+        if (std::find(chosen.begin(), chosen.end(), m) != chosen.end()) models.push_back(m);
+    return models;
+}
+
+int RunCompare(CompareSettings& s) {
     const auto start = std::chrono::steady_clock::now();
     CompareOptions options;
-    options.models = ParseModelList("--models", s.models);
+    const bool automatic = s.models == "auto";
+    if (!automatic) {
+        s.model_auto.RejectUnused();
+        options.models = ParseModelList("--models", s.models);
+    }
     options.range_mfp = ResolveRange(s.r_range);
     options.max_mc_rel_stderr = ParseNumber("--max-mc-rel-stderr", s.max_mc_rel_stderr);
     if (!(options.max_mc_rel_stderr > 0))
@@ -253,6 +286,8 @@ int RunCompare(const CompareSettings& s) {
         plan = PlanRuns(s);
     else
         refs = LoadReferences(s);
+    // Last of the input checks: it prints each medium's choice.
+    if (automatic) options.models = ResolveAutoModels(s, plan, refs);
     // Every output location is checked before the Monte Carlo (issue 14, point 6).
     OutputDirectory out_dir("out", s.out);
     std::optional<OutputDirectory> cache_dir;
@@ -349,9 +384,12 @@ Action AddCompareCommand(CLI::App& app) {
     s->medium.AddTo(*sub);
     sub->add_option(
            "--models", s->models,
-           "models, comma-separated, or all (each gives its report rows, see report.md): " + known)
+           "models, comma-separated, or all (each gives its report rows, see report.md): " + known +
+               "; or auto: per medium the cheapest row validated at the case's incidence angle "
+               "(needs --max-error; the table's oblique cases with --incidence-angle)")
         ->capture_default_str()
         ->type_name("LIST");
+    s->model_auto.AddTo(*sub);
     sub->add_option("--r-range", s->r_range,
                     "radii of the metrics, MIN,MAX in mean free paths 1/sigma_t'")
         ->capture_default_str()

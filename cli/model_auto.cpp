@@ -69,7 +69,8 @@ void ModelAutoOptions::RejectUnused() const {
         if (o->count() > 0) throw UsageError(o->get_name(false, true) + ": only with --model auto");
 }
 
-std::vector<const ModelInfo*> ModelAutoOptions::Resolve(std::span<const NamedMedium> media) {
+std::vector<const ModelInfo*> ModelAutoOptions::Resolve(std::span<const NamedMedium> media,
+                                                        double incidence_deg) {
     if (options_.empty() || options_[0]->count() == 0)
         throw UsageError("--max-error: required with --model auto");
     SelectionRequest request;
@@ -83,6 +84,7 @@ std::vector<const ModelInfo*> ModelAutoOptions::Resolve(std::span<const NamedMed
     if (light_ != "total" && light_ != "multiple")
         throw UsageError(DescribeBadValue("--light", light_, "must be total or multiple"));
     request.light = light_;
+    request.incidence_deg = incidence_deg;
     const std::string path = table_.empty() ? FindDefaultTable() : table_;
     if (table_.empty() && !fs::exists(path))
         throw UsageError(std::string("--error-table: not given, and the default ") + kDefaultTable +

@@ -1,6 +1,7 @@
 #pragma once
-// `--model auto --max-error E` for subcommands that evaluate models (`sssval profile`, later
-// rendering): picks per medium the cheapest report row whose validated error is <= E from the
+// `--model auto --max-error E` for subcommands that evaluate models (`sssval profile`,
+// `sssval compare --models auto`; a swiss layer's "model": "auto" in cli/swiss_auto.h): picks
+// per medium and incidence angle the cheapest report row whose validated error is <= E from the
 // stored sweep results (compare/model_selection.h), prints the choice with its evidence on
 // stderr, and hands back the registry models to evaluate.
 //
@@ -41,7 +42,10 @@ class ModelAutoOptions {
     ///        medium's choice and evidence on stderr.
     /// \throws UsageError for bad options or table (naming them); std::runtime_error (exit 1)
     ///         when no model qualifies for a medium (the message names the closest)
-    std::vector<const ModelInfo*> Resolve(std::span<const NamedMedium> media);
+    /// \param incidence_deg the case's incidence angle (degrees, [0, 90)): the choice is made
+    ///        from the table's cases bracketing it (compare/model_selection.h)
+    std::vector<const ModelInfo*> Resolve(std::span<const NamedMedium> media,
+                                          double incidence_deg = 0.0);
 
     /// \brief One provenance line per medium ("skin1:R -> bd+ss, l1 0.021 <= 0.05 ...").
     const std::vector<std::string>& ProvenanceLines() const { return provenance_; }

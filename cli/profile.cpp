@@ -16,7 +16,6 @@
 // model) is an empty cell; the flags cells say "ok" or list the reasons, '|'-separated.
 // Everything is computed before anything is written, so bad input leaves no output behind.
 #include "diffusion/profile.h"
-#include "resolve/model_request.h"
 
 #include <cmath>
 #include <cstdio>
@@ -32,6 +31,8 @@
 #include "cli/subcommands.h"
 #include "cli/user_models.h"
 #include "core/errors.h"
+#include "mc/run/config.h"
+#include "resolve/model_request.h"
 
 namespace sssval::cli {
 namespace {
@@ -57,8 +58,28 @@ struct ProfileSettings {
     std::string quadrature_tol = FormatNumber(ModelOptions{}.quadrature_rel_tol);
     std::string out;
     CLI::Option* out_option = nullptr;
+    std::string incidence_angle;  // degrees; empty = normal incidence
     ModelAutoOptions model_auto;
 };
+
+// --incidence-angle in degrees, [0, 90); 0 when not given.
+double ResolveIncidence(const ProfileSettings& s) {
+    if (s.incidence_angle.empty()) return 0.0;
+    const double deg = ParseNumber("--incidence-angle", s.incidence_angle);
+    if (!(deg >= 0 && deg < 90))
+        throw UsageError(
+            DescribeBadValue("--incidence-angle", s.incidence_angle, "must be in [0, 90) degrees"));
+    // The oblique values are Rd(x, y; theta_i) alone: no model has an oblique T or total.
+    if (deg != 0 && s.transmittance)
+        throw UsageError(DescribeBadValue("--incidence-angle", s.incidence_angle,
+                                          "cannot be combined with --transmittance (T is of "
+                                          "normal incidence only)"));
+    if (deg != 0 && s.total)
+        throw UsageError(DescribeBadValue("--incidence-angle", s.incidence_angle,
+                                          "cannot be combined with --total (totals are of "
+                                          "normal incidence only)"));
+    return deg;
+}
 
 // Radii in mm: an explicit list, or bins points from r_min to r_max inclusive (evenly or
 // geometrically spaced); with neither, the docs/formulas.md#104-dipole-profiles radii, or none when
@@ -153,12 +174,20 @@ std::string ValueCell(const Evaluation& e, const ModelInfo& model, const NamedMe
 
 void WriteProvenance(std::ostream& out, const ProfileSettings& s,
                      const std::vector<const ModelInfo*>& models, const std::vector<double>& radii,
-                     const ModelOptions& options, const std::vector<NamedMedium>& media) {
+                     const ModelOptions& options, const std::vector<NamedMedium>& media,
+                     double incidence_deg) {
     WriteProgramProvenance(out, "profile");
     WriteProvenanceLine(out, "units",
                         "r in mm; Rd and T in mm^-2 (exitance per unit incident "
                         "power); totals dimensionless");
-    WriteProvenanceLine(out, "incidence", "normally incident pencil beam");
+    WriteProvenanceLine(
+        out, "incidence",
+        incidence_deg == 0
+            ? std::string("normally incident pencil beam")
+            : "pencil beam at " + FormatNumber(incidence_deg) +
+                  " deg in the medium above, travelling towards +x; Rd at (x, y) = (r, 0), "
+                  "downstream in the plane of incidence, per unit power that entered (a "
+                  "model without a direction dependence: its R(r), at the distance)");
     WriteProvenanceLine(out, "specular",
                         "excluded: Rd and T are diffuse; the first-surface "
                         "specular reflection is reported per medium below");
@@ -215,15 +244,17 @@ int RunProfile(ProfileSettings& s) {
     const std::vector<NamedMedium> media = s.medium.Resolve();
     const std::vector<double> radii = ResolveRadii(s);
     const ModelOptions options = ResolveModelOptions(s);
+    const double incidence_deg = ResolveIncidence(s);
+    const double theta_i = RadiansOf(incidence_deg);  // as the MC's source takes it
     if (s.out_option->count() > 0 && s.out.empty())
         throw UsageError(DescribeBadValue("--out", s.out, "empty file name"));
     if (s.transmittance)
         for (const NamedMedium& m : media) CheckTransmittanceMedium(m);
     // Last of the checks: it prints each medium's choice, so bad input must be found first.
-    if (automatic) models = s.model_auto.Resolve(media);
+    if (automatic) models = s.model_auto.Resolve(media, incidence_deg);
 
     std::ostringstream csv;
-    WriteProvenance(csv, s, models, radii, options, media);
+    WriteProvenance(csv, s, models, radii, options, media, incidence_deg);
     const bool several = media.size() > 1;
     csv << "r" << (several ? ",medium" : "");
     for (const ModelInfo* m : models) csv << ',' << m->name;
@@ -263,7 +294,10 @@ int RunProfile(ProfileSettings& s) {
         };
         for (double r : radii)
             write_row(
-                FormatNumber(r), [r](const Profile& p) { return p.Reflectance(r); },
+                FormatNumber(r),
+                [r, theta_i, incidence_deg](const Profile& p) {
+                    return incidence_deg == 0 ? p.Reflectance(r) : p.ReflectanceAt(r, 0.0, theta_i);
+                },
                 [r](const Profile& p) { return p.Transmittance(r); });
         if (s.total)
             write_row(
@@ -320,6 +354,13 @@ Action AddProfileCommand(CLI::App& app) {
         sub->add_flag("--log", s->log_spacing, "geometric spacing of the range (default: even)")
             ->group("Radii"),
     };
+    sub->add_option("--incidence-angle", s->incidence_angle,
+                    "a pencil beam at this polar angle (degrees in [0, 90), in the medium above, "
+                    "travelling towards +x): Rd at (x, y) = (r, 0) downstream, as "
+                    "Rd(x, y; theta_i) for a directional model (dirpole) and R(r) for the "
+                    "others; with --model auto the choice is made at this angle [default: 0, "
+                    "normal incidence]")
+        ->type_name("DEG");
     s->model_auto.AddTo(*sub);
     s->medium.AddTo(*sub);
     sub->add_flag("--transmittance", s->transmittance,

@@ -37,6 +37,7 @@ namespace fs = std::filesystem;
 struct SweepSettings {
     CLI::App* command = nullptr;
     std::string albedo = "0.9", g = "0", eta = "1.3", thickness = "inf", sigma_t = "1";
+    std::string incidence_angle = "0", xy_bins = "60", xy_half_width_mfp = "6";
     std::string models = "all";
     std::string r_range = "0.1,20";
     std::string photons = "100000", seed = "1", bins = "100", r_min_mfp = "0.01", r_max_mfp = "25",
@@ -92,6 +93,23 @@ std::string CommandLine(const CLI::App& command) {
     return line;
 }
 
+// The provenance's incidence: normal, or the angles with the oblique cases' map and pairing.
+std::string IncidenceText(const SweepGrid& grid, const SweepOptions& options) {
+    std::string angles;
+    bool oblique = false;
+    for (double deg : grid.incidence_deg) {
+        angles += (angles.empty() ? "" : ", ") + FormatNumber(deg);
+        oblique = oblique || deg != 0;
+    }
+    if (!oblique) return "normal incidence";
+    return "incidence " + angles +
+           " deg (tilted towards +x); oblique cases compared over the Rd(x, y) map, " +
+           std::to_string(options.xy_bins) + "^2 cells over +-" +
+           FormatNumber(options.xy_half_width_mfp) +
+           " mfp, each row against the MC's like light (its multiply scattered map for rows "
+           "against the multiple light), M+ss and ss rows left out";
+}
+
 int RunSweepCommand(const SweepSettings& s) {
     const auto start = std::chrono::steady_clock::now();
     SweepGrid grid;
@@ -120,11 +138,22 @@ int RunSweepCommand(const SweepSettings& s) {
             if (!(d > 0))
                 throw UsageError(
                     DescribeBadValue("--thickness", s.thickness, "must be > 0 or inf (mm)"));
+        grid.incidence_deg = ParseGridValues("--incidence-angle", s.incidence_angle);
+        for (double deg : grid.incidence_deg)
+            if (!(deg >= 0 && deg < 90))
+                throw UsageError(DescribeBadValue("--incidence-angle", s.incidence_angle,
+                                                  "each angle must be in [0, 90) degrees"));
+        options.xy_bins = static_cast<int>(ParseInteger("--xy-bins", s.xy_bins, 2, 3000));
+        options.xy_half_width_mfp = ParseNumber("--xy-half-width-mfp", s.xy_half_width_mfp);
+        if (!(options.xy_half_width_mfp > 0 && std::isfinite(options.xy_half_width_mfp)))
+            throw UsageError(DescribeBadValue("--xy-half-width-mfp", s.xy_half_width_mfp,
+                                              "must be > 0 (mean free paths)"));
         grid.sigma_t = ParseNumber("--sigma-t", s.sigma_t);
         if (!(grid.sigma_t > 0))
             throw UsageError(DescribeBadValue("--sigma-t", s.sigma_t, "must be > 0 (mm^-1)"));
-        const long long cases = static_cast<long long>(grid.albedo.size() * grid.g.size() *
-                                                       grid.eta.size() * grid.thickness.size());
+        const long long cases =
+            static_cast<long long>(grid.albedo.size() * grid.g.size() * grid.eta.size() *
+                                   grid.thickness.size() * grid.incidence_deg.size());
         if (cases > 10000)
             throw UsageError("--albedo: the grid has " + std::to_string(cases) +
                              " cases; at most 10000");
@@ -191,8 +220,8 @@ int RunSweepCommand(const SweepSettings& s) {
         "command: " + command,
         "media: sigma_t = " + FormatNumber(grid.sigma_t) +
             "/mm, sigma_s = albedo sigma_t, sigma_a = (1 - albedo) sigma_t, eta_below = eta",
-        "mc: pencil beam at normal incidence, " + std::to_string(mc.photons) + " photons, seed " +
-            std::to_string(mc.seed) + ", " + std::to_string(mc.bins) +
+        "mc: pencil beam at " + IncidenceText(grid, options) + ", " + std::to_string(mc.photons) +
+            " photons, seed " + std::to_string(mc.seed) + ", " + std::to_string(mc.bins) +
             (mc.log_bins ? " log bins from " + FormatNumber(mc.r_min_mfp) : " linear bins") +
             " to " + FormatNumber(mc.r_max_mfp) + " mfp; specular reflection excluded",
         "metrics: absolute values over [" + FormatNumber(options.range_mfp.min) + ", " +
@@ -238,7 +267,8 @@ int RunSweepCommand(const SweepSettings& s) {
 Action AddSweepCommand(CLI::App& app) {
     CLI::App* sub = app.add_subcommand(
         "sweep",
-        "Errors of every model over a grid of media (albedo x g x eta x thickness), each with\n"
+        "Errors of every model over a grid of media (albedo x g x eta x thickness x incidence\n"
+        "angle), each with\n"
         "its Monte Carlo reference (cached): sweep.csv, error-versus-parameter PNGs and, with\n"
         "--error-table, the table behind --model auto.\n"
         "Lists are comma-separated values or FROM:TO:COUNT ranges, e.g. --albedo 0.5,0.9:0.99:4\n"
@@ -255,6 +285,14 @@ Action AddSweepCommand(CLI::App& app) {
     option("--eta", s->eta, "relative indices n_medium / n_outside (both faces)", "LIST", grid);
     option("--thickness", s->thickness, "slab thicknesses (mm), inf = semi-infinite", "LIST", grid);
     option("--sigma-t", s->sigma_t, "extinction coefficient of every medium (mm^-1)", "X", grid);
+    option("--incidence-angle", s->incidence_angle,
+           "polar angles of the pencil beam (degrees in [0, 90), tilted towards +x); an oblique "
+           "case is compared over the MC's Rd(x, y) map (compare/oblique.h), each row against "
+           "the like MC light; its M+ss and ss rows are left out",
+           "LIST", grid);
+    option("--xy-bins", s->xy_bins, "cells per side of the oblique cases' Rd(x, y) map", "N", grid);
+    option("--xy-half-width-mfp", s->xy_half_width_mfp,
+           "half width of the oblique cases' map in mean free paths 1/sigma_t'", "X", grid);
     const char* report = "Report";
     option("--models", s->models, "models, comma-separated, or all", "LIST", report);
     option("--r-range", s->r_range, "radii of the metrics, MIN,MAX in mean free paths 1/sigma_t'",

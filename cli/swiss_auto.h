@@ -15,6 +15,10 @@
 //     located on the table's thickness grid (d sigma_t = 0.5-20 mfp and the half-space in the
 //     shipped table) and only slab rows are validated there (compare/model_selection.h); a
 //     layer with "thickness": "auto" is chosen on the half-space cases, among slab models.
+//   - incidence: normal (SelectionRequest::incidence_deg = 0), the table's normal-incidence
+//     cases. A layer is lit from many directions, and a choice by its typical incidence (say
+//     the irradiance-weighted mean cos theta_i over its illumination map, known only once the
+//     map is built, after the choice) is not made yet: docs/guide/models.md says so.
 // A layer that no model qualifies for is an input error (exit 2) naming the scene file, the
 // line and the key of its "model", the closest row and its error.
 

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 #include "compare/pairing.h"
 #include "core/optical_params.h"
 #include "diffusion/profile.h"
+#include "mc/run/output.h"
 
 namespace sssval {
 
@@ -46,6 +48,10 @@ struct McTallies {
     std::string version;        ///< program version and git revision that produced it
     std::string source;         ///< result directory it was read from
     bool from_cache = false;    ///< true when a cached result was reused
+    /// The run's Rd(x, y) map (with its multiply scattered part when tallied), when the run
+    /// had one (tallies.xy_bins > 0): what the oblique comparisons read (compare/oblique.h).
+    std::optional<McXyMap> xy;
+    double theta_i = 0.0;  ///< the run's incidence angle (radians, in the medium above)
 
     const std::vector<McBin>& Reflectance(McTally tally) const;
     McTotal ReflectanceTotal(McTally tally) const;

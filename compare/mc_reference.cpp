@@ -5,8 +5,10 @@
 
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -33,6 +35,16 @@ McConfig MakeReferenceConfig(const OpticalParams& medium, const McReferenceSetti
     config.simulation.tallies.radial.log_spacing = settings.log_bins;
     if (settings.log_bins) config.simulation.tallies.radial.r_min = settings.r_min_mfp * mfp;
     config.simulation.seed = settings.seed;
+    if (!(settings.incidence_angle >= 0 && settings.incidence_angle < 0.5 * std::numbers::pi))
+        throw BadInput("MC reference: incidence angle must be in [0, 90) degrees");
+    config.simulation.source.polar_angle = settings.incidence_angle;
+    if (settings.xy_bins > 0) {
+        if (!(settings.xy_half_width_mfp > 0) || std::isinf(settings.xy_half_width_mfp))
+            throw BadInput("MC reference: xy_half_width_mfp must be finite and > 0");
+        config.simulation.tallies.xy_bins = settings.xy_bins;
+        config.simulation.tallies.xy_half_width = settings.xy_half_width_mfp * mfp;
+        config.simulation.tallies.xy_multiple = true;
+    }
     if (settings.target_rel_error) {
         config.stop.target_rel_error = settings.target_rel_error;
         config.stop.r_range_lo = settings.target_range_mfp.min * mfp;

@@ -10,7 +10,8 @@
 // fixed-count run simulates
 // `photons`; a target run stops once every bin whose centre lies in target_range_mfp has a
 // relative standard error <= target_rel_error, or at max_photons (mc/run/run_loop.h). Pencil
-// beam at normal incidence, weighted estimator, and the MC's default boundary mode.
+// beam at normal incidence unless incidence_angle is set, weighted estimator, and the MC's
+// default boundary mode.
 
 #include <cstdint>
 #include <functional>
@@ -38,6 +39,13 @@ struct McReferenceSettings {
     double r_min_mfp = 0.01;         ///< first log edge (mfp)
     double r_max_mfp = 25.0;         ///< outer edge of the last bin (mfp)
     double max_mc_rel_stderr = 0.1;  ///< metrics: a bin is "resolved" below this
+    /// Oblique incidence (the sweep's oblique cases, compare/sweep.h): the pencil beam tilts
+    /// towards +x by this polar angle (radians, in [0, pi/2)), and with xy_bins > 0 the run
+    /// keeps an Rd(x, y) map of xy_bins^2 cells over +-xy_half_width_mfp mean free paths
+    /// 1 / sigma_t', with its multiply scattered part (tallies.xy_multiple).
+    double incidence_angle = 0.0;
+    int xy_bins = 0;
+    double xy_half_width_mfp = 6.0;
 };
 
 /// \brief The full MC configuration for a medium (validated).

@@ -51,6 +51,9 @@ McTallies McTalliesFromResult(const McResultFile& result, bool from_cache) {
     t.tt_single_total = Total(result.tt_single);
     t.tt_multiple_total = Total(result.tt_multiple);
     t.entry_transmittance = EntryTransmittance(result.config.simulation);
+    t.theta_i = result.config.simulation.source.polar_angle;
+    if (result.config.simulation.tallies.xy_bins > 0 && !result.dir.empty())
+        t.xy = LoadMcXyMap(result);
     t.photons = result.photons;
     t.seed = result.seed;
     t.wall_seconds = result.wall_seconds;

@@ -45,7 +45,9 @@ std::vector<double> Bracket(double x, std::vector<double> grid, const char* name
 std::string CaseLabel(const ErrorTableCase& c) {
     return "albedo=" + FormatSignificant(c.albedo, 4) + " g=" + FormatSignificant(c.g, 4) +
            " eta=" + FormatSignificant(c.eta, 4) + " d=" + FormatSignificant(c.thickness_mfp, 4) +
-           " mfp";
+           " mfp" +
+           (c.incidence_deg != 0 ? " theta_i=" + FormatSignificant(c.incidence_deg, 4) + " deg"
+                                 : std::string());
 }
 
 const Pairing* FindPairing(const std::vector<Pairing>& rows, const std::string& id) {
@@ -86,7 +88,8 @@ ErrorTable ReadErrorTable(const JsonDocument& doc) {
     const std::size_t n = doc.ArraySize(root / "cases");
     for (std::size_t i = 0; i < n; ++i) {
         const JsonPointer at = root / "cases" / i;
-        doc.CheckObject(at, {"albedo", "g", "eta", "thickness_mfp", "photons", "seed", "rows"});
+        doc.CheckObject(at, {"albedo", "g", "eta", "thickness_mfp", "incidence_deg", "photons",
+                             "seed", "rows"});
         ErrorTableCase c;
         c.albedo = doc.Number(at / "albedo");
         if (!(c.albedo >= 0 && c.albedo <= 1)) doc.Fail(at / "albedo", "must be in [0, 1]");
@@ -96,6 +99,11 @@ ErrorTable ReadErrorTable(const JsonDocument& doc) {
         if (!(c.eta > 0)) doc.Fail(at / "eta", "must be > 0");
         c.thickness_mfp = doc.NumberOrInfinity(at / "thickness_mfp");
         if (!(c.thickness_mfp > 0)) doc.Fail(at / "thickness_mfp", "must be > 0 or \"inf\"");
+        if (doc.Has(at / "incidence_deg")) {
+            c.incidence_deg = doc.Number(at / "incidence_deg");
+            if (!(c.incidence_deg >= 0 && c.incidence_deg < 90))
+                doc.Fail(at / "incidence_deg", "must be in [0, 90) degrees");
+        }
         c.photons = doc.Unsigned(at / "photons");
         c.seed = doc.Unsigned(at / "seed");
         const JsonPointer rows = at / "rows";
@@ -153,6 +161,8 @@ nlohmann::json ErrorTableToJson(const ErrorTable& table) {
         j["eta"] = c.eta;
         j["thickness_mfp"] =
             std::isinf(c.thickness_mfp) ? nlohmann::json("inf") : nlohmann::json(c.thickness_mfp);
+        // Written only when oblique: a normal-incidence case keeps the text it had before.
+        if (c.incidence_deg != 0) j["incidence_deg"] = c.incidence_deg;
         j["photons"] = c.photons;
         j["seed"] = c.seed;
         nlohmann::json rows = nlohmann::json::object();
@@ -230,6 +240,8 @@ Selection SelectModel(const ErrorTable& table, const OpticalParams& medium,
         throw BadInput("light must be total or multiple, got '" + request.light + "'");
     if (!(request.max_error >= 0) || std::isinf(request.max_error))
         throw BadInput("max error must be finite and >= 0");
+    if (!(request.incidence_deg >= 0 && request.incidence_deg < 90))
+        throw BadParameter{"incidence-angle", "must be in [0, 90) degrees"};
     medium.Validate();
 
     Selection s;
@@ -239,45 +251,68 @@ Selection SelectModel(const ErrorTable& table, const OpticalParams& medium,
     const double x[4] = {medium.Albedo(), medium.g, medium.eta, medium.thickness * sigma_t};
     s.medium_coordinates =
         "albedo=" + FormatSignificant(x[0], 4) + " g=" + FormatSignificant(x[1], 4) +
-        " eta=" + FormatSignificant(x[2], 4) + " d=" + FormatSignificant(x[3], 4) + " mfp";
+        " eta=" + FormatSignificant(x[2], 4) + " d=" + FormatSignificant(x[3], 4) + " mfp" +
+        (request.incidence_deg != 0
+             ? " theta_i=" + FormatSignificant(request.incidence_deg, 4) + " deg"
+             : std::string());
 
-    // Bracket each coordinate on the grid, then collect the corner cases.
-    std::vector<double> grids[4];
-    for (const ErrorTableCase& c : table.cases) {
-        grids[0].push_back(c.albedo);
-        grids[1].push_back(c.g);
-        grids[2].push_back(c.eta);
-        grids[3].push_back(c.thickness_mfp);
-    }
-    static const char* const kNames[4] = {"albedo", "g", "eta", "thickness (mfp)"};
-    std::vector<double> brackets[4];
+    // The incidence angle first, on every angle of the table; then, at each bracketing angle,
+    // the other coordinates on the grid of that angle's cases, and their corner cases
+    // (docs/formulas.md#20-oblique-incidence-in-the-error-table).
+    std::vector<double> angles;
+    for (const ErrorTableCase& c : table.cases) angles.push_back(c.incidence_deg);
     s.validated_region = true;
-    for (int k = 0; k < 4 && s.validated_region; ++k) {
-        brackets[k] = Bracket(x[k], grids[k], kNames[k], s.region_note);
-        s.validated_region = !brackets[k].empty();
-    }
-    if (s.validated_region && medium.eta_below && !SameValue(*medium.eta_below, medium.eta)) {
-        s.validated_region = false;
-        s.region_note = "the sweep has eta_below = eta only";
-    }
+    const std::vector<double> angle_bracket =
+        Bracket(request.incidence_deg, angles, "incidence angle (deg)", s.region_note);
+    s.validated_region = !angle_bracket.empty();
     std::vector<const ErrorTableCase*> corners;
-    if (s.validated_region) {
+    static const char* const kNames[4] = {"albedo", "g", "eta", "thickness (mfp)"};
+    for (double theta : angle_bracket) {
+        if (!s.validated_region) break;
+        std::vector<const ErrorTableCase*> at_angle;
+        std::vector<double> grids[4];
+        for (const ErrorTableCase& c : table.cases) {
+            if (c.incidence_deg != theta) continue;
+            at_angle.push_back(&c);
+            grids[0].push_back(c.albedo);
+            grids[1].push_back(c.g);
+            grids[2].push_back(c.eta);
+            grids[3].push_back(c.thickness_mfp);
+        }
+        std::vector<double> brackets[4];
+        for (int k = 0; k < 4 && s.validated_region; ++k) {
+            brackets[k] = Bracket(x[k], grids[k], kNames[k], s.region_note);
+            s.validated_region = !brackets[k].empty();
+            if (!s.validated_region && theta != 0)
+                s.region_note +=
+                    " of the cases at theta_i = " + FormatSignificant(theta, 4) + " deg";
+        }
+        if (!s.validated_region) break;
         for (double a : brackets[0])
             for (double g : brackets[1])
                 for (double e : brackets[2])
                     for (double d : brackets[3]) {
                         const ErrorTableCase* found = nullptr;
-                        for (const ErrorTableCase& c : table.cases)
-                            if (c.albedo == a && c.g == g && c.eta == e && c.thickness_mfp == d)
-                                found = &c;
-                        ErrorTableCase missing{a, g, e, d, 0, 0, {}};
+                        for (const ErrorTableCase* c : at_angle)
+                            if (c->albedo == a && c->g == g && c->eta == e && c->thickness_mfp == d)
+                                found = c;
                         if (!found) {
+                            ErrorTableCase missing;
+                            missing.albedo = a;
+                            missing.g = g;
+                            missing.eta = e;
+                            missing.thickness_mfp = d;
+                            missing.incidence_deg = theta;
                             s.validated_region = false;
                             s.region_note = "no sweep case at " + CaseLabel(missing);
                         } else {
                             corners.push_back(found);
                         }
                     }
+    }
+    if (s.validated_region && medium.eta_below && !SameValue(*medium.eta_below, medium.eta)) {
+        s.validated_region = false;
+        s.region_note = "the sweep has eta_below = eta only";
     }
     if (!s.validated_region) corners.clear();
     for (const ErrorTableCase* c : corners)

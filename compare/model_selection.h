@@ -11,7 +11,11 @@
 // therefore located on the sweep grid by (alpha, g, eta, d sigma_t), whatever its sigma_t.
 //
 // "Validated error" at a medium: the WORST error over the sweep cases that bracket it (for each
-// parameter, the grid value it equals, or the two grid values either side). Between grid points
+// parameter, the grid value it equals, or the two grid values either side). The incidence
+// angle is bracketed first, on the angles the table has; at each bracketing angle the medium
+// is bracketed on the grid of that angle's cases alone, so an oblique part may have a coarser
+// grid than the normal-incidence one (a medium off the oblique grid is then not validated at
+// that angle). Between grid points
 // the error is assumed to stay within its neighbours' values; a medium outside the grid (or
 // with eta_below != eta, or a parameter the grid does not vary set differently) is not
 // validated, and the selection says so. A medium of finite thickness takes only rows whose every
@@ -46,6 +50,10 @@ struct ErrorTableCase {
     double g = 0.0;
     double eta = 1.0;
     double thickness_mfp = kInfinity;  ///< d * sigma_t (inf = semi-infinite)
+    /// Polar angle of the pencil beam in the medium above (degrees, [0, 90)); key
+    /// "incidence_deg", absent = 0 (normal incidence). An oblique case's metrics are those of
+    /// the Rd(x, y) map (compare/oblique.h), each row against the like MC light.
+    double incidence_deg = 0.0;
     std::uint64_t photons = 0;
     std::uint64_t seed = 0;
     std::map<std::string, RowErrors> rows;  ///< by pairing id
@@ -77,6 +85,9 @@ struct SelectionRequest {
     /// compared against the MC total, e.g. "bd+ss", "burley") or "multiple" (it adds single
     /// scattering itself; rows compared against the MC multiply-scattered light, e.g. "bd").
     std::string light = "total";
+    /// The case's incidence angle (degrees in [0, 90); 0 = normal incidence): bracketed on the
+    /// table's angles like the other coordinates.
+    double incidence_deg = 0.0;
 };
 
 /// One row considered for a medium.

@@ -68,6 +68,100 @@ void Provenance(std::ostringstream& out, const ObliqueComparison& c,
 
 }  // namespace
 
+namespace {
+
+// The cells of a map that count, by the distance of their centre from the entry point, and
+// their band and side.
+struct MapCells {
+    int n = 0;
+    double cell = 0.0, area = 0.0;
+    std::vector<double> centre_r;  // mfp
+    RadialRange range_mfp;
+
+    MapCells(const McXyMap& map, RadialRange range, double mfp)
+        : n(map.bins), cell(2.0 * map.half_width / map.bins), area(cell * cell), range_mfp(range) {
+        centre_r.resize(static_cast<std::size_t>(n) * n);
+        for (int iy = 0; iy < n; ++iy)
+            for (int ix = 0; ix < n; ++ix)
+                centre_r[iy * n + ix] = std::hypot(0.5 * (map.edges[ix] + map.edges[ix + 1]),
+                                                   0.5 * (map.edges[iy] + map.edges[iy + 1])) /
+                                        mfp;
+    }
+    bool InRange(std::size_t k) const {
+        return centre_r[k] >= range_mfp.min && centre_r[k] <= range_mfp.max;
+    }
+    // Forward share: light at x > 0 over light at x != 0 (an odd count's middle column, which
+    // straddles x = 0, counts for neither side).
+    int Side(int ix) const { return ix >= n / 2 + (n % 2) ? 1 : (ix < n / 2 ? -1 : 0); }
+    int Band(std::size_t k) const { return centre_r[k] < 1.0 ? 0 : (centre_r[k] < 5.0 ? 1 : 2); }
+};
+
+}  // namespace
+
+ObliqueCells ObliqueModelCells(const Profile& profile, const McXyMap& map, double theta_i,
+                               double entry_transmittance, RadialRange range_mfp, double mfp) {
+    const MapCells geometry(map, range_mfp, mfp);
+    const int n = geometry.n;
+    ObliqueCells out;
+    out.directional = profile.DependsOnIncidence();
+    out.cells.resize(static_cast<std::size_t>(n) * n);
+    auto f = [&](double x, double y) { return profile.ReflectanceAt(x, y, theta_i); };
+    for (int iy = 0; iy < n; ++iy)
+        for (int ix = 0; ix < n; ++ix) {
+            const std::size_t k = static_cast<std::size_t>(iy) * n + ix;
+            const double x0 = map.edges[ix], x1 = map.edges[ix + 1];
+            const double y0 = map.edges[iy], y1 = map.edges[iy + 1];
+            // Cells within one cell of the entry point get the finer rule.
+            const double nearest = std::hypot(std::max({x0, -x1, 0.0}), std::max({y0, -y1, 0.0}));
+            unsigned flags = kValid;
+            out.cells[k] = entry_transmittance *
+                           CellAverage(f, x0, x1, y0, y1, nearest < geometry.cell ? 4 : 1, flags);
+            if (geometry.InRange(k)) out.flags |= flags;
+        }
+    return out;
+}
+
+ObliqueMetrics ObliqueMetricsAgainst(const std::vector<double>& model_cells,
+                                     const std::vector<mc::Estimate>& mc_cells, const McXyMap& map,
+                                     RadialRange range_mfp, double mfp) {
+    const MapCells geometry(map, range_mfp, mfp);
+    const std::size_t cells = static_cast<std::size_t>(geometry.n) * geometry.n;
+    if (model_cells.size() != cells || mc_cells.size() != cells)
+        throw std::logic_error("ObliqueMetricsAgainst: cell counts differ from the map's");
+    double mc_sum = 0.0, model_sum = 0.0, abs_sum = 0.0, noise = 0.0;
+    double mc_side[2] = {0, 0}, model_side[2] = {0, 0};
+    double band_abs[3] = {0, 0, 0}, band_mc[3] = {0, 0, 0};
+    for (std::size_t k = 0; k < cells; ++k) {
+        if (!geometry.InRange(k)) continue;
+        const double mc = mc_cells[k].mean * geometry.area;
+        const double model = model_cells[k] * geometry.area;
+        mc_sum += mc;
+        model_sum += model;
+        abs_sum += std::abs(model - mc);
+        noise += std::sqrt(2.0 / std::numbers::pi) * mc_cells[k].std_error * geometry.area;
+        const int side = geometry.Side(static_cast<int>(k % geometry.n));
+        if (side != 0) {
+            mc_side[side > 0] += mc;
+            model_side[side > 0] += model;
+        }
+        band_abs[geometry.Band(k)] += std::abs(model - mc);
+        band_mc[geometry.Band(k)] += mc;
+    }
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    auto ratio = [nan](double a, double b) { return b > 0 ? a / b : nan; };
+    ObliqueMetrics m;
+    m.mc_in_range = mc_sum;
+    m.mc_forward_share = ratio(mc_side[1], mc_side[0] + mc_side[1]);
+    m.noise_floor_l1 = ratio(noise, mc_sum);
+    m.total_error = ratio(model_sum - mc_sum, mc_sum);
+    m.l1 = ratio(abs_sum, mc_sum);
+    m.forward_share = ratio(model_side[1], model_side[0] + model_side[1]);
+    m.near_l1 = ratio(band_abs[0], band_mc[0]);
+    m.mid_l1 = ratio(band_abs[1], band_mc[1]);
+    m.far_l1 = ratio(band_abs[2], band_mc[2]);
+    return m;
+}
+
 ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, double theta_i,
                                  double entry_transmittance, McXyMap map,
                                  const std::vector<const ModelInfo*>& models, RadialRange range_mfp,
@@ -82,34 +176,15 @@ ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, 
     c.map = std::move(map);
     c.range_mfp = range_mfp;
     c.mc_single_share = rd_total > 0 ? rd_single_total / rd_total : 0.0;
-    const int n = c.map.bins;
     const double mfp = params.MeanFreePath();
-    const double cell = 2.0 * c.map.half_width / n;
-    const double area = cell * cell;
-    // Which cells count, and in which band: by the distance of the cell centre.
-    std::vector<double> centre_r(static_cast<std::size_t>(n) * n);
-    for (int iy = 0; iy < n; ++iy)
-        for (int ix = 0; ix < n; ++ix)
-            centre_r[iy * n + ix] = std::hypot(0.5 * (c.map.edges[ix] + c.map.edges[ix + 1]),
-                                               0.5 * (c.map.edges[iy] + c.map.edges[iy + 1])) /
-                                    mfp;
-    auto in_range = [&](std::size_t k) {
-        return centre_r[k] >= range_mfp.min && centre_r[k] <= range_mfp.max;
-    };
-    // Forward share: light at x > 0 over light at x != 0 (an odd count's middle column, which
-    // straddles x = 0, counts for neither side).
-    auto side = [&](int ix) { return ix >= n / 2 + (n % 2) ? 1 : (ix < n / 2 ? -1 : 0); };
-    double forward = 0.0, backward = 0.0, noise = 0.0;
-    for (std::size_t k = 0; k < c.map.cells.size(); ++k) {
-        if (!in_range(k)) continue;
-        c.mc_in_range += c.map.cells[k].mean * area;
-        noise += std::sqrt(2.0 / std::numbers::pi) * c.map.cells[k].std_error * area;
-        const int s = side(static_cast<int>(k % n));
-        if (s > 0) forward += c.map.cells[k].mean * area;
-        if (s < 0) backward += c.map.cells[k].mean * area;
+    {
+        // The MC's own numbers: the metrics of an all-zero model carry them.
+        const ObliqueMetrics mc = ObliqueMetricsAgainst(
+            std::vector<double>(c.map.cells.size(), 0.0), c.map.cells, c.map, range_mfp, mfp);
+        c.mc_in_range = mc.mc_in_range;
+        c.mc_forward_share = std::isfinite(mc.mc_forward_share) ? mc.mc_forward_share : 0.0;
+        c.noise_floor_l1 = std::isfinite(mc.noise_floor_l1) ? mc.noise_floor_l1 : 0.0;
     }
-    c.mc_forward_share = forward + backward > 0 ? forward / (forward + backward) : 0.0;
-    c.noise_floor_l1 = c.mc_in_range > 0 ? noise / c.mc_in_range : 0.0;
 
     for (const ModelInfo* info : models) {
         if (info->part == LightPart::kSingle) continue;  // no oblique single-scattering model
@@ -124,44 +199,19 @@ ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, 
             c.rows.push_back(std::move(row));
             continue;
         }
-        row.directional = profile->DependsOnIncidence();
-        auto f = [&](double x, double y) { return profile->ReflectanceAt(x, y, theta_i); };
-        row.cells.resize(c.map.cells.size());
-        double model_sum = 0.0, model_forward = 0.0, model_backward = 0.0;
-        double abs_sum = 0.0;
-        double band_abs[3] = {0, 0, 0}, band_mc[3] = {0, 0, 0};
-        for (int iy = 0; iy < n; ++iy)
-            for (int ix = 0; ix < n; ++ix) {
-                const std::size_t k = static_cast<std::size_t>(iy) * n + ix;
-                const double x0 = c.map.edges[ix], x1 = c.map.edges[ix + 1];
-                const double y0 = c.map.edges[iy], y1 = c.map.edges[iy + 1];
-                // Cells within one cell of the entry point get the finer rule.
-                const double nearest =
-                    std::hypot(std::max({x0, -x1, 0.0}), std::max({y0, -y1, 0.0}));
-                unsigned flags = kValid;
-                const double avg = entry_transmittance *
-                                   CellAverage(f, x0, x1, y0, y1, nearest < cell ? 4 : 1, flags);
-                row.cells[k] = avg;
-                if (!in_range(k)) continue;
-                row.flags |= flags;
-                const double mc = c.map.cells[k].mean;
-                model_sum += avg * area;
-                if (side(ix) > 0) model_forward += avg * area;
-                if (side(ix) < 0) model_backward += avg * area;
-                abs_sum += std::abs(avg - mc) * area;
-                const int band = centre_r[k] < 1.0 ? 0 : (centre_r[k] < 5.0 ? 1 : 2);
-                band_abs[band] += std::abs(avg - mc) * area;
-                band_mc[band] += mc * area;
-            }
-        const double nan = std::numeric_limits<double>::quiet_NaN();
-        row.total_error = c.mc_in_range > 0 ? (model_sum - c.mc_in_range) / c.mc_in_range : nan;
-        row.l1 = c.mc_in_range > 0 ? abs_sum / c.mc_in_range : nan;
-        row.forward_share = model_forward + model_backward > 0
-                                ? model_forward / (model_forward + model_backward)
-                                : nan;
-        row.near_l1 = band_mc[0] > 0 ? band_abs[0] / band_mc[0] : nan;
-        row.mid_l1 = band_mc[1] > 0 ? band_abs[1] / band_mc[1] : nan;
-        row.far_l1 = band_mc[2] > 0 ? band_abs[2] / band_mc[2] : nan;
+        ObliqueCells cells =
+            ObliqueModelCells(*profile, c.map, theta_i, entry_transmittance, range_mfp, mfp);
+        row.directional = cells.directional;
+        row.flags = cells.flags;
+        const ObliqueMetrics m =
+            ObliqueMetricsAgainst(cells.cells, c.map.cells, c.map, range_mfp, mfp);
+        row.cells = std::move(cells.cells);
+        row.total_error = m.total_error;
+        row.l1 = m.l1;
+        row.forward_share = m.forward_share;
+        row.near_l1 = m.near_l1;
+        row.mid_l1 = m.mid_l1;
+        row.far_l1 = m.far_l1;
         c.rows.push_back(std::move(row));
     }
     return c;

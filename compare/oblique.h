@@ -58,6 +58,36 @@ struct ObliqueComparison {
     std::vector<ObliqueRow> rows;
 };
 
+/// One model's values over a map's cells.
+struct ObliqueCells {
+    std::vector<double> cells;  ///< cell averages times 1 - F_r(theta_i), [iy * bins + ix]
+    unsigned flags = kValid;    ///< union over the in-range cells
+    bool directional = false;   ///< Profile::DependsOnIncidence
+};
+
+/// \brief A model's cell averages over the map's cells (4x4 Gauss-Legendre per cell, on 4x4
+///        sub-cells within one cell of the entry point), times the entry transmittance.
+/// \param mfp the medium's mean free path 1 / sigma_t' (mm), for the in-range cells' flags
+ObliqueCells ObliqueModelCells(const Profile& profile, const McXyMap& map, double theta_i,
+                               double entry_transmittance, RadialRange range_mfp, double mfp);
+
+/// The metrics of one model's cells against one MC map (the file comment defines them,
+/// docs/formulas.md#20-oblique-incidence-in-the-error-table); NaN where a denominator is 0.
+struct ObliqueMetrics {
+    double total_error = 0.0, l1 = 0.0, near_l1 = 0.0, mid_l1 = 0.0, far_l1 = 0.0;
+    double forward_share = 0.0;
+    double mc_in_range = 0.0;       ///< sum of MC cell power in range
+    double mc_forward_share = 0.0;  ///< the MC's forward share
+    double noise_floor_l1 = 0.0;    ///< sum sqrt(2/pi) stderr area / sum MC area
+};
+
+/// \brief The metrics of model_cells against mc_cells (the map's total or multiply scattered
+///        cells, McXyMap::cells or McXyMap::multiple), over the cells whose centre lies in
+///        range_mfp (mean free paths; mfp in mm).
+ObliqueMetrics ObliqueMetricsAgainst(const std::vector<double>& model_cells,
+                                     const std::vector<mc::Estimate>& mc_cells, const McXyMap& map,
+                                     RadialRange range_mfp, double mfp);
+
 /// \brief Compares every model of `models` (resolved registry models) with the map.
 /// \param theta_i the run's incidence angle (radians)
 /// \param rd_total, rd_single_total the run's totals, for the singly scattered share

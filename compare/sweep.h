@@ -14,6 +14,7 @@
 // parallel over cases on `jobs` threads, one case per thread at a time.
 
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "compare/eval_cost.h"
 #include "compare/mc_reference.h"
 #include "compare/model_selection.h"
+#include "compare/oblique.h"
 #include "core/errors.h"
 
 namespace sssval {
@@ -30,20 +32,38 @@ struct SweepGrid {
     std::vector<double> g{0.0};
     std::vector<double> eta{1.3};
     std::vector<double> thickness{kInfinity};  ///< mm (inf = semi-infinite)
-    double sigma_t = 1.0;                      ///< mm^-1
+    /// Polar angles of the pencil beam (degrees, [0, 90)); 0 = normal incidence.
+    std::vector<double> incidence_deg{0.0};
+    double sigma_t = 1.0;  ///< mm^-1
 };
 
 struct SweepCase {
     std::size_t index = 0;
     double albedo = 0.0, g = 0.0, eta = 1.0, thickness = kInfinity;
+    double incidence_deg = 0.0;
     OpticalParams params;
-    std::string label;  ///< "albedo=0.9 g=0 eta=1.3 d=inf"
+    std::string label;  ///< "albedo=0.9 g=0 eta=1.3 d=inf" (and " theta_i=60" when oblique)
+};
+
+/// One report row of an oblique case: the row's one model over the MC's Rd(x, y) map
+/// (compare/oblique.h), against the map of the row's MC light (the multiply scattered map
+/// for a row against the MC's multiple light, the whole map for one against the total).
+struct ObliqueSweepRow {
+    Pairing pairing;
+    ObliqueMetrics metrics;
+    unsigned flags = kValid;
+    bool directional = false;
+    std::string error;  ///< the model rejected the medium (then the metrics are not set)
+    EvaluationCost cost;
 };
 
 struct SweepCaseResult {
     SweepCase sweep_case;
-    MediumComparison comparison;
+    MediumComparison comparison;        ///< normal incidence: every row against Rd(r)
     std::vector<EvaluationCost> costs;  ///< per comparison row (empty when not measured)
+    /// Oblique incidence (incidence_deg > 0): the rows over the Rd(x, y) map instead (the
+    /// comparison then holds only the MC's provenance, no rows).
+    std::vector<ObliqueSweepRow> oblique;
 };
 
 struct SweepOptions {
@@ -52,6 +72,10 @@ struct SweepOptions {
     McReferenceSettings mc;
     int jobs = 0;              ///< comparison threads, 0 = all cores
     bool measure_cost = true;  ///< time each row (the error table's cost column)
+    /// The Rd(x, y) map of the oblique cases (McReferenceSettings::xy_bins, xy_half_width_mfp;
+    /// mc.xy_bins itself is set per case).
+    int xy_bins = 60;
+    double xy_half_width_mfp = 6.0;
 };
 
 struct SweepResult {
@@ -62,7 +86,13 @@ struct SweepResult {
     double compare_seconds = 0.0;        ///< wall time of the comparisons
 };
 
-/// \brief The cases of a grid (albedo varies fastest).
+/// \brief The oblique cases' rows: every row of `models` that is one model of the multiply
+///        scattered or the total light (M, M@total, burley, dirpole, ...). The M+ss rows and the
+///        single-scattering rows have no oblique counterpart (no oblique single-scattering
+///        model), so an oblique case leaves them out.
+std::vector<Pairing> ObliquePairings(std::span<const ModelInfo* const> models);
+
+/// \brief The cases of a grid (albedo varies fastest, incidence angle slowest).
 /// \throw BadInput naming the parameter for an invalid value or an empty list
 std::vector<SweepCase> ExpandGrid(const SweepGrid& grid);
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "diffusion/profile.h"
+#include "mc/run/config.h"
 #include "tests/cli/cli_run.h"
 
 using namespace sssval;
@@ -599,4 +600,87 @@ TEST_CASE("CLI profile --model auto on a slab with the shipped error table", "[a
         CHECK((line.find("-> qd@total ") != std::string::npos ||
                line.find("-> multipole@total ") != std::string::npos));
     }
+}
+
+// --incidence-angle (issue 26): Rd at (r, 0) downstream of a beam at theta_i, bitwise the
+// library's ReflectanceAt: the directional dipole's depends on the angle, a radial model's is
+// its R(r) at the distance.
+TEST_CASE("CLI profile --incidence-angle: Rd(r, 0; theta) equals the library, bitwise") {
+    const RunResult run = RunOk({"profile", "--model", "bd,dirpole", "--material", "skin1:R", "--r",
+                                 "0.5,2", "--incidence-angle", "60"});
+    const Csv csv = ParseCsv(run.out);
+    CHECK_THAT(csv.Provenance("incidence"), Contains("60 deg") && Contains("(r, 0)"));
+    REQUIRE(csv.rows.size() == 2);
+    const OpticalParams skin1_red = FromReduced(0.032, 0.74, 1.3);  // docs/formulas.md §10.3
+    const double theta = sssval::RadiansOf(60.0);                   // as the CLI converts it
+    const auto bd = MakeProfile("bd", skin1_red);
+    const auto dirpole = MakeProfile("dirpole", skin1_red);
+    for (const auto& row : csv.rows) {
+        const double r = Number(row.at("r"));
+        CHECK(Number(row.at("bd")) == bd->Reflectance(r).value);
+        const double at = dirpole->ReflectanceAt(r, 0.0, theta).value;
+        CHECK(Number(row.at("dirpole")) == at);  // shortest round-trip text: bitwise
+        CHECK(Number(row.at("dirpole")) != dirpole->Reflectance(r).value);
+    }
+    // Bad angles and the combinations without an oblique form exit 2 naming the option.
+    for (const std::vector<std::string>& extra :
+         {std::vector<std::string>{"--incidence-angle", "90"},
+          {"--incidence-angle", "-1"},
+          {"--incidence-angle", "x"},
+          {"--incidence-angle", "30", "--total"},
+          {"--incidence-angle", "30", "--transmittance", "--thickness", "2"}}) {
+        std::vector<std::string> args = {"profile", "--model", "bd", "--material", "skin1:R"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const RunResult bad = Run(args);
+        CAPTURE(bad.err);
+        CHECK(bad.status == 2);
+        CHECK(bad.out.empty());
+        CHECK_THAT(bad.err, Contains("--incidence-angle"));
+        CHECK(std::count(bad.err.begin(), bad.err.end(), '\n') == 1);
+    }
+}
+
+// The shipped table's oblique cases: skin1 red at 60 degrees gets a row validated there (the
+// evidence names theta_i = 60), and E = 0 is refused with exit 1, naming the closest row.
+TEST_CASE("CLI profile --model auto --incidence-angle with the shipped error table", "[auto]") {
+    cli_run::ScratchDir scratch("profile-auto-oblique");
+    const fs::path source = fs::weakly_canonical(SSSVAL_SOURCE_DIR);
+    const std::string table = (source / "data/model_errors.json").string();
+    const std::vector<std::string> args = {"profile", "--model",       "auto",  "--material",
+                                           "skin1:R", "--r",           "0.5,2", "--incidence-angle",
+                                           "60",      "--error-table", table};
+    std::vector<std::string> loose = args;
+    loose.insert(loose.end(), {"--max-error", "10"});
+    const auto ok = cli_run::RunSssval(scratch, loose);
+    INFO(ok.err);
+    REQUIRE(ok.status == 0);
+    CHECK_THAT(ok.err, Contains("theta_i=60 deg") && Contains("chosen: "));
+    const Csv csv = ParseCsv(ok.out);
+    CHECK_THAT(csv.Provenance("model_auto[0]"), Contains("skin1:R -> "));
+    CHECK_THAT(csv.Provenance("incidence"), Contains("60 deg"));
+
+    std::vector<std::string> strict = args;
+    strict.insert(strict.end(), {"--max-error", "0"});
+    const auto none = cli_run::RunSssval(scratch, strict);
+    CHECK(none.status == 1);
+    CHECK(none.out.empty());
+    CHECK_THAT(none.err, Contains("no model qualifies; closest: ") &&
+                             Contains("no model has a validated l1 <= 0"));
+}
+
+// A table whose incidence angle is malformed: exit 2, one line naming the file and the key.
+TEST_CASE("CLI profile --model auto: a malformed incidence angle in the table exits 2", "[auto]") {
+    cli_run::ScratchDir scratch("profile-auto-bad-angle");
+    std::string text = kAutoTable;
+    const std::string first_case = "\"thickness_mfp\": \"inf\",";
+    REQUIRE(text.find(first_case) != std::string::npos);
+    text.replace(text.find(first_case), first_case.size(), first_case + " \"incidence_deg\": 120,");
+    const std::string path = scratch / "bad.json";
+    std::ofstream(path) << text;
+    const auto r = cli_run::RunSssval(scratch, AutoArgs(path, "0.2"));
+    CHECK(r.status == 2);
+    CHECK(r.out.empty());
+    CHECK(cli_run::LineCount(r.err) == 1);
+    CHECK_THAT(r.err,
+               Contains(path) && Contains("key 'cases[0].incidence_deg'") && Contains("[0, 90)"));
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -107,11 +108,19 @@ TEST_CASE("sweep rejects bad grids and options with exit status 2", "[sweep]") {
         std::string expected;
     };
     const Bad cases[] = {
-        {{"--albedo", "1.5"}, "--albedo '1.5'"},     {{"--albedo", "0.5:0.9"}, "FROM:TO:COUNT"},
-        {{"--albedo", "0.5:0.9:1"}, "--albedo '1'"}, {{"--albedo", "0.5,0.5"}, "listed twice"},
-        {{"--thickness", "-1"}, "--thickness"},      {{"--g", "1"}, "--g"},
-        {{"--models", "dipol"}, "--models"},         {{"--photons", "0"}, "--photons"},
+        {{"--albedo", "1.5"}, "--albedo '1.5'"},
+        {{"--albedo", "0.5:0.9"}, "FROM:TO:COUNT"},
+        {{"--albedo", "0.5:0.9:1"}, "--albedo '1'"},
+        {{"--albedo", "0.5,0.5"}, "listed twice"},
+        {{"--thickness", "-1"}, "--thickness"},
+        {{"--g", "1"}, "--g"},
+        {{"--models", "dipol"}, "--models"},
+        {{"--photons", "0"}, "--photons"},
         {{"--r-range", "5,1"}, "--r-range"},
+        {{"--incidence-angle", "90"}, "--incidence-angle '90'"},
+        {{"--incidence-angle", "0,-10"}, "--incidence-angle"},
+        {{"--xy-bins", "1"}, "--xy-bins"},
+        {{"--xy-half-width-mfp", "0"}, "--xy-half-width-mfp"},
     };
     for (const Bad& bad : cases) {
         std::vector<std::string> args = {"sweep", "--out", "out", "--quiet"};
@@ -123,4 +132,99 @@ TEST_CASE("sweep rejects bad grids and options with exit status 2", "[sweep]") {
         CHECK(LineCount(r.err) == 1);
     }
     CHECK(!std::filesystem::exists(scratch / "results"));  // no MC ran
+}
+
+namespace {
+
+// The error table without what a regeneration may change: the timings and the date.
+nlohmann::json WithoutTimings(nlohmann::json table) {
+    for (auto& c : table["cases"])
+        for (auto& [id, row] : c["rows"].items()) {
+            row.erase("ns_per_eval");
+            row.erase("precompute_us");
+        }
+    table["_provenance"].erase("date");
+    return table;
+}
+
+}  // namespace
+
+// Oblique cases (issue 26): the sweep compares each row over the MC's Rd(x, y) map, the rows
+// against the multiple light with the multiply scattered map, and leaves out the M+ss rows;
+// the table carries the angle; the same seed gives the same table but for the timings; and
+// the dipole@total row's L1 is the one `sssval compare` computes from the same MC run.
+TEST_CASE("sweep at oblique incidence: like-for-like rows over the Rd(x, y) map, deterministic",
+          "[sweep]") {
+    ScratchDir scratch("sweep-oblique");
+    auto args = [](const std::string& out) {
+        return std::vector<std::string>{"sweep",
+                                        "--albedo",
+                                        "0.9",
+                                        "--incidence-angle",
+                                        "60",
+                                        "--models",
+                                        "dipole,burley",
+                                        "--photons",
+                                        "20000",
+                                        "--bins",
+                                        "30",
+                                        "--xy-bins",
+                                        "12",
+                                        "--no-cache",
+                                        "--no-plots",
+                                        "--quiet",
+                                        "--out",
+                                        out,
+                                        "--error-table",
+                                        out + "/errors.json"};
+    };
+    const auto a = RunSssval(scratch, args("a"));
+    INFO(a.out << a.err);
+    REQUIRE(a.status == 0);
+    const sssval::ErrorTable table = sssval::LoadErrorTable(scratch / "a/errors.json");
+    REQUIRE(table.cases.size() == 1);
+    const sssval::ErrorTableCase& c = table.cases[0];
+    CHECK(c.incidence_deg == 60);
+    // dipole against the multiply scattered map, dipole@total and burley against the whole
+    // map; no M+ss row (no oblique single-scattering model).
+    std::vector<std::string> ids;
+    for (const auto& [id, row] : c.rows) ids.push_back(id);
+    CHECK(ids == std::vector<std::string>{"burley", "dipole", "dipole@total"});
+    CHECK(c.rows.at("dipole").tally == "multiple");
+    CHECK(c.rows.at("dipole@total").tally == "total");
+    for (const auto& [id, row] : c.rows) {
+        CAPTURE(id);
+        for (const char* key : {"l1", "near_l1", "mid_l1", "far_l1", "total_rel_error"})
+            CHECK(row.metrics.count(key) == 1);
+        CHECK(row.metrics.count("l2") == 0);  // not defined over the map
+    }
+    // The same model's cells against less light (the multiple part): a larger total error.
+    CHECK(c.rows.at("dipole").metrics.at("total_rel_error") !=
+          c.rows.at("dipole@total").metrics.at("total_rel_error"));
+    const std::string csv = ReadWhole(scratch / "a/sweep.csv");
+    CHECK_THAT(csv, Catch::Contains(",incidence_deg,") && Catch::Contains(",Rxy,"));
+
+    // Same seed, a fresh MC: the same table but for the timings and the date.
+    const auto b = RunSssval(scratch, args("b"));
+    REQUIRE(b.status == 0);
+    const auto read = [&](const std::string& path) {
+        return WithoutTimings(nlohmann::json::parse(ReadWhole(scratch / path)));
+    };
+    CHECK(read("a/errors.json")["cases"] == read("b/errors.json")["cases"]);
+
+    // The MC run the sweep kept (--no-cache: under a/mc) through `sssval compare`: its
+    // oblique L1 of the dipole (against the whole map) is the table's dipole@total l1.
+    std::string run;
+    for (const auto& entry : std::filesystem::directory_iterator(scratch.dir / "a/mc"))
+        run = entry.path().string();
+    REQUIRE(!run.empty());
+    const auto cmp = RunSssval(scratch, {"compare", "--mc", run, "--models", "dipole", "--out",
+                                         "cmp", "--no-plots", "--quiet"});
+    INFO(cmp.err);
+    REQUIRE(cmp.status == 0);
+    const std::string md = ReadWhole(scratch / "cmp/oblique.md");
+    char l1[64];
+    std::snprintf(l1, sizeof l1, "%.3g%%", 100 * c.rows.at("dipole@total").metrics.at("l1"));
+    CAPTURE(md, l1);
+    CHECK_THAT(md, Catch::Contains(std::string("| ") + l1 + " |"));
 }

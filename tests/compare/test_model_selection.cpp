@@ -1,6 +1,8 @@
 // --model auto: the cheapest row whose validated (bracketing worst-case) error is <= E.
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <optional>
+#include <set>
 #include <string>
 
 #include "compare/model_selection.h"
@@ -224,4 +226,205 @@ TEST_CASE("model auto on a slab takes a slab model, by thickness, and explains a
     REQUIRE(s.chosen.has_value());
     CHECK(s.chosen->row == "multipole");
     CHECK(*s.chosen->worst_error == 0.03);
+}
+
+// ---- Oblique incidence (issue 26) ----------------------------------------------------------
+
+namespace {
+
+// Two semi-infinite cases of one medium (albedo 0.9, g 0, eta 1.3), at 0 and 60 degrees: the
+// cheap dipole row is good at normal incidence and bad at 60 degrees, the expensive dirpole the
+// other way round (synthetic numbers: the test is about the bracketing by angle).
+std::string AngleCase(double albedo, double deg, double dipole, double dirpole) {
+    char buf[1024];
+    std::snprintf(buf, sizeof buf,
+                  R"({"albedo": %g, "g": 0, "eta": 1.3, "thickness_mfp": "inf", %s"photons": 1000,
+      "seed": 1, "rows": {
+       "dipole@total": {"tally": "total", "ns_per_eval": 10, "precompute_us": 1,
+                        "metrics": {"l1": %g}},
+       "dirpole": {"tally": "total", "ns_per_eval": 500, "precompute_us": 1,
+                   "metrics": {"l1": %g}}}})",
+                  albedo,
+                  deg == 0 ? "" : ("\"incidence_deg\": " + std::to_string(deg) + ", ").c_str(),
+                  dipole, dirpole);
+    return buf;
+}
+
+std::string AngleTable() {
+    std::string cases;
+    for (double a : {0.9, 0.99}) {
+        cases += (cases.empty() ? "" : ",\n") + AngleCase(a, 0, 0.05, 0.4);
+        cases += ",\n" + AngleCase(a, 60, 0.5, 0.1);
+    }
+    return R"({"_provenance": {"generated_by": "hand-written for the test"},
+  "range_mfp": [0.1, 20], "cases": [)" +
+           cases + "]}";
+}
+
+SelectionRequest AtAngle(double max_error, double deg) {
+    SelectionRequest r = Request(max_error);
+    r.incidence_deg = deg;
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("model auto chooses by the incidence angle, bracketing it like the other coordinates",
+          "[auto]") {
+    const ErrorTable table = sssval::ParseErrorTable(AngleTable(), "angles.json");
+    // Normal incidence: the cheap row qualifies (l1 0.05 at both albedos).
+    const auto normal = sssval::SelectModel(table, Medium(), AtAngle(0.2, 0));
+    REQUIRE(normal.chosen.has_value());
+    CHECK(normal.chosen->row == "dipole@total");
+    CHECK(normal.evidence.size() == 2);
+    // 60 degrees: only dirpole qualifies; the evidence names the oblique cases.
+    const auto oblique = sssval::SelectModel(table, Medium(), AtAngle(0.2, 60));
+    REQUIRE(oblique.chosen.has_value());
+    CHECK(oblique.chosen->row == "dirpole");
+    CHECK(*oblique.chosen->worst_error == 0.1);
+    REQUIRE(oblique.evidence.size() == 2);
+    CHECK_THAT(oblique.evidence[0], Catch::Contains("theta_i=60 deg"));
+    CHECK_THAT(oblique.Describe(), Catch::Contains("theta_i=60 deg") &&
+                                       Catch::Contains("rejected: dipole@total (l1 0.5 > 0.2"));
+    // 30 degrees lies between: the worst of both angles, so neither row qualifies at 0.2, and
+    // the refusal names the closest row with its worst error.
+    const auto between = sssval::SelectModel(table, Medium(), AtAngle(0.2, 30));
+    CHECK(between.validated_region);
+    CHECK(between.evidence.size() == 4);
+    CHECK_FALSE(between.chosen.has_value());
+    REQUIRE(between.closest.has_value());
+    CHECK(between.closest->row == "dirpole");
+    CHECK(*between.closest->worst_error == 0.4);
+    CHECK_THAT(between.Describe(), Catch::Contains("no model qualifies; closest: dirpole"));
+    // Beyond the table's largest angle: not validated, saying so.
+    const auto grazing = sssval::SelectModel(table, Medium(), AtAngle(1.0, 75));
+    CHECK_FALSE(grazing.validated_region);
+    CHECK_FALSE(grazing.chosen.has_value());
+    CHECK_THAT(grazing.region_note, Catch::Contains("incidence angle (deg) = 75 is outside"));
+    // An angle outside [0, 90) is refused as a bad parameter.
+    CHECK_THROWS_AS(sssval::SelectModel(table, Medium(), AtAngle(0.2, 90)), sssval::BadInput);
+    CHECK_THROWS_AS(sssval::SelectModel(table, Medium(), AtAngle(0.2, -1)), sssval::BadInput);
+}
+
+TEST_CASE("model auto: an oblique part on a coarser grid brackets on its own cases", "[auto]") {
+    // Normal incidence at albedo 0.9 and 0.99, 60 degrees at 0.9 only: a medium at 0.95 is
+    // validated at 0 degrees and not at 60 (no oblique case brackets it).
+    std::string cases = AngleCase(0.9, 0, 0.05, 0.4) + ",\n" + AngleCase(0.99, 0, 0.05, 0.4) +
+                        ",\n" + AngleCase(0.9, 60, 0.5, 0.1);
+    const ErrorTable table = sssval::ParseErrorTable(
+        R"({"range_mfp": [0.1, 20], "cases": [)" + cases + "]}", "coarse.json");
+    CHECK(sssval::SelectModel(table, Medium(), AtAngle(0.2, 0)).validated_region);
+    const auto oblique = sssval::SelectModel(table, Medium(), AtAngle(0.2, 60));
+    CHECK_FALSE(oblique.validated_region);
+    CHECK_THAT(oblique.region_note, Catch::Contains("albedo = 0.95 is outside") &&
+                                        Catch::Contains("of the cases at theta_i = 60 deg"));
+    // At albedo 0.9 itself it is.
+    const auto at_grid = sssval::SelectModel(table, Medium(0.9), AtAngle(0.2, 60));
+    REQUIRE(at_grid.chosen.has_value());
+    CHECK(at_grid.chosen->row == "dirpole");
+}
+
+TEST_CASE("the error table reader refuses a malformed incidence angle, naming file and key",
+          "[auto]") {
+    const std::string good = AngleTable();
+    // Round trip: the angle is kept, and written only for oblique cases.
+    const ErrorTable table = sssval::ParseErrorTable(good, "angles.json");
+    REQUIRE(table.cases.size() == 4);
+    CHECK(table.cases[0].incidence_deg == 0);
+    CHECK(table.cases[1].incidence_deg == 60);
+    const nlohmann::json json = sssval::ErrorTableToJson(table);
+    CHECK_FALSE(json["cases"][0].contains("incidence_deg"));
+    CHECK(json["cases"][1]["incidence_deg"] == 60);
+    CHECK(sssval::ParseErrorTable(json.dump(1), "again.json").cases[1].incidence_deg == 60);
+
+    const std::string at = "\"incidence_deg\": " + std::to_string(60.0);
+    for (const std::string value : {"90", "-5", "\"sixty\"", "null"}) {
+        std::string bad = good;
+        bad.replace(bad.find(at), at.size(), "\"incidence_deg\": " + value);
+        CAPTURE(value);
+        CHECK_THROWS_AS(sssval::ParseErrorTable(bad, "t.json"), sssval::BadInput);
+        CHECK_THROWS_WITH(
+            sssval::ParseErrorTable(bad, "t.json"),
+            Catch::Contains("t.json:") && Catch::Contains("key 'cases[1].incidence_deg'"));
+    }
+}
+
+// The shipped table (data/model_errors.json): a medium whose cheapest qualifying row at 60
+// degrees differs from the one at normal incidence, found in the table itself (not named
+// here), and auto's choice at each angle equals the table's own argmin: the cheapest row of
+// the requested light whose l1 at that grid point is <= E.
+TEST_CASE("model auto with the shipped table picks by angle the table's argmin", "[auto]") {
+    const ErrorTable table =
+        sssval::LoadErrorTable(std::string(SSSVAL_SOURCE_DIR) + "/data/model_errors.json");
+    // The table's own answer at one grid case: the cheapest rows (all of them, should two
+    // cost the same) of the requested light with l1 <= E; empty when none qualifies.
+    auto argmin = [](const sssval::ErrorTableCase& c, const std::string& light, double e) {
+        std::set<std::string> best;
+        double cost = 0.0;
+        for (const auto& [id, row] : c.rows) {
+            const auto l1 = row.metrics.find("l1");
+            if (row.tally != light || l1 == row.metrics.end() || l1->second > e) continue;
+            if (best.empty() || row.ns_per_eval < cost) {
+                best = {id};
+                cost = row.ns_per_eval;
+            } else if (row.ns_per_eval == cost) {
+                best.insert(id);
+            }
+        }
+        return best;
+    };
+    struct Found {
+        const sssval::ErrorTableCase* normal = nullptr;
+        const sssval::ErrorTableCase* oblique = nullptr;
+        std::string light;
+        double max_error = 0.0;
+    };
+    std::optional<Found> found;
+    for (const sssval::ErrorTableCase& o : table.cases) {
+        if (o.incidence_deg != 60 || found) continue;
+        for (const sssval::ErrorTableCase& n : table.cases) {
+            if (n.incidence_deg != 0 || n.albedo != o.albedo || n.g != o.g || n.eta != o.eta ||
+                n.thickness_mfp != o.thickness_mfp)
+                continue;
+            // Every error value of either case is a threshold at which a choice can change.
+            for (const std::string light : {"total", "multiple"})
+                for (const sssval::ErrorTableCase* c : {&n, &o})
+                    for (const auto& [id, row] : c->rows) {
+                        const auto l1 = row.metrics.find("l1");
+                        if (found || l1 == row.metrics.end()) continue;
+                        const std::set<std::string> a = argmin(n, light, l1->second);
+                        const std::set<std::string> b = argmin(o, light, l1->second);
+                        if (a.size() == 1 && b.size() == 1 && a != b)
+                            found = Found{&n, &o, light, l1->second};
+                    }
+        }
+    }
+    REQUIRE(found.has_value());  // the table has oblique cases where the best row changes
+    OpticalParams medium;
+    medium.sigma_s = found->oblique->albedo * 3.0;  // sigma_t = 3 / mm: the table is in mfp
+    medium.sigma_a = (1 - found->oblique->albedo) * 3.0;
+    medium.g = found->oblique->g;
+    medium.eta = found->oblique->eta;
+    SelectionRequest request = Request(found->max_error);
+    request.light = found->light;
+    CAPTURE(found->oblique->albedo, found->oblique->g, found->oblique->eta, found->light,
+            found->max_error);
+    const auto normal = sssval::SelectModel(table, medium, request);
+    request.incidence_deg = 60;
+    const auto oblique = sssval::SelectModel(table, medium, request);
+    REQUIRE(normal.chosen.has_value());
+    REQUIRE(oblique.chosen.has_value());
+    CHECK(argmin(*found->normal, found->light, found->max_error).count(normal.chosen->row) == 1);
+    CHECK(argmin(*found->oblique, found->light, found->max_error).count(oblique.chosen->row) == 1);
+    CHECK(normal.chosen->row != oblique.chosen->row);
+    // One evidence case each (the medium is on the grid), the right one.
+    REQUIRE(oblique.evidence.size() == 1);
+    CHECK_THAT(oblique.evidence[0], Catch::Contains("theta_i=60 deg"));
+    // No row meets E = 0 at 60 degrees: nothing is chosen, and the closest row is named.
+    request.max_error = 0.0;
+    const auto none = sssval::SelectModel(table, medium, request);
+    CHECK_FALSE(none.chosen.has_value());
+    REQUIRE(none.closest.has_value());
+    CHECK_THAT(none.Describe(),
+               Catch::Contains("no model qualifies; closest: " + none.closest->row));
 }
