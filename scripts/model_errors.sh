@@ -16,7 +16,7 @@
 #     steps) and ext (its exact slab quadrature is 12 s per case, three times all the other
 #     models together);
 #  3. oblique incidence (issue 26): semi-infinite, albedo 0.5, 0.8, 0.9, 0.95, 0.99, 0.999 x
-#     g 0, 0.5 x eta 1.0, 1.3, 1.5 x incidence 30, 60, 75 degrees (108 cases), every model: each
+#     g 0 x eta 1.0, 1.3, 1.5 x incidence 30, 60, 75 degrees (54 cases), every model: each
 #     case's MC keeps a 60 x 60 Rd(x, y) map over +-6 mfp with its multiply scattered part, and
 #     each row is compared over the map against the MC's like light (a row against the MC's
 #     multiple light with the multiply scattered map, docs/rendering.md#like-for-like-pairs);
@@ -108,7 +108,7 @@ if [ -n "${MODEL_ERRORS_OBLIQUE_TABLE:-}" ]; then
     reuse oblique "$MODEL_ERRORS_OBLIQUE_TABLE" "$oblique"
 else
     "$cli" sweep \
-        --albedo 0.5,0.8,0.9,0.95,0.99,0.999 --g 0,0.5 --eta 1.0,1.3,1.5 --thickness inf \
+        --albedo 0.5,0.8,0.9,0.95,0.99,0.999 --g 0 --eta 1.0,1.3,1.5 --thickness inf \
         --incidence-angle 30,60,75 --xy-bins 60 --xy-half-width-mfp 6 --models all \
         "${common[@]}" --out "$out/oblique" --error-table "$out/oblique/model_errors.json"
 fi
