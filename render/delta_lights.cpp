@@ -118,7 +118,10 @@ std::optional<RefractedBeam> RefractPoint(const Vec3& light, const Vec3& v, cons
 
 DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights) : scene_(scene) {
     for (const scene::Light& l : scene.Scene().lights)
-        if (l.IsDelta()) lights_.push_back(l);
+        if (l.IsDelta()) {
+            lights_.push_back(l);
+            cones_.push_back(scene::SpotCone::Of(l));
+        }
     for (int i = 0; planar_lights && i < scene.Lights().Count(); ++i)
         if (scene.Lights().IsPlanar(i)) planar_.push_back(i);
     if (Empty()) return;
@@ -200,10 +203,13 @@ bool DeltaLights::InGroupTriangle(int object, const Plane& plane, const Vec3& p)
 
 void DeltaLights::Add(int object, const Plane& plane, std::uint32_t plane_index,
                       const RefractedBeam& beam, const Vec3& v, const Vec3& incident,
-                      const scene::Light& light, bool area, const Vec3& to_light,
-                      double light_distance, scene::Rgb out[2], std::uint64_t& rays) const {
-    // A point of an area light emits I = L A cos theta_y from its side only (section 2.6).
-    const double cos_y = area ? -Dot(light.normal, to_light) : 1.0;
+                      const scene::Light& light, const scene::SpotCone& cone, bool area,
+                      const Vec3& to_light, double light_distance, scene::Rgb out[2],
+                      std::uint64_t& rays) const {
+    // A point of an area light emits I = L A cos theta_y from its side only (section 2.6); a
+    // spot I c(w) in the direction w from the light to the entry point (exactly I for a point
+    // light, c = 1: docs/rendering.md#spot-lights).
+    const double cos_y = (area ? -Dot(light.normal, to_light) : 1.0) * cone.Factor(-1.0 * to_light);
     if (!(cos_y > 0.0)) return;
     const scene::Rgb& power = light.kind == Kind::kDirectional ? light.irradiance : light.intensity;
     const TranslucentObject& translucent = *scene_.Translucent(object);
@@ -225,7 +231,8 @@ void DeltaLights::Add(int object, const Plane& plane, std::uint32_t plane_index,
         if (scene_.Surfaces().Occluded(x, to_light, light_distance, Facing::kAny, plane.normal))
             return;
     }
-    if (area && scene_.Lights().Intersect(x, to_light, light_distance)) return;  // a light between
+    // An area light between shadows it (emitters are opaque: RenderScene::Occluded).
+    if (scene_.Lights().Intersect(x, to_light, light_distance)) return;
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
     scene::Rgb& sum = out[scene_.Camera().IsFront(x, plane.normal) ? 0 : 1];
     for (std::size_t c = 0; c < 3; ++c) {
@@ -247,13 +254,15 @@ bool AnyPositive(const scene::Rgb& x) {
 
 }  // namespace
 
-void DeltaLights::AddDirect(int object, const std::vector<scene::Light>& lights, bool area,
-                            const Vec3& v, const Vec3& incident, scene::Rgb out[2],
-                            std::uint64_t& rays) const {
+void DeltaLights::AddDirect(int object, const std::vector<scene::Light>& lights,
+                            const std::vector<scene::SpotCone>* cones, bool area, const Vec3& v,
+                            const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
+    const scene::SpotCone point = scene::SpotCone::Point();
     for (std::size_t l = 0; l < lights.size(); ++l) {
         const scene::Light& light = lights[l];
+        const scene::SpotCone& cone = cones ? (*cones)[l] : point;
         for (std::uint32_t k = 0; k < planes.planes.size(); ++k) {
             const Plane& plane = planes.planes[k];
             if (light.kind == Kind::kDirectional) {
@@ -264,14 +273,14 @@ void DeltaLights::AddDirect(int object, const std::vector<scene::Light>& lights,
                 beam.inside = h_v / -Dot(plane.normal, beam.direction);
                 beam.entry = v - beam.inside * beam.direction;
                 if (!InGroupTriangle(object, plane, beam.entry)) continue;
-                Add(object, plane, k, beam, v, incident, light, false, -1.0 * light.direction,
+                Add(object, plane, k, beam, v, incident, light, cone, false, -1.0 * light.direction,
                     kInfinity, out, rays);
             } else {
                 if (!AnyPositive(light.intensity) || !SegmentNearSphere(light.position, v, plane))
                     continue;
                 const auto beam = RefractPoint(light.position, v, plane.normal, plane.offset, eta);
                 if (!beam || !InGroupTriangle(object, plane, beam->entry)) continue;
-                Add(object, plane, k, *beam, v, incident, light, area,
+                Add(object, plane, k, *beam, v, incident, light, cone, area,
                     (1.0 / beam->outside) * (light.position - beam->entry),
                     beam->outside * (1.0 - 1e-9), out, rays);
             }
@@ -298,8 +307,8 @@ void DeltaLights::InScattered(int object, const Vec3& v, const Vec3& incident, s
         for (std::size_t c = 0; c < 3; ++c) point.intensity[c] = e.radiance[c] * e.area;
         points.push_back(point);
     }
-    AddDirect(object, lights_, false, v, incident, out, rays);
-    AddDirect(object, points, true, v, incident, out, rays);
+    AddDirect(object, lights_, &cones_, false, v, incident, out, rays);
+    AddDirect(object, points, nullptr, true, v, incident, out, rays);
     // Light reflected inside before it reaches v: chains of k >= 1 specular reflections, the
     // planes B_k (nearest v), ..., B_1 drawn backwards from v, each uniformly among the P planes,
     // and the chain continued with probability kContinue: a chain has probability
@@ -319,20 +328,22 @@ void DeltaLights::InScattered(int object, const Vec3& v, const Vec3& incident, s
         weight *= count / kContinue;
         image = image - (2.0 * (Dot(plane.normal, image) - plane.offset)) * plane.normal;
         chain.push_back(b);
-        AddChain(object, lights_, false, image, chain, weight, incident, out, rays);
-        AddChain(object, points, true, image, chain, weight, incident, out, rays);
+        AddChain(object, lights_, &cones_, false, image, chain, weight, incident, out, rays);
+        AddChain(object, points, nullptr, true, image, chain, weight, incident, out, rays);
     }
 }
 
-void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights, bool area,
-                           const Vec3& image, const std::vector<std::uint32_t>& chain,
-                           double weight, const Vec3& incident, scene::Rgb out[2],
-                           std::uint64_t& rays) const {
+void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights,
+                           const std::vector<scene::SpotCone>* cones, bool area, const Vec3& image,
+                           const std::vector<std::uint32_t>& chain, double weight,
+                           const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
     const TranslucentObject& translucent = *scene_.Translucent(object);
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
+    const scene::SpotCone point = scene::SpotCone::Point();
     for (std::size_t l = 0; l < lights.size(); ++l) {
         const scene::Light& light = lights[l];
+        const scene::SpotCone& cone = cones ? (*cones)[l] : point;
         const bool directional = light.kind == Kind::kDirectional;
         const scene::Rgb& power = directional ? light.irradiance : light.intensity;
         if (!AnyPositive(power)) continue;
@@ -399,7 +410,9 @@ void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights, 
                                       ? -1.0 * light.direction
                                       : (1.0 / beam->outside) * (light.position - beam->entry);
             const double distance = directional ? kInfinity : beam->outside * (1.0 - 1e-9);
-            const double cos_y = area ? -Dot(light.normal, to_light) : 1.0;
+            // As in Add: an area light's cos theta_y, a spot's cone factor, area lights shadow.
+            const double cos_y =
+                (area ? -Dot(light.normal, to_light) : 1.0) * cone.Factor(-1.0 * to_light);
             if (!(cos_y > 0.0)) continue;
             if (!alone_) {
                 ++rays;
@@ -407,7 +420,7 @@ void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights, 
                                                entry.normal))
                     continue;
             }
-            if (area && scene_.Lights().Intersect(beam->entry, to_light, distance)) continue;
+            if (scene_.Lights().Intersect(beam->entry, to_light, distance)) continue;
             scene::Rgb& sum = out[scene_.Camera().IsFront(beam->entry, entry.normal) ? 0 : 1];
             for (std::size_t c = 0; c < 3; ++c) {
                 if (!(power[c] > 0.0)) continue;
@@ -423,22 +436,22 @@ void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights, 
 
 scene::Rgb DeltaLights::LambertIrradiance(const Vec3& x, const Vec3& n, std::uint64_t& rays) const {
     scene::Rgb sum{0.0, 0.0, 0.0};
-    for (const scene::Light& light : lights_) {
+    for (std::size_t l = 0; l < lights_.size(); ++l) {
+        const scene::Light& light = lights_[l];
         if (light.kind == Kind::kDirectional) {
             const double cos_x = -Dot(light.direction, n);
             if (!(cos_x > 0.0) || !AnyPositive(light.irradiance)) continue;
-            ++rays;
-            if (!scene_.Surfaces().Occluded(x, -1.0 * light.direction, kInfinity, Facing::kAny, n))
+            if (!scene_.Occluded(x, -1.0 * light.direction, kInfinity, n, rays))
                 for (std::size_t c = 0; c < 3; ++c)
                     if (light.irradiance[c] > 0.0) sum[c] += light.irradiance[c] * cos_x;
         } else {
             const Vec3 to = light.position - x;
             const double distance = Length(to);
             const Vec3 w = (1.0 / distance) * to;
-            const double cos_x = Dot(w, n);
+            // A spot's cone factor of the direction from the light to x (1 for a point light).
+            const double cos_x = Dot(w, n) * cones_[l].Factor(-1.0 * w);
             if (!(cos_x > 0.0) || !AnyPositive(light.intensity)) continue;
-            ++rays;
-            if (!scene_.Surfaces().Occluded(x, w, distance * (1.0 - 1e-9), Facing::kAny, n))
+            if (!scene_.Occluded(x, w, distance * (1.0 - 1e-9), n, rays))
                 for (std::size_t c = 0; c < 3; ++c)
                     if (light.intensity[c] > 0.0)
                         sum[c] += light.intensity[c] * cos_x / (distance * distance);

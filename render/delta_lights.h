@@ -1,6 +1,6 @@
 #pragma once
-// Point and directional lights in the MC renderer (docs/rendering.md#25-delta-lights): a camera
-// path cannot reach a delta light through a smooth dielectric boundary by sampling, so it is
+// Point, spot and directional lights in the MC renderer (docs/rendering.md#25-delta-lights): a
+// camera path cannot reach a delta light through a smooth dielectric boundary by sampling, so it is
 // reached by next-event estimation through the boundary, deterministically.
 //
 // At every scattering event v of a camera path inside a translucent object (the MC kernel's
@@ -9,7 +9,8 @@
 // is constructed:
 //   directional light (travels along w): the refracted direction d_T is the same for every point
 //     of the plane (Snell's law on a constant normal); trace from v along -d_T;
-//   point light at L: the refraction point x on the plane solves Snell's law in the plane of
+//   point or spot light at L: the refraction point x on the plane solves Snell's law in the plane
+//   of
 //     incidence (L, v and the normal): a 1-D root find, monotone, so the root is unique.
 // The contribution counts only if the ray from v along -d_T leaves the object first through a
 // face of that plane (the segment v-x stays inside: the object's own Embree scene, the faces it
@@ -24,7 +25,10 @@
 // unfolded into v's mirror image so that the same construction applies (unbiased; the
 // docs say why). Reproducibility is the camera path's.
 //
-// At an opaque Lambert surface point, delta lights are a shadow ray each (LambertIrradiance).
+// A spot light is a point light whose intensity is times the cone factor of the direction from
+// the light to x (scene/spot_cone.h). Every shadow ray stops at surfaces and at area lights
+// (emitters are opaque: RenderScene::Occluded). At an opaque Lambert surface point, delta lights
+// are a shadow ray each (LambertIrradiance).
 
 #include <cstdint>
 #include <optional>
@@ -33,6 +37,7 @@
 #include "mc/rng.h"
 #include "mc/vec3.h"
 #include "render/render_scene.h"
+#include "scene/spot_cone.h"
 
 namespace sssval::render {
 
@@ -67,7 +72,7 @@ std::optional<RefractedBeam> RefractPoint(const Vec3& light, const Vec3& v, cons
 
 class DeltaLights {
   public:
-    /// \brief The scene's point and directional lights, and the face planes of every
+    /// \brief The scene's point, spot and directional lights, and the face planes of every
     ///        translucent object (nothing when the scene has no delta light).
     /// \param planar_lights also reach the quad and disc lights from inside (InScattered)
     explicit DeltaLights(const RenderScene& scene, bool planar_lights = false);
@@ -117,18 +122,22 @@ class DeltaLights {
     bool InGroupTriangle(int object, const Plane& plane, const Vec3& p) const;
     // `area`: the lights are points sampled on area lights (intensity L A in `intensity`, the
     // emitting side in `normal`; weighted by cos theta_y, and shadowed by other area lights).
-    void AddDirect(int object, const std::vector<scene::Light>& lights, bool area, const Vec3& v,
+    // `cones`: the spot cone of each light (nullptr: none, the area lights' points).
+    void AddDirect(int object, const std::vector<scene::Light>& lights,
+                   const std::vector<scene::SpotCone>* cones, bool area, const Vec3& v,
                    const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const;
-    void AddChain(int object, const std::vector<scene::Light>& lights, bool area, const Vec3& image,
+    void AddChain(int object, const std::vector<scene::Light>& lights,
+                  const std::vector<scene::SpotCone>* cones, bool area, const Vec3& image,
                   const std::vector<std::uint32_t>& chain, double weight, const Vec3& incident,
                   scene::Rgb out[2], std::uint64_t& rays) const;
     void Add(int object, const Plane& plane, std::uint32_t plane_index, const RefractedBeam& beam,
-             const Vec3& v, const Vec3& incident, const scene::Light& light, bool area,
-             const Vec3& to_light, double light_distance, scene::Rgb out[2],
-             std::uint64_t& rays) const;
+             const Vec3& v, const Vec3& incident, const scene::Light& light,
+             const scene::SpotCone& cone, bool area, const Vec3& to_light, double light_distance,
+             scene::Rgb out[2], std::uint64_t& rays) const;
 
     const RenderScene& scene_;
     std::vector<scene::Light> lights_;
+    std::vector<scene::SpotCone> cones_;  ///< per light of lights_ (SpotCone::Point() but spots)
     std::vector<int> planar_;  ///< the quad and disc lights (indices of RenderScene::Lights())
     std::vector<ObjectPlanes> objects_;  ///< per scene object (empty for opaque ones)
     /// One convex object and nothing else: no surface can shadow a point of its boundary

@@ -250,10 +250,9 @@ class PathTracer {
             if (const auto sample = scene_.Lights().Sample(x, choice, u1, u2)) {
                 const double cos_x = Dot(sample->direction, hit.normal);
                 if (cos_x > 0.0 && AnyPositive(sample->radiance)) {
-                    ++counters.rays;
-                    if (!scene_.Surfaces().Occluded(x, sample->direction,
-                                                    sample->distance * (1.0 - 1e-9), Facing::kAny,
-                                                    hit.normal)) {
+                    // Another area light in between shadows it (RenderScene::Occluded).
+                    if (!scene_.Occluded(x, sample->direction, sample->distance * (1.0 - 1e-9),
+                                         hit.normal, counters.rays)) {
                         scene::Rgb value;
                         for (std::size_t c = 0; c < 3; ++c)
                             value[c] = throughput[c] * albedo[c] * kInvPi * cos_x *

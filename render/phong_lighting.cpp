@@ -4,16 +4,14 @@
 #include <numbers>
 
 #include "render/sampling.h"
+#include "scene/spot_cone.h"
 
 namespace sssval::render {
 namespace {
 
-using scene::Facing;
-
 bool Visible(const RenderScene& scene, const Vec3& x, const Vec3& n, const Vec3& w, double distance,
              std::uint64_t& rays) {
-    ++rays;
-    return !scene.Surfaces().Occluded(x, w, distance, Facing::kAny, n);
+    return !scene.Occluded(x, w, distance, n, rays);
 }
 
 }  // namespace
@@ -32,12 +30,13 @@ scene::Rgb PhongLighting(const RenderScene& scene, const Vec3& x, const Vec3& n,
         Vec3 w;
         double distance = kInfinity, falloff = 1.0;
         const scene::Rgb* radiance = nullptr;
-        if (light.kind == scene::Light::Kind::kPoint) {
+        if (light.IsPointLike()) {
             const Vec3 to = light.position - x;
             const double d2 = Dot(to, to);
             distance = std::sqrt(d2);
             w = (1.0 / distance) * to;
-            falloff = 1.0 / d2;
+            // A spot's cone factor (exactly 1 for a point light: docs/rendering.md#spot-lights).
+            falloff = scene::SpotCone::Of(light).Factor(-1.0 * w) / d2;
             distance *= 1.0 - 1e-9;
             radiance = &light.intensity;
         } else if (light.kind == scene::Light::Kind::kDirectional) {
@@ -47,7 +46,7 @@ scene::Rgb PhongLighting(const RenderScene& scene, const Vec3& x, const Vec3& n,
             continue;
         }
         const double cos_i = Dot(w, n);
-        if (cos_i > 0.0 && Visible(scene, x, n, w, distance, rays))
+        if (cos_i > 0.0 && falloff > 0.0 && Visible(scene, x, n, w, distance, rays))
             add(*radiance, PhongShape(lobe.exponent, Dot(w, mirror)) * cos_i * falloff);
     }
     const double per_sample = 1.0 / samples;

@@ -24,7 +24,7 @@ std::string Point(const Vec3& p) {
 }
 
 // Where a light is, for the inside test and the message: the centre of a sphere or disc, the
-// centre of a quad, a point light's position; none for a directional light (at infinity).
+// centre of a quad, a point or spot light's position; none for a directional light (at infinity).
 bool LightPoint(const scene::Light& light, Vec3& at, std::string& what) {
     switch (light.kind) {
         case scene::Light::Kind::kSphere:
@@ -42,6 +42,10 @@ bool LightPoint(const scene::Light& light, Vec3& at, std::string& what) {
         case scene::Light::Kind::kPoint:
             at = light.position;
             what = "point at " + Point(at);
+            return true;
+        case scene::Light::Kind::kSpot:
+            at = light.position;
+            what = "spot at " + Point(at);
             return true;
         case scene::Light::Kind::kDirectional:
             return false;
@@ -92,12 +96,18 @@ RenderScene::RenderScene(const scene::Scene& scene)
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
             if (!translucent_[i]) continue;
             if (scene::InsideClosedMesh(surfaces_.Mesh(static_cast<int>(i)), at))
-                throw BadInput(
-                    scene.name + ": lights[" + std::to_string(k) + "] (" + what +
-                    ") lies inside object '" + scene.objects[i].name +
-                    "' (translucent): a light inside a medium is not supported");
+                throw BadInput(scene.name + ": lights[" + std::to_string(k) + "] (" + what +
+                               ") lies inside object '" + scene.objects[i].name +
+                               "' (translucent): a light inside a medium is not supported");
         }
     }
+}
+
+bool RenderScene::Occluded(const Vec3& x, const Vec3& w, double distance, const Vec3& n,
+                           std::uint64_t& rays) const {
+    ++rays;
+    if (surfaces_.Occluded(x, w, distance, scene::Facing::kAny, n)) return true;
+    return lights_.Intersect(x, w, distance).has_value();
 }
 
 }  // namespace sssval::render

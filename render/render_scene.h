@@ -6,6 +6,7 @@
 // lights, the environment and the camera.
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -64,6 +65,13 @@ class RenderScene {
     const CameraModel& Camera() const { return camera_; }
     const AreaLights& Lights() const { return lights_; }
     const EnvironmentMap& Environment() const { return environment_; }
+    /// \brief Whether a shadow ray from the surface point x (outward normal n) along w (unit)
+    ///        meets anything before `distance`: a surface of any object (either side) or an area
+    ///        light. Area lights are emitters with geometry, opaque from both sides: a camera path
+    ///        that meets one ends there, so every shadow ray of both renderers stops at one too
+    ///        (docs/rendering.md#1-scene-conventions). Counts the ray in `rays`.
+    bool Occluded(const Vec3& x, const Vec3& w, double distance, const Vec3& n,
+                  std::uint64_t& rays) const;
     /// The translucent object `object` (an index of Scene().objects), or nullptr for an
     /// opaque one.
     const TranslucentObject* Translucent(int object) const {

@@ -5,11 +5,10 @@
 
 #include "core/fresnel.h"
 #include "render/sampling.h"
+#include "scene/spot_cone.h"
 
 namespace sssval::render {
 namespace {
-
-using scene::Facing;
 
 // Adds L cos and L (1 - F_r) cos, each times `scale`, for light arriving from direction w.
 void Accumulate(SurfaceIrradiance& e, const scene::Rgb& radiance, double cos_theta, double eta,
@@ -23,8 +22,7 @@ void Accumulate(SurfaceIrradiance& e, const scene::Rgb& radiance, double cos_the
 
 bool Visible(const RenderScene& scene, const Vec3& x, const Vec3& n, const Vec3& w, double distance,
              std::uint64_t& rays) {
-    ++rays;
-    return !scene.Surfaces().Occluded(x, w, distance, Facing::kAny, n);
+    return !scene.Occluded(x, w, distance, n, rays);
 }
 
 }  // namespace
@@ -33,14 +31,17 @@ SurfaceIrradiance IrradianceAt(const RenderScene& scene, const Vec3& x, const Ve
                                int samples, mc::PhotonRng& rng, std::uint64_t& rays) {
     SurfaceIrradiance e;
     for (const scene::Light& light : scene.Scene().lights) {
-        if (light.kind == scene::Light::Kind::kPoint) {
+        if (light.IsPointLike()) {
             const Vec3 to = light.position - x;
             const double d2 = Dot(to, to);
             const double d = std::sqrt(d2);
             const Vec3 w = (1.0 / d) * to;
             const double cos_theta = Dot(w, n);
-            if (cos_theta > 0.0 && Visible(scene, x, n, w, d * (1.0 - 1e-9), rays))
-                Accumulate(e, light.intensity, cos_theta, eta, cos_theta / d2);
+            // A spot's cone factor of the direction from the light to x (1 for a point light,
+            // exactly: docs/rendering.md#spot-lights).
+            const double cone = scene::SpotCone::Of(light).Factor(-1.0 * w);
+            if (cos_theta > 0.0 && cone > 0.0 && Visible(scene, x, n, w, d * (1.0 - 1e-9), rays))
+                Accumulate(e, light.intensity, cos_theta, eta, cone * cos_theta / d2);
         } else if (light.kind == scene::Light::Kind::kDirectional) {
             const Vec3 w = -Normalized(light.direction);
             const double cos_theta = Dot(w, n);
@@ -67,8 +68,8 @@ SurfaceIrradiance IrradianceAt(const RenderScene& scene, const Vec3& x, const Ve
             const Vec3 w = CosineHemisphere(n, u1, u2);
             const double cos_theta = Dot(w, n);
             if (!(cos_theta > 0.0)) continue;
-            // An area light in the way hides the environment; its own light is sampled above.
-            if (scene.Lights().Intersect(x, w, kInfinity)) continue;
+            // An area light in the way hides the environment (Visible); its own light is
+            // sampled above.
             if (!Visible(scene, x, n, w, kInfinity, rays)) continue;
             Accumulate(e, scene.Environment().Radiance(w), cos_theta, eta,
                        per_sample * std::numbers::pi);

@@ -7,8 +7,11 @@
 //   E_t(x) = integral of L(x, w) (1 - F_r(cos theta; 1/eta)) cos theta dw
 // (exact unpolarized Fresnel at entry, core/fresnel.h; light arrives from n = 1 onto eta).
 //
-// Each light once:
+// Each light once, every shadow ray stopped by any surface and by any area light
+// (RenderScene::Occluded):
 //   point        I / d^2 cos theta, exactly, with one shadow ray
+//   spot         I c(w) / d^2 cos theta, c the cone factor of the direction w from the light
+//                (scene/spot_cone.h), exactly, with one shadow ray
 //   directional  E_perp cos theta, exactly, with one shadow ray (to infinity)
 //   area lights  `samples` light samples (AreaLights::Sample, pdf in solid angle), shadow rays
 //   environment  `samples` cosine-weighted directions (pdf cos / pi), each occluded by any

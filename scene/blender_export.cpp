@@ -88,7 +88,7 @@ TriangleMesh DiscMesh(const Light& l) {
 }
 
 std::string LightName(std::size_t k, const Light& l) {
-    static const char* const kNames[] = {"sphere", "quad", "disc", "point", "directional"};
+    static const char* const kNames[] = {"sphere", "quad", "disc", "point", "directional", "spot"};
     return "lights[" + std::to_string(k) + "] (" + kNames[static_cast<int>(l.kind)] + ")";
 }
 
@@ -199,9 +199,11 @@ std::vector<ExportFile> ExportBlender(const Scene& scene, const std::string& pro
     for (std::size_t k = 0; k < scene.lights.size(); ++k) {
         const Light& l = scene.lights[k];
         if (l.IsDelta())
-            throw BlenderExportRefusal(LightName(k, l) +
-                                       ": a delta light cannot be seen through a smooth dielectric "
-                                       "by a camera path (the MC ground truth refuses it too)");
+            throw BlenderExportRefusal(
+                LightName(k, l) +
+                ": a delta light cannot be seen through a smooth dielectric by a camera path "
+                "(Cycles' paths find no point, spot or sun lamp through a sharp Glass BSDF; "
+                "sssval's MC reaches it by next-event estimation through the boundary)");
         if (l.kind == Light::Kind::kSphere)
             throw BlenderExportRefusal(
                 LightName(k, l) +

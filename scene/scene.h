@@ -48,21 +48,29 @@ struct Environment {
 };
 
 /// Lights other than the environment. Area lights emit radiance uniformly from one side
-/// (quad, disc: the side the normal points to) or outward (sphere); delta lights (point,
+/// (quad, disc: the side the normal points to) or outward (sphere); delta lights (point, spot,
 /// directional) both renderers reach by next-event estimation (the MC through the dielectric
-/// boundary, docs/rendering.md#25-delta-lights).
+/// boundary, docs/rendering.md#25-delta-lights). A spot is a point light times the cone factor
+/// of scene/spot_cone.h (docs/rendering.md#spot-lights).
 struct Light {
-    enum class Kind { kSphere, kQuad, kDisc, kPoint, kDirectional };
+    enum class Kind { kSphere, kQuad, kDisc, kPoint, kDirectional, kSpot };
     Kind kind = Kind::kSphere;
-    Rgb radiance{0.0, 0.0, 0.0};     ///< area lights: emitted radiance
-    Rgb intensity{0.0, 0.0, 0.0};    ///< point: W sr^-1
-    Rgb irradiance{0.0, 0.0, 0.0};   ///< directional: W mm^-2 on a surface facing the light
-    Vec3 position;                   ///< sphere and disc centre, point position, quad corner
-    double radius = 0.0;             ///< sphere, disc
-    Vec3 edge_u, edge_v;             ///< quad: corner + s edge_u + t edge_v, s, t in [0, 1]
-    Vec3 normal{0.0, -1.0, 0.0};     ///< disc: emitting side; quad: normalize(edge_u x edge_v)
-    Vec3 direction{0.0, -1.0, 0.0};  ///< directional: the direction the light travels
-    bool IsDelta() const { return kind == Kind::kPoint || kind == Kind::kDirectional; }
+    Rgb radiance{0.0, 0.0, 0.0};    ///< area lights: emitted radiance
+    Rgb intensity{0.0, 0.0, 0.0};   ///< point: W sr^-1; spot: W sr^-1 on the axis
+    Rgb irradiance{0.0, 0.0, 0.0};  ///< directional: W mm^-2 on a surface facing the light
+    Vec3 position;                ///< sphere and disc centre, point and spot position, quad corner
+    double radius = 0.0;          ///< sphere, disc
+    Vec3 edge_u, edge_v;          ///< quad: corner + s edge_u + t edge_v, s, t in [0, 1]
+    Vec3 normal{0.0, -1.0, 0.0};  ///< disc: emitting side; quad: normalize(edge_u x edge_v)
+    /// directional: the direction the light travels; spot: the axis it points along (unit)
+    Vec3 direction{0.0, -1.0, 0.0};
+    double cone_half_angle_deg = 0.0;  ///< spot: the cone's total width from the axis, (0, 180]
+    double falloff_start_deg = 0.0;    ///< spot: where the falloff starts, [0, cone_half_angle_deg]
+    bool IsDelta() const {
+        return kind == Kind::kPoint || kind == Kind::kDirectional || kind == Kind::kSpot;
+    }
+    /// A point or a spot light: a position and an intensity.
+    bool IsPointLike() const { return kind == Kind::kPoint || kind == Kind::kSpot; }
 };
 
 /// A procedural shape or a mesh file, before its transform (procedural.h builds it).

@@ -53,6 +53,10 @@ constexpr BuiltInEntry kBuiltIns[] = {
      "32x32, for other renderers' tests"},
     {"skin-sun45",
      "a skin1 block (24 x 8 x 24 mm) under a directional light 45 degrees from the vertical"},
+    {"skin-point", "skin-sun45's skin1 block under a point light 20 mm above its top face"},
+    {"skin-spot",
+     "skin-sun45's skin1 block under a spot light (cone 20 degrees, falloff from 12) from the "
+     "upper left"},
     {"holey-sphere",
      "a scanned-looking skin1 sphere (PLY, three holes) whose holes close_holes fills"},
 };
@@ -293,7 +297,7 @@ class SceneReader {
 
     Light ReadLight(const JsonPointer& p) const {
         Light light;
-        const std::string type = Type(p, "sphere, quad, disc, point, directional");
+        const std::string type = Type(p, "sphere, quad, disc, point, spot, directional");
         if (type == "sphere") {
             doc_.CheckObject(p, {"type", "position", "radius", "radiance"});
             light.kind = Light::Kind::kSphere;
@@ -324,6 +328,29 @@ class SceneReader {
             light.kind = Light::Kind::kPoint;
             light.position = Vector(p / "position");
             light.intensity = Color(p / "intensity", Range::kNonNegative);
+        } else if (type == "spot") {
+            // docs/rendering.md#spot-lights: half-angles from the axis, in degrees.
+            doc_.CheckObject(p, {"type", "position", "direction", "intensity",
+                                 "cone_half_angle_deg", "falloff_start_deg"});
+            light.kind = Light::Kind::kSpot;
+            light.position = Vector(p / "position");
+            light.direction = Direction(p / "direction");
+            light.intensity = Color(p / "intensity", Range::kNonNegative);
+            const JsonPointer cone = p / "cone_half_angle_deg";
+            light.cone_half_angle_deg = doc_.Number(cone);
+            if (!(light.cone_half_angle_deg > 0.0 && light.cone_half_angle_deg <= 180.0))
+                doc_.Fail(cone,
+                          "must be in (0, 180] degrees, got " + Show(light.cone_half_angle_deg));
+            light.falloff_start_deg = light.cone_half_angle_deg;  // default: a hard edge
+            if (doc_.Has(p / "falloff_start_deg")) {
+                const JsonPointer start = p / "falloff_start_deg";
+                light.falloff_start_deg = doc_.Number(start);
+                if (!(light.falloff_start_deg >= 0.0 &&
+                      light.falloff_start_deg <= light.cone_half_angle_deg))
+                    doc_.Fail(start, "must be in [0, cone_half_angle_deg = " +
+                                         Show(light.cone_half_angle_deg) + "] degrees, got " +
+                                         Show(light.falloff_start_deg));
+            }
         } else {
             doc_.CheckObject(p, {"type", "direction", "irradiance"});
             light.kind = Light::Kind::kDirectional;
@@ -553,6 +580,14 @@ ordered_json LightJson(const Light& l) {
             j["type"] = "point";
             j["position"] = VectorJson(l.position);
             j["intensity"] = l.intensity;
+            break;
+        case Light::Kind::kSpot:
+            j["type"] = "spot";
+            j["position"] = VectorJson(l.position);
+            j["direction"] = VectorJson(l.direction);
+            j["intensity"] = l.intensity;
+            j["cone_half_angle_deg"] = l.cone_half_angle_deg;
+            j["falloff_start_deg"] = l.falloff_start_deg;
             break;
         case Light::Kind::kDirectional:
             j["type"] = "directional";

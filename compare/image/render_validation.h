@@ -59,7 +59,7 @@ std::vector<ImageLayerPair> PhysicalAovPairs();
 std::vector<std::string> RenderableModels();
 
 /// \brief Checks that a scene can be validated against the MC: it has a translucent object
-///        (any lights: the MC renders point and directional lights, render/delta_lights.h).
+///        (any lights: the MC renders point, spot and directional lights, render/delta_lights.h).
 /// \throw BadInput "NAME: the scene has no translucent object"
 void CheckValidationScene(const scene::Scene& scene);
 

@@ -203,11 +203,21 @@ TEST_CASE("render rejects bad input with exit 2, one line and nothing written", 
               "f 3 8 7\nf 4 1 5\nf 4 5 8\n");
     WriteText(scratch / "open.json", OneObjectScene(R"({"type": "mesh", "path": "open.obj"})"));
     WriteText(scratch / "a_file", "x");
+    // A spot light whose falloff starts beyond its cone (line 7 of the file).
+    WriteText(scratch / "spot.json",
+              OneObjectScene(R"({"type": "sphere", "radius": 1})",
+                             "[\n{\"type\": \"spot\", \"position\": [0, 0, 5],\n"
+                             "\"direction\": [0, 0, -1], \"intensity\": 1,\n"
+                             "\"cone_half_angle_deg\": 20, \"falloff_start_deg\": 25}]"));
     struct Case {
         std::vector<std::string> args;
         std::string message;
     };
     const std::vector<Case> cases = {
+        {{"render", "spot.json"},
+         "spot.json:7: key 'lights[0].falloff_start_deg': must be in [0, cone_half_angle_deg = "
+         "20] degrees, got 25"},
+        {{"render", "spot.json", "--method", "diffusion"}, "lights[0].falloff_start_deg"},
         {{"render", "no-such-scene"}, "no-such-scene"},
         {{"render", "furnace", "--spp", "0"}, "--spp"},
         {{"render", "furnace", "--spp", "1e3x"}, "--spp"},
@@ -263,6 +273,9 @@ TEST_CASE("render refuses a light inside a translucent object, naming both", "[c
          "diffusion", "lights[0] (disc at (0, 1, 0), radius 0.5) lies inside object 'thing'"},
         {R"({"type": "point", "position": [0, 0, 1.5], "intensity": 5})", "diffusion",
          "lights[0] (point at (0, 0, 1.5)) lies inside object 'thing'"},
+        {R"({"type": "spot", "position": [0, 0, 1.5], "direction": [0, 0, 1], "intensity": 5,
+             "cone_half_angle_deg": 30})",
+         "mc", "lights[0] (spot at (0, 0, 1.5)) lies inside object 'thing'"},
     };
     for (const Case& c : cases) {
         INFO(c.light);

@@ -223,6 +223,10 @@ TEST_CASE("Blender export: what Cycles cannot render exactly is refused by name"
         l.intensity = {1.0, 1.0, 1.0};
         s.lights.push_back(l);
         CHECK_THAT(RefusalOf(s), Catch::StartsWith("lights[0] (point): a delta light"));
+        // A spot too (not mapped to Cycles' spot_size / spot_blend: docs/rendering.md section 5).
+        s.lights[0].kind = Light::Kind::kSpot;
+        s.lights[0].cone_half_angle_deg = s.lights[0].falloff_start_deg = 30.0;
+        CHECK_THAT(RefusalOf(s), Catch::StartsWith("lights[0] (spot): a delta light"));
     }
     {
         Scene s = base;

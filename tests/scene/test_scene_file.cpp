@@ -443,12 +443,14 @@ TEST_CASE("Every built-in scene parses, and every data/scenes file is listed", "
         const Scene scene = ReadScene(b.name);
         CHECK(scene.name == b.name);
         CHECK_FALSE(scene.objects.empty());
-        // The MC renderer renders every light; skin-sun45 is the one lit by a delta light.
-        CHECK(scene.HasDeltaLights() == (b.name == "skin-sun45"));
+        // The MC renderer renders every light; skin-sun45, skin-point and skin-spot are the
+        // ones lit by a delta light.
+        CHECK(scene.HasDeltaLights() ==
+              (b.name == "skin-sun45" || b.name == "skin-point" || b.name == "skin-spot"));
         CHECK_FALSE(scene.source.empty());
     }
-    for (const char* name :
-         {"skin-sphere", "backlit-disc", "marble-cube", "furnace", "furnace-eta1", "skin-sun45"})
+    for (const char* name : {"skin-sphere", "backlit-disc", "marble-cube", "furnace",
+                             "furnace-eta1", "skin-sun45", "skin-point", "skin-spot"})
         CHECK(listed.count(name) == 1);
     for (const auto& entry : fs::directory_iterator(fs::path(SSSVAL_SOURCE_DIR) / "data/scenes"))
         if (entry.path().extension() == ".json") CHECK(listed.count(entry.path().stem()) == 1);
