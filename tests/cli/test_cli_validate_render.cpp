@@ -117,17 +117,20 @@ TEST_CASE("CLI validate-render: report, strips, and the cached second run") {
     CHECK(ReadWhole(scratch / "v/bd/metrics.csv") == ReadWhole(scratch / "v2/bd/metrics.csv"));
 }
 
-TEST_CASE("CLI validate-render: a scene lit by a directional light (skin-sun45)") {
+TEST_CASE("CLI validate-render: scenes lit by delta lights (skin-sun45, skin-point, skin-spot)") {
     // The MC reaches delta lights by next-event estimation through the boundary
-    // (render/delta_lights.h): the scene is accepted and both renders see the lit block.
-    ScratchDir scratch("validate-render-sun");
-    const auto run = RunSssval(scratch, Tiny({"validate-render", "skin-sun45", "--models", "bd",
-                                              "--out", "v", "--cache-dir", "c"}));
-    INFO(run.err);
-    REQUIRE(run.status == 0);
-    const auto report = nlohmann::json::parse(ReadWhole(scratch / "v/report.json"));
-    REQUIRE(report["models"].size() == 1);
-    CHECK(report["models"][0]["pairs"][0]["relmse"].get<double>() > 0.0);
+    // (render/delta_lights.h): each scene is accepted and both renders see the lit block.
+    for (const char* scene : {"skin-sun45", "skin-point", "skin-spot"}) {
+        INFO(scene);
+        ScratchDir scratch(std::string("validate-render-") + scene);
+        const auto run = RunSssval(scratch, Tiny({"validate-render", scene, "--models", "bd",
+                                                  "--out", "v", "--cache-dir", "c"}));
+        INFO(run.err);
+        REQUIRE(run.status == 0);
+        const auto report = nlohmann::json::parse(ReadWhole(scratch / "v/report.json"));
+        REQUIRE(report["models"].size() == 1);
+        CHECK(report["models"][0]["pairs"][0]["relmse"].get<double>() > 0.0);
+    }
 }
 
 TEST_CASE("CLI validate-render: bad input is exit 2 with one line and no output") {
