@@ -17,6 +17,9 @@ inline constexpr int kMcResultsVersion = 1;
 
 /// Rendered images (scene/, render/, diffusion/, and the MC kernel they run on): an MC render
 /// depends on kMcResultsVersion too, and its cache keys on both.
-inline constexpr int kRenderResultsVersion = 1;
+/// 2: area lights occlude every shadow ray of both renderers (docs/rendering.md section 1): a
+///    scene with an emitter between a light and a surface renders differently (no built-in
+///    scene has one: their fingerprints are unchanged).
+inline constexpr int kRenderResultsVersion = 2;
 
 }  // namespace sssval
