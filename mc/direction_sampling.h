@@ -12,8 +12,8 @@
 
 #include <cmath>
 
+#include "core/vec3.h"
 #include "mc/uniform_transforms.h"
-#include "mc/vec3.h"
 
 namespace sssval::mc {
 

@@ -12,7 +12,7 @@
 // References: [Hecht2002] E. Hecht, Optics, 4th ed.
 
 #include "core/fresnel.h"
-#include "mc/vec3.h"
+#include "core/vec3.h"
 
 namespace sssval::mc {
 

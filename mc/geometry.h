@@ -13,7 +13,7 @@
 #include <concepts>
 
 #include "core/optical_params.h"
-#include "mc/vec3.h"
+#include "core/vec3.h"
 
 namespace sssval::mc {
 

@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/vec3.h"
 #include "mc/tally.h"
-#include "mc/vec3.h"
 
 namespace sssval::mc {
 

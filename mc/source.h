@@ -12,8 +12,8 @@
 #include <string_view>
 
 #include "core/errors.h"
+#include "core/vec3.h"
 #include "mc/rng.h"
-#include "mc/vec3.h"
 
 namespace sssval::mc {
 

@@ -16,12 +16,10 @@
 #include <optional>
 #include <vector>
 
-#include "mc/vec3.h"
+#include "core/vec3.h"
 #include "scene/scene.h"
 
 namespace sssval::render {
-
-using mc::Vec3;
 
 struct LightHit {
     double distance;      ///< along the ray (mm)

@@ -13,13 +13,11 @@
 // Front/back: a surface point x with outward normal n is front when dot(n, c - x) > 0 for a
 // pinhole camera at c, dot(n, -f) > 0 for an orthographic one (the thesis's §5.2 index).
 
-#include "mc/vec3.h"
 #include "core/errors.h"
+#include "core/vec3.h"
 #include "scene/scene.h"
 
 namespace sssval::render {
-
-using mc::Vec3;
 
 struct Ray {
     Vec3 origin;

@@ -45,8 +45,6 @@
 
 namespace sssval::render {
 
-using mc::Vec3;
-
 /// First block of a camera path's stream for the chromatic walk's channel choices: after the
 /// outside stream's (mc::kSourceStreamBlock, ...) and before the delta lights' reflection
 /// chains (kSourceStreamBlock + 2^62, render/delta_lights.h), far from both.

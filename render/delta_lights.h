@@ -30,8 +30,8 @@
 #include <optional>
 #include <vector>
 
+#include "core/vec3.h"
 #include "mc/rng.h"
-#include "mc/vec3.h"
 #include "render/render_scene.h"
 
 namespace sssval::render {

@@ -18,9 +18,9 @@ const AovLayer& MapLayer(const std::string& path, const AovImage& image) {
     std::string names;
     for (const AovLayer& l : image.Layers()) names += (names.empty() ? "" : ", ") + l.name;
     throw BadInput(path +
-                                ": an environment map needs channels R, G, B, a layer "
-                                "'beauty' or a single layer; layers here: " +
-                                names);
+                   ": an environment map needs channels R, G, B, a layer "
+                   "'beauty' or a single layer; layers here: " +
+                   names);
 }
 
 }  // namespace
@@ -29,7 +29,7 @@ EnvironmentMap EnvironmentMap::FromScene(const scene::Environment& environment) 
     EnvironmentMap map;
     map.kind_ = environment.kind;
     map.upper_hemisphere_only_ = environment.upper_hemisphere_only;
-    const double up_length = mc::Length(environment.up);
+    const double up_length = Length(environment.up);
     if (!(up_length > 0) || !std::isfinite(up_length))
         throw BadInput("environment: up must be a direction of non-zero length");
     map.up_ = (1.0 / up_length) * environment.up;
@@ -45,8 +45,7 @@ EnvironmentMap EnvironmentMap::FromScene(const scene::Environment& environment) 
         case scene::Environment::Kind::kLatLong: {
             if (!(environment.scale >= 0) || !std::isfinite(environment.scale) ||
                 !std::isfinite(environment.rotation_deg))
-                throw BadInput(environment.path +
-                                            ": scale must be >= 0 and rotation finite");
+                throw BadInput(environment.path + ": scale must be >= 0 and rotation finite");
             const ExrFile file = ReadExr(environment.path);
             const AovLayer& layer = MapLayer(environment.path, file.image);
             map.width_ = file.image.Width();
@@ -85,9 +84,9 @@ bool EnvironmentMap::IsBlack() const {
     return true;
 }
 
-scene::Rgb EnvironmentMap::Radiance(const mc::Vec3& direction) const {
+scene::Rgb EnvironmentMap::Radiance(const Vec3& direction) const {
     if (kind_ == scene::Environment::Kind::kNone) return {0.0, 0.0, 0.0};
-    if (upper_hemisphere_only_ && !(mc::Dot(direction, up_) > 0)) return {0.0, 0.0, 0.0};
+    if (upper_hemisphere_only_ && !(Dot(direction, up_) > 0)) return {0.0, 0.0, 0.0};
     if (kind_ == scene::Environment::Kind::kConstant) return radiance_;
     return LatLong(direction);
 }
@@ -97,10 +96,10 @@ scene::Rgb EnvironmentMap::Texel(int i, int j) const {
     return {texels_[k], texels_[k + 1], texels_[k + 2]};
 }
 
-scene::Rgb EnvironmentMap::LatLong(const mc::Vec3& world) const {
+scene::Rgb EnvironmentMap::LatLong(const Vec3& world) const {
     // Into the map's frame: R_y(-rotation) applied to the world direction.
-    const mc::Vec3 d{cos_rotation_ * world.x - sin_rotation_ * world.z, world.y,
-                     sin_rotation_ * world.x + cos_rotation_ * world.z};
+    const Vec3 d{cos_rotation_ * world.x - sin_rotation_ * world.z, world.y,
+                 sin_rotation_ * world.x + cos_rotation_ * world.z};
     constexpr double kPi = std::numbers::pi;
     double u = std::atan2(d.x, -d.z) / (2.0 * kPi);  // in [-1/2, 1/2]
     if (u < 0) u += 1.0;

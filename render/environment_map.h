@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "mc/vec3.h"
+#include "core/vec3.h"
 #include "scene/scene.h"
 
 namespace sssval::render {
@@ -34,7 +34,7 @@ class EnvironmentMap {
 
     /// \brief Radiance (W sr^-1 mm^-2) arriving along -direction, i.e. seen by a ray
     ///        travelling in `direction` (a unit vector) that leaves the scene.
-    scene::Rgb Radiance(const mc::Vec3& direction) const;
+    scene::Rgb Radiance(const Vec3& direction) const;
 
     /// \brief True when the environment is black in every direction (kind none, or all zero).
     bool IsBlack() const;
@@ -50,10 +50,10 @@ class EnvironmentMap {
     double scale_ = 1.0;
     double cos_rotation_ = 1.0, sin_rotation_ = 0.0;
     bool upper_hemisphere_only_ = false;
-    mc::Vec3 up_{0.0, 1.0, 0.0};
+    Vec3 up_{0.0, 1.0, 0.0};
 
     scene::Rgb Texel(int i, int j) const;
-    scene::Rgb LatLong(const mc::Vec3& d) const;
+    scene::Rgb LatLong(const Vec3& d) const;
 };
 
 }  // namespace sssval::render

@@ -17,7 +17,7 @@
 
 #include <cstdint>
 
-#include "mc/vec3.h"
+#include "core/vec3.h"
 #include "scene/embree_scene.h"
 
 namespace sssval::scene {

@@ -50,7 +50,7 @@ MeshRun::MeshRun(const nlohmann::ordered_json& geometry, const mc::SimulationCon
     if (!(Length(direction) > 0.0)) doc.Fail(root / "direction", "must not be zero");
     const Vec3 d = Normalized(direction);
     Vec3 s, t;
-    mc::OrthonormalBasis(d, s, t);
+    OrthonormalBasis(d, s, t);
 
     TriangleMesh mesh = BuildShape(placed.shape, placed.transform);
     repair_ = mesh.repair;

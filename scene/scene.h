@@ -10,12 +10,11 @@
 #include <string>
 #include <vector>
 
-#include "mc/vec3.h"
+#include "core/vec3.h"
 #include "scene/swiss_spec.h"
 
 namespace sssval::scene {
 
-using mc::Vec3;
 using Rgb = std::array<double, 3>;  ///< per channel R, G, B
 
 struct TriangleMesh;  // scene/triangle_mesh.h

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "core/optical_params.h"
-#include "mc/vec3.h"
+#include "core/vec3.h"
 
 namespace sssval::scene {
 

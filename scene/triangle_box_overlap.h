@@ -10,14 +10,13 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mc/vec3.h"
+#include "core/vec3.h"
 
 namespace sssval::scene {
 
 /// \brief True when triangle (a, b, c) and the box centre +- half overlap (touching counts).
-inline bool TriangleOverlapsBox(const mc::Vec3& a, const mc::Vec3& b, const mc::Vec3& c,
-                                const mc::Vec3& centre, const mc::Vec3& half) {
-    using mc::Vec3;
+inline bool TriangleOverlapsBox(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& centre,
+                                const Vec3& half) {
     const Vec3 v[3] = {a - centre, b - centre, c - centre};
     const double h[3] = {half.x, half.y, half.z};
     auto coord = [](const Vec3& p, int k) { return k == 0 ? p.x : (k == 1 ? p.y : p.z); };

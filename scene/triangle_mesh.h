@@ -9,11 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "mc/vec3.h"
+#include "core/vec3.h"
 
 namespace sssval::scene {
-
-using mc::Vec3;
 
 struct TriangleMesh {
     std::vector<Vec3> vertices;                           ///< positions (mm)

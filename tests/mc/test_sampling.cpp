@@ -14,6 +14,7 @@
 #include "tests/support/chi2.h"
 
 using namespace sssval::mc;
+using sssval::Vec3;
 using sssval::test::Chi2TestLine;
 using sssval::test::SidakLevel;
 

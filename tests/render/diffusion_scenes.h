@@ -8,7 +8,7 @@ namespace sssval::test {
 /// A flat translucent box (size x, y, z mm, top face at y = size.y / 2) under one directional
 /// light travelling along -y (irradiance 1 on a face facing it), an orthographic camera looking
 /// down at it, medium mua, mus (g 0) in every channel.
-inline scene::Scene FlatBoxScene(scene::Vec3 size, double mua, double mus, double eta) {
+inline scene::Scene FlatBoxScene(sssval::Vec3 size, double mua, double mus, double eta) {
     scene::Scene s;
     s.name = "flat-box";
     s.source = "{}";

@@ -45,12 +45,12 @@ std::string WriteMap(const std::string& name, const char* layer = "beauty", floa
 
 // The direction whose lat-long coordinates are (u, v) (the inverse of the documented map:
 // u = atan2(d.x, -d.z) / 2 pi, v = acos(d.y) / pi).
-mc::Vec3 Direction(double u, double v) {
+Vec3 Direction(double u, double v) {
     const double theta = kPi * v, phi = 2.0 * kPi * u;
     return {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
 }
 
-mc::Vec3 TexelCentre(double i, double j) {
+Vec3 TexelCentre(double i, double j) {
     return Direction((i + 0.5) / kW, (j + 0.5) / kH);
 }
 
@@ -82,7 +82,7 @@ TEST_CASE("Constant and empty environments", "[envmap]") {
     constant.radiance = {1.0, 2.0, 3.0};
     const EnvironmentMap everywhere = EnvironmentMap::FromScene(constant);
     CHECK_FALSE(everywhere.IsBlack());
-    for (const mc::Vec3& d : {mc::Vec3{0, 1, 0}, mc::Vec3{0, -1, 0}, mc::Vec3{0.6, 0, 0.8}})
+    for (const Vec3& d : {Vec3{0, 1, 0}, Vec3{0, -1, 0}, Vec3{0.6, 0, 0.8}})
         CHECK(everywhere.Radiance(d) == Rgb{1.0, 2.0, 3.0});
 
     constant.upper_hemisphere_only = true;
@@ -131,8 +131,8 @@ TEST_CASE("Lat-long rotation about +y, scale and upper hemisphere", "[envmap]") 
     const EnvironmentMap turned = EnvironmentMap::FromScene(env);
     // A feature of the map along local direction L appears along R_y(90) L, where
     // R_y(a) (x, y, z) = (x cos a + z sin a, y, -x sin a + z cos a): +z goes to +x.
-    for (const mc::Vec3& local : {TexelCentre(3, 1), TexelCentre(6.3, 2.2), mc::Vec3{0, 0, 1}}) {
-        const mc::Vec3 world{local.z, local.y, -local.x};
+    for (const Vec3& local : {TexelCentre(3, 1), TexelCentre(6.3, 2.2), Vec3{0, 0, 1}}) {
+        const Vec3 world{local.z, local.y, -local.x};
         const Rgb expected = plain.Radiance(local);
         CheckRgb(turned.Radiance(world), {2 * expected[0], 2 * expected[1], 2 * expected[2]});
     }

@@ -21,6 +21,7 @@
 #include "scene/scene_file.h"
 
 using namespace sssval::scene;
+using sssval::Vec3;
 
 namespace {
 

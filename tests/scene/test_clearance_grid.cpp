@@ -10,6 +10,7 @@
 #include "scene/procedural.h"
 
 using namespace sssval::scene;
+using sssval::Vec3;
 
 TEST_CASE("clearance is a lower bound within a few cells of the exact distance", "[scene]") {
     Shape s;

@@ -12,6 +12,7 @@
 #include "scene/procedural.h"
 
 using namespace sssval::scene;
+using sssval::Vec3;
 using sssval::kInfinity;
 
 namespace {

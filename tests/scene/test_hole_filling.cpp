@@ -11,11 +11,12 @@
 #include "scene/procedural.h"
 
 using namespace sssval::scene;
-using sssval::mc::Cross;
-using sssval::mc::Dot;
-using sssval::mc::Length;
-using sssval::mc::Normalized;
+using sssval::Vec3;
 using Catch::Matchers::Contains;
+using sssval::Cross;
+using sssval::Dot;
+using sssval::Length;
+using sssval::Normalized;
 
 namespace {
 

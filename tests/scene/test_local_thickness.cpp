@@ -12,6 +12,7 @@
 #include "scene/procedural.h"
 
 using namespace sssval::scene;
+using sssval::Vec3;
 using sssval::kInfinity;
 
 TEST_CASE("local thickness of a box is its height, at the centre and next to its edges",

@@ -9,6 +9,7 @@
 #include "scene/procedural.h"
 
 using namespace sssval::scene;
+using sssval::Vec3;
 using Catch::Matchers::Contains;
 
 namespace {

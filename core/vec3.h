@@ -1,10 +1,11 @@
 #pragma once
-// A minimal 3-vector of doubles for the transport kernel (positions in mm, unit directions).
-// Plain value type: the hot loop keeps it in registers.
+// The project's one 3-vector of doubles (positions in mm, directions, normals) and its small
+// helpers: the MC kernel, the scenes, meshes and both renderers share it. A plain value type the
+// hot loop keeps in registers.
 
 #include <cmath>
 
-namespace sssval::mc {
+namespace sssval {
 
 struct Vec3 {
     double x = 0.0, y = 0.0, z = 0.0;
@@ -39,7 +40,7 @@ inline Vec3 Normalized(const Vec3& a) {
 /// \brief s, t such that (s, t, n) is a right-handed orthonormal basis, for unit n, without a
 /// branch on a threshold [Duff et al. 2017, "Building an orthonormal basis, revisited", JCGT
 /// 6(1), listing 3].
-inline void OrthonormalBasis(const mc::Vec3& n, mc::Vec3& s, mc::Vec3& t) {
+inline void OrthonormalBasis(const Vec3& n, Vec3& s, Vec3& t) {
     const double sign = std::copysign(1.0, n.z);
     const double a = -1.0 / (sign + n.z);
     const double b = n.x * n.y * a;
@@ -47,4 +48,4 @@ inline void OrthonormalBasis(const mc::Vec3& n, mc::Vec3& s, mc::Vec3& t) {
     t = {b, sign + n.y * n.y * a, -n.y};
 }
 
-}  // namespace sssval::mc
+}  // namespace sssval
