@@ -47,8 +47,8 @@ double SpacingMfpFor(double points) {
     const OpticalParams blue = [] {
         OpticalParams p;
         const auto& m = *SkinSphere().objects[0].translucent;
-        p.sigma_a = m.mua[2];
-        p.sigma_s = m.mus[2];
+        p.sigma_a = m.channels[2].sigma_a;
+        p.sigma_s = m.channels[2].sigma_s;
         return p;
     }();
     return std::sqrt(area / points) / blue.MeanFreePath();

@@ -84,8 +84,8 @@ void BM_MeshSphere(benchmark::State& state) {
     scene::Transform place;
     place.translate = {0.0, 0.0, radius};  // the top of the sphere at the origin, up = -z
     Medium medium;
-    medium.mua = 0.01;
-    medium.mus = 0.99;
+    medium.sigma_a = 0.01;
+    medium.sigma_s = 0.99;
     medium.n = 1.3;
     const scene::MeshGeometry geometry(scene::BuildShape(sphere, place), medium, {0.0, 0.0, -1.0});
     Run(state, geometry, config, 20'000);

@@ -82,8 +82,8 @@ int main(int argc, char** argv) {
         scene::Transform t;
         t.translate = {0.0, 0.0, radius};
         Medium m;
-        m.mua = 0.01;
-        m.mus = 0.99;
+        m.sigma_a = 0.01;
+        m.sigma_s = 0.99;
         m.n = 1.3;
         const scene::MeshGeometry sphere(scene::BuildShape(s, t), m, {0.0, 0.0, -1.0});
         const Results r = Summarize(Run(sphere, config, photons), config);

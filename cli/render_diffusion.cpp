@@ -239,14 +239,14 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
                     if (where.empty() && l.model == "auto") where = l.where;
                 table = LoadAutoTable(s, where);
             }
-            choices = ResolveAutoLayers(*spec, object.translucent->eta, *table);
+            choices = ResolveAutoLayers(*spec, object.translucent->Eta(), *table);
             if (!common.quiet)
                 for (const LayerModelChoice& c : choices)
                     if (c.reason.rfind("auto", 0) == 0)
                         std::fprintf(stderr, "sssval: %s layer %s: %s\n", object.name.c_str(),
                                      render::LayerName(c.layer), c.reason.c_str());
         }
-        render::SwissMaterial m = spec ? render::FromSpec(*spec, object.translucent->eta)
+        render::SwissMaterial m = spec ? render::FromSpec(*spec, object.translucent->Eta())
                                        : render::PhysicalMaterial(*object.translucent, model);
         if (!s.model.empty())
             for (render::SssLayer& layer : m.layers) layer.model = model;

@@ -65,9 +65,9 @@ std::vector<LayerModelChoice> ResolveAutoLayers(scene::SwissSpec& spec, double e
         std::map<std::string, RowOverChannels> rows;
         for (int c = 0; c < 3; ++c) {
             OpticalParams p;
-            p.sigma_a = layer.mua[c];
-            p.sigma_s = layer.mus[c];
-            p.g = layer.g[c];
+            p.sigma_a = layer.media[c].sigma_a;
+            p.sigma_s = layer.media[c].sigma_s;
+            p.g = layer.media[c].g;
             p.eta = eta;
             p.thickness = layer.thickness;
             Selection s;

@@ -8,27 +8,27 @@
 
 namespace sssval {
 void OpticalParams::Validate() const {
-    if (!std::isfinite(sigma_a) || sigma_a < 0)
-        RejectValue("sigma_a", sigma_a, "must be finite and >= 0");
-    if (!std::isfinite(sigma_s) || sigma_s < 0)
-        RejectValue("sigma_s", sigma_s, "must be finite and >= 0");
-    if (!std::isfinite(g) || std::abs(g) >= 1) RejectValue("g", g, "must satisfy |g| < 1");
-    if (!std::isfinite(eta) || eta <= 0) RejectValue("eta", eta, "must be finite and > 0");
+    // The coefficients' checks are Medium's (one set of messages); the index here is relative.
+    Coefficients().ValidateCoefficients();
+    ValidateIndex("eta", eta);
     if (std::isnan(thickness) || thickness <= 0)
         RejectValue("thickness", thickness, "must be > 0 (or inf for a semi-infinite medium)");
-    if (eta_below && (!std::isfinite(*eta_below) || *eta_below <= 0))
-        RejectValue("eta_below", *eta_below, "must be finite and > 0");
-    if (sigma_a + sigma_s > kMaxCoefficient)
-        RejectValue("sigma_a + sigma_s", sigma_a + sigma_s,
-                    "must be <= " + FormatSignificant(kMaxCoefficient, 6) +
-                        " mm^-1 (a mean free path of 1 nm; the documented range)");
-    if (eta < kMinIndex || eta > kMaxIndex)
-        RejectValue("eta", eta, "must lie in [1e-3, 1e3] (the documented range)");
-    if (eta_below && (*eta_below < kMinIndex || *eta_below > kMaxIndex))
-        RejectValue("eta_below", *eta_below, "must lie in [1e-3, 1e3] (the documented range)");
+    if (eta_below) ValidateIndex("eta_below", *eta_below);
     if (!(SigmaTReduced() > 0))
         RejectValue("sigma_a + (1-g) sigma_s", SigmaTReduced(),
                     "must be > 0 (the medium must interact)");
+}
+
+OpticalParams ModelParams(const Medium& medium, double n_outside, double thickness,
+                          std::optional<double> n_below) {
+    OpticalParams p;
+    p.sigma_a = medium.sigma_a;
+    p.sigma_s = medium.sigma_s;
+    p.g = medium.g;
+    p.eta = medium.n / n_outside;
+    p.thickness = thickness;
+    if (n_below) p.eta_below = medium.n / *n_below;
+    return p;
 }
 
 std::string OpticalParams::Describe() const {

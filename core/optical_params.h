@@ -1,5 +1,6 @@
 #pragma once
-// Optical parameters of a homogeneous medium, the one value type every model and the MC share.
+// Optical parameters of a homogeneous medium as the models see it: one channel's Medium
+// (core/medium.h) behind one interface, with a relative index, and the slab around it.
 //
 // Conventions (docs/design.md#conventions, docs/formulas.md#0-conventions):
 //   - lengths in mm, coefficients in mm^-1;
@@ -7,26 +8,13 @@
 //   - eta_below is the relative index at the bottom face of a slab (n_medium / n_below);
 //     when absent, the medium below is the same as the medium above.
 
-#include <limits>
 #include <optional>
 #include <string>
 
 #include "core/errors.h"
+#include "core/medium.h"
 
 namespace sssval {
-
-inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-/// The documented range of media (issue 14, point 5). Beyond it double arithmetic overflows
-/// (mua = mus = 1e308 gave mu_t = inf and Rd 0) or a photon needs astronomically many steps
-/// (sigma_s' = 1e300 with g = 0.999999 ran for ever), and radiative transfer itself stops
-/// applying long before:
-/// - every attenuation coefficient (sigma_a, sigma_s, their sum sigma_t) is at most
-///   kMaxCoefficient = 1e6 mm^-1, a mean free path of 1 nm;
-/// - refractive indices (absolute, and relative eta) lie in [kMinIndex, kMaxIndex].
-inline constexpr double kMaxCoefficient = 1e6;  ///< mm^-1
-inline constexpr double kMinIndex = 1e-3;
-inline constexpr double kMaxIndex = 1e3;
 
 struct OpticalParams {
     double sigma_a = 0.0;             ///< absorption coefficient (mm^-1), >= 0
@@ -43,19 +31,29 @@ struct OpticalParams {
     bool IsSemiInfinite() const { return thickness == kInfinity; }
     double EtaBelow() const { return eta_below.value_or(eta); }
 
-    double SigmaT() const { return sigma_a + sigma_s; }
-    double Albedo() const { return sigma_s / SigmaT(); }
-    double SigmaSReduced() const { return (1.0 - g) * sigma_s; }  ///< sigma_s' = (1-g) sigma_s
-    double SigmaTReduced() const {
-        return sigma_a + SigmaSReduced();
-    }  ///< sigma_t' = sigma_a + sigma_s'
-    double AlbedoReduced() const { return SigmaSReduced() / SigmaTReduced(); }  ///< alpha'
-    /// Transport mean free path 1/sigma_t' (mm): the unit "mfp" in reports.
-    double MeanFreePath() const { return 1.0 / SigmaTReduced(); }
+    /// The Medium of these coefficients in an outside of absolute index n_outside: n = eta
+    /// n_outside (exactly eta for the default n_outside = 1).
+    Medium Coefficients(double n_outside = 1.0) const {
+        return Medium{sigma_a, sigma_s, g, eta * n_outside};
+    }
+    // The derived quantities are Medium's (computed in one place).
+    double SigmaT() const { return Coefficients().SigmaT(); }
+    double Albedo() const { return Coefficients().Albedo(); }
+    double SigmaSReduced() const { return Coefficients().SigmaSReduced(); }
+    double SigmaTReduced() const { return Coefficients().SigmaTReduced(); }
+    double AlbedoReduced() const { return Coefficients().AlbedoReduced(); }
+    double MeanFreePath() const { return Coefficients().MeanFreePath(); }
 
     /// \brief A short human-readable description, e.g. for plot titles and provenance.
     std::string Describe() const;
 };
+
+/// \brief The models' parameters of `medium` under an outside of absolute index n_outside
+///        (eta = n / n_outside), as a slab of `thickness` (kInfinity: semi-infinite) over a
+///        medium of index n_below (eta_below = n / n_below) when given. The one conversion from
+///        a Medium to OpticalParams; not validated (the caller validates).
+OpticalParams ModelParams(const Medium& medium, double n_outside, double thickness = kInfinity,
+                          std::optional<double> n_below = std::nullopt);
 
 /// \brief Builds a validated OpticalParams from the reduced scattering coefficient with g = 0.
 OpticalParams FromReduced(double sigma_a, double sigma_s_prime, double eta);

@@ -12,7 +12,7 @@
 
 #include <concepts>
 
-#include "core/optical_params.h"
+#include "core/medium.h"
 #include "core/vec3.h"
 
 namespace sssval::mc {
@@ -20,30 +20,31 @@ namespace sssval::mc {
 inline constexpr int kOutsideTop = -1;     ///< the side the light comes from (reflectance)
 inline constexpr int kOutsideBottom = -2;  ///< the far side (transmittance)
 
-/// Optical properties of one region, with the derived quantities the kernel needs.
-struct Medium {
-    double mua = 0.0;      ///< mm^-1
-    double mus = 0.0;      ///< mm^-1
-    double mut = 0.0;      ///< mua + mus (mm^-1)
-    double inv_mut = 0.0;  ///< 1 / mut (mm), kInfinity when mut = 0 (a clear region)
-    double albedo = 0.0;   ///< mus / mut (0 when mut = 0)
-    double g = 0.0;        ///< Henyey-Greenstein mean cosine
-    double n = 1.0;        ///< absolute refractive index
-};
+/// One region's medium as the kernel reads it in its hot loop: a Medium (core/medium.h) with
+/// the derived quantities the kernel needs precomputed (Medium's own, computed once per region
+/// instead of once per step).
+struct KernelMedium {
+    double sigma_a = 0.0;      ///< mm^-1
+    double sigma_s = 0.0;      ///< mm^-1
+    double sigma_t = 0.0;      ///< sigma_a + sigma_s (mm^-1)
+    double inv_sigma_t = 0.0;  ///< 1 / sigma_t (mm), kInfinity when sigma_t = 0 (a clear region)
+    double albedo = 0.0;       ///< sigma_s / sigma_t (0 when sigma_t = 0)
+    double g = 0.0;            ///< Henyey-Greenstein mean cosine
+    double n = 1.0;            ///< absolute refractive index
 
-/// \brief The Medium of coefficients mua, mus (mm^-1), HG g and absolute index n, with its
-/// derived quantities (no validation: the caller validates).
-inline Medium MakeMedium(double mua, double mus, double g, double n) {
-    Medium m;
-    m.mua = mua;
-    m.mus = mus;
-    m.mut = mua + mus;
-    m.inv_mut = m.mut > 0.0 ? 1.0 / m.mut : kInfinity;
-    m.albedo = m.mut > 0.0 ? mus / m.mut : 0.0;
-    m.g = g;
-    m.n = n;
-    return m;
-}
+    KernelMedium() = default;
+    /// \brief The kernel's form of `medium` (not validated: it was, where it was read).
+    explicit KernelMedium(const Medium& medium)
+        : sigma_a(medium.sigma_a),
+          sigma_s(medium.sigma_s),
+          sigma_t(medium.SigmaT()),
+          inv_sigma_t(medium.InvSigmaT()),
+          albedo(medium.Albedo()),
+          g(medium.g),
+          n(medium.n) {}
+    /// The Medium it was built from.
+    Medium Coefficients() const { return Medium{sigma_a, sigma_s, g, n}; }
+};
 
 /// The interface a ray reaches first.
 struct Interface {
@@ -65,7 +66,7 @@ concept Geometry = requires(const G& geometry, const Vec3& origin, const Vec3& d
     /// max_distance (the free path to the next collision): the common case costs less.
     { geometry.NextInterfaceWithin(origin, direction, region, 1.0) } -> std::same_as<Interface>;
     /// The medium of a region >= 0.
-    { geometry.MediumOf(region) } -> std::same_as<const Medium&>;
+    { geometry.MediumOf(region) } -> std::same_as<const KernelMedium&>;
     /// Number of medium regions (absorption is tallied per region).
     { geometry.Regions() } -> std::same_as<int>;
 };

@@ -10,7 +10,7 @@ LayerGeometry::LayerGeometry(const LayerStack& stack)
     double z = 0.0;
     for (int i = 0; i < count; ++i) {
         const Layer& layer = stack.layers[static_cast<std::size_t>(i)];
-        media_.push_back(MakeMedium(layer.mua, layer.mus, layer.g, layer.n));
+        media_.emplace_back(layer);  // a Layer is a Medium and its thickness
         top_.push_back(z);
         z += layer.thickness;  // kInfinity for a semi-infinite last layer
     }

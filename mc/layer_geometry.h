@@ -47,14 +47,14 @@ class LayerGeometry {
         return NextInterface(origin, direction, region);
     }
 
-    const Medium& MediumOf(int region) const { return media_[region]; }
+    const KernelMedium& MediumOf(int region) const { return media_[region]; }
     int Regions() const { return static_cast<int>(media_.size()); }
 
   private:
     // By value: a reference to the kernel's position would force it out of registers.
     Interface Enter(double z, double dz, int region) const;
 
-    std::vector<Medium> media_;
+    std::vector<KernelMedium> media_;
     std::vector<double> top_;         ///< top_[i] = z of the top of layer i; top_[L] = bottom
     std::vector<double> neighbor_n_;  ///< [2i] index above layer i, [2i + 1] below it
     std::vector<int> neighbor_;       ///< [2i] region above layer i, [2i + 1] below it

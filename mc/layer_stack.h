@@ -18,16 +18,10 @@ namespace sssval::mc {
 /// per-layer tallies (absorption per layer in every photon record) within memory.
 inline constexpr std::size_t kMaxLayers = 100'000;
 
-/// One homogeneous layer.
-struct Layer {
-    double mua = 0.0;              ///< absorption coefficient (mm^-1), finite, >= 0
-    double mus = 0.0;              ///< scattering coefficient (mm^-1), finite, >= 0
-    double g = 0.0;                ///< Henyey-Greenstein mean cosine, |g| < 1 (0 = isotropic)
-    double n = 1.0;                ///< absolute refractive index, finite, > 0
+/// One homogeneous layer: a Medium (core/medium.h: sigma_a, sigma_s, g and the absolute index
+/// n) and its thickness.
+struct Layer : Medium {
     double thickness = kInfinity;  ///< mm, > 0; kInfinity only for the last layer
-
-    double Mut() const { return mua + mus; }                         ///< mu_t (mm^-1)
-    double Albedo() const { return Mut() > 0 ? mus / Mut() : 0.0; }  ///< mu_s / mu_t
 };
 
 /// Layers from the top (z = 0) down, with the ambient absolute indices above and below.
@@ -37,8 +31,9 @@ struct LayerStack {
     std::vector<Layer> layers;
 
     /// \brief Throws BadInput naming the field, e.g. "layers[1].thickness = -1:
-    /// must be > 0", for: zero or more than kMaxLayers layers, NaN anywhere, n <= 0, |g| >= 1, mua
-    /// or mus < 0 or infinite, thickness <= 0, or infinite on a layer that is not the last one.
+    /// must be > 0", for: zero or more than kMaxLayers layers, a layer's Medium that fails
+    /// Medium::Validate ("layers[1].sigma_a = -1: ..."), thickness <= 0 or NaN, or infinite on a
+    /// layer that is not the last one, and n_above, n_below outside ValidateIndex.
     void Validate() const;
 
     /// z of the top of layer i (mm); z_top(layers.size()) is the bottom of the stack.

@@ -129,8 +129,8 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
             record.Lost(w);
             break;
         }
-        const Medium& medium = geometry.MediumOf(region);
-        const double free_path = medium.mut > 0.0 ? tau * medium.inv_mut : kInfinity;
+        const KernelMedium& medium = geometry.MediumOf(region);
+        const double free_path = medium.sigma_t > 0.0 ? tau * medium.inv_sigma_t : kInfinity;
         // Only an interface nearer than the collision matters (a mesh would set tfar to it).
         const Interface hit = geometry.NextInterfaceWithin(pos, dir, region, free_path);
 
@@ -180,8 +180,8 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
         }
         pos = pos + hit.distance * dir;
         path += hit.distance;
-        if (medium.mut > 0.0) {
-            tau -= hit.distance * medium.mut;
+        if (medium.sigma_t > 0.0) {
+            tau -= hit.distance * medium.sigma_t;
             if (tau < 0.0) tau = 0.0;  // rounding when the collision falls on the interface
         }
         const FresnelEvent f = EvaluateFresnel(dir, hit.normal, hit.n_here, hit.n_beyond);

@@ -53,15 +53,15 @@ inline constexpr std::uint64_t kChannelStreamBlock =
 
 /// The three channels' media of one object (one index of refraction).
 struct ChromaticMedium {
-    std::array<mc::Medium, 3> channel;
+    std::array<mc::KernelMedium, 3> channel;
     bool same_g = true;  ///< the three g equal: no phase-function weight
 
-    explicit ChromaticMedium(const std::array<mc::Medium, 3>& media)
+    explicit ChromaticMedium(const std::array<mc::KernelMedium, 3>& media)
         : channel(media), same_g(media[0].g == media[1].g && media[0].g == media[2].g) {}
     /// All three channels' coefficients equal: one kernel walk serves them all.
     bool Grey() const {
-        auto same = [](const mc::Medium& a, const mc::Medium& b) {
-            return a.mua == b.mua && a.mus == b.mus && a.g == b.g;
+        auto same = [](const mc::KernelMedium& a, const mc::KernelMedium& b) {
+            return a.sigma_a == b.sigma_a && a.sigma_s == b.sigma_s && a.g == b.g;
         };
         return same(channel[0], channel[1]) && same(channel[0], channel[2]);
     }
@@ -94,7 +94,7 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
                              const mc::TransportControls& controls, const mc::Entry& entry,
                              const scene::Rgb& hero, mc::EventRng& rng, mc::PhotonRng& choices,
                              Record& record) {
-    const std::array<mc::Medium, 3>& m = medium.channel;
+    const std::array<mc::KernelMedium, 3>& m = medium.channel;
     Vec3 pos = entry.position;
     Vec3 dir = entry.direction;
     const mc::Interface first = geometry.NextInterface(pos, dir, mc::kOutsideTop);
@@ -116,7 +116,7 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
     const double hero_sum = hero[0] + hero[1] + hero[2];
     const scene::Rgb q{hero[0] / hero_sum, hero[1] / hero_sum, hero[2] / hero_sum};
     const int j = PickChannel(hero, hero_sum, choices.Uniform());
-    const mc::Medium& mj = m[static_cast<std::size_t>(j)];
+    const mc::KernelMedium& mj = m[static_cast<std::size_t>(j)];
     scene::Rgb w{1.0, 1.0, 1.0}, r{1.0, 1.0, 1.0};
     // One event: w_c *= f_c, r_k *= p_k, then both scaled so that the largest r of a channel
     // that can be the hero (q > 0) is 1, so that sum q r >= min q > 0. False when no such
@@ -161,7 +161,7 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
             record.Lost();
             break;
         }
-        const double free_path = mj.mut > 0.0 ? draw.tau * mj.inv_mut : kInfinity;
+        const double free_path = mj.sigma_t > 0.0 ? draw.tau * mj.inv_sigma_t : kInfinity;
         const mc::Interface hit = geometry.NextInterfaceWithin(pos, dir, region, free_path);
 
         if (free_path < hit.distance) {
@@ -169,9 +169,9 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
             ++collisions;
             scene::Rgb f, p;
             for (std::size_t c = 0; c < 3; ++c) {
-                const double e = std::exp(-m[c].mut * free_path);
-                f[c] = m[c].mus * e;
-                p[c] = m[c].mut * e;
+                const double e = std::exp(-m[c].sigma_t * free_path);
+                f[c] = m[c].sigma_s * e;
+                p[c] = m[c].sigma_t * e;
             }
             draw = rng.Next();
             if (!update(f, p)) {
@@ -214,7 +214,7 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
         pos = pos + hit.distance * dir;
         {
             scene::Rgb e;
-            for (std::size_t c = 0; c < 3; ++c) e[c] = std::exp(-m[c].mut * hit.distance);
+            for (std::size_t c = 0; c < 3; ++c) e[c] = std::exp(-m[c].sigma_t * hit.distance);
             if (!update(e, e)) {
                 record.Lost();
                 break;

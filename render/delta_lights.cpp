@@ -168,7 +168,7 @@ DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights) : scene_(
                     if (Dot(p.normal, x) - p.offset > 1e-9 * scale) planes.convex = false;
         }
         alone_ = surfaces.Objects() == 1 && planes.convex;
-        const double eta = scene.Scene().objects[static_cast<std::size_t>(i)].translucent->eta;
+        const double eta = scene.Scene().objects[static_cast<std::size_t>(i)].translucent->Eta();
         planes.beams.resize(lights_.size());
         for (std::size_t l = 0; l < lights_.size(); ++l) {
             if (lights_[l].kind != Kind::kDirectional) continue;
@@ -226,16 +226,16 @@ void DeltaLights::Add(int object, const Plane& plane, std::uint32_t plane_index,
             return;
     }
     if (area && scene_.Lights().Intersect(x, to_light, light_distance)) return;  // a light between
-    const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
+    const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->Eta();
     scene::Rgb& sum = out[scene_.Camera().IsFront(x, plane.normal) ? 0 : 1];
     for (std::size_t c = 0; c < 3; ++c) {
         if (!(power[c] > 0.0)) continue;
-        const mc::Medium& medium = translucent.channels[c].MediumOf(0);
+        const mc::KernelMedium& medium = translucent.channels[c].MediumOf(0);
         const double phase =
             mc::HenyeyGreensteinPdf(medium.g, Dot(beam.direction, -1.0 * incident)) /
             (2.0 * std::numbers::pi);
-        sum[c] +=
-            power[c] * cos_y * beam.spread * std::exp(-medium.mut * inside) * phase / (eta * eta);
+        sum[c] += power[c] * cos_y * beam.spread * std::exp(-medium.sigma_t * inside) * phase /
+                  (eta * eta);
     }
 }
 
@@ -251,7 +251,7 @@ void DeltaLights::AddDirect(int object, const std::vector<scene::Light>& lights,
                             const Vec3& v, const Vec3& incident, scene::Rgb out[2],
                             std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
-    const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
+    const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->Eta();
     for (std::size_t l = 0; l < lights.size(); ++l) {
         const scene::Light& light = lights[l];
         for (std::uint32_t k = 0; k < planes.planes.size(); ++k) {
@@ -330,7 +330,7 @@ void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights, 
                            std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
     const TranslucentObject& translucent = *scene_.Translucent(object);
-    const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
+    const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->Eta();
     for (std::size_t l = 0; l < lights.size(); ++l) {
         const scene::Light& light = lights[l];
         const bool directional = light.kind == Kind::kDirectional;
@@ -411,11 +411,11 @@ void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights, 
             scene::Rgb& sum = out[scene_.Camera().IsFront(beam->entry, entry.normal) ? 0 : 1];
             for (std::size_t c = 0; c < 3; ++c) {
                 if (!(power[c] > 0.0)) continue;
-                const mc::Medium& medium = translucent.channels[c].MediumOf(0);
+                const mc::KernelMedium& medium = translucent.channels[c].MediumOf(0);
                 const double phase = mc::HenyeyGreensteinPdf(medium.g, Dot(d, -1.0 * incident)) /
                                      (2.0 * std::numbers::pi);
                 sum[c] += weight * power[c] * cos_y * beam->spread * reflectance *
-                          std::exp(-medium.mut * beam->inside) * phase / (eta * eta);
+                          std::exp(-medium.sigma_t * beam->inside) * phase / (eta * eta);
             }
         }
     }

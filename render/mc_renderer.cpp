@@ -117,9 +117,9 @@ class PathTracer {
                 media_.emplace_back();
                 continue;
             }
-            media_.emplace_back(std::array<mc::Medium, 3>{object->channels[0].MediumOf(0),
-                                                          object->channels[1].MediumOf(0),
-                                                          object->channels[2].MediumOf(0)});
+            media_.emplace_back(std::array<mc::KernelMedium, 3>{object->channels[0].MediumOf(0),
+                                                                object->channels[1].MediumOf(0),
+                                                                object->channels[2].MediumOf(0)});
         }
     }
 

@@ -67,7 +67,7 @@ RenderScene::RenderScene(const scene::Scene& scene)
                 continue;
             }
             const scene::TranslucentMaterial& m = *object.translucent;
-            auto medium = [&](int c) { return mc::MakeMedium(m.mua[c], m.mus[c], m.g[c], m.eta); };
+            auto medium = [&](std::size_t c) { return m.channels[c]; };  // validated by the reader
             // "up" only names the exit port of the MC tallies; a renderer counts every exit.
             auto geometry =
                 std::make_unique<scene::MeshGeometry>(mesh, medium(0), Vec3{0.0, 0.0, 1.0}, 1.0);
@@ -92,10 +92,9 @@ RenderScene::RenderScene(const scene::Scene& scene)
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
             if (!translucent_[i]) continue;
             if (scene::InsideClosedMesh(surfaces_.Mesh(static_cast<int>(i)), at))
-                throw BadInput(
-                    scene.name + ": lights[" + std::to_string(k) + "] (" + what +
-                    ") lies inside object '" + scene.objects[i].name +
-                    "' (translucent): a light inside a medium is not supported");
+                throw BadInput(scene.name + ": lights[" + std::to_string(k) + "] (" + what +
+                               ") lies inside object '" + scene.objects[i].name +
+                               "' (translucent): a light inside a medium is not supported");
         }
     }
 }

@@ -24,7 +24,7 @@ namespace sssval::render {
 /// channel's coefficients (the boundary, and so the index of refraction, is shared).
 class ChannelGeometry {
   public:
-    ChannelGeometry(const scene::MeshGeometry& mesh, const mc::Medium& medium)
+    ChannelGeometry(const scene::MeshGeometry& mesh, const Medium& medium)
         : mesh_(&mesh), medium_(medium) {}
     mc::Interface NextInterface(const Vec3& origin, const Vec3& direction, int region) const {
         return mesh_->NextInterface(origin, direction, region);
@@ -33,12 +33,12 @@ class ChannelGeometry {
                                       double max_distance) const {
         return mesh_->NextInterfaceWithin(origin, direction, region, max_distance);
     }
-    const mc::Medium& MediumOf(int /*region*/) const { return medium_; }
+    const mc::KernelMedium& MediumOf(int /*region*/) const { return medium_; }
     int Regions() const { return 1; }
 
   private:
     const scene::MeshGeometry* mesh_;
-    mc::Medium medium_;
+    mc::KernelMedium medium_;
 };
 static_assert(mc::Geometry<ChannelGeometry>);
 

@@ -23,20 +23,13 @@ ModelVariant ParseModelVariant(const std::string& name) {
 
 SwissMaterial PhysicalMaterial(const scene::TranslucentMaterial& m, const std::string& model) {
     SwissMaterial s;
-    s.eta = m.eta;
+    s.eta = m.Eta();
     SssLayer& top = s.layers[kTop];
     top.weight = 1.0;
     const ModelVariant variant = ParseModelVariant(model);
     top.model = variant.model;
     top.auto_thickness = variant.auto_thickness;
-    for (int c = 0; c < 3; ++c) {
-        OpticalParams p;
-        p.sigma_a = m.mua[c];
-        p.sigma_s = m.mus[c];
-        p.g = m.g[c];
-        p.eta = m.eta;
-        top.channels[c] = p;
-    }
+    for (std::size_t c = 0; c < 3; ++c) top.channels[c] = ModelParams(m.channels[c], 1.0);
     return s;
 }
 
@@ -52,10 +45,10 @@ SwissMaterial FromSpec(const scene::SwissSpec& spec, double eta) {
         out.model = in.model;
         out.thickness = in.thickness;
         out.auto_thickness = in.auto_thickness;
-        for (int c = 0; c < 3; ++c) {
-            out.channels[c].sigma_a = in.mua[c];
-            out.channels[c].sigma_s = in.mus[c];
-            out.channels[c].g = in.g[c];
+        for (std::size_t c = 0; c < 3; ++c) {
+            out.channels[c].sigma_a = in.media[c].sigma_a;
+            out.channels[c].sigma_s = in.media[c].sigma_s;
+            out.channels[c].g = in.media[c].g;
             out.channels[c].eta = eta;
         }
     }

@@ -132,26 +132,29 @@ ordered_json MaterialJson(const Object& o, std::size_t i) {
         j["albedo"] = Array(o.lambert->albedo);
         return j;
     }
-    const TranslucentMaterial& m = *o.translucent;
-    if (!(m.g[0] == m.g[1] && m.g[1] == m.g[2]))
-        throw BlenderExportRefusal(
-            who + ": the anisotropy g differs between channels (" + ordered_json(m.g[0]).dump() +
-            ", " + ordered_json(m.g[1]).dump() + ", " + ordered_json(m.g[2]).dump() +
-            "); Cycles' Volume Scatter has one g");
-    if (!(std::abs(m.g[0]) <= kCyclesMaxAnisotropy))
-        throw BlenderExportRefusal(who + ": |g| = " + ordered_json(std::abs(m.g[0])).dump() +
+    const TranslucentMaterial& material = *o.translucent;
+    const Rgb mua = PerChannel(material.channels, &Medium::sigma_a);
+    const Rgb mus = PerChannel(material.channels, &Medium::sigma_s);
+    const Rgb g = PerChannel(material.channels, &Medium::g);
+    if (!(g[0] == g[1] && g[1] == g[2]))
+        throw BlenderExportRefusal(who + ": the anisotropy g differs between channels (" +
+                                   ordered_json(g[0]).dump() + ", " + ordered_json(g[1]).dump() +
+                                   ", " + ordered_json(g[2]).dump() +
+                                   "); Cycles' Volume Scatter has one g");
+    if (!(std::abs(g[0]) <= kCyclesMaxAnisotropy))
+        throw BlenderExportRefusal(who + ": |g| = " + ordered_json(std::abs(g[0])).dump() +
                                    " > 0.999, where Cycles clamps the anisotropy");
     j["type"] = "translucent";
-    j["eta"] = m.eta;
-    j["mua"] = Array(m.mua);
-    j["mus"] = Array(m.mus);
-    j["g"] = m.g[0];
+    j["eta"] = material.Eta();
+    j["mua"] = Array(mua);
+    j["mus"] = Array(mus);
+    j["g"] = g[0];
     // sigma_s = colour * density (Volume Scatter), sigma_a = (1 - colour) * density (Volume
     // Absorption); density the largest channel keeps each colour in [0, 1].
-    const ColourStrength s = Split(m.mus);
+    const ColourStrength s = Split(mus);
     j["scatter_color"] = Array(s.colour);
     j["scatter_density"] = s.strength;
-    const ColourStrength a = Split(m.mua);
+    const ColourStrength a = Split(mua);
     Rgb absorption_colour{1.0, 1.0, 1.0};
     if (a.strength > 0)
         for (int k = 0; k < 3; ++k) absorption_colour[k] = 1.0 - a.colour[k];

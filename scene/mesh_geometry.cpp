@@ -11,27 +11,22 @@ namespace sssval::scene {
 
 namespace {
 
-mc::Medium Derived(const mc::Medium& m) {
-    auto require = [](const char* field, double v, bool ok, const char* what) {
-        if (!std::isfinite(v) || !ok) RejectValue(field, v, what);
-    };
-    require("medium.mua", m.mua, m.mua >= 0.0, "must be finite and >= 0");
-    require("medium.mus", m.mus, m.mus >= 0.0, "must be finite and >= 0");
-    require("medium.g", m.g, m.g > -1.0 && m.g < 1.0, "must be in (-1, 1)");
-    require("medium.n", m.n, m.n > 0.0, "must be finite and > 0");
-    mc::Medium d = m;
-    d.mut = m.mua + m.mus;
-    d.inv_mut = d.mut > 0.0 ? 1.0 / d.mut : kInfinity;
-    d.albedo = d.mut > 0.0 ? m.mus / d.mut : 0.0;
-    return d;
+// A medium is validated once, where it is read (the scene reader, LayerStack::Validate for
+// `sssval mc` on a mesh; docs/design.md#one-medium): here an invalid one is a caller's bug.
+mc::KernelMedium CheckedKernelMedium(const Medium& m) {
+    try {
+        m.Validate();
+    } catch (const BadInput& e) {
+        throw std::logic_error(std::string("MeshGeometry: an unvalidated medium: ") + e.what());
+    }
+    return mc::KernelMedium(m);
 }
 
 Vec3 UnitUp(const Vec3& up) {
     const double length = Length(up);
     if (!std::isfinite(length) || !(length > 0.0))
-        throw BadInput(
-            "up = (" + FormatSignificant(up.x, 17) + ", " + FormatSignificant(up.y, 17) + ", " +
-            FormatSignificant(up.z, 17) + "): must be a nonzero finite vector");
+        throw BadInput("up = (" + FormatSignificant(up.x, 17) + ", " + FormatSignificant(up.y, 17) +
+                       ", " + FormatSignificant(up.z, 17) + "): must be a nonzero finite vector");
     return (1.0 / length) * up;
 }
 
@@ -46,11 +41,11 @@ const TriangleMesh& Validated(const TriangleMesh& mesh) {
 
 }  // namespace
 
-MeshGeometry::MeshGeometry(const TriangleMesh& mesh, const mc::Medium& medium, const Vec3& up,
+MeshGeometry::MeshGeometry(const TriangleMesh& mesh, const Medium& medium, const Vec3& up,
                            double n_outside, bool use_clearance)
     : clearance_(Validated(mesh)),
       use_clearance_(use_clearance),
-      medium_(Derived(medium)),
+      medium_(CheckedKernelMedium(medium)),
       up_(UnitUp(up)),
       n_outside_(n_outside) {
     if (!std::isfinite(n_outside) || !(n_outside > 0.0))

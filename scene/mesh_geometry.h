@@ -26,8 +26,8 @@
 // Thread safety: every member is const after construction; any number of threads may trace
 // photons through one MeshGeometry at once.
 
-#include "mc/geometry.h"
 #include "core/errors.h"
+#include "mc/geometry.h"
 #include "scene/clearance_grid.h"
 #include "scene/embree_scene.h"
 #include "scene/triangle_mesh.h"
@@ -36,15 +36,17 @@ namespace sssval::scene {
 
 class MeshGeometry {
   public:
-    /// \brief The medium `medium` (its mua, mus, g and absolute index n; mut, inv_mut and albedo
-    /// are derived here) inside `mesh`, surrounded by index n_outside.
+    /// \brief The medium `medium` (core/medium.h: sigma_a, sigma_s, g and the absolute index n)
+    /// inside `mesh`, surrounded by index n_outside.
     /// \param up unit-free direction towards the light's side (normalized here)
     /// \param use_clearance false: always ask Embree (for tests of the shortcut)
+    /// \pre medium is valid (Medium::Validate: validated where it was read); std::logic_error
+    ///      otherwise
     /// \throw BadInput for a mesh that is not closed and outward (the message of
     ///        ValidateClosedMesh, naming the mesh and the first bad edge or triangle), or a bad
-    ///        value ("medium.g = 1: must be in (-1, 1)", "up = (0, 0, 0): must be a nonzero
+    ///        value ("up = (0, 0, 0): must be a nonzero
     ///        finite vector", "n_outside = 0: must be finite and > 0")
-    MeshGeometry(const TriangleMesh& mesh, const mc::Medium& medium, const Vec3& up,
+    MeshGeometry(const TriangleMesh& mesh, const Medium& medium, const Vec3& up,
                  double n_outside = 1.0, bool use_clearance = true);
 
     mc::Interface NextInterface(const Vec3& origin, const Vec3& direction, int region) const {
@@ -56,7 +58,7 @@ class MeshGeometry {
     mc::Interface NextInterfaceWithin(const Vec3& origin, const Vec3& direction, int region,
                                       double max_distance) const;
 
-    const mc::Medium& MediumOf(int /*region*/) const { return medium_; }
+    const mc::KernelMedium& MediumOf(int /*region*/) const { return medium_; }
     int Regions() const { return 1; }
 
     const EmbreeScene& Scene() const { return scene_; }
@@ -66,7 +68,7 @@ class MeshGeometry {
     EmbreeScene scene_;
     ClearanceGrid clearance_;
     bool use_clearance_;
-    mc::Medium medium_;
+    mc::KernelMedium medium_;
     Vec3 up_;
     double n_outside_;
 };

@@ -15,7 +15,7 @@ namespace sssval::scene {
 // The mesh geometry in the entry frame, with the entry point as the radial centre.
 class EntryFrameGeometry {
   public:
-    EntryFrameGeometry(const TriangleMesh& m, const mc::Medium& medium, double n_outside)
+    EntryFrameGeometry(const TriangleMesh& m, const Medium& medium, double n_outside)
         : mesh(m, medium, Vec3{0.0, 0.0, -1.0}, n_outside) {}
     MeshGeometry mesh;
     mc::Interface NextInterface(const Vec3& o, const Vec3& d, int region) const {
@@ -25,7 +25,7 @@ class EntryFrameGeometry {
                                       double max_distance) const {
         return mesh.NextInterfaceWithin(o, d, region, max_distance);
     }
-    const mc::Medium& MediumOf(int region) const { return mesh.MediumOf(region); }
+    const mc::KernelMedium& MediumOf(int region) const { return mesh.MediumOf(region); }
     int Regions() const { return 1; }
     Vec3 RadialCenter() const { return {0.0, 0.0, 0.0}; }
 };
@@ -62,7 +62,7 @@ MeshRun::MeshRun(const nlohmann::ordered_json& geometry, const mc::SimulationCon
         throw BadInput("geometry: a mesh holds one medium: give exactly one layer");
     const mc::Layer& layer = simulation.stack.layers[0];
     frame_ = std::make_shared<const EntryFrameGeometry>(
-        mesh, mc::MakeMedium(layer.mua, layer.mus, layer.g, layer.n), simulation.stack.n_above);
+        mesh, layer, simulation.stack.n_above);  // a Layer is its Medium and a thickness
 
     // The entry point must lie on a face the beam enters.
     const mc::Interface first =

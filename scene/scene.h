@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/medium.h"
 #include "core/vec3.h"
 #include "scene/swiss_spec.h"
 
@@ -90,13 +91,21 @@ struct Transform {
     Vec3 translate{0.0, 0.0, 0.0};
 };
 
-/// A homogeneous translucent medium behind a smooth dielectric boundary (per channel).
+/// A homogeneous translucent medium behind a smooth dielectric boundary: one Medium per channel
+/// (core/medium.h), validated once, by the scene reader (scene_file.h). The boundary is shared,
+/// so the three channels' index n is the same: the object's absolute index, which is also its
+/// eta = n_object / n_outside, the outside being n = 1.
 struct TranslucentMaterial {
-    Rgb mua{0.0, 0.0, 0.0};  ///< mm^-1, >= 0
-    Rgb mus{0.0, 0.0, 0.0};  ///< mm^-1, >= 0
-    Rgb g{0.0, 0.0, 0.0};    ///< |g| < 1
-    double eta = 1.3;        ///< n_object / n_outside (outside is n = 1), > 0
-    std::string origin;      ///< how it was given: "coefficients", "preset skin1", "artist ..."
+    static constexpr double kDefaultEta = 1.3;
+    ChannelMedia channels{Medium{0.0, 0.0, 0.0, kDefaultEta}, Medium{0.0, 0.0, 0.0, kDefaultEta},
+                          Medium{0.0, 0.0, 0.0, kDefaultEta}};
+    std::string origin;  ///< how it was given: "coefficients", "preset skin1", "artist ..."
+
+    /// n_object / n_outside (the outside is n = 1): the channels' common n.
+    double Eta() const { return channels[0].n; }
+    void SetEta(double eta) {
+        for (Medium& m : channels) m.n = eta;
+    }
 };
 
 /// An opaque Lambertian reflector (floors, walls).

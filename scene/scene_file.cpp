@@ -415,6 +415,7 @@ class SceneReader {
         if (type == "swiss") {
             TranslucentMaterial physical;
             object.swiss = ReadSwissMaterial(doc_, p, physical);
+            CheckMedia(p, physical);
             object.translucent = physical;
             return;
         }
@@ -428,23 +429,51 @@ class SceneReader {
             doc_.CheckObject(p, {"type", "preset", "eta"});
             const MeasuredMaterial& row = PresetAt(doc_, p / "preset");
             // Jensen 2001 tabulates sigma_s' only: g = 0 and sigma_s = sigma_s'.
-            m.mua = row.sigma_a;
-            m.mus = row.sigma_s_prime;
-            m.g = {0.0, 0.0, 0.0};
-            m.eta = Eta(p / "eta", row.eta);
+            for (std::size_t c = 0; c < 3; ++c) {
+                m.channels[c].sigma_a = row.sigma_a[c];
+                m.channels[c].sigma_s = row.sigma_s_prime[c];
+                m.channels[c].g = 0.0;
+            }
+            m.SetEta(Eta(p / "eta", row.eta));
             m.origin = "preset " + std::string(row.name) + " [Jensen2001]";
         } else if (doc_.Has(p / "scatter_color")) {
             doc_.CheckObject(p, {"type", "scatter_color", "scatter_radius", "eta", "g", "model"});
             ReadArtistMaterial(p, m);
         } else {
             doc_.CheckObject(p, {"type", "mua", "mus", "g", "eta"});
-            m.mua = Color(p / "mua", Range::kNonNegative);
-            m.mus = Color(p / "mus", Range::kNonNegative);
-            if (doc_.Has(p / "g")) m.g = Color(p / "g", Range::kAnisotropy);
-            m.eta = Eta(p / "eta", m.eta);
+            const Rgb mua = Color(p / "mua", Range::kNonNegative);
+            const Rgb mus = Color(p / "mus", Range::kNonNegative);
+            const Rgb g = doc_.Has(p / "g") ? Color(p / "g", Range::kAnisotropy) : Rgb{};
+            for (std::size_t c = 0; c < 3; ++c) {
+                m.channels[c].sigma_a = mua[c];
+                m.channels[c].sigma_s = mus[c];
+                m.channels[c].g = g[c];
+            }
+            m.SetEta(Eta(p / "eta", m.Eta()));
             m.origin = "coefficients";
         }
+        CheckMedia(p, m);
         object.translucent = m;
+    }
+
+    // The one validation of a scene's medium (docs/design.md#one-medium): Medium's checks of
+    // each channel, at the material's place in the file. The keys above were checked one by
+    // one; this adds what only the whole medium shows (the documented range of sigma_a +
+    // sigma_s, and of the index, which the file calls eta: n = eta, the outside being n = 1).
+    void CheckMedia(const JsonPointer& p, const TranslucentMaterial& m) const {
+        static constexpr const char* kChannel[] = {"R", "G", "B"};
+        try {
+            ValidateIndex("eta", m.Eta());
+        } catch (const BadInput& e) {
+            doc_.Fail(p, e.what());
+        }
+        for (std::size_t c = 0; c < 3; ++c) {
+            try {
+                m.channels[c].ValidateCoefficients();
+            } catch (const BadInput& e) {
+                doc_.Fail(p, std::string("channel ") + kChannel[c] + ": " + e.what());
+            }
+        }
     }
 
     // Scatter colour A (the total diffuse reflectance) and scatter radius l = 1 / sigma_t' (mm)
@@ -452,8 +481,9 @@ class SceneReader {
     void ReadArtistMaterial(const JsonPointer& p, TranslucentMaterial& m) const {
         const Rgb color = Color(p / "scatter_color", Range::kOpenUnit);
         const Rgb radius = Color(p / "scatter_radius", Range::kPositive);
-        if (doc_.Has(p / "g")) m.g = Color(p / "g", Range::kAnisotropy);
-        m.eta = Eta(p / "eta", m.eta);
+        const Rgb g = doc_.Has(p / "g") ? Color(p / "g", Range::kAnisotropy) : Rgb{};
+        for (std::size_t c = 0; c < 3; ++c) m.channels[c].g = g[c];
+        m.SetEta(Eta(p / "eta", m.Eta()));
         std::string model = kDefaultArtistModel;
         if (doc_.Has(p / "model")) {
             model = doc_.String(p / "model");
@@ -463,16 +493,16 @@ class SceneReader {
         static constexpr const char* kChannel[] = {"R", "G", "B"};
         for (std::size_t c = 0; c < 3; ++c) {
             ArtistSurface surface;
-            surface.eta = m.eta;
-            surface.g = m.g[c];
+            surface.eta = m.Eta();
+            surface.g = m.channels[c].g;
             const ArtistSolution solution =
                 InvertArtistTarget(model, ArtistTarget{color[c], radius[c]}, surface);
             if (!solution.params)
                 doc_.Fail(p / "scatter_color", std::string("no medium of model ") + model +
                                                    " has this colour in channel " + kChannel[c] +
                                                    ": " + solution.reason);
-            m.mua[c] = solution.params->sigma_a;
-            m.mus[c] = solution.params->sigma_s;
+            m.channels[c].sigma_a = solution.params->sigma_a;
+            m.channels[c].sigma_s = solution.params->sigma_s;
         }
         m.origin = "artist inversion (model " + model + ") of scatter_color " + json(color).dump() +
                    ", scatter_radius " + json(radius).dump();
@@ -620,9 +650,9 @@ ordered_json SwissJson(const SwissSpec& s, double eta) {
         j["weight"] = layer.weight;
         j["front_weight"] = layer.front_weight;
         j["back_weight"] = layer.back_weight;
-        j["mua"] = layer.mua;
-        j["mus"] = layer.mus;
-        j["g"] = layer.g;
+        j["mua"] = PerChannel(layer.media, &Medium::sigma_a);
+        j["mus"] = PerChannel(layer.media, &Medium::sigma_s);
+        j["g"] = PerChannel(layer.media, &Medium::g);
     }
     m["single_scattering"] = s.single_scattering;
     m["diffuse"] = {{"color", s.diffuse_color}, {"weight", s.diffuse_weight}};
@@ -647,14 +677,14 @@ ordered_json ObjectJson(const Object& o) {
     j["transform"] = TransformJson(o.transform);
     ordered_json m;
     if (o.swiss) {
-        m = SwissJson(*o.swiss, o.translucent->eta);
+        m = SwissJson(*o.swiss, o.translucent->Eta());
     } else if (o.translucent) {
         const TranslucentMaterial& t = *o.translucent;
         m["type"] = "translucent";
-        m["mua"] = t.mua;
-        m["mus"] = t.mus;
-        m["g"] = t.g;
-        m["eta"] = t.eta;
+        m["mua"] = PerChannel(t.channels, &Medium::sigma_a);
+        m["mus"] = PerChannel(t.channels, &Medium::sigma_s);
+        m["g"] = PerChannel(t.channels, &Medium::g);
+        m["eta"] = t.Eta();
         // Not the origin: a preset and its coefficients written out are the same medium and
         // render the same, so they share the source (and a cache key).
     } else if (o.lambert) {

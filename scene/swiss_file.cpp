@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/errors.h"
 #include "core/materials.h"
 #include "diffusion/artist_inversion.h"
 #include "diffusion/profile.h"
@@ -105,15 +106,25 @@ class SwissReader {
             doc_.Fail(p,
                       "needs exactly one medium: mua + mus, preset, or scatter_color + "
                       "scatter_radius");
-        if (doc_.Has(p / "g")) l.g = Color(p / "g", -1.0, 1.0, true, true);
+        for (Medium& m : l.media) m.n = eta;
+        if (doc_.Has(p / "g")) {
+            const SwissRgb g = Color(p / "g", -1.0, 1.0, true, true);
+            for (std::size_t c = 0; c < 3; ++c) l.media[c].g = g[c];
+        }
         if (doc_.Has(p / "preset")) {
             if (doc_.Has(p / "g")) doc_.Fail(p / "g", "a preset has g = 0 (Jensen 2001)");
             const MeasuredMaterial& row = PresetAt(doc_, p / "preset");
-            l.mua = row.sigma_a;
-            l.mus = row.sigma_s_prime;
+            for (std::size_t c = 0; c < 3; ++c) {
+                l.media[c].sigma_a = row.sigma_a[c];
+                l.media[c].sigma_s = row.sigma_s_prime[c];
+            }
         } else if (doc_.Has(p / "mua") || doc_.Has(p / "mus")) {
-            l.mua = Color(p / "mua", 0.0, kInfinity, false, true);
-            l.mus = Color(p / "mus", 0.0, kInfinity, false, true);
+            const SwissRgb mua = Color(p / "mua", 0.0, kInfinity, false, true);
+            const SwissRgb mus = Color(p / "mus", 0.0, kInfinity, false, true);
+            for (std::size_t c = 0; c < 3; ++c) {
+                l.media[c].sigma_a = mua[c];
+                l.media[c].sigma_s = mus[c];
+            }
         } else {
             const SwissRgb color = Color(p / "scatter_color", 0.0, 1.0, true, true);
             const SwissRgb radius = Color(p / "scatter_radius", 0.0, kInfinity, true, true);
@@ -121,15 +132,24 @@ class SwissReader {
             for (std::size_t c = 0; c < 3; ++c) {
                 ArtistSurface surface;
                 surface.eta = eta;
-                surface.g = l.g[c];
+                surface.g = l.media[c].g;
                 const ArtistSolution s =
                     InvertArtistTarget(l.model, ArtistTarget{color[c], radius[c]}, surface);
                 if (!s.params)
                     doc_.Fail(p / "scatter_color", "no medium of model " + l.model +
                                                        " has this colour in channel " +
                                                        kChannel[c] + ": " + s.reason);
-                l.mua[c] = s.params->sigma_a;
-                l.mus[c] = s.params->sigma_s;
+                l.media[c].sigma_a = s.params->sigma_a;
+                l.media[c].sigma_s = s.params->sigma_s;
+            }
+        }
+        // The one validation of the layer's medium (docs/design.md#one-medium), at the layer.
+        static constexpr const char* kChannels[] = {"R", "G", "B"};
+        for (std::size_t c = 0; c < 3; ++c) {
+            try {
+                l.media[c].ValidateCoefficients();
+            } catch (const BadInput& e) {
+                doc_.Fail(p, std::string("channel ") + kChannels[c] + ": " + e.what());
             }
         }
         return l;
@@ -194,10 +214,7 @@ SwissSpec ReadSwissMaterial(const JsonDocument& doc, const JsonPointer& p,
         for (std::size_t k = 0; k < n; ++k) s.lobes[k] = r.Lobe(p / "specular" / k);
     }
     const SwissLayerSpec& top = s.layers[0];
-    physical.mua = top.mua;
-    physical.mus = top.mus;
-    physical.g = top.g;
-    physical.eta = eta;
+    physical.channels = top.media;  // n = eta, the material's ior
     physical.origin = "swiss top layer";
     return s;
 }

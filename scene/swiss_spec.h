@@ -33,7 +33,9 @@ struct SwissLayerSpec {
     /// "FILE:LINE: key 'PATH'" of the layer's "model" key (the layer's when absent): where a
     /// later error about the layer (an auto choice that finds no model) points.
     std::string where;
-    SwissRgb mua{0.0, 0.0, 0.0}, mus{0.0, 0.0, 0.0}, g{0.0, 0.0, 0.0};  ///< mm^-1, mm^-1, HG g
+    /// The layer's medium per channel (core/medium.h); n is the material's "ior" (the three
+    /// layers share the boundary). Validated by the reader (swiss_file.h).
+    ChannelMedia media{};
 };
 
 struct PhongSpec {

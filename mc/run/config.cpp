@@ -107,10 +107,10 @@ class Reader {
             const JsonPointer lp = p / i;
             doc_.CheckObject(lp, {"mua", "mus", "g", "n", "thickness"});
             mc::Layer& layer = stack.layers[i];
-            layer.mua = NonNegative(lp / "mua");
-            layer.mus = NonNegative(lp / "mus");
-            if (layer.Mut() > kMaxCoefficient)  // the documented range, core/optical_params.h
-                doc_.Fail(lp, "mua + mus = " + Show(layer.Mut()) +
+            layer.sigma_a = NonNegative(lp / "mua");
+            layer.sigma_s = NonNegative(lp / "mus");
+            if (layer.SigmaT() > kMaxCoefficient)  // the documented range, core/medium.h
+                doc_.Fail(lp, "mua + mus = " + Show(layer.SigmaT()) +
                                   " mm^-1 exceeds the documented range (<= 1e6 mm^-1, a mean "
                                   "free path of 1 nm)");
             if (doc_.Has(lp / "g")) {
@@ -128,7 +128,7 @@ class Reader {
                 if (!last && std::isinf(layer.thickness))
                     doc_.Fail(lp / "thickness", "only the last layer may be semi-infinite");
             }
-            if (last && std::isinf(layer.thickness) && !(layer.Mut() > 0))
+            if (last && std::isinf(layer.thickness) && !(layer.SigmaT() > 0))
                 doc_.Fail(lp, "mua + mus = 0: a semi-infinite layer must interact");
         }
     }
@@ -248,8 +248,8 @@ nlohmann::ordered_json McConfigToJson(const McConfig& config) {
         // Member by member: an initializer list copies every value once more, which made
         // 10^5 layers slow (issue 14, point 2).
         json& out = layers.emplace_back(json::object());
-        out["mua"] = layer.mua;
-        out["mus"] = layer.mus;
+        out["mua"] = layer.sigma_a;
+        out["mus"] = layer.sigma_s;
         out["g"] = layer.g;
         out["n"] = layer.n;
         out["thickness"] = Exact(layer.thickness);
@@ -308,14 +308,9 @@ void SetSingleMedium(const OpticalParams& medium, mc::SimulationConfig& simulati
 std::optional<OpticalParams> SingleMediumOf(const mc::LayerStack& stack) {
     if (stack.layers.size() != 1) return std::nullopt;
     const mc::Layer& layer = stack.layers[0];
-    OpticalParams p;
-    p.sigma_a = layer.mua;
-    p.sigma_s = layer.mus;
-    p.g = layer.g;
-    p.eta = layer.n / stack.n_above;
-    p.thickness = layer.thickness;
-    if (!std::isinf(layer.thickness)) p.eta_below = layer.n / stack.n_below;
-    return p;
+    return ModelParams(
+        layer, stack.n_above, layer.thickness,
+        std::isinf(layer.thickness) ? std::nullopt : std::optional<double>(stack.n_below));
 }
 
 void ValidateMcConfig(const McConfig& config) {
@@ -324,7 +319,7 @@ void ValidateMcConfig(const McConfig& config) {
         throw BadInput("geometry: a mesh holds one medium: give exactly one layer");
     // A photon in a semi-infinite layer that neither scatters nor absorbs never ends.
     const mc::LayerStack& stack = config.simulation.stack;
-    if (stack.IsSemiInfinite() && !(stack.layers.back().Mut() > 0)) {
+    if (stack.IsSemiInfinite() && !(stack.layers.back().SigmaT() > 0)) {
         const std::string layer = "stack.layers[" + std::to_string(stack.layers.size() - 1) + "]";
         throw BadInput(layer + ".mua + " + layer + ".mus = 0: a semi-infinite layer must interact");
     }

@@ -192,8 +192,8 @@ class MciReader {
         for (const MciLayer& l : r.layers) {
             mc::Layer layer;
             layer.n = l.n;
-            layer.mua = l.mua / 10.0;
-            layer.mus = l.mus / 10.0;
+            layer.sigma_a = l.mua / 10.0;
+            layer.sigma_s = l.mus / 10.0;
             layer.g = l.g;
             layer.thickness = l.d * 10.0;
             sim.stack.layers.push_back(layer);

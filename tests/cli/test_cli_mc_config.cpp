@@ -64,7 +64,7 @@ TEST_CASE("McConfigToJson then ReadMcConfig reproduces the configuration exactly
     const mc::SimulationConfig& b = back.simulation;
     CHECK(b.stack.n_above == sim.stack.n_above);
     REQUIRE(b.stack.layers.size() == 2);
-    CHECK(b.stack.layers[0].mus == sim.stack.layers[0].mus);
+    CHECK(b.stack.layers[0].sigma_s == sim.stack.layers[0].sigma_s);
     CHECK(b.stack.layers[0].thickness == sim.stack.layers[0].thickness);
     CHECK(std::isinf(b.stack.layers[1].thickness));
     CHECK(b.stack.layers[1].g == -0.3);

@@ -90,8 +90,8 @@ TEST_CASE("An .mci file in MCML's template format is read and converted to mm", 
     const mc::SimulationConfig& sim = slab.config.simulation;
     REQUIRE(sim.stack.layers.size() == 1);
     // cm -> mm: coefficients / 10, lengths x 10.
-    CHECK(sim.stack.layers[0].mua == 1.0);
-    CHECK(sim.stack.layers[0].mus == 9.0);
+    CHECK(sim.stack.layers[0].sigma_a == 1.0);
+    CHECK(sim.stack.layers[0].sigma_s == 9.0);
     CHECK(sim.stack.layers[0].g == 0.75);
     CHECK(sim.stack.layers[0].thickness == Approx(0.2).epsilon(1e-15));
     CHECK(sim.tallies.radial.r_max == Approx(40 * 0.1).epsilon(1e-15));

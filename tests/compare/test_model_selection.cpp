@@ -42,7 +42,7 @@ const char* const kTable = R"({
 })";
 
 // albedo 0.95, between the two grid points; g = 0, eta = 1.3, semi-infinite.
-OpticalParams Medium(double albedo = 0.95) {
+OpticalParams TestMedium(double albedo = 0.95) {
     OpticalParams p;
     p.sigma_s = albedo * 2.0;
     p.sigma_a = (1 - albedo) * 2.0;  // sigma_t = 2 / mm: the table is in mfp units
@@ -60,7 +60,7 @@ SelectionRequest Request(double max_error) {
 
 TEST_CASE("model auto picks the cheaper row when both qualify", "[auto]") {
     const ErrorTable table = sssval::ParseErrorTable(kTable, "table.json");
-    const auto s = sssval::SelectModel(table, Medium(), Request(0.2));
+    const auto s = sssval::SelectModel(table, TestMedium(), Request(0.2));
     REQUIRE(s.validated_region);
     REQUIRE(s.chosen.has_value());
     CHECK(s.chosen->row == "dipole@total");
@@ -72,7 +72,7 @@ TEST_CASE("model auto picks the cheaper row when both qualify", "[auto]") {
 
 TEST_CASE("model auto picks the more accurate row when only it qualifies", "[auto]") {
     const ErrorTable table = sssval::ParseErrorTable(kTable, "table.json");
-    const auto s = sssval::SelectModel(table, Medium(), Request(0.05));
+    const auto s = sssval::SelectModel(table, TestMedium(), Request(0.05));
     REQUIRE(s.chosen.has_value());
     CHECK(s.chosen->row == "bd+ss");
     CHECK(*s.chosen->worst_error == 0.03);
@@ -83,14 +83,14 @@ TEST_CASE("model auto picks the more accurate row when only it qualifies", "[aut
     CHECK_THAT(text, Catch::Contains("albedo=0.99"));
 
     // A bound between the two corner errors of the cheap row: the worse corner decides.
-    CHECK(sssval::SelectModel(table, Medium(), Request(0.1)).chosen->row == "bd+ss");
+    CHECK(sssval::SelectModel(table, TestMedium(), Request(0.1)).chosen->row == "bd+ss");
     // At a grid point only that case counts: albedo 0.9 has dipole@total l1 = 0.08 <= 0.1.
-    CHECK(sssval::SelectModel(table, Medium(0.9), Request(0.1)).chosen->row == "dipole@total");
+    CHECK(sssval::SelectModel(table, TestMedium(0.9), Request(0.1)).chosen->row == "dipole@total");
 }
 
 TEST_CASE("model auto says when nothing qualifies and names the closest", "[auto]") {
     const ErrorTable table = sssval::ParseErrorTable(kTable, "table.json");
-    const auto s = sssval::SelectModel(table, Medium(), Request(0.001));
+    const auto s = sssval::SelectModel(table, TestMedium(), Request(0.001));
     CHECK_FALSE(s.chosen.has_value());
     REQUIRE(s.closest.has_value());
     CHECK(s.closest->row == "bd+ss");
@@ -99,25 +99,25 @@ TEST_CASE("model auto says when nothing qualifies and names the closest", "[auto
     // Another metric and the multiple-scattering rows change the answer.
     SelectionRequest far = Request(0.05);
     far.metric = "far_l1";
-    CHECK(sssval::SelectModel(table, Medium(), far).chosen->row == "bd+ss");
+    CHECK(sssval::SelectModel(table, TestMedium(), far).chosen->row == "bd+ss");
     SelectionRequest multiple = Request(0.005);
     multiple.light = "multiple";
-    CHECK(sssval::SelectModel(table, Medium(), multiple).chosen->row == "bd");
+    CHECK(sssval::SelectModel(table, TestMedium(), multiple).chosen->row == "bd");
 }
 
 TEST_CASE("model auto does not extrapolate outside the sweep grid", "[auto]") {
     const ErrorTable table = sssval::ParseErrorTable(kTable, "table.json");
-    const auto low = sssval::SelectModel(table, Medium(0.5), Request(1.0));
+    const auto low = sssval::SelectModel(table, TestMedium(0.5), Request(1.0));
     CHECK_FALSE(low.validated_region);
     CHECK_FALSE(low.chosen.has_value());
     CHECK_THAT(low.Describe(), Catch::Contains("albedo = 0.5 is outside the sweep grid"));
-    OpticalParams slab = Medium();
+    OpticalParams slab = TestMedium();
     slab.thickness = 3.0;
     CHECK_FALSE(sssval::SelectModel(table, slab, Request(1.0)).validated_region);
-    OpticalParams other_eta = Medium();
+    OpticalParams other_eta = TestMedium();
     other_eta.eta = 1.4;
     CHECK_FALSE(sssval::SelectModel(table, other_eta, Request(1.0)).chosen.has_value());
-    CHECK_THROWS_WITH(sssval::SelectModel(table, Medium(),
+    CHECK_THROWS_WITH(sssval::SelectModel(table, TestMedium(),
                                           [] {
                                               SelectionRequest r;
                                               r.metric = "l7";
@@ -187,7 +187,7 @@ TEST_CASE("model auto on a slab takes a slab model, by thickness, and explains a
     const ErrorTable table = sssval::ParseErrorTable(SlabTable(), "slabs.json");
     SelectionRequest request = Request(0.05);
     request.light = "multiple";
-    OpticalParams slab = Medium();  // albedo 0.95, sigma_t = 2 /mm
+    OpticalParams slab = TestMedium();  // albedo 0.95, sigma_t = 2 /mm
     slab.thickness = 0.75;          // 1.5 mfp: between the 1- and 2-mfp cases
     auto s = sssval::SelectModel(table, slab, request);
     REQUIRE(s.validated_region);
@@ -207,7 +207,7 @@ TEST_CASE("model auto on a slab takes a slab model, by thickness, and explains a
     CHECK(sssval::SelectModel(table, slab, request).chosen->row == "multipole");
 
     // The half-space at the same albedo: bd, the cheapest, is allowed again.
-    CHECK(sssval::SelectModel(table, Medium(), request).chosen->row == "bd");
+    CHECK(sssval::SelectModel(table, TestMedium(), request).chosen->row == "bd");
 
     // A bound no slab row meets: refused, with the closest slab row named.
     slab.thickness = 0.75;

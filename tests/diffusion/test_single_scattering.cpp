@@ -26,7 +26,7 @@ OpticalParams Skin1(int channel) {  // Jensen 2001 skin1, g = 0, eta = 1.3 (docs
     return FromReduced(kSigmaA[channel], kSigmaSPrime[channel], 1.3);
 }
 
-OpticalParams Medium(double sigma_a, double sigma_s, double g, double eta) {
+OpticalParams TestMedium(double sigma_a, double sigma_s, double g, double eta) {
     OpticalParams p;
     p.sigma_a = sigma_a;
     p.sigma_s = sigma_s;
@@ -88,7 +88,7 @@ TEST_CASE("Single scattering reproduces pbrt BeamDiffusionSS, docs/formulas.md Â
 TEST_CASE("Sampled single scattering converges to the exact quadrature", "[ss]") {
     for (double eta : {1.3, 1.0, 0.8}) {
         for (double g : {0.0, 0.7}) {
-            const OpticalParams p = Medium(0.05, 1.0, g, eta);
+            const OpticalParams p = TestMedium(0.05, 1.0, g, eta);
             for (double r : {0.1, 1.0, 4.0}) {
                 const Evaluation exact = RdSingleScatteringExact(p, r);
                 REQUIRE(exact.flags == kValid);
@@ -110,13 +110,13 @@ TEST_CASE("Sampled single scattering converges to the exact quadrature", "[ss]")
 
 TEST_CASE("Exact single-scattering total: 1D closed form and radial integral agree", "[ss]") {
     // eta = 1, g = 0: Rss_tot = rho 2 pi int_0^1 (1/4 pi) mu/(1+mu) dmu = rho (1 - ln 2) / 2.
-    const OpticalParams matched = Medium(0.1, 0.9, 0.0, 1.0);
+    const OpticalParams matched = TestMedium(0.1, 0.9, 0.0, 1.0);
     CHECK_THAT(RdSingleScatteringTotal(matched), WithinRel(0.9 * (1 - std::log(2.0)) / 2, 1e-12));
     // The radial integral of the exact profile equals the 1D form (independent orders of
     // integration); both quadratures at 1e-10, summed over pieces: 1e-7.
     for (double eta : {1.0, 1.3, 0.8}) {
         for (double g : {0.0, 0.5}) {
-            const OpticalParams p = Medium(0.1, 0.9, g, eta);
+            const OpticalParams p = TestMedium(0.1, 0.9, g, eta);
             auto rd = [&](double r) { return RdSingleScatteringExact(p, r).value; };
             INFO("eta = " << eta << " g = " << g);
             CHECK_THAT(RadialTotal(rd, 1.0 / p.SigmaT()),
@@ -184,7 +184,7 @@ TEST_CASE("Exact single-scattering profile in the registry (ss-exact)", "[ss]") 
 }
 
 TEST_CASE("Jensen S(1): zero at grazing angles and symmetric under path reversal", "[ss]") {
-    const OpticalParams p = Medium(0.05, 2.0, 0.6, 1.4);
+    const OpticalParams p = TestMedium(0.05, 2.0, 0.6, 1.4);
     SingleScatteringPath path{Direction(0.4, 0.3), kUp, Direction(0.9, 2.0), kUp, 0.7, 0.4};
     CHECK(JensenSingleScattering(p, path) > 0.0);
     SingleScatteringPath grazing = path;
@@ -220,7 +220,7 @@ TEST_CASE("Jensen S(1) integrates to the planar single-scattering result", "[ss]
     // Plane surface: int_0^inf S1 ds_o = sigma_s F p / sigma_tc, because s_i' = G s_o and
     // sigma_tc = sigma_t (1 + G) (docs/formulas.md#9-jensen-s1). Checked by quadrature over s_o at
     // eta = 1.3.
-    const OpticalParams p = Medium(0.05, 2.0, 0.3, 1.3);
+    const OpticalParams p = TestMedium(0.05, 2.0, 0.3, 1.3);
     for (double theta_i : {0.0, 0.6, 1.2}) {
         for (double theta_o : {0.1, 0.8, 1.4}) {
             const Vector3 w_i = Direction(theta_i, 0.0), w_o = Direction(theta_o, 2.2);
@@ -237,7 +237,7 @@ TEST_CASE("Jensen S(1) integrates to the planar single-scattering result", "[ss]
     }
     // Index-matched: L_o / (L_i mu_i domega_i) = rho p / (mu_i + mu_o), the Hanrahan-Krueger
     // single-scattering BRDF, which is reciprocal.
-    const OpticalParams matched = Medium(0.05, 2.0, 0.3, 1.0);
+    const OpticalParams matched = TestMedium(0.05, 2.0, 0.3, 1.0);
     const Vector3 w_a = Direction(0.3, 0.0), w_b = Direction(1.0, 1.9);
     auto brdf = [&](const Vector3& w_i, const Vector3& w_o) {
         auto integrand = [&](double s_o) {
@@ -270,7 +270,7 @@ TEST_CASE("Refracted path estimate", "[ss]") {
     CHECK_THAT(RefractedPathEstimate(1.5, mu, 1.3), WithinRel(1.5 * mu / mu_t, 1e-15));
     // eta < 1: beyond the critical angle nothing refracts in.
     CHECK(RefractedPathEstimate(1.0, 0.1, 0.8) == kInfinity);
-    const OpticalParams rare = Medium(0.05, 2.0, 0.0, 0.8);
+    const OpticalParams rare = TestMedium(0.05, 2.0, 0.0, 0.8);
     CHECK(JensenSingleScattering(
               rare, SingleScatteringPath{Direction(1.5, 0), kUp, kUp, kUp, kInfinity, 0.1}) == 0.0);
 }

@@ -49,10 +49,10 @@ TEST_CASE("Layer stack errors name the field", "[mc][validation]") {
                       Contains("stack.layers[1].g = 1"));
     CHECK_THROWS_WITH(with([](auto& c) { c.stack.layers[1].g = -1.5; }).Validate(),
                       Contains("stack.layers[1].g = -1.5"));
-    CHECK_THROWS_WITH(with([](auto& c) { c.stack.layers[0].mua = kNaN; }).Validate(),
-                      Contains("stack.layers[0].mua = nan"));
-    CHECK_THROWS_WITH(with([](auto& c) { c.stack.layers[0].mus = -2; }).Validate(),
-                      Contains("stack.layers[0].mus = -2"));
+    CHECK_THROWS_WITH(with([](auto& c) { c.stack.layers[0].sigma_a = kNaN; }).Validate(),
+                      Contains("stack.layers[0].sigma_a = nan"));
+    CHECK_THROWS_WITH(with([](auto& c) { c.stack.layers[0].sigma_s = -2; }).Validate(),
+                      Contains("stack.layers[0].sigma_s = -2"));
     CHECK_THROWS_WITH(with([](auto& c) { c.stack.layers[1].thickness = kNaN; }).Validate(),
                       Contains("stack.layers[1].thickness = nan"));
     CHECK_THROWS_WITH(with([](auto& c) { c.stack.n_above = kNaN; }).Validate(),

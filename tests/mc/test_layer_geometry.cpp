@@ -72,5 +72,39 @@ TEST_CASE("Layer geometry entry from above and the max-distance query", "[mc][ge
     const LayerGeometry h(half);
     CHECK(h.NextInterface({0, 0, 5.0}, {0, 0, 1}, 0).distance == sssval::kInfinity);
     CHECK(h.NextInterfaceWithin({0, 0, 5.0}, {0, 0, 1}, 0, 1e300).distance == sssval::kInfinity);
-    CHECK(h.MediumOf(0).inv_mut == Approx(1 / 1.1).epsilon(1e-15));
+    CHECK(h.MediumOf(0).inv_sigma_t == Approx(1 / 1.1).epsilon(1e-15));
+}
+
+TEST_CASE("Each layer's kernel medium is its Medium with the derived quantities precomputed",
+          "[mc][geometry]") {
+    const LayerGeometry g = ThreeLayers();
+    // Layer 1 of ThreeLayers: sigma_a 0.2, sigma_s 2.0, g 0.5, n 1.5.
+    const KernelMedium& m = g.MediumOf(1);
+    CHECK(m.sigma_a == 0.2);
+    CHECK(m.sigma_s == 2.0);
+    CHECK(m.sigma_t == 0.2 + 2.0);
+    CHECK(m.inv_sigma_t == 1.0 / (0.2 + 2.0));
+    CHECK(m.albedo == 2.0 / (0.2 + 2.0));
+    CHECK(m.g == 0.5);
+    CHECK(m.n == 1.5);
+    const sssval::Medium back = m.Coefficients();
+    CHECK((back.sigma_a == 0.2 && back.sigma_s == 2.0 && back.g == 0.5 && back.n == 1.5));
+    // A clear region: no collision ever (an infinite free path), nothing scattered.
+    const KernelMedium clear(sssval::Medium{0.0, 0.0, 0.0, 1.0});
+    CHECK(clear.inv_sigma_t == sssval::kInfinity);
+    CHECK(clear.albedo == 0.0);
+}
+
+TEST_CASE("A layer is checked by Medium::Validate, its message prefixed with the layer",
+          "[mc][geometry]") {
+    LayerStack s;
+    s.layers = {Layer{0.1, 1.0, 0.0, 1.4, 0.5}, Layer{0.1, 1.0, 0.0, 1.4, sssval::kInfinity}};
+    s.layers[1].g = 1.0;
+    CHECK_THROWS_WITH(s.Validate(), "layers[1].g = 1: must satisfy |g| < 1");
+    s.layers[1].g = 0.0;
+    s.layers[0].sigma_a = 0.0;
+    s.layers[0].sigma_s = 2e6;
+    CHECK_THROWS_WITH(s.Validate(),
+                      "layers[0].sigma_a + layers[0].sigma_s = 2000000: must be <= 1e+06 mm^-1 "
+                      "(a mean free path of 1 nm; the documented range)");
 }

@@ -90,7 +90,7 @@ TEST_CASE("Split-and-merge and JSON round trips are bitwise identical", "[mc][de
 TEST_CASE("An early stop returns a chunk-aligned prefix that resumes exactly",
           "[mc][determinism]") {
     SimulationConfig c = TurbidSlab();
-    c.stack.layers[0].mua = 0.001;  // long photon paths: the run lasts well beyond 0.1 s
+    c.stack.layers[0].sigma_a = 0.001;  // long photon paths: the run lasts well beyond 0.1 s
     const std::uint64_t n = 4'000'000;
     std::vector<std::uint64_t> reports;
     const Tally partial = Simulate(c, 0, n, 2, [&](std::uint64_t done) {

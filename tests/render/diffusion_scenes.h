@@ -29,10 +29,7 @@ inline scene::Scene FlatBoxScene(sssval::Vec3 size, double mua, double mus, doub
     box.shape.kind = scene::Shape::Kind::kBox;
     box.shape.size = size;
     scene::TranslucentMaterial m;
-    m.mua = {mua, mua, mua};
-    m.mus = {mus, mus, mus};
-    m.g = {0.0, 0.0, 0.0};
-    m.eta = eta;
+    m.channels.fill(sssval::Medium{mua, mus, 0.0, eta});
     box.translucent = m;
     s.objects.push_back(box);
     return s;

@@ -16,7 +16,7 @@ inline std::string Num(double v) {
 }
 
 /// \brief A translucent object's material JSON with one medium in every channel.
-inline std::string Medium(double mua, double mus, double g, double eta) {
+inline std::string MediumJson(double mua, double mus, double g, double eta) {
     return R"({"type": "translucent", "mua": )" + Num(mua) + R"(, "mus": )" + Num(mus) +
            R"(, "g": )" + Num(g) + R"(, "eta": )" + Num(eta) + "}";
 }

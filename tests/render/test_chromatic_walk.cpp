@@ -15,7 +15,7 @@
 
 using namespace sssval;
 using namespace sssval::render;
-using render::test::Medium;
+using render::test::MediumJson;
 using render::test::Num;
 using render::test::Render;
 
@@ -83,7 +83,7 @@ TEST_CASE("A grey object renders three bitwise-equal channels (one walk for all)
     // inside the medium and shadow rays at the floor): the channels share one path, so every
     // sum of every AOV is the same double in R, G and B. Exact.
     const RenderScene scene(WithPointLight(
-        Parse(CubeOnFloor(Medium(0.05, 1.5, 0.6, 1.4), "0.5", 0.8, 10)), {2.0, 2.0, 2.0}));
+        Parse(CubeOnFloor(MediumJson(0.05, 1.5, 0.6, 1.4), "0.5", 0.8, 10)), {2.0, 2.0, 2.0}));
     const McRenderSums sums = Render(scene, 6, 5, 2);
     REQUIRE(MaskedMean(sums, kMultiple).mean[0] > 0.0);
     REQUIRE(MaskedMean(sums, kOpaque).mean[0] >= 0.0);
@@ -118,7 +118,7 @@ TEST_CASE("A chromatic object's channels equal the grey renders of each channel'
     for (int c = 0; c < 3; ++c) {
         const std::size_t cc = static_cast<std::size_t>(c);
         const RenderScene grey(WithPointLight(
-            Parse(CubeOnFloor(Medium(mua[cc], mus[cc], g[cc], eta), floor_json, 0.7, 12)), light));
+            Parse(CubeOnFloor(MediumJson(mua[cc], mus[cc], g[cc], eta), floor_json, 0.7, 12)), light));
         const McRenderSums b = Render(grey, spp, 22, 0);
         for (const RadianceAov aov : {kBeauty, kSingle, kMultiple}) {
             const AovMean ma = MaskedMean(a, aov), mb = MaskedMean(b, aov);

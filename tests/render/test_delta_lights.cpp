@@ -49,7 +49,7 @@ scene::Scene SlabScene(double thickness, const Medium1& m, double theta_o,
         lights + R"(], "objects": [{"name": "slab", "shape": {"type": "box", "size": [60, )" +
         test::Num(thickness) + R"(, 60]}, "transform": {"translate": [0, )" +
         test::Num(-0.5 * thickness) + R"(, 0]}, "material": )" +
-        test::Medium(m.mua, m.mus, m.g, m.eta) + "}]}";
+        test::MediumJson(m.mua, m.mus, m.g, m.eta) + "}]}";
     return scene::ParseScene(json, "delta-test");
 }
 

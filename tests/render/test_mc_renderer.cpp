@@ -17,7 +17,7 @@
 
 using namespace sssval;
 using namespace sssval::render;
-using render::test::Medium;
+using render::test::MediumJson;
 using render::test::Num;
 using render::test::Render;
 
@@ -50,7 +50,7 @@ TEST_CASE("White furnace: an albedo-1 object in a constant environment renders L
     // each sample is exactly L: the check is exact, not statistical.
     const double eta = GENERATE(1.0, 1.5);
     const double radiance = 0.75;
-    const RenderScene scene(Scene(SphereScene(2.0, Medium(0.0, 3.0, 0.9, eta), 5.0, 12, radiance)));
+    const RenderScene scene(Scene(SphereScene(2.0, MediumJson(0.0, 3.0, 0.9, eta), 5.0, 12, radiance)));
     const McRenderSums sums = Render(scene, 4);
     const AovImage image = McRenderImage(sums);
     CHECK(sums.lost_paths == 0);
@@ -67,7 +67,7 @@ TEST_CASE("White furnace: an albedo-1 object in a constant environment renders L
 
 TEST_CASE("The AOVs add up: beauty = surface + subsurface + unscattered + opaque + background",
           "[render][mc]") {
-    const RenderScene scene(Scene(SphereScene(2.0, Medium(0.2, 2.0, 0.5, 1.4), 3.0, 8)));
+    const RenderScene scene(Scene(SphereScene(2.0, MediumJson(0.2, 2.0, 0.5, 1.4), 3.0, 8)));
     const McRenderSums sums = Render(scene, 8);
     const std::size_t pixels = 64;
     for (std::size_t p = 0; p < pixels; ++p)
@@ -110,7 +110,7 @@ TEST_CASE("Slab reciprocity: the render of a wide slab equals L (R_specular + Rd
                       "up": [0, 1, 0]},
       "objects": [{"name": "slab", "shape": {"type": "box", "size": [200, 4, 200]},
                    "material": )" +
-        Medium(mua, mus, g, eta) + "}]}";
+        MediumJson(mua, mus, g, eta) + "}]}";
     const RenderScene scene(Scene(json));
     const McRenderSums sums = Render(scene, 6000);
     const AovMean rendered = MaskedMean(sums, kBeauty);
@@ -139,7 +139,7 @@ TEST_CASE("The single AOV of an index-matched sphere equals first-order transpor
     // The tessellated sphere (9,680 flat triangles) is within 2e-4 R of the true one. 4 sigma.
     const double R = 2.0, mua = 0.4, mus = 0.6, g = 0.5;
     const double mut = mua + mus;
-    const RenderScene scene(Scene(SphereScene(R, Medium(mua, mus, g, 1.0), 0.02, 1)));
+    const RenderScene scene(Scene(SphereScene(R, MediumJson(mua, mus, g, 1.0), 0.02, 1)));
     const McRenderSums sums = Render(scene, 400000);
     const AovMean single = MaskedMean(sums, kSingle);
     auto hg = [g](double mu) {
@@ -169,7 +169,7 @@ TEST_CASE("The single AOV of an index-matched sphere equals first-order transpor
 
 TEST_CASE("Renders are bitwise the same for any thread count and any split into passes",
           "[render][mc]") {
-    const RenderScene scene(Scene(SphereScene(2.0, Medium(0.05, 2.0, 0.8, 1.3), 5.0, 9)));
+    const RenderScene scene(Scene(SphereScene(2.0, MediumJson(0.05, 2.0, 0.8, 1.3), 5.0, 9)));
     const McRenderSums one = Render(scene, 6, 3, 1);
     const McRenderSums two = Render(scene, 6, 3, 2);
     McRenderSums split(9, 9);
@@ -196,7 +196,7 @@ TEST_CASE("The two half images average to the full image and are independent", "
     // docs/rendering.md#2-mc-ground-truth, half images. Their weighted mean is the full mean to
     // rounding: the halves and the full image are floats, the even sums a double subtraction,
     // so they agree within a few float ulps (4e-7 relative, plus 1e-30 absolute for zeros).
-    const RenderScene scene(Scene(SphereScene(2.0, Medium(0.05, 2.0, 0.8, 1.3), 5.0, 24)));
+    const RenderScene scene(Scene(SphereScene(2.0, MediumJson(0.05, 2.0, 0.8, 1.3), 5.0, 24)));
     for (const std::uint64_t spp : {std::uint64_t{5}, std::uint64_t{16}}) {
         const AovImage image = McRenderImage(Render(scene, spp, 7, 2));
         const double n = static_cast<double>(spp), n1 = static_cast<double>(spp / 2), n0 = n - n1;
@@ -247,7 +247,7 @@ TEST_CASE("The two half images average to the full image and are independent", "
 }
 
 TEST_CASE("A one-sample render has no half images", "[render][mc]") {
-    const RenderScene scene(Scene(SphereScene(2.0, Medium(0.05, 2.0, 0.8, 1.3), 5.0, 4)));
+    const RenderScene scene(Scene(SphereScene(2.0, MediumJson(0.05, 2.0, 0.8, 1.3), 5.0, 4)));
     const AovImage image = McRenderImage(Render(scene, 1));
     CHECK(image.HasLayer("beauty"));
     CHECK_FALSE(image.HasLayer("beauty_half0"));
@@ -258,11 +258,11 @@ TEST_CASE("Scale invariance: the scene scaled by s with coefficients / s renders
     // The same random numbers drive both renders, so the two means differ only where rounding
     // flips a decision: far below one standard error (a units bug would not be).
     const McRenderSums base =
-        Render(RenderScene(Scene(SphereScene(2.0, Medium(0.05, 2.0, 0.8, 1.3), 5.0, 6))), 32);
+        Render(RenderScene(Scene(SphereScene(2.0, MediumJson(0.05, 2.0, 0.8, 1.3), 5.0, 6))), 32);
     const AovMean reference = MaskedMean(base, kBeauty);
     for (double s : {1e-3, 1e3}) {
         const RenderScene scaled(
-            Scene(SphereScene(2.0 * s, Medium(0.05 / s, 2.0 / s, 0.8, 1.3), 5.0 * s, 6)));
+            Scene(SphereScene(2.0 * s, MediumJson(0.05 / s, 2.0 / s, 0.8, 1.3), 5.0 * s, 6)));
         const AovMean m = MaskedMean(Render(scaled, 32), kBeauty);
         INFO("scale " << s << ": " << m.mean[0] << " vs " << reference.mean[0]);
         CHECK(std::abs(m.mean[0] - reference.mean[0]) <= 0.5 * reference.std_error[0]);
@@ -274,7 +274,7 @@ TEST_CASE("A sphere under a point light: lit from the camera's side, all of it s
     // render/delta_lights.h (tested against the plane-parallel MC in test_delta_lights.cpp): on
     // a curved mesh every lit triangle is its own plane; the light reaches the camera only
     // through the medium, entering on the camera's side.
-    scene::Scene s = Scene(SphereScene(2.0, Medium(0.05, 2.0, 0.8, 1.3), 5.0, 4, 0.0));
+    scene::Scene s = Scene(SphereScene(2.0, MediumJson(0.05, 2.0, 0.8, 1.3), 5.0, 4, 0.0));
     scene::Light point;
     point.kind = scene::Light::Kind::kPoint;
     point.position = {0, 0, 10};  // beside the camera (on +z)

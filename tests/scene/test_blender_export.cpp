@@ -141,10 +141,10 @@ TEST_CASE("Blender export: every scene value round-trips bitwise", "[scene][blen
             }
             const TranslucentMaterial& t = *o.translucent;
             CHECK(m["type"] == "translucent");
-            CHECK(m["eta"].get<double>() == t.eta);
-            CheckRgb(m["mua"], t.mua);
-            CheckRgb(m["mus"], t.mus);
-            CHECK(m["g"].get<double>() == t.g[0]);
+            CHECK(m["eta"].get<double>() == t.Eta());
+            CheckRgb(m["mua"], PerChannel(t.channels, &sssval::Medium::sigma_a));
+            CheckRgb(m["mus"], PerChannel(t.channels, &sssval::Medium::sigma_s));
+            CHECK(m["g"].get<double>() == t.channels[0].g);
             const double ds = m["scatter_density"], da = m["absorption_density"];
             for (int k = 0; k < 3; ++k) {
                 const double cs = m["scatter_color"][k], ca = m["absorption_color"][k];
@@ -153,10 +153,10 @@ TEST_CASE("Blender export: every scene value round-trips bitwise", "[scene][blen
                 CHECK(ca >= 0.0);
                 CHECK(ca <= 1.0);
                 // One rounding in the ratio and one in the product: 2 ulp.
-                CHECK(cs * ds == Approx(t.mus[k]).epsilon(4.5e-16));
+                CHECK(cs * ds == Approx(t.channels[k].sigma_s).epsilon(4.5e-16));
                 // 1 - (1 - a / d) loses up to d / a ulp of a to the subtraction.
                 const double eps = std::numeric_limits<double>::epsilon();
-                CHECK(std::abs((1.0 - ca) * da - t.mua[k]) <= 4 * eps * da);
+                CHECK(std::abs((1.0 - ca) * da - t.channels[k].sigma_a) <= 4 * eps * da);
             }
         }
     }
@@ -237,13 +237,13 @@ TEST_CASE("Blender export: what Cycles cannot render exactly is refused by name"
     }
     {
         Scene s = base;
-        s.objects[0].translucent->g = {0.5, 0.5, 0.4};
+        s.objects[0].translucent->channels[2].g = 0.4;  // 0.5 in R and G
         CHECK_THAT(RefusalOf(s),
                    Catch::StartsWith("objects[0] 'sphere': the anisotropy g differs"));
     }
     {
         Scene s = base;
-        s.objects[0].translucent->g = {-0.9995, -0.9995, -0.9995};
+        for (sssval::Medium& m : s.objects[0].translucent->channels) m.g = -0.9995;
         CHECK_THAT(RefusalOf(s), Catch::StartsWith("objects[0] 'sphere': |g| = 0.9995 > 0.999"));
     }
     // The S(wi)SS material (its sphere light is named first: lights come before objects).

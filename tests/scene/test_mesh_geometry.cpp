@@ -21,13 +21,8 @@ using Catch::Matchers::StartsWith;
 
 namespace {
 
-mc::Medium MakeMedium(double mua, double mus, double g, double n) {
-    mc::Medium m;
-    m.mua = mua;
-    m.mus = mus;
-    m.g = g;
-    m.n = n;
-    return m;
+Medium MakeMedium(double sigma_a, double sigma_s, double g, double n) {
+    return Medium{sigma_a, sigma_s, g, n};
 }
 
 // A box of the given width and thickness with its top face on z = 0, centred on the z axis.
@@ -48,7 +43,7 @@ TEST_CASE("mesh geometry: faces, normals into the region beyond, ports by the up
           "[scene]") {
     const MeshGeometry g(SlabBox(10.0, 2.0), MakeMedium(0.1, 1.0, 0.5, 1.4), kUp, 1.2);
     REQUIRE(g.Regions() == 1);
-    CHECK(g.MediumOf(0).mut == Approx(1.1).epsilon(1e-15));
+    CHECK(g.MediumOf(0).sigma_t == Approx(1.1).epsilon(1e-15));
     CHECK(g.MediumOf(0).albedo == Approx(1.0 / 1.1).epsilon(1e-15));
     // Entering from above, starting on the face: distance 0, normal into the medium (+z).
     mc::Interface i = g.NextInterface({0.0, 0.0, 0.0}, {0.0, 0.0, 1.0}, mc::kOutsideTop);
@@ -85,12 +80,22 @@ TEST_CASE("mesh geometry rejects open meshes and bad values with one line", "[sc
     TriangleMesh open = SlabBox(10.0, 1.0);
     open.name = "slab";
     open.triangles.pop_back();
-    const mc::Medium m = MakeMedium(0.1, 1.0, 0.0, 1.4);
+    const Medium m = MakeMedium(0.1, 1.0, 0.0, 1.4);
     CHECK_THROWS_WITH(MeshGeometry(open, m, kUp), StartsWith("slab: open mesh: edge ("));
+    // A medium is validated where it is read; an invalid one here is the caller's bug.
     CHECK_THROWS_WITH(MeshGeometry(SlabBox(1, 1), MakeMedium(0.1, 1.0, 1.0, 1.4), kUp),
-                      "medium.g = 1: must be in (-1, 1)");
+                      "MeshGeometry: an unvalidated medium: g = 1: must satisfy |g| < 1");
     CHECK_THROWS_WITH(MeshGeometry(SlabBox(1, 1), MakeMedium(-1, 1.0, 0.0, 1.4), kUp),
-                      "medium.mua = -1: must be finite and >= 0");
+                      "MeshGeometry: an unvalidated medium: sigma_a = -1: must be finite and >= 0");
+    bool bad_input = false, bug = false;
+    try {
+        MeshGeometry(SlabBox(1, 1), MakeMedium(-1, 1.0, 0.0, 1.4), kUp);
+    } catch (const BadInput&) {
+        bad_input = true;
+    } catch (const std::logic_error&) {
+        bug = true;  // reported as an internal error, not as the user's bad input
+    }
+    CHECK((bug && !bad_input));
     CHECK_THROWS_WITH(MeshGeometry(SlabBox(1, 1), m, Vec3{}),
                       "up = (0, 0, 0): must be a nonzero finite vector");
     CHECK_THROWS_WITH(MeshGeometry(SlabBox(1, 1), m, kUp, 0.0),
@@ -193,7 +198,7 @@ TEST_CASE("the clearance shortcut changes nothing: same tally with and without i
     Transform t;
     t.translate = {0.0, 0.0, 5.0};
     const TriangleMesh sphere = BuildShape(s, t);
-    const mc::Medium medium = MakeMedium(0.01, 0.99, 0.0, 1.3);
+    const Medium medium = MakeMedium(0.01, 0.99, 0.0, 1.3);
     const MeshGeometry fast(sphere, medium, kUp, 1.0, true);
     const MeshGeometry plain(sphere, medium, kUp, 1.0, false);
     const mc::Tally a = test::RunKernel(fast, config, 0, 3000);

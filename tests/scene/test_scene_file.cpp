@@ -17,6 +17,7 @@
 using Catch::Contains;
 using Catch::StartsWith;
 using namespace sssval::scene;
+using sssval::Medium;
 namespace fs = std::filesystem;
 
 namespace {
@@ -129,6 +130,13 @@ const BadCase kBadCases[] = {
      "dir/scene.json:33: malformed JSON: number overflow parsing '1e999' (not a finite double)"},
     {"\"g\": 0.5", "\"g\": 1",
      "dir/scene.json:34: key 'objects[0].material.g': must be in (-1, 1), got 1"},
+    // The medium as a whole (Medium's checks, docs/design.md#one-medium), at the material.
+    {"\"mus\": 1.5", "\"mus\": [1.5, 1e6, 1.5]",
+     "dir/scene.json:30: key 'objects[0].material': channel G: sigma_a + sigma_s = 1000000.02: "
+     "must be <= 1e+06 mm^-1 (a mean free path of 1 nm; the documented range)"},
+    {"\"eta\": 1.4", "\"eta\": 1001",
+     "dir/scene.json:30: key 'objects[0].material': eta = 1001: must lie in [1e-3, 1e3] (the "
+     "documented range)"},
     {"\"g\": 0.5", "\"g\": [0, -1, 0]",
      "dir/scene.json:34: key 'objects[0].material.g[1]': must be in (-1, 1), got -1"},
     {"\"eta\": 1.4", "\"eta\": 0",
@@ -246,10 +254,10 @@ TEST_CASE("A valid scene reads as written", "[scene]") {
     CHECK(ball.transform.translate.z == 3);
     REQUIRE(ball.translucent);
     CHECK_FALSE(ball.lambert);
-    CHECK(ball.translucent->mua == Rgb{0.01, 0.02, 0.03});
-    CHECK(ball.translucent->mus == Rgb{1.5, 1.5, 1.5});
-    CHECK(ball.translucent->g == Rgb{0.5, 0.5, 0.5});
-    CHECK(ball.translucent->eta == 1.4);
+    CHECK(PerChannel(ball.translucent->channels, &Medium::sigma_a) == Rgb{0.01, 0.02, 0.03});
+    CHECK(PerChannel(ball.translucent->channels, &Medium::sigma_s) == Rgb{1.5, 1.5, 1.5});
+    CHECK(PerChannel(ball.translucent->channels, &Medium::g) == Rgb{0.5, 0.5, 0.5});
+    CHECK(ball.translucent->Eta() == 1.4);
 
     // The preset is the Jensen 2001 row with g = 0 and sigma_s = sigma_s'.
     const sssval::MeasuredMaterial& skin1 = sssval::FindMaterial("Skin1");
@@ -257,10 +265,10 @@ TEST_CASE("A valid scene reads as written", "[scene]") {
     CHECK(skin.shape.kind == Shape::Kind::kBox);
     CHECK(skin.shape.size.y == 2);
     REQUIRE(skin.translucent);
-    CHECK(skin.translucent->mua == skin1.sigma_a);
-    CHECK(skin.translucent->mus == skin1.sigma_s_prime);
-    CHECK(skin.translucent->g == Rgb{0, 0, 0});
-    CHECK(skin.translucent->eta == skin1.eta);
+    CHECK(PerChannel(skin.translucent->channels, &Medium::sigma_a) == skin1.sigma_a);
+    CHECK(PerChannel(skin.translucent->channels, &Medium::sigma_s) == skin1.sigma_s_prime);
+    CHECK(PerChannel(skin.translucent->channels, &Medium::g) == Rgb{0, 0, 0});
+    CHECK(skin.translucent->Eta() == skin1.eta);
     CHECK_THAT(skin.translucent->origin, Contains("Skin1"));
 
     REQUIRE(scene.objects[2].lambert);
@@ -286,12 +294,12 @@ TEST_CASE("An artist material inverts through the better dipole to its colour", 
     for (std::size_t c = 0; c < 3; ++c) {
         // An independent path: the inversion's own medium builder at the solved alpha'
         // must reproduce the coefficients, and sigma_t' = 1 / scatter_radius.
-        CHECK(m.mua[c] + m.mus[c] == Approx(1.0 / 2.0).epsilon(1e-12));
+        CHECK(m.channels[c].sigma_a + m.channels[c].sigma_s == Approx(1.0 / 2.0).epsilon(1e-12));
         const sssval::ArtistSolution s = sssval::InvertArtistTarget(
             "bd", sssval::ArtistTarget{color[c], 2.0}, sssval::ArtistSurface{});
         REQUIRE(s.params);
         CHECK(s.total == Approx(color[c]).epsilon(1e-10));
-        CHECK(m.mus[c] == s.params->sigma_s);
+        CHECK(m.channels[c].sigma_s == s.params->sigma_s);
     }
 }
 
@@ -402,8 +410,10 @@ TEST_CASE("The canonical JSON is the scene: it parses back to the same values", 
     // when absolute, so compare with the name at the root).
     const Scene root = ParseScene(kValid, "scene.json");
     CHECK(ParseScene(root.source, "scene.json").source == root.source);
-    CHECK(again.objects[3].translucent->mua == scene.objects[3].translucent->mua);
-    CHECK(again.objects[3].translucent->mus == scene.objects[3].translucent->mus);
+    CHECK(PerChannel(again.objects[3].translucent->channels, &Medium::sigma_a) ==
+          PerChannel(scene.objects[3].translucent->channels, &Medium::sigma_a));
+    CHECK(PerChannel(again.objects[3].translucent->channels, &Medium::sigma_s) ==
+          PerChannel(scene.objects[3].translucent->channels, &Medium::sigma_s));
     CHECK(again.lights[1].normal.y == scene.lights[1].normal.y);
     // Formatting and comments do not change the source; a value does.
     std::string reformatted = kValid;
@@ -463,9 +473,9 @@ TEST_CASE("The furnace scenes are albedo 1 in a constant environment of radiance
         CHECK(scene.lights.empty());
         REQUIRE(scene.objects.size() == 1);
         const TranslucentMaterial& m = *scene.objects[0].translucent;
-        CHECK(m.mua == Rgb{0, 0, 0});
-        CHECK(m.g == Rgb{0.9, 0.9, 0.9});
-        CHECK(m.eta == (std::string(name) == "furnace" ? 1.5 : 1.0));
+        CHECK(PerChannel(m.channels, &Medium::sigma_a) == Rgb{0, 0, 0});
+        CHECK(PerChannel(m.channels, &Medium::g) == Rgb{0.9, 0.9, 0.9});
+        CHECK(m.Eta() == (std::string(name) == "furnace" ? 1.5 : 1.0));
     }
 }
 

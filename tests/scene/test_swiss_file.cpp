@@ -23,10 +23,11 @@ TEST_CASE("swiss-sphere: layers, lobes and the physical medium", "[scene][swiss]
     CHECK(m.layers[1].model == "dipole");
     CHECK(m.layers[2].weight == 0.3);
     const MeasuredMaterial& skin = FindMaterial("skin1");
-    CHECK(m.layers[0].mua == skin.sigma_a);
-    CHECK(o.translucent->mua == skin.sigma_a);  // the MC renders the top layer's medium
-    CHECK(o.translucent->eta == 1.4);
-    CHECK(m.layers[1].mus[0] > 0.0);  // the artist inversion ran
+    CHECK(PerChannel(m.layers[0].media, &Medium::sigma_a) == skin.sigma_a);
+    CHECK(PerChannel(o.translucent->channels, &Medium::sigma_a) ==
+          skin.sigma_a);  // the MC renders the top layer's medium
+    CHECK(o.translucent->Eta() == 1.4);
+    CHECK(m.layers[1].media[0].sigma_s > 0.0);  // the artist inversion ran
     CHECK(m.lobes[0].exponent == 80.0);
     CHECK(m.lobes[1].exponent == Approx(std::pow(10.0, 1.2) - 1.0).epsilon(1e-15));
     CHECK_FALSE(m.blend_add);
@@ -35,7 +36,8 @@ TEST_CASE("swiss-sphere: layers, lobes and the physical medium", "[scene][swiss]
     const Scene again = ParseScene(s.source, "canonical");
     CHECK(again.source == s.source);
     REQUIRE(again.objects[0].swiss);
-    CHECK(again.objects[0].swiss->layers[1].mus == m.layers[1].mus);
+    CHECK(PerChannel(again.objects[0].swiss->layers[1].media, &Medium::sigma_s) ==
+          PerChannel(m.layers[1].media, &Medium::sigma_s));
 }
 
 TEST_CASE("glossiness maps to the Phong exponent 10^(3 G) - 1", "[scene][swiss]") {
@@ -70,6 +72,10 @@ TEST_CASE("bad S(wi)SS keys name the line and the key", "[scene][swiss]") {
          "objects[0].material.middle.thickness"},
         {R"("middle": {"mua": 0.1, "mus": 1, "model": "bd", "thickness": "auto"})",
          "objects[0].material.middle.thickness"},
+        // The layer's medium as a whole (Medium's checks), at the layer.
+        {R"("middle": {"mua": 0.1, "mus": [1, 1, 2e6]})",
+         "objects[0].material.middle': channel B: "
+         "sigma_a + sigma_s = 2000000.1000000001: must be <= 1e+06"},
     };
     for (const Case& c : cases) {
         std::string text = base;
