@@ -188,7 +188,7 @@ TEST_CASE("model auto on a slab takes a slab model, by thickness, and explains a
     SelectionRequest request = Request(0.05);
     request.light = "multiple";
     OpticalParams slab = TestMedium();  // albedo 0.95, sigma_t = 2 /mm
-    slab.thickness = 0.75;          // 1.5 mfp: between the 1- and 2-mfp cases
+    slab.thickness = 0.75;              // 1.5 mfp: between the 1- and 2-mfp cases
     auto s = sssval::SelectModel(table, slab, request);
     REQUIRE(s.validated_region);
     CHECK(s.evidence.size() == 4);

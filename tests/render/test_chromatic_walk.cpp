@@ -118,7 +118,8 @@ TEST_CASE("A chromatic object's channels equal the grey renders of each channel'
     for (int c = 0; c < 3; ++c) {
         const std::size_t cc = static_cast<std::size_t>(c);
         const RenderScene grey(WithPointLight(
-            Parse(CubeOnFloor(MediumJson(mua[cc], mus[cc], g[cc], eta), floor_json, 0.7, 12)), light));
+            Parse(CubeOnFloor(MediumJson(mua[cc], mus[cc], g[cc], eta), floor_json, 0.7, 12)),
+            light));
         const McRenderSums b = Render(grey, spp, 22, 0);
         for (const RadianceAov aov : {kBeauty, kSingle, kMultiple}) {
             const AovMean ma = MaskedMean(a, aov), mb = MaskedMean(b, aov);

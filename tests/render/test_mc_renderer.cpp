@@ -50,7 +50,8 @@ TEST_CASE("White furnace: an albedo-1 object in a constant environment renders L
     // each sample is exactly L: the check is exact, not statistical.
     const double eta = GENERATE(1.0, 1.5);
     const double radiance = 0.75;
-    const RenderScene scene(Scene(SphereScene(2.0, MediumJson(0.0, 3.0, 0.9, eta), 5.0, 12, radiance)));
+    const RenderScene scene(
+        Scene(SphereScene(2.0, MediumJson(0.0, 3.0, 0.9, eta), 5.0, 12, radiance)));
     const McRenderSums sums = Render(scene, 4);
     const AovImage image = McRenderImage(sums);
     CHECK(sums.lost_paths == 0);

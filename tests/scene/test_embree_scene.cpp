@@ -12,8 +12,8 @@
 #include "scene/procedural.h"
 
 using namespace sssval::scene;
-using sssval::Vec3;
 using sssval::kInfinity;
+using sssval::Vec3;
 
 namespace {
 

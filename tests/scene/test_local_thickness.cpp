@@ -12,8 +12,8 @@
 #include "scene/procedural.h"
 
 using namespace sssval::scene;
-using sssval::Vec3;
 using sssval::kInfinity;
+using sssval::Vec3;
 
 TEST_CASE("local thickness of a box is its height, at the centre and next to its edges",
           "[scene][thickness]") {

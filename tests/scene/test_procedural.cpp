@@ -9,8 +9,8 @@
 #include "scene/procedural.h"
 
 using namespace sssval::scene;
-using sssval::Vec3;
 using Catch::Matchers::Contains;
+using sssval::Vec3;
 
 namespace {
 
