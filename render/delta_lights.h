@@ -34,8 +34,8 @@
 #include <optional>
 #include <vector>
 
+#include "core/vec3.h"
 #include "mc/rng.h"
-#include "mc/vec3.h"
 #include "render/render_scene.h"
 #include "scene/spot_cone.h"
 

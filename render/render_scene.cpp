@@ -71,7 +71,7 @@ RenderScene::RenderScene(const scene::Scene& scene)
                 continue;
             }
             const scene::TranslucentMaterial& m = *object.translucent;
-            auto medium = [&](int c) { return mc::MakeMedium(m.mua[c], m.mus[c], m.g[c], m.eta); };
+            auto medium = [&](std::size_t c) { return m.channels[c]; };  // validated by the reader
             // "up" only names the exit port of the MC tallies; a renderer counts every exit.
             auto geometry =
                 std::make_unique<scene::MeshGeometry>(mesh, medium(0), Vec3{0.0, 0.0, 1.0}, 1.0);

@@ -13,6 +13,7 @@
 
 using namespace sssval::scene;
 using sssval::kInfinity;
+using sssval::Vec3;
 
 namespace {
 

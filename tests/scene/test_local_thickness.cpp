@@ -13,6 +13,7 @@
 
 using namespace sssval::scene;
 using sssval::kInfinity;
+using sssval::Vec3;
 
 TEST_CASE("local thickness of a box is its height, at the centre and next to its edges",
           "[scene][thickness]") {

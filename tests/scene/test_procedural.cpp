@@ -10,6 +10,7 @@
 
 using namespace sssval::scene;
 using Catch::Matchers::Contains;
+using sssval::Vec3;
 
 namespace {
 
