@@ -169,6 +169,10 @@ void WriteOutputs(const std::string& out, const scene::Scene& scene, const std::
     summary["nodes_visited_per_pixel"] =
         static_cast<double>(st.nodes_visited) / (r.image.Width() * r.image.Height());
     summary["profile_evaluations"] = st.profile_evaluations;
+    if (st.directional_evaluations > 0) {  // a dirpole layer
+        summary["directional_evaluations"] = st.directional_evaluations;
+        summary["directional_clamped"] = st.directional_clamped;
+    }
     summary["rays"] = st.rays;
     summary["aovs_over"] = "pixels with mask > 0 (all pixels when none)";
     summary["aovs_stderr"] =

@@ -31,6 +31,7 @@ struct PixelValues {
 
 struct Counters {
     std::uint64_t translucent = 0, nodes = 0, evaluations = 0, rays = 0;
+    std::uint64_t directional = 0, clamped = 0;
 };
 
 class Shader {
@@ -83,9 +84,11 @@ class Shader {
         if (sss->AutoThickness()) {
             thickness = scene::LocalThickness(scene_.Surfaces(), x, n, &k.rays);
         }
-        const Exitance ex = sss->At(x, options_.max_solid_angle, thickness);
+        const Exitance ex = sss->At(x, n, options_.max_solid_angle, thickness);
         k.nodes += ex.nodes_visited;
         k.evaluations += ex.profile_evaluations;
+        k.directional += ex.directional_evaluations;
+        k.clamped += ex.directional_clamped;
         const double lobe = ExitantRadianceFactor(cos_o, m.eta);
         const SurfaceIrradiance e = IrradianceAt(scene_, x, n, m.eta, samples, rng, k.rays);
         const scene::Rgb spec1 = PhongLighting(scene_, x, n, w_o, m.lobes[0], samples, rng, k.rays);
@@ -218,6 +221,8 @@ DiffusionRender RenderDiffusion(const RenderScene& scene,
         out.stats.translucent_samples += k.translucent;
         out.stats.nodes_visited += k.nodes;
         out.stats.profile_evaluations += k.evaluations;
+        out.stats.directional_evaluations += k.directional;
+        out.stats.directional_clamped += k.clamped;
         out.stats.rays += k.rays;
     }
 

@@ -66,6 +66,9 @@ struct DiffusionRenderStats {
     std::uint64_t points = 0, tree_nodes = 0;
     std::uint64_t translucent_samples = 0;  ///< camera samples that hit a translucent object
     std::uint64_t nodes_visited = 0, profile_evaluations = 0, rays = 0;
+    /// Directional layers (dirpole): values evaluated per channel, and how many of them the
+    /// model's clamp at 0 set (docs/rendering.md#directional-layers-dirpole)
+    std::uint64_t directional_evaluations = 0, directional_clamped = 0;
 };
 
 struct DiffusionRender {

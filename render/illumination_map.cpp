@@ -28,8 +28,7 @@ IlluminationMap BuildIlluminationMap(const RenderScene& scene, int object,
     if (!(options.spacing > 0.0) || !std::isfinite(options.spacing))
         throw BadParameter("sample-spacing", "must give a spacing > 0");
     const TranslucentObject* translucent = scene.Translucent(object);
-    if (!translucent)
-        throw BadInput("illumination map: the object is not translucent");
+    if (!translucent) throw BadInput("illumination map: the object is not translucent");
     const double eta = scene.Scene().objects[static_cast<std::size_t>(object)].translucent->eta;
     const scene::TriangleMesh& mesh = scene.Surfaces().Mesh(object);
 
@@ -45,8 +44,8 @@ IlluminationMap BuildIlluminationMap(const RenderScene& scene, int object,
     const double wanted = std::ceil(map.total_area / (options.spacing * options.spacing));
     if (!(wanted <= static_cast<double>(options.max_points)))
         throw BadParameter("sample-spacing", std::to_string(wanted) +
-                                    " points would exceed the limit of " +
-                                    std::to_string(options.max_points));
+                                                 " points would exceed the limit of " +
+                                                 std::to_string(options.max_points));
     const std::uint64_t n = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(wanted));
     const double a = map.total_area / static_cast<double>(n);
 
@@ -84,6 +83,10 @@ IlluminationMap BuildIlluminationMap(const RenderScene& scene, int object,
         const SurfaceIrradiance e = IrradianceAt(scene, p.position, p.normal, eta,
                                                  options.irradiance_samples, rng, rays[id]);
         p.irradiance = e.transmitted;
+        for (int c = 0; c < 3; ++c) {
+            const double length = Length(e.refracted[c]);
+            p.direction[c] = length > 0.0 ? (1.0 / length) * e.refracted[c] : -p.normal;
+        }
     });
     for (std::uint64_t r : rays) map.rays += r;
     return map;

@@ -15,6 +15,11 @@
 // SampleUniformTriangle]). Within a triangle the points are then spaced almost evenly.
 // Irradiance samples of point i draw from the Philox stream keyed by (seed, i): the map is
 // bitwise the same for any thread count.
+//
+// Each point also carries, per channel, the irradiance-weighted mean refracted direction of the
+// light that entered there, F_c / |F_c| (surface_irradiance.h): what a directional layer (dirpole)
+// takes as the incident direction (docs/rendering.md#directional-layers-dirpole). Exact for one
+// directional light; for several lights or an environment the mean stands for the distribution.
 
 #include <array>
 #include <cstdint>
@@ -31,6 +36,9 @@ struct IlluminationPoint {
     double area = 0.0;
     bool front = false;
     std::array<double, 3> irradiance{};  ///< E_t (W mm^-2) per channel
+    /// Per channel, the E_t-weighted mean refracted direction (unit, into the medium); the
+    /// refracted normal -normal where no light of that channel entered.
+    std::array<Vec3, 3> direction{};
 };
 
 struct IlluminationMapOptions {

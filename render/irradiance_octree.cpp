@@ -41,6 +41,9 @@ void IrradianceOctree::Build(std::vector<std::uint32_t>& order, std::uint32_t be
     // Centroid sums per side (0 front, 1 back): luminance-weighted and area-weighted.
     Vec3 weighted[2] = {}, by_area[2] = {};
     double weight[2] = {0.0, 0.0}, area[2] = {0.0, 0.0};
+    // For the directional layers, per side: the normals weighted as the centroid (and by area),
+    // and per channel the refracted directions weighted by A_i E_t,c,i.
+    Vec3 normals[2] = {}, normals_by_area[2] = {}, directions[2][3] = {};
     for (std::uint32_t k = begin; k < end; ++k) {
         const IlluminationPoint& p = source[order[k]];
         node.lo = {std::min(node.lo.x, p.position.x), std::min(node.lo.y, p.position.y),
@@ -56,14 +59,45 @@ void IrradianceOctree::Build(std::vector<std::uint32_t>& order, std::uint32_t be
         by_area[s] = by_area[s] + p.area * p.position;
         weight[s] += w;
         area[s] += p.area;
+        normals[s] = normals[s] + w * p.normal;
+        normals_by_area[s] = normals_by_area[s] + p.area * p.normal;
+        for (int c = 0; c < 3; ++c)
+            directions[s][c] = directions[s][c] + (p.area * p.irradiance[c]) * p.direction[c];
     }
     auto centroid = [](const Vec3& wp, double w, const Vec3& ap, double a) {
         return w > 0.0 ? (1.0 / w) * wp : (1.0 / a) * ap;
     };
     node.has_front = area[0] > 0.0;
     node.has_back = area[1] > 0.0;
-    if (node.has_front) node.front_centroid = centroid(weighted[0], weight[0], by_area[0], area[0]);
-    if (node.has_back) node.back_centroid = centroid(weighted[1], weight[1], by_area[1], area[1]);
+    // A side's mean normal where its light entered (weighted as its centroid: by area where it
+    // is dark), and its mean directions (the refracted normal where a channel is dark); a side
+    // whose normals cancel (both faces of a thin part in one node) takes its first point's.
+    auto geometry = [&](int s, const Vec3& position, const IlluminationPoint& first) {
+        ClusterGeometry g{};
+        g.position = position;
+        const bool lit = weight[s] > 0.0;
+        const Vec3& sum = lit ? normals[s] : normals_by_area[s];
+        const double length = Length(sum);
+        g.normal =
+            length > 1e-9 * (lit ? weight[s] : area[s]) ? (1.0 / length) * sum : first.normal;
+        for (int c = 0; c < 3; ++c) {
+            const double l = Length(directions[s][c]);
+            g.direction[c] = l > 0.0 ? (1.0 / l) * directions[s][c] : -g.normal;
+        }
+        return g;
+    };
+    const IlluminationPoint* first[2] = {nullptr, nullptr};
+    for (std::uint32_t k = begin; k < end; ++k) {
+        const IlluminationPoint& p = source[order[k]];
+        const int s = p.front ? 0 : 1;
+        if (!first[s]) first[s] = &p;
+    }
+    if (node.has_front)
+        node.front_geometry =
+            geometry(0, centroid(weighted[0], weight[0], by_area[0], area[0]), *first[0]);
+    if (node.has_back)
+        node.back_geometry =
+            geometry(1, centroid(weighted[1], weight[1], by_area[1], area[1]), *first[1]);
     node.centroid = centroid(weighted[0] + weighted[1], weight[0] + weight[1],
                              by_area[0] + by_area[1], area[0] + area[1]);
 
@@ -74,7 +108,7 @@ void IrradianceOctree::Build(std::vector<std::uint32_t>& order, std::uint32_t be
         for (std::uint32_t k = begin; k < end; ++k) {
             const IlluminationPoint& p = source[order[k]];
             Point q;
-            q.position = p.position;
+            q.geometry = {p.position, p.normal, p.direction};
             q.front_tag = p.front;
             q.area = p.area;
             auto& side = p.front ? q.front : q.back;

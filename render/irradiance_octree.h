@@ -14,6 +14,13 @@
 // (the side's own centroid: a node straddling the front/back divide would otherwise place its
 // back light at the front's centroid; a point: its own distance for its own side).
 //
+// A directional layer (dirpole, docs/rendering.md#directional-layers-dirpole) also needs where
+// each side's light entered and in which direction: every side of a node carries its centroid,
+// its mean normal weighted as the centroid (luminance(E_t,i) A_i; by A_i when dark) and per
+// channel the irradiance-weighted mean refracted direction sum A_i E_t,c,i w_c,i / |...| (a
+// point: its own; ClusterGeometry), so that a far cluster is evaluated as one entry point of the
+// mean geometry and light. The radial layers never read it.
+//
 // Splitting: a node's box is cut at its centre into eight octants; a node of <= 8 points, or
 // whose points all coincide, or at depth 64, is a leaf. Deterministic: the tree depends only on
 // the points and their order.
@@ -26,12 +33,22 @@
 
 namespace sssval::render {
 
+/// Where one side of a cluster (or one point) takes its light in, for the directional layers.
+struct ClusterGeometry {
+    Vec3 position;  ///< the side's centroid p_f or p_b (a point: its position)
+    Vec3 normal;  ///< the side's mean outward normal, weighted as p_f, p_b; unit (a point: its own)
+    /// Per channel the side's E_t-weighted mean refracted direction, unit (a point: its own)
+    std::array<Vec3, 3> direction;
+};
+
 /// What a traversal hands the caller for each node or point it accepts.
 struct ClusterSum {
     double front_distance, back_distance;  ///< |x_o - p_f|, |x_o - p_b| (mm)
     std::array<double, 3> front, back;     ///< sums of A_i E_t,i (W) per channel
     bool has_front, has_back;              ///< whether the cluster holds front / back points
     double area;                           ///< sum of A_i (mm^2), both sides
+    /// Each side's geometry (a point: both its own); valid during the visit
+    const ClusterGeometry *front_geometry, *back_geometry;
 };
 
 class IrradianceOctree {
@@ -50,7 +67,7 @@ class IrradianceOctree {
     struct Node {
         Vec3 lo, hi;    ///< bounding box of its points
         Vec3 centroid;  ///< of all its points (see the file comment)
-        Vec3 front_centroid, back_centroid;
+        ClusterGeometry front_geometry{}, back_geometry{};  ///< positions: p_f, p_b
         bool has_front = false, has_back = false;
         double area = 0.0;
         std::array<double, 3> front{}, back{};
@@ -59,7 +76,7 @@ class IrradianceOctree {
         std::uint32_t begin = 0, end = 0;  ///< leaf: its points [begin, end) in points_
     };
     struct Point {
-        Vec3 position;
+        ClusterGeometry geometry;               ///< its position, normal and directions
         std::array<double, 3> front{}, back{};  ///< A_i E_t,i on the side of its tag, 0 else
         bool front_tag = false;
         double area = 0.0;
@@ -89,16 +106,19 @@ std::uint64_t IrradianceOctree::Traverse(const Vec3& x_o, double epsilon, Visit&
             const Vec3 v = x_o - n.centroid;
             const double d2 = Dot(v, v);
             if (n.area < epsilon * d2) {
-                visit(ClusterSum{Length(x_o - n.front_centroid), Length(x_o - n.back_centroid),
-                                 n.front, n.back, n.has_front, n.has_back, n.area});
+                visit(ClusterSum{Length(x_o - n.front_geometry.position),
+                                 Length(x_o - n.back_geometry.position), n.front, n.back,
+                                 n.has_front, n.has_back, n.area, &n.front_geometry,
+                                 &n.back_geometry});
                 continue;
             }
         }
         if (n.children == 0) {
             for (std::uint32_t i = n.begin; i < n.end; ++i) {
                 const Point& p = points_[i];
-                const double d = Length(x_o - p.position);
-                visit(ClusterSum{d, d, p.front, p.back, p.front_tag, !p.front_tag, p.area});
+                const double d = Length(x_o - p.geometry.position);
+                visit(ClusterSum{d, d, p.front, p.back, p.front_tag, !p.front_tag, p.area,
+                                 &p.geometry, &p.geometry});
             }
             continue;
         }

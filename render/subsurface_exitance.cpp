@@ -25,6 +25,13 @@ double Since(Clock::time_point t) {
 // Relative tolerance of the single-scattering quadrature at the table nodes.
 constexpr double kSingleRelTol = 1e-9;
 
+// The one model whose value depends on the incident direction (diffusion/dirpole.h).
+constexpr const char* kDirectionalModel = "dirpole";
+
+DirpoleVec ToDirpole(const Vec3& v) {
+    return {v.x, v.y, v.z};
+}
+
 }  // namespace
 
 double ExitantRadianceFactor(double cos_o, double eta) {
@@ -50,27 +57,29 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         const ModelInfo* info = FindModel(layer.model);
         if (layer.model == "auto")
             throw BadInput(label +
-                                        "model auto must be resolved before rendering "
-                                        "(cli/swiss_auto.h)");
+                           "model auto must be resolved before rendering "
+                           "(cli/swiss_auto.h)");
         if (!info) throw BadInput(label + "unknown model '" + layer.model + "'");
         const bool slab = std::isfinite(layer.thickness);
         if (layer.auto_thickness && slab)
             throw BadInput(label + "thickness is either a number or auto, not both");
         if (layer.auto_thickness && !info->handles_slab)
             throw BadInput(label + "model " + layer.model +
-                                        " is semi-infinite; thickness auto needs a slab model "
-                                        "(multipole, qd, ext)");
+                           " is semi-infinite; thickness auto needs a slab model "
+                           "(multipole, qd, ext)");
         if (slab && !(layer.thickness > 0.0))
             throw BadInput(label + "the thickness must be > 0 mm");
         if (slab && !info->handles_slab)
             throw BadInput(label + "model " + layer.model +
-                                        " is semi-infinite; a layer with a thickness needs a "
-                                        "slab model (multipole, qd, ext)");
+                           " is semi-infinite; a layer with a thickness needs a "
+                           "slab model (multipole, qd, ext)");
         // A user model by what its values come from (a table's digest, a Python function's
         // registration), so that a model redefined in a process gets tables of its own.
         const std::string model_key =
             layer.model + (info->content_key.empty() ? "" : "@" + info->content_key);
         thickness_.push_back(layer.thickness);
+        directional_.emplace_back();
+        directional_.back().on = layer.model == kDirectionalModel;
         transmit.emplace_back();
         transmit_key.emplace_back();
         for (int c = 0; c < 3; ++c) {
@@ -85,6 +94,13 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                 throw BadInput(label + e.what());
             }
             functions.push_back([profile](double r) { return profile->Reflectance(r).value; });
+            if (directional_.back().on) {
+                // The same coefficients as the profile's (default ModelOptions); the profile
+                // above, its normal-incidence reduction, keeps the kernel and the near field.
+                directional_.back().scatters[c] = p.SigmaSReduced() > 0.0;
+                if (directional_.back().scatters[c])
+                    directional_.back().coeffs[c] = DeriveDirpole(p, ModelOptions{}.moments);
+            }
             key += "R " + model_key + " " + ProfileParamsKey(p) + ";";
             if (slab) {
                 transmit.back().push_back(
@@ -146,6 +162,7 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
             return std::make_unique<ProfileSet>(std::move(single), r_min, r_max,
                                                 ProfileEval::kTable, sample_radius);
         });
+    sample_radius_ = sample_radius;
     near_radius_ = kNearFieldRadii * sample_radius;
     near_mass_.resize(profiles_->Size());
     if (near_radius_ > 0.0) profiles_->Mass(near_radius_, near_mass_.data());
@@ -185,7 +202,7 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
             grids_[a] = std::make_unique<SlabProfileGrid>(g);
         } catch (const BadInput& e) {
             throw BadInput(std::string("layer '") + LayerName(active_[a]) +
-                                        "': thickness auto: " + e.what());
+                           "': thickness auto: " + e.what());
         }
     }
     if (single_) {
@@ -206,8 +223,26 @@ std::size_t SubsurfaceExitance::SlabNodesBuilt() const {
     return n;
 }
 
+bool SubsurfaceExitance::Directional() const {
+    return std::any_of(directional_.begin(), directional_.end(),
+                       [](const DirectionalLayer& d) { return d.on; });
+}
+
+Exitance SubsurfaceExitance::At(const Vec3& x_o, const Vec3& n_o, double epsilon,
+                                double thickness) const {
+    return Sum(x_o, &n_o, epsilon, thickness);
+}
+
 Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon, double thickness) const {
+    if (Directional())
+        throw std::logic_error("SubsurfaceExitance::At: a directional layer needs the exit normal");
+    return Sum(x_o, nullptr, epsilon, thickness);
+}
+
+Exitance SubsurfaceExitance::Sum(const Vec3& x_o, const Vec3* n_o, double epsilon,
+                                 double thickness) const {
     Exitance e;
+    const bool directional = n_o && Directional();
     // Thickness auto: the layers that are a slab at this point, and where t falls on their grid
     // (a thicker point, or a layer without auto, takes the paths of before unchanged).
     bool slab_here[kSssLayers] = {};
@@ -230,11 +265,32 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon, double thicknes
     // A slab layer's back-lit near sums and weights (its transmittance), per active layer.
     double near_transmit[kSssLayers][3] = {}, transmit_weight[kSssLayers][3] = {};
     double rd[3 * kSssLayers] = {};
+    double rd_plain[3 * kSssLayers] = {};
     double ss[3];
     std::uint64_t evaluations = 0;
-    // Adds one side's sums at distance d to that side's exitance.
+    // The directional layers' values at one cluster side g (see the file comment): the model's
+    // exitance at x_o from an entry at g, times K_0(d) / Rd_0(d) of layer a's reduction.
+    // A channel without light in the cluster (an unlit face) needs no evaluation.
+    auto directional_values = [&](std::size_t a, const ClusterGeometry& g,
+                                  const std::array<double, 3>& sum, double* out) {
+        const DirectionalLayer& layer = directional_[a];
+        for (int c = 0; c < 3; ++c) {
+            out[c] = 0.0;
+            if (!layer.scatters[c] || sum[c] == 0.0) continue;
+            const DirpoleCoeffs& coeffs = layer.coeffs[c];
+            const DirpoleValue v =
+                DirpoleDiffuse(ToDirpole(g.position), ToDirpole(g.normal),
+                               ToDirpole(g.direction[c]), ToDirpole(x_o), ToDirpole(*n_o), coeffs);
+            ++e.directional_evaluations;
+            if (v.clamped) ++e.directional_clamped;
+            const double kernel = rd[3 * a + c], plain = rd_plain[3 * a + c];
+            const double correction = plain > 0.0 && std::isfinite(plain) ? kernel / plain : 1.0;
+            out[c] = correction * std::numbers::pi * coeffs.exit_norm * v.value;
+        }
+    };
+    // Adds one side's sums at distance d to that side's exitance (g: the side's geometry).
     auto add = [&](double d, const std::array<double, 3>& sum, bool front, double area,
-                   bool count_area) {
+                   bool count_area, const ClusterGeometry& g) {
         ++evaluations;
         double w = 0.0;
         if (d < near_radius_) {
@@ -242,6 +298,13 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon, double thicknes
             w = u * u;
         }
         if (!all_slab) profiles_->Kernel(d, rd);
+        // The kernel's disc-mean correction needs the plain profile where they differ.
+        if (directional) {
+            if (d < kKernelOuter * sample_radius_)
+                profiles_->Evaluate(d, rd_plain);
+            else
+                std::copy(rd, rd + k, rd_plain);
+        }
         for (std::size_t a = 0; a < active_.size(); ++a)
             if (slab_here[a] && front) grids_[a]->Reflectance(weights[a], d, &rd[3 * a]);
         for (std::size_t a = 0; a < active_.size(); ++a) {
@@ -273,9 +336,15 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon, double thicknes
             }
             auto& far = front ? e.front[l] : e.back[l];
             auto& close = front ? near.front[l] : near.back[l];
+            const double* value = &rd[3 * a];
+            double directed[3];
+            if (directional && directional_[a].on) {
+                directional_values(a, g, sum, directed);
+                value = directed;
+            }
             for (int c = 0; c < 3; ++c) {
-                far[c] += (1.0 - w) * rd[3 * a + c] * sum[c];
-                close[c] += w * rd[3 * a + c] * sum[c];
+                far[c] += (1.0 - w) * value[c] * sum[c];
+                close[c] += w * value[c] * sum[c];
             }
             // The near weight of this layer's reflectance counts the area of its R points.
             if (w > 0.0 && count_area)
@@ -296,8 +365,8 @@ Exitance SubsurfaceExitance::At(const Vec3& x_o, double epsilon, double thicknes
     e.nodes_visited = tree_->Traverse(x_o, epsilon, [&](const ClusterSum& s) {
         // The area counts once per cluster (both sides share it): with the front side, or the
         // back side when there is no front.
-        if (s.has_front) add(s.front_distance, s.front, true, s.area, true);
-        if (s.has_back) add(s.back_distance, s.back, false, s.area, !s.has_front);
+        if (s.has_front) add(s.front_distance, s.front, true, s.area, true, *s.front_geometry);
+        if (s.has_back) add(s.back_distance, s.back, false, s.area, !s.has_front, *s.back_geometry);
     });
     e.profile_evaluations = evaluations * (k + (single_ ? 3 : 0));
     for (std::size_t a = 0; a < active_.size(); ++a) {

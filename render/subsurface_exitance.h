@@ -42,6 +42,16 @@
 // transport mean free paths), with the thickness measured at x_o and R, T, their masses
 // interpolated between the grid's neighbouring thicknesses; elsewhere it is semi-infinite.
 // Profile flags (kNearFieldUnreliable, ...) are not acted on: the render uses the values.
+//
+// A directional layer (model dirpole, docs/rendering.md#directional-layers-dirpole) is not
+// radial: each point's (or far cluster's) value is the model's own S_d(x_i, w_12; x_o) as an
+// exitance, Rd = pi (1 - 2 C1(1/eta)) S_d (docs/formulas.md#19-directional-dipole, eq. 19.8),
+// evaluated directly with the entry point, its normal and the per-channel mean refracted
+// direction of the illumination map (illumination_map.h, irradiance_octree.h) and the exit
+// point's normal, times the disc-mean correction of its normal-incidence reduction Rd_0(r),
+// K_0(d) / Rd_0(d) (1 beyond 32 R, where the kernel is the profile). Its near-field weights and
+// windowed mass are those of K_0, the radial table of Rd_0 the layer keeps for them: under one
+// light at normal incidence on a plane the layer renders exactly as its reduction Rd_0 would.
 
 #include <array>
 #include <cstdint>
@@ -49,6 +59,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "diffusion/dirpole.h"
 #include "render/illumination_map.h"
 #include "render/irradiance_octree.h"
 #include "render/profile_table.h"
@@ -67,6 +78,8 @@ struct Exitance {
     std::array<double, 3> single_front{}, single_back{};            ///< top layer's profile
     std::uint64_t nodes_visited = 0;
     std::uint64_t profile_evaluations = 0;
+    /// Directional (dirpole) values evaluated, per channel, and how many the model clamped at 0
+    std::uint64_t directional_evaluations = 0, directional_clamped = 0;
 };
 
 /// The near-field radius rho in sample radii R (see above).
@@ -87,11 +100,18 @@ class SubsurfaceExitance {
     SubsurfaceExitance(const RenderScene& scene, int object, const SwissMaterial& material,
                        const SubsurfaceOptions& options);
 
-    /// \brief The exitance at x_o.
+    /// \brief The exitance at x_o of outward unit normal n_o (which the directional layers need).
     /// \param thickness the object's local thickness at x_o (mm, scene/local_thickness.h), for
     ///        the layers with auto_thickness; kInfinity (or any thickness >= the grid's
     ///        largest): the semi-infinite profiles, exactly as without auto
+    Exitance At(const Vec3& x_o, const Vec3& n_o, double epsilon,
+                double thickness = kInfinity) const;
+    /// \brief The same without the exit normal, for materials without a directional layer.
+    /// \throw std::logic_error when a layer is directional (a caller's bug)
     Exitance At(const Vec3& x_o, double epsilon, double thickness = kInfinity) const;
+
+    /// \brief Whether a layer is directional (dirpole).
+    bool Directional() const;
 
     /// \brief Whether a layer has auto_thickness (the caller then measures the thickness).
     bool AutoThickness() const;
@@ -107,6 +127,8 @@ class SubsurfaceExitance {
     double ProfileSeconds() const { return profile_seconds_; }
 
   private:
+    Exitance Sum(const Vec3& x_o, const Vec3* n_o, double epsilon, double thickness) const;
+
     SwissMaterial material_;
     std::vector<int> active_;  ///< layers with weight != 0, in order
     bool single_ = false;
@@ -121,6 +143,15 @@ class SubsurfaceExitance {
     std::vector<std::array<double, 3>> transmit_mass_;         ///< W of each T (slabs only)
     /// Per active layer: the slab tables over thickness (auto_thickness only, else null).
     std::vector<std::unique_ptr<SlabProfileGrid>> grids_;
+    /// Per active layer: its dirpole coefficients per channel (directional layers only; a
+    /// channel whose medium does not scatter, alpha' = 0, reflects nothing: scatters false).
+    struct DirectionalLayer {
+        bool on = false;
+        std::array<DirpoleCoeffs, 3> coeffs{};
+        std::array<bool, 3> scatters{};
+    };
+    std::vector<DirectionalLayer> directional_;
+    double sample_radius_ = 0.0;                        ///< R (mm)
     double near_radius_ = 0.0;                          ///< rho (mm); 0 = no renormalisation
     std::vector<double> near_mass_, single_near_mass_;  ///< W per profile
     double map_seconds_ = 0.0, tree_seconds_ = 0.0, profile_seconds_ = 0.0;

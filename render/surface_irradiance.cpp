@@ -1,5 +1,6 @@
 #include "render/surface_irradiance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -11,13 +12,17 @@ namespace {
 
 using scene::Facing;
 
-// Adds L cos and L (1 - F_r) cos, each times `scale`, for light arriving from direction w.
-void Accumulate(SurfaceIrradiance& e, const scene::Rgb& radiance, double cos_theta, double eta,
-                double scale) {
+// Adds L cos and L (1 - F_r) cos, each times `scale`, for light arriving from direction w
+// (towards the light), and the transmitted part times its refracted direction.
+void Accumulate(SurfaceIrradiance& e, const scene::Rgb& radiance, const Vec3& w, const Vec3& n,
+                double cos_theta, double eta, double scale) {
     const double transmit = 1.0 - FresnelReflectance(cos_theta, 1.0 / eta);
+    const Vec3 refracted = RefractedDirection(w, n, eta);
     for (int c = 0; c < 3; ++c) {
         e.surface[c] += scale * radiance[c];
-        e.transmitted[c] += scale * radiance[c] * transmit;
+        const double t = scale * radiance[c] * transmit;
+        e.transmitted[c] += t;
+        e.refracted[c] = e.refracted[c] + t * refracted;
     }
 }
 
@@ -28,6 +33,15 @@ bool Visible(const RenderScene& scene, const Vec3& x, const Vec3& n, const Vec3&
 }
 
 }  // namespace
+
+Vec3 RefractedDirection(const Vec3& w, const Vec3& n, double eta) {
+    // w_12 = -w / eta + (cos_i / eta - cos_t) n, the form of diffusion/dirpole.h's
+    // DirpoleRefract for the travel direction -w.
+    const double cos_i = Dot(w, n);
+    const double sin2_t = (1.0 - cos_i * cos_i) / (eta * eta);
+    const double cos_t = std::sqrt(std::max(0.0, 1.0 - sin2_t));
+    return (-1.0 / eta) * w + (cos_i / eta - cos_t) * n;
+}
 
 SurfaceIrradiance IrradianceAt(const RenderScene& scene, const Vec3& x, const Vec3& n, double eta,
                                int samples, mc::PhotonRng& rng, std::uint64_t& rays) {
@@ -40,12 +54,12 @@ SurfaceIrradiance IrradianceAt(const RenderScene& scene, const Vec3& x, const Ve
             const Vec3 w = (1.0 / d) * to;
             const double cos_theta = Dot(w, n);
             if (cos_theta > 0.0 && Visible(scene, x, n, w, d * (1.0 - 1e-9), rays))
-                Accumulate(e, light.intensity, cos_theta, eta, cos_theta / d2);
+                Accumulate(e, light.intensity, w, n, cos_theta, eta, cos_theta / d2);
         } else if (light.kind == scene::Light::Kind::kDirectional) {
             const Vec3 w = -Normalized(light.direction);
             const double cos_theta = Dot(w, n);
             if (cos_theta > 0.0 && Visible(scene, x, n, w, kInfinity, rays))
-                Accumulate(e, light.irradiance, cos_theta, eta, cos_theta);
+                Accumulate(e, light.irradiance, w, n, cos_theta, eta, cos_theta);
         }
     }
     const double per_sample = 1.0 / samples;
@@ -58,7 +72,8 @@ SurfaceIrradiance IrradianceAt(const RenderScene& scene, const Vec3& x, const Ve
             if (!(cos_theta > 0.0)) continue;
             if (!Visible(scene, x, n, sample->direction, sample->distance * (1.0 - 1e-9), rays))
                 continue;
-            Accumulate(e, sample->radiance, cos_theta, eta, per_sample * cos_theta / sample->pdf);
+            Accumulate(e, sample->radiance, sample->direction, n, cos_theta, eta,
+                       per_sample * cos_theta / sample->pdf);
         }
     }
     if (!scene.Environment().IsBlack()) {
@@ -70,7 +85,7 @@ SurfaceIrradiance IrradianceAt(const RenderScene& scene, const Vec3& x, const Ve
             // An area light in the way hides the environment; its own light is sampled above.
             if (scene.Lights().Intersect(x, w, kInfinity)) continue;
             if (!Visible(scene, x, n, w, kInfinity, rays)) continue;
-            Accumulate(e, scene.Environment().Radiance(w), cos_theta, eta,
+            Accumulate(e, scene.Environment().Radiance(w), w, n, cos_theta, eta,
                        per_sample * std::numbers::pi);
         }
     }

@@ -15,6 +15,13 @@
 //                surface and by any area light (whose light the light samples count), so
 //                the estimate of a sample is pi L (1 - F_r) for E_t and pi L for E.
 // Random numbers come from the caller's Philox stream: deterministic for a given key.
+//
+// Alongside E_t, its first moment over the refracted directions, per channel,
+//   F_c(x) = sum over the contributions to E_t,c of that contribution times w_12,
+// w_12 the direction the light travels after refracting in (Snell, eta): what a directional
+// layer (dirpole) needs of the light's direction (docs/rendering.md#directional-layers-dirpole).
+
+#include <array>
 
 #include "mc/rng.h"
 #include "render/render_scene.h"
@@ -24,7 +31,15 @@ namespace sssval::render {
 struct SurfaceIrradiance {
     scene::Rgb surface{0.0, 0.0, 0.0};      ///< E (W mm^-2)
     scene::Rgb transmitted{0.0, 0.0, 0.0};  ///< E_t (W mm^-2), 0 <= E_t <= E
+    /// Per channel, the sum of E_t's contributions times their refracted direction w_12
+    /// (W mm^-2; |F_c| <= E_t,c, equal for light from one direction).
+    std::array<Vec3, 3> refracted{};
 };
+
+/// \brief The direction w_12 of light travelling along -w (w unit, towards the light, on the
+///        side of the outward normal n: dot(w, n) > 0) after refracting into a medium of
+///        relative index eta (Snell's law in vector form; 0 cosine at total reflection).
+Vec3 RefractedDirection(const Vec3& w, const Vec3& n, double eta);
 
 /// \brief E and E_t at x (outward unit normal n) of a surface with relative index eta
 ///        (eta = 1 gives E_t = E).

@@ -113,3 +113,66 @@ TEST_CASE("octree: coincident points and a single point", "[octree]") {
 }
 
 }  // namespace sssval::render
+
+namespace sssval::render {
+
+TEST_CASE("octree: a far cluster carries each side's mean normal and mean light direction",
+          "[octree]") {
+    // What a directional layer (dirpole) evaluates a cluster with (irradiance_octree.h): per
+    // side the luminance-weighted centroid and mean normal, and per channel the
+    // A_i E_t,c,i-weighted mean refracted direction, each normalised. Computed here directly.
+    std::vector<IlluminationPoint> points = SheetPoints(2000);
+    for (std::size_t i = 0; i < points.size(); ++i) {
+        IlluminationPoint& p = points[i];
+        p.normal = Normalized(Vec3{0.3 * std::sin(p.position.x), 1.0, 0.2 * p.position.z / 10});
+        for (int c = 0; c < 3; ++c)
+            p.direction[c] =
+                Normalized(Vec3{0.1 * c + 0.4 * std::cos(p.position.z), -1.0, 0.2 * (i % 3)});
+    }
+    const IrradianceOctree tree(points);
+    const Vec3 far_away{0.0, 1e4, 0.0};
+    int accepted = 0;
+    tree.Traverse(far_away, 1.0, [&](const ClusterSum& s) {
+        ++accepted;
+        for (bool front : {true, false}) {
+            const ClusterGeometry& g = front ? *s.front_geometry : *s.back_geometry;
+            Vec3 normal{}, position{};
+            double weight = 0.0;
+            std::array<Vec3, 3> direction{};
+            for (const IlluminationPoint& p : points) {
+                if (p.front != front) continue;
+                const double w = p.area * (0.2126 * p.irradiance[0] + 0.7152 * p.irradiance[1] +
+                                           0.0722 * p.irradiance[2]);
+                normal = normal + w * p.normal;
+                position = position + w * p.position;
+                weight += w;
+                for (int c = 0; c < 3; ++c)
+                    direction[c] = direction[c] + (p.area * p.irradiance[c]) * p.direction[c];
+            }
+            position = (1.0 / weight) * position;
+            CHECK(Length(g.position - position) < 1e-9);
+            CHECK(Length(g.normal - Normalized(normal)) < 1e-12);
+            for (int c = 0; c < 3; ++c)
+                CHECK(Length(g.direction[c] - Normalized(direction[c])) < 1e-12);
+        }
+    });
+    CHECK(accepted == 1);  // the root stands for all points
+    // epsilon 0: every point with its own geometry.
+    std::size_t seen = 0;
+    tree.Traverse(far_away, 0.0, [&](const ClusterSum& s) {
+        ++seen;
+        CHECK(s.front_geometry == s.back_geometry);
+        bool found = false;
+        for (const IlluminationPoint& p : points)
+            if (p.position.x == s.front_geometry->position.x &&
+                p.position.z == s.front_geometry->position.z) {
+                found = true;
+                CHECK(s.front_geometry->normal.y == p.normal.y);
+                CHECK(s.front_geometry->direction[2].x == p.direction[2].x);
+            }
+        CHECK(found);
+    });
+    CHECK(seen == points.size());
+}
+
+}  // namespace sssval::render
