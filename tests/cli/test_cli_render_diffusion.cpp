@@ -232,3 +232,27 @@ TEST_CASE("CLI render diffusion: model auto in a layer picks the cheapest qualif
         render(R"("top": {"model": "auto", "max_error": 0.01, "preset": "skin1"})", "bad");
     CHECK_THAT(closest.err, Contains("(closest: qd, worst l1 0.02)"));
 }
+
+TEST_CASE("CLI render diffusion: a S(wi)SS layer with \"model\": \"dirpole\"") {
+    // The directional dipole as a layer (docs/rendering.md#directional-layers-dirpole), from
+    // preset coefficients on the top layer and inverted from artist colours on the middle one:
+    // accepted from the scene file, rendered, a total-light model (no single scattering term).
+    test::ScratchDir scratch("render-diffusion-dirpole");
+    std::string text =
+        SwissWithTop(R"("top": {"model": "dirpole", "preset": "skin1", "weight": 0.6})");
+    const std::string middle = R"("middle": {"model": "dipole")";
+    text.replace(text.find(middle), middle.size(), R"("middle": {"model": "dirpole")");
+    std::ofstream(scratch / "dirpole.json") << text;
+    const auto run = test::RunSssval(
+        scratch, Args({"render", scratch / "dirpole.json", "--method", "diffusion", "--out", "d"}));
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    const auto d = nlohmann::json::parse(test::ReadWhole(scratch / "d/summary.json"));
+    CHECK(d["layers"][0]["model"] == "dirpole");
+    CHECK(d["layers"][1]["model"] == "dirpole");
+    for (const char* aov : {"sss_top", "sss_middle", "sss_bottom"})
+        CHECK(d["aovs"][aov]["mean"][0].get<double>() > 0.0);
+    CHECK(d["aovs"]["single"]["mean"][0].get<double>() == 0.0);
+    CHECK(d["directional_evaluations"].get<long>() > 0);
+    CHECK(d["directional_clamped"].get<long>() >= 0);
+}

@@ -130,6 +130,22 @@ TEST_CASE("CLI validate-render: a scene lit by a directional light (skin-sun45)"
     CHECK(report["models"][0]["pairs"][0]["relmse"].get<double>() > 0.0);
 }
 
+TEST_CASE("CLI validate-render: the directional dipole as a layer model (skin-sun45)") {
+    // dirpole evaluated with the incident direction of the illumination map
+    // (docs/rendering.md#directional-layers-dirpole) next to a radial model: both reported.
+    ScratchDir scratch("validate-render-dirpole");
+    const auto run = RunSssval(scratch, Tiny({"validate-render", "skin-sun45", "--models",
+                                              "dirpole,bd", "--out", "v", "--cache-dir", "c"}));
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    const auto report = nlohmann::json::parse(ReadWhole(scratch / "v/report.json"));
+    REQUIRE(report["models"].size() == 2);
+    CHECK(report["models"][0]["model"] == "dirpole");
+    CHECK(report["models"][0]["pairs"][0]["relmse"].get<double>() > 0.0);
+    CHECK(report["models"][0]["pairs"][0]["relmse"] != report["models"][1]["pairs"][0]["relmse"]);
+    CHECK(ReadWhole(scratch / "v/report.md").find("| dirpole |") != std::string::npos);
+}
+
 TEST_CASE("CLI validate-render: bad input is exit 2 with one line and no output") {
     ScratchDir scratch("validate-render-bad");
     struct Bad {
