@@ -83,6 +83,10 @@ IlluminationMap BuildIlluminationMap(const RenderScene& scene, int object,
         const SurfaceIrradiance e = IrradianceAt(scene, p.position, p.normal, eta,
                                                  options.irradiance_samples, rng, rays[id]);
         p.irradiance = e.transmitted;
+        for (int c = 0; c < 3; ++c) {
+            const double length = Length(e.refracted[c]);
+            p.direction[c] = length > 0.0 ? (1.0 / length) * e.refracted[c] : -p.normal;
+        }
     });
     for (std::uint64_t r : rays) map.rays += r;
     return map;
