@@ -1,10 +1,11 @@
 // One medium's MC result against every report row; see comparison.h.
 #include "compare/comparison.h"
-#include "core/errors.h"
 
 #include <chrono>
 #include <exception>
 #include <stdexcept>
+
+#include "core/errors.h"
 
 namespace sssval {
 
@@ -72,9 +73,8 @@ RowComparison CompareRow(const Pairing& pairing, const OpticalParams& params, co
     try {
         // An MCML .mco reference has only the total (mc_tallies.h, McoReferenceFromFile).
         if (mc.Reflectance(pairing.tally).empty() && !mc.rd.empty())
-            throw BadInput(std::string("the MC reference has no ") +
-                                        ToString(pairing.tally) +
-                                        " part (an MCML .mco holds totals only)");
+            throw BadInput(std::string("the MC reference has no ") + ToString(pairing.tally) +
+                           " part (an MCML .mco holds totals only)");
         const CombinedProfile profile(pairing, params, options.model_options);
         const double mfp = params.MeanFreePath();
         // Per entering photon (the models) to per incident photon (the MC).

@@ -43,11 +43,20 @@ std::string EscapeHtml(std::string_view text) {
     std::string out;
     for (const char c : text) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -58,9 +67,12 @@ std::string TextOf(std::string_view html) {
     std::string text;
     bool in_tag = false;
     for (const char c : html) {
-        if (c == '<') in_tag = true;
-        else if (c == '>') in_tag = false;
-        else if (!in_tag) text += c;
+        if (c == '<')
+            in_tag = true;
+        else if (c == '>')
+            in_tag = false;
+        else if (!in_tag)
+            text += c;
     }
     static const std::pair<std::string_view, char> kEntities[] = {
         {"&amp;", '&'}, {"&lt;", '<'}, {"&gt;", '>'}, {"&quot;", '"'}, {"&#39;", '\''}};
@@ -261,8 +273,8 @@ std::string HeadingAnchor(std::string_view heading_text) {
             const bool latin1_symbol = code >= 0xA0 && code <= 0xBF && code != 0xAA &&
                                        code != 0xB2 && code != 0xB3 && code != 0xB5 &&
                                        code != 0xB9 && code != 0xBA;
-            const bool punctuation = (code >= 0x2000 && code <= 0x206F) || latin1_symbol ||
-                                     code == 0xD7 || code == 0xF7;
+            const bool punctuation =
+                (code >= 0x2000 && code <= 0x206F) || latin1_symbol || code == 0xD7 || code == 0xF7;
             if (!punctuation) out.append(heading_text.substr(i, length));
             i += length - 1;
         } else if (std::isalnum(c) || c == '_' || c == '-') {
@@ -291,8 +303,8 @@ HtmlReportResult MarkdownToHtmlReport(std::string_view markdown, const std::stri
         page << "<li" << (h.level == 3 ? " style=\"margin-left:1rem\"" : "") << "><a href=\"#"
              << EscapeHtml(h.id) << "\">" << h.html << "</a></li>\n";
     }
-    page << "</ul>\n</nav>\n<main>\n" << body << "</main>\n<script>" << kScript
-         << "</script>\n</body>\n</html>\n";
+    page << "</ul>\n</nav>\n<main>\n"
+         << body << "</main>\n<script>" << kScript << "</script>\n</body>\n</html>\n";
     result.html = page.str();
     return result;
 }

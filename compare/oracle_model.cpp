@@ -57,10 +57,9 @@ std::unique_ptr<Profile> MakeOracleProfile(const OpticalParams& medium, const Mc
     const bool slab = !medium.IsSemiInfinite() && !tt.empty();
     const std::vector<Node> nodes = MergedNodes(rd);
     if (nodes.size() < 2)
-        throw BadInput(label + ": the Monte Carlo resolves " +
-                                    std::to_string(nodes.size()) + " radial annuli to " +
-                                    FormatSignificant(kOracleMaxRelStdError, 2) +
-                                    " relative error; run more photons");
+        throw BadInput(label + ": the Monte Carlo resolves " + std::to_string(nodes.size()) +
+                       " radial annuli to " + FormatSignificant(kOracleMaxRelStdError, 2) +
+                       " relative error; run more photons");
     // Per incident photon (the MC) to per entered photon (a model).
     const double entered = mc.entry_transmittance;
     auto table = std::make_shared<ProfileTable>();
@@ -99,8 +98,8 @@ std::unique_ptr<Profile> MakeOracleProfile(const OpticalParams& medium, const Mc
     }
     if (channel.r.size() < 2)
         throw BadInput(label +
-                                    ": the Monte Carlo's T(r) is 0 near the source; "
-                                    "run more photons");
+                       ": the Monte Carlo's T(r) is 0 near the source; "
+                       "run more photons");
     channel.total_reflectance = mc.ReflectanceTotal(McTally::kMultiple).mean / entered;
     if (slab)
         channel.total_transmittance = mc.TransmittanceTotal(McTally::kMultiple).mean / entered;

@@ -1,8 +1,9 @@
 // Report rows: which MC tally each model is compared against (rules in pairing.h).
 #include "compare/pairing.h"
-#include "core/errors.h"
 
 #include <stdexcept>
+
+#include "core/errors.h"
 
 namespace sssval {
 

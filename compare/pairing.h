@@ -39,15 +39,15 @@ const char* ToString(McTally tally);
 
 /// One report row: models summed, and the MC tally they are compared against.
 struct Pairing {
-    std::string id;                   ///< CSV-safe row name, e.g. "bd", "bd+ss", "dipole@total"
+    std::string id;  ///< CSV-safe row name, e.g. "bd", "bd+ss", "dipole@total"
     std::vector<const ModelInfo*> models;  ///< registry models, summed
     McTally tally = McTally::kTotal;
     std::string description;  ///< one line for the report
 };
 
 /// \brief The single-scattering model the "M+ss" rows add: the exact quadrature. It costs
-///        ~20x pbrt's estimator per R(r) (bench/bench_profiles, docs/guide/speed.md), which the reports
-///        afford; the row keeps the name "M+ss" so gate specs and tables stay comparable.
+///        ~20x pbrt's estimator per R(r) (bench/bench_profiles, docs/guide/speed.md), which the
+///        reports afford; the row keeps the name "M+ss" so gate specs and tables stay comparable.
 inline constexpr const char* kSingleScatteringModel = "ss-exact";
 /// \brief The suffix of the "M+ss" row ids.
 inline constexpr const char* kSingleScatteringSuffix = "+ss";

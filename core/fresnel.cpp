@@ -84,7 +84,9 @@ double FresnelMoment2(double n_ratio, MomentMethod method) {
     return method == MomentMethod::Exact ? ExactMoment(n_ratio, 2) : ThreeC2Fit(n_ratio) / 3.0;
 }
 
-double FdrJensen(double eta) { return -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta; }
+double FdrJensen(double eta) {
+    return -1.440 / (eta * eta) + 0.710 / eta + 0.668 + 0.0636 * eta;
+}
 
 double FdrTwoBranch(double eta) {
     if (eta >= 1.0) return -1.4399 / (eta * eta) + 0.7099 / eta + 0.6681 + 0.0636 * eta;

@@ -39,14 +39,14 @@ double FdrTwoBranch(double eta);
 
 /// Boundary coefficients of the diffusion models at an interface with relative index eta.
 struct BoundaryCoeffs {
-    double eta;      ///< n_medium / n_outside
-    double c1;       ///< C1(eta), internal first moment
-    double c2;       ///< C2(eta), internal second moment
-    double fdr;      ///< internal diffuse reflectance: 2 C1 (exact) or the 4-digit fit
+    double eta;          ///< n_medium / n_outside
+    double c1;           ///< C1(eta), internal first moment
+    double c2;           ///< C2(eta), internal second moment
+    double fdr;          ///< internal diffuse reflectance: 2 C1 (exact) or the 4-digit fit
     double a_classical;  ///< A = (1 + Fdr) / (1 - Fdr)  [Jensen2001]
     double a_grosjean;   ///< A_G = (1 + 3 C2) / (1 - 2 C1)  [dEon2012]
-    double c_phi;    ///< C_phi = (1 - 2 C1) / 4
-    double c_e;      ///< C_E = (1 - 3 C2) / 2
+    double c_phi;        ///< C_phi = (1 - 2 C1) / 4
+    double c_e;          ///< C_E = (1 - 3 C2) / 2
     double c1_external;  ///< C1(1/eta): 1 / (1 - 2 C1(1/eta)) normalizes the BSSRDF
 };
 

@@ -69,8 +69,7 @@ std::span<const MeasuredMaterial> MeasuredMaterials() {
 const MeasuredMaterial& FindMaterial(std::string_view name) {
     for (const MeasuredMaterial& material : kTable)
         if (EqualsIgnoringCase(material.name, name)) return material;
-    throw BadInput("unknown material '" + std::string(name) +
-                                "' (known: " + MaterialNames() + ")");
+    throw BadInput("unknown material '" + std::string(name) + "' (known: " + MaterialNames() + ")");
 }
 
 std::string MaterialNames() {

@@ -6,7 +6,9 @@
 
 namespace sssval {
 
-double Erfcx(double x) { return ::erfcx(x); }
+double Erfcx(double x) {
+    return ::erfcx(x);
+}
 
 double ExpTimesErfc(double log_scale, double x) {
     if (x >= 0) return ::erfcx(x) * std::exp(log_scale - x * x);

@@ -19,11 +19,10 @@ constexpr int kMaxIterations = 200;
 OpticalParams ArtistMedium(double alpha_prime, double mean_free_path,
                            const ArtistSurface& surface) {
     if (!(alpha_prime >= 0.0 && alpha_prime <= 1.0))
-        throw BadInput("alpha' = " + FormatSignificant(alpha_prime, 17) +
-                                    ": must be in [0, 1]");
+        throw BadInput("alpha' = " + FormatSignificant(alpha_prime, 17) + ": must be in [0, 1]");
     if (!(std::isfinite(mean_free_path) && mean_free_path > 0.0))
         throw BadInput("mean free path = " + FormatSignificant(mean_free_path, 17) +
-                                    ": must be finite and > 0 (mm)");
+                       ": must be finite and > 0 (mm)");
     OpticalParams p;
     const double sigma_t_prime = 1.0 / mean_free_path;
     // sigma_a from (1 - alpha') directly, not sigma_t' - sigma_s': exactly 0 at alpha' = 1.
@@ -40,8 +39,7 @@ OpticalParams ArtistMedium(double alpha_prime, double mean_free_path,
 ArtistSolution InvertArtistTarget(std::string_view model, const ArtistTarget& target,
                                   const ArtistSurface& surface, const ModelOptions& options,
                                   double alpha_tolerance) {
-    if (!FindModel(model))
-        throw BadInput("unknown model '" + std::string(model) + "'");
+    if (!FindModel(model)) throw BadInput("unknown model '" + std::string(model) + "'");
     if (std::isnan(target.albedo)) throw BadInput("albedo = nan: must be a number");
     ArtistMedium(1.0, target.mean_free_path, surface);  // validates l and the surface
 

@@ -24,7 +24,7 @@ DipoleCoeffs DeriveClassical(const OpticalParams& params, MomentMethod moments) 
     DipoleCoeffs c;
     c.sigma_t_prime = params.SigmaTReduced();
     c.alpha_prime = params.SigmaSReduced() / c.sigma_t_prime;
-    c.diffusion = 1.0 / (3.0 * c.sigma_t_prime);           // D = 1/(3 sigma_t'), docs/formulas.md §1
+    c.diffusion = 1.0 / (3.0 * c.sigma_t_prime);  // D = 1/(3 sigma_t'), docs/formulas.md §1
     c.sigma_tr = std::sqrt(params.sigma_a / c.diffusion);  // sqrt(3 sigma_a sigma_t')
     c.a = boundary.a_classical;                            // A = (1+Fdr)/(1-Fdr)
     c.z_r = 1.0 / c.sigma_t_prime;

@@ -57,14 +57,19 @@ std::optional<unsigned> FlagsFromNames(std::string_view names, char separator) {
 
 const char* ToString(LightPart part) {
     switch (part) {
-        case LightPart::kMultiple: return "multiple";
-        case LightPart::kSingle: return "single";
-        case LightPart::kTotal: return "total";
+        case LightPart::kMultiple:
+            return "multiple";
+        case LightPart::kSingle:
+            return "single";
+        case LightPart::kTotal:
+            return "total";
     }
     return "?";
 }
 
-Evaluation Profile::Transmittance(double) const { return {0.0, kNotDefined}; }
+Evaluation Profile::Transmittance(double) const {
+    return {0.0, kNotDefined};
+}
 
 void CheckIncidence(double theta_i) {
     if (theta_i >= 0.0 && theta_i < 0.5 * std::numbers::pi) return;
@@ -78,7 +83,9 @@ Evaluation Profile::ReflectanceAt(double x, double y, double theta_i) const {
     CheckIncidence(theta_i);
     return Reflectance(std::hypot(x, y));
 }
-Evaluation Profile::TotalTransmittance() const { return {0.0, kNotDefined}; }
+Evaluation Profile::TotalTransmittance() const {
+    return {0.0, kNotDefined};
+}
 
 void Profile::Reflectances(std::span<const double> r, std::span<Evaluation> out) const {
     for (size_t i = 0; i < r.size(); ++i) out[i] = Reflectance(r[i]);

@@ -22,15 +22,15 @@ namespace sssval {
 /// Why a value may not be trusted; bit flags, 0 = valid. A flagged value is still finite.
 enum ValidityFlag : unsigned {
     kValid = 0,
-    kNotDefined = 1u << 0,          ///< the model does not provide this quantity (value 0)
-    kOutsideDomain = 1u << 1,       ///< e.g. classical multipole with d < 1 mfp gives T < 0
-    kNotConverged = 1u << 2,        ///< a series or quadrature missed its tolerance
-    kNearFieldUnreliable = 1u << 3, ///< e.g. QD for r < 2 sqrt(nu_0)
-    kSemiInfiniteOnly = 1u << 4,    ///< a semi-infinite model evaluated for a finite slab
-    kFitOutOfRange = 1u << 5,       ///< Fresnel-moment fits used outside eta in [0.5, 2]
-    kNoSolution = 1u << 6,          ///< an inversion has no solution
-    kOutsideTable = 1u << 7,        ///< beyond a table's radii: value 0, never extrapolated
-    kTruncatedTotal = 1u << 8,      ///< a total integrated over a table's radii only
+    kNotDefined = 1u << 0,           ///< the model does not provide this quantity (value 0)
+    kOutsideDomain = 1u << 1,        ///< e.g. classical multipole with d < 1 mfp gives T < 0
+    kNotConverged = 1u << 2,         ///< a series or quadrature missed its tolerance
+    kNearFieldUnreliable = 1u << 3,  ///< e.g. QD for r < 2 sqrt(nu_0)
+    kSemiInfiniteOnly = 1u << 4,     ///< a semi-infinite model evaluated for a finite slab
+    kFitOutOfRange = 1u << 5,        ///< Fresnel-moment fits used outside eta in [0.5, 2]
+    kNoSolution = 1u << 6,           ///< an inversion has no solution
+    kOutsideTable = 1u << 7,         ///< beyond a table's radii: value 0, never extrapolated
+    kTruncatedTotal = 1u << 8,       ///< a total integrated over a table's radii only
 };
 
 /// \brief Throws BadInput unless theta_i (radians) is in [0, pi/2).
@@ -62,16 +62,16 @@ struct ModelOptions {
     MomentMethod moments = MomentMethod::Exact;
     double qd_ratio = 1.6180339887498949;  ///< QD geometric ratio s > 1 (golden ratio)
     QdSchedule qd_schedule = QdSchedule::kComplete;
-    double qd_nu_min = 0.0;     ///< smallest Gaussian variance (mm^2); 0 = 1e-4 / sigma_t'^2
-    int poles = -1;             ///< image pairs for slabs; -1 = automatic (1e-12 tail)
-    int pbd_samples = 100;      ///< PBD deterministic depth samples (pbrt uses 100)
-    bool pbd_kappa = true;      ///< apply the PBD kappa correction
+    double qd_nu_min = 0.0;  ///< smallest Gaussian variance (mm^2); 0 = 1e-4 / sigma_t'^2
+    int poles = -1;          ///< image pairs for slabs; -1 = automatic (1e-12 tail)
+    int pbd_samples = 100;   ///< PBD deterministic depth samples (pbrt uses 100)
+    bool pbd_kappa = true;   ///< apply the PBD kappa correction
     double quadrature_rel_tol = 1e-10;  ///< for exact references
 };
 
 /// A model prepared for one medium (precomputation done at construction).
 class Profile {
-public:
+  public:
     virtual ~Profile() = default;
     /// Diffuse reflectance Rd(r) (mm^-2) at radius r >= 0 (mm) for normal pencil incidence.
     virtual Evaluation Reflectance(double r) const = 0;

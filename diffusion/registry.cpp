@@ -66,15 +66,14 @@ void RegisterModel(ModelInfo info, bool replace) {
     for (ModelInfo& existing : models) {
         if (existing.name != info.name) continue;
         if (existing.IsBuiltIn())
-            throw BadInput("model name '" + info.name +
-                                        "' is a built-in model's; choose another");
+            throw BadInput("model name '" + info.name + "' is a built-in model's; choose another");
         // The same file under the same name again (a spec read twice): nothing to do.
         if (!info.content_key.empty() && existing.content_key == info.content_key &&
             existing.origin == info.origin)
             return;
         if (!replace)
-            throw BadInput("model name '" + info.name + "' given twice (" +
-                                        existing.origin + ", " + info.origin + ")");
+            throw BadInput("model name '" + info.name + "' given twice (" + existing.origin + ", " +
+                           info.origin + ")");
         existing = std::move(info);
         return;
     }

@@ -64,17 +64,15 @@ void SimulationConfig::ValidateTransport() const {
 
 void ValidatePhotonCount(std::uint64_t count) {
     if (count == 0 || count >= kMaxPhotons)
-        throw BadInput("photons = " + std::to_string(count) +
-                                    ": must be in [1, 2^63)");
+        throw BadInput("photons = " + std::to_string(count) + ": must be in [1, 2^63)");
 }
 
 void ValidatePhotonRange(std::uint64_t first_photon, std::uint64_t count, int threads) {
     ValidatePhotonCount(count);
     if (first_photon >= kMaxPhotons || count > kMaxPhotons - first_photon)
         throw BadInput("first photon " + std::to_string(first_photon) + " + photons " +
-                                    std::to_string(count) + ": must be < 2^63");
-    if (threads < 0)
-        throw BadInput("threads = " + std::to_string(threads) + ": must be >= 0");
+                       std::to_string(count) + ": must be < 2^63");
+    if (threads < 0) throw BadInput("threads = " + std::to_string(threads) + ": must be >= 0");
 }
 
 Tally Simulate(const SimulationConfig& config, std::uint64_t first_photon, std::uint64_t count,

@@ -45,8 +45,7 @@ void FromDigits(const std::uint64_t* words, std::uint64_t (&limbs)[N]) {
 void SumTallyOverProcesses(Tally& tally, const ProcessGroup& group) {
     if (group.Size() == 1) return;
     if (group.Size() >= (1 << 30))
-        throw BadInput("processes = " + std::to_string(group.Size()) +
-                                    ": must be < 2^30");
+        throw BadInput("processes = " + std::to_string(group.Size()) + ": must be < 2^30");
     // The layout's cell count first: a process with another layout is a bug, never summed.
     std::vector<std::uint64_t> check = {tally.cells_.size(), ~tally.cells_.size()};
     group.Max(check);

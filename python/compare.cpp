@@ -115,8 +115,7 @@ py::list Compare(const McResultObject& result, const py::object& models,
                  const std::optional<std::string>& name) {
     CompareOptions options;
     options.models = ResolveModels(models);
-    const std::string range_text =
-        FormatNumber(r_range.first) + "," + FormatNumber(r_range.second);
+    const std::string range_text = FormatNumber(r_range.first) + "," + FormatNumber(r_range.second);
     if (!(r_range.first >= 0) || !(r_range.second > r_range.first) ||
         !std::isfinite(r_range.second))
         throw BadParameter("r-range", QuoteValue(range_text) +
@@ -128,8 +127,8 @@ py::list Compare(const McResultObject& result, const py::object& models,
     options.max_mc_rel_stderr = max_mc_rel_stderr;
     const McResultFile& file = result.file;
     if (!file.medium)
-        throw BadParameter("result", QuoteValue(file.dir) +
-                                         "a layer stack; compare needs one homogeneous layer");
+        throw BadParameter(
+            "result", QuoteValue(file.dir) + "a layer stack; compare needs one homogeneous layer");
     if (file.partial)
         throw BadParameter("result",
                            QuoteValue(file.dir) + "a partial (interrupted) run; resume it first");

@@ -46,10 +46,9 @@ nlohmann::ordered_json ToJson(const py::handle& value, const std::string& where)
         return py::int_(py::reinterpret_borrow<py::object>(value)).cast<long long>();
     if (py::hasattr(value, "__float__"))
         return ToJson(py::float_(py::reinterpret_borrow<py::object>(value)), where);
-    throw BadInput(
-        where + ": cannot convert a " +
-        py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>() +
-        " to a configuration value");
+    throw BadInput(where + ": cannot convert a " +
+                   py::str(py::type::handle_of(value).attr("__name__")).cast<std::string>() +
+                   " to a configuration value");
 }
 
 py::object FromJson(const nlohmann::ordered_json& value) {

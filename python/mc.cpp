@@ -146,8 +146,7 @@ McConfig BuildConfig(const py::kwargs& kwargs) {
     nlohmann::ordered_json json = nlohmann::ordered_json::object();
     if (kwargs.contains("config") && !kwargs["config"].is_none()) {
         json = ToJson(kwargs["config"], "config");
-        if (!json.is_object())
-            throw BadInput("config: must be a dict (the --config schema)");
+        if (!json.is_object()) throw BadInput("config: must be a dict (the --config schema)");
     }
     for (const char* k : kTopKeywords)
         if (kwargs.contains(k) && !kwargs[k].is_none()) json[k] = ToJson(kwargs[k], k);

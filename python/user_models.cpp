@@ -53,12 +53,11 @@ std::vector<double> CallVector(const PythonModel& model, const py::object& fn,
             py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(result);
         if (!values || values.ndim() != 1 || static_cast<size_t>(values.size()) != r.size())
             throw BadInput("model '" + model.name + "': " + quantity +
-                                        " must return a 1-d array of " + std::to_string(r.size()) +
-                                        " numbers, one per radius");
+                           " must return a 1-d array of " + std::to_string(r.size()) +
+                           " numbers, one per radius");
         return std::vector<double>(values.data(), values.data() + values.size());
     } catch (py::error_already_set& e) {
-        throw BadInput("model '" + model.name + "': " + quantity + " raised " +
-                                    e.what());
+        throw BadInput("model '" + model.name + "': " + quantity + " raised " + e.what());
     }
 }
 
@@ -86,11 +85,9 @@ class PythonProfile final : public BatchedProfile {
             try {
                 value = model_->total(PyMedium{params_}).cast<double>();
             } catch (py::error_already_set& e) {
-                throw BadInput("model '" + model_->name + "': total raised " +
-                                            e.what());
+                throw BadInput("model '" + model_->name + "': total raised " + e.what());
             } catch (const py::cast_error&) {
-                throw BadInput("model '" + model_->name +
-                                            "': total must return a number");
+                throw BadInput("model '" + model_->name + "': total must return a number");
             }
         }
         return CheckUserValue(value, kValid, "model '" + model_->name + "': total R");
@@ -157,8 +154,7 @@ std::string Register(const std::string& name, const py::object& fn, const std::s
     };
     const ModelInfo* existing = FindModel(name);
     if (existing && !existing->IsBuiltIn() && existing->origin != "python")
-        throw BadInput("model name '" + name + "' is taken (" + existing->origin +
-                                    ")");
+        throw BadInput("model name '" + name + "' is taken (" + existing->origin + ")");
     RegisterModel(std::move(info), /*replace=*/true);
     std::vector<std::string>& names = Registered();
     if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);

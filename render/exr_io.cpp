@@ -94,14 +94,13 @@ void CheckChunks(exr_const_context_t context, const std::string& path, exr_stora
     if (error) throw BadInput(path + ": cannot read: " + error.message());
     auto check = [&](exr_result_t got, const exr_chunk_info_t& info, const std::string& which) {
         if (got != EXR_ERR_SUCCESS)
-            throw BadInput(path + ": corrupt or unreadable OpenEXR file: " + which +
-                                        ": " + last_core_error);
+            throw BadInput(path + ": corrupt or unreadable OpenEXR file: " + which + ": " +
+                           last_core_error);
         if (info.data_offset > file_size || info.packed_size > file_size - info.data_offset)
-            throw BadInput(path + ": corrupt or unreadable OpenEXR file: " + which +
-                                        " declares " + std::to_string(info.packed_size) +
-                                        " bytes at offset " + std::to_string(info.data_offset) +
-                                        ", beyond the end of the " + std::to_string(file_size) +
-                                        "-byte file");
+            throw BadInput(path + ": corrupt or unreadable OpenEXR file: " + which + " declares " +
+                           std::to_string(info.packed_size) + " bytes at offset " +
+                           std::to_string(info.data_offset) + ", beyond the end of the " +
+                           std::to_string(file_size) + "-byte file");
     };
     exr_chunk_info_t info{};
     if (storage == EXR_STORAGE_TILED) {
@@ -110,7 +109,7 @@ void CheckChunks(exr_const_context_t context, const std::string& path, exr_stora
             exr_get_level_sizes(context, 0, 0, 0, &level_w, &level_h) != EXR_ERR_SUCCESS ||
             tile_w < 1 || tile_h < 1)
             throw BadInput(path + ": corrupt OpenEXR file: no tile description (" +
-                                        last_core_error + ")");
+                           last_core_error + ")");
         const int32_t tiles_x = (level_w + tile_w - 1) / tile_w;
         const int32_t tiles_y = (level_h + tile_h - 1) / tile_h;
         for (int32_t ty = 0; ty < tiles_y; ++ty)
@@ -121,8 +120,8 @@ void CheckChunks(exr_const_context_t context, const std::string& path, exr_stora
     }
     int32_t lines = 0;
     if (exr_get_scanlines_per_chunk(context, 0, &lines) != EXR_ERR_SUCCESS || lines < 1)
-        throw BadInput(path + ": corrupt OpenEXR file: no scanline chunk size (" +
-                                    last_core_error + ")");
+        throw BadInput(path + ": corrupt OpenEXR file: no scanline chunk size (" + last_core_error +
+                       ")");
     for (std::int64_t y = window.min.y; y <= window.max.y; y += lines)
         check(exr_read_scanline_chunk_info(context, 0, static_cast<int>(y), &info), info,
               "the chunk of scanline " + std::to_string(y));
@@ -138,8 +137,7 @@ void CheckHeader(const std::string& path) {
     // allocates its declared size. Any error reported while reading the header refuses the file.
     if (exr_start_read(&core.context, path.c_str(), &init) != EXR_ERR_SUCCESS ||
         !last_core_error.empty())
-        throw BadInput(path + ": not a readable OpenEXR file (" + last_core_error +
-                                    ")");
+        throw BadInput(path + ": not a readable OpenEXR file (" + last_core_error + ")");
     int parts = 0;
     exr_get_count(core.context, &parts);
     exr_storage_t storage = EXR_STORAGE_SCANLINE;
@@ -148,18 +146,16 @@ void CheckHeader(const std::string& path) {
     const exr_result_t got_window = exr_get_data_window(core.context, 0, &window);
     if (parts != 1)
         throw BadInput(path + ": has " + std::to_string(parts) +
-                                    " parts; only single-part EXR files are read");
+                       " parts; only single-part EXR files are read");
     if (storage == EXR_STORAGE_DEEP_SCANLINE || storage == EXR_STORAGE_DEEP_TILED)
         throw BadInput(path + ": deep EXR files are not read");
-    if (got_window != EXR_ERR_SUCCESS)
-        throw BadInput(path + ": EXR header has no data window");
+    if (got_window != EXR_ERR_SUCCESS) throw BadInput(path + ": EXR header has no data window");
     const std::int64_t width = std::int64_t{window.max.x} - window.min.x + 1;
     const std::int64_t height = std::int64_t{window.max.y} - window.min.y + 1;
     if (width < 1 || height < 1 || width > kMaxImageDimension || height > kMaxImageDimension)
-        throw BadInput(path + ": image " + std::to_string(width) + " x " +
-                                    std::to_string(height) + " outside [1, " +
-                                    std::to_string(kMaxImageDimension) +
-                                    "] per side (kMaxImageDimension)");
+        throw BadInput(path + ": image " + std::to_string(width) + " x " + std::to_string(height) +
+                       " outside [1, " + std::to_string(kMaxImageDimension) +
+                       "] per side (kMaxImageDimension)");
     CheckChunks(core.context, path, storage, window);
 }
 
@@ -181,7 +177,7 @@ void WriteExr(const std::string& path, const AovImage& image, const ExrAttribute
             std::end(kReservedAttributes);
         if (name.empty() || reserved)
             throw BadInput("cannot write " + path + ": attribute name '" + name +
-                                        "' is reserved by OpenEXR");
+                           "' is reserved by OpenEXR");
         header.insert(name, Imf::StringAttribute(value));
     }
     Imf::FrameBuffer frame;
@@ -252,13 +248,13 @@ ExrFile ReadExr(const std::string& path) {
             for (int c = 0; c < 3; ++c)
                 if (!has[c])
                     throw BadInput(path + ": " + what + " of layer '" + layer +
-                                                "' has no channel " + (kChannelSuffix[c] + 1));
+                                   "' has no channel " + (kChannelSuffix[c] + 1));
         };
         for (const auto& [layer, has] : means) check_complete(layer, has, "the mean");
         for (const auto& [layer, has] : errors) {
             if (!means.count(layer))
-                throw BadInput(path + ": layer '" + layer + "_stderr' has no layer '" +
-                                            layer + "'");
+                throw BadInput(path + ": layer '" + layer + "_stderr' has no layer '" + layer +
+                               "'");
             check_complete(layer, has, "the standard error");
         }
         if (means.empty())

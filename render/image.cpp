@@ -28,16 +28,14 @@ bool IsValidLayerName(std::string_view name) {
 
 AovImage::AovImage(int width, int height) : width_(width), height_(height) {
     if (width < 1 || height < 1 || width > kMaxImageDimension || height > kMaxImageDimension)
-        throw BadInput("image size " + std::to_string(width) + " x " +
-                                    std::to_string(height) + " outside [1, " +
-                                    std::to_string(kMaxImageDimension) +
-                                    "] per side (kMaxImageDimension)");
+        throw BadInput("image size " + std::to_string(width) + " x " + std::to_string(height) +
+                       " outside [1, " + std::to_string(kMaxImageDimension) +
+                       "] per side (kMaxImageDimension)");
 }
 
 AovLayer& AovImage::AddLayer(const std::string& name, bool with_std_error) {
     if (!IsValidLayerName(name))
-        throw BadInput("bad layer name '" + name +
-                                    "': use [a-z0-9_]+, not ending in _stderr");
+        throw BadInput("bad layer name '" + name + "': use [a-z0-9_]+, not ending in _stderr");
     if (HasLayer(name)) throw BadInput("duplicate layer '" + name + "'");
     AovLayer layer;
     layer.name = name;
@@ -59,7 +57,7 @@ const AovLayer& AovImage::Layer(std::string_view name) const {
     std::string names;
     for (const AovLayer& l : layers_) names += (names.empty() ? "" : ", ") + l.name;
     throw BadInput("no layer '" + std::string(name) +
-                                "' (layers: " + (names.empty() ? "none" : names) + ")");
+                   "' (layers: " + (names.empty() ? "none" : names) + ")");
 }
 
 AovLayer& AovImage::Layer(std::string_view name) {
@@ -83,8 +81,7 @@ void AovImage::SetMean(std::string_view layer, int x, int y, const RgbF& value) 
 RgbF AovImage::StdError(std::string_view layer, int x, int y) const {
     CheckPixel(*this, x, y);
     const AovLayer& l = Layer(layer);
-    if (!l.HasStdError())
-        throw BadInput("layer '" + l.name + "' has no standard error");
+    if (!l.HasStdError()) throw BadInput("layer '" + l.name + "' has no standard error");
     const std::size_t i = Index(x, y, 0);
     return {l.std_error[i], l.std_error[i + 1], l.std_error[i + 2]};
 }
@@ -92,8 +89,7 @@ RgbF AovImage::StdError(std::string_view layer, int x, int y) const {
 void AovImage::SetStdError(std::string_view layer, int x, int y, const RgbF& value) {
     CheckPixel(*this, x, y);
     AovLayer& l = Layer(layer);
-    if (!l.HasStdError())
-        throw BadInput("layer '" + l.name + "' has no standard error");
+    if (!l.HasStdError()) throw BadInput("layer '" + l.name + "' has no standard error");
     const std::size_t i = Index(x, y, 0);
     for (int c = 0; c < 3; ++c) l.std_error[i + c] = value[c];
 }

@@ -30,11 +30,9 @@ Canvas ComposeStrip(const std::vector<StripPanel>& panels, const std::string& ca
     if (panels.empty()) throw BadInput("image strip: no panels");
     const int w = panels[0].width, h = panels[0].height;
     for (const StripPanel& p : panels) {
-        if (p.width != w || p.height != h)
-            throw BadInput("image strip: panels of different sizes");
+        if (p.width != w || p.height != h) throw BadInput("image strip: panels of different sizes");
         if (p.pixels.size() != static_cast<std::size_t>(w) * h || w <= 0 || h <= 0)
-            throw BadInput("image strip: panel '" + p.title +
-                                        "' has the wrong number of pixels");
+            throw BadInput("image strip: panel '" + p.title + "' has the wrong number of pixels");
         if (p.bar.size() < 2)
             throw BadInput("image strip: panel '" + p.title + "' has no colour bar");
     }
@@ -56,9 +54,8 @@ Canvas ComposeStrip(const std::vector<StripPanel>& panels, const std::string& ca
     const int height = label_y + kGlyphHeight + kMargin;
 
     if (width > kMaxImageDimension || height > kMaxImageDimension)
-        throw BadInput("image strip: " + std::to_string(width) + "x" +
-                                    std::to_string(height) + " is larger than the PNG limit " +
-                                    std::to_string(kMaxImageDimension));
+        throw BadInput("image strip: " + std::to_string(width) + "x" + std::to_string(height) +
+                       " is larger than the PNG limit " + std::to_string(kMaxImageDimension));
     Canvas canvas(width, height, kBackground);
     DrawText(canvas, kMargin, caption_y, caption, 1, kInk);
     for (int k = 0; k < count; ++k) {

@@ -50,8 +50,8 @@ std::string FormatBytes(std::uint64_t bytes) {
 void CheckRenderFitsInMemory(const std::string& what, std::uint64_t bytes, std::uint64_t physical) {
     if (physical == 0 || bytes <= physical) return;
     throw BadInput(what + " needs about " + FormatBytes(bytes) +
-                                " of memory, but this machine has " + FormatBytes(physical) +
-                                " (physical memory): render a smaller image");
+                   " of memory, but this machine has " + FormatBytes(physical) +
+                   " (physical memory): render a smaller image");
 }
 
 }  // namespace sssval::render

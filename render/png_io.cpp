@@ -17,16 +17,15 @@ namespace {
 
 void CheckSize(const std::string& path, std::size_t length, int width, int height, int channels) {
     if (width < 1 || height < 1 || width > kMaxImageDimension || height > kMaxImageDimension)
-        throw BadInput("cannot write " + path + ": image size " +
-                                    std::to_string(width) + " x " + std::to_string(height) +
-                                    " outside [1, " + std::to_string(kMaxImageDimension) +
-                                    "] per side (kMaxImageDimension)");
+        throw BadInput("cannot write " + path + ": image size " + std::to_string(width) + " x " +
+                       std::to_string(height) + " outside [1, " +
+                       std::to_string(kMaxImageDimension) + "] per side (kMaxImageDimension)");
     const std::size_t expected = static_cast<std::size_t>(width) * height * channels;
     if (length != expected)
-        throw BadInput(
-            "cannot write " + path + ": " + std::to_string(length) + " values for a " +
-            std::to_string(width) + " x " + std::to_string(height) + " image of " +
-            std::to_string(channels) + " channels (expected " + std::to_string(expected) + ")");
+        throw BadInput("cannot write " + path + ": " + std::to_string(length) + " values for a " +
+                       std::to_string(width) + " x " + std::to_string(height) + " image of " +
+                       std::to_string(channels) + " channels (expected " +
+                       std::to_string(expected) + ")");
 }
 
 // libpng's simplified API (png_image_*) handles its own errors (no setjmp here) and encodes
@@ -54,7 +53,7 @@ void Encode(const std::string& path, const std::uint8_t* pixels, int width, int 
 std::uint8_t ToneMapToSrgb8(double value, double exposure) {
     if (!std::isfinite(value) || !std::isfinite(exposure))
         throw BadInput("tone map: value " + std::to_string(value) + ", exposure " +
-                                    std::to_string(exposure) + " must be finite");
+                       std::to_string(exposure) + " must be finite");
     double e = value * std::exp2(exposure);
     e = e < 0.0 ? 0.0 : (e > 1.0 ? 1.0 : e);
     // sRGB transfer function, IEC 61966-2-1:1999.
@@ -71,10 +70,9 @@ void WritePng(const std::string& path, std::span<const float> rgb, int width, in
     for (std::size_t i = 0; i < rgb.size(); ++i) {
         if (!std::isfinite(rgb[i])) {
             const std::size_t pixel = i / 3;
-            throw BadInput("cannot write " + path + ": pixel (" +
-                                        std::to_string(pixel % width) + ", " +
-                                        std::to_string(pixel / width) + ") channel " +
-                                        "RGB"[i % 3] + " is " + std::to_string(rgb[i]));
+            throw BadInput("cannot write " + path + ": pixel (" + std::to_string(pixel % width) +
+                           ", " + std::to_string(pixel / width) + ") channel " + "RGB"[i % 3] +
+                           " is " + std::to_string(rgb[i]));
         }
         bytes[i] = ToneMapToSrgb8(rgb[i], exposure);
     }
@@ -97,9 +95,8 @@ Rgba8Image ReadPngRgba8(const std::string& path) {
         image.height > kMaxImageDimension) {
         png_image_free(&image);
         throw BadInput(path + ": image " + std::to_string(image.width) + " x " +
-                                    std::to_string(image.height) + " outside [1, " +
-                                    std::to_string(kMaxImageDimension) +
-                                    "] per side (kMaxImageDimension)");
+                       std::to_string(image.height) + " outside [1, " +
+                       std::to_string(kMaxImageDimension) + "] per side (kMaxImageDimension)");
     }
     image.format = PNG_FORMAT_RGBA;
     Rgba8Image out;

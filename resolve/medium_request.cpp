@@ -54,7 +54,8 @@ void ApplyCommon(const MediumRequest& r, NamedMedium& medium) {
 
 NamedMedium Custom(const MediumRequest& r) {
     if (!r.mua)
-        throw BadParameter("mua", "missing; give {mua} with {mus} or {sigma-s-prime}, or {material}");
+        throw BadParameter("mua",
+                           "missing; give {mua} with {mus} or {sigma-s-prime}, or {material}");
     if (!r.mus && !r.sigma_s_prime)
         throw BadParameter("mus", "missing; give {mus} or {sigma-s-prime} with {mua}");
     NamedMedium medium{"custom", r.custom_source, {}};

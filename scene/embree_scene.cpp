@@ -115,9 +115,8 @@ int EmbreeScene::AddMesh(const TriangleMesh& mesh) {
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i)
         for (const std::uint32_t v : mesh.triangles[i])
             if (v >= mesh.vertices.size())
-                throw BadInput(name + ": triangle " + std::to_string(i) +
-                                            " refers to vertex " + std::to_string(v) + " of " +
-                                            std::to_string(mesh.vertices.size()));
+                throw BadInput(name + ": triangle " + std::to_string(i) + " refers to vertex " +
+                               std::to_string(v) + " of " + std::to_string(mesh.vertices.size()));
 
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
     if (!geometry) EmbreeFailure(device_, "rtcNewGeometry");

@@ -36,8 +36,9 @@ HoleFilling CloseHoles(TriangleMesh& mesh) {
     polygons.reserve(mesh.triangles.size());
     for (const auto& t : mesh.triangles) polygons.push_back({t[0], t[1], t[2]});
     if (!pmp::is_polygon_soup_a_polygon_mesh(polygons))
-        Fail(mesh, "its triangles are not an oriented 2-manifold surface (an edge shared by more "
-                   "than two triangles, or neighbours of opposite orientation)");
+        Fail(mesh,
+             "its triangles are not an oriented 2-manifold surface (an edge shared by more "
+             "than two triangles, or neighbours of opposite orientation)");
     Surface surface;
     pmp::polygon_soup_to_polygon_mesh(points, polygons, surface);
 
@@ -69,7 +70,8 @@ HoleFilling CloseHoles(TriangleMesh& mesh) {
     for (const Surface::Face_index f : surface.faces()) {
         std::array<std::uint32_t, 3> t{};
         int k = 0;
-        for (const Surface::Vertex_index v : CGAL::vertices_around_face(surface.halfedge(f), surface)) {
+        for (const Surface::Vertex_index v :
+             CGAL::vertices_around_face(surface.halfedge(f), surface)) {
             if (k == 3) Fail(mesh, "a patch face is not a triangle");
             t[k++] = static_cast<std::uint32_t>(v.idx());
         }

@@ -3,9 +3,8 @@
 // that is not closed has no inside, and one wound inconsistently has no outward normal. Checked in
 // time linear in the mesh size (one hash of the directed edges).
 
-#include "scene/triangle_mesh.h"
-
 #include "core/errors.h"
+#include "scene/triangle_mesh.h"
 
 namespace sssval::scene {
 

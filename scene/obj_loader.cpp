@@ -147,14 +147,14 @@ TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
         triangles += shape.mesh.num_face_vertices.size();
     if (triangles > limits.max_triangles)
         FailMeshFile(path, std::to_string(triangles) + " triangles, above the limit of " +
-                       std::to_string(limits.max_triangles) + " triangles");
+                               std::to_string(limits.max_triangles) + " triangles");
     mesh.triangles.reserve(triangles);
     for (const tinyobj::shape_t& shape : reader.GetShapes()) {
         std::size_t next = 0;
         for (const unsigned char corners : shape.mesh.num_face_vertices) {
             if (corners != 3)  // triangulation leaves only triangles, unless a face is broken
-                FailMeshFile(path,
-                     "face with " + std::to_string(corners) + " vertices after triangulation");
+                FailMeshFile(
+                    path, "face with " + std::to_string(corners) + " vertices after triangulation");
             std::array<std::uint32_t, 3> t{};
             for (int k = 0; k < 3; ++k) {
                 const int index = shape.mesh.indices[next++].vertex_index;
@@ -162,8 +162,8 @@ TriangleMesh LoadObj(const std::string& path, const ObjLimits& limits) {
                 // range refers to a vertex that does not exist.
                 if (index < 0 || static_cast<std::size_t>(index) >= vertex_count)
                     FailMeshFile(path, "triangle " + std::to_string(mesh.triangles.size() + 1) +
-                                   " refers to vertex " + std::to_string(index + 1) + " of " +
-                                   std::to_string(vertex_count));
+                                           " refers to vertex " + std::to_string(index + 1) +
+                                           " of " + std::to_string(vertex_count));
                 t[static_cast<std::size_t>(k)] = static_cast<std::uint32_t>(index);
             }
             mesh.triangles.push_back(t);

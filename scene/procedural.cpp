@@ -31,9 +31,8 @@ int Resolution(const Shape& shape, const ResolutionLimits& limits) {
     const int n = shape.resolution == 0 ? limits.fallback : shape.resolution;
     if (n < limits.lowest || n > limits.highest)
         throw BadInput("shape.resolution = " + std::to_string(shape.resolution) +
-                                    ": must be 0 (default) or in [" +
-                                    std::to_string(limits.lowest) + ", " +
-                                    std::to_string(limits.highest) + "]");
+                       ": must be 0 (default) or in [" + std::to_string(limits.lowest) + ", " +
+                       std::to_string(limits.highest) + "]");
     return n;
 }
 

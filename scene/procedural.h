@@ -23,8 +23,8 @@
 // right-handed), then translate. A mirroring scale (an odd number of negative factors) flips
 // the winding of every triangle so that the mesh stays outward oriented.
 
-#include "scene/scene.h"
 #include "core/errors.h"
+#include "scene/scene.h"
 #include "scene/triangle_mesh.h"
 
 namespace sssval::scene {

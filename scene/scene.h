@@ -77,8 +77,8 @@ struct Light {
 struct Shape {
     enum class Kind { kMeshFile, kSphere, kBox, kCylinder, kTorus, kDisc };
     Kind kind = Kind::kSphere;
-    std::string path;            ///< mesh file (OBJ, PLY, STL), resolved relative to the scene file
-    bool close_holes = false;    ///< mesh file: fill its boundary loops (hole_filling.h)
+    std::string path;          ///< mesh file (OBJ, PLY, STL), resolved relative to the scene file
+    bool close_holes = false;  ///< mesh file: fill its boundary loops (hole_filling.h)
     /// Mesh file: its mesh (holes closed when asked), read once by LoadMeshFiles
     /// (procedural.h) so that every later BuildShape uses it; null: BuildShape reads the file.
     std::shared_ptr<const TriangleMesh> mesh;

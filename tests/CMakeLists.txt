@@ -177,3 +177,11 @@ if(TARGET sssval)
     set_tests_properties(blender_cycles PROPERTIES LABELS blender SKIP_RETURN_CODE 77
                          TIMEOUT 1800)
 endif()
+
+# Formatting (scripts/check_format.sh): registered where clang-format is installed.
+find_program(SSSVAL_CLANG_FORMAT clang-format)
+if(SSSVAL_CLANG_FORMAT)
+    add_test(NAME format_fast
+             COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_format.sh ${SSSVAL_CLANG_FORMAT})
+    set_tests_properties(format_fast PROPERTIES LABELS fast SKIP_RETURN_CODE 77)
+endif()

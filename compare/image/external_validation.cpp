@@ -38,8 +38,8 @@ std::string TheirLayer(const render::AovImage& image, const std::string& path) {
         if (image.HasLayer(name)) return name;
     std::string names;
     for (const render::AovLayer& l : image.Layers()) names += (names.empty() ? "" : ", ") + l.name;
-    throw BadInput(
-        path + ": no layer 'beauty' and no plain R, G, B channels (layers: " + names + ")");
+    throw BadInput(path + ": no layer 'beauty' and no plain R, G, B channels (layers: " + names +
+                   ")");
 }
 
 const ErrorMetrics& PooledInMask(const PairDiff& p) {
@@ -95,8 +95,8 @@ ExternalRenders ReadExternalRenders(const std::vector<std::string>& paths,
         const render::AovImage& image = files[k].image;
         if (image.Width() != out.width || image.Height() != out.height)
             throw BadInput(paths[k] + ": " + Size(image.Width(), image.Height()) +
-                                        ", not the size of " + paths[0] + " (" +
-                                        Size(out.width, out.height) + ")");
+                           ", not the size of " + paths[0] + " (" + Size(out.width, out.height) +
+                           ")");
         const std::string layer = TheirLayer(image, paths[k]);
         CheckLayerFinite(image, layer, paths[k]);
         const render::AovLayer& source = image.Layer(layer);
@@ -131,12 +131,11 @@ ExternalRenders ReadExternalRenders(const std::vector<std::string>& paths,
 ExternalValidation RunExternalValidation(const scene::Scene& scene, ExternalRenders theirs,
                                          const ExternalValidationOptions& options,
                                          const std::function<void(const std::string&)>& progress) {
-    if (!(options.alpha > 0 && options.alpha < 1))
-        throw BadParameter("alpha", "must be in (0, 1)");
+    if (!(options.alpha > 0 && options.alpha < 1)) throw BadParameter("alpha", "must be in (0, 1)");
     if (scene.camera.width != theirs.width || scene.camera.height != theirs.height)
         throw BadInput(theirs.paths.at(0) + ": " + Size(theirs.width, theirs.height) +
-                                    ", not the size of the ground truth asked for (" +
-                                    Size(scene.camera.width, scene.camera.height) + ")");
+                       ", not the size of the ground truth asked for (" +
+                       Size(scene.camera.width, scene.camera.height) + ")");
     CheckValidationScene(scene);
     const render::RenderScene prepared(scene);
     ExternalValidation v;

@@ -51,7 +51,7 @@ std::string LayerList(const AovImage& image) {
 const AovLayer& FindLayer(const AovImage& image, const char* which, const std::string& name) {
     if (!image.HasLayer(name))
         throw BadInput(std::string(which) + ": no layer '" + name +
-                                    "' (layers: " + LayerList(image) + ")");
+                       "' (layers: " + LayerList(image) + ")");
     return image.Layer(name);
 }
 
@@ -79,10 +79,10 @@ void CheckFinite(const AovImage& image, const AovLayer& layer, const char* which
                     const std::string what = std::isnan(value)   ? "nan"
                                              : std::isinf(value) ? "inf"
                                                                  : "negative";
-                    throw BadInput(
-                        std::string(which) + ": layer '" + name + "' pixel (" + std::to_string(x) +
-                        ", " + std::to_string(y) + ") channel " + kChannelNames[c] + " is " +
-                        (std::isfinite(value) ? what : "not finite (" + what + ")"));
+                    throw BadInput(std::string(which) + ": layer '" + name + "' pixel (" +
+                                   std::to_string(x) + ", " + std::to_string(y) + ") channel " +
+                                   kChannelNames[c] + " is " +
+                                   (std::isfinite(value) ? what : "not finite (" + what + ")"));
                 }
     };
     check(layer.mean, layer.name, false);
@@ -369,10 +369,9 @@ void CheckOptions(const ImageDiffOptions& o) {
         throw BadParameter("alpha", "'" + text(o.alpha) + "': must be in (0, 1)");
     if (!(o.min_accepted_fraction > 0 && o.min_accepted_fraction <= 1))
         throw BadInput("minimum accepted fraction '" + text(o.min_accepted_fraction) +
-                                    "': must be in (0, 1]");
+                       "': must be in (0, 1]");
     if (!(o.region_alpha > 0 && o.region_alpha < 1))
-        throw BadInput("region alpha '" + text(o.region_alpha) +
-                                    "': must be in (0, 1)");
+        throw BadInput("region alpha '" + text(o.region_alpha) + "': must be in (0, 1)");
     for (const auto& [dof, option] :
          {std::pair{o.reference_dof, "reference-dof"}, {o.test_dof, "test-dof"}})
         if (dof && !(*dof > 0)) throw BadParameter(option, "'" + text(*dof) + "': must be > 0");
@@ -406,7 +405,7 @@ std::vector<ImageLayerPair> DefaultPairs(const AovImage& reference, const AovIma
     if (!estimates.empty()) return estimates;
     if (common.empty())
         throw BadInput("reference and test have no layer in common (reference: " +
-                                    LayerList(reference) + "; test: " + LayerList(test) + ")");
+                       LayerList(reference) + "; test: " + LayerList(test) + ")");
     return common;
 }
 
@@ -420,15 +419,14 @@ void CheckLayerFinite(const AovImage& image, const std::string& layer, const std
 AovImage MeanOfRenders(const std::vector<const AovImage*>& renders,
                        const std::vector<std::string>& names) {
     if (renders.size() < 2 || names.size() != renders.size())
-        throw BadInput(
-            "the mean of renders needs two or more renders with different seeds");
+        throw BadInput("the mean of renders needs two or more renders with different seeds");
     const AovImage& first = *renders[0];
     for (std::size_t k = 1; k < renders.size(); ++k)
         if (renders[k]->Width() != first.Width() || renders[k]->Height() != first.Height())
-            throw BadInput(
-                names[k] + ": " + std::to_string(renders[k]->Width()) + "x" +
-                std::to_string(renders[k]->Height()) + ", not the size of " + names[0] + " (" +
-                std::to_string(first.Width()) + "x" + std::to_string(first.Height()) + ")");
+            throw BadInput(names[k] + ": " + std::to_string(renders[k]->Width()) + "x" +
+                           std::to_string(renders[k]->Height()) + ", not the size of " + names[0] +
+                           " (" + std::to_string(first.Width()) + "x" +
+                           std::to_string(first.Height()) + ")");
     AovImage out(first.Width(), first.Height());
     const double n = static_cast<double>(renders.size());
     for (const AovLayer& layer : first.Layers()) {
@@ -509,7 +507,9 @@ std::vector<ImageLayerPair> ParseImageLayerPairs(std::string_view text) {
     const std::string whole = "'" + std::string(text) + "': ";
     auto check_name = [&](const std::string& name) {
         if (!render::IsValidLayerName(name))
-            throw BadParameter("layers", whole + "'" + name + "' is not a layer name ([a-z0-9_]+, not ending in _stderr)");
+            throw BadParameter(
+                "layers",
+                whole + "'" + name + "' is not a layer name ([a-z0-9_]+, not ending in _stderr)");
         return name;
     };
     if (text.empty()) throw BadParameter("layers", whole + "empty list");
@@ -556,10 +556,9 @@ ImageDiffResult DiffImages(const AovImage& reference, const AovImage& test,
                            const ImageDiffOptions& options) {
     CheckOptions(options);
     if (reference.Width() != test.Width() || reference.Height() != test.Height())
-        throw BadInput(
-            "reference and test differ in size (" + std::to_string(reference.Width()) + "x" +
-            std::to_string(reference.Height()) + " and " + std::to_string(test.Width()) + "x" +
-            std::to_string(test.Height()) + ")");
+        throw BadInput("reference and test differ in size (" + std::to_string(reference.Width()) +
+                       "x" + std::to_string(reference.Height()) + " and " +
+                       std::to_string(test.Width()) + "x" + std::to_string(test.Height()) + ")");
     ImageDiffResult result;
     result.options = options;
     PixelRect crop{0, 0, reference.Width(), reference.Height()};
@@ -567,9 +566,10 @@ ImageDiffResult DiffImages(const AovImage& reference, const AovImage& test,
         const PixelRect& c = *options.crop;
         if (c.x0 < 0 || c.y0 < 0 || c.x1 > crop.x1 || c.y1 > crop.y1 || c.x1 <= c.x0 ||
             c.y1 <= c.y0)
-            throw BadParameter("crop", "'" + std::to_string(c.x0) + "," + std::to_string(c.y0) + "," +
-                std::to_string(c.x1) + "," + std::to_string(c.y1) + "': outside the " +
-                std::to_string(crop.x1) + "x" + std::to_string(crop.y1) + " image or empty");
+            throw BadParameter("crop", "'" + std::to_string(c.x0) + "," + std::to_string(c.y0) +
+                                           "," + std::to_string(c.x1) + "," + std::to_string(c.y1) +
+                                           "': outside the " + std::to_string(crop.x1) + "x" +
+                                           std::to_string(crop.y1) + " image or empty");
         crop = c;
     }
     result.options.crop = crop;
@@ -605,7 +605,8 @@ ImageDiffResult DiffImages(const AovImage& reference, const AovImage& test,
     if (options.mask) {
         if (!reference.HasLayer(*options.mask))
             throw BadParameter("mask", "'" + *options.mask +
-                "': the reference has no such layer (layers: " + LayerList(reference) + ")");
+                                           "': the reference has no such layer (layers: " +
+                                           LayerList(reference) + ")");
         mask = &reference.Layer(*options.mask);
         CheckFinite(reference, *mask, "reference", crop);
     }

@@ -187,10 +187,8 @@ GateCalibration CalibrateImageGate(const ImageGateSpec& spec, const RenderCacheC
                                    double margin, double spread,
                                    const std::function<void(const std::string&)>& progress) {
     if (seeds.empty()) throw BadParameter("seeds", "at least one seed is needed");
-    if (!(margin >= 1.0 && std::isfinite(margin)))
-        throw BadParameter("margin", "must be >= 1");
-    if (!(spread >= 0.0 && std::isfinite(spread)))
-        throw BadParameter("spread", "must be >= 0");
+    if (!(margin >= 1.0 && std::isfinite(margin))) throw BadParameter("margin", "must be >= 1");
+    if (!(spread >= 0.0 && std::isfinite(spread))) throw BadParameter("spread", "must be >= 0");
     const double begin = Now();
     GateCalibration cal;
     cal.seeds = seeds;

@@ -7,10 +7,10 @@
 // (scene::CanonicalSceneJson, with the size actually rendered), the resolved render settings
 // (stop rule and seed; for the diffusion pipeline the model and every pipeline option), the
 // Monte Carlo and render results versions (core/results_version.h; a release or an edit that
-// changes no image keeps the cache). The thread count is not in the key: images are bitwise the same for any.
-// The entry is CACHE_DIR/render/<16 hex digits of the FNV-1a 64-bit hash of the key>/ holding
-// render.exr (every AOV, with standard errors for the MC), meta.json (wall time, samples, stop
-// rule) and cache_key.json, the full key text: a hit requires it to equal the key exactly.
+// changes no image keeps the cache). The thread count is not in the key: images are bitwise the
+// same for any. The entry is CACHE_DIR/render/<16 hex digits of the FNV-1a 64-bit hash of the key>/
+// holding render.exr (every AOV, with standard errors for the MC), meta.json (wall time, samples,
+// stop rule) and cache_key.json, the full key text: a hit requires it to equal the key exactly.
 // Entries are written into a temporary sibling directory and renamed into place, so an
 // interrupted run leaves no entry that could be mistaken for a result; when two processes fill
 // one entry the first rename wins.

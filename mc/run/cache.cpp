@@ -85,8 +85,7 @@ std::optional<CachedMcResult> LookUpMc(const McConfig& config, const std::string
 CachedMcResult RunOrLoadMc(const McConfig& config, const std::string& cache_dir,
                            const McRunControl& control) {
     if (config.stop.time_limit_seconds)
-        throw BadInput(
-            "a run cut by a time limit depends on timing and cannot be cached");
+        throw BadInput("a run cut by a time limit depends on timing and cannot be cached");
     if (std::optional<CachedMcResult> hit = LookUpMc(config, cache_dir)) return std::move(*hit);
     return RunIntoMcCache(config, cache_dir, control);
 }
@@ -94,8 +93,7 @@ CachedMcResult RunOrLoadMc(const McConfig& config, const std::string& cache_dir,
 CachedMcResult RunIntoMcCache(const McConfig& config, const std::string& cache_dir,
                               const McRunControl& control) {
     if (config.stop.time_limit_seconds)
-        throw BadInput(
-            "a run cut by a time limit depends on timing and cannot be cached");
+        throw BadInput("a run cut by a time limit depends on timing and cannot be cached");
     std::error_code error;
     fs::create_directories(cache_dir, error);
     if (error)

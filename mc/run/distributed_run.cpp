@@ -66,7 +66,7 @@ std::uint64_t Boundary(std::uint64_t below, std::uint64_t total_weight, std::uin
 PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank, int size) {
     if (size < 1 || rank < 0 || rank >= size)
         throw BadInput("rank " + std::to_string(rank) + " of " + std::to_string(size) +
-                                    ": not a process");
+                       ": not a process");
     const std::vector<std::uint64_t> equal(static_cast<std::size_t>(size), 1);
     return ShareOfBatch(first, count, rank, equal);
 }
@@ -74,13 +74,12 @@ PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank, int
 PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank,
                          std::span<const std::uint64_t> weights) {
     if (rank < 0 || static_cast<std::size_t>(rank) >= weights.size())
-        throw BadInput("rank " + std::to_string(rank) + " of " +
-                                    std::to_string(weights.size()) + ": not a process");
+        throw BadInput("rank " + std::to_string(rank) + " of " + std::to_string(weights.size()) +
+                       ": not a process");
     std::uint64_t below = 0, total_weight = 0;
     for (std::size_t i = 0; i < weights.size(); ++i) {
         if (weights[i] == 0 || weights[i] > (std::uint64_t{1} << 40))
-            throw BadInput("share weight " + std::to_string(weights[i]) +
-                                        ": must be in [1, 2^40]");
+            throw BadInput("share weight " + std::to_string(weights[i]) + ": must be in [1, 2^40]");
         if (i < static_cast<std::size_t>(rank)) below += weights[i];
         total_weight += weights[i];
     }

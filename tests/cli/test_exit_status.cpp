@@ -1,7 +1,7 @@
 // The one mapping of errors to exit statuses and messages (cli/exit_status.h) and the spelling
 // of BadParameter messages by each front end (core/errors.h).
-#include <catch2/catch.hpp>
 #include <CLI/CLI.hpp>
+#include <catch2/catch.hpp>
 #include <stdexcept>
 
 #include "cli/exit_status.h"

@@ -1,7 +1,6 @@
 // report.html from a report's Markdown (compare/html_report.h): cmark-gfm's rendering, GitHub's
 // heading anchors, the embedded images and the safe handling of raw HTML.
 #include <catch2/catch.hpp>
-
 #include <filesystem>
 #include <fstream>
 #include <string>

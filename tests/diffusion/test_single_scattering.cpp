@@ -165,8 +165,9 @@ TEST_CASE("Exact single-scattering profile in the registry (ss-exact)", "[ss]") 
         auto rd = [&](double r) { return profile->Reflectance(r).value; };
         CHECK_THAT(RadialTotal(rd, 1.0 / p.SigmaT()), WithinRel(RdSingleScatteringTotal(p), 1e-7));
         // pbrt's 100-sample estimator ("ss") is NOT the cause of the ss row's far-band error
-        // against the MC (docs/guide/models.md: that is the MC's own noise): it is within 1e-3 of the exact
-        // profile from 1 to 20 mfp (measured +3e-4 ... +8e-4) and 0.5 % at 0.1 mfp (+0.46 %).
+        // against the MC (docs/guide/models.md: that is the MC's own noise): it is within 1e-3 of
+        // the exact profile from 1 to 20 mfp (measured +3e-4 ... +8e-4) and 0.5 % at 0.1 mfp (+0.46
+        // %).
         for (double x : {1.0, 3.0, 5.0, 8.0, 12.0, 20.0}) {
             const double r = x / p.SigmaT();
             CHECK_THAT(RdSingleScatteringSampled(p, r, 100), WithinRel(rd(r), 1e-3));

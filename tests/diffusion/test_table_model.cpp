@@ -8,8 +8,8 @@
 #include <sstream>
 #include <string>
 
-#include "core/fresnel.h"
 #include "core/errors.h"
+#include "core/fresnel.h"
 #include "diffusion/external/table_model.h"
 #include "diffusion/profile.h"
 

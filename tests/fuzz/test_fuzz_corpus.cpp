@@ -28,9 +28,9 @@ TEST_CASE("every fuzz target has a seed corpus and survives every file in it", "
     std::set<std::string> names;
     for (const auto& t : targets) names.insert(t.name);
     // The parsers of issue 14: every reader of a file we did not write this run.
-    for (const char* name : {"checkpoint", "gate_spec", "mc_config", "mc_result", "scene", "obj",
-                             "exr", "render_checkpoint", "mci", "mco", "mc_xy_map", "profile_table",
-                             "ply", "stl"})
+    for (const char* name :
+         {"checkpoint", "gate_spec", "mc_config", "mc_result", "scene", "obj", "exr",
+          "render_checkpoint", "mci", "mco", "mc_xy_map", "profile_table", "ply", "stl"})
         CHECK(names.count(name) == 1);
     for (const auto& target : targets) {
         const fs::path dir = corpus / target.name;

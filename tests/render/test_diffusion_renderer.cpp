@@ -177,7 +177,8 @@ TEST_CASE("thickness auto on the backlit disc: the 2 mm slab, not the semi-infin
     // thickness is 2 mm at every shading point, so auto renders the layer of "thickness": 2 up
     // to the interpolation between the grid's thicknesses (slab_profile_grid.h; its measured
     // error bound, tests/render/test_slab_profile_grid.cpp, is below 1 %: 2 % here). The
-    // semi-infinite render's back-lit light is far off (-40 % against the MC, docs/guide/validate-render.md).
+    // semi-infinite render's back-lit light is far off (-40 % against the MC,
+    // docs/guide/validate-render.md).
     const DiffusionRender slab = RenderSmall("backlit-disc", 2, "qd", 2.0);
     const DiffusionRender automatic = RenderSmall("backlit-disc", 2, "qd@auto-thickness");
     const DiffusionRender semi = RenderSmall("backlit-disc", 2, "qd");

@@ -11,12 +11,12 @@
 #include "scene/procedural.h"
 
 using namespace sssval::scene;
-using sssval::Vec3;
 using Catch::Matchers::Contains;
 using sssval::Cross;
 using sssval::Dot;
 using sssval::Length;
 using sssval::Normalized;
+using sssval::Vec3;
 
 namespace {
 
