@@ -20,6 +20,8 @@ inline constexpr int kMcResultsVersion = 1;
 /// 2: area lights occlude every shadow ray of both renderers (docs/rendering.md section 1): a
 ///    scene with an emitter between a light and a surface renders differently (no built-in
 ///    scene has one: their fingerprints are unchanged).
-inline constexpr int kRenderResultsVersion = 2;
+/// 3: a dirpole layer is evaluated with the light's direction, not as its normal-incidence Rd(r)
+///    (docs/rendering.md#directional-layers-dirpole).
+inline constexpr int kRenderResultsVersion = 3;
 
 }  // namespace sssval

@@ -24,6 +24,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/atomic_file.h"
@@ -114,12 +115,15 @@ const std::map<std::string, std::string> kMcCases = {
 };
 
 // The built-in scenes by each method, small: every material kind (translucent, Lambert, the
-// three-layer S(wi)SS), every light kind (environment, quad, sphere, directional), a slab
-// thickness, a PLY mesh with its holes closed.
+// three-layer S(wi)SS), every light kind (environment, quad, sphere, directional, spot), a slab
+// thickness, a PLY mesh with its holes closed; and the directional dipole, the one layer model
+// evaluated with the light's direction.
 const std::vector<std::string> kMcScenes = {"skin-sphere",  "backlit-disc", "marble-cube",
-                                            "swiss-sphere", "skin-sun45",   "holey-sphere"};
-const std::vector<std::string> kDiffusionScenes = {"skin-sphere", "backlit-disc", "swiss-sphere",
-                                                   "skin-sun45"};
+                                            "swiss-sphere", "skin-sun45",   "skin-spot",
+                                            "holey-sphere"};
+const std::vector<std::pair<std::string, std::string>> kDiffusionScenes = {
+    {"skin-sphere", ""}, {"backlit-disc", ""}, {"swiss-sphere", ""},
+    {"skin-sun45", ""},  {"skin-spot", ""},    {"skin-sun45", "dirpole"}};
 
 struct Fingerprints {
     std::map<std::string, std::string> mc, render;
@@ -137,20 +141,22 @@ Fingerprints Compute(const ScratchDir& scratch) {
         REQUIRE(run.status == 0);
         f.mc[name] = McFingerprint(scratch.dir / tag);
     }
-    const auto render = [&](const std::string& scene, const std::string& method) {
-        const std::string out = method + "-" + scene;
+    const auto render = [&](const std::string& scene, const std::string& method,
+                            const std::string& model) {
+        const std::string out = method + "-" + scene + (model.empty() ? "" : "-" + model);
         std::vector<std::string> args = {"render",    scene,      "--method", method,  "--width",
                                          "8",         "--height", "8",        "--out", out,
                                          "--threads", "2",        "--quiet"};
         if (method == "mc") args.insert(args.end(), {"--spp", "2"});
+        if (!model.empty()) args.insert(args.end(), {"--model", model});
         const auto run = RunSssval(scratch, args);
         INFO(method << " " << scene << ": " << run.err);
         REQUIRE(run.status == 0);
-        f.render["render " + method + " " + scene] =
+        f.render["render " + method + " " + scene + (model.empty() ? "" : " --model " + model)] =
             RenderFingerprint(scratch.dir / out / "render.exr");
     };
-    for (const auto& scene : kMcScenes) render(scene, "mc");
-    for (const auto& scene : kDiffusionScenes) render(scene, "diffusion");
+    for (const auto& scene : kMcScenes) render(scene, "mc", "");
+    for (const auto& [scene, model] : kDiffusionScenes) render(scene, "diffusion", model);
     return f;
 }
 
