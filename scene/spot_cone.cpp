@@ -11,7 +11,7 @@ SpotCone SpotCone::Of(const Light& light) {
     return FromDegrees(light.direction, light.cone_half_angle_deg, light.falloff_start_deg);
 }
 
-SpotCone SpotCone::FromDegrees(const mc::Vec3& axis, double cone_half_angle_deg,
+SpotCone SpotCone::FromDegrees(const Vec3& axis, double cone_half_angle_deg,
                                double falloff_start_deg) {
     constexpr double kRad = std::numbers::pi / 180.0;
     const double w = cone_half_angle_deg * kRad, s = falloff_start_deg * kRad;

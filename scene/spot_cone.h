@@ -15,7 +15,7 @@
 // both renderers treat point and spot lights with one code path, and a spot whose cone holds
 // every lit point renders bitwise as the point light.
 
-#include "mc/vec3.h"
+#include "core/vec3.h"
 #include "scene/scene.h"
 
 namespace sssval::scene {
@@ -30,11 +30,11 @@ class SpotCone {
     /// \brief The cone about the unit axis `axis` with half-angles in degrees
     ///        (0 <= falloff_start_deg <= cone_half_angle_deg <= 180, cone_half_angle_deg > 0:
     ///        the scene reader's range; not checked here).
-    static SpotCone FromDegrees(const mc::Vec3& axis, double cone_half_angle_deg,
+    static SpotCone FromDegrees(const Vec3& axis, double cone_half_angle_deg,
                                 double falloff_start_deg);
 
     /// \brief c(w) in [0, 1] for the unit direction w from the light.
-    double Factor(const mc::Vec3& w) const { return FactorOfCos(Dot(w, axis_)); }
+    double Factor(const Vec3& w) const { return FactorOfCos(Dot(w, axis_)); }
     /// \brief c as a function of cos theta (theta from the axis).
     double FactorOfCos(double cos_theta) const;
     /// \brief The cone's effective solid angle Phi / I = integral of c over the sphere (sr).
@@ -45,7 +45,7 @@ class SpotCone {
 
   private:
     SpotCone() = default;
-    mc::Vec3 axis_{0.0, 0.0, 1.0};
+    Vec3 axis_{0.0, 0.0, 1.0};
     // The point light's cone: every cos theta >= -1 > cos_start_, so c = 1 exactly.
     double cos_width_ = -3.0;
     double cos_start_ = -2.0;
