@@ -273,12 +273,12 @@ TEST_CASE("model auto chooses by the incidence angle, bracketing it like the oth
           "[auto]") {
     const ErrorTable table = sssval::ParseErrorTable(AngleTable(), "angles.json");
     // Normal incidence: the cheap row qualifies (l1 0.05 at both albedos).
-    const auto normal = sssval::SelectModel(table, Medium(), AtAngle(0.2, 0));
+    const auto normal = sssval::SelectModel(table, TestMedium(), AtAngle(0.2, 0));
     REQUIRE(normal.chosen.has_value());
     CHECK(normal.chosen->row == "dipole@total");
     CHECK(normal.evidence.size() == 2);
     // 60 degrees: only dirpole qualifies; the evidence names the oblique cases.
-    const auto oblique = sssval::SelectModel(table, Medium(), AtAngle(0.2, 60));
+    const auto oblique = sssval::SelectModel(table, TestMedium(), AtAngle(0.2, 60));
     REQUIRE(oblique.chosen.has_value());
     CHECK(oblique.chosen->row == "dirpole");
     CHECK(*oblique.chosen->worst_error == 0.1);
@@ -288,7 +288,7 @@ TEST_CASE("model auto chooses by the incidence angle, bracketing it like the oth
                                        Catch::Contains("rejected: dipole@total (l1 0.5 > 0.2"));
     // 30 degrees lies between: the worst of both angles, so neither row qualifies at 0.2, and
     // the refusal names the closest row with its worst error.
-    const auto between = sssval::SelectModel(table, Medium(), AtAngle(0.2, 30));
+    const auto between = sssval::SelectModel(table, TestMedium(), AtAngle(0.2, 30));
     CHECK(between.validated_region);
     CHECK(between.evidence.size() == 4);
     CHECK_FALSE(between.chosen.has_value());
@@ -297,13 +297,13 @@ TEST_CASE("model auto chooses by the incidence angle, bracketing it like the oth
     CHECK(*between.closest->worst_error == 0.4);
     CHECK_THAT(between.Describe(), Catch::Contains("no model qualifies; closest: dirpole"));
     // Beyond the table's largest angle: not validated, saying so.
-    const auto grazing = sssval::SelectModel(table, Medium(), AtAngle(1.0, 75));
+    const auto grazing = sssval::SelectModel(table, TestMedium(), AtAngle(1.0, 75));
     CHECK_FALSE(grazing.validated_region);
     CHECK_FALSE(grazing.chosen.has_value());
     CHECK_THAT(grazing.region_note, Catch::Contains("incidence angle (deg) = 75 is outside"));
     // An angle outside [0, 90) is refused as a bad parameter.
-    CHECK_THROWS_AS(sssval::SelectModel(table, Medium(), AtAngle(0.2, 90)), sssval::BadInput);
-    CHECK_THROWS_AS(sssval::SelectModel(table, Medium(), AtAngle(0.2, -1)), sssval::BadInput);
+    CHECK_THROWS_AS(sssval::SelectModel(table, TestMedium(), AtAngle(0.2, 90)), sssval::BadInput);
+    CHECK_THROWS_AS(sssval::SelectModel(table, TestMedium(), AtAngle(0.2, -1)), sssval::BadInput);
 }
 
 TEST_CASE("model auto: an oblique part on a coarser grid brackets on its own cases", "[auto]") {
@@ -313,8 +313,8 @@ TEST_CASE("model auto: an oblique part on a coarser grid brackets on its own cas
                         ",\n" + AngleCase(0.9, 60, 0.5, 0.1);
     const ErrorTable table = sssval::ParseErrorTable(
         R"({"range_mfp": [0.1, 20], "cases": [)" + cases + "]}", "coarse.json");
-    CHECK(sssval::SelectModel(table, Medium(), AtAngle(0.2, 0)).validated_region);
-    const auto oblique = sssval::SelectModel(table, Medium(), AtAngle(0.2, 60));
+    CHECK(sssval::SelectModel(table, TestMedium(), AtAngle(0.2, 0)).validated_region);
+    const auto oblique = sssval::SelectModel(table, TestMedium(), AtAngle(0.2, 60));
     CHECK_FALSE(oblique.validated_region);
     CHECK_THAT(oblique.region_note, Catch::Contains("albedo = 0.95 is outside") &&
                                         Catch::Contains("of the cases at theta_i = 60 deg"));

@@ -33,7 +33,7 @@ scene::Scene Slab(const std::string& extra_lights, const std::string& extra_obje
           "objects": [{"name": "slab", "shape": {"type": "box", "size": [20, 4, 20]},
                        "transform": {"translate": [0, -2, 0]},
                        "material": )" +
-        test::Medium(0.1, 0.9, 0.5, 1.4) + "}" + extra_objects + "]}";
+        test::MediumJson(0.1, 0.9, 0.5, 1.4) + "}" + extra_objects + "]}";
     return scene::ParseScene(json, "occlusion-test");
 }
 

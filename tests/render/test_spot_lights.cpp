@@ -67,7 +67,7 @@ scene::Scene BoxScene(double width, double thickness, double theta_o, double vie
         R"(], "objects": [{"name": "box", "shape": {"type": "box", )" + R"("size": [)" +
         test::Num(width) + ", " + test::Num(thickness) + ", " + test::Num(width) +
         R"(]}, "transform": {"translate": [0, )" + test::Num(-0.5 * thickness) +
-        R"(, 0]}, "material": )" + test::Medium(0.1, 0.9, 0.5, 1.4) + "}]}";
+        R"(, 0]}, "material": )" + test::MediumJson(0.1, 0.9, 0.5, 1.4) + "}]}";
     return scene::ParseScene(json, "spot-test");
 }
 

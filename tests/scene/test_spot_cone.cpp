@@ -13,6 +13,7 @@
 #include "scene/spot_cone.h"
 
 using namespace sssval::scene;
+using sssval::Vec3;
 
 namespace {
 
