@@ -319,7 +319,7 @@ TEST_CASE("model auto: an oblique part on a coarser grid brackets on its own cas
     CHECK_THAT(oblique.region_note, Catch::Contains("albedo = 0.95 is outside") &&
                                         Catch::Contains("of the cases at theta_i = 60 deg"));
     // At albedo 0.9 itself it is.
-    const auto at_grid = sssval::SelectModel(table, Medium(0.9), AtAngle(0.2, 60));
+    const auto at_grid = sssval::SelectModel(table, TestMedium(0.9), AtAngle(0.2, 60));
     REQUIRE(at_grid.chosen.has_value());
     CHECK(at_grid.chosen->row == "dirpole");
 }
