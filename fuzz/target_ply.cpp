@@ -1,4 +1,4 @@
-// PLY meshes (scene "mesh" shapes, `sssval mc --mesh`): scene/ply_stl_loader.h (assimp), then
+// PLY meshes (scene "mesh" shapes, `sssval mc --mesh`): scene/ply_loader.h, then
 // what a scene may ask of the mesh: its holes closed (scene/hole_filling.h, CGAL) and the
 // closed-mesh check every medium passes (scene/mesh_validation.h).
 #include "fuzz/mesh_file_target.h"
