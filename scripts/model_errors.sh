@@ -112,11 +112,15 @@ else
         --incidence-angle 30,60,75 --xy-bins 60 --xy-half-width-mfp 6 --models all \
         "${common[@]}" --out "$out/oblique" --error-table "$out/oblique/model_errors.json"
 fi
-# One table: every part's provenance, the cases one after the other (the ranges must agree).
-jq -s 'if (map(.range_mfp) | unique | length) != 1 then error("the parts have different ranges")
+# One table: every part's provenance, the cases one after the other (the ranges must agree),
+# written one case per line (compact JSON inside it): indented, the 504 cases' shortest
+# round-trip numbers made a file of 4.6 MB; this way it is 3.1 MB and still diffs by case.
+jq -s -r 'if (map(.range_mfp) | unique | length) != 1 then error("the parts have different ranges")
        else {_provenance: {generated_by: "scripts/model_errors.sh",
                            parts: map(._provenance)},
-             range_mfp: .[0].range_mfp, cases: (map(.cases) | add)} end' \
+             range_mfp: .[0].range_mfp, cases: (map(.cases) | add)} end
+       | "{\"_provenance\": \(._provenance | tojson),\n\"range_mfp\": \(.range_mfp | tojson),\n"
+         + "\"cases\": [\n" + (.cases | map(tojson) | join(",\n")) + "\n]}"' \
     "$out/semi/model_errors.json" "$out/slab/model_errors.json" \
     "$out/oblique/model_errors.json" >"$out/model_errors.json"
 # Into data/ atomically: a temporary file on the same file system, then one rename.
