@@ -4,7 +4,10 @@
 # the speedup. The outputs of the two runs must be bitwise equal (checked here too). Prints the
 # machine's load average before and after: on a shared machine the speedup is only as good as
 # the two cores are free. Each is timed RUNS times (alternating) and the medians are compared.
-# Writes BUILD_DIR/bench/results/mpi_scaling.json.
+# With each run's accounting (SSSVAL_MC_TIMING, docs/guide/mc.md#where-the-time-of-a-run-goes):
+# per process, wall and CPU seconds of start-up, transport, the synchronisation between batches
+# (and the idle part of it) and the rest, which a shared machine's load leaves readable where the
+# wall times are not. Writes BUILD_DIR/bench/results/mpi_scaling.json.
 # Usage: bench/mpi_scaling.sh [BUILD_DIR] [PHOTONS] [RUNS]   (scripts/bench.sh runs it)
 #
 # 8 * 10^6 photons (about 20 s on one core): mpirun's start-up (0.15-0.4 s here, in the
@@ -32,12 +35,19 @@ trap 'rm -rf "$work"' EXIT
 run=(mc --mua 0.01 --mus 0.99 --g 0.8 --eta 1.4 --photons "$photons" --seed 3 --threads 1
      --quiet)
 
-seconds() {  # wall seconds of a command
+seconds() {  # wall seconds of a command; its stderr (the accounting lines) to $work/err
     local start end
     start=$(date +%s.%N)
-    "$@" >/dev/null
+    SSSVAL_MC_TIMING=1 "$@" >/dev/null 2>"$work/err"
     end=$(date +%s.%N)
     echo "$end - $start" | bc -l
+}
+accounting=()  # "run N, P process(es): <the timing line>", every run's
+keep_accounting() {  # run label
+    local line
+    while IFS= read -r line; do
+        accounting+=("$1: ${line#sssval mc timing: }")
+    done < <(grep '^sssval mc timing:' "$work/err" | sort)
 }
 
 median() {  # of the arguments
@@ -53,7 +63,9 @@ same=true
 for i in $(seq "$runs"); do
     rm -rf "$work/one" "$work/two"
     ones+=("$(seconds "$sssval" "${run[@]}" --out "$work/one")")
+    keep_accounting "run $i, 1 process"
     twos+=("$(seconds "$mpirun" -q --oversubscribe -np 2 "$sssval" "${run[@]}" --out "$work/two")")
+    keep_accounting "run $i, 2 processes"
     for f in rd.csv; do cmp -s "$work/one/$f" "$work/two/$f" || same=false; done
 done
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
@@ -65,10 +77,14 @@ printf '  1 process   %8.2f s (runs: %s)\n' "$t1" "${ones[*]}"
 printf '  2 processes %8.2f s (runs: %s; mpirun start-up alone %.2f s)\n' "$t2" "${twos[*]}" "$t_start"
 printf '  speedup     %8.2f x (goal >= 1.9); outputs bitwise equal: %s\n' "$speedup" "$same"
 printf '  load average before %s, after %s (2 cores)\n' "$load_before" "$load_after"
+printf '  accounting per process (wall/cpu seconds; idle: the wait for the slowest process):\n'
+printf '    %s\n' "${accounting[@]}"
+json_lines=$(printf '"%s",' "${accounting[@]}")
 cat >"$results/mpi_scaling.json.tmp" <<JSON
 {"photons": $photons, "runs": $runs, "seconds_1_process": $t1, "seconds_2_processes": $t2,
  "mpirun_startup_seconds": $t_start, "speedup": $speedup, "bitwise_equal": $same,
- "load_before": "$load_before", "load_after": "$load_after"}
+ "load_before": "$load_before", "load_after": "$load_after",
+ "accounting": [${json_lines%,}]}
 JSON
 mv "$results/mpi_scaling.json.tmp" "$results/mpi_scaling.json"
 [ "$same" = true ]

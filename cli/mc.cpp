@@ -14,6 +14,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -26,6 +27,7 @@
 #include "cli/processes.h"
 #include "cli/subcommands.h"
 #include "core/atomic_file.h"
+#include "core/cpu_time.h"
 #include "mc/run/config.h"
 #include "mc/run/output.h"
 #include "mc/run/run_loop.h"
@@ -290,6 +292,21 @@ int RunMciCommand(const McSettings& s) {
     return RunMciFile(s.mci.text, options);
 }
 
+// SSSVAL_MC_TIMING set: one line per process on stderr, where its time went
+// (docs/guide/mc.md#where-the-time-of-a-run-goes; bench/mpi_scaling.sh reads it).
+void PrintAccounting(const McRunAccounting& a, const McPhaseSeconds& outputs) {
+    const ProcessGroup& group = Processes();
+    std::fprintf(stderr,
+                 "sssval mc timing: rank %d of %d: photons %llu, batches %llu, claims %llu; "
+                 "wall/cpu s: startup %.3f/%.3f transport %.3f/%.3f sync %.3f/%.3f "
+                 "(idle %.3f) other %.3f/%.3f outputs %.3f/%.3f\n",
+                 group.Rank(), group.Size(), static_cast<unsigned long long>(a.photons),
+                 static_cast<unsigned long long>(a.batches),
+                 static_cast<unsigned long long>(a.claims), a.startup.wall, a.startup.cpu,
+                 a.transport.wall, a.transport.cpu, a.sync.wall, a.sync.cpu, a.idle_wall,
+                 a.other.wall, a.other.cpu, outputs.wall, outputs.cpu);
+}
+
 // What a run needs, from the options and input files (the setup every process does alone).
 struct McSetup {
     McConfig config;
@@ -377,11 +394,19 @@ int RunMcCommand(const McSettings& s) {
     AgreeOnSetup(setup_error);  // a file missing on one process alone stops every process
     const std::string& out = setup->out;
     McRunOutcome outcome = RunMc(setup->config, std::move(setup->state), setup->control);
-    if (!root) return outcome.signal != 0 ? 128 + outcome.signal : 0;
+    const bool timing = std::getenv("SSSVAL_MC_TIMING") != nullptr;
+    if (!root) {
+        if (timing) PrintAccounting(outcome.accounting, {});
+        return outcome.signal != 0 ? 128 + outcome.signal : 0;
+    }
+    const double outputs_wall = ProcessAgeSeconds(), outputs_cpu = ProcessCpuSeconds();
     if (outcome.state.tally.photons() > 0) {
         WriteMcOutputs(out, outcome.record);
         out_dir->Keep();
     }
+    if (timing)
+        PrintAccounting(outcome.accounting,
+                        {ProcessAgeSeconds() - outputs_wall, ProcessCpuSeconds() - outputs_cpu});
     if (outcome.state.tally.photons() == 0) {
         std::fprintf(stderr,
                      "sssval mc: interrupted before any photon was done; nothing written\n");

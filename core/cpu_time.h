@@ -13,4 +13,9 @@ inline double ProcessCpuSeconds() {
     return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
+/// \brief Wall seconds since this process started (exec, before the dynamic loader and main),
+///        from the kernel's start time of the process (Linux /proc/self/stat, in clock ticks:
+///        10 ms resolution); negative where that is not available.
+double ProcessAgeSeconds();
+
 }  // namespace sssval

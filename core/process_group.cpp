@@ -15,6 +15,9 @@ class SingleProcessGroup final : public ProcessGroup {
     std::vector<std::string> GatherToRoot(const std::string& bytes) const override {
         return {bytes};
     }
+    std::unique_ptr<SharedCounter> MakeCounter() const override {
+        return std::make_unique<LocalCounter>();
+    }
 };
 
 }  // namespace
@@ -22,6 +25,12 @@ class SingleProcessGroup final : public ProcessGroup {
 const ProcessGroup& SingleProcess() {
     static const SingleProcessGroup group;
     return group;
+}
+
+std::uint64_t LocalCounter::FetchAdd(std::uint64_t n) {
+    const std::uint64_t old = value_;
+    value_ += n;
+    return old;
 }
 
 std::array<std::uint64_t, 2> FailureWords(const ProcessGroup& group,

@@ -9,12 +9,28 @@
 #include <array>
 #include <cstdint>
 #include <exception>
+#include <memory>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace sssval {
+
+/// A counter that every process of a group advances atomically (made by
+/// ProcessGroup::MakeCounter), for handing out work on demand: whoever asks next gets the next
+/// ticket, so a slower process simply takes fewer pieces. Only the thread that made the group
+/// calls it.
+class SharedCounter {
+  public:
+    virtual ~SharedCounter() = default;
+    /// \brief Atomically over every process: returns the value and adds n to it.
+    virtual std::uint64_t FetchAdd(std::uint64_t n) = 0;
+    /// \brief Lets the counter serve the other processes' claims where the transport needs
+    ///        the owning process to (MPI one-sided operations over TCP); called about every
+    ///        0.1 s while this process computes. Free elsewhere.
+    virtual void Progress() {}
+};
 
 class ProcessGroup {
   public:
@@ -32,6 +48,18 @@ class ProcessGroup {
     virtual void Broadcast(std::string& bytes) const = 0;
     /// \brief Every process's `bytes`, in rank order, on rank 0 (empty elsewhere).
     virtual std::vector<std::string> GatherToRoot(const std::string& bytes) const = 0;
+    /// \brief A new SharedCounter at 0, shared by every process. Collective: every process
+    ///        makes it, and destroys it, at the same point.
+    virtual std::unique_ptr<SharedCounter> MakeCounter() const = 0;
+};
+
+/// A SharedCounter of one process (SingleProcess(), and stand-ins in tests).
+class LocalCounter final : public SharedCounter {
+  public:
+    std::uint64_t FetchAdd(std::uint64_t n) override;
+
+  private:
+    std::uint64_t value_ = 0;
 };
 
 /// \brief This process alone (Size() == 1): sums, maxima and copies are the identity.

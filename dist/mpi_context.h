@@ -31,6 +31,12 @@ class MpiContext final : public ProcessGroup {
     void Max(std::span<std::uint64_t> values) const override;
     void Broadcast(std::string& bytes) const override;
     std::vector<std::string> GatherToRoot(const std::string& bytes) const override;
+    /// One 64-bit word in rank 0's memory, advanced with MPI one-sided atomics (a window
+    /// locked by every process for the counter's life, MPI_Fetch_and_op; not
+    /// MPI_Compare_and_swap, which crashes in OpenMPI 4.1's osc/rdma over shared memory). Within a
+    /// node that is a shared-memory atomic (OpenMPI's osc/sm); between nodes RDMA atomics where the
+    /// network has them, else messages that rank 0 serves whenever it calls MPI (Progress).
+    std::unique_ptr<SharedCounter> MakeCounter() const override;
 
     /// \brief Whether this build has MPI (SSSVAL_MPI).
     static bool Available();

@@ -11,6 +11,9 @@ void MpiContext::Broadcast(std::string&) const {}
 std::vector<std::string> MpiContext::GatherToRoot(const std::string& bytes) const {
     return {bytes};
 }
+std::unique_ptr<SharedCounter> MpiContext::MakeCounter() const {
+    return std::make_unique<LocalCounter>();
+}
 bool MpiContext::Available() {
     return false;
 }

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <nlohmann/json_fwd.hpp>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -207,7 +208,8 @@ class Tally {
 
   private:
     // Sums every accumulator over processes (mc/tally_reduce.h), whatever cells the layout has.
-    friend void SumTallyOverProcesses(Tally& tally, const ProcessGroup& group);
+    friend void SumTallyOverProcesses(Tally& tally, const ProcessGroup& group,
+                                      std::span<std::uint64_t> also);
 
     TallyLayout layout_;
     std::uint64_t photons_ = 0;

@@ -1,7 +1,7 @@
 #include "mc/tally_reduce.h"
 
+#include <algorithm>
 #include <cstddef>
-#include <stdexcept>
 #include <vector>
 
 #include "core/errors.h"
@@ -42,29 +42,26 @@ void FromDigits(const std::uint64_t* words, std::uint64_t (&limbs)[N]) {
 
 }  // namespace
 
-void SumTallyOverProcesses(Tally& tally, const ProcessGroup& group) {
+void SumTallyOverProcesses(Tally& tally, const ProcessGroup& group, std::span<std::uint64_t> also) {
     if (group.Size() == 1) return;
     if (group.Size() >= (1 << 30))
         throw BadInput("processes = " + std::to_string(group.Size()) + ": must be < 2^30");
-    // The layout's cell count first: a process with another layout is a bug, never summed.
-    std::vector<std::uint64_t> check = {tally.cells_.size(), ~tally.cells_.size()};
-    group.Max(check);
-    if (check[0] != tally.cells_.size() || ~check[1] != tally.cells_.size())
-        throw std::logic_error("tally layouts differ between processes");
-
-    std::vector<std::uint64_t> words(2 + kWordsPerCell * tally.cells_.size());
+    const std::size_t head = 2 + also.size();
+    std::vector<std::uint64_t> words(head + kWordsPerCell * tally.cells_.size());
     words[0] = tally.photons_;
     words[1] = tally.events_;
+    std::copy(also.begin(), also.end(), words.begin() + 2);
     for (std::size_t i = 0; i < tally.cells_.size(); ++i) {
-        std::uint64_t* cell = words.data() + 2 + kWordsPerCell * i;
+        std::uint64_t* cell = words.data() + head + kWordsPerCell * i;
         ToDigits(tally.cells_[i].s1, cell);
         ToDigits(tally.cells_[i].s2, cell + 2 * kS1Limbs);
     }
     group.SumExact(words);
     tally.photons_ = words[0];
     tally.events_ = words[1];
+    std::copy(words.begin() + 2, words.begin() + static_cast<std::ptrdiff_t>(head), also.begin());
     for (std::size_t i = 0; i < tally.cells_.size(); ++i) {
-        const std::uint64_t* cell = words.data() + 2 + kWordsPerCell * i;
+        const std::uint64_t* cell = words.data() + head + kWordsPerCell * i;
         FromDigits(cell, tally.cells_[i].s1);
         FromDigits(cell + 2 * kS1Limbs, tally.cells_[i].s2);
     }

@@ -6,12 +6,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
 #include "core/errors.h"
+#include "core/parallel_loop.h"
 #include "core/stop_signals.h"
 #include "mc/photon_abort.h"
+#include "mc/run/phase_timer.h"
 #include "mc/run/stop_rule.h"
 #include "mc/simulation.h"
 #include "mc/tally_reduce.h"
@@ -20,15 +23,14 @@ namespace sssval {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-__extension__ typedef unsigned __int128 Uint128;
 
 // A batch is sized for about this much wall time from the measured rate: long enough that
-// the synchronisation between batches (every process waits for the slowest share, then the
-// collectives) costs little, and short enough that a signal reaching one process only, the
-// progress line and the work lost with a dropped batch wait little. A signal under mpirun
-// reaches every process and ends the batch in flight at once (its shares stop at their next
-// chunk), so the batch length does not delay that stop; a time limit and a periodic checkpoint
-// shorten the batch that would pass them.
+// the synchronisation between batches (the last piece of the batch, then one collective)
+// costs little, and short enough that a signal reaching one process only, the progress line
+// and the work lost with a dropped batch wait little. A signal under mpirun reaches every
+// process and ends the batch in flight at once (its pieces stop at their next chunk), so the
+// batch length does not delay that stop; a time limit and a periodic checkpoint shorten the
+// batch that would pass them.
 constexpr double kBatchSeconds = 1.0;
 // The first batch, before any rate is known: this many chunks per process.
 constexpr std::uint64_t kFirstBatchChunksPerProcess = 4;
@@ -37,57 +39,83 @@ double Seconds(Clock::duration d) {
     return std::chrono::duration<double>(d).count();
 }
 
-// The words of the one maximum after each batch (and one before the first): a failure and an
-// incomplete share on any process (AgreeOnFailure's two words, kAborted), any process's
-// signal, and what rank 0 decides for the next batch; the processes' rates of the batch
-// follow (word kWords + rank, 0 elsewhere).
-enum Word : std::size_t {
-    kFailureStatus,
-    kFailureRank,
-    kAborted,
-    kSignal,
-    kTimeUp,
-    kCheckpoint,
-    kBatchPhotons,
-    kWords
+// The words of the one exact sum after each batch (and of the one before the first, without
+// a tally): rank 0's decisions for the next batch (the others add 0), then a slot per process
+// that only that process writes, so that a sum tells every process what each one said.
+enum Word : std::size_t { kTimeUp, kCheckpoint, kBatchPhotons, kWords };
+enum Slot : std::size_t {
+    kFailureStatus,  // 0, or what its failure exits with (1, 2: AgreeOnFailure)
+    kAborted,        // its part of the batch was cut short by a signal
+    kSignal,         // the signal it received, or 0
+    kMicros,         // microseconds it spent on the batch (the accounting's idle time)
+    kCells,          // its tally's cell count: the layouts must agree
+    kSlots
 };
 
-// The chunk boundary at cumulative weight `below` of `total_weight`: floor(below chunks / total),
-// in 128 bits (below chunks may exceed 2^64).
-std::uint64_t Boundary(std::uint64_t below, std::uint64_t total_weight, std::uint64_t chunks,
-                       std::uint64_t count) {
-    const auto chunk =
-        static_cast<std::uint64_t>(static_cast<Uint128>(below) * chunks / total_weight);
-    return std::min(count, chunk * mc::kChunkPhotons);
+std::size_t At(int rank, Slot slot) {
+    return kWords + kSlots * static_cast<std::size_t>(rank) + slot;
+}
+
+// What every process learns from the summed words.
+struct Agreed {
+    std::array<std::uint64_t, 2> failure{};  // FailureWords' pair: {status, size - lowest rank}
+    bool aborted = false;
+    int signal = 0;
+    double longest_seconds = 0;  // the longest process's time on the batch
+};
+
+Agreed Decode(const std::vector<std::uint64_t>& words, int size, std::uint64_t cells) {
+    Agreed agreed;
+    std::uint64_t longest = 0;
+    for (int rank = size - 1; rank >= 0; --rank) {
+        const std::uint64_t status = words[At(rank, kFailureStatus)];
+        if (status != 0)
+            agreed.failure = {std::max(agreed.failure[0], status),
+                              static_cast<std::uint64_t>(size - rank)};
+        agreed.aborted = agreed.aborted || words[At(rank, kAborted)] != 0;
+        agreed.signal = std::max(agreed.signal, static_cast<int>(words[At(rank, kSignal)]));
+        longest = std::max(longest, words[At(rank, kMicros)]);
+        if (words[At(rank, kCells)] != cells)
+            throw std::logic_error("tally layouts differ between processes");
+    }
+    agreed.longest_seconds = 1e-6 * static_cast<double>(longest);
+    return agreed;
 }
 
 }  // namespace
 
-PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank, int size) {
-    if (size < 1 || rank < 0 || rank >= size)
-        throw BadInput("rank " + std::to_string(rank) + " of " + std::to_string(size) +
-                       ": not a process");
-    const std::vector<std::uint64_t> equal(static_cast<std::size_t>(size), 1);
-    return ShareOfBatch(first, count, rank, equal);
+std::vector<std::uint64_t> BatchPieces(std::uint64_t chunks, int processes, unsigned workers) {
+    if (processes < 1 || workers < 1)
+        throw BadInput("processes = " + std::to_string(processes) +
+                       ", workers = " + std::to_string(workers) + ": must be >= 1");
+    const std::uint64_t divisor = 2 * static_cast<std::uint64_t>(processes);
+    std::vector<std::uint64_t> starts;
+    for (std::uint64_t at = 0; at < chunks;) {
+        starts.push_back(at);
+        const std::uint64_t left = chunks - at;
+        at += std::min(left, std::max<std::uint64_t>(left / divisor, workers));
+    }
+    starts.push_back(chunks);
+    return starts;
 }
 
-PhotonShare ShareOfBatch(std::uint64_t first, std::uint64_t count, int rank,
-                         std::span<const std::uint64_t> weights) {
-    if (rank < 0 || static_cast<std::size_t>(rank) >= weights.size())
-        throw BadInput("rank " + std::to_string(rank) + " of " + std::to_string(weights.size()) +
-                       ": not a process");
-    std::uint64_t below = 0, total_weight = 0;
-    for (std::size_t i = 0; i < weights.size(); ++i) {
-        if (weights[i] == 0 || weights[i] > (std::uint64_t{1} << 40))
-            throw BadInput("share weight " + std::to_string(weights[i]) + ": must be in [1, 2^40]");
-        if (i < static_cast<std::size_t>(rank)) below += weights[i];
-        total_weight += weights[i];
-    }
+std::uint64_t ClaimBatch(SharedCounter& counter, std::uint64_t base, std::uint64_t first,
+                         std::uint64_t count, int processes, unsigned workers,
+                         const std::function<bool(const PhotonShare&)>& run) {
     const std::uint64_t chunks = (count + mc::kChunkPhotons - 1) / mc::kChunkPhotons;
-    const std::uint64_t begin = Boundary(below, total_weight, chunks, count);
-    const std::uint64_t end =
-        Boundary(below + weights[static_cast<std::size_t>(rank)], total_weight, chunks, count);
-    return {first + begin, end - begin};
+    const std::vector<std::uint64_t> starts = BatchPieces(chunks, processes, workers);
+    const std::uint64_t pieces = starts.size() - 1;
+    for (;;) {
+        const std::uint64_t ticket = counter.FetchAdd(1);
+        if (ticket < base) throw std::logic_error("ClaimBatch: the counter is behind the batch");
+        const std::uint64_t piece = ticket - base;
+        if (piece >= pieces) break;
+        // Chunk j of the batch is photons [first + j chunks, ...), the last one short.
+        const std::uint64_t from = starts[piece] * mc::kChunkPhotons;
+        const std::uint64_t to = std::min(count, starts[piece + 1] * mc::kChunkPhotons);
+        if (!run({first + from, to - from})) break;
+    }
+    return base + pieces + static_cast<std::uint64_t>(processes);
 }
 
 std::uint64_t NextBatchPhotons(double horizon_seconds, BatchCycle own, BatchCycle last_cycle,
@@ -104,6 +132,9 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
                               const McRunControl& control) {
     const ProcessGroup& group = *control.processes;
     const bool root = group.IsRoot();
+    McRunAccounting accounting = StartAccounting();
+    PhaseTimer phase;  // restarted at each phase boundary
+    const PhaseTimer run_timer;
     mc::ResetPhotonAbort();
     const StopSignals signals(control.handle_signals, &mc::RequestPhotonAbort);
     PrepareMcRun(config, state, control, root);
@@ -118,36 +149,42 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
     const auto processes = static_cast<std::uint64_t>(group.Size());
     const std::uint64_t min_batch = processes * mc::kChunkPhotons;
     std::uint64_t batch = kFirstBatchChunksPerProcess * min_batch;
+    const std::uint64_t cells = state.tally.layout().Cells();
+    // Every process's worker threads take one chunk each of the smallest piece; the pieces
+    // must be the same on every process, so they are cut for the most threads any has.
+    std::array<std::uint64_t, 1> workers = {ParallelWorkers(control.threads, std::size_t{1} << 20)};
+    group.Max(workers);
+    const std::unique_ptr<SharedCounter> counter = group.MakeCounter();
+    std::uint64_t base = 0;  // the counter at the next batch's start
 
-    // A share stops early only for a signal; the batch is then dropped on every process.
+    // A piece stops early only for a signal; the batch is then dropped on every process.
+    // Meanwhile the counter may need this process to serve the others' claims (Progress).
+    const auto keep_going = [&](std::uint64_t) {
+        counter->Progress();
+        return StopSignalReceived() == 0;
+    };
     auto simulate = [&](const PhotonShare& share) {
-        const auto keep_going = [](std::uint64_t) { return StopSignalReceived() == 0; };
         return control.simulate
                    ? control.simulate(share.first, share.count, control.threads, keep_going)
                    : mc::Simulate(config.simulation, share.first, share.count, control.threads,
                                   keep_going);
     };
-    // Each process's share is in proportion to its own rate in the last batch (equal at
-    // first), so that the shares end together when one process is slower (a loaded core, a
-    // slower node). Any tiling sums to the same exact tally.
-    std::vector<std::uint64_t> weights(group.Size(), 1);
-    double own_rate = 0;  // this process's photons per second of simulation, last batch
 
-    // What this process adds to the maximum before a batch: its signal, rank 0's decisions
-    // (time limit, checkpoint, batch size) and its rate in the last batch.
-    auto decide = [&](std::vector<std::uint64_t>& words) {
-        words[kSignal] = static_cast<std::uint64_t>(StopSignalReceived());
+    // The words of the one sum before a batch: rank 0's decisions for the next batch, and this
+    // process's signal, time on the batch just done and layout.
+    std::vector<std::uint64_t> words(kWords + kSlots * processes, 0);
+    auto decide = [&](double seconds) {
+        words[At(group.Rank(), kSignal)] = static_cast<std::uint64_t>(StopSignalReceived());
+        words[At(group.Rank(), kMicros)] =
+            static_cast<std::uint64_t>(std::clamp(seconds, 0.0, 1e9) * 1e6);
+        words[At(group.Rank(), kCells)] = cells;
         if (root) {
             const Clock::time_point now = Clock::now();
             words[kTimeUp] = rule.TimeUp(now);
             words[kCheckpoint] = periodic && now >= next_checkpoint;
             words[kBatchPhotons] = batch;
         }
-        // Rates clamped to [1, 2^40] photons per second (the weights' range); 0: none.
-        words[kWords + static_cast<std::size_t>(group.Rank())] =
-            own_rate > 0 ? static_cast<std::uint64_t>(std::clamp(own_rate, 1.0, 0x1p40)) : 0;
     };
-    std::vector<std::uint64_t> words(kWords + processes, 0);
     Clock::time_point cycle_start = start;
     std::uint64_t cycle_photons = 0;  // of the batch that started at cycle_start; 0: none yet
 
@@ -157,12 +194,17 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
         reason = McStopReason::kTargetReached;
         finished = true;
     }
+    Agreed agreed;
     if (!finished) {
-        decide(words);
-        group.Max(words);
+        decide(0);
+        phase.AddTo(accounting.other);
+        group.SumExact(words);
+        phase.AddTo(accounting.sync);
+        ++accounting.batches;
+        agreed = Decode(words, group.Size(), cells);
     }
     while (!finished) {
-        if (words[kSignal] != 0) {
+        if (agreed.signal != 0) {
             reason = McStopReason::kInterrupted;
             break;
         }
@@ -174,45 +216,49 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
             WriteMcCheckpoint(control.checkpoint_path, config, state);
             next_checkpoint = Clock::now() + period;
         }
-        // New weights only when every process measured its rate (a process with no share in
-        // the last batch has none).
-        if (std::all_of(words.begin() + kWords, words.end(), [](std::uint64_t r) { return r > 0; }))
-            weights.assign(words.begin() + kWords, words.end());
-
         const std::uint64_t done = state.tally.photons();
         const std::uint64_t until = rule.SegmentEnd(done);
         const std::uint64_t count = std::min(until - done, words[kBatchPhotons]);
-        const PhotonShare share = ShareOfBatch(done, count, group.Rank(), weights);
         const Clock::time_point batch_start = Clock::now();
         // Rank 0's view of the last whole batch, from one start to the next (it includes the
-        // wait for the slowest share).
+        // wait for the last piece and the collective).
         const BatchCycle last_cycle = {
             cycle_photons, cycle_photons > 0 ? Seconds(batch_start - cycle_start) : 0.0};
         cycle_start = batch_start;
         cycle_photons = count;
         mc::Tally part(state.tally.layout());
+        phase.AddTo(accounting.other);
+
+        // This process's pieces of the batch, claimed until none is left.
         bool aborted = false;
         std::exception_ptr error;
         int exit_status = 1;
-        try {
-            if (share.count > 0) part = simulate(share);
-            aborted = part.photons() != share.count;  // stopped by a signal
-        } catch (const mc::PhotonsAborted&) {
-            aborted = true;
-        } catch (const BadInput&) {
-            error = std::current_exception();
-            exit_status = 2;
-        } catch (...) {
-            error = std::current_exception();
-        }
+        base = ClaimBatch(*counter, base, done, count, group.Size(),
+                          static_cast<unsigned>(workers[0]), [&](const PhotonShare& piece) {
+                              ++accounting.claims;
+                              try {
+                                  const mc::Tally tally = simulate(piece);
+                                  aborted = tally.photons() != piece.count;  // stopped by a signal
+                                  if (!aborted) {
+                                      part.Merge(tally);
+                                      accounting.photons += piece.count;
+                                  }
+                              } catch (const mc::PhotonsAborted&) {
+                                  aborted = true;
+                              } catch (const BadInput&) {
+                                  error = std::current_exception();
+                                  exit_status = 2;
+                              } catch (...) {
+                                  error = std::current_exception();
+                              }
+                              return !aborted && !error && StopSignalReceived() == 0;
+                          });
         const double simulated = Seconds(Clock::now() - batch_start);
-        own_rate = share.count > 0 && simulated > 0 && !aborted
-                       ? static_cast<double>(share.count) / simulated
-                       : 0;
+        phase.AddTo(accounting.transport);
         if (root) {
-            // The next batch from this one's rate (rank 0's time is the batch's when the shares
-            // end together; the last whole cycle bounds it when they do not), shortened to end
-            // by the time limit or the next checkpoint.
+            // The next batch from this one's rate (rank 0 worked until the batch's last piece;
+            // the last whole cycle bounds it when it stopped early), shortened to end by the
+            // time limit or the next checkpoint.
             const Clock::time_point now = Clock::now();
             double horizon = kBatchSeconds;
             horizon = std::min(horizon, rule.SecondsLeft(now));
@@ -220,19 +266,25 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
             batch = NextBatchPhotons(horizon, {count, simulated}, last_cycle, min_batch);
         }
         std::fill(words.begin(), words.end(), 0);
-        const std::array<std::uint64_t, 2> failure = FailureWords(group, error, exit_status);
-        words[kFailureStatus] = failure[0];
-        words[kFailureRank] = failure[1];
-        words[kAborted] = aborted;
-        decide(words);
-        group.Max(words);
+        words[At(group.Rank(), kFailureStatus)] =
+            error ? static_cast<std::uint64_t>(exit_status) : 0;
+        words[At(group.Rank(), kAborted)] = aborted;
+        decide(simulated);
+        phase.AddTo(accounting.other);
+        // The one collective of the batch: the tallies and the words.
+        mc::SumTallyOverProcesses(part, group, words);
+        phase.AddTo(accounting.sync);
+        ++accounting.batches;
+        agreed = Decode(words, group.Size(), cells);
+        accounting.idle_wall += std::max(0.0, agreed.longest_seconds - simulated);
         // One message, from the lowest failing rank.
-        ActOnFailureWords(group, error, {words[kFailureStatus], words[kFailureRank]});
-        if (words[kAborted] != 0) {
+        ActOnFailureWords(group, error, agreed.failure);
+        if (agreed.aborted) {
             reason = McStopReason::kInterrupted;
             break;
         }
-        mc::SumTallyOverProcesses(part, group);
+        if (part.photons() != count)
+            throw std::logic_error("the pieces of a batch did not add up to the batch");
         state.tally.Merge(part);
         state.wall_seconds = wall_before + Seconds(Clock::now() - start);
         if (root && control.progress) {
@@ -262,6 +314,8 @@ McRunOutcome RunMcDistributed(const McConfig& config, McRunState state,
         WriteMcCheckpoint(control.checkpoint_path, config, state);
     if (state.tally.photons() > 0) outcome.record = MakeMcRecord(config, state, reason);
     outcome.state = std::move(state);
+    FinishAccounting(accounting, run_timer);
+    outcome.accounting = accounting;
     return outcome;
 }
 

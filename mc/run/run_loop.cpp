@@ -20,6 +20,7 @@
 #include "mc/photon_abort.h"
 #include "mc/results.h"
 #include "mc/run/distributed_run.h"
+#include "mc/run/phase_timer.h"
 #include "mc/simulation.h"
 #include "sssval/version.h"
 
@@ -155,9 +156,12 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
         return RunMcDistributed(config, std::move(state), control);
     // A signal also asks photons in flight to end (mc/photon_abort.h): a stop takes bounded
     // time even inside one very long photon.
+    McRunAccounting accounting = StartAccounting();
+    const PhaseTimer run_timer;
     mc::ResetPhotonAbort();
     const StopSignals signals(control.handle_signals, &mc::RequestPhotonAbort);
     PrepareMcRun(config, state, control, true);
+    const std::uint64_t resumed_at = state.tally.photons();
     const McStopRule& stop = config.stop;
     const Clock::time_point start = Clock::now();
     const McStopCheck rule(config, start);
@@ -205,6 +209,7 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
             return !(control.progress && show_error &&
                      Seconds(now - segment_start) >= kErrorRefreshSeconds);
         };
+        PhaseTimer transport;
         try {
             state.tally.Merge(
                 control.simulate ? control.simulate(done, until - done, control.threads, keep_going)
@@ -214,8 +219,10 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
             // A signal cut photons short: this segment has no valid tally. The state stays at
             // the last complete one (what the checkpoint and the partial outputs hold).
             reason = McStopReason::kInterrupted;
+            transport.AddTo(accounting.transport);
             break;
         }
+        transport.AddTo(accounting.transport);
         state.wall_seconds = wall_before + Seconds(Clock::now() - start);
         if (show_error) worst = rule.WorstError(state.tally);
         progress.Show(state.tally.photons(), worst, true);
@@ -238,7 +245,10 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
     if (!control.checkpoint_path.empty() && state.tally.photons() > 0)
         WriteMcCheckpoint(control.checkpoint_path, config, state);
     if (state.tally.photons() > 0) outcome.record = MakeMcRecord(config, state, reason);
+    accounting.photons = state.tally.photons() - resumed_at;
     outcome.state = std::move(state);
+    FinishAccounting(accounting, run_timer);
+    outcome.accounting = accounting;
     return outcome;
 }
 

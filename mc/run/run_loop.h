@@ -60,11 +60,33 @@ struct McRunState {
     double wall_seconds = 0.0;  ///< over every invocation of this run
 };
 
+/// Wall and CPU seconds (CPU: this process's, every thread, core/cpu_time.h) of one phase.
+struct McPhaseSeconds {
+    double wall = 0;
+    double cpu = 0;
+};
+
+/// Where one process's time went in a run (docs/guide/mc.md#where-the-time-of-a-run-goes):
+/// the phases add up to the process's life until the run returned. Never changes a result.
+struct McRunAccounting {
+    McPhaseSeconds startup;     ///< process start to the run's start (MPI_Init, options, inputs)
+    McPhaseSeconds transport;   ///< simulating this process's photons (and claiming them)
+    McPhaseSeconds sync;        ///< the collectives between batches: waiting for the slowest
+                                ///< process, then the exact sums (MPI waits by polling: CPU too)
+    double idle_wall = 0;       ///< of sync, the wait for the slowest: over the batches, the
+                                ///< longest process's batch time minus this process's
+    McPhaseSeconds other;       ///< the rest: checkpoints, merges, progress, the record
+    std::uint64_t photons = 0;  ///< simulated by this process
+    std::uint64_t batches = 0;  ///< synchronisations with the other processes
+    std::uint64_t claims = 0;   ///< pieces of work this process took
+};
+
 /// What RunMc returns: the state to checkpoint and the record to write.
 struct McRunOutcome {
     McRunState state;
-    McRunRecord record;  ///< valid when state.tally.photons() > 0
-    int signal = 0;      ///< the signal that stopped the run, or 0
+    McRunRecord record;          ///< valid when state.tally.photons() > 0
+    int signal = 0;              ///< the signal that stopped the run, or 0
+    McRunAccounting accounting;  ///< this process's
 };
 
 /// \brief Continues a run (an empty state starts one) until the photon count, the target

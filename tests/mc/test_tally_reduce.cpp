@@ -22,6 +22,9 @@ class IdenticalProcesses final : public ProcessGroup {
     void Max(std::span<std::uint64_t>) const override {}
     void Broadcast(std::string&) const override {}
     std::vector<std::string> GatherToRoot(const std::string& b) const override { return {b}; }
+    std::unique_ptr<SharedCounter> MakeCounter() const override {
+        return std::make_unique<LocalCounter>();
+    }
 
   private:
     int size_;

@@ -1,8 +1,9 @@
 // `mpirun -np N sssval mc ...` (dist/, mc/run/distributed_run.h) through the built binary: the
-// outputs are bitwise those of one process for any rank and thread count; a target-error stop
-// happens at the same photon count; a run cut under 2 ranks resumes under 1 (and the reverse)
-// to the uninterrupted result; bad input gives exit status 2 and one line, not one per rank;
-// SIGINT to mpirun checkpoints; a rank stalled mid-run does not stop the periodic checkpoints.
+// outputs are bitwise those of one process for any rank and thread count (1, 2, 3 ranks); a
+// target-error stop happens at the same photon count; a run cut under 2 ranks resumes under 1 (and
+// the reverse) to the uninterrupted result; bad input gives exit status 2 and one line, not one per
+// rank; SIGINT to mpirun checkpoints; a rank stalled mid-run does not stop the periodic
+// checkpoints.
 //
 // ctest runs this with OMPI_ALLOW_RUN_AS_ROOT(_CONFIRM) set (CI runs as root) and skips it
 // (status 77) where mpirun is missing (tests/CMakeLists.txt).
@@ -67,7 +68,7 @@ const std::vector<std::string> kSlab = {
 
 }  // namespace
 
-TEST_CASE("mpirun: 1 process = 2 ranks = 2 ranks x 2 threads, bitwise", "[mpi]") {
+TEST_CASE("mpirun: 1 process = 2 ranks = 2 ranks x 2 threads = 3 ranks, bitwise", "[mpi]") {
     Scratch scratch;
     const CliResult one = RunMc(
         scratch, With(kSlab, {"--photons", "100000", "--threads", "1", "--out", scratch / "one"}));
@@ -86,6 +87,13 @@ TEST_CASE("mpirun: 1 process = 2 ranks = 2 ranks x 2 threads, bitwise", "[mpi]")
     INFO(two_by_two.err);
     REQUIRE(two_by_two.status == 0);
     CheckSameOutputs(scratch / "one", scratch / "twobytwo");
+    // Three ranks on two cores: the pieces land on the ranks in another order on every run.
+    const CliResult three =
+        RunMpi(scratch, 3,
+               With(kSlab, {"--photons", "100000", "--threads", "1", "--out", scratch / "three"}));
+    INFO(three.err);
+    REQUIRE(three.status == 0);
+    CheckSameOutputs(scratch / "one", scratch / "three");
     CHECK(ReadJson(scratch / "two/summary.json")["photons"] == 100000);
 }
 
