@@ -1,19 +1,19 @@
 #include "compare/eval_cost.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <vector>
+
+#include "core/cpu_time.h"
 
 namespace sssval {
 
 EvaluationCost MeasureEvaluationCost(const Pairing& row, const OpticalParams& medium,
                                      const ModelOptions& options, RadialRange range_mm,
                                      double min_seconds, int repetitions) {
-    using Clock = std::chrono::steady_clock;
-    auto seconds_since = [](Clock::time_point start) {
-        return std::chrono::duration<double>(Clock::now() - start).count();
-    };
+    // The calling thread's CPU time, not wall time: a sweep's cost column (which `auto` ranks
+    // models by) must not depend on what else the machine runs while it is measured.
+    auto seconds_since = [](double start) { return ThreadCpuSeconds() - start; };
     const double r_hi = std::isfinite(range_mm.max) ? range_mm.max : 20.0 * medium.MeanFreePath();
     const double r_lo = range_mm.min > 0 ? range_mm.min : r_hi * 1e-3;
     std::vector<double> radii(64);
@@ -26,7 +26,7 @@ EvaluationCost MeasureEvaluationCost(const Pairing& row, const OpticalParams& me
     volatile double sink = 0.0;
     for (int rep = 0; rep < std::max(1, repetitions); ++rep) {
         long long builds = 0;
-        const auto build_start = Clock::now();
+        const double build_start = ThreadCpuSeconds();
         double build_seconds = 0.0;
         do {
             const CombinedProfile profile(row, medium, options);
@@ -37,7 +37,7 @@ EvaluationCost MeasureEvaluationCost(const Pairing& row, const OpticalParams& me
 
         const CombinedProfile profile(row, medium, options);
         long long evaluations = 0;
-        const auto eval_start = Clock::now();
+        const double eval_start = ThreadCpuSeconds();
         double eval_seconds = 0.0;
         do {
             for (double r : radii) sink = sink + profile.Reflectance(r).value;

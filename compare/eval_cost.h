@@ -5,8 +5,9 @@
 //
 // Method: the row's models are constructed repeatedly, and R(r) is evaluated over 64 radii
 // spaced logarithmically across the declared range, repeated until each timing covers at
-// least min_seconds; the whole measurement is repeated and the fastest repetition is kept
-// (the minimum is the estimate least disturbed by other work on a shared machine).
+// least min_seconds of the calling thread's CPU time (not wall time, which other processes'
+// load stretches); the whole measurement is repeated and the fastest repetition is kept (the
+// minimum is the estimate least disturbed by cache and scheduler effects of other work).
 
 #include "compare/metrics.h"
 #include "compare/pairing.h"
@@ -23,7 +24,7 @@ struct EvaluationCost {
 
 /// \brief Measures the cost of one report row for one medium.
 /// \param range_mm radii to evaluate at (mm); min 0 is replaced by max * 1e-3
-/// \param min_seconds minimum duration of each timed loop
+/// \param min_seconds minimum thread CPU time of each timed loop
 /// \param repetitions the fastest of this many repetitions is reported (>= 1)
 /// \throw BadInput when a model rejects the medium
 EvaluationCost MeasureEvaluationCost(const Pairing& row, const OpticalParams& medium,

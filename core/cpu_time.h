@@ -1,6 +1,6 @@
 #pragma once
-// CPU time of the process (every thread, user + system), for stage timings that stay meaningful
-// on a shared machine, where wall time depends on the other processes' load.
+// CPU time of the process (every thread, user + system) or of the calling thread, for timings
+// that stay meaningful on a shared machine, where wall time depends on the other processes' load.
 
 #include <ctime>
 
@@ -10,6 +10,13 @@ namespace sssval {
 inline double ProcessCpuSeconds() {
     timespec t{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// \brief CPU seconds used by the calling thread so far (CLOCK_THREAD_CPUTIME_ID).
+inline double ThreadCpuSeconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
     return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
