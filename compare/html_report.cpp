@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "compare/markup_escape.h"
 #include "core/atomic_file.h"
 
 namespace sssval {
@@ -36,29 +37,6 @@ std::string RenderMarkdown(std::string_view markdown) {
                                    cmark_parser_get_syntax_extensions(parser.get()));
     std::string out(html);
     cmark_get_default_mem_allocator()->free(html);
-    return out;
-}
-
-std::string EscapeHtml(std::string_view text) {
-    std::string out;
-    for (const char c : text) {
-        switch (c) {
-            case '&':
-                out += "&amp;";
-                break;
-            case '<':
-                out += "&lt;";
-                break;
-            case '>':
-                out += "&gt;";
-                break;
-            case '"':
-                out += "&quot;";
-                break;
-            default:
-                out += c;
-        }
-    }
     return out;
 }
 
@@ -152,7 +130,7 @@ std::vector<Heading> AddHeadingIds(std::string& html) {
         std::string id = HeadingAnchor(TextOf(inner));
         const int repeat = seen[id]++;
         if (repeat > 0) id.append("-").append(std::to_string(repeat));
-        const std::string open = "<h" + std::to_string(level) + " id=\"" + EscapeHtml(id) + "\">";
+        const std::string open = "<h" + std::to_string(level) + " id=\"" + XmlEscape(id) + "\">";
         html.replace(at, 4, open);
         headings.push_back({level, id, inner});
         at += open.size() + inner.size();
@@ -296,12 +274,12 @@ HtmlReportResult MarkdownToHtmlReport(std::string_view markdown, const std::stri
     std::ostringstream page;
     page << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
          << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-         << "<title>" << EscapeHtml(title) << "</title>\n<style>" << kStyle << "</style>\n"
+         << "<title>" << XmlEscape(title) << "</title>\n<style>" << kStyle << "</style>\n"
          << "</head>\n<body>\n<nav id=\"contents\">\n<strong>Contents</strong>\n<ul>\n";
     for (const Heading& h : headings) {
         if (h.level < 2 || h.level > 3) continue;
         page << "<li" << (h.level == 3 ? " style=\"margin-left:1rem\"" : "") << "><a href=\"#"
-             << EscapeHtml(h.id) << "\">" << h.html << "</a></li>\n";
+             << XmlEscape(h.id) << "\">" << h.html << "</a></li>\n";
     }
     page << "</ul>\n</nav>\n<main>\n"
          << body << "</main>\n<script>" << kScript << "</script>\n</body>\n</html>\n";

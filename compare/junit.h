@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "compare/markup_escape.h"  // XmlEscape, for callers that add their own XML
+
 namespace sssval {
 
 struct JUnitTestCase {
@@ -33,9 +35,6 @@ struct JUnitSuite {
     std::vector<std::pair<std::string, std::string>> properties;  ///< provenance
     std::vector<JUnitTestCase> cases;
 };
-
-/// \brief Escapes &, <, >, " and ' and replaces characters XML 1.0 forbids with '?'.
-std::string XmlEscape(std::string_view text);
 
 /// \brief The complete XML document for one suite.
 std::string ToJUnitXml(const JUnitSuite& suite);
