@@ -129,8 +129,7 @@ DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights) : scene_(
     objects_.resize(static_cast<std::size_t>(surfaces.Objects()));
     const double scale = surfaces.SceneScale();
     for (int i = 0; i < surfaces.Objects(); ++i) {
-        const TranslucentObject* object = scene.Translucent(i);
-        if (!object) continue;
+        if (!scene.IsTranslucent(i)) continue;
         ObjectPlanes& planes = objects_[static_cast<std::size_t>(i)];
         const scene::TriangleMesh& mesh = surfaces.Mesh(i);
         // Coplanar faces share one plane (and so one refracted direction per directional

@@ -165,7 +165,7 @@ DiffusionRender RenderDiffusion(const RenderScene& scene,
     DiffusionRender out;
     std::vector<std::unique_ptr<SubsurfaceExitance>> sss(objects);
     for (std::size_t i = 0; i < objects; ++i) {
-        if (!scene.Translucent(static_cast<int>(i))) continue;
+        if (!scene.IsTranslucent(static_cast<int>(i))) continue;
         if (!materials[i]) throw BadInput("diffusion render: a material is missing");
         const std::string label =
             "objects[" + std::to_string(i) + "] '" + scene.Scene().objects[i].name + "': ";

@@ -27,8 +27,8 @@ IlluminationMap BuildIlluminationMap(const RenderScene& scene, int object,
                                      const IlluminationMapOptions& options) {
     if (!(options.spacing > 0.0) || !std::isfinite(options.spacing))
         throw BadParameter("sample-spacing", "must give a spacing > 0");
-    const TranslucentObject* translucent = scene.Translucent(object);
-    if (!translucent) throw BadInput("illumination map: the object is not translucent");
+    if (!scene.IsTranslucent(object))
+        throw BadInput("illumination map: the object is not translucent");
     const double eta = scene.Scene().objects[static_cast<std::size_t>(object)].translucent->Eta();
     const scene::TriangleMesh& mesh = scene.Surfaces().Mesh(object);
 

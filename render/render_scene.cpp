@@ -67,19 +67,11 @@ RenderScene::RenderScene(const scene::Scene& scene)
             const scene::TriangleMesh mesh = scene::BuildShape(object.shape, object.transform);
             surfaces_.AddMesh(mesh);
             if (!object.translucent) {
-                translucent_.push_back(nullptr);
+                walks_.push_back(nullptr);
                 continue;
             }
-            const scene::TranslucentMaterial& m = *object.translucent;
-            auto medium = [&](std::size_t c) { return m.channels[c]; };  // validated by the reader
-            // "up" only names the exit port of the MC tallies; a renderer counts every exit.
-            auto geometry =
-                std::make_unique<scene::MeshGeometry>(mesh, medium(0), Vec3{0.0, 0.0, 1.0}, 1.0);
-            const scene::MeshGeometry& g = *geometry;
-            translucent_.push_back(std::make_unique<TranslucentObject>(
-                TranslucentObject{std::move(geometry),
-                                  {ChannelGeometry(g, medium(0)), ChannelGeometry(g, medium(1)),
-                                   ChannelGeometry(g, medium(2))}}));
+            scene::ValidateClosedMesh(mesh);  // no inside otherwise; the walk is built later
+            walks_.push_back(std::make_unique<LazyWalk>());
         } catch (const BadInput& e) {
             throw BadInput(label + e.what());
         }
@@ -94,13 +86,31 @@ RenderScene::RenderScene(const scene::Scene& scene)
         std::string what;
         if (!LightPoint(scene.lights[k], at, what)) continue;
         for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-            if (!translucent_[i]) continue;
+            if (!walks_[i]) continue;
             if (scene::InsideClosedMesh(surfaces_.Mesh(static_cast<int>(i)), at))
                 throw BadInput(scene.name + ": lights[" + std::to_string(k) + "] (" + what +
                                ") lies inside object '" + scene.objects[i].name +
                                "' (translucent): a light inside a medium is not supported");
         }
     }
+}
+
+const TranslucentObject* RenderScene::Translucent(int object) const {
+    LazyWalk* walk = walks_[static_cast<std::size_t>(object)].get();
+    if (!walk) return nullptr;
+    std::call_once(walk->once, [&] {
+        const scene::TranslucentMaterial& m =
+            *scene_.objects[static_cast<std::size_t>(object)].translucent;
+        // "up" only names the exit port of the MC tallies; a renderer counts every exit.
+        auto geometry = std::make_unique<scene::MeshGeometry>(surfaces_.Mesh(object), m.channels[0],
+                                                              Vec3{0.0, 0.0, 1.0}, 1.0);
+        const scene::MeshGeometry& g = *geometry;
+        walk->object = std::make_unique<TranslucentObject>(
+            TranslucentObject{std::move(geometry),
+                              {ChannelGeometry(g, m.channels[0]), ChannelGeometry(g, m.channels[1]),
+                               ChannelGeometry(g, m.channels[2])}});
+    });
+    return walk->object.get();
 }
 
 bool RenderScene::Occluded(const Vec3& x, const Vec3& w, double distance, const Vec3& n,

@@ -2,12 +2,14 @@
 // A scene made ready to trace (both renderers): every object's mesh built and, for translucent
 // objects, validated closed (docs/rendering.md#1-scene-conventions: an open mesh has no inside);
 // one Embree scene of all objects for the rays between surfaces; per translucent object the mesh
-// geometry of the MC kernel (scene/mesh_geometry.h) and its medium per colour channel; the area
-// lights, the environment and the camera.
+// geometry of the MC kernel (scene/mesh_geometry.h) and its medium per colour channel, built the
+// first time a walk asks for it (the diffusion pipeline never walks: its clearance grid was 16 %
+// of a small diffusion render's instructions); the area lights, the environment and the camera.
 
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "core/errors.h"
@@ -72,19 +74,28 @@ class RenderScene {
     ///        (docs/rendering.md#1-scene-conventions). Counts the ray in `rays`.
     bool Occluded(const Vec3& x, const Vec3& w, double distance, const Vec3& n,
                   std::uint64_t& rays) const;
-    /// The translucent object `object` (an index of Scene().objects), or nullptr for an
-    /// opaque one.
-    const TranslucentObject* Translucent(int object) const {
-        return translucent_[static_cast<std::size_t>(object)].get();
+    /// Whether object `object` (an index of Scene().objects) is translucent.
+    bool IsTranslucent(int object) const {
+        return walks_[static_cast<std::size_t>(object)] != nullptr;
     }
+    /// The translucent object `object` ready for the random walk, or nullptr for an opaque one;
+    /// built on the first call for it (thread-safe; its mesh was validated closed when the
+    /// scene was prepared, so building cannot fail on input).
+    const TranslucentObject* Translucent(int object) const;
 
   private:
+    // One translucent object's walk geometry, built once on demand.
+    struct LazyWalk {
+        std::once_flag once;
+        std::unique_ptr<TranslucentObject> object;
+    };
+
     scene::Scene scene_;
     scene::EmbreeScene surfaces_;
     CameraModel camera_;
     AreaLights lights_;
     EnvironmentMap environment_;
-    std::vector<std::unique_ptr<TranslucentObject>> translucent_;
+    std::vector<std::unique_ptr<LazyWalk>> walks_;  ///< nullptr for an opaque object
 };
 
 }  // namespace sssval::render
