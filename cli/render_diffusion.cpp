@@ -28,10 +28,12 @@
 #include "cli/render.h"
 #include "cli/subcommands.h"
 #include "cli/swiss_auto.h"
+#include "core/cpu_time.h"
 #include "diffusion/profile.h"
 #include "render/diffusion_renderer.h"
 #include "render/exr_io.h"
 #include "render/png_io.h"
+#include "render/subsurface_exitance.h"
 #include "scene/scene_file.h"
 #include "sssval/version.h"
 
@@ -101,12 +103,57 @@ render::DiffusionRenderOptions ParseOptions(const RenderCommon& common,
 }
 
 // The model of every layer rendered, and why (summary.json "layers").
+// An auto layer adds its object's typical incidence per channel (degrees, rounded; null for an
+// unlit channel) and the angles the table was read at (0 where it fell back to normal).
 nlohmann::ordered_json LayerJson(const std::string& object, const cli::LayerModelChoice& c) {
-    return {{"object", object},
-            {"layer", render::LayerName(c.layer)},
-            {"model", c.model},
-            {"chosen_by", c.reason}};
+    nlohmann::ordered_json j = {{"object", object},
+                                {"layer", render::LayerName(c.layer)},
+                                {"model", c.model},
+                                {"chosen_by", c.reason}};
+    if (c.typical_incidence_deg) {
+        nlohmann::ordered_json typical = nlohmann::ordered_json::array();
+        for (const std::optional<double>& d : *c.typical_incidence_deg)
+            typical.push_back(d ? nlohmann::ordered_json(*d) : nlohmann::ordered_json(nullptr));
+        j["typical_incidence_deg"] = typical;
+        j["incidence_deg"] = Triple(c.incidence_deg);
+    }
+    return j;
 }
+
+// The illumination maps built before the render for auto layers (in the render's cache, so the
+// render reuses them and counts them as reused): their build time and rays are added back to the
+// render's stages, so that summary.json counts each map once, as a render without auto does.
+class PrebuiltMaps {
+  public:
+    ChannelIncidence Incidence(const render::RenderScene& scene, int object,
+                               const render::SwissMaterial& unresolved,
+                               render::DiffusionRenderOptions& options) {
+        if (!options.maps) options.maps = std::make_shared<render::IlluminationCache>(scene);
+        const double cpu = ProcessCpuSeconds();
+        bool hit = false;
+        const std::shared_ptr<const render::LitSurface> lit = options.maps->Get(
+            scene, object, render::MaterialMapOptions(unresolved, options.subsurface), &hit);
+        cpu_seconds_ += ProcessCpuSeconds() - cpu;
+        if (!hit) built_.push_back(lit);
+        ChannelIncidence out;
+        for (int c = 0; c < 3; ++c)
+            out[static_cast<std::size_t>(c)] = render::TypicalIncidenceDeg(lit->map, c);
+        return out;
+    }
+    void AddTo(render::DiffusionRenderStats& st) const {
+        for (const auto& lit : built_) {
+            st.map_seconds += lit->map_seconds;
+            st.tree_seconds += lit->tree_seconds;
+            st.rays += lit->map.rays;
+            if (st.maps_reused > 0) --st.maps_reused;
+        }
+        st.map_cpu_seconds += cpu_seconds_;
+    }
+
+  private:
+    std::vector<std::shared_ptr<const render::LitSurface>> built_;
+    double cpu_seconds_ = 0.0;
+};
 
 // The error table for auto layers: --error-table, else the default one (model_auto.h).
 ErrorTable LoadAutoTable(const RenderDiffusionSettings& s, const std::string& where) {
@@ -225,11 +272,14 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
     render::DiffusionRenderOptions options = ParseOptions(common, s, model);
     const scene::Scene scene = LoadRenderScene(common);
     CheckRenderMemory(scene, false, true);
+    const render::RenderScene prepared(scene);  // validates meshes before any output
     std::vector<std::optional<render::SwissMaterial>> materials;
     bool any_swiss = false;
     nlohmann::ordered_json layers = nlohmann::ordered_json::array();
     std::optional<ErrorTable> table;  // loaded for the first auto layer
-    for (const scene::Object& object : scene.objects) {
+    PrebuiltMaps prebuilt;            // the maps auto layers were chosen on
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        const scene::Object& object = scene.objects[i];
         if (!object.translucent) {
             materials.emplace_back();
             continue;
@@ -243,7 +293,12 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
                     if (where.empty() && l.model == "auto") where = l.where;
                 table = LoadAutoTable(s, where);
             }
-            choices = ResolveAutoLayers(*spec, object.translucent->Eta(), *table);
+            // The object's illumination map first, for its typical incidence; the render takes
+            // the same map from the cache (cli/swiss_auto.h).
+            const ChannelIncidence incidence =
+                prebuilt.Incidence(prepared, static_cast<int>(i),
+                                   render::FromSpec(*spec, object.translucent->Eta()), options);
+            choices = ResolveAutoLayers(*spec, object.translucent->Eta(), *table, incidence);
             if (!common.quiet)
                 for (const LayerModelChoice& c : choices)
                     if (c.reason.rfind("auto", 0) == 0)
@@ -258,15 +313,17 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
             for (int l = 0; l < render::kSssLayers; ++l)
                 if (m.layers[l].weight != 0.0)
                     choices.push_back(
-                        {l, m.layers[l].model,
+                        {l,
+                         m.layers[l].model,
                          !s.model.empty()
                              ? "--model"
-                             : (spec ? "scene file" : "physical configuration (default bd)")});
+                             : (spec ? "scene file" : "physical configuration (default bd)"),
+                         std::nullopt,
+                         {}});
         for (const LayerModelChoice& c : choices) layers.push_back(LayerJson(object.name, c));
         any_swiss = any_swiss || object.swiss.has_value();
         materials.push_back(m);
     }
-    const render::RenderScene prepared(scene);  // validates meshes before any output
     PrepareRenderOut(common.out);
     const bool progress = !common.quiet && isatty(2);
     const int height = prepared.Camera().Height();
@@ -276,7 +333,8 @@ int RunRenderDiffusion(const RenderCommon& common, const RenderDiffusionSettings
             std::fflush(stderr);
         };
     const auto begin = std::chrono::steady_clock::now();
-    const render::DiffusionRender r = render::RenderDiffusion(prepared, materials, options);
+    render::DiffusionRender r = render::RenderDiffusion(prepared, materials, options);
+    prebuilt.AddTo(r.stats);
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     if (progress) std::fprintf(stderr, "\n");

@@ -1,6 +1,8 @@
 #include "render/illumination_map.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -77,19 +79,36 @@ IlluminationMap BuildIlluminationMap(const RenderScene& scene, int object,
     // Irradiance, in parallel: point i draws only from stream (seed, i).
     const unsigned workers = ParallelWorkers(options.threads, map.points.size());
     std::vector<std::uint64_t> rays(workers, 0);
+    std::vector<scene::Rgb> incident_cos(map.points.size());
     ParallelItems(map.points.size(), workers, [&](unsigned id, std::size_t i) {
         IlluminationPoint& p = map.points[i];
         mc::PhotonRng rng(options.seed, i, 0);
         const SurfaceIrradiance e = IrradianceAt(scene, p.position, p.normal, eta,
                                                  options.irradiance_samples, rng, rays[id]);
         p.irradiance = e.transmitted;
+        incident_cos[i] = e.incident_cos;
         for (int c = 0; c < 3; ++c) {
             const double length = Length(e.refracted[c]);
             p.direction[c] = length > 0.0 ? (1.0 / length) * e.refracted[c] : -p.normal;
         }
     });
     for (std::uint64_t r : rays) map.rays += r;
+    // Serially, in point order: the sums are the same for any thread count.
+    for (std::size_t i = 0; i < map.points.size(); ++i)
+        for (int c = 0; c < 3; ++c) {
+            map.transmitted_power[c] += map.points[i].area * map.points[i].irradiance[c];
+            map.incident_cos_power[c] += map.points[i].area * incident_cos[i][c];
+        }
     return map;
+}
+
+std::optional<double> TypicalIncidenceDeg(const IlluminationMap& map, int c) {
+    const double power = map.transmitted_power[static_cast<std::size_t>(c)];
+    if (!(power > 0.0)) return std::nullopt;
+    // K_c <= E_t,c at every point; the clamp only absorbs rounding.
+    const double cos_theta =
+        std::clamp(map.incident_cos_power[static_cast<std::size_t>(c)] / power, 0.0, 1.0);
+    return std::acos(cos_theta) * (180.0 / std::numbers::pi);
 }
 
 }  // namespace sssval::render

@@ -20,9 +20,17 @@
 // light that entered there, F_c / |F_c| (surface_irradiance.h): what a directional layer (dirpole)
 // takes as the incident direction (docs/rendering.md#directional-layers-dirpole). Exact for one
 // directional light; for several lights or an environment the mean stands for the distribution.
+//
+// The map also sums, per channel, the power it lets in and that power's cosine moment over the
+// incidence angles outside (surface_irradiance.h's K_c), over all its points in point order
+// (the same for any thread count): the object's typical incidence
+//   cos theta_c = sum_i A_i K_c,i / sum_i A_i E_t,c,i
+// (docs/formulas.md#the-typical-incidence-of-a-rendered-layer), by which cli/ chooses a layer's
+// "model": "auto" before it renders with this same map. Nothing else reads these sums.
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/errors.h"
@@ -53,7 +61,16 @@ struct IlluminationMap {
     std::vector<IlluminationPoint> points;
     double total_area = 0.0;
     std::uint64_t rays = 0;
+    /// Per channel, sum_i A_i E_t,c,i (W): the power transmitted into the object.
+    std::array<double, 3> transmitted_power{};
+    /// Per channel, sum_i A_i K_c,i (W): that power times cos theta_i, summed.
+    std::array<double, 3> incident_cos_power{};
 };
+
+/// \brief The typical incidence of channel c's light on the map, in degrees in [0, 90]:
+///        arccos(incident_cos_power[c] / transmitted_power[c]); nullopt when no light of
+///        channel c entered (docs/formulas.md#the-typical-incidence-of-a-rendered-layer).
+std::optional<double> TypicalIncidenceDeg(const IlluminationMap& map, int c);
 
 /// \brief The map of scene object `object` (a translucent object of the scene).
 /// \throw BadInput for a spacing that is not > 0, or more than max_points points

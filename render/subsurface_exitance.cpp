@@ -40,6 +40,27 @@ double ExitantRadianceFactor(double cos_o, double eta) {
     return (1.0 - FresnelReflectance(cos_o, 1.0 / eta)) / (std::numbers::pi * (1.0 - fdr_ext));
 }
 
+IlluminationMapOptions MaterialMapOptions(const SwissMaterial& material,
+                                          const SubsurfaceOptions& options) {
+    double min_mfp = kInfinity, top_mfp = kInfinity;
+    for (int l = 0; l < kSssLayers; ++l) {
+        const SssLayer& layer = material.layers[l];
+        if (layer.weight == 0.0) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double mfp = layer.channels[c].MeanFreePath();  // 1 / sigma_t': no eta, no d
+            min_mfp = std::min(min_mfp, mfp);
+            if (l == kTop) top_mfp = std::min(top_mfp, mfp);
+        }
+    }
+    if (!std::isfinite(top_mfp)) top_mfp = min_mfp;  // no top layer: the first one present
+    IlluminationMapOptions map_options;
+    map_options.spacing = options.spacing_mfp * top_mfp;
+    map_options.irradiance_samples = options.irradiance_samples;
+    map_options.seed = options.seed;
+    map_options.threads = options.threads;
+    return map_options;
+}
+
 SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                                        const SwissMaterial& material,
                                        const SubsurfaceOptions& options, IlluminationCache* maps)
@@ -49,7 +70,7 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
     // The table keys: the profiles of each set, in order (profile_table_cache.h).
     std::string key, single_key;
     std::vector<std::string> transmit_key;
-    double min_mfp = kInfinity, top_mfp = kInfinity;
+    double min_mfp = kInfinity;
     for (int l = 0; l < kSssLayers; ++l) {
         SssLayer& layer = material_.layers[l];
         if (layer.weight == 0.0) continue;
@@ -109,7 +130,6 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
                 transmit_key.back() += "T " + model_key + " " + ProfileParamsKey(p) + ";";
             }
             min_mfp = std::min(min_mfp, p.MeanFreePath());
-            if (l == kTop) top_mfp = std::min(top_mfp, p.MeanFreePath());
             if (l == kTop && material_.single_scattering && info->part != LightPart::kTotal) {
                 single.push_back(
                     [p](double r) { return RdSingleScatteringExact(p, r, kSingleRelTol).value; });
@@ -119,16 +139,11 @@ SubsurfaceExitance::SubsurfaceExitance(const RenderScene& scene, int object,
         }
     }
     if (active_.empty()) throw BadInput("material: no SSS layer has a weight");
-    if (!std::isfinite(top_mfp)) top_mfp = min_mfp;  // no top layer: the first one present
     single_ = !single.empty();
-    spacing_mm_ = options.spacing_mfp * top_mfp;
+    const IlluminationMapOptions map_options = MaterialMapOptions(material_, options);
+    spacing_mm_ = map_options.spacing;
 
     double cpu = ProcessCpuSeconds();
-    IlluminationMapOptions map_options;
-    map_options.spacing = spacing_mm_;
-    map_options.irradiance_samples = options.irradiance_samples;
-    map_options.seed = options.seed;
-    map_options.threads = options.threads;
     if (maps)
         lit_ = maps->Get(scene, object, map_options, &map_reused_);
     else

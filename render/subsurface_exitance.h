@@ -94,6 +94,15 @@ struct SubsurfaceOptions {
     int threads = 0;
 };
 
+/// \brief The illumination-map options of material's object: spacing_mfp times the smallest
+///        mean free path 1 / sigma_t' of the top layer's channels (of every active layer's when
+///        the top one is off), and the options' samples, seed and threads. SubsurfaceExitance
+///        builds (or takes from the cache) its map with these, and so can a caller that needs
+///        the map before it renders (cli/swiss_auto.h): the map depends on the layers'
+///        coefficients, not on their models.
+IlluminationMapOptions MaterialMapOptions(const SwissMaterial& material,
+                                          const SubsurfaceOptions& options);
+
 class SubsurfaceExitance {
   public:
     /// \param maps the illumination maps shared with other renders of the scene

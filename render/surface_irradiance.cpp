@@ -14,7 +14,8 @@ namespace {
 using scene::Facing;
 
 // Adds L cos and L (1 - F_r) cos, each times `scale`, for light arriving from direction w
-// (towards the light), and the transmitted part times its refracted direction.
+// (towards the light), and the transmitted part times its refracted direction and times
+// cos_theta.
 void Accumulate(SurfaceIrradiance& e, const scene::Rgb& radiance, const Vec3& w, const Vec3& n,
                 double cos_theta, double eta, double scale) {
     const double transmit = 1.0 - FresnelReflectance(cos_theta, 1.0 / eta);
@@ -24,6 +25,7 @@ void Accumulate(SurfaceIrradiance& e, const scene::Rgb& radiance, const Vec3& w,
         const double t = scale * radiance[c] * transmit;
         e.transmitted[c] += t;
         e.refracted[c] = e.refracted[c] + t * refracted;
+        e.incident_cos[c] += t * cos_theta;
     }
 }
 

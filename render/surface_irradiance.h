@@ -23,6 +23,10 @@
 //   F_c(x) = sum over the contributions to E_t,c of that contribution times w_12,
 // w_12 the direction the light travels after refracting in (Snell, eta): what a directional
 // layer (dirpole) needs of the light's direction (docs/rendering.md#directional-layers-dirpole).
+// And its cosine moment over the incidence angles outside, per channel,
+//   K_c(x) = sum over the contributions to E_t,c of that contribution times cos theta_i,
+// from which the illumination map forms an object's typical incidence
+// (docs/formulas.md#the-typical-incidence-of-a-rendered-layer).
 
 #include <array>
 
@@ -37,6 +41,9 @@ struct SurfaceIrradiance {
     /// Per channel, the sum of E_t's contributions times their refracted direction w_12
     /// (W mm^-2; |F_c| <= E_t,c, equal for light from one direction).
     std::array<Vec3, 3> refracted{};
+    /// Per channel, the sum of E_t's contributions times cos theta_i of their direction outside
+    /// (W mm^-2; 0 <= K_c <= E_t,c).
+    scene::Rgb incident_cos{0.0, 0.0, 0.0};
 };
 
 /// \brief The direction w_12 of light travelling along -w (w unit, towards the light, on the

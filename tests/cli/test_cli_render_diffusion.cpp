@@ -6,8 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
 #include <string>
 
+#include "compare/model_selection.h"
+#include "core/format.h"
+#include "diffusion/profile.h"
 #include "tests/cli/cli_run.h"
 
 using namespace sssval;
@@ -255,4 +260,139 @@ TEST_CASE("CLI render diffusion: a S(wi)SS layer with \"model\": \"dirpole\"") {
     CHECK(d["aovs"]["single"]["mean"][0].get<double>() == 0.0);
     CHECK(d["directional_evaluations"].get<long>() > 0);
     CHECK(d["directional_clamped"].get<long>() >= 0);
+}
+
+namespace {
+
+// A square pyramid (half base 3 mm, apex at 3 sqrt(3)): its four sides face +y at 60 degrees,
+// its base faces -y; under a directional light along -y every lit point sees it at 60 degrees
+// (a flat box would not do: its lit side sees the same light at 30).
+const char* kPyramidObj =
+    "v -3 0 -3\nv 3 0 -3\nv 3 0 3\nv -3 0 3\nv 0 5.196152422706632 0\n"
+    "f 2 5 3\nf 3 5 4\nf 4 5 1\nf 1 5 2\nf 1 2 3\nf 1 3 4\n";
+
+std::string PyramidScene(const std::string& top, double ior) {
+    return R"({"camera": {"type": "orthographic", "position": [0, 50, 0], "look_at": [0, 0, 0],
+                "up": [0, 0, -1], "view_width": 8, "width": 8, "height": 8},
+     "lights": [{"type": "directional", "direction": [0, -1, 0], "irradiance": 1}],
+     "objects": [{"name": "pyramid", "shape": {"type": "mesh", "path": "pyramid.obj"},
+       "material": {"type": "swiss", "ior": )" +
+           FormatSignificant(ior, 17) + R"(, "top": )" + top +
+           R"(, "single_scattering": false}}]})";
+}
+
+// The layer's medium at the table's albedo a = sigma_s / sigma_t (sigma_t = 1 / mm), g given.
+std::string AutoTop(double a, double g, double max_error) {
+    return R"({"model": "auto", "max_error": )" + FormatSignificant(max_error, 17) +
+           R"(, "mua": )" + FormatSignificant(1.0 - a, 17) + R"(, "mus": )" +
+           FormatSignificant(a, 17) + R"(, "g": )" + FormatSignificant(g, 17) + "}";
+}
+
+// The table's own answer at one case: the one cheapest row a layer can render (a registry model
+// of the multiply scattered light) with l1 <= e; nullopt when none or a tie.
+std::optional<std::string> RenderArgmin(const ErrorTableCase& c, double e) {
+    std::optional<std::string> best;
+    double cost = 0.0;
+    bool tie = false;
+    for (const auto& [id, row] : c.rows) {
+        const ModelInfo* info = FindModel(id);
+        const auto l1 = row.metrics.find("l1");
+        if (!info || info->part != LightPart::kMultiple || row.tally != "multiple" ||
+            l1 == row.metrics.end() || l1->second > e)
+            continue;
+        if (!best || row.ns_per_eval < cost) {
+            best = id;
+            cost = row.ns_per_eval;
+            tie = false;
+        } else if (row.ns_per_eval == cost) {
+            tie = true;
+        }
+    }
+    return tie ? std::nullopt : best;
+}
+
+const ErrorTableCase* FindCase(const ErrorTable& t, double deg, double a, double g, double eta) {
+    for (const ErrorTableCase& c : t.cases)
+        if (c.incidence_deg == deg && c.albedo == a && c.g == g && c.eta == eta &&
+            std::isinf(c.thickness_mfp))
+            return &c;
+    return nullptr;
+}
+
+}  // namespace
+
+// Issue 26: a render's auto layer is chosen at its object's typical incidence
+// (docs/formulas.md#the-typical-incidence-of-a-rendered-layer), read from the map it renders with.
+TEST_CASE("CLI render diffusion: model auto chooses at the light's incidence, 60 degrees",
+          "[auto]") {
+    test::ScratchDir scratch("render-diffusion-auto-angle");
+    std::ofstream(scratch / "pyramid.obj") << kPyramidObj;
+    const std::string table_path = std::string(SSSVAL_SOURCE_DIR) + "/data/model_errors.json";
+    const ErrorTable table = LoadErrorTable(table_path);
+    // A case of the shipped table where the render's pick at 60 degrees differs from the one at
+    // normal incidence, for a bound E at one of the two cases' own error values.
+    struct Found {
+        double albedo, eta, max_error;
+        std::string at60, at0;
+    };
+    std::optional<Found> found;
+    for (const ErrorTableCase& o : table.cases) {
+        if (found || o.incidence_deg != 60 || o.g != 0 || !std::isinf(o.thickness_mfp)) continue;
+        const ErrorTableCase* n = FindCase(table, 0, o.albedo, 0, o.eta);
+        if (!n) continue;
+        for (const ErrorTableCase* c : {&o, n})
+            for (const auto& [id, row] : c->rows) {
+                const auto l1 = row.metrics.find("l1");
+                if (found || l1 == row.metrics.end()) continue;
+                const auto a = RenderArgmin(o, l1->second), b = RenderArgmin(*n, l1->second);
+                if (a && b && *a != *b) found = Found{o.albedo, o.eta, l1->second, *a, *b};
+            }
+    }
+    REQUIRE(found.has_value());
+    CAPTURE(found->albedo, found->eta, found->max_error, found->at60, found->at0);
+    auto render = [&](const std::string& top, const std::string& out) {
+        std::ofstream(scratch / "scene.json") << PyramidScene(top, found->eta);
+        return test::RunSssval(scratch,
+                               Args({"render", scratch / "scene.json", "--method", "diffusion",
+                                     "--error-table", table_path, "--out", out}));
+    };
+    const auto run = render(AutoTop(found->albedo, 0.0, found->max_error), "auto");
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    const auto a = nlohmann::json::parse(test::ReadWhole(scratch / "auto/summary.json"));
+    REQUIRE(a["layers"].size() == 1);
+    const auto& layer = a["layers"][0];
+    CHECK(layer["model"] == found->at60);
+    CHECK(layer["typical_incidence_deg"] == nlohmann::json::array({60.0, 60.0, 60.0}));
+    CHECK(layer["incidence_deg"] == nlohmann::json::array({60.0, 60.0, 60.0}));
+    CHECK_THAT(layer["chosen_by"].get<std::string>(),
+               Contains("; incidence: typical incidence 60 deg, chosen there"));
+
+    // The chosen model named in the file renders the same image from the same map, counted once.
+    const auto named = render(R"({"model": ")" + found->at60 + R"(", "mua": )" +
+                                  FormatSignificant(1.0 - found->albedo, 17) + R"(, "mus": )" +
+                                  FormatSignificant(found->albedo, 17) + "}",
+                              "named");
+    REQUIRE(named.status == 0);
+    const auto b = nlohmann::json::parse(test::ReadWhole(scratch / "named/summary.json"));
+    CHECK(a["aovs"] == b["aovs"]);
+    CHECK(a["points"] == b["points"]);
+    CHECK(a["rays"] == b["rays"]);
+    CHECK(b["layers"][0].contains("incidence_deg") == false);
+
+    // g = 0.5: the oblique cases (g = 0) do not bracket it; chosen at normal incidence, saying
+    // so: the table's cheapest renderable row at that normal-incidence case (E large).
+    const ErrorTableCase* g5 = FindCase(table, 0, found->albedo, 0.5, found->eta);
+    REQUIRE(g5 != nullptr);
+    const auto fallback = render(AutoTop(found->albedo, 0.5, 100.0), "fallback");
+    INFO(fallback.err);
+    REQUIRE(fallback.status == 0);
+    const auto f = nlohmann::json::parse(test::ReadWhole(scratch / "fallback/summary.json"));
+    CHECK(f["layers"][0]["model"] == *RenderArgmin(*g5, 100.0));
+    CHECK(f["layers"][0]["typical_incidence_deg"] == nlohmann::json::array({60.0, 60.0, 60.0}));
+    CHECK(f["layers"][0]["incidence_deg"] == nlohmann::json::array({0.0, 0.0, 0.0}));
+    CHECK_THAT(f["layers"][0]["chosen_by"].get<std::string>(),
+               Contains("typical incidence 60 deg is not validated by the table (channel R: ") &&
+                   Contains("g = 0.5 is outside the sweep grid {0} of the cases at theta_i = 60") &&
+                   Contains("): chosen at normal incidence"));
 }
