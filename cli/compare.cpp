@@ -109,8 +109,9 @@ McConfig MakeMcConfig(const CompareSettings& s, const OpticalParams& medium) {
                                               "must be in (0, --r-max-mfp) mean free paths"));
         bins.r_min = r_min * mfp;
     }
-    // --incidence-angle: the beam tilts towards +x and the run keeps the Rd(x, y) map the
-    // oblique comparison needs (compare/oblique.h), its extent scaled with the mean free path.
+    // --incidence-angle: the beam tilts towards +x and the run keeps the Rd(x, y) maps (all the
+    // light, and the multiply scattered part) the oblique comparison needs (compare/oblique.h),
+    // their extent scaled with the mean free path.
     if (!s.incidence_angle.empty()) {
         const double deg = ParseNumber("--incidence-angle", s.incidence_angle);
         if (!(deg >= 0 && deg < 90))
@@ -124,6 +125,9 @@ McConfig MakeMcConfig(const CompareSettings& s, const OpticalParams& medium) {
             throw UsageError(DescribeBadValue("--xy-half-width-mfp", s.xy_half_width_mfp,
                                               "must be > 0 (mean free paths)"));
         tallies.xy_half_width = half_width * mfp;
+        // The multiply scattered map too: the rows of a multiple-scattering model are compared
+        // with it, like for like (compare/oblique.h).
+        tallies.xy_multiple = true;
     }
     return config;
 }
@@ -435,11 +439,13 @@ Action AddCompareCommand(CLI::App& app) {
             ->group("Monte Carlo run"),
         sub->add_option("--incidence-angle", s->incidence_angle,
                         "run the beam at this incidence angle (degrees in [0, 90), tilted "
-                        "towards +x) with an Rd(x, y) map, and compare every model with the "
-                        "map (oblique.md, oblique_map_*.csv, oblique_cut_*.csv): a directional "
-                        "model (dirpole) as Rd(x, y; theta), the others at the distance. "
-                        "A --mc DIR with a map is compared so too [default: normal incidence, "
-                        "no map]")
+                        "towards +x) with Rd(x, y) maps of all and of the multiply scattered "
+                        "light, and compare every row with the map of its light (M with the "
+                        "multiple map, M@total, burley, dirpole with the whole one; oblique.md, "
+                        "oblique_map_*.csv, oblique_cut_*.csv): a directional model (dirpole) "
+                        "as Rd(x, y; theta), the others at the distance. A --mc DIR with a map "
+                        "is compared so too (M rows need its --xy-multiple) [default: normal "
+                        "incidence, no map]")
             ->type_name("DEG")
             ->group("Monte Carlo run"),
         sub->add_option("--xy-bins", s->xy_bins,

@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -162,6 +164,15 @@ ObliqueMetrics ObliqueMetricsAgainst(const std::vector<double>& model_cells,
     return m;
 }
 
+std::vector<Pairing> ObliquePairings(std::span<const ModelInfo* const> models) {
+    std::vector<Pairing> rows;
+    for (Pairing& p : MakePairings(models))
+        if (p.models.size() == 1 && p.models[0]->part != LightPart::kSingle &&
+            p.tally != McTally::kSingle)
+            rows.push_back(std::move(p));
+    return rows;
+}
+
 ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, double theta_i,
                                  double entry_transmittance, McXyMap map,
                                  const std::vector<const ModelInfo*>& models, RadialRange range_mfp,
@@ -186,32 +197,48 @@ ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, 
         c.noise_floor_l1 = std::isfinite(mc.noise_floor_l1) ? mc.noise_floor_l1 : 0.0;
     }
 
-    for (const ModelInfo* info : models) {
-        if (info->part == LightPart::kSingle) continue;  // no oblique single-scattering model
+    // Each model's cells once, shared by its rows ("bd" and "bd@total").
+    std::map<const ModelInfo*, ObliqueCells> cells;
+    std::map<const ModelInfo*, std::string> errors;
+    for (const Pairing& p : ObliquePairings(models)) {
+        const ModelInfo* info = p.models[0];
         ObliqueRow row;
+        row.id = p.id;
         row.model = info->name;
+        row.tally = p.tally;
         row.part = info->part;
-        std::unique_ptr<Profile> profile;
-        try {
-            profile = info->make(params, model_options);
-        } catch (const BadInput& e) {
-            row.error = e.what();
+        if (!cells.count(info) && !errors.count(info)) {
+            try {
+                const std::unique_ptr<Profile> profile = info->make(params, model_options);
+                cells[info] = ObliqueModelCells(*profile, c.map, theta_i, entry_transmittance,
+                                                range_mfp, mfp);
+            } catch (const BadInput& e) {
+                errors[info] = std::string("rejected the medium: ") + e.what();
+            }
+        }
+        const bool multiple = p.tally == McTally::kMultiple;
+        if (errors.count(info)) {
+            row.error = errors[info];
+        } else if (multiple && c.map.multiple.empty()) {
+            row.error =
+                "not compared: the MC run has no multiply scattered map (tallies.xy_multiple)";
+        }
+        if (!row.error.empty()) {
             c.rows.push_back(std::move(row));
             continue;
         }
-        ObliqueCells cells =
-            ObliqueModelCells(*profile, c.map, theta_i, entry_transmittance, range_mfp, mfp);
-        row.directional = cells.directional;
-        row.flags = cells.flags;
-        const ObliqueMetrics m =
-            ObliqueMetricsAgainst(cells.cells, c.map.cells, c.map, range_mfp, mfp);
-        row.cells = std::move(cells.cells);
-        row.total_error = m.total_error;
-        row.l1 = m.l1;
-        row.forward_share = m.forward_share;
-        row.near_l1 = m.near_l1;
-        row.mid_l1 = m.mid_l1;
-        row.far_l1 = m.far_l1;
+        const ObliqueCells& m = cells[info];
+        row.directional = m.directional;
+        row.flags = m.flags;
+        const ObliqueMetrics metrics = ObliqueMetricsAgainst(
+            m.cells, multiple ? c.map.multiple : c.map.cells, c.map, range_mfp, mfp);
+        row.cells = m.cells;
+        row.total_error = metrics.total_error;
+        row.l1 = metrics.l1;
+        row.forward_share = metrics.forward_share;
+        row.near_l1 = metrics.near_l1;
+        row.mid_l1 = metrics.mid_l1;
+        row.far_l1 = metrics.far_l1;
         c.rows.push_back(std::move(row));
     }
     return c;
@@ -226,16 +253,16 @@ std::string FormatObliqueTable(const ObliqueComparison& c) {
         << " mfp; MC forward share " << Share(c.mc_forward_share) << ", single-scattered share "
         << Share(c.mc_single_share) << ", noise-floor L1 " << Unsigned(c.noise_floor_l1) << "\n";
     char line[256];
-    std::snprintf(line, sizeof line, "  %-13s %-9s %-4s %10s %9s %9s %9s %9s %9s\n", "model",
-                  "light", "dir", "total err", "L1", "near L1", "mid L1", "far L1", "forward");
+    std::snprintf(line, sizeof line, "  %-13s %-9s %-4s %10s %9s %9s %9s %9s %9s\n", "row",
+                  "MC light", "dir", "total err", "L1", "near L1", "mid L1", "far L1", "forward");
     out << line;
     for (const ObliqueRow& r : c.rows) {
         if (!r.error.empty()) {
-            out << "  " << r.model << ": rejected the medium: " << r.error << "\n";
+            out << "  " << r.id << ": " << r.error << "\n";
             continue;
         }
         std::snprintf(line, sizeof line, "  %-13s %-9s %-4s %10s %9s %9s %9s %9s %9s\n",
-                      r.model.c_str(), ToString(r.part), r.directional ? "yes" : "no",
+                      r.id.c_str(), ToString(r.tally), r.directional ? "yes" : "no",
                       Percent(r.total_error).c_str(), Unsigned(r.l1).c_str(),
                       Unsigned(r.near_l1).c_str(), Unsigned(r.mid_l1).c_str(),
                       Unsigned(r.far_l1).c_str(), Share(r.forward_share).c_str());
@@ -249,17 +276,20 @@ std::string FormatObliqueMarkdown(const std::vector<ObliqueComparison>& comparis
     std::ostringstream out;
     out << "# Oblique incidence: models against the MC's Rd(x, y)\n\n";
     out << "Command: `" << command_line << "`\n\n";
-    out << "Every model against the MC's map of all reflected light (single and multiple "
-           "scattering) for a pencil beam at incidence theta_i travelling towards +x. A "
-           "directional model (dir = yes) is evaluated as Rd(x, y; theta_i); the others at the "
-           "distance from the entry point, as renderers use a radial profile. Model values are "
-           "4x4 Gauss-Legendre cell averages (16x16 next to the entry point) times the entry "
-           "transmittance 1 - F_r(theta_i). Metrics over the cells whose centre lies in the "
-           "declared range: total err = (model - MC) / MC of the summed cell power; L1 = "
-           "sum |model - MC| / sum MC; near / mid / far: L1 over < 1, 1-5, > 5 mfp; forward = "
-           "the share of the light at x > 0 among the light at x != 0. The noise floor is the L1 "
-           "MC noise alone gives. "
-           "A multiple-scattering row misses the MC's singly scattered share.\n\n";
+    out << "Each row against the MC's map of the light it describes, for a pencil beam at "
+           "incidence theta_i travelling towards +x (like for like, as the radial report pairs "
+           "them): a multiple-scattering model M (row `M`, MC light `multiple`) against the map "
+           "of the light that scattered two or more times, the same model as `M@total` and a "
+           "total-light model (burley, dirpole) against the map of all reflected light (MC light "
+           "`total`). A directional model (dir = yes) is evaluated as Rd(x, y; theta_i); the "
+           "others at the distance from the entry point, as renderers use a radial profile. "
+           "Model values are 4x4 Gauss-Legendre cell averages (16x16 next to the entry point) "
+           "times the entry transmittance 1 - F_r(theta_i). Metrics over the cells whose centre "
+           "lies in the declared range: total err = (model - MC) / MC of the summed cell power; "
+           "L1 = sum |model - MC| / sum MC; near / mid / far: L1 over < 1, 1-5, > 5 mfp; forward "
+           "= the share of the light at x > 0 among the light at x != 0. The noise floor is the "
+           "L1 MC noise alone gives on the whole map. An `M@total` row misses the MC's singly "
+           "scattered share.\n\n";
     for (const ObliqueComparison& c : comparisons) {
         out << "## " << c.name
             << ", theta_i = " << FormatSignificant(c.theta_i * 180.0 / std::numbers::pi, 4)
@@ -270,14 +300,14 @@ std::string FormatObliqueMarkdown(const std::vector<ObliqueComparison>& comparis
             << Share(c.mc_forward_share) << "; MC single-scattered share "
             << Share(c.mc_single_share) << "; noise-floor L1 " << Unsigned(c.noise_floor_l1)
             << ".\n\n";
-        out << "| model | light | dir | total err | L1 | near L1 | mid L1 | far L1 | forward | "
+        out << "| row | MC light | dir | total err | L1 | near L1 | mid L1 | far L1 | forward | "
                "flags |\n|---|---|---|---|---|---|---|---|---|---|\n";
         for (const ObliqueRow& r : c.rows) {
             if (!r.error.empty()) {
-                out << "| " << r.model << " | rejected: " << r.error << " | | | | | | | | |\n";
+                out << "| " << r.id << " | " << r.error << " | | | | | | | | |\n";
                 continue;
             }
-            out << "| " << r.model << " | " << ToString(r.part) << " | "
+            out << "| " << r.id << " | " << ToString(r.tally) << " | "
                 << (r.directional ? "yes" : "no") << " | " << Percent(r.total_error) << " | "
                 << Unsigned(r.l1) << " | " << Unsigned(r.near_l1) << " | " << Unsigned(r.mid_l1)
                 << " | " << Unsigned(r.far_l1) << " | " << Share(r.forward_share) << " | "
@@ -289,13 +319,32 @@ std::string FormatObliqueMarkdown(const std::vector<ObliqueComparison>& comparis
     return out.str();
 }
 
+namespace {
+
+// The CSVs' model columns: each compared model once (its first row; "bd" and "bd@total" share
+// their cells), in row order.
+std::vector<const ObliqueRow*> ModelColumns(const ObliqueComparison& c) {
+    std::vector<const ObliqueRow*> columns;
+    for (const ObliqueRow& r : c.rows) {
+        if (!r.error.empty()) continue;
+        bool seen = false;
+        for (const ObliqueRow* k : columns) seen = seen || k->model == r.model;
+        if (!seen) columns.push_back(&r);
+    }
+    return columns;
+}
+
+}  // namespace
+
 std::string FormatObliqueMapCsv(const ObliqueComparison& c, const std::string& command_line) {
     std::ostringstream out;
     out.precision(17);
     Provenance(out, c, command_line);
-    out << "x_lo,x_hi,y_lo,y_hi,mc,mc_stderr";
-    for (const ObliqueRow& r : c.rows)
-        if (r.error.empty()) out << "," << r.model;
+    const bool multiple = !c.map.multiple.empty();
+    const std::vector<const ObliqueRow*> columns = ModelColumns(c);
+    out << "x_lo,x_hi,y_lo,y_hi,mc,mc_stderr"
+        << (multiple ? ",mc_multiple,mc_multiple_stderr" : "");
+    for (const ObliqueRow* r : columns) out << "," << r->model;
     out << "\n";
     const int n = c.map.bins;
     for (int iy = 0; iy < n; ++iy)
@@ -304,8 +353,9 @@ std::string FormatObliqueMapCsv(const ObliqueComparison& c, const std::string& c
             out << c.map.edges[ix] << "," << c.map.edges[ix + 1] << "," << c.map.edges[iy] << ","
                 << c.map.edges[iy + 1] << "," << c.map.cells[k].mean << ","
                 << c.map.cells[k].std_error;
-            for (const ObliqueRow& r : c.rows)
-                if (r.error.empty()) out << "," << r.cells[k];
+            if (multiple)
+                out << "," << c.map.multiple[k].mean << "," << c.map.multiple[k].std_error;
+            for (const ObliqueRow* r : columns) out << "," << r->cells[k];
             out << "\n";
         }
     return out.str();
@@ -316,29 +366,41 @@ std::string FormatObliqueCutCsv(const ObliqueComparison& c, const std::string& c
     out.precision(17);
     Provenance(out, c, command_line);
     const int n = c.map.bins;
+    const bool multiple = !c.map.multiple.empty();
+    const std::vector<const ObliqueRow*> columns = ModelColumns(c);
     // The row(s) next to y = 0: the middle row for an odd count, the two rows beside the
     // axis for an even one (averaged; their MC errors are independent).
     std::vector<int> rows = n % 2 ? std::vector<int>{n / 2} : std::vector<int>{n / 2 - 1, n / 2};
     out << "# cut: mean of the cell rows iy =";
     for (int iy : rows) out << " " << iy;
     out << " (|y| <= " << FormatSignificant(c.map.edges[rows.back() + 1], 6) << " mm)\n";
-    out << "x_lo,x_hi,x_mid,mc,mc_stderr";
-    for (const ObliqueRow& r : c.rows)
-        if (r.error.empty()) out << "," << r.model;
+    out << "x_lo,x_hi,x_mid,mc,mc_stderr" << (multiple ? ",mc_multiple,mc_multiple_stderr" : "");
+    for (const ObliqueRow* r : columns) out << "," << r->model;
     out << "\n";
     const double m = static_cast<double>(rows.size());
-    for (int ix = 0; ix < n; ++ix) {
-        double mc = 0.0, var = 0.0;
+    // The mean over the cut's rows of one map, and its standard error.
+    auto cut = [&](const std::vector<mc::Estimate>& cells, int ix, double& mean, double& se) {
+        double var = 0.0;
+        mean = 0.0;
         for (int iy : rows) {
-            mc += c.map.At(ix, iy).mean / m;
-            var += c.map.At(ix, iy).std_error * c.map.At(ix, iy).std_error / (m * m);
+            const mc::Estimate& e = cells[static_cast<std::size_t>(iy) * n + ix];
+            mean += e.mean / m;
+            var += e.std_error * e.std_error / (m * m);
         }
+        se = std::sqrt(var);
+    };
+    for (int ix = 0; ix < n; ++ix) {
+        double mc = 0.0, se = 0.0;
+        cut(c.map.cells, ix, mc, se);
         out << c.map.edges[ix] << "," << c.map.edges[ix + 1] << ","
-            << 0.5 * (c.map.edges[ix] + c.map.edges[ix + 1]) << "," << mc << "," << std::sqrt(var);
-        for (const ObliqueRow& r : c.rows) {
-            if (!r.error.empty()) continue;
+            << 0.5 * (c.map.edges[ix] + c.map.edges[ix + 1]) << "," << mc << "," << se;
+        if (multiple) {
+            cut(c.map.multiple, ix, mc, se);
+            out << "," << mc << "," << se;
+        }
+        for (const ObliqueRow* r : columns) {
             double v = 0.0;
-            for (int iy : rows) v += r.cells[static_cast<std::size_t>(iy) * n + ix] / m;
+            for (int iy : rows) v += r->cells[static_cast<std::size_t>(iy) * n + ix] / m;
             out << "," << v;
         }
         out << "\n";

@@ -4,10 +4,14 @@
 // a direction dependence (dirpole) is evaluated as Rd(x, y; theta_i); every other model at
 // the distance sqrt(x^2 + y^2) from the entry point, as renderers use a radial profile
 // (diffusion/profile.h, Profile::ReflectanceAt). Models are per unit power that entered and
-// are multiplied by the entry transmittance 1 - F_r(theta_i). The map holds all the reflected
-// light (single and multiple scattering alike), so every row is compared with the MC total;
-// single-scattering-only rows (ss, ss-exact) are left out, and the report states the MC's
-// singly scattered share so a multiple-scattering row's deficit can be read against it.
+// are multiplied by the entry transmittance 1 - F_r(theta_i).
+// Like for like (docs/rendering.md#like-for-like-pairs), one row per report row
+// (compare/pairing.h): a multiple-scattering model M is row "M" against the map of the light
+// that scattered two or more times (McXyMap::multiple, the run's tallies.xy_multiple) and row
+// "M@total" against the whole map; a total-light model (burley, dirpole) against the whole map.
+// A run without the multiply scattered map gives the "M" rows no comparison (they say why).
+// M+ss and single-scattering-only rows (ss, ss-exact) have no oblique form and are left out;
+// the report states the MC's singly scattered share.
 //
 // Metrics over the cells whose centre lies in the declared radial range (mean free paths):
 //   total error   (sum of model cell power - sum of MC cell power) / sum of MC cell power
@@ -17,22 +21,26 @@
 //                 model and MC: the directional effect in one number
 // and the line cut along the plane of incidence (the cells next to y = 0).
 
+#include <span>
 #include <string>
 #include <vector>
 
 #include "compare/comparison.h"
 #include "compare/metrics.h"
+#include "compare/pairing.h"
 #include "core/optical_params.h"
 #include "mc/run/output.h"
 
 namespace sssval {
 
-/// One model's row of the oblique comparison.
+/// One report row of the oblique comparison.
 struct ObliqueRow {
-    std::string model;
+    std::string id;                   ///< the pairing id: "bd", "bd@total", "dirpole"
+    std::string model;                ///< the registry model
+    McTally tally = McTally::kTotal;  ///< the MC light compared against (total or multiple)
     LightPart part = LightPart::kMultiple;
     bool directional = false;   ///< the model depends on theta_i (else: profile at the distance)
-    std::string error;          ///< the model rejected the medium (then nothing else is set)
+    std::string error;          ///< why not compared (then nothing else is set)
     std::vector<double> cells;  ///< cell averages times 1 - F_r(theta_i), [iy * bins + ix]
     unsigned flags = kValid;    ///< union over the in-range cells
     double total_error = 0.0;
@@ -88,7 +96,14 @@ ObliqueMetrics ObliqueMetricsAgainst(const std::vector<double>& model_cells,
                                      const std::vector<mc::Estimate>& mc_cells, const McXyMap& map,
                                      RadialRange range_mfp, double mfp);
 
-/// \brief Compares every model of `models` (resolved registry models) with the map.
+/// \brief The oblique cases' rows: every row of `models` that is one model of the multiply
+///        scattered or the total light (M, M@total, burley, dirpole, ...). The M+ss rows and the
+///        single-scattering rows have no oblique counterpart (no oblique single-scattering
+///        model), so an oblique case leaves them out.
+std::vector<Pairing> ObliquePairings(std::span<const ModelInfo* const> models);
+
+/// \brief Compares the rows of `models` (resolved registry models; ObliquePairings) with the
+///        map, each against its MC light (see the file comment).
 /// \param theta_i the run's incidence angle (radians)
 /// \param rd_total, rd_single_total the run's totals, for the singly scattered share
 /// A model that rejects the medium gives a row with `error` set, not an exception.

@@ -52,15 +52,6 @@ std::optional<double> MetricOf(const RangeMetrics& m, const std::string& metric)
 
 }  // namespace
 
-std::vector<Pairing> ObliquePairings(std::span<const ModelInfo* const> models) {
-    std::vector<Pairing> rows;
-    for (Pairing& p : MakePairings(models))
-        if (p.models.size() == 1 && p.models[0]->part != LightPart::kSingle &&
-            p.tally != McTally::kSingle)
-            rows.push_back(std::move(p));
-    return rows;
-}
-
 namespace {
 
 // One oblique case: each model's cells once

@@ -86,12 +86,6 @@ struct SweepResult {
     double compare_seconds = 0.0;        ///< wall time of the comparisons
 };
 
-/// \brief The oblique cases' rows: every row of `models` that is one model of the multiply
-///        scattered or the total light (M, M@total, burley, dirpole, ...). The M+ss rows and the
-///        single-scattering rows have no oblique counterpart (no oblique single-scattering
-///        model), so an oblique case leaves them out.
-std::vector<Pairing> ObliquePairings(std::span<const ModelInfo* const> models);
-
 /// \brief The cases of a grid (albedo varies fastest, incidence angle slowest).
 /// \throw BadInput naming the parameter for an invalid value or an empty list
 std::vector<SweepCase> ExpandGrid(const SweepGrid& grid);

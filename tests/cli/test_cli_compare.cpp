@@ -237,6 +237,7 @@ TEST_CASE("compare --incidence-angle compares every model with the MC's Rd(x, y)
     // scattering row has no oblique form and is left out.
     CHECK(report.find("| dirpole | total | yes |") != std::string::npos);
     CHECK(report.find("| bd | multiple | no |") != std::string::npos);
+    CHECK(report.find("| bd@total | total | no |") != std::string::npos);
     CHECK(report.find("| ss |") == std::string::npos);
     CHECK(r.out.find(" at theta_i = 60 deg") != std::string::npos);
     // The map: 10 x 10 cells with the MC and one column per model; the cut: 10 rows.
@@ -261,12 +262,81 @@ TEST_CASE("compare --incidence-angle compares every model with the MC's Rd(x, y)
     };
     std::string header;
     CHECK(data_lines(map_name, header) == 100);
-    CHECK(header == "x_lo,x_hi,y_lo,y_hi,mc,mc_stderr,bd,dirpole");
+    CHECK(header == "x_lo,x_hi,y_lo,y_hi,mc,mc_stderr,mc_multiple,mc_multiple_stderr,bd,dirpole");
     CHECK(data_lines(cut_name, header) == 10);
-    CHECK(header == "x_lo,x_hi,x_mid,mc,mc_stderr,bd,dirpole");
+    CHECK(header == "x_lo,x_hi,x_mid,mc,mc_stderr,mc_multiple,mc_multiple_stderr,bd,dirpole");
     // A normal run (no --incidence-angle) writes no oblique files.
     const CliResult normal = Run(s, kMedium + " --cache-dir '" + (s.dir / "cache").string() +
                                         "' --out '" + (s.dir / "normal").string() + "'");
     REQUIRE(normal.status == 0);
     CHECK_FALSE(fs::exists(s.dir / "normal" / "oblique.md"));
+}
+
+// Issue 26: `compare --incidence-angle` alone pairs like with like, as `sweep --incidence-angle`
+// does (docs/rendering.md#like-for-like-pairs): it turns the multiply scattered map on, compares
+// the multiple-scattering row bd with it and bd@total with the whole map. At albedo 0.5 single
+// scattering is a large share of the light, so bd misses it against the whole map: the total
+// error against the whole map is below the one against the multiple map (exactly: the same
+// model power over more MC power), and the L1 larger (the shipped table at 60 degrees,
+// eta 1.3: 0.55 against 0.81, at 10^6 photons).
+TEST_CASE("compare --incidence-angle pairs a multiple-scattering row with the multiple map",
+          "[cli][compare][oblique]") {
+    Scratch s;
+    const CliResult r =
+        Run(s,
+            "--mua 0.5 --mus 0.5 --eta 1.3 --photons 40000 --bins 30 --models bd,dirpole "
+            "--incidence-angle 60 --xy-bins 20 --xy-half-width-mfp 4 --no-plots --quiet "
+            "--cache-dir '" +
+                (s.dir / "cache").string() + "' --out '" + (s.dir / "out").string() + "'");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const std::string report = ReadFile(s.dir / "out" / "oblique.md");
+    CAPTURE(report);
+    // The row's cells: | id | MC light | dir | total err | L1 | ...
+    auto cells = [&](const std::string& head) {
+        const std::size_t at = report.find("| " + head + " |");
+        REQUIRE(at != std::string::npos);
+        std::vector<std::string> out;
+        std::istringstream line(report.substr(at + 1, report.find('\n', at) - at - 1));
+        std::string cell;
+        while (std::getline(line, cell, '|')) {
+            const auto b = cell.find_first_not_of(' '), e = cell.find_last_not_of(' ');
+            out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
+        }
+        return out;
+    };
+    const std::vector<std::string> m = cells("bd"), t = cells("bd@total"), d = cells("dirpole");
+    REQUIRE(m.size() >= 5);
+    REQUIRE(t.size() >= 5);
+    CHECK(m[1] == "multiple");
+    CHECK(t[1] == "total");
+    CHECK(d[1] == "total");
+    auto percent = [](const std::string& v) { return std::stod(v.substr(0, v.size() - 1)); };
+    const double total_err_m = percent(m[3]), total_err_t = percent(t[3]);
+    const double l1_m = percent(m[4]), l1_t = percent(t[4]);
+    CAPTURE(total_err_m, total_err_t, l1_m, l1_t);
+    CHECK(total_err_t < total_err_m);  // exact: sum M / sum R_total <= sum M / sum R_multiple
+    CHECK(total_err_t < -30.0);        // the singly scattered share is large
+    CHECK(l1_t > l1_m + 10.0);
+    // The run kept both maps: the map CSV has the multiply scattered one, never above the total.
+    std::string map_name;
+    for (const auto& entry : fs::directory_iterator(s.dir / "out"))
+        if (entry.path().filename().string().rfind("oblique_map_", 0) == 0)
+            map_name = entry.path().filename().string();
+    REQUIRE_FALSE(map_name.empty());
+    std::istringstream in(ReadFile(s.dir / "out" / map_name));
+    std::string line;
+    int rows = 0;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#' || line[0] == 'x') continue;
+        std::vector<double> v;
+        std::istringstream fields(line);
+        std::string f;
+        while (std::getline(fields, f, ',')) v.push_back(std::stod(f));
+        REQUIRE(v.size() ==
+                10);  // x_lo,x_hi,y_lo,y_hi,mc,mc_stderr,mc_multiple,.._stderr,bd,dirpole
+        CHECK(v[6] <= v[4]);
+        ++rows;
+    }
+    CHECK(rows == 400);
 }

@@ -212,8 +212,9 @@ TEST_CASE("sweep at oblique incidence: like-for-like rows over the Rd(x, y) map,
     };
     CHECK(read("a/errors.json")["cases"] == read("b/errors.json")["cases"]);
 
-    // The MC run the sweep kept (--no-cache: under a/mc) through `sssval compare`: its
-    // oblique L1 of the dipole (against the whole map) is the table's dipole@total l1.
+    // The MC run the sweep kept (--no-cache: under a/mc) through `sssval compare`: like for
+    // like as the sweep pairs them, its oblique rows dipole (against the multiply scattered
+    // map) and dipole@total (against the whole map) have the table's l1 of the same rows.
     std::string run;
     for (const auto& entry : std::filesystem::directory_iterator(scratch.dir / "a/mc"))
         run = entry.path().string();
@@ -223,8 +224,15 @@ TEST_CASE("sweep at oblique incidence: like-for-like rows over the Rd(x, y) map,
     INFO(cmp.err);
     REQUIRE(cmp.status == 0);
     const std::string md = ReadWhole(scratch / "cmp/oblique.md");
-    char l1[64];
-    std::snprintf(l1, sizeof l1, "%.3g%%", 100 * c.rows.at("dipole@total").metrics.at("l1"));
-    CAPTURE(md, l1);
-    CHECK_THAT(md, Catch::Contains(std::string("| ") + l1 + " |"));
+    for (const char* row : {"dipole", "dipole@total"}) {
+        char l1[64];
+        std::snprintf(l1, sizeof l1, "%.3g%%", 100 * c.rows.at(row).metrics.at("l1"));
+        const std::string light = std::string(row) == "dipole" ? "multiple" : "total";
+        CAPTURE(md, row, l1);
+        // | row | MC light | dir | total err | L1 |
+        const std::size_t at = md.find(std::string("| ") + row + " | " + light + " | no | ");
+        REQUIRE(at != std::string::npos);
+        const std::string line = md.substr(at, md.find('\n', at) - at);
+        CHECK_THAT(line, Catch::Contains(std::string("% | ") + l1 + " |"));
+    }
 }

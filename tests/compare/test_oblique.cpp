@@ -45,20 +45,60 @@ TEST_CASE("oblique comparison: a map made of a model gives that model no error",
     for (const char* model : {"bd", "dirpole"}) {
         const auto profile = MakeProfile(model, p);
         // Odd bin count: no cell corner on the entry point (bd is smooth there anyway).
-        const McXyMap map = ExactMap(*profile, theta, t, 9, 4.0);
+        McXyMap map = ExactMap(*profile, theta, t, 9, 4.0);
+        map.multiple = map.cells;  // both maps made of the model: "bd" and "bd@total" exact
         const ObliqueComparison c = CompareOblique("synthetic", p, theta, t, map,
                                                    {FindModel(model)}, {0.1, 20.0}, 0.5, 0.05, {});
-        REQUIRE(c.rows.size() == 1);
-        const ObliqueRow& row = c.rows[0];
-        CAPTURE(model, row.total_error, row.l1);
-        // The 4x4 Gauss-Legendre cell rule against nested adaptive quadrature: smooth cells,
-        // so both agree to ~1e-5; 1e-3 leaves room for the cell at the entry point.
-        CHECK(std::abs(row.total_error) < 1e-3);
-        CHECK(row.l1 < 1e-3);
-        CHECK(row.directional == (std::string(model) == "dirpole"));
+        // bd: rows bd (against the multiple map) and bd@total; dirpole: one row, the total.
+        REQUIRE(c.rows.size() == (std::string(model) == "bd" ? 2u : 1u));
+        for (const ObliqueRow& row : c.rows) {
+            CAPTURE(model, row.id, row.total_error, row.l1);
+            REQUIRE(row.error.empty());
+            // The 4x4 Gauss-Legendre cell rule against nested adaptive quadrature: smooth
+            // cells, so both agree to ~1e-5; 1e-3 leaves room for the cell at the entry point.
+            CHECK(std::abs(row.total_error) < 1e-3);
+            CHECK(row.l1 < 1e-3);
+            CHECK(row.directional == (std::string(model) == "dirpole"));
+            CHECK_THAT(row.forward_share, WithinAbs(c.mc_forward_share, 1e-4));
+        }
         CHECK_THAT(c.mc_single_share, WithinRel(0.1, 1e-15));
-        CHECK_THAT(row.forward_share, WithinAbs(c.mc_forward_share, 1e-4));
     }
+}
+
+TEST_CASE("oblique comparison: like for like, M against the multiple map, M@total the whole",
+          "[oblique]") {
+    // A whole map of the model's cells / 0.6 and a multiply scattered map of the model's
+    // cells: row bd (multiple) is exact, row bd@total has the total error 0.6 - 1 and, every
+    // cell below the map by the same factor, the L1 0.4 (docs/rendering.md#like-for-like-pairs).
+    const OpticalParams p = FromReduced(0.05, 1.0, 1.3);
+    const double theta = 60.0 * std::numbers::pi / 180.0;
+    const auto bd = MakeProfile("bd", p);
+    McXyMap map = ExactMap(*bd, theta, 1.0, 9, 4.0);
+    map.multiple = map.cells;
+    for (mc::Estimate& e : map.cells) e.mean /= 0.6;
+    const ObliqueComparison c =
+        CompareOblique("split", p, theta, 1.0, map, {FindModel("bd")}, {0.1, 20.0}, 0.5, 0.2, {});
+    REQUIRE(c.rows.size() == 2);
+    CHECK(c.rows[0].id == "bd");
+    CHECK(c.rows[0].tally == McTally::kMultiple);
+    CHECK(c.rows[0].l1 < 1e-3);
+    CHECK(c.rows[1].id == "bd@total");
+    CHECK(c.rows[1].tally == McTally::kTotal);
+    CHECK_THAT(c.rows[1].total_error, WithinAbs(-0.4, 1e-3));
+    CHECK_THAT(c.rows[1].l1, WithinAbs(0.4, 1e-3));
+    // The same cells in both rows; the CSVs carry the model once and both MC maps.
+    CHECK(c.rows[0].cells == c.rows[1].cells);
+    const std::string csv = FormatObliqueMapCsv(c, "test");
+    CHECK(csv.find("x_lo,x_hi,y_lo,y_hi,mc,mc_stderr,mc_multiple,mc_multiple_stderr,bd\n") !=
+          std::string::npos);
+    CHECK(FormatObliqueTable(c).find("bd@total      total") != std::string::npos);
+    // Without the multiply scattered map the bd row is not compared, and says why.
+    map.multiple.clear();
+    const ObliqueComparison d =
+        CompareOblique("whole", p, theta, 1.0, map, {FindModel("bd")}, {0.1, 20.0}, 0.5, 0.2, {});
+    REQUIRE(d.rows.size() == 2);
+    CHECK_THAT(d.rows[0].error, Catch::Matchers::Contains("no multiply scattered map"));
+    CHECK(d.rows[1].error.empty());
 }
 
 TEST_CASE("oblique comparison: forward shares, errors and left-out rows", "[oblique]") {
@@ -69,15 +109,19 @@ TEST_CASE("oblique comparison: forward shares, errors and left-out rows", "[obli
     const ObliqueComparison c = CompareOblique(
         "synthetic", p, theta, 1.0, map, {FindModel("bd"), FindModel("ss"), FindModel("dirpole")},
         {0.1, 20.0}, 0.5, 0.0, {});
-    // ss (single scattering only) has no oblique form: left out.
-    REQUIRE(c.rows.size() == 2);
-    CHECK(c.rows[0].model == "bd");
+    // ss (single scattering only) has no oblique form: left out; bd's multiple row has no
+    // multiply scattered map here (not compared), its bd@total row has the whole one.
+    REQUIRE(c.rows.size() == 3);
+    CHECK(c.rows[0].id == "bd");
+    CHECK_FALSE(c.rows[0].error.empty());
+    CHECK(c.rows[1].id == "bd@total");
+    CHECK(c.rows[2].id == "dirpole");
     // A radial model on a grid symmetric about x = 0 puts half its light forward, exactly up to
     // rounding; the directional model (and this map made of it) more (0.514 here: the map's
     // outer cells, where the model is nearly symmetric, hold most of the light).
-    CHECK_THAT(c.rows[0].forward_share, WithinAbs(0.5, 1e-12));
-    CHECK(c.rows[1].forward_share > 0.505);
-    CHECK_THAT(c.mc_forward_share, WithinAbs(c.rows[1].forward_share, 1e-4));
+    CHECK_THAT(c.rows[1].forward_share, WithinAbs(0.5, 1e-12));
+    CHECK(c.rows[2].forward_share > 0.505);
+    CHECK_THAT(c.mc_forward_share, WithinAbs(c.rows[2].forward_share, 1e-4));
     // A map scaled by 2 against the same model: total error -50 %, L1 50 %.
     McXyMap doubled = map;
     for (mc::Estimate& e : doubled.cells) e.mean *= 2.0;
