@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The oblique-incidence study of docs/guide/models.md (issue 26, section 1): `sssval compare
 # --incidence-angle` at theta = 0, 30, 60 and 75 degrees for skin1 (eta 1.3, all three
-# channels), every model against the MC's Rd(x, y) map. Usage:
+# channels), every row against the MC's Rd(x, y) map of its light (M: the multiply scattered
+# map; M@total, burley, dirpole: the whole map). Usage:
 #   scripts/study_oblique.sh BUILD_DIR [OUT_DIR] [PHOTONS]
 # (PHOTONS default 1000000: about 12 MC runs of 10-20 s each on 2 cores; cached afterwards).
 set -euo pipefail
