@@ -113,8 +113,8 @@ class PythonInterrupts {
 
 // The tally keywords (the "tallies" object of the config schema) and the stop keywords.
 constexpr const char* kTallyKeywords[] = {
-    "r_max",         "bins",      "log_bins", "r_min",  "angle_bins", "xy_bins",
-    "xy_half_width", "path_bins", "path_max", "z_bins", "dz",         "alpha_bins"};
+    "r_max",       "bins",      "log_bins", "r_min",  "angle_bins", "xy_bins",   "xy_half_width",
+    "xy_multiple", "path_bins", "path_max", "z_bins", "dz",         "alpha_bins"};
 constexpr const char* kTopKeywords[] = {"layers",   "n_above",  "n_below",   "source",  "estimator",
                                         "boundary", "roulette", "max_steps", "photons", "seed"};
 constexpr const char* kStopKeywords[][2] = {{"target_rel_error", "target_rel_error"},
@@ -352,6 +352,11 @@ void BindResultClass(py::module_& m) {
     binned("rd_xy", "rd", {{"edges", &mc::Results::xy_edges}}, &mc::Results::rd_xy,
            "Rd(x, y) (mm^-2, [iy, ix]) of a run with xy_bins; None otherwise and for a loaded "
            "result");
+    binned("rd_xy_multiple", "rd", {{"edges", &mc::Results::xy_edges}},
+           &mc::Results::rd_xy_multiple,
+           "the multiply scattered part of Rd(x, y) (two or more scattering events; mm^-2, "
+           "[iy, ix], the cells of rd_xy; rd_xy.csv's rd_multiple) of a run with xy_bins and "
+           "xy_multiple=True; None otherwise and for a loaded result");
     binned("rd_path", "rd", {{"edges", &mc::Results::path_edges}}, &mc::Results::rd_path,
            "Rd by path length (per mm) of a run with path_bins; None otherwise and for a loaded "
            "result");
@@ -398,7 +403,8 @@ void BindMc(py::module_& m) {
           "target_rel_error, r_range=(a, b), time_limit (s), progress (stderr line), out=DIR "
           "(also write summary.json, rd.csv, ... and checkpoint.json there).\n"
           "Tallies: r_max, bins, log_bins, r_min, angle_bins, xy_bins, xy_half_width, "
-          "path_bins, path_max, z_bins, dz (A(z), A(r, z)), alpha_bins (by exit angle); "
+          "xy_multiple (rd_xy_multiple), path_bins, path_max, z_bins, dz (A(z), A(r, z)), "
+          "alpha_bins (by exit angle); "
           "source={...}, estimator, boundary, roulette, max_steps.\n"
           "The GIL is released during the run. Ctrl-C (SIGINT) stops it at the next chunk "
           "boundary and raises KeyboardInterrupt whose attribute `result` is the partial "

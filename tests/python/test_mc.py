@@ -87,6 +87,46 @@ def test_load_mc_reads_what_the_run_wrote(tmp_path):
         sssval.load_mc(str(tmp_path / "missing"))
 
 
+def test_xy_multiple_equals_cli_and_splits_the_map(tmp_path):
+    """xy_multiple=True: the multiply scattered Rd(x, y) of `sssval mc --xy-multiple`, bitwise,
+    never above the whole map, and the difference (light scattered once: nothing leaves a
+    half-space unscattered without the specular reflection, which Rd excludes) brackets the
+    radial tally's single scattering: the map's square holds the disc r < half width and lies
+    inside the plane, photon by photon, so sum over the disc <= sum over the square <= rd_single
+    (to rounding)."""
+    n, half = 16, 3.0
+    out = tmp_path / "cli"
+    run_cli("mc", "--mua", "0.5", "--mus", "0.5", "--eta", "1.3", "--photons", PHOTONS, "--seed",
+            11, "--threads", 2, "--xy-bins", n, "--xy-half-width", half, "--xy-multiple",
+            "--bins", 40, "--r-max", half, "--out", out, "--quiet")
+    result = sssval.mc(mua=0.5, mus=0.5, eta=1.3, photons=PHOTONS, seed=11, threads=1,
+                       xy_bins=n, xy_half_width=half, xy_multiple=True, bins=40, r_max=half)
+    with open(out / "rd_xy.csv") as f:
+        rows = read_csv_rows(f.read())
+    total, multiple = result.rd_xy, result.rd_xy_multiple
+    assert multiple["rd"].shape == (n, n) and np.array_equal(multiple["edges"], total["edges"])
+    # rd_xy.csv: rows by y then x, so row iy * n + ix is cell [iy, ix].
+    for column, key in (("rd", "rd"), ("rd_stderr", "rd_stderr")):
+        assert np.array_equal(total[key].ravel(), [float(r[column]) for r in rows]), column
+    for column, key in (("rd_multiple", "rd"), ("rd_multiple_stderr", "rd_stderr")):
+        assert np.array_equal(multiple[key].ravel(), [float(r[column]) for r in rows]), column
+    assert np.all(multiple["rd"] <= total["rd"] * (1 + 1e-12))
+    single = total["rd"] - multiple["rd"]
+    assert single.sum() > 0.1 * total["rd"].sum()  # albedo 0.5: single scattering is large
+    cell = (2 * half / n) ** 2
+    in_square = single.sum() * cell
+    p = result.rd_profile
+    in_disc = np.sum(p["rd_single"] * np.pi * (p["r_hi"] ** 2 - p["r_lo"] ** 2))
+    assert in_disc <= in_square * (1 + 1e-9)
+    assert in_square <= result.rd_single[0] * (1 + 1e-9)
+    assert in_square > 0.8 * result.rd_single[0]  # the map holds most of it (+-3 mfp)
+    # Off: None; without a map: the config's own message.
+    assert sssval.mc(mua=0.5, mus=0.5, photons=100, xy_bins=4,
+                     xy_half_width=1.0).rd_xy_multiple is None
+    with pytest.raises(ValueError, match="xy_multiple"):
+        sssval.mc(mua=0.5, mus=0.5, photons=100, xy_multiple=True)
+
+
 @pytest.mark.parametrize("cli_args,keywords", [
     (["--mua", "-1", "--mus", "1"], dict(mua=-1.0, mus=1.0)),
     (["--mua", "0.1"], dict(mua=0.1)),
