@@ -94,7 +94,8 @@ TEST_CASE("typical incidence: one directional light at 60 degrees on a pyramid i
     }
 }
 
-TEST_CASE("typical incidence: a flat box under a directional light at 60 degrees", "[illum][incidence]") {
+TEST_CASE("typical incidence: a flat box under a directional light at 60 degrees",
+          "[illum][incidence]") {
     // The top face sees the light at 60 degrees, the +x side at 30: the statistic is the
     // Fresnel-transmitted power's mean cosine over the map's points, computed here from the
     // points' normals alone.
