@@ -28,7 +28,7 @@
 namespace sssval::cli {
 
 struct RenderMcSettings {
-    std::string spp, target, time_limit, checkpoint_every, resume;
+    std::string spp, target, time_limit, checkpoint_every, resume, long_flights;
 };
 
 namespace {
@@ -133,6 +133,10 @@ std::shared_ptr<RenderMcSettings> AddRenderMcOptions(CLI::App& render) {
     render.add_option("--time-limit", s->time_limit, "mc: stop after this many seconds");
     render.add_option("--checkpoint-every", s->checkpoint_every,
                       "mc: write DIR/checkpoint.bin this often (seconds) [default: at the end]");
+    render.add_option("--chromatic-long-flights", s->long_flights,
+                      "mc: inside a chromatic medium, favour the channels of longer free flights "
+                      "by (sigma_t,min / sigma_t,c)^K when choosing each flight's channel, K in "
+                      "[0, 4]; 0 is Cycles' rule (docs/guide/rendering.md) [default 0]");
     render.add_option("--resume", s->resume,
                       "mc: continue the render in DIR to the spp, target and time limit it was "
                       "started with (--spp, --target-rel-error, --time-limit replace them; "
@@ -162,6 +166,10 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                                                c.header.at("scene").get<std::string>());
                 plan.scene.name = c.header.at("scene").get<std::string>();
                 plan.options.seed = c.header.at("seed").get<std::uint64_t>();
+                // Older checkpoints have none: the default.
+                if (c.header.contains("chromatic_long_flights"))
+                    plan.options.chromatic_long_flights =
+                        c.header.at("chromatic_long_flights").get<double>();
             } catch (const nlohmann::json::exception& e) {
                 throw UsageError(path + ": bad checkpoint header: " + e.what());
             }
@@ -188,14 +196,28 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
             plan.start = c.sums;
             plan.start_wall = c.wall_seconds;
             if (!common.scene.empty() || !common.width.empty() || !common.height.empty() ||
-                !common.seed.empty())
-                throw UsageError("--resume: the scene, size and seed are the checkpoint's");
+                !common.seed.empty() || !s.long_flights.empty())
+                throw UsageError(
+                    "--resume: the scene, size, seed and --chromatic-long-flights are the "
+                    "checkpoint's");
+            if (!(plan.options.chromatic_long_flights >= 0.0 &&
+                  plan.options.chromatic_long_flights <= render::kMaxChromaticLongFlights))
+                throw UsageError(path +
+                                 ": bad checkpoint header: chromatic_long_flights outside [0, 4]");
             if (common.out == "render_out") plan.out = s.resume;
         } else {
             plan.scene = LoadRenderScene(common);
             if (!common.seed.empty())
                 plan.options.seed =
                     static_cast<std::uint64_t>(ParseInteger("--seed", common.seed, 0, 1ll << 62));
+            if (!s.long_flights.empty()) {
+                plan.options.chromatic_long_flights =
+                    ParseNumber("--chromatic-long-flights", s.long_flights);
+                if (!(plan.options.chromatic_long_flights >= 0.0 &&
+                      plan.options.chromatic_long_flights <= render::kMaxChromaticLongFlights))
+                    throw UsageError(DescribeBadValue("--chromatic-long-flights", s.long_flights,
+                                                      "must be in [0, 4]"));
+            }
         }
         CheckRenderMemory(plan.scene, true, false);  // before the sums are allocated
         if (!common.threads.empty())
@@ -240,6 +262,7 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
     header["scene"] = plan.scene.name;
     header["scene_source"] = plan.scene.source;
     header["seed"] = plan.options.seed;
+    header["chromatic_long_flights"] = plan.options.chromatic_long_flights;
     header["version"] = kVersion;
     header["git"] = kGitRevision;
     header["stop"] = StopJson(plan.stop);

@@ -22,6 +22,10 @@ inline constexpr int kMcResultsVersion = 1;
 ///    scene has one: their fingerprints are unchanged).
 /// 3: a dirpole layer is evaluated with the light's direction, not as its normal-incidence Rd(r)
 ///    (docs/rendering.md#directional-layers-dirpole).
-inline constexpr int kRenderResultsVersion = 3;
+/// 4: a chromatic medium's walk picks a channel for every free flight (and scattering) in
+///    proportion to throughput x albedo, with MIS per event, instead of one hero channel per walk
+///    (docs/rendering.md#21-one-path-for-all-channels): chromatic renders change; grey ones do
+///    not.
+inline constexpr int kRenderResultsVersion = 4;
 
 }  // namespace sssval

@@ -5,26 +5,31 @@
 // takes the plane-parallel kernel itself (mc/transport.h) once, with one weight for all
 // channels; this walk is the chromatic case, kept apart so that the kernel stays as it is.
 //
-// Hero channel with multiple importance sampling over the channels (one-sample MIS, balance
-// heuristic, on the whole walk): at the entry one channel j is picked with probability q_j (q
-// given by the caller, > 0 wherever a channel matters), and the walk is sampled as channel j's
-// own walk would be (flights -ln u / sigma_t,j, HG with g_j). Each channel c is weighted by
-//   W_c = f_c(walk) / sum_k q_k p_k(walk),
-// f_c the walk's transport in channel c (sigma_s,c e^(-sigma_t,c t) per collision,
-// e^(-sigma_t,c d) per flight cut by the boundary, p_HG,c per scattering; Fresnel choices are
-// the same in every channel) and p_k the density of the same walk sampled as channel k. The
-// walk carries w_c = f_c / P and r_k = p_k / P for a running scale P (renormalised after each
-// event so that max_k r_k = 1: nothing over- or underflows that matters), so W_c = w_c / sum q r.
-// Unbiased, and bounded: sum_k q_k p_k >= q_c p_c and f_c / p_c is channel c's weighted walk's
-// weight (a product of albedos, <= 1), so W_c <= 1 / q_c. A grey medium gives W_c = the
-// kernel's weight. At every scattering event the record is told W after the collision (the
-// next-event estimation of the delta lights uses the walk so far, itself an MIS sample).
-// Russian roulette below the kernel's threshold on the largest W_c, as the kernel does on its
-// weight.
+// A channel per event with multiple importance sampling over the channels (one-sample MIS,
+// balance heuristic, per event; Cycles' volume rule generalised): before every free flight,
+// and before every scattering when the g differ, one channel j is picked with probability
+//   P_c = t_c beta_c / sum_k t_k beta_k,   t_c = q_c w_c,
+//   beta_c = a_c (sigma_t,min / sigma_t,c)^k,
+// q the path's throughput at the entry (given by the caller, normalised), w_c channel c's
+// weight so far, a_c its albedo and k >= 0 the preference for long flights (0: Cycles' P_c
+// proportional to throughput times albedo). The event is sampled as channel j's would be
+// (flight -ln u / sigma_t,j, HG with g_j) and every channel's weight is multiplied by
+//   f_c / sum_k P_k p_k,
+// f_c the event's transport in channel c (sigma_s,c e^(-sigma_t,c t) for a collision,
+// e^(-sigma_t,c d) for a flight cut by the boundary, p_HG,c at a scattering; Fresnel choices are
+// the same in every channel) and p_k its density as channel k's event. Unbiased: each event is
+// drawn from the mixture sum_k P_k p_k, a density (P depends on the walk before the event only)
+// positive wherever f_c is. Bounded: S = sum_c beta_c t_c is unchanged by a boundary flight and
+// a scattering and multiplied by a mean of albedos (<= 1) at a collision, so t_c <= S_0 / beta_c,
+// W_c = w_c <= sum_k q_k beta_k / (q_c beta_c) (roulette boosts w only when every W_c is below
+// its threshold <= the survival probability, so S stays <= S_0). A grey medium never comes here.
+// At every scattering event the record is told W after the collision (the next-event
+// estimation of the delta lights uses the walk so far). Russian roulette below the kernel's
+// threshold on the largest W_c, as the kernel does on its weight.
 //
 // Random numbers: the kernel's event stream (mc/event_rng.h: tau, the HG and azimuth uniforms,
-// aux for the Fresnel choice and roulette) and the hero's uniform from the path's own stream
-// at kChannelStreamBlock, so a walk depends on (seed, path) alone.
+// aux for the Fresnel choice and roulette) and the channel choices' uniforms from the path's
+// own stream at kChannelStreamBlock, so a walk depends on (seed, path) alone.
 
 #include <algorithm>
 #include <array>
@@ -32,6 +37,7 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "core/errors.h"
 #include "mc/direction_sampling.h"
 #include "mc/event_rng.h"
 #include "mc/fresnel_boundary.h"
@@ -51,13 +57,36 @@ namespace sssval::render {
 inline constexpr std::uint64_t kChannelStreamBlock =
     mc::kSourceStreamBlock + (std::uint64_t{1} << 61);
 
+/// The largest preference for long flights. The weights' bound, sum_k q_k beta_k / (q_c
+/// beta_c), grows as (sigma_t,c / sigma_t,min)^k: at k = 8 a channel of 8x the smallest
+/// sigma_t is chosen ~1e-7 of the time and its estimate is heavy-tailed (a test's comment).
+inline constexpr double kMaxLongFlights = 4.0;
+
 /// The three channels' media of one object (one index of refraction).
 struct ChromaticMedium {
     std::array<mc::KernelMedium, 3> channel;
     bool same_g = true;  ///< the three g equal: no phase-function weight
+    /// beta_c = a_c (sigma_t,min / sigma_t,c)^k: a channel's share of the events' choices per
+    /// unit of its throughput (0 for a channel of albedo 0)
+    std::array<double, 3> preference{};
 
-    explicit ChromaticMedium(const std::array<mc::KernelMedium, 3>& media)
-        : channel(media), same_g(media[0].g == media[1].g && media[0].g == media[2].g) {}
+    /// \param long_flights k in [0, kMaxLongFlights]: the events favour the channels of longer
+    ///        free flights by (sigma_t,min / sigma_t,c)^k; 0 is Cycles' rule (throughput x
+    ///        albedo)
+    explicit ChromaticMedium(const std::array<mc::KernelMedium, 3>& media,
+                             double long_flights = 0.0)
+        : channel(media), same_g(media[0].g == media[1].g && media[0].g == media[2].g) {
+        if (!(long_flights >= 0.0 && long_flights <= kMaxLongFlights))
+            throw BadParameter("chromatic_long_flights", "must be in [0, 4]");
+        double shortest = kInfinity;  // the smallest positive sigma_t
+        for (const mc::KernelMedium& c : media)
+            if (c.sigma_t > 0.0) shortest = std::min(shortest, c.sigma_t);
+        for (std::size_t c = 0; c < 3; ++c)
+            preference[c] =
+                media[c].sigma_s > 0.0
+                    ? media[c].albedo * std::pow(shortest / media[c].sigma_t, long_flights)
+                    : 0.0;
+    }
     /// All three channels' coefficients equal: one kernel walk serves them all.
     bool Grey() const {
         auto same = [](const mc::KernelMedium& a, const mc::KernelMedium& b) {
@@ -85,15 +114,15 @@ inline int PickChannel(const scene::Rgb& q, double s, double u) {
 ///         direction outside, outward normal, weight W per channel, scatters) and Collision(pos,
 ///         incident, W, n) at every scattering event (W after the collision, n the event's
 ///         number on this walk), as the kernel's records do
-/// \param hero the channels' probabilities of being the hero, up to a factor (>= 0, sum > 0;
-///        a channel of 0 is never the hero and gets weight 0: give 0 only to a channel whose
-///        light does not matter, e.g. of throughput 0)
+/// \param throughput the path's throughput per channel at the entry (>= 0, sum > 0; a channel
+///        of 0 is never chosen and gets weight 0: give 0 only to a channel whose light does not
+///        matter)
 /// \return the number of collisions
 template <mc::Geometry G, class Record>
 std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
                              const mc::TransportControls& controls, const mc::Entry& entry,
-                             const scene::Rgb& hero, mc::EventRng& rng, mc::PhotonRng& choices,
-                             Record& record) {
+                             const scene::Rgb& throughput, mc::EventRng& rng,
+                             mc::PhotonRng& choices, Record& record) {
     const std::array<mc::KernelMedium, 3>& m = medium.channel;
     Vec3 pos = entry.position;
     Vec3 dir = entry.direction;
@@ -113,39 +142,35 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
         }
         dir = mc::RefractDirection(dir, first.normal, f);
     }
-    const double hero_sum = hero[0] + hero[1] + hero[2];
-    const scene::Rgb q{hero[0] / hero_sum, hero[1] / hero_sum, hero[2] / hero_sum};
-    const int j = PickChannel(hero, hero_sum, choices.Uniform());
-    const mc::KernelMedium& mj = m[static_cast<std::size_t>(j)];
-    scene::Rgb w{1.0, 1.0, 1.0}, r{1.0, 1.0, 1.0};
-    // One event: w_c *= f_c, r_k *= p_k, then both scaled so that the largest r of a channel
-    // that can be the hero (q > 0) is 1, so that sum q r >= min q > 0. False when no such
-    // density is left (a walk of density < 1e-308 of the scale's: never in practice).
-    auto update = [&](const scene::Rgb& f, const scene::Rgb& p) {
-        double largest = 0.0;
-        for (std::size_t c = 0; c < 3; ++c) {
-            w[c] *= f[c];
-            r[c] *= p[c];
-            if (q[c] > 0.0) largest = std::max(largest, r[c]);
+    const double total = throughput[0] + throughput[1] + throughput[2];
+    const scene::Rgb q{throughput[0] / total, throughput[1] / total, throughput[2] / total};
+    // w_c: channel c's weight so far (W_c of the walk); t_c = q_c w_c its share of the path's
+    // throughput. A channel of q = 0 is never chosen and gets weight 0.
+    scene::Rgb w{1.0, 1.0, 1.0};
+    scene::Rgb choice{};  // this event's channel probabilities (sum 1)
+    int j = 0;            // this event's channel
+    // One event's channel: probabilities P_c proportional to t_c beta_c, one uniform from the
+    // path's own stream. False when no channel is left (every t_c = 0).
+    auto pick = [&]() {
+        scene::Rgb s;
+        for (std::size_t c = 0; c < 3; ++c) s[c] = q[c] * w[c] * medium.preference[c];
+        double sum = s[0] + s[1] + s[2];
+        if (!(sum > 0.0)) {  // every channel left has beta 0 (albedo 0): by t_c alone
+            for (std::size_t c = 0; c < 3; ++c) s[c] = q[c] * w[c];
+            sum = s[0] + s[1] + s[2];
+            if (!(sum > 0.0) || !std::isfinite(sum)) return false;
         }
-        if (!(largest > 0.0) || !std::isfinite(largest)) return false;
-        const double scale = 1.0 / largest;
-        for (std::size_t c = 0; c < 3; ++c) {
-            w[c] *= scale;
-            r[c] *= scale;
-        }
+        for (std::size_t c = 0; c < 3; ++c) choice[c] = s[c] / sum;
+        j = PickChannel(s, sum, choices.Uniform());
         return true;
     };
-    // W_c; a channel that cannot be the hero gets 0 (its throughput outside is 0: nothing to
-    // estimate, and its w and r may have left the range of doubles).
-    auto weight = [&]() {
+    // w_c *= f_c / sum_k P_k p_k (one-sample MIS of this event over the channels).
+    auto weigh = [&](const scene::Rgb& f, const scene::Rgb& p) {
         double mixture = 0.0;
-        for (std::size_t c = 0; c < 3; ++c)
-            if (q[c] > 0.0) mixture += q[c] * r[c];
-        scene::Rgb out{0.0, 0.0, 0.0};
-        for (std::size_t c = 0; c < 3; ++c)
-            if (q[c] > 0.0) out[c] = w[c] / mixture;
-        return out;
+        for (std::size_t c = 0; c < 3; ++c) mixture += choice[c] * p[c];
+        if (!(mixture > 0.0)) return false;  // the chosen channel's own density is > 0: never
+        for (std::size_t c = 0; c < 3; ++c) w[c] = q[c] > 0.0 ? w[c] * f[c] / mixture : 0.0;
+        return true;
     };
     const int region = first.beyond;
     int scatters = 0;
@@ -161,6 +186,8 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
             record.Lost();
             break;
         }
+        if (!pick()) break;  // no weight left in any channel
+        const mc::KernelMedium& mj = m[static_cast<std::size_t>(j)];
         const double free_path = mj.sigma_t > 0.0 ? draw.tau * mj.inv_sigma_t : kInfinity;
         const mc::Interface hit = geometry.NextInterfaceWithin(pos, dir, region, free_path);
 
@@ -174,33 +201,34 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
                 p[c] = m[c].sigma_t * e;
             }
             draw = rng.Next();
-            if (!update(f, p)) {
+            if (!weigh(f, p)) {
                 record.Lost();
                 break;
             }
-            const scene::Rgb now = weight();
-            if (!(now[0] > 0.0 || now[1] > 0.0 || now[2] > 0.0)) break;  // absorbed everywhere
-            record.Collision(pos, dir, now, scatters + 1);
+            if (!(w[0] > 0.0 || w[1] > 0.0 || w[2] > 0.0)) break;  // absorbed everywhere
+            record.Collision(pos, dir, w, scatters + 1);
             if (medium.same_g) {  // p_HG,c = p_HG,k: no weight
                 dir = mj.g == 0.0
                           ? mc::IsotropicDirection(draw.mu_u, draw.azimuth)
                           : mc::RotateAbout(dir, mc::SampleHenyeyGreenstein(mj.g, draw.mu_u),
                                             draw.azimuth);
             } else {
-                // The hero's HG (exactly 2u - 1 at g = 0); every channel's density at it.
-                const double cos_theta = mc::SampleHenyeyGreenstein(mj.g, draw.mu_u);
+                // The scattering's own channel; its HG (exactly 2u - 1 at g = 0), every
+                // channel's density at it.
+                if (!pick()) break;
+                const double g = m[static_cast<std::size_t>(j)].g;
+                const double cos_theta = mc::SampleHenyeyGreenstein(g, draw.mu_u);
                 scene::Rgb pdf;
                 for (std::size_t c = 0; c < 3; ++c)
                     pdf[c] = mc::HenyeyGreensteinPdf(m[c].g, cos_theta);
-                if (!update(pdf, pdf)) {
+                if (!weigh(pdf, pdf)) {
                     record.Lost();
                     break;
                 }
                 dir = mc::RotateAbout(dir, cos_theta, draw.azimuth);
             }
             ++scatters;
-            const scene::Rgb after = weight();
-            if (std::max(after[0], std::max(after[1], after[2])) < controls.roulette_threshold) {
+            if (std::max(w[0], std::max(w[1], w[2])) < controls.roulette_threshold) {
                 if (!(draw.aux < controls.roulette_survival)) break;
                 for (double& x : w) x /= controls.roulette_survival;
             }
@@ -215,7 +243,7 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
         {
             scene::Rgb e;
             for (std::size_t c = 0; c < 3; ++c) e[c] = std::exp(-m[c].sigma_t * hit.distance);
-            if (!update(e, e)) {
+            if (!weigh(e, e)) {
                 record.Lost();
                 break;
             }
@@ -228,7 +256,7 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
             dir = mc::ReflectDirection(dir, hit.normal, f.cos_i);
             continue;
         }
-        record.Exit(pos, mc::RefractDirection(dir, hit.normal, f), hit.normal, weight(), scatters);
+        record.Exit(pos, mc::RefractDirection(dir, hit.normal, f), hit.normal, w, scatters);
         break;
     }
     return collisions;

@@ -104,6 +104,8 @@ bool AnyPositive(const scene::Rgb& x) {
     return x[0] > 0.0 || x[1] > 0.0 || x[2] > 0.0;
 }
 
+static_assert(kMaxChromaticLongFlights == kMaxLongFlights);
+
 class PathTracer {
   public:
     PathTracer(const RenderScene& scene, const McRenderOptions& options)
@@ -117,9 +119,11 @@ class PathTracer {
                 media_.emplace_back();
                 continue;
             }
-            media_.emplace_back(std::array<mc::KernelMedium, 3>{object->channels[0].MediumOf(0),
+            media_.emplace_back(
+                ChromaticMedium(std::array<mc::KernelMedium, 3>{object->channels[0].MediumOf(0),
                                                                 object->channels[1].MediumOf(0),
-                                                                object->channels[2].MediumOf(0)});
+                                                                object->channels[2].MediumOf(0)},
+                                options.chromatic_long_flights));
         }
     }
 

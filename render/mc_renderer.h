@@ -9,8 +9,8 @@
 // (docs/rendering.md#21-one-path-for-all-channels):
 //   - meets a translucent object: reflection (probability F_r) or refraction, a walk inside and
 //     an exit through the boundary with a weight per channel: a grey object's walk is the
-//     kernel's, traced once for all channels; a chromatic object's is sampled as one hero
-//     channel's and weights every channel by MIS over the channels (render/chromatic_walk.h);
+//     kernel's, traced once for all channels; a chromatic object's picks a channel for every
+//     free flight and weights every channel by MIS over the channels (render/chromatic_walk.h);
 //     the path goes on outside from the exit point, in the refracted direction;
 //   - meets an opaque Lambert surface: next-event estimation towards one area light (shadow
 //     ray), then a cosine-sampled bounce with weight albedo; area lights found by a bounce from
@@ -89,6 +89,10 @@ inline constexpr int kMaxBounces = 256;
 /// Largest samples per pixel (the low 32 bits of a path's stream key).
 inline constexpr std::uint64_t kMaxSpp = std::uint64_t{1} << 32;
 
+/// The largest McRenderOptions::chromatic_long_flights (render/chromatic_walk.h's
+/// kMaxLongFlights, which says why).
+inline constexpr double kMaxChromaticLongFlights = 4.0;
+
 struct McRenderOptions {
     std::uint64_t seed = 1;
     int threads = 0;                        ///< 0 = all cores
@@ -100,6 +104,13 @@ struct McRenderOptions {
     /// than it saves variance (measured in the docs); off, the paths that leave the medium and
     /// hit the lights count them.
     bool area_lights_from_inside = false;
+    /// k in [0, 4]: inside a chromatic medium each free flight's channel is chosen with
+    /// probability proportional to throughput x albedo x (sigma_t,min / sigma_t,c)^k
+    /// (render/chromatic_walk.h; docs/rendering.md#21-one-path-for-all-channels). 0 is Cycles'
+    /// rule; larger k samples the longer flights, which lowers every channel's variance of
+    /// light transmitted through a thin object and raises the short-flight channels' of
+    /// reflected light (measured in the docs).
+    double chromatic_long_flights = 0.0;
 };
 
 /// The exact running sums of a render: per pixel, per radiance AOV and channel, the sum of the

@@ -120,6 +120,43 @@ TEST_CASE("render --resume of a directional-light scene equals the uninterrupted
     }
 }
 
+TEST_CASE("render --chromatic-long-flights: its own image, kept by --resume, not replaced",
+          "[cli][render]") {
+    // skin-sphere is chromatic (skin1): K changes which channel samples each flight, so the
+    // image (an unbiased estimate either way) differs from K = 0's; the checkpoint keeps K, and
+    // a resumed render equals the uninterrupted one bitwise (docs/guide/rendering.md).
+    ScratchDir scratch("render-long-flights");
+    const std::vector<std::string> common = {"--width", "6", "--height", "6", "--quiet"};
+    auto args = [&](std::vector<std::string> a) {
+        a.insert(a.end(), common.begin(), common.end());
+        return a;
+    };
+    REQUIRE(
+        RunSssval(scratch, args({"render", "skin-sphere", "--spp", "5", "--out", "k0"})).status ==
+        0);
+    REQUIRE(RunSssval(scratch, args({"render", "skin-sphere", "--spp", "5", "--out", "whole",
+                                     "--chromatic-long-flights", "2"}))
+                .status == 0);
+    REQUIRE(RunSssval(scratch, args({"render", "skin-sphere", "--spp", "3", "--out", "part",
+                                     "--chromatic-long-flights", "2"}))
+                .status == 0);
+    const auto refused = RunSssval(scratch, {"render", "--resume", "part", "--spp", "5",
+                                             "--chromatic-long-flights", "1", "--quiet"});
+    CHECK(refused.status == 2);
+    CHECK(refused.err.find("--chromatic-long-flights") != std::string::npos);
+    REQUIRE(RunSssval(scratch, {"render", "--resume", "part", "--spp", "5", "--quiet"}).status ==
+            0);
+    const render::ExrFile k0 = render::ReadExr(scratch / "k0/render.exr");
+    const render::ExrFile a = render::ReadExr(scratch / "whole/render.exr");
+    const render::ExrFile b = render::ReadExr(scratch / "part/render.exr");
+    CHECK(k0.image.Layer("beauty").mean != a.image.Layer("beauty").mean);
+    for (const render::AovLayer& layer : a.image.Layers()) {
+        INFO(layer.name);
+        CHECK(layer.mean == b.image.Layer(layer.name).mean);
+        CHECK(layer.std_error == b.image.Layer(layer.name).std_error);
+    }
+}
+
 // Issue 23, item 11: --resume without --spp stopped at the default 16 spp instead of the spp the
 // render was started with; it continues to the render's own stop rule, as `mc --resume` does.
 TEST_CASE("render --resume without --spp continues to the spp the render was started with",
@@ -224,6 +261,9 @@ TEST_CASE("render rejects bad input with exit 2, one line and nothing written", 
         {{"render", "furnace", "--width", "0"}, "--width"},
         {{"render", "furnace", "--method", "raytrace"}, "--method"},
         {{"render", "furnace", "--target-rel-error", "2"}, "--target-rel-error"},
+        {{"render", "furnace", "--chromatic-long-flights", "5"}, "--chromatic-long-flights"},
+        {{"render", "furnace", "--chromatic-long-flights", "-1"}, "--chromatic-long-flights"},
+        {{"render", "furnace", "--chromatic-long-flights", "nan"}, "--chromatic-long-flights"},
         {{"render", "open.json"}, "open.obj"},
         {{"render", "furnace", "--out", "a_file/sub"}, "--out"},
         {{"render", "--resume", "nowhere"}, "checkpoint"},

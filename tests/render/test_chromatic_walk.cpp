@@ -1,10 +1,11 @@
 // One camera path for all channels (docs/rendering.md#21-one-path-for-all-channels): a grey
 // object's three channels are one walk and come out bitwise equal; a chromatic object's walk
-// (render/chromatic_walk.h: a hero channel samples the walk, every channel is weighted by MIS
-// over the channels) agrees, channel by channel, with the grey render of that channel's medium
-// alone, which the plane-parallel kernel walks (an independent estimator, itself checked by the
-// furnace and slab reciprocity in test_mc_renderer.cpp); a chromatic albedo-1 furnace keeps the
-// channel sum of every sample exactly; and the images are bitwise the same for any thread count.
+// (render/chromatic_walk.h: a channel picked for every flight and scattering samples it, every
+// channel is weighted by MIS over the channels) agrees, channel by channel, with the grey render of
+// that channel's medium alone, which the plane-parallel kernel walks (an independent estimator,
+// itself checked by the furnace and slab reciprocity in test_mc_renderer.cpp); a chromatic albedo-1
+// furnace keeps the channel sum of every sample exactly; and the images are bitwise the same for
+// any thread count.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
@@ -98,14 +99,14 @@ TEST_CASE("A grey object renders three bitwise-equal channels (one walk for all)
 
 TEST_CASE("A chromatic object's channels equal the grey renders of each channel's medium",
           "[render][mc][chromatic]") {
-    // The chromatic walk (a hero channel's flights and HG, MIS weights over the channels; the
-    // g differ, so the phase functions weigh in) against three renders of one channel's medium in
-    // all channels, which the plane-parallel kernel walks (one weight, no mixture). Same scene
-    // otherwise, with a point light (next events inside the medium weighted per channel) and a
-    // coloured floor. Different seeds: independent estimates. Compared: the image means over the
-    // object's pixels of beauty, single and multiple, z = difference / sqrt(se_a^2 + se_b^2)
-    // (pixels independent: each has its own Philox streams). 9 comparisons at |z| <= 4: false
-    // failures with probability 9 x 6.3e-5 = 6e-4.
+    // The chromatic walk (each flight's and scattering's channel picked by throughput x albedo,
+    // MIS weights over the channels; the g differ, so the phase functions weigh in) against three
+    // renders of one channel's medium in all channels, which the plane-parallel kernel walks (one
+    // weight, no mixture). Same scene otherwise, with a point light (next events inside the medium
+    // weighted per channel) and a coloured floor. Different seeds: independent estimates. Compared:
+    // the image means over the object's pixels of beauty, single and multiple, z = difference /
+    // sqrt(se_a^2 + se_b^2) (pixels independent: each has its own Philox streams). 9 comparisons at
+    // |z| <= 4: false failures with probability 9 x 6.3e-5 = 6e-4.
     const scene::Rgb mua{0.02, 0.08, 0.3}, mus{1.2, 2.0, 2.6}, g{0.0, 0.5, 0.8};
     const double eta = 1.4;
     const scene::Rgb floor{0.7, 0.5, 0.3}, light{3.0, 2.0, 1.0};
@@ -137,7 +138,8 @@ TEST_CASE("A chromatic object's channels equal the grey renders of each channel'
 TEST_CASE("A chromatic albedo-1 furnace: every sample's channel sum is 3 L, each channel L",
           "[render][mc][chromatic]") {
     // docs/rendering.md#21-one-path-for-all-channels: with albedo 1 in every channel each
-    // channel's transport equals its density (f_c = p_c), so sum_c q_c W_c = 1 for every walk;
+    // channel's transport equals its density (f_c = p_c), so sum_c q_c W_c = 1 for every walk
+    // (every event keeps sum_c q_c w_c: render/chromatic_walk.h's bound with beta = 1);
     // the path enters with throughput 1 in every channel (q = 1/3 each) and leaves to the
     // environment (a convex object alone), so each sample's R + G + B is 3 L to rounding
     // (checked per pixel to a relative 1e-9, the rounding of a few hundred rescaled updates);
@@ -199,7 +201,7 @@ TEST_CASE("A chromatic render is bitwise the same for any thread count and split
 TEST_CASE("A channel of throughput 0 (a black floor channel) enters a chromatic object as 0",
           "[render][mc][chromatic]") {
     // After the floor (albedo 0 in blue) the path enters the cube with blue throughput 0: blue
-    // can never be the hero and its weight is 0, not 0 x inf (render/chromatic_walk.h). Every
+    // is never picked and its weight is 0, not 0 x inf (render/chromatic_walk.h). Every
     // sum stays finite, and blue's opaque light (only through the floor) is exactly 0.
     const RenderScene scene(Parse(
         CubeOnFloor(ChromaticMaterial({0.02, 0.08, 0.3}, {1.2, 2.0, 2.6}, {0.0, 0.5, 0.8}, 1.4),
