@@ -3,7 +3,11 @@
 // mu_t = 1 / mm, Rd(r) in 2000 bins of 0.01 mm), a pencil beam at normal incidence, one thread,
 //   - BM_PlaneParallel: the semi-infinite layer geometry (mc/layer_geometry.h);
 //   - BM_MeshSphere/R: a sphere of radius R mm (R mfp) of 9,680 triangles (the default
-//     icosphere), MeshGeometry (scene/mesh_geometry.h), the beam entering at its top.
+//     icosphere), MeshGeometry (scene/mesh_geometry.h), the beam entering at its top;
+//   - BM_MeshSphereClearanceOnly/R: the same without the bounding balls
+//     (scene/bounding_ball_grid.h), the clearance grid alone skipping queries.
+// The mesh cases also report queries_per_step: the Embree ray queries per collision step,
+// counted on an untimed pass over the first 2,000 photons.
 // Both run the same kernel loop (mc/transport.h's TracePhoton, weighted, Fresnel split).
 //
 // Run: build-dir/bench/bench_scene --benchmark_repetitions=3
@@ -69,13 +73,46 @@ void Run(benchmark::State& state, const G& geometry, const SimulationConfig& con
     state.counters["steps_per_photon"] = static_cast<double>(events) / static_cast<double>(traced);
 }
 
+// The mesh geometry, counting the steps the shortcuts do not answer (a ray query each).
+struct CountingMesh {
+    const scene::MeshGeometry& mesh;
+    mutable std::uint64_t queries = 0;
+    Interface NextInterface(const Vec3& o, const Vec3& d, int region) const {
+        ++queries;
+        return mesh.NextInterface(o, d, region);
+    }
+    Interface NextInterfaceWithin(const Vec3& o, const Vec3& d, int region, double l) const {
+        if (region < 0 || !mesh.SkipsQuery(o, d, l)) ++queries;
+        return mesh.NextInterfaceWithin(o, d, region, l);
+    }
+    const KernelMedium& MediumOf(int region) const { return mesh.MediumOf(region); }
+    int Regions() const { return mesh.Regions(); }
+};
+
+double QueriesPerStep(const scene::MeshGeometry& mesh, const SimulationConfig& config) {
+    const CountingMesh counting{mesh};
+    const PreparedSource source(config.source);
+    const TallyLayout layout = LayoutFor(config.tallies, mesh.Regions());
+    const TransportControls controls{config.roulette.threshold, config.roulette.survival,
+                                     config.max_steps};
+    PhotonRecord record(layout, config.tallies);
+    Tally tally(layout);
+    for (std::uint64_t photon = 0; photon < 2000; ++photon) {
+        PhotonRng source_rng(config.seed, photon, kSourceStreamBlock);
+        const Entry entry = SampleSourceEntry(source, source_rng);
+        EventRng rng(config.seed, photon);
+        record.Finish(tally, TracePhoton<true, true>(counting, controls, entry, rng, record));
+    }
+    return static_cast<double>(counting.queries) / static_cast<double>(tally.events());
+}
+
 void BM_PlaneParallel(benchmark::State& state) {
     const SimulationConfig config = RenderingCase();
     const LayerGeometry geometry(config.stack);
     Run(state, geometry, config, 20'000);
 }
 
-void BM_MeshSphere(benchmark::State& state) {
+void MeshSphere(benchmark::State& state, scene::QueryShortcuts shortcuts) {
     const SimulationConfig config = RenderingCase();
     const double radius = static_cast<double>(state.range(0));
     scene::Shape sphere;
@@ -87,13 +124,24 @@ void BM_MeshSphere(benchmark::State& state) {
     medium.sigma_a = 0.01;
     medium.sigma_s = 0.99;
     medium.n = 1.3;
-    const scene::MeshGeometry geometry(scene::BuildShape(sphere, place), medium, {0.0, 0.0, -1.0});
+    const scene::MeshGeometry geometry(scene::BuildShape(sphere, place), medium, {0.0, 0.0, -1.0},
+                                       1.0, shortcuts);
     Run(state, geometry, config, 20'000);
+    state.counters["queries_per_step"] = QueriesPerStep(geometry, config);
+}
+
+void BM_MeshSphere(benchmark::State& state) {
+    MeshSphere(state, scene::QueryShortcuts::kClearanceAndBalls);
+}
+
+void BM_MeshSphereClearanceOnly(benchmark::State& state) {
+    MeshSphere(state, scene::QueryShortcuts::kClearance);
 }
 
 }  // namespace
 
 BENCHMARK(BM_PlaneParallel)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeshSphere)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeshSphereClearanceOnly)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

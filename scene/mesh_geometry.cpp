@@ -42,14 +42,15 @@ const TriangleMesh& Validated(const TriangleMesh& mesh) {
 }  // namespace
 
 MeshGeometry::MeshGeometry(const TriangleMesh& mesh, const Medium& medium, const Vec3& up,
-                           double n_outside, bool use_clearance)
+                           double n_outside, QueryShortcuts shortcuts)
     : clearance_(Validated(mesh)),
-      use_clearance_(use_clearance),
+      shortcuts_(shortcuts),
       medium_(CheckedKernelMedium(medium)),
       up_(UnitUp(up)),
       n_outside_(n_outside) {
     if (!std::isfinite(n_outside) || !(n_outside > 0.0))
         RejectValue("n_outside", n_outside, "must be finite and > 0");
+    if (shortcuts == QueryShortcuts::kClearanceAndBalls) balls_.emplace(mesh);
     scene_.AddMesh(mesh);
     scene_.Commit();
 }
@@ -62,10 +63,10 @@ mc::Interface MeshGeometry::NextInterfaceWithin(const Vec3& origin, const Vec3& 
         return {hit.distance, -hit.normal, n_outside_, medium_.n, 0};
     }
     // No face within the free path: the query's own answer, without the query.
-    if (use_clearance_ && clearance_.SegmentIsClear(origin, direction, max_distance))
-        return {kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
+    const mc::Interface none{kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
+    if (SkipsQuery(origin, direction, max_distance)) return none;
     const SurfaceHit hit = scene_.Intersect(origin, direction, max_distance, Facing::kLeaving);
-    if (!hit.Found()) return {kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
+    if (!hit.Found()) return none;
     const int beyond = Dot(hit.normal, up_) >= 0.0 ? mc::kOutsideTop : mc::kOutsideBottom;
     return {hit.distance, hit.normal, medium_.n, n_outside_, beyond};
 }

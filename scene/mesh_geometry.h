@@ -19,27 +19,40 @@
 // again. NextInterfaceWithin hands the free path to Embree as tfar (enlarged by the float
 // slack; the double distance decides), so a collision step costs at most one short ray query;
 // and none when the free path ends before the nearest face could be reached, by a conservative
-// distance field (clearance_grid.h): the common step deep inside costs a table lookup. The
-// shortcut is exact (it answers what the query would), so results do not depend on it.
+// distance field (clearance_grid.h): the common step deep inside costs a table lookup; nor when
+// the step near the surface stays inside its cell's safe ball, or leaves the surface facing
+// away from every face near it (bounding_ball_grid.h). Both shortcuts are exact (they answer what
+// the query would), so results do not depend on them (docs/rendering.md#mesh-query-shortcuts).
 // Distances are double on the double mesh.
 //
 // Thread safety: every member is const after construction; any number of threads may trace
 // photons through one MeshGeometry at once.
 
+#include <optional>
+
 #include "core/errors.h"
 #include "mc/geometry.h"
+#include "scene/bounding_ball_grid.h"
 #include "scene/clearance_grid.h"
 #include "scene/embree_scene.h"
 #include "scene/triangle_mesh.h"
 
 namespace sssval::scene {
 
+/// Which exact shortcuts may skip a collision step's ray query (all of them but for tests and
+/// measurements: the answers are the same).
+enum class QueryShortcuts {
+    kNone,               ///< always ask Embree
+    kClearance,          ///< the clearance grid only
+    kClearanceAndBalls,  ///< the clearance grid, then the safe balls and facing cones
+};
+
 class MeshGeometry {
   public:
     /// \brief The medium `medium` (core/medium.h: sigma_a, sigma_s, g and the absolute index n)
     /// inside `mesh`, surrounded by index n_outside.
     /// \param up unit-free direction towards the light's side (normalized here)
-    /// \param use_clearance false: always ask Embree (for tests of the shortcut)
+    /// \param shortcuts the query shortcuts used (for tests and measurements of them)
     /// \pre medium is valid (Medium::Validate: validated where it was read); std::logic_error
     ///      otherwise
     /// \throw BadInput for a mesh that is not closed and outward (the message of
@@ -47,7 +60,8 @@ class MeshGeometry {
     ///        value ("up = (0, 0, 0): must be a nonzero
     ///        finite vector", "n_outside = 0: must be finite and > 0")
     MeshGeometry(const TriangleMesh& mesh, const Medium& medium, const Vec3& up,
-                 double n_outside = 1.0, bool use_clearance = true);
+                 double n_outside = 1.0,
+                 QueryShortcuts shortcuts = QueryShortcuts::kClearanceAndBalls);
 
     mc::Interface NextInterface(const Vec3& origin, const Vec3& direction, int region) const {
         return NextInterfaceWithin(origin, direction, region, kInfinity);
@@ -58,16 +72,31 @@ class MeshGeometry {
     mc::Interface NextInterfaceWithin(const Vec3& origin, const Vec3& direction, int region,
                                       double max_distance) const;
 
+    /// \brief Whether the shortcuts answer the step inside the mesh from origin along direction
+    /// over max_distance without a ray query: then no face lies within it (the query would
+    /// find none).
+    bool SkipsQuery(const Vec3& origin, const Vec3& direction, double max_distance) const {
+        // The clearance first (one byte; most steps deep inside), then the cell's plane (most
+        // steps near a surface that do not reach it).
+        if (shortcuts_ == QueryShortcuts::kNone) return false;
+        if (clearance_.SegmentIsClear(origin, direction, max_distance)) return true;
+        return shortcuts_ == QueryShortcuts::kClearanceAndBalls &&
+               balls_->LeavingQueryFindsNothing(origin, direction, max_distance);
+    }
+
     const mc::KernelMedium& MediumOf(int /*region*/) const { return medium_; }
     int Regions() const { return 1; }
 
     const EmbreeScene& Scene() const { return scene_; }
+    /// \pre built with QueryShortcuts::kClearanceAndBalls
+    const BoundingBallGrid& Balls() const { return *balls_; }
     const Vec3& Up() const { return up_; }
 
   private:
     EmbreeScene scene_;
     ClearanceGrid clearance_;
-    bool use_clearance_;
+    std::optional<BoundingBallGrid> balls_;  ///< built for kClearanceAndBalls only
+    QueryShortcuts shortcuts_;
     mc::KernelMedium medium_;
     Vec3 up_;
     double n_outside_;

@@ -199,8 +199,8 @@ TEST_CASE("the clearance shortcut changes nothing: same tally with and without i
     t.translate = {0.0, 0.0, 5.0};
     const TriangleMesh sphere = BuildShape(s, t);
     const Medium medium = MakeMedium(0.01, 0.99, 0.0, 1.3);
-    const MeshGeometry fast(sphere, medium, kUp, 1.0, true);
-    const MeshGeometry plain(sphere, medium, kUp, 1.0, false);
+    const MeshGeometry fast(sphere, medium, kUp, 1.0, QueryShortcuts::kClearance);
+    const MeshGeometry plain(sphere, medium, kUp, 1.0, QueryShortcuts::kNone);
     const mc::Tally a = test::RunKernel(fast, config, 0, 3000);
     const mc::Tally b = test::RunKernel(plain, config, 0, 3000);
     CHECK(a == b);

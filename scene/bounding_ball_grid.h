@@ -1,0 +1,168 @@
+#pragma once
+// Per-cell bounding balls of a triangle mesh, the curved form of a per-cell bounding plane: for
+// every cell of a coarse grid over the mesh's bounding box, its "reach" (a ball R about the
+// cell's centre o) and a "safe ball" S that no face within the reach enters. A segment whose
+// two ends lie in R and in S meets no face: R and S are convex, so the whole segment stays in
+// R n S, and a face point there would be a face point within the reach inside S. The mesh
+// geometry (mesh_geometry.h) uses it after the clearance grid (clearance_grid.h) to skip the ray
+// query of a step near the surface that does not reach it, most of the steps within a few mean
+// free paths of a surface. The clearance grid cannot skip those (its bound is the distance to
+// the nearest face in any direction); the safe ball reaches up to the faces on one side.
+// docs/rendering.md#mesh-query-shortcuts states it, docs/guide/speed.md the effect.
+//
+// Construction:
+//   1. cells of side h_x, h_y, h_z, as cubic as the box allows, about kTargetCells in all;
+//   2. the reach of cell c: the ball about its centre o of radius rho = half its diagonal plus
+//      kReachCells h_min, so that a step of up to kReachCells h_min from the cell ends in it;
+//   3. the triangles within rho + m of o (m the margin below; exact closest-point distance in
+//      double [Eri2005 5.1.5], a sliver by its bounding box, a superset);
+//   4. none: every segment in the reach is clear; otherwise n = their area-weighted mean
+//      outward normal and, for each candidate centre x = o - D n, D = 0 and rho 2^k
+//      (k = 0 ... 10), the safe radius r(x) = min over the triangles of dist(x, T) - 2 m: the
+//      largest ball about x that none of them enters. A plane is the limit D -> infinity
+//      (D = 1024 rho is within rho / 2000 of it across the reach); a convex surface seen from
+//      inside (a sphere) is best matched near its centre of curvature; D = 0 is the exact
+//      clearance. The cell keeps the candidate whose safe ball reaches farthest towards the
+//      faces along n, r(x) - D. x is rounded to float first and r(x) computed from the float
+//      x, then r^2 is rounded down to float: rounding only shrinks the ball. A cell whose faces
+//      face every way (no mean normal) keeps D = 0.
+//
+// Two more ways a step is answered from the grid (docs/rendering.md#mesh-query-shortcuts):
+//   - hops: a segment whose end leaves its cell's region is followed to the (proposed) point
+//     where it leaves, a hair inside; that point must pass the region's test, and the rest of
+//     the segment is checked in the region of the cell it is in, up to kHops regions. Each
+//     piece has both ends in one region, so the union is clear; the pieces' joints are within
+//     a few roundings of the segment, far inside the margin;
+//   - the facing cone (LeavingQueryFindsNothing, for the kernel's query from inside, which
+//     only accepts faces it leaves through, d . n_T > 0): per cell the float mean normal a and
+//     spread >= max over the gathered faces of |n_T - a| (n_T exactly EmbreeScene's unit normal),
+//     rounded up, plus kFacingSlack. Then d . n_T <= d . a + |n_T - a| < 0 for every gathered
+//     face when d . a + spread < 0, and the query's filter rejects them all; faces not gathered
+//     lie outside the reach, which the segment does not leave. This answers the step that
+//     starts on the surface (after a reflection, after entry), which no safe ball holds.
+//
+// Exactness (why a skipped query finds nothing). The query (embree_scene.h) traces in float
+// from p - s d to p + (L + s) d, s = 2^-20 G (G = the largest absolute vertex coordinate, the
+// scene scale of embree_scene.h), plus the float rounding of the ray and of the vertices, a few
+// float ulps of G: well within m = 2^-14 G of the double segment [p, p + L d]. So every point
+// t the query could find lies within m / 2 of a point y of the segment. The test asks for both
+// ends in the reach shrunk by m and in the safe ball; y (a convex combination) is then in both
+// (the double rounding of the squared distances is below 1e-9 G). A face point t within m / 2
+// of y lies within rho of o, so its triangle T was gathered, and |t - x| < r + m / 2 <
+// dist(x, T): a contradiction. The same margin covers the rounding of the closest-point
+// distances. Non-finite input fails the comparisons: no skip.
+//
+// References: [Eri2005] C. Ericson, "Real-Time Collision Detection", Morgan Kaufmann 2005,
+// section 5.1.5 (closest point on a triangle to a point).
+
+#include <cstdint>
+#include <vector>
+
+#include "scene/triangle_mesh.h"
+
+namespace sssval::scene {
+
+class BoundingBallGrid {
+  public:
+    /// About this many cells in all (32 bytes each: 4 MiB).
+    static constexpr double kTargetCells = 131072.0;  // 2^17
+    static constexpr int kMaxCellsPerAxis = 512;
+    /// The reach beyond the cell, in units of the shortest cell side.
+    static constexpr double kReachCells = 2.0;
+
+    /// \brief The balls of a mesh with at least one triangle, indices in range.
+    explicit BoundingBallGrid(const TriangleMesh& mesh);
+
+    /// \brief Whether the segment from p to p + length d (d a unit vector) certainly meets no
+    /// face, and no ray query from p along d within length could find one (see above). A
+    /// segment that leaves its cell's region is followed into the next cell's, up to kHops
+    /// regions in all.
+    bool SegmentIsClear(const Vec3& p, const Vec3& d, double length) const {
+        const Ball* ball = nullptr;
+        Vec3 o;
+        if (!Locate(p, ball, o)) return false;
+        const Vec3 x{ball->x, ball->y, ball->z};
+        const Vec3 from_start = p - x;
+        if (!(Dot(from_start, from_start) < ball->r2)) return false;
+        const Vec3 q = p + length * d;
+        if (Inside(q, x, ball->r2, o)) return true;
+        return ClearBeyond(p, d, length, x, ball->r2, o);
+    }
+
+    /// \brief Whether a leaving ray query (embree_scene.h's Facing::kLeaving, the one of a
+    /// step inside the mesh) from p along d within length finds no face: SegmentIsClear, or
+    /// the end in the cell's reach and d facing away from every face within it (d . n_T < 0,
+    /// which the query's facing filter rejects), the common case of a step from the surface.
+    bool LeavingQueryFindsNothing(const Vec3& p, const Vec3& d, double length) const {
+        if (SegmentIsClear(p, d, length)) return true;
+        const Ball* ball = nullptr;
+        Vec3 o;
+        if (!Locate(p, ball, o)) return false;
+        if (!(Dot(d, Vec3{ball->nx, ball->ny, ball->nz}) + ball->spread < 0.0)) return false;
+        const Vec3 from_o = p + length * d - o;
+        return Dot(from_o, from_o) < inner_radius2_;
+    }
+
+    /// Regions a segment may pass through (SegmentIsClear).
+    static constexpr int kHops = 3;
+    /// Added to the facing cone's spread: covers the rounding of d . axis and of the
+    /// filter's d . n_T (a few 1e-16 each), and |d| = 1 to within 1e-15.
+    static constexpr double kFacingSlack = 1e-9;
+
+    /// The cells whose reach holds no face, those with a safe ball that holds their centre,
+    /// and the rest (whose safe ball skips little); for tests and the guide's numbers.
+    struct Census {
+        std::size_t empty = 0, useful = 0, other = 0;
+    };
+    Census Count() const;
+
+    std::size_t CellsX() const { return nx_; }
+    std::size_t CellsY() const { return ny_; }
+    std::size_t CellsZ() const { return nz_; }
+    /// The reach's radius rho (mm).
+    double Reach() const { return radius_; }
+
+  private:
+    struct Ball;
+    /// The ball of p's cell and the cell's centre o; false outside the grid.
+    bool Locate(const Vec3& p, const Ball*& ball, Vec3& o) const {
+        const double fx = (p.x - lo_.x) * inv_h_.x;
+        const double fy = (p.y - lo_.y) * inv_h_.y;
+        const double fz = (p.z - lo_.z) * inv_h_.z;
+        if (!(fx >= 0.0 && fy >= 0.0 && fz >= 0.0 && fx < nx_f_ && fy < ny_f_ && fz < nz_f_))
+            return false;
+        const auto ix = static_cast<std::size_t>(fx), iy = static_cast<std::size_t>(fy),
+                   iz = static_cast<std::size_t>(fz);
+        ball = &balls_[(iz * ny_ + iy) * nx_ + ix];
+        o = {lo_.x + (static_cast<double>(ix) + 0.5) * h_.x,
+             lo_.y + (static_cast<double>(iy) + 0.5) * h_.y,
+             lo_.z + (static_cast<double>(iz) + 0.5) * h_.z};
+        return true;
+    }
+    /// Whether q lies in the safe ball (x, r2) and in the reach of the cell centred on o (shrunk
+    /// by the margin). A point of the cell lies in the reach: rho - m exceeds half the diagonal
+    /// by far more than the rounding of the cell index.
+    bool Inside(const Vec3& q, const Vec3& x, double r2, const Vec3& o) const {
+        const Vec3 from_x = q - x;
+        if (!(Dot(from_x, from_x) < r2)) return false;
+        const Vec3 from_o = q - o;
+        return Dot(from_o, from_o) < inner_radius2_;
+    }
+    /// The rest of SegmentIsClear once the end lies outside the first cell's region.
+    bool ClearBeyond(const Vec3& p, const Vec3& d, double length, Vec3 x, double r2, Vec3 o) const;
+
+    struct Ball {
+        float x = 0.0f, y = 0.0f, z = 0.0f;     ///< the safe ball's centre
+        float r2 = 0.0f;                        ///< its radius squared (-1: skips nothing)
+        float nx = 0.0f, ny = 0.0f, nz = 0.0f;  ///< the facing cone's axis
+        float spread = 2.0f;  ///< max |n_T - axis| over the faces within reach, + slack
+    };
+    Vec3 lo_, h_, inv_h_;
+    double nx_f_ = 1.0, ny_f_ = 1.0, nz_f_ = 1.0;  ///< the cell counts as doubles
+    std::size_t nx_ = 1, ny_ = 1, nz_ = 1;
+    double radius_ = 0.0;         ///< rho
+    double inner_radius2_ = 0.0;  ///< (rho - m)^2
+    std::vector<Ball> balls_;
+};
+
+}  // namespace sssval::scene
