@@ -49,23 +49,26 @@ bool IsSliver(const Vec3& a, const Vec3& b, const Vec3& c) {
     return !(Length(Cross(b - a, c - a)) > 1e-4 * longest2);
 }
 
-// The squared distance from p to triangle `triangle` of the mesh; for a sliver, to its bounding
-// box (a lower bound, so the safe radius only shrinks).
-double Distance2(const TriangleMesh& mesh, std::uint32_t triangle, const Vec3& p) {
-    const auto& t = mesh.triangles[triangle];
-    const Vec3& a = mesh.vertices[t[0]];
-    const Vec3& b = mesh.vertices[t[1]];
-    const Vec3& c = mesh.vertices[t[2]];
-    if (IsSliver(a, b, c)) {
-        const Vec3 tlo{std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y}),
-                       std::min({a.z, b.z, c.z})};
-        const Vec3 thi{std::max({a.x, b.x, c.x}), std::max({a.y, b.y, c.y}),
-                       std::max({a.z, b.z, c.z})};
-        return DistanceToBox2(p, tlo, thi);
+// A triangle as the construction measures it: its vertices, its bounding box, whether it is a
+// sliver (then measured by the box).
+struct Face {
+    Vec3 a, b, c, lo, hi;
+    bool sliver = false;
+    explicit Face(const Vec3& a_, const Vec3& b_, const Vec3& c_)
+        : a(a_),
+          b(b_),
+          c(c_),
+          lo{std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y}), std::min({a.z, b.z, c.z})},
+          hi{std::max({a.x, b.x, c.x}), std::max({a.y, b.y, c.y}), std::max({a.z, b.z, c.z})},
+          sliver(IsSliver(a, b, c)) {}
+    /// The squared distance from p; for a sliver, to its bounding box (a lower bound, so a
+    /// safe radius only shrinks and a gathering only grows).
+    double Distance2(const Vec3& p) const {
+        if (sliver) return DistanceToBox2(p, lo, hi);
+        const Vec3 r = ClosestPointOnTriangle(p, a, b, c) - p;
+        return Dot(r, r);
     }
-    const Vec3 r = ClosestPointOnTriangle(p, a, b, c) - p;
-    return Dot(r, r);
-}
+};
 
 // The volume of the intersection of two balls of radii a and b whose centres are d apart
 // (the lens of two spherical caps).
@@ -80,8 +83,8 @@ double LensVolume(double a, double b, double d) {
     return kPi * gap * gap * (d * d + 2.0 * d * (a + b) - 3.0 * (a - b) * (a - b)) / (12.0 * d);
 }
 
-// The candidate depths of the safe ball's centre below o: 0 and rho 2^k, k = 0 ... this.
-constexpr int kCandidates = 10;
+// The candidate depths of the safe ball's centre below o: 0 and rho 4^k, k = 0 ... this.
+constexpr int kCandidates = 5;
 
 // The unit normal of a triangle as EmbreeScene computes it (embree_scene.cpp: its facing filter
 // reads this value), zero for a degenerate one.
@@ -181,29 +184,22 @@ BoundingBallGrid::BoundingBallGrid(const TriangleMesh& mesh) {
     };
     std::vector<Vec3> normal_sum(total, Vec3{});
     std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    std::vector<Face> faces;
+    faces.reserve(mesh.triangles.size());
     for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
         const auto& t = mesh.triangles[i];
-        const Vec3& a = mesh.vertices[t[0]];
-        const Vec3& b = mesh.vertices[t[1]];
-        const Vec3& c = mesh.vertices[t[2]];
-        const Vec3 area_normal = Cross(b - a, c - a);  // twice the area times the unit normal
-        const Vec3 tlo{std::min({a.x, b.x, c.x}), std::min({a.y, b.y, c.y}),
-                       std::min({a.z, b.z, c.z})};
-        const Vec3 thi{std::max({a.x, b.x, c.x}), std::max({a.y, b.y, c.y}),
-                       std::max({a.z, b.z, c.z})};
-        const bool sliver = IsSliver(a, b, c);
-        const auto [x0, x1] = range(tlo.x - gather, thi.x + gather, lo_.x, h_.x, nx_);
-        const auto [y0, y1] = range(tlo.y - gather, thi.y + gather, lo_.y, h_.y, ny_);
-        const auto [z0, z1] = range(tlo.z - gather, thi.z + gather, lo_.z, h_.z, nz_);
+        const Face& f =
+            faces.emplace_back(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
+        const Vec3 area_normal = Cross(f.b - f.a, f.c - f.a);  // twice the area times the normal
+        const auto [x0, x1] = range(f.lo.x - gather, f.hi.x + gather, lo_.x, h_.x, nx_);
+        const auto [y0, y1] = range(f.lo.y - gather, f.hi.y + gather, lo_.y, h_.y, ny_);
+        const auto [z0, z1] = range(f.lo.z - gather, f.hi.z + gather, lo_.z, h_.z, nz_);
         for (std::size_t z = z0; z <= z1; ++z)
             for (std::size_t y = y0; y <= y1; ++y)
                 for (std::size_t x = x0; x <= x1; ++x) {
                     const Vec3 o = centre_of(x, y, z);
-                    if (!(DistanceToBox2(o, tlo, thi) <= gather2)) continue;
-                    if (!sliver) {
-                        const Vec3 r = ClosestPointOnTriangle(o, a, b, c) - o;
-                        if (!(Dot(r, r) <= gather2)) continue;
-                    }
+                    if (!(DistanceToBox2(o, f.lo, f.hi) <= gather2)) continue;
+                    if (!(f.Distance2(o) <= gather2)) continue;
                     const std::size_t cell = (z * ny_ + y) * nx_ + x;
                     normal_sum[cell] = normal_sum[cell] + area_normal;
                     pairs.emplace_back(static_cast<std::uint32_t>(cell),
@@ -247,11 +243,11 @@ BoundingBallGrid::BoundingBallGrid(const TriangleMesh& mesh) {
                 ball.r2 = -1.0f;
                 for (int k = -1; k <= kCandidates; ++k) {
                     if (k >= 0 && !(length > 0.0)) break;
-                    const double depth = k < 0 ? 0.0 : std::ldexp(radius_, k);
+                    const double depth = k < 0 ? 0.0 : std::ldexp(radius_, 2 * k);
                     const Vec3 centre = FloatPoint(o - depth * n);
                     double nearest2 = inf;
                     for (std::uint32_t i = first[cell]; i < first[cell + 1]; ++i)
-                        nearest2 = std::min(nearest2, Distance2(mesh, triangles[i], centre));
+                        nearest2 = std::min(nearest2, faces[triangles[i]].Distance2(centre));
                     const double safe = std::sqrt(nearest2) - 2.0 * margin;
                     if (!(safe > 0.0)) continue;
                     const double volume = LensVolume(radius_, safe, Length(o - centre));

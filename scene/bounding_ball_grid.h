@@ -17,8 +17,8 @@
 //   3. the triangles within rho + m of o (m the margin below; exact closest-point distance in
 //      double [Eri2005 5.1.5], a sliver by its bounding box, a superset);
 //   4. none: every segment in the reach is clear; otherwise n = their area-weighted mean
-//      outward normal and, for each candidate centre x = o - D n, D = 0 and rho 2^k
-//      (k = 0 ... 10), the safe radius r(x) = min over the triangles of dist(x, T) - 2 m: the
+//      outward normal and, for each candidate centre x = o - D n, D = 0 and rho 4^k
+//      (k = 0 ... 5), the safe radius r(x) = min over the triangles of dist(x, T) - 2 m: the
 //      largest ball about x that none of them enters. A plane is the limit D -> infinity
 //      (D = 1024 rho is within rho / 2000 of it across the reach); a convex surface seen from
 //      inside (a sphere) is best matched near its centre of curvature; D = 0 is the exact

@@ -50,9 +50,17 @@ MeshGeometry::MeshGeometry(const TriangleMesh& mesh, const Medium& medium, const
       n_outside_(n_outside) {
     if (!std::isfinite(n_outside) || !(n_outside > 0.0))
         RejectValue("n_outside", n_outside, "must be finite and > 0");
-    if (shortcuts == QueryShortcuts::kClearanceAndBalls) balls_.emplace(mesh);
     scene_.AddMesh(mesh);
     scene_.Commit();
+}
+
+const BoundingBallGrid& MeshGeometry::BuildBalls() const {
+    const std::lock_guard<std::mutex> lock(balls_mutex_);
+    if (!built_) {
+        built_ = std::make_unique<const BoundingBallGrid>(scene_.Mesh(0));
+        balls_.store(built_.get(), std::memory_order_release);
+    }
+    return *built_;
 }
 
 mc::Interface MeshGeometry::NextInterfaceWithin(const Vec3& origin, const Vec3& direction,

@@ -25,10 +25,13 @@
 // the query would), so results do not depend on them (docs/rendering.md#mesh-query-shortcuts).
 // Distances are double on the double mesh.
 //
-// Thread safety: every member is const after construction; any number of threads may trace
-// photons through one MeshGeometry at once.
+// Thread safety: every member is const after construction but for the safe balls, built once
+// under a mutex on first use; any number of threads may trace photons through one
+// MeshGeometry at once.
 
-#include <optional>
+#include <atomic>
+#include <memory>
+#include <mutex>
 
 #include "core/errors.h"
 #include "mc/geometry.h"
@@ -81,21 +84,28 @@ class MeshGeometry {
         if (shortcuts_ == QueryShortcuts::kNone) return false;
         if (clearance_.SegmentIsClear(origin, direction, max_distance)) return true;
         return shortcuts_ == QueryShortcuts::kClearanceAndBalls &&
-               balls_->LeavingQueryFindsNothing(origin, direction, max_distance);
+               Balls().LeavingQueryFindsNothing(origin, direction, max_distance);
     }
 
     const mc::KernelMedium& MediumOf(int /*region*/) const { return medium_; }
     int Regions() const { return 1; }
 
     const EmbreeScene& Scene() const { return scene_; }
-    /// \pre built with QueryShortcuts::kClearanceAndBalls
-    const BoundingBallGrid& Balls() const { return *balls_; }
+    /// The safe balls, built on the first call (by the first step that gets past the clearance
+    /// grid): a renderer that never walks inside, the diffusion pipeline, does not pay for them.
+    const BoundingBallGrid& Balls() const {
+        const BoundingBallGrid* balls = balls_.load(std::memory_order_acquire);
+        return balls ? *balls : BuildBalls();
+    }
     const Vec3& Up() const { return up_; }
 
   private:
     EmbreeScene scene_;
     ClearanceGrid clearance_;
-    std::optional<BoundingBallGrid> balls_;  ///< built for kClearanceAndBalls only
+    const BoundingBallGrid& BuildBalls() const;
+    mutable std::mutex balls_mutex_;                         ///< guards the building
+    mutable std::unique_ptr<const BoundingBallGrid> built_;  ///< owns what balls_ points to
+    mutable std::atomic<const BoundingBallGrid*> balls_{nullptr};
     QueryShortcuts shortcuts_;
     mc::KernelMedium medium_;
     Vec3 up_;
