@@ -126,6 +126,9 @@ void MeshSphere(benchmark::State& state, scene::QueryShortcuts shortcuts) {
     medium.n = 1.3;
     const scene::MeshGeometry geometry(scene::BuildShape(sphere, place), medium, {0.0, 0.0, -1.0},
                                        1.0, shortcuts);
+    // The safe balls are built on the first step that needs them: build them before the clock.
+    if (shortcuts == scene::QueryShortcuts::kClearanceAndBalls)
+        benchmark::DoNotOptimize(geometry.Balls());
     Run(state, geometry, config, 20'000);
     state.counters["queries_per_step"] = QueriesPerStep(geometry, config);
 }
