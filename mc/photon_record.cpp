@@ -27,14 +27,19 @@ PhotonRecord::PhotonRecord(const TallyLayout& layout, const TallyOptions& option
       options_(options),
       x_(static_cast<std::size_t>(layout.Cells()), 0.0),
       flag_(static_cast<std::size_t>(layout.Cells()), 0),
+      touched_(static_cast<std::size_t>(layout.Cells()), 0),
       absorbed_(static_cast<std::size_t>(layout.layers), 0.0) {
     if (options.angle_bins > 0) inv_angle_width_ = options.angle_bins / (0.5 * std::numbers::pi);
     if (options.xy_bins > 0) inv_xy_width_ = options.xy_bins / (2.0 * options.xy_half_width);
     if (options.path_bins > 0) inv_path_width_ = options.path_bins / options.path_max;
-    if (options.z_bins > 0) inv_dz_ = 1.0 / options.dz;
+    if (options.z_bins > 0) {
+        inv_dz_ = 1.0 / options.dz;
+        z_bins_ = layout.z_bins;
+        depth_base_ = layout.DepthIndex(0);
+        radial_depth_base_ = layout.RadialDepthIndex(0, 0);
+    }
     // MCML's da = pi / (2 na) [Wang1995, mcmlio.c ReadNzNrNa]; ia = floor(alpha / da).
     if (options.alpha_bins > 0) inv_alpha_width_ = options.alpha_bins / (0.5 * std::numbers::pi);
-    touched_.reserve(64);
 }
 
 void PhotonRecord::Exit(bool transmitted, const Vec3& pos, double cos_exit, double w, int scatters,
@@ -108,12 +113,13 @@ void PhotonRecord::Finish(Tally& tally, std::uint64_t collisions) {
     if (lost_ != 0.0) Add(kLost, lost_);
     specular_ = roulette_ = lost_ = 0.0;
 
-    tally.AddPhoton(x_.data(), touched_.data(), static_cast<int>(touched_.size()), collisions);
-    for (int cell : touched_) {
-        x_[static_cast<std::size_t>(cell)] = 0.0;
-        flag_[static_cast<std::size_t>(cell)] = 0;
+    tally.AddPhoton(x_.data(), touched_.data(), touched_count_, collisions);
+    for (int k = 0; k < touched_count_; ++k) {
+        const auto cell = static_cast<std::size_t>(touched_[static_cast<std::size_t>(k)]);
+        x_[cell] = 0.0;
+        flag_[cell] = 0;
     }
-    touched_.clear();
+    touched_count_ = 0;
 }
 
 }  // namespace sssval::mc

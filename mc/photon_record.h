@@ -56,14 +56,16 @@ class PhotonRecord {
     /// \brief Weight dw absorbed at `pos` (the A(z), A(r, z) tallies, TallyOptions::z_bins).
     /// The kernel calls it only when those tallies are on (TracePhoton's kAbsorptionAt), on
     /// top of Absorbed(region), which keeps the per-layer and total absorption.
+    /// Called at every collision: the cell indices come from offsets fixed at construction
+    /// (depth_base_, radial_depth_base_), not from TallyLayout's chain of section sizes.
     void AbsorbAt(const Vec3& pos, double dw) {
         const double fz = pos.z * inv_dz_;
         // z < 0 cannot happen inside flat layers; a mesh's z can be anything: clamp to 0.
-        const int iz = fz < layout_.z_bins ? (fz > 0 ? static_cast<int>(fz) : 0) : layout_.z_bins;
+        const int iz = fz < z_bins_ ? (fz > 0 ? static_cast<int>(fz) : 0) : z_bins_;
         const int bin = radial_.Bin(Radius(pos));
         const int ir = bin < 0 ? layout_.radial_bins : bin;
-        Add(layout_.DepthIndex(iz), dw);
-        Add(layout_.RadialDepthIndex(ir, iz), dw);
+        Add(depth_base_ + iz, dw);                              // layout_.DepthIndex(iz)
+        Add(radial_depth_base_ + ir * (z_bins_ + 1) + iz, dw);  // RadialDepthIndex(ir, iz)
     }
     /// Net weight created by roulette (+ survival boost, - termination).
     void RouletteGain(double dw) { roulette_ += dw; }
@@ -92,10 +94,13 @@ class PhotonRecord {
     double Radius(const Vec3& pos) const {
         return euclidean_ ? Length(pos - center_) : std::sqrt(pos.x * pos.x + pos.y * pos.y);
     }
+    // A cell is listed once per photon however often it is hit, so touched_ never holds more
+    // than every cell: sized so once, it needs no capacity check (nor the reallocation code
+    // that a push_back inlines into every caller, AbsorbAt's collision path among them).
     void Add(int cell, double v) {
         if (!flag_[cell]) {
             flag_[cell] = 1;
-            touched_.push_back(cell);
+            touched_[static_cast<std::size_t>(touched_count_++)] = cell;
         }
         x_[cell] += v;
     }
@@ -105,9 +110,11 @@ class PhotonRecord {
     TallyOptions options_;
     double inv_angle_width_ = 0.0, inv_xy_width_ = 0.0, inv_path_width_ = 0.0;
     double inv_dz_ = 0.0, inv_alpha_width_ = 0.0;
+    int z_bins_ = 0, depth_base_ = 0, radial_depth_base_ = 0;  // AbsorbAt's cells
     std::vector<double> x_;
     std::vector<unsigned char> flag_;
-    std::vector<int> touched_;
+    std::vector<int> touched_;  ///< Cells() entries, the first touched_count_ in use
+    int touched_count_ = 0;
     std::vector<double> absorbed_;
     double specular_ = 0.0, roulette_ = 0.0, lost_ = 0.0;
     bool euclidean_ = false;

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -79,9 +82,58 @@ Uint128 FixedMagnitude(double magnitude) {
            static_cast<std::uint64_t>(low);
 }
 
+// a + b + carry_in into *out, returning the carry out (the adc instruction on x86-64; GCC
+// spills unsigned __int128 chains through the stack, which cost twice as many instructions
+// here; so do local copies of the limbs, measured).
+inline unsigned char AddCarry(unsigned char carry_in, std::uint64_t a, std::uint64_t b,
+                              std::uint64_t* out) {
+#if defined(__x86_64__)
+    unsigned long long sum;
+    const unsigned char carry = _addcarry_u64(carry_in, a, b, &sum);
+    *out = sum;
+    return carry;
+#else
+    const Uint128 t = static_cast<Uint128>(a) + b + carry_in;
+    *out = static_cast<std::uint64_t>(t);
+    return static_cast<unsigned char>(t >> 64);
+#endif
+}
+
+// Adds k and k^2 to the accumulators of a non-negative k < 2^63, the case of every
+// contribution in [0, 8): s1 gets k through one carry chain and s2 the 126-bit square through
+// another, with no branch and no loop. The same integers as the general path (CellSums::Add
+// below), so the sums are bitwise those of it.
+inline void AddSmallMagnitude(CellSums& cell, std::uint64_t k) {
+    unsigned char c = AddCarry(0, cell.s1[0], k, &cell.s1[0]);
+    c = AddCarry(c, cell.s1[1], 0, &cell.s1[1]);
+    AddCarry(c, cell.s1[2], 0, &cell.s1[2]);
+    const Uint128 square = static_cast<Uint128>(k) * k;
+    c = AddCarry(0, cell.s2[0], static_cast<std::uint64_t>(square), &cell.s2[0]);
+    c = AddCarry(c, cell.s2[1], static_cast<std::uint64_t>(square >> 64), &cell.s2[1]);
+    c = AddCarry(c, cell.s2[2], 0, &cell.s2[2]);
+    c = AddCarry(c, cell.s2[3], 0, &cell.s2[3]);
+    AddCarry(c, cell.s2[4], 0, &cell.s2[4]);
+}
+
+// x * 2^60 rounded half away from zero for x in [0, 8): FixedMagnitude's first branch.
+inline std::uint64_t SmallFixed(double x) {
+    const double y = x * CellSums::kScale;   // exact; < 2^63
+    auto k = static_cast<std::uint64_t>(y);  // truncation
+    if (y - static_cast<double>(k) >= 0.5) ++k;
+    return k;
+}
+
+// The contributions x in [0, 8) that the fast path takes (every absorption and exit weight of
+// a photon that roulette has not boosted past 8; -0.0 included, whose k is 0).
+constexpr double kSmallContribution = 0x1p3;
+
 }  // namespace
 
 void CellSums::Add(double x) {
+    if (x >= 0.0 && x < kSmallContribution) {
+        AddSmallMagnitude(*this, SmallFixed(x));
+        return;
+    }
     const bool negative = x < 0;
     const Uint128 k = FixedMagnitude(negative ? -x : x);
     // sum k: sign-extend the 128-bit magnitude to 192 bits, negated when x < 0.
@@ -226,9 +278,20 @@ void Tally::AddPhoton(const double* x, const int* touched, int touched_count,
                       std::uint64_t collisions) {
     ++photons_;
     events_ += collisions;
+    // A photon of the MCML tallies touches ~200 cells spread over 1.1 * 10^5 (7.3 MB of
+    // accumulators): fetching the lines a few cells ahead overlaps their cache misses instead of
+    // taking them one at a time (not measured on its own: the shared machine's CPU times are
+    // too noisy for a few per cent).
+    constexpr int kPrefetchAhead = 8;
     for (int k = 0; k < touched_count; ++k) {
+        if (k + kPrefetchAhead < touched_count)
+            __builtin_prefetch(&cells_[static_cast<std::size_t>(touched[k + kPrefetchAhead])], 1);
         const int cell = touched[k];
         const double v = x[cell];
+        if (v >= 0.0 && v < kSmallContribution) {  // the usual case: CellSums::Add's fast path
+            AddSmallMagnitude(cells_[static_cast<std::size_t>(cell)], SmallFixed(v));
+            continue;
+        }
         // Far beyond anything roulette can produce (tally.h); also stops a NaN from reaching
         // the integer conversion.
         if (!(std::abs(v) < CellSums::kMaxContribution))

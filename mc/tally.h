@@ -79,7 +79,8 @@ struct TallyOptions {
 };
 
 /// Exact moments of one cell: sum of k and sum of k^2 over photons, k = round(x * 2^60).
-struct CellSums {
+/// One cache line each (64 bytes, aligned): a photon's update of a cell touches one line.
+struct alignas(64) CellSums {
     std::uint64_t s1[3] = {0, 0, 0};        ///< sum of k, signed 192-bit two's complement
     std::uint64_t s2[5] = {0, 0, 0, 0, 0};  ///< sum of k^2, unsigned 320-bit (little-endian)
 
