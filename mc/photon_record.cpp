@@ -27,7 +27,7 @@ PhotonRecord::PhotonRecord(const TallyLayout& layout, const TallyOptions& option
       options_(options),
       x_(static_cast<std::size_t>(layout.Cells()), 0.0),
       flag_(static_cast<std::size_t>(layout.Cells()), 0),
-      touched_(static_cast<std::size_t>(layout.Cells()), 0),
+      touched_(static_cast<std::size_t>(std::min(layout.Cells(), 256)), 0),
       absorbed_(static_cast<std::size_t>(layout.layers), 0.0) {
     if (options.angle_bins > 0) inv_angle_width_ = options.angle_bins / (0.5 * std::numbers::pi);
     if (options.xy_bins > 0) inv_xy_width_ = options.xy_bins / (2.0 * options.xy_half_width);
@@ -40,6 +40,13 @@ PhotonRecord::PhotonRecord(const TallyLayout& layout, const TallyOptions& option
     }
     // MCML's da = pi / (2 na) [Wang1995, mcmlio.c ReadNzNrNa]; ia = floor(alpha / da).
     if (options.alpha_bins > 0) inv_alpha_width_ = options.alpha_bins / (0.5 * std::numbers::pi);
+}
+
+[[gnu::noinline]] void PhotonRecord::GrowTouched() {
+    // Called only when every slot is in use, so touched_count_ < Cells() cells are listed and
+    // one more fits; doubling keeps the growth rare.
+    const std::size_t cells = x_.size();
+    touched_.resize(std::min(cells, std::max<std::size_t>(2 * touched_.size(), 1)));
 }
 
 void PhotonRecord::Exit(bool transmitted, const Vec3& pos, double cos_exit, double w, int scatters,

@@ -94,12 +94,13 @@ class PhotonRecord {
     double Radius(const Vec3& pos) const {
         return euclidean_ ? Length(pos - center_) : std::sqrt(pos.x * pos.x + pos.y * pos.y);
     }
-    // A cell is listed once per photon however often it is hit, so touched_ never holds more
-    // than every cell: sized so once, it needs no capacity check (nor the reallocation code
-    // that a push_back inlines into every caller, AbsorbAt's collision path among them).
+    // A cell is listed once per photon however often it is hit, so touched_ never needs more
+    // than every cell; it grows out of line (GrowTouched), so that the hot path holds no
+    // reallocation code (a push_back's kept AbsorbAt from being inlined into the kernel).
     void Add(int cell, double v) {
         if (!flag_[cell]) {
             flag_[cell] = 1;
+            if (touched_count_ == static_cast<int>(touched_.size())) GrowTouched();
             touched_[static_cast<std::size_t>(touched_count_++)] = cell;
         }
         x_[cell] += v;
@@ -113,7 +114,8 @@ class PhotonRecord {
     int z_bins_ = 0, depth_base_ = 0, radial_depth_base_ = 0;  // AbsorbAt's cells
     std::vector<double> x_;
     std::vector<unsigned char> flag_;
-    std::vector<int> touched_;  ///< Cells() entries, the first touched_count_ in use
+    void GrowTouched();
+    std::vector<int> touched_;  ///< at most Cells() entries, the first touched_count_ in use
     int touched_count_ = 0;
     std::vector<double> absorbed_;
     double specular_ = 0.0, roulette_ = 0.0, lost_ = 0.0;
