@@ -42,9 +42,9 @@ const TriangleMesh& Validated(const TriangleMesh& mesh) {
 }  // namespace
 
 MeshGeometry::MeshGeometry(const TriangleMesh& mesh, const Medium& medium, const Vec3& up,
-                           double n_outside, bool use_clearance)
+                           double n_outside, QueryShortcuts shortcuts)
     : clearance_(Validated(mesh)),
-      use_clearance_(use_clearance),
+      shortcuts_(shortcuts),
       medium_(CheckedKernelMedium(medium)),
       up_(UnitUp(up)),
       n_outside_(n_outside) {
@@ -52,6 +52,15 @@ MeshGeometry::MeshGeometry(const TriangleMesh& mesh, const Medium& medium, const
         RejectValue("n_outside", n_outside, "must be finite and > 0");
     scene_.AddMesh(mesh);
     scene_.Commit();
+}
+
+const BoundingBallGrid& MeshGeometry::BuildBalls() const {
+    const std::lock_guard<std::mutex> lock(balls_mutex_);
+    if (!built_) {
+        built_ = std::make_unique<const BoundingBallGrid>(scene_.Mesh(0));
+        balls_.store(built_.get(), std::memory_order_release);
+    }
+    return *built_;
 }
 
 mc::Interface MeshGeometry::NextInterfaceWithin(const Vec3& origin, const Vec3& direction,
@@ -62,10 +71,10 @@ mc::Interface MeshGeometry::NextInterfaceWithin(const Vec3& origin, const Vec3& 
         return {hit.distance, -hit.normal, n_outside_, medium_.n, 0};
     }
     // No face within the free path: the query's own answer, without the query.
-    if (use_clearance_ && clearance_.SegmentIsClear(origin, direction, max_distance))
-        return {kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
+    const mc::Interface none{kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
+    if (SkipsQuery(origin, direction, max_distance)) return none;
     const SurfaceHit hit = scene_.Intersect(origin, direction, max_distance, Facing::kLeaving);
-    if (!hit.Found()) return {kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
+    if (!hit.Found()) return none;
     const int beyond = Dot(hit.normal, up_) >= 0.0 ? mc::kOutsideTop : mc::kOutsideBottom;
     return {hit.distance, hit.normal, medium_.n, n_outside_, beyond};
 }
