@@ -40,7 +40,8 @@ seconds() {  # wall seconds of a command; its stderr (the accounting lines) to $
     start=$(date +%s.%N)
     SSSVAL_MC_TIMING=1 "$@" >/dev/null 2>"$work/err"
     end=$(date +%s.%N)
-    echo "$end - $start" | bc -l
+    # printf: bc writes ".09" without its leading zero, which is not a JSON number.
+    printf '%.6f\n' "$(echo "$end - $start" | bc -l)"
 }
 accounting=()  # "run N, P process(es): <the timing line>", every run's
 keep_accounting() {  # run label
@@ -71,7 +72,7 @@ done
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 t1=$(median "${ones[@]}")
 t2=$(median "${twos[@]}")
-speedup=$(echo "$t1 / $t2" | bc -l)
+speedup=$(printf '%.4f' "$(echo "$t1 / $t2" | bc -l)")
 printf 'mpi_scaling: %s photons, 1 thread per process, median of %s runs\n' "$photons" "$runs"
 printf '  1 process   %8.2f s (runs: %s)\n' "$t1" "${ones[*]}"
 printf '  2 processes %8.2f s (runs: %s; mpirun start-up alone %.2f s)\n' "$t2" "${twos[*]}" "$t_start"
