@@ -6,11 +6,16 @@
 
 namespace sssval {
 
+/// \brief Seconds on one of the kernel's clocks (clock_gettime).
+inline double ClockSeconds(clockid_t clock) {
+    timespec t{};
+    clock_gettime(clock, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 /// \brief CPU seconds used by this process so far (CLOCK_PROCESS_CPUTIME_ID).
 inline double ProcessCpuSeconds() {
-    timespec t{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+    return ClockSeconds(CLOCK_PROCESS_CPUTIME_ID);
 }
 
 /// \brief Wall seconds since this process started (exec, before the dynamic loader and main),
@@ -20,9 +25,7 @@ double ProcessAgeSeconds();
 
 /// \brief CPU seconds used by the calling thread so far (CLOCK_THREAD_CPUTIME_ID).
 inline double ThreadCpuSeconds() {
-    timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+    return ClockSeconds(CLOCK_THREAD_CPUTIME_ID);
 }
 
 }  // namespace sssval
