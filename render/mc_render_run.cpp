@@ -16,6 +16,7 @@
 #include "core/atomic_file.h"
 #include "core/bounded_read.h"
 #include "core/errors.h"
+#include "core/results_version.h"
 #include "core/sha256.h"
 #include "core/stop_signals.h"
 #include "mc/photon_abort.h"
@@ -303,11 +304,32 @@ void CheckSumsConsistent(const McRenderSums& sums, double wall_seconds) {
     }
 }
 
+// A checkpoint's samples can be continued only by a build whose renderer computes the same
+// estimate: results versions differ exactly when some image would (core/results_version.h), and
+// adding this build's samples to another estimator's sums would give an image neither computes.
+void CheckSameResultsVersions(const nlohmann::json& header) {
+    if (!header.contains("render_results_version") || !header.contains("mc_results_version"))
+        throw BadInput(
+            "a checkpoint of an older sssval (without its results versions): render again "
+            "without --resume");
+    const int render_version = header.at("render_results_version").get<int>();
+    const int mc_version = header.at("mc_results_version").get<int>();
+    if (render_version != kRenderResultsVersion || mc_version != kMcResultsVersion)
+        throw BadInput("its samples are of render results version " +
+                       std::to_string(render_version) + " (MC " + std::to_string(mc_version) +
+                       "), this build's are " + std::to_string(kRenderResultsVersion) + " (MC " +
+                       std::to_string(kMcResultsVersion) +
+                       "): the two estimates cannot be summed; render again without --resume");
+}
+
 }  // namespace
 
 void WriteMcRenderCheckpoint(const std::string& path, const nlohmann::json& header,
                              const McRenderSums& sums, double wall_seconds) {
     nlohmann::json h = header;
+    // What the sums are estimates of: a resumed render adds this build's samples to them.
+    h["mc_results_version"] = kMcResultsVersion;
+    h["render_results_version"] = kRenderResultsVersion;
     h["width"] = sums.width;
     h["height"] = sums.height;
     h["samples"] = sums.samples;
@@ -360,6 +382,7 @@ McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path) {
         McRenderCheckpoint c;
         c.header = nlohmann::json::parse(bytes.substr(at, header_size));
         at += header_size;
+        CheckSameResultsVersions(c.header);
         const int w = c.header.at("width").get<int>(), h = c.header.at("height").get<int>();
         if (w < 1 || h < 1 || w > kMaxImageDimension || h > kMaxImageDimension)
             throw BadInput("image size out of range");

@@ -71,7 +71,9 @@ void WriteMcRenderCheckpoint(const std::string& path, const nlohmann::json& head
 ///        or one whose header and sums disagree (samples 0, paths != samples x pixels x 3,
 ///        lost paths above paths, a negative radiance sum or second moment, a mask sum outside
 ///        [0, samples], a negative depth sum)
-///        (the digest, the magic, sizes that disagree with the header)
+///        (the digest, the magic, sizes that disagree with the header), or one written by a
+///        build of other results versions (core/results_version.h), whose samples this build's
+///        must not be added to
 McRenderCheckpoint ReadMcRenderCheckpoint(const std::string& path);
 
 }  // namespace sssval::render

@@ -15,6 +15,7 @@
 
 #include "core/atomic_file.h"
 #include "core/errors.h"
+#include "core/results_version.h"
 #include "core/sha256.h"
 #include "core/stop_signals.h"
 #include "mc/photon_abort.h"
@@ -254,7 +255,8 @@ McRunOutcome RunMc(const McConfig& config, McRunState state, const McRunControl&
 
 namespace {
 
-constexpr int kCheckpointFormatVersion = 2;
+// 3: the MC results version the tally is of (core/results_version.h), in the digest too.
+constexpr int kCheckpointFormatVersion = 3;
 
 // The integrity digest of a checkpoint (issue 14, point 4): SHA-256 over the canonical text of
 // everything the checkpoint holds. The reader recomputes it from the values it parsed (the
@@ -262,12 +264,12 @@ constexpr int kCheckpointFormatVersion = 2;
 // checkpoint assembled from two runs, gives a different digest.
 // config_text and tally_text are McConfigToJson(config).dump() and Tally::ToJson().dump().
 std::string CheckpointDigest(const std::string& version, const std::string& git,
-                             const std::string& config_text, const McRunState& state,
-                             const std::string& tally_text) {
+                             std::uint64_t results_version, const std::string& config_text,
+                             const McRunState& state, const std::string& tally_text) {
     Sha256 hash;
     for (const std::string& part :
          {std::string("sssval-mc-checkpoint"), std::to_string(kCheckpointFormatVersion), version,
-          git, config_text, std::to_string(state.tally.photons()),
+          git, std::to_string(results_version), config_text, std::to_string(state.tally.photons()),
           nlohmann::json(state.wall_seconds).dump(), tally_text}) {
         // Length-prefixed, so that no two different field lists give the same byte stream.
         hash.Update(std::to_string(part.size()) + ":");
@@ -284,12 +286,14 @@ void WriteMcCheckpoint(const std::string& path, const McConfig& config, const Mc
     checkpoint["format_version"] = kCheckpointFormatVersion;
     checkpoint["version"] = kVersion;
     checkpoint["git"] = kGitRevision;
+    checkpoint["mc_results_version"] = kMcResultsVersion;
     checkpoint["config"] = McConfigToJson(config);
     checkpoint["photons"] = state.tally.photons();
     checkpoint["wall_seconds"] = state.wall_seconds;
     checkpoint["tally"] = state.tally.ToJson();
-    checkpoint["sha256"] = CheckpointDigest(kVersion, kGitRevision, checkpoint["config"].dump(),
-                                            state, checkpoint["tally"].dump());
+    checkpoint["sha256"] =
+        CheckpointDigest(kVersion, kGitRevision, kMcResultsVersion, checkpoint["config"].dump(),
+                         state, checkpoint["tally"].dump());
     WriteFileAtomically(path, checkpoint.dump() + "\n");
 }
 
@@ -309,9 +313,18 @@ McCheckpoint ParseMcCheckpoint(std::string text, const std::string& name) {
         doc.Fail(JsonPointer("/format_version"),
                  "unsupported version (this program reads " +
                      std::to_string(kCheckpointFormatVersion) +
-                     ", with an integrity digest; start the run again)");
-    doc.CheckObject(JsonPointer(""), {"format", "format_version", "version", "git", "config",
-                                      "photons", "wall_seconds", "tally", "sha256"});
+                     ", with its results version and an integrity digest; start the run again)");
+    doc.CheckObject(JsonPointer(""),
+                    {"format", "format_version", "version", "git", "mc_results_version", "config",
+                     "photons", "wall_seconds", "tally", "sha256"});
+    // The photons to come are added to the tally's: both must be of the same estimator (results
+    // versions differ exactly when some tally would).
+    const std::uint64_t results_version = doc.Unsigned(JsonPointer("/mc_results_version"));
+    if (results_version != static_cast<std::uint64_t>(kMcResultsVersion))
+        doc.Fail(JsonPointer("/mc_results_version"),
+                 "the tally is of MC results version " + std::to_string(results_version) +
+                     ", this build's is " + std::to_string(kMcResultsVersion) +
+                     ": the two cannot be summed; start the run again");
     McCheckpoint checkpoint;
     checkpoint.git = doc.String(JsonPointer("/git"));
     ReadMcConfig(doc, JsonPointer("/config"), checkpoint.config);
@@ -338,7 +351,7 @@ McCheckpoint ParseMcCheckpoint(std::string text, const std::string& name) {
     if (checkpoint.state.tally.photons() > checkpoint.config.ResolvedPhotons())
         doc.Fail(JsonPointer("/photons"), "exceeds config.photons");
     const std::string digest =
-        CheckpointDigest(doc.String(JsonPointer("/version")), checkpoint.git,
+        CheckpointDigest(doc.String(JsonPointer("/version")), checkpoint.git, results_version,
                          McConfigToJson(checkpoint.config).dump(), checkpoint.state,
                          checkpoint.state.tally.ToJson().dump());
     if (doc.String(JsonPointer("/sha256")) != digest)

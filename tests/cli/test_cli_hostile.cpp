@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/results_version.h"
 #include "tests/cli/mc_cli_support.h"
 
 using namespace sssval::test;
@@ -172,6 +173,17 @@ TEST_CASE("hostile: a tampered or foreign checkpoint is refused; a stale tempora
     digit = digit == '0' ? '1' : '0';
     resume_refused(cell, "integrity digest");
     resume_refused(Replace(checkpoint, "\"sha256\":\"", "\"sha256\":\"0"), "integrity digest");
+    // Written by a build whose tallies are another estimator's: summing the two is refused
+    // before the digest is looked at (which the edit breaks too).
+    const std::string results_version =
+        "\"mc_results_version\":" + std::to_string(sssval::kMcResultsVersion);
+    REQUIRE(checkpoint.find(results_version) != std::string::npos);
+    resume_refused(
+        Replace(checkpoint, results_version,
+                "\"mc_results_version\":" + std::to_string(sssval::kMcResultsVersion + 1)),
+        "the tally is of MC results version " + std::to_string(sssval::kMcResultsVersion + 1));
+    resume_refused(Replace(checkpoint, "\"format_version\":3", "\"format_version\":2"),
+                   "unsupported version");
     resume_refused(Replace(checkpoint, "\"format\":\"sssval-mc-checkpoint\"", "\"format\":\"x\""),
                    "not an sssval mc checkpoint");
     resume_refused("[1, 2, 3]", "not an sssval mc checkpoint");

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/results_version.h"
+#include "core/sha256.h"
 #include "render/mc_render_run.h"
 #include "tests/render/render_test_files.h"
 
@@ -35,6 +37,18 @@ McRenderSums SmallSums() {
     sums.steps = 17;
     sums.lost_paths = 1;
     return sums;
+}
+
+// The checkpoint's bytes with `from` replaced by `to` (of the same length, so the header's size
+// prefix stays right) and the digest recomputed: a well-formed file another build could write.
+std::string Rewritten(std::string bytes, const std::string& from, const std::string& to) {
+    constexpr std::size_t kDigestChars = 64;  // SHA-256 in hex, the file's last bytes
+    const std::size_t at = bytes.find(from);
+    REQUIRE(at != std::string::npos);
+    REQUIRE(from.size() == to.size());
+    bytes.replace(at, from.size(), to);
+    const std::string body = bytes.substr(0, bytes.size() - kDigestChars);
+    return body + sssval::Sha256Hex(body);
 }
 
 std::string Refusal(const std::string& path) {
@@ -107,6 +121,39 @@ TEST_CASE("An altered, truncated, foreign or older render checkpoint is refused"
 
     CHECK_THAT(Refusal((dir / "missing.bin").string()), Contains("missing.bin"));
     CHECK_THAT(Refusal(dir.string()), Contains("directory"));
+}
+
+TEST_CASE("A checkpoint of other results versions is refused: its samples are another estimate",
+          "[checkpoint]") {
+    const auto dir = Scratch("checkpoint_versions");
+    const std::string good = (dir / "good.bin").string();
+    WriteMcRenderCheckpoint(good, {{"seed", 3}}, SmallSums(), 1.0);
+    const std::string bytes = ReadBytes(good);
+    const std::string path = (dir / "other.bin").string();
+
+    // The unaltered file reads (the rewrite below is what makes the difference).
+    WriteBytes(path, Rewritten(bytes, "\"seed\":3", "\"seed\":4"));
+    CHECK(Refusal(path) == "accepted");
+
+    const std::string render_now = std::to_string(sssval::kRenderResultsVersion);
+    const std::string render_other = std::to_string(sssval::kRenderResultsVersion + 1);
+    REQUIRE(render_now.size() == render_other.size());
+    WriteBytes(path, Rewritten(bytes, "\"render_results_version\":" + render_now,
+                               "\"render_results_version\":" + render_other));
+    CHECK_THAT(Refusal(path), Contains(path) &&
+                                  Contains("render results version " + render_other) &&
+                                  Contains("render again without --resume"));
+
+    const std::string mc_now = std::to_string(sssval::kMcResultsVersion);
+    const std::string mc_other = std::to_string(sssval::kMcResultsVersion + 1);
+    REQUIRE(mc_now.size() == mc_other.size());
+    WriteBytes(path, Rewritten(bytes, "\"mc_results_version\":" + mc_now,
+                               "\"mc_results_version\":" + mc_other));
+    CHECK_THAT(Refusal(path), Contains("(MC " + mc_other + ")"));
+
+    // Written before checkpoints held their versions: the key is missing.
+    WriteBytes(path, Rewritten(bytes, "\"render_results_version\"", "\"render_results_versioN\""));
+    CHECK_THAT(Refusal(path), Contains("without its results versions"));
 }
 
 TEST_CASE("A checkpoint claiming a larger image than its sums hold is refused before allocating",
