@@ -72,6 +72,7 @@ void WriteOutputs(const Plan& plan, const render::McRenderOutcome& outcome) {
     summary["spp"] = outcome.sums.samples;
     summary["seed"] = plan.options.seed;
     summary["wall_seconds"] = outcome.wall_seconds;
+    summary["prepare_seconds"] = outcome.prepare_seconds;
     summary["paths"] = outcome.sums.paths;
     summary["rays"] = outcome.sums.rays;
     summary["steps"] = outcome.sums.steps;

@@ -171,7 +171,10 @@ McRenderOutcome RunMcRender(const RenderScene& scene, const McRenderOptions& opt
     const StopSignals signals(control.handle_signals, &mc::RequestPhotonAbort);
     McRenderOutcome out;
     out.sums = std::move(start);
+    const auto prepare_begin = Clock::now();
+    scene.PrepareWalks();
     const auto begin = Clock::now();
+    out.prepare_seconds = Seconds(begin - prepare_begin);
     auto last_checkpoint = begin;
     auto wall = [&] { return start_wall + Seconds(Clock::now() - begin); };
     auto checkpoint = [&] {

@@ -42,8 +42,11 @@ struct McRenderControl {
 
 struct McRenderOutcome {
     McRenderSums sums;
-    double wall_seconds = 0.0;  ///< over every invocation of this render
-    std::string stop_reason;    ///< "spp", "target_rel_error", "time_limit" or "interrupted"
+    double wall_seconds = 0.0;  ///< rendering samples, over every invocation of this render
+    /// This invocation's building of the walk geometry (RenderScene::PrepareWalks), before the
+    /// samples' clock starts.
+    double prepare_seconds = 0.0;
+    std::string stop_reason;  ///< "spp", "target_rel_error", "time_limit" or "interrupted"
     int signal = 0;
     double worst_rel_error = 0.0;  ///< MaskedRelativeError at the end
 };

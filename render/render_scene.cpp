@@ -113,6 +113,12 @@ const TranslucentObject* RenderScene::Translucent(int object) const {
     return walk->object.get();
 }
 
+void RenderScene::PrepareWalks() const {
+    for (std::size_t i = 0; i < walks_.size(); ++i)
+        if (const TranslucentObject* object = Translucent(static_cast<int>(i)))
+            (void)object->mesh->Balls();
+}
+
 bool RenderScene::Occluded(const Vec3& x, const Vec3& w, double distance, const Vec3& n,
                            std::uint64_t& rays) const {
     ++rays;

@@ -82,6 +82,11 @@ class RenderScene {
     /// built on the first call for it (thread-safe; its mesh was validated closed when the
     /// scene was prepared, so building cannot fail on input).
     const TranslucentObject* Translucent(int object) const;
+    /// \brief Builds every translucent object's walk geometry and its mesh query shortcuts
+    ///        now rather than on the first walk, so that an MC render's clock times its samples
+    ///        alone (as a production renderer's render time excludes its scene build). The
+    ///        diffusion pipeline does not call it: it never walks.
+    void PrepareWalks() const;
 
   private:
     // One translucent object's walk geometry, built once on demand.
