@@ -173,6 +173,51 @@ std::vector<Pairing> ObliquePairings(std::span<const ModelInfo* const> models) {
     return rows;
 }
 
+std::vector<ObliqueRow> CompareObliqueRows(const OpticalParams& params, const McXyMap& map,
+                                           double theta_i, double entry_transmittance,
+                                           std::span<const ModelInfo* const> models,
+                                           RadialRange range_mfp, const ModelOptions& model_options,
+                                           bool keep_cells) {
+    const double mfp = params.MeanFreePath();
+    std::vector<ObliqueRow> rows;
+    // Each model's cells once, shared by its rows ("bd" and "bd@total").
+    std::map<const ModelInfo*, ObliqueCells> cells;
+    std::map<const ModelInfo*, std::string> errors;
+    for (const Pairing& p : ObliquePairings(models)) {
+        const ModelInfo* info = p.models[0];
+        ObliqueRow row;
+        row.pairing = p;
+        if (!cells.count(info) && !errors.count(info)) {
+            try {
+                const std::unique_ptr<Profile> profile = info->make(params, model_options);
+                cells[info] =
+                    ObliqueModelCells(*profile, map, theta_i, entry_transmittance, range_mfp, mfp);
+            } catch (const BadInput& e) {
+                errors[info] = std::string("rejected the medium: ") + e.what();
+            }
+        }
+        const bool multiple = p.tally == McTally::kMultiple;
+        if (errors.count(info)) {
+            row.error = errors[info];
+        } else if (multiple && map.multiple.empty()) {
+            row.error =
+                "not compared: the MC run has no multiply scattered map (tallies.xy_multiple)";
+        }
+        if (!row.error.empty()) {
+            rows.push_back(std::move(row));
+            continue;
+        }
+        const ObliqueCells& m = cells[info];
+        row.directional = m.directional;
+        row.flags = m.flags;
+        row.metrics = ObliqueMetricsAgainst(m.cells, multiple ? map.multiple : map.cells, map,
+                                            range_mfp, mfp);
+        if (keep_cells) row.cells = m.cells;
+        rows.push_back(std::move(row));
+    }
+    return rows;
+}
+
 ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, double theta_i,
                                  double entry_transmittance, McXyMap map,
                                  const std::vector<const ModelInfo*>& models, RadialRange range_mfp,
@@ -197,50 +242,8 @@ ObliqueComparison CompareOblique(std::string name, const OpticalParams& params, 
         c.noise_floor_l1 = std::isfinite(mc.noise_floor_l1) ? mc.noise_floor_l1 : 0.0;
     }
 
-    // Each model's cells once, shared by its rows ("bd" and "bd@total").
-    std::map<const ModelInfo*, ObliqueCells> cells;
-    std::map<const ModelInfo*, std::string> errors;
-    for (const Pairing& p : ObliquePairings(models)) {
-        const ModelInfo* info = p.models[0];
-        ObliqueRow row;
-        row.id = p.id;
-        row.model = info->name;
-        row.tally = p.tally;
-        row.part = info->part;
-        if (!cells.count(info) && !errors.count(info)) {
-            try {
-                const std::unique_ptr<Profile> profile = info->make(params, model_options);
-                cells[info] = ObliqueModelCells(*profile, c.map, theta_i, entry_transmittance,
-                                                range_mfp, mfp);
-            } catch (const BadInput& e) {
-                errors[info] = std::string("rejected the medium: ") + e.what();
-            }
-        }
-        const bool multiple = p.tally == McTally::kMultiple;
-        if (errors.count(info)) {
-            row.error = errors[info];
-        } else if (multiple && c.map.multiple.empty()) {
-            row.error =
-                "not compared: the MC run has no multiply scattered map (tallies.xy_multiple)";
-        }
-        if (!row.error.empty()) {
-            c.rows.push_back(std::move(row));
-            continue;
-        }
-        const ObliqueCells& m = cells[info];
-        row.directional = m.directional;
-        row.flags = m.flags;
-        const ObliqueMetrics metrics = ObliqueMetricsAgainst(
-            m.cells, multiple ? c.map.multiple : c.map.cells, c.map, range_mfp, mfp);
-        row.cells = m.cells;
-        row.total_error = metrics.total_error;
-        row.l1 = metrics.l1;
-        row.forward_share = metrics.forward_share;
-        row.near_l1 = metrics.near_l1;
-        row.mid_l1 = metrics.mid_l1;
-        row.far_l1 = metrics.far_l1;
-        c.rows.push_back(std::move(row));
-    }
+    c.rows = CompareObliqueRows(params, c.map, theta_i, entry_transmittance, models, range_mfp,
+                                model_options, true);
     return c;
 }
 
@@ -258,14 +261,14 @@ std::string FormatObliqueTable(const ObliqueComparison& c) {
     out << line;
     for (const ObliqueRow& r : c.rows) {
         if (!r.error.empty()) {
-            out << "  " << r.id << ": " << r.error << "\n";
+            out << "  " << r.pairing.id << ": " << r.error << "\n";
             continue;
         }
         std::snprintf(line, sizeof line, "  %-13s %-9s %-4s %10s %9s %9s %9s %9s %9s\n",
-                      r.id.c_str(), ToString(r.tally), r.directional ? "yes" : "no",
-                      Percent(r.total_error).c_str(), Unsigned(r.l1).c_str(),
-                      Unsigned(r.near_l1).c_str(), Unsigned(r.mid_l1).c_str(),
-                      Unsigned(r.far_l1).c_str(), Share(r.forward_share).c_str());
+                      r.pairing.id.c_str(), ToString(r.pairing.tally), r.directional ? "yes" : "no",
+                      Percent(r.metrics.total_error).c_str(), Unsigned(r.metrics.l1).c_str(),
+                      Unsigned(r.metrics.near_l1).c_str(), Unsigned(r.metrics.mid_l1).c_str(),
+                      Unsigned(r.metrics.far_l1).c_str(), Share(r.metrics.forward_share).c_str());
         out << line;
     }
     return out.str();
@@ -304,13 +307,14 @@ std::string FormatObliqueMarkdown(const std::vector<ObliqueComparison>& comparis
                "flags |\n|---|---|---|---|---|---|---|---|---|---|\n";
         for (const ObliqueRow& r : c.rows) {
             if (!r.error.empty()) {
-                out << "| " << r.id << " | " << r.error << " | | | | | | | | |\n";
+                out << "| " << r.pairing.id << " | " << r.error << " | | | | | | | | |\n";
                 continue;
             }
-            out << "| " << r.id << " | " << ToString(r.tally) << " | "
-                << (r.directional ? "yes" : "no") << " | " << Percent(r.total_error) << " | "
-                << Unsigned(r.l1) << " | " << Unsigned(r.near_l1) << " | " << Unsigned(r.mid_l1)
-                << " | " << Unsigned(r.far_l1) << " | " << Share(r.forward_share) << " | "
+            const ObliqueMetrics& m = r.metrics;
+            out << "| " << r.pairing.id << " | " << ToString(r.pairing.tally) << " | "
+                << (r.directional ? "yes" : "no") << " | " << Percent(m.total_error) << " | "
+                << Unsigned(m.l1) << " | " << Unsigned(m.near_l1) << " | " << Unsigned(m.mid_l1)
+                << " | " << Unsigned(m.far_l1) << " | " << Share(m.forward_share) << " | "
                 << DescribeFlags(r.flags) << " |\n";
         }
         out << "\nFiles: `oblique_map_" << Slug(c.name) << ".csv`, `oblique_cut_" << Slug(c.name)
@@ -328,7 +332,7 @@ std::vector<const ObliqueRow*> ModelColumns(const ObliqueComparison& c) {
     for (const ObliqueRow& r : c.rows) {
         if (!r.error.empty()) continue;
         bool seen = false;
-        for (const ObliqueRow* k : columns) seen = seen || k->model == r.model;
+        for (const ObliqueRow* k : columns) seen = seen || k->ModelName() == r.ModelName();
         if (!seen) columns.push_back(&r);
     }
     return columns;
@@ -344,7 +348,7 @@ std::string FormatObliqueMapCsv(const ObliqueComparison& c, const std::string& c
     const std::vector<const ObliqueRow*> columns = ModelColumns(c);
     out << "x_lo,x_hi,y_lo,y_hi,mc,mc_stderr"
         << (multiple ? ",mc_multiple,mc_multiple_stderr" : "");
-    for (const ObliqueRow* r : columns) out << "," << r->model;
+    for (const ObliqueRow* r : columns) out << "," << r->ModelName();
     out << "\n";
     const int n = c.map.bins;
     for (int iy = 0; iy < n; ++iy)
@@ -375,7 +379,7 @@ std::string FormatObliqueCutCsv(const ObliqueComparison& c, const std::string& c
     for (int iy : rows) out << " " << iy;
     out << " (|y| <= " << FormatSignificant(c.map.edges[rows.back() + 1], 6) << " mm)\n";
     out << "x_lo,x_hi,x_mid,mc,mc_stderr" << (multiple ? ",mc_multiple,mc_multiple_stderr" : "");
-    for (const ObliqueRow* r : columns) out << "," << r->model;
+    for (const ObliqueRow* r : columns) out << "," << r->ModelName();
     out << "\n";
     const double m = static_cast<double>(rows.size());
     // The mean over the cut's rows of one map, and its standard error.

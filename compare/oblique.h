@@ -33,22 +33,27 @@
 
 namespace sssval {
 
-/// One report row of the oblique comparison.
+/// The metrics of one model's cells against one MC map (the file comment defines them,
+/// docs/formulas.md#20-oblique-incidence-in-the-error-table); NaN where a denominator is 0.
+struct ObliqueMetrics {
+    double total_error = 0.0, l1 = 0.0, near_l1 = 0.0, mid_l1 = 0.0, far_l1 = 0.0;
+    double forward_share = 0.0;
+    double mc_in_range = 0.0;       ///< sum of MC cell power in range
+    double mc_forward_share = 0.0;  ///< the MC's forward share
+    double noise_floor_l1 = 0.0;    ///< sum sqrt(2/pi) stderr area / sum MC area
+};
+
+/// One report row of the oblique comparison: a pairing (compare/pairing.h, one model) against
+/// the map of its MC light.
 struct ObliqueRow {
-    std::string id;                   ///< the pairing id: "bd", "bd@total", "dirpole"
-    std::string model;                ///< the registry model
-    McTally tally = McTally::kTotal;  ///< the MC light compared against (total or multiple)
-    LightPart part = LightPart::kMultiple;
+    Pairing pairing;            ///< the row id ("bd", "bd@total", "dirpole"), tally, model
     bool directional = false;   ///< the model depends on theta_i (else: profile at the distance)
     std::string error;          ///< why not compared (then nothing else is set)
     std::vector<double> cells;  ///< cell averages times 1 - F_r(theta_i), [iy * bins + ix]
     unsigned flags = kValid;    ///< union over the in-range cells
-    double total_error = 0.0;
-    double l1 = 0.0;
-    double forward_share = 0.0;
-    double near_l1 = 0.0;  ///< L1 over the in-range cells with centre r < 1 mfp
-    double mid_l1 = 0.0;   ///< 1-5 mfp
-    double far_l1 = 0.0;   ///< > 5 mfp
+    ObliqueMetrics metrics;
+
+    const std::string& ModelName() const { return pairing.models[0]->name; }
 };
 
 /// One medium at one incidence angle.
@@ -79,16 +84,6 @@ struct ObliqueCells {
 ObliqueCells ObliqueModelCells(const Profile& profile, const McXyMap& map, double theta_i,
                                double entry_transmittance, RadialRange range_mfp, double mfp);
 
-/// The metrics of one model's cells against one MC map (the file comment defines them,
-/// docs/formulas.md#20-oblique-incidence-in-the-error-table); NaN where a denominator is 0.
-struct ObliqueMetrics {
-    double total_error = 0.0, l1 = 0.0, near_l1 = 0.0, mid_l1 = 0.0, far_l1 = 0.0;
-    double forward_share = 0.0;
-    double mc_in_range = 0.0;       ///< sum of MC cell power in range
-    double mc_forward_share = 0.0;  ///< the MC's forward share
-    double noise_floor_l1 = 0.0;    ///< sum sqrt(2/pi) stderr area / sum MC area
-};
-
 /// \brief The metrics of model_cells against mc_cells (the map's total or multiply scattered
 ///        cells, McXyMap::cells or McXyMap::multiple), over the cells whose centre lies in
 ///        range_mfp (mean free paths; mfp in mm).
@@ -101,6 +96,17 @@ ObliqueMetrics ObliqueMetricsAgainst(const std::vector<double>& model_cells,
 ///        single-scattering rows have no oblique counterpart (no oblique single-scattering
 ///        model), so an oblique case leaves them out.
 std::vector<Pairing> ObliquePairings(std::span<const ModelInfo* const> models);
+
+/// \brief The rows of `models` (resolved registry models; ObliquePairings) against the map,
+///        each against its MC light (see the file comment); each model's cells are computed once
+///        for all its rows. A model that rejects the medium gives a row with `error` set, not an
+///        exception. Shared by CompareOblique and the sweep's oblique cases.
+/// \param keep_cells keep each row's cells (the CSVs need them; a sweep does not)
+std::vector<ObliqueRow> CompareObliqueRows(const OpticalParams& params, const McXyMap& map,
+                                           double theta_i, double entry_transmittance,
+                                           std::span<const ModelInfo* const> models,
+                                           RadialRange range_mfp, const ModelOptions& model_options,
+                                           bool keep_cells);
 
 /// \brief Compares the rows of `models` (resolved registry models; ObliquePairings) with the
 ///        map, each against its MC light (see the file comment).

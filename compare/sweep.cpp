@@ -67,35 +67,14 @@ void CompareObliqueCase(const SweepCase& c, const McTallies& reference, const Sw
     const McXyMap& map = *reference.xy;
     const double theta = RadiansOf(c.incidence_deg);
     const double mfp = c.params.MeanFreePath();
-    std::map<const ModelInfo*, ObliqueCells> cells;
-    std::map<const ModelInfo*, std::string> errors;
-    for (const Pairing& p : ObliquePairings(options.models)) {
+    for (ObliqueRow& compared :
+         CompareObliqueRows(c.params, map, theta, reference.entry_transmittance, options.models,
+                            options.range_mfp, model_options, false)) {
         ObliqueSweepRow row;
-        row.pairing = p;
-        const ModelInfo* model = p.models[0];
-        if (!cells.count(model) && !errors.count(model)) {
-            try {
-                const std::unique_ptr<Profile> profile = model->make(c.params, model_options);
-                cells[model] = ObliqueModelCells(
-                    *profile, map, theta, reference.entry_transmittance, options.range_mfp, mfp);
-            } catch (const BadInput& e) {
-                errors[model] = e.what();
-            }
-        }
-        if (errors.count(model)) {
-            row.error = errors[model];
-            out.oblique.push_back(std::move(row));
-            continue;
-        }
-        const ObliqueCells& m = cells[model];
-        row.flags = m.flags;
-        row.directional = m.directional;
-        row.metrics =
-            ObliqueMetricsAgainst(m.cells, p.tally == McTally::kMultiple ? map.multiple : map.cells,
-                                  map, options.range_mfp, mfp);
-        if (options.measure_cost) {
+        static_cast<ObliqueRow&>(row) = std::move(compared);
+        if (options.measure_cost && row.error.empty()) {
             const RadialRange range{options.range_mfp.min * mfp, options.range_mfp.max * mfp};
-            row.cost = MeasureEvaluationCost(p, c.params, model_options, range);
+            row.cost = MeasureEvaluationCost(row.pairing, c.params, model_options, range);
         }
         out.oblique.push_back(std::move(row));
     }

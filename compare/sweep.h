@@ -47,13 +47,9 @@ struct SweepCase {
 
 /// One report row of an oblique case: the row's one model over the MC's Rd(x, y) map
 /// (compare/oblique.h), against the map of the row's MC light (the multiply scattered map
-/// for a row against the MC's multiple light, the whole map for one against the total).
-struct ObliqueSweepRow {
-    Pairing pairing;
-    ObliqueMetrics metrics;
-    unsigned flags = kValid;
-    bool directional = false;
-    std::string error;  ///< the model rejected the medium (then the metrics are not set)
+/// for a row against the MC's multiple light, the whole map for one against the total), without
+/// its cells, and what its evaluation costs.
+struct ObliqueSweepRow : ObliqueRow {
     EvaluationCost cost;
 };
 

@@ -52,14 +52,14 @@ TEST_CASE("oblique comparison: a map made of a model gives that model no error",
         // bd: rows bd (against the multiple map) and bd@total; dirpole: one row, the total.
         REQUIRE(c.rows.size() == (std::string(model) == "bd" ? 2u : 1u));
         for (const ObliqueRow& row : c.rows) {
-            CAPTURE(model, row.id, row.total_error, row.l1);
+            CAPTURE(model, row.pairing.id, row.metrics.total_error, row.metrics.l1);
             REQUIRE(row.error.empty());
             // The 4x4 Gauss-Legendre cell rule against nested adaptive quadrature: smooth
             // cells, so both agree to ~1e-5; 1e-3 leaves room for the cell at the entry point.
-            CHECK(std::abs(row.total_error) < 1e-3);
-            CHECK(row.l1 < 1e-3);
+            CHECK(std::abs(row.metrics.total_error) < 1e-3);
+            CHECK(row.metrics.l1 < 1e-3);
             CHECK(row.directional == (std::string(model) == "dirpole"));
-            CHECK_THAT(row.forward_share, WithinAbs(c.mc_forward_share, 1e-4));
+            CHECK_THAT(row.metrics.forward_share, WithinAbs(c.mc_forward_share, 1e-4));
         }
         CHECK_THAT(c.mc_single_share, WithinRel(0.1, 1e-15));
     }
@@ -79,13 +79,13 @@ TEST_CASE("oblique comparison: like for like, M against the multiple map, M@tota
     const ObliqueComparison c =
         CompareOblique("split", p, theta, 1.0, map, {FindModel("bd")}, {0.1, 20.0}, 0.5, 0.2, {});
     REQUIRE(c.rows.size() == 2);
-    CHECK(c.rows[0].id == "bd");
-    CHECK(c.rows[0].tally == McTally::kMultiple);
-    CHECK(c.rows[0].l1 < 1e-3);
-    CHECK(c.rows[1].id == "bd@total");
-    CHECK(c.rows[1].tally == McTally::kTotal);
-    CHECK_THAT(c.rows[1].total_error, WithinAbs(-0.4, 1e-3));
-    CHECK_THAT(c.rows[1].l1, WithinAbs(0.4, 1e-3));
+    CHECK(c.rows[0].pairing.id == "bd");
+    CHECK(c.rows[0].pairing.tally == McTally::kMultiple);
+    CHECK(c.rows[0].metrics.l1 < 1e-3);
+    CHECK(c.rows[1].pairing.id == "bd@total");
+    CHECK(c.rows[1].pairing.tally == McTally::kTotal);
+    CHECK_THAT(c.rows[1].metrics.total_error, WithinAbs(-0.4, 1e-3));
+    CHECK_THAT(c.rows[1].metrics.l1, WithinAbs(0.4, 1e-3));
     // The same cells in both rows; the CSVs carry the model once and both MC maps.
     CHECK(c.rows[0].cells == c.rows[1].cells);
     const std::string csv = FormatObliqueMapCsv(c, "test");
@@ -112,23 +112,23 @@ TEST_CASE("oblique comparison: forward shares, errors and left-out rows", "[obli
     // ss (single scattering only) has no oblique form: left out; bd's multiple row has no
     // multiply scattered map here (not compared), its bd@total row has the whole one.
     REQUIRE(c.rows.size() == 3);
-    CHECK(c.rows[0].id == "bd");
+    CHECK(c.rows[0].pairing.id == "bd");
     CHECK_FALSE(c.rows[0].error.empty());
-    CHECK(c.rows[1].id == "bd@total");
-    CHECK(c.rows[2].id == "dirpole");
+    CHECK(c.rows[1].pairing.id == "bd@total");
+    CHECK(c.rows[2].pairing.id == "dirpole");
     // A radial model on a grid symmetric about x = 0 puts half its light forward, exactly up to
     // rounding; the directional model (and this map made of it) more (0.514 here: the map's
     // outer cells, where the model is nearly symmetric, hold most of the light).
-    CHECK_THAT(c.rows[1].forward_share, WithinAbs(0.5, 1e-12));
-    CHECK(c.rows[2].forward_share > 0.505);
-    CHECK_THAT(c.mc_forward_share, WithinAbs(c.rows[2].forward_share, 1e-4));
+    CHECK_THAT(c.rows[1].metrics.forward_share, WithinAbs(0.5, 1e-12));
+    CHECK(c.rows[2].metrics.forward_share > 0.505);
+    CHECK_THAT(c.mc_forward_share, WithinAbs(c.rows[2].metrics.forward_share, 1e-4));
     // A map scaled by 2 against the same model: total error -50 %, L1 50 %.
     McXyMap doubled = map;
     for (mc::Estimate& e : doubled.cells) e.mean *= 2.0;
     const ObliqueComparison d = CompareOblique("doubled", p, theta, 1.0, doubled,
                                                {FindModel("dirpole")}, {0.1, 20.0}, 0.5, 0.0, {});
-    CHECK_THAT(d.rows[0].total_error, WithinAbs(-0.5, 1e-3));
-    CHECK_THAT(d.rows[0].l1, WithinAbs(0.5, 1e-3));
+    CHECK_THAT(d.rows[0].metrics.total_error, WithinAbs(-0.5, 1e-3));
+    CHECK_THAT(d.rows[0].metrics.l1, WithinAbs(0.5, 1e-3));
     CHECK_THROWS_AS(
         CompareOblique("bad", p, 2.0, 1.0, map, {FindModel("bd")}, {0.1, 20.0}, 0.5, 0.0, {}),
         std::invalid_argument);
