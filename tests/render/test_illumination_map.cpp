@@ -58,6 +58,9 @@ TEST_CASE("illumination map: the same for any thread count", "[illum]") {
     REQUIRE(one.points.size() == three.points.size());
     for (std::size_t i = 0; i < one.points.size(); ++i)
         REQUIRE(one.points[i].irradiance == three.points[i].irradiance);
+    // The typical incidence's sums (render/illumination_map.h) too.
+    CHECK(one.transmitted_power == three.transmitted_power);
+    CHECK(one.incident_cos_power == three.incident_cos_power);
     // The environment of a constant radiance L gives E_t = 2 pi L int (1 - F) mu dmu =
     // pi L (1 - F_dr,ext) on an unoccluded face; the cosine samples estimate it.
     double mean = 0.0;

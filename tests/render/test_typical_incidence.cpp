@@ -164,25 +164,15 @@ TEST_CASE("typical incidence: a uniform environment gives the cosine-weighted me
     }
 }
 
-TEST_CASE("typical incidence: the same for any thread count, none without light",
-          "[illum][incidence]") {
+// Its sums are the same for any thread count: test_illumination_map.cpp, with the map's.
+TEST_CASE("typical incidence: none without light", "[illum][incidence]") {
     scene::Scene s = test::FlatBoxScene({6.0, 2.0, 6.0}, 0.1, 1.0, 1.3);
-    s.environment.kind = scene::Environment::Kind::kConstant;
-    s.environment.radiance = {0.5, 0.25, 1.0};
-    const RenderScene scene(s);
-    IlluminationMapOptions o;
-    o.spacing = 0.4;
-    o.irradiance_samples = 8;
-    o.threads = 1;
-    const IlluminationMap one = BuildIlluminationMap(scene, 0, o);
-    o.threads = 3;
-    const IlluminationMap three = BuildIlluminationMap(scene, 0, o);
-    CHECK(one.transmitted_power == three.transmitted_power);
-    CHECK(one.incident_cos_power == three.incident_cos_power);
-
     s.lights.clear();
     s.environment.kind = scene::Environment::Kind::kNone;
     const RenderScene dark(s);
+    IlluminationMapOptions o;
+    o.spacing = 0.4;
+    o.irradiance_samples = 8;
     const IlluminationMap none = BuildIlluminationMap(dark, 0, o);
     for (int c = 0; c < 3; ++c) CHECK_FALSE(TypicalIncidenceDeg(none, c).has_value());
 }
