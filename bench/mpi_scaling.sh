@@ -7,8 +7,9 @@
 # With each run's accounting (SSSVAL_MC_TIMING, docs/guide/mc.md#where-the-time-of-a-run-goes):
 # per process, wall and CPU seconds of start-up, transport, the synchronisation between batches
 # (and the idle part of it) and the rest, which a shared machine's load leaves readable where the
-# wall times are not. Writes BUILD_DIR/bench/results/mpi_scaling.json.
-# Usage: bench/mpi_scaling.sh [BUILD_DIR] [PHOTONS] [RUNS]   (scripts/bench.sh runs it)
+# wall times are not. Writes JSON_OUT (default BUILD_DIR/bench/results/mpi_scaling.json) with
+# every run's wall time (scripts/speed_table.py reads it).
+# Usage: bench/mpi_scaling.sh [BUILD_DIR] [PHOTONS] [RUNS] [JSON_OUT]   (scripts/bench.sh runs it)
 #
 # 8 * 10^6 photons (about 20 s on one core): mpirun's start-up (0.15-0.4 s here, in the
 # 2-process time) must be small against the run for the speedup to show the run's scaling.
@@ -17,6 +18,7 @@ set -euo pipefail
 build_dir=${1:-build}
 photons=${2:-8000000}
 runs=${3:-3}
+json_out=${4:-$build_dir/bench/results/mpi_scaling.json}
 sssval="$build_dir/sssval"
 mpirun=$(command -v mpirun || true)
 if [ -z "$mpirun" ]; then
@@ -27,8 +29,7 @@ fi
 if [ "$(id -u)" = 0 ]; then
     export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
 fi
-results="$build_dir/bench/results"
-mkdir -p "$results"
+mkdir -p "$(dirname "$json_out")"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 # The semi-infinite skin-like case of bench_mc: albedo 0.99, so photons are long.
@@ -81,11 +82,14 @@ printf '  load average before %s, after %s (2 cores)\n' "$load_before" "$load_af
 printf '  accounting per process (wall/cpu seconds; idle: the wait for the slowest process):\n'
 printf '    %s\n' "${accounting[@]}"
 json_lines=$(printf '"%s",' "${accounting[@]}")
-cat >"$results/mpi_scaling.json.tmp" <<JSON
+ones_json=$(printf '%s,' "${ones[@]}")
+twos_json=$(printf '%s,' "${twos[@]}")
+cat >"$json_out.tmp" <<JSON
 {"photons": $photons, "runs": $runs, "seconds_1_process": $t1, "seconds_2_processes": $t2,
+ "runs_1_process": [${ones_json%,}], "runs_2_processes": [${twos_json%,}],
  "mpirun_startup_seconds": $t_start, "speedup": $speedup, "bitwise_equal": $same,
  "load_before": "$load_before", "load_after": "$load_after",
  "accounting": [${json_lines%,}]}
 JSON
-mv "$results/mpi_scaling.json.tmp" "$results/mpi_scaling.json"
+mv "$json_out.tmp" "$json_out"
 [ "$same" = true ]
