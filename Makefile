@@ -15,7 +15,7 @@ PACKAGES := cmake g++ make pkg-config libembree-dev libeigen3-dev libopenexr-dev
 	python3-pip python3-venv dpkg-dev file
 
 .PHONY: all deps configure build python install package demo docs-figures model-errors test test-fast test-sanitize fuzz \
-	bench format format-check clean
+	bench speed-table format format-check clean
 
 all: build
 
@@ -103,6 +103,15 @@ fuzz: deps
 
 bench: build
 	@bash scripts/bench.sh $(BUILD_DIR)
+
+# Issue 28's speed table in docs/guide/speed.md and docs/guide/speed_table.json: sssval against
+# MCML 1.2.2 (SSSVAL_MCML=path, built by hand), Blender's Cycles, its own plane kernel and one
+# process, 3 alternating rounds (about 6 minutes on 2 idle cores); SPEED_TABLE_FLAGS=--quick for
+# a smoke run that leaves docs/ alone. Debian's python3, for which the Python module is built.
+SPEED_TABLE_PYTHON ?= /usr/bin/python3
+SPEED_TABLE_FLAGS ?=
+speed-table: build
+	$(SPEED_TABLE_PYTHON) scripts/speed_table.py --build $(BUILD_DIR) $(SPEED_TABLE_FLAGS)
 
 FORMAT_SOURCES = $(shell git ls-files '*.cpp' '*.h')
 format:

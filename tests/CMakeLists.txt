@@ -67,6 +67,17 @@ if(TARGET sssval_python)
         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;SSSVAL_CLI=${CMAKE_BINARY_DIR}/sssval;MPLBACKEND=Agg")
 endif()
 
+# scripts/speed_table.py (issue 28's speed table) without MCML or Blender: its table from canned
+# rows, its bad-input lines, and a --quick run of the MCML rows against a fake MCML
+# (tests/scripts; a few seconds).
+if(Python_EXECUTABLE AND TARGET sssval)
+    add_test(NAME speed_table_fast
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_speed_table.py)
+    set_tests_properties(speed_table_fast PROPERTIES LABELS fast
+        ENVIRONMENT "SSSVAL_BUILD=${CMAKE_BINARY_DIR}")
+endif()
+
 # Documentation references (scripts/check_doc_links.py): every docs/<name>.md#<anchor> in the sources
 # and every relative link of README.md and docs/*.md resolves, and no citation of a reference
 # outside the repository remains. Python_EXECUTABLE is set when the Python module is configured.
