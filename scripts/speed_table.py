@@ -257,8 +257,12 @@ def row_rendering(ctx):
     ours = [x for x in runs if x["side"] == "sssval"]
     rate = median([x["photons_per_cpu_s"] for x in ours])
     var = median([x["var_rd_per_photon"] for x in ours])
-    row = {"sssval": "%s photons/CPU s; per-photon var(Rd) %.4f; Rd %.5f" % (
-        fmt_rate(rate), var, median([x["Rd"] for x in ours])),
+    # Rd over all rounds (independent seeds) with its standard error: the two programs' totals
+    # side by side check that the .mci is the same case.
+    photons = sum(x["photons"] for x in ours)
+    rd = sum(x["Rd"] * x["photons"] for x in ours) / photons
+    row = {"sssval": "%s photons/CPU s; per-photon var(Rd) %.4f; Rd %.5f ± %.5f" % (
+        fmt_rate(rate), var, rd, (var / photons) ** 0.5),
         "goal_text": "≥ 20× MCML at ≤ its per-photon variance", "runs": runs}
     if not ctx.mcml:
         return dict(row, peer=mcml_missing(ctx), figure="—", met=None)
@@ -270,9 +274,11 @@ def row_rendering(ctx):
     their_var = sum(x["var_rd_per_photon"] * (x["sub_runs"] - 1) for x in theirs) / dof
     ratio = median([a["photons_per_cpu_s"] / b["photons_per_cpu_s"]
                     for a, b in pairs(ours, theirs)])
-    row["peer"] = "%s photons/CPU s; per-photon var(Rd) %.4f ± %.0f %% (%d sub-runs); Rd %.5f" % (
-        fmt_rate(their_rate), their_var, 100 * (2.0 / dof) ** 0.5, dof + len(theirs),
-        median([x["Rd"] for x in theirs]))
+    photons = sum(x["photons"] for x in theirs)
+    their_rd = sum(x["Rd"] * x["photons"] for x in theirs) / photons
+    row["peer"] = ("%s photons/CPU s; per-photon var(Rd) %.4f ± %.0f %% (%d sub-runs); "
+                   "Rd %.5f ± %.5f" % (fmt_rate(their_rate), their_var, 100 * (2.0 / dof) ** 0.5,
+                                       dof + len(theirs), their_rd, (their_var / photons) ** 0.5))
     if their_var > 0:
         row["figure"] = "%s photons per CPU s at %.2f× MCML's variance" % (fmt_ratio(ratio),
                                                                              var / their_var)
@@ -299,8 +305,10 @@ def row_skin(ctx):
         out = ctx.dir("skin_sssval%d" % r)
         t = run([ctx.cli, "mc", "--mci", mci, "--threads", 1, "--seed", r + 1, "--quiet",
                  "--out", out])
+        rd = ctx.summary(os.path.join(out, "skin.mco.sssval"))["Rd"]
         return dict(side="sssval", round=r, photons=n, wall_s=t["wall_s"], cpu_s=t["cpu_s"],
-                    photons_per_cpu_s=n / t["cpu_s"], **read_rat(os.path.join(out, "skin.mco")))
+                    photons_per_cpu_s=n / t["cpu_s"], var_rd_per_photon=n * rd["stderr"] ** 2,
+                    **read_rat(os.path.join(out, "skin.mco")))
 
     def mcml(r):
         cwd = ctx.dir("skin_mcml%d" % r)
@@ -320,8 +328,11 @@ def row_skin(ctx):
         return "Rd %.4f, A %.4f, Tt %.5f" % tuple(median([x[k] for x in xs])
                                                    for k in ("Rd", "A", "Tt"))
 
-    row = {"sssval": "%s photons/CPU s; %s" % (fmt_rate(rate), totals(ours)),
-           "goal_text": "≥ 20× MCML", "runs": runs}
+    # MCML's per-photon variance is not estimated here: sub-runs would each write the 1.5 MB
+    # .mco of this grid, inside its timing.
+    row = {"sssval": "%s photons/CPU s; per-photon var(Rd) %.4f; %s" % (
+        fmt_rate(rate), median([x["var_rd_per_photon"] for x in ours]), totals(ours)),
+        "goal_text": "≥ 20× MCML", "runs": runs}
     if not ctx.mcml:
         return dict(row, peer=mcml_missing(ctx), figure="—", met=None)
     theirs = [x for x in runs if x["side"] == "mcml"]
