@@ -37,6 +37,7 @@ import argparse
 import datetime
 import json
 import os
+import re
 import resource
 import shlex
 import shutil
@@ -414,15 +415,40 @@ def row_cycles(ctx, scene, label):
              scene, "--cycles-spp", s["cycles_spp"], "--mc-spp", s["cycles_mc_spp"],
              "--repeats", ctx.rounds, "--work", ctx.dir("cycles_" + label)], env=env)
     lines = t["stdout"].strip().splitlines()
-    result = json.loads(lines[-1])
-    ratio = result["ratio_median"]
-    return {"sssval": "%d spp, 2 threads, `wall_seconds`" % s["cycles_mc_spp"],
-            "peer": "Cycles (Blender), %d spp, 2 threads, its render time" % s["cycles_spp"],
+    try:
+        result = json.loads(lines[-1])
+        ratio = result["ratio_median"]
+    except (IndexError, ValueError, KeyError):
+        raise RowFailed("cycles_efficiency.py printed no result line")
+    # Its per-repetition lines: each side's render time and per-sample variance, which say
+    # whether a ratio comes from speed or from noise.
+    runs = []
+    for i, line in enumerate(lines[:-1]):
+        sides = {}
+        for side, m in zip(("sssval", "cycles"), CYCLES_SIDE.finditer(line)):
+            sides[side] = {"seconds": float(m.group(1)), "spp": int(m.group(2)),
+                           "var_per_sample": [float(v) for v in m.group(3).split()]}
+        runs.append(dict(round=i, ratios=result.get("ratios", [None] * (i + 1))[i], **sides))
+
+    def side(name, who):
+        xs = [r[name] for r in runs if name in r]
+        if not xs:
+            return who
+        return "%s: %d spp in %.2f s; per-sample variance R, G, B %s" % (
+            who, xs[0]["spp"], median([x["seconds"] for x in xs]),
+            ", ".join("%.3g" % median([x["var_per_sample"][c] for x in xs]) for c in range(3)))
+
+    return {"sssval": side("sssval", "2 threads, `wall_seconds`"),
+            "peer": side("cycles", "Cycles, 2 threads, its render time"),
             "figure": "R, G, B %s Cycles' efficiency at equal noise" % ", ".join(
                 fmt_ratio(x) for x in ratio),
             "ratio": min(ratio), "goal_text": "≥ 5× in every channel", "met": min(ratio) >= 5.0,
-            "runs": [{"round": i, "ratios": r} for i, r in enumerate(result.get("ratios", []))],
-            "cycles_efficiency": result, "stdout": lines[:-1]}
+            "runs": runs, "cycles_efficiency": result, "stdout": lines[:-1]}
+
+
+# "sssval 13.623 s for 1024 spp, var/sample [18.3856  5.8812  1.003 ]" and Cycles' likewise, in
+# each repetition line of scripts/cycles_efficiency.py.
+CYCLES_SIDE = re.compile(r"(?:sssval|Cycles) ([\d.]+) s for (\d+) spp, var/sample \[([^\]]*)\]")
 
 
 def row_diffusion(ctx):
@@ -472,6 +498,19 @@ CASES = {
 }
 
 
+# Where each row's time goes (the profiles behind a goal not met), relative to docs/guide/: the
+# generated table links them, and docs_fast checks the links once the table is in speed.md.
+PROFILES = {
+    "rendering": "../../mc/README.md#speed",
+    "skin": "#mcmls-tallies-issue-28-goal-1",
+    "cycles-grey": "rendering.md#efficiency-against-cycles",
+    "cycles-disc": "rendering.md#efficiency-against-cycles",
+    "mesh": "#where-the-mesh-kernels-time-goes-issue-28-goal-3",
+    "mpi": "mc.md#where-the-time-of-a-run-goes",
+    "diffusion": "#the-diffusion-renders-fixed-cost-issue-28-goal-5",
+}
+
+
 def measure(ctx, row_id):
     if row_id == "rendering":
         return row_rendering(ctx)
@@ -505,6 +544,7 @@ def table_markdown(rows):
         if row is None:
             continue
         goal, case = CASES[row_id]
+        case += " ([where the time goes](%s))" % PROFILES[row_id]
         when = row["when"] + (" (quick)" if row.get("quick") else "")
         rounds = "%d round%s" % (row["rounds"], "" if row["rounds"] == 1 else "s")
         machine = "%d × %s" % (row["nproc"], row["cpu"])

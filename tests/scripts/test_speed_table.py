@@ -230,3 +230,12 @@ def test_without_mcml_and_with_a_failing_peer(files, tmp_path):
     skin = json.loads(data.read_text())["rows"]["skin"]
     assert "exited 4: broken" in skin["skipped"]
     assert "not measured: failed:" in doc.read_text() and "| 5 |" in doc.read_text()
+
+
+def test_cycles_repetition_line():
+    line = ("rep 0: 1788 object pixels; sssval 13.623 s for 1024 spp, var/sample [18.3856  5.8812"
+            "  1.003 ]; eff [ 4.0885 12.7813 74.9444]; Cycles 6.145 s for 256 spp, var/sample "
+            "[1.2e-01 4.318   0.7207], eff [ 3.2387  9.6479 57.8041]")
+    found = [m.groups() for m in speed_table.CYCLES_SIDE.finditer(line)]
+    assert found == [("13.623", "1024", "18.3856  5.8812  1.003 "),
+                     ("6.145", "256", "1.2e-01 4.318   0.7207")]
