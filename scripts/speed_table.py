@@ -52,15 +52,16 @@ BEGIN = "<!-- speed-table:begin -->"
 END = "<!-- speed-table:end -->"
 ROWS = ("rendering", "skin", "cycles-grey", "cycles-disc", "mesh", "mpi", "diffusion")
 
-# Sizes: a full run takes about 6 minutes of wall on 2 idle cores (docs/guide/speed.md); quick
-# is a smoke test of every command (about a minute). MCML's runs are sized to 10-40 s each.
+# Sizes: a full run takes about 6 minutes of wall on 2 idle cores, about 14 at a load average of
+# 7-9 (docs/guide/speed.md); quick is a smoke test of every command (under a minute). MCML's
+# runs are sized to 10-40 s each.
 SIZES = {
     "full": {
         # MCML: 2e6 photons (about 17 s at 120k/s) in 40 sub-runs for its per-photon variance.
         "rendering_mcml_photons": 2_000_000, "rendering_mcml_runs": 40,
         "rendering_sssval_photons": 10_000_000,
         "skin_photons": 500_000,  # MCML about 19 s at 27k/s, sssval about 7 s
-        "bench_min_time": 2.0,
+        "bench_min_time": 1.0,
         "mpi_photons": 8_000_000,  # about 17 s on one process (goal 4: a run of >= 10 s)
         "cycles_mc_spp": 1024, "cycles_spp": 256,
         "diffusion_size": 64,
@@ -596,11 +597,20 @@ def marker_lines(text, doc):
 
 
 def write_atomic(path, text):
+    """Writes a temporary file beside path and renames it: never a half-written file. The mode
+    is the old file's (mkstemp's is 0600), or what the umask gives a new one."""
     directory = os.path.dirname(os.path.abspath(path))
     fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", dir=directory)
     try:
         with os.fdopen(fd, "w") as f:
             f.write(text)
+        if os.path.exists(path):
+            mode = os.stat(path).st_mode & 0o777
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            mode = 0o666 & ~umask
+        os.chmod(tmp, mode)
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
@@ -633,7 +643,8 @@ class Context:
     def __init__(self, args):
         self.build = os.path.abspath(args.build)
         self.cli = os.path.join(self.build, "sssval")
-        self.mcml = os.environ.get("SSSVAL_MCML") or None
+        mcml = os.environ.get("SSSVAL_MCML")
+        self.mcml = os.path.abspath(mcml) if mcml else None  # MCML runs in its round's directory
         self.rounds = args.rounds
         self.sizes = SIZES["quick" if args.quick else "full"]
         self.work = args.work

@@ -239,3 +239,12 @@ def test_cycles_repetition_line():
     found = [m.groups() for m in speed_table.CYCLES_SIDE.finditer(line)]
     assert found == [("13.623", "1024", "18.3856  5.8812  1.003 "),
                      ("6.145", "256", "1.2e-01 4.318   0.7207")]
+
+
+def test_rewritten_files_keep_their_mode(files):
+    doc, data = files
+    doc.chmod(0o644)
+    data.chmod(0o640)
+    assert run("--table-only", "--doc", doc, "--json", data).returncode == 0
+    assert stat.S_IMODE(doc.stat().st_mode) == 0o644
+    assert stat.S_IMODE(data.stat().st_mode) == 0o640
