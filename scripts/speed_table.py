@@ -538,7 +538,7 @@ def cell(text):
 
 def table_markdown(rows):
     """The Markdown between the markers: one line per row of ROWS present in rows."""
-    out = ["| goal | case | sssval | peer | figure (median) | goal | met | measured | machine "
+    out = ["| goal | case | sssval | peer | figure (median) | target | met | measured | machine "
            "| load avg before → after |", "|---|---|---|---|---|---|---|---|---|---|"]
     for row_id in ROWS:
         row = rows.get(row_id)
