@@ -43,10 +43,11 @@ PhotonRecord::PhotonRecord(const TallyLayout& layout, const TallyOptions& option
 }
 
 [[gnu::noinline]] void PhotonRecord::GrowTouched() {
-    // Called only when every slot is in use, so touched_count_ < Cells() cells are listed and
-    // one more fits; doubling keeps the growth rare.
+    // Called only when every slot is in use, so touched_count_ <= Cells() cells are listed;
+    // Add writes one slot past the listed cells, hence up to Cells() + 1 slots. Doubling keeps
+    // the growth rare.
     const std::size_t cells = x_.size();
-    touched_.resize(std::min(cells, std::max<std::size_t>(2 * touched_.size(), 1)));
+    touched_.resize(std::min(cells + 1, std::max<std::size_t>(2 * touched_.size(), 1)));
 }
 
 void PhotonRecord::Exit(bool transmitted, const Vec3& pos, double cos_exit, double w, int scatters,

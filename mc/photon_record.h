@@ -95,14 +95,20 @@ class PhotonRecord {
         return euclidean_ ? Length(pos - center_) : std::sqrt(pos.x * pos.x + pos.y * pos.y);
     }
     // A cell is listed once per photon however often it is hit, so touched_ never needs more
-    // than every cell; it grows out of line (GrowTouched), so that the hot path holds no
-    // reallocation code (a push_back's kept AbsorbAt from being inlined into the kernel).
+    // than every cell (plus the one spare slot below); it grows out of line (GrowTouched), so
+    // that the hot path holds no reallocation code (a push_back's kept AbsorbAt from being
+    // inlined into the kernel).
+    // Without a branch on "first hit of this cell": the cell is written into the next free
+    // slot every time and counted only when its flag was clear, so the list is the same as
+    // with the branch. On MCML's skin tallies about 40 % of a photon's deposits open a new
+    // cell, in no pattern a predictor can learn; the mispredicted branch cost about as much
+    // as the rest of the tallies (mc/README.md, "MCML's tallies").
     void Add(int cell, double v) {
-        if (!flag_[cell]) {
-            flag_[cell] = 1;
-            if (touched_count_ == static_cast<int>(touched_.size())) GrowTouched();
-            touched_[static_cast<std::size_t>(touched_count_++)] = cell;
-        }
+        if (touched_count_ == static_cast<int>(touched_.size())) GrowTouched();
+        touched_[static_cast<std::size_t>(touched_count_)] = cell;
+        const int seen = flag_[cell];
+        flag_[cell] = 1;
+        touched_count_ += 1 - seen;
         x_[cell] += v;
     }
 
@@ -115,7 +121,7 @@ class PhotonRecord {
     std::vector<double> x_;
     std::vector<unsigned char> flag_;
     void GrowTouched();
-    std::vector<int> touched_;  ///< at most Cells() entries, the first touched_count_ in use
+    std::vector<int> touched_;  ///< at most Cells() + 1 entries, the first touched_count_ in use
     int touched_count_ = 0;
     std::vector<double> absorbed_;
     double specular_ = 0.0, roulette_ = 0.0, lost_ = 0.0;

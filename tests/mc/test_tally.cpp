@@ -181,3 +181,66 @@ TEST_CASE("MeasureRadiusFrom bins exits by Euclidean distance from the centre", 
     CHECK(euclidean.Cell(layout.ArrayIndex(kRdR, 2)).Sum() == 1.0);
     CHECK(euclidean.Cell(layout.ArrayIndex(kRdR, 1)).Sum() == 0.0);
 }
+
+TEST_CASE("PhotonRecord lists every cell once when a photon touches all of them, again and again",
+          "[mc][tally]") {
+    // The smallest layout (one layer, one radial bin: 21 cells, fewer than the touched list's
+    // first 256 slots) with each photon hitting every cell, most of them twice: the list's
+    // spare slot and the counting without a branch (photon_record.h, Add) must still give each
+    // cell its per-photon total once. The reference adds the totals worked out by hand here
+    // through CellSums::Add, one photon at a time.
+    SimulationConfig c;
+    c.stack.layers = {Layer{0.1, 1.0, 0.0, 1.0, sssval::kInfinity}};
+    c.tallies.radial = {1.0, 1};
+    const TallyLayout layout = LayoutFor(c.tallies, 1);
+    REQUIRE(layout.Cells() == 21);
+    Tally t(layout);
+    PhotonRecord record(layout, c.tallies);
+    std::vector<CellSums> reference(static_cast<std::size_t>(layout.Cells()));
+    for (int photon = 0; photon < 3; ++photon) {
+        const double w = 0.125 * (photon + 1);  // exact binary fractions: sums exact in double
+        std::vector<double> total(static_cast<std::size_t>(layout.Cells()), 0.0);
+        auto expect = [&](int cell, double x) { total[static_cast<std::size_t>(cell)] += x; };
+        for (int round = 0; round < 2; ++round) {
+            for (bool transmitted : {false, true}) {
+                const int base = transmitted ? kTtUnscattered : kRdUnscattered;
+                const int total_cell = transmitted ? kTtTotal : kRdTotal;
+                const int overflow = transmitted ? kTtOverflow : kRdOverflow;
+                // Rd(r), Rd_single(r), Rd_multiple(r) follow each other (so do the Tt arrays).
+                const int all = transmitted ? kTtR : kRdR;
+                for (int scatters = 0; scatters < 3; ++scatters) {  // r = 0.5: bin 0
+                    record.Exit(transmitted, {0.5, 0.0, 0.0}, 1.0, w, scatters, 1.0);
+                    expect(total_cell, w);
+                    expect(base + scatters, w);
+                    expect(layout.ArrayIndex(static_cast<ArrayCell>(all), 0), w);
+                    if (scatters > 0)
+                        expect(layout.ArrayIndex(static_cast<ArrayCell>(all + scatters), 0), w);
+                }
+                record.Exit(transmitted, {0.0, 2.0, 0.0}, 1.0, w, 2, 1.0);  // beyond r_max
+                expect(total_cell, w);
+                expect(base + 2, w);
+                expect(overflow, w);
+            }
+        }
+        record.Specular(w);
+        expect(kRSpecular, w);
+        record.Absorbed(0) += 2 * w;
+        expect(layout.AbsorbedIndex(0), 2 * w);
+        expect(kAbsorbedTotal, 2 * w);
+        record.RouletteGain(-w);
+        expect(kRouletteGain, -w);
+        record.Lost(w);
+        expect(kLost, w);
+        record.Finish(t, 1);
+        for (int cell = 0; cell < layout.Cells(); ++cell) {
+            const double x = total[static_cast<std::size_t>(cell)];
+            REQUIRE(x != 0.0);  // every cell touched: the case under test
+            reference[static_cast<std::size_t>(cell)].Add(x);
+        }
+    }
+    REQUIRE(t.photons() == 3);
+    for (int cell = 0; cell < layout.Cells(); ++cell) {
+        INFO("cell " << cell);
+        CHECK(t.Cell(cell) == reference[static_cast<std::size_t>(cell)]);
+    }
+}
