@@ -117,47 +117,19 @@ float FloatBelow(double x) {
 
 }  // namespace
 
-BoundingBallGrid::BoundingBallGrid(const TriangleMesh& mesh) {
-    // The box and cells as the clearance grid lays them out (clearance_grid.cpp), coarser.
+BoundingBallGrid::BoundingBallGrid(const TriangleMesh& mesh)
+    : grid_(GridLayout::Over(mesh, kTargetCells, kMaxCellsPerAxis)) {
     const double inf = std::numeric_limits<double>::infinity();
-    Vec3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
-    double scene_scale = 0.0;  // embree_scene.h's: the largest absolute vertex coordinate
-    for (const auto& t : mesh.triangles)
-        for (const std::uint32_t v : t) {
-            const Vec3& p = mesh.vertices[v];
-            lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-            hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-            scene_scale = std::max({scene_scale, std::fabs(p.x), std::fabs(p.y), std::fabs(p.z)});
-        }
-    if (!(scene_scale > 0.0)) scene_scale = 1.0;  // as EmbreeScene::Commit
-    const Vec3 extent = hi - lo;
-    const double pad = 1e-9 * std::max({extent.x, extent.y, extent.z, scene_scale});
-    lo = lo - Vec3{pad, pad, pad};
-    const Vec3 size = extent + Vec3{2 * pad, 2 * pad, 2 * pad};
-    const double volume =
-        std::max(size.x, 1e-300) * std::max(size.y, 1e-300) * std::max(size.z, 1e-300);
-    const double side = std::cbrt(volume / kTargetCells);
-    auto cells = [&](double length) {
-        return static_cast<std::size_t>(
-            std::clamp(std::ceil(length / side), 1.0, double{kMaxCellsPerAxis}));
-    };
-    nx_ = cells(size.x);
-    ny_ = cells(size.y);
-    nz_ = cells(size.z);
-    nx_f_ = static_cast<double>(nx_);
-    ny_f_ = static_cast<double>(ny_);
-    nz_f_ = static_cast<double>(nz_);
-    lo_ = lo;
-    h_ = {size.x / nx_f_, size.y / ny_f_, size.z / nz_f_};
-    inv_h_ = {1.0 / h_.x, 1.0 / h_.y, 1.0 / h_.z};
+    const Vec3 h = grid_.h;
+    const double scene_scale = grid_.scene_scale;  // embree_scene.h's
 
     // The margin of the header's argument, m = 2^-14 S: 64 times the query's backing-up.
     const double margin = scene_scale / 16384.0;
-    const double beyond = kReachCells * std::min({h_.x, h_.y, h_.z});
-    radius_ = 0.5 * Length(h_) + beyond;
+    const double beyond = kReachCells * std::min({h.x, h.y, h.z});
+    radius_ = 0.5 * Length(h) + beyond;
     const double inner = radius_ - margin;
     inner_radius2_ = inner * inner;
-    const std::size_t total = nx_ * ny_ * nz_;
+    const std::size_t total = grid_.nx * grid_.ny * grid_.nz;
     balls_.assign(total, Ball{});
     if (!(beyond > 2.0 * margin)) {  // cells thinner than the margin: no cell can skip
         for (Ball& b : balls_) b.r2 = -1.0f;
@@ -168,15 +140,10 @@ BoundingBallGrid::BoundingBallGrid(const TriangleMesh& mesh) {
     // Which triangles come within rho + m of which cell centres: (cell, triangle) pairs.
     const double gather = radius_ + margin;
     const double gather2 = gather * gather;
-    auto centre_of = [&](std::size_t x, std::size_t y, std::size_t z) {
-        return Vec3{lo_.x + (static_cast<double>(x) + 0.5) * h_.x,
-                    lo_.y + (static_cast<double>(y) + 0.5) * h_.y,
-                    lo_.z + (static_cast<double>(z) + 0.5) * h_.z};
-    };
     // The cells whose centre lies in [a, b] along one axis (centre = lo + (i + 1/2) h).
-    auto range = [](double a, double b, double origin, double h, std::size_t n) {
-        const double first = std::ceil((a - origin) / h - 0.5) - 1.0;  // one more each side:
-        const double last = std::floor((b - origin) / h - 0.5) + 1.0;  // rounding only adds
+    auto range = [](double a, double b, double origin, double side, std::size_t n) {
+        const double first = std::ceil((a - origin) / side - 0.5) - 1.0;  // one more each side:
+        const double last = std::floor((b - origin) / side - 0.5) + 1.0;  // rounding only adds
         const double top = static_cast<double>(n) - 1.0;
         return std::pair<std::size_t, std::size_t>{
             static_cast<std::size_t>(std::clamp(first, 0.0, top)),
@@ -191,16 +158,16 @@ BoundingBallGrid::BoundingBallGrid(const TriangleMesh& mesh) {
         const Face& f =
             faces.emplace_back(mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]);
         const Vec3 area_normal = Cross(f.b - f.a, f.c - f.a);  // twice the area times the normal
-        const auto [x0, x1] = range(f.lo.x - gather, f.hi.x + gather, lo_.x, h_.x, nx_);
-        const auto [y0, y1] = range(f.lo.y - gather, f.hi.y + gather, lo_.y, h_.y, ny_);
-        const auto [z0, z1] = range(f.lo.z - gather, f.hi.z + gather, lo_.z, h_.z, nz_);
+        const auto [x0, x1] = range(f.lo.x - gather, f.hi.x + gather, grid_.lo.x, h.x, grid_.nx);
+        const auto [y0, y1] = range(f.lo.y - gather, f.hi.y + gather, grid_.lo.y, h.y, grid_.ny);
+        const auto [z0, z1] = range(f.lo.z - gather, f.hi.z + gather, grid_.lo.z, h.z, grid_.nz);
         for (std::size_t z = z0; z <= z1; ++z)
             for (std::size_t y = y0; y <= y1; ++y)
                 for (std::size_t x = x0; x <= x1; ++x) {
-                    const Vec3 o = centre_of(x, y, z);
+                    const Vec3 o = grid_.Centre(x, y, z);
                     if (!(DistanceToBox2(o, f.lo, f.hi) <= gather2)) continue;
                     if (!(f.Distance2(o) <= gather2)) continue;
-                    const std::size_t cell = (z * ny_ + y) * nx_ + x;
+                    const std::size_t cell = grid_.Index(x, y, z);
                     normal_sum[cell] = normal_sum[cell] + area_normal;
                     pairs.emplace_back(static_cast<std::uint32_t>(cell),
                                        static_cast<std::uint32_t>(i));
@@ -217,12 +184,12 @@ BoundingBallGrid::BoundingBallGrid(const TriangleMesh& mesh) {
         std::vector<std::uint32_t> next(first.begin(), first.end() - 1);
         for (const auto& [cell, triangle] : pairs) triangles[next[cell]++] = triangle;
     }
-    for (std::size_t z = 0; z < nz_; ++z)
-        for (std::size_t y = 0; y < ny_; ++y)
-            for (std::size_t x = 0; x < nx_; ++x) {
-                const std::size_t cell = (z * ny_ + y) * nx_ + x;
+    for (std::size_t z = 0; z < grid_.nz; ++z)
+        for (std::size_t y = 0; y < grid_.ny; ++y)
+            for (std::size_t x = 0; x < grid_.nx; ++x) {
+                const std::size_t cell = grid_.Index(x, y, z);
                 Ball& ball = balls_[cell];
-                const Vec3 o = centre_of(x, y, z);
+                const Vec3 o = grid_.Centre(x, y, z);
                 const Vec3 of = FloatPoint(o);
                 ball = Ball{static_cast<float>(of.x), static_cast<float>(of.y),
                             static_cast<float>(of.z), std::numeric_limits<float>::max()};
@@ -305,18 +272,15 @@ bool BoundingBallGrid::ClearBeyond(const Vec3& p, const Vec3& d, double length, 
 
 BoundingBallGrid::Census BoundingBallGrid::Count() const {
     Census census;
-    for (std::size_t z = 0; z < nz_; ++z)
-        for (std::size_t y = 0; y < ny_; ++y)
-            for (std::size_t x = 0; x < nx_; ++x) {
-                const Ball& b = balls_[(z * ny_ + y) * nx_ + x];
+    for (std::size_t z = 0; z < grid_.nz; ++z)
+        for (std::size_t y = 0; y < grid_.ny; ++y)
+            for (std::size_t x = 0; x < grid_.nx; ++x) {
+                const Ball& b = balls_[grid_.Index(x, y, z)];
                 if (b.r2 == std::numeric_limits<float>::max()) {
                     ++census.empty;
                     continue;
                 }
-                const Vec3 o{lo_.x + (static_cast<double>(x) + 0.5) * h_.x,
-                             lo_.y + (static_cast<double>(y) + 0.5) * h_.y,
-                             lo_.z + (static_cast<double>(z) + 0.5) * h_.z};
-                const Vec3 r = o - Vec3{b.x, b.y, b.z};
+                const Vec3 r = grid_.Centre(x, y, z) - Vec3{b.x, b.y, b.z};
                 if (Dot(r, r) < b.r2)
                     ++census.useful;
                 else

@@ -58,6 +58,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "scene/grid_layout.h"
 #include "scene/triangle_mesh.h"
 
 namespace sssval::scene {
@@ -94,13 +95,24 @@ class BoundingBallGrid {
     /// the end in the cell's reach and d facing away from every face within it (d . n_T < 0,
     /// which the query's facing filter rejects), the common case of a step from the surface.
     bool LeavingQueryFindsNothing(const Vec3& p, const Vec3& d, double length) const {
-        if (SegmentIsClear(p, d, length)) return true;
+        // SegmentIsClear's tests and the cone's on one lookup of p's cell: the ball with both
+        // ends in it, then the cone (no hops), then the hops of a segment leaving the region.
         const Ball* ball = nullptr;
         Vec3 o;
         if (!Locate(p, ball, o)) return false;
-        if (!(Dot(d, Vec3{ball->nx, ball->ny, ball->nz}) + ball->spread < 0.0)) return false;
-        const Vec3 from_o = p + length * d - o;
-        return Dot(from_o, from_o) < inner_radius2_;
+        const Vec3 x{ball->x, ball->y, ball->z};
+        const Vec3 q = p + length * d;
+        const Vec3 from_o = q - o;
+        const bool end_in_reach = Dot(from_o, from_o) < inner_radius2_;
+        const Vec3 from_start = p - x;
+        const bool start_in_ball = Dot(from_start, from_start) < ball->r2;
+        if (start_in_ball && end_in_reach) {
+            const Vec3 from_x = q - x;
+            if (Dot(from_x, from_x) < ball->r2) return true;
+        }
+        if (end_in_reach && Dot(d, Vec3{ball->nx, ball->ny, ball->nz}) + ball->spread < 0.0)
+            return true;
+        return start_in_ball && ClearBeyond(p, d, length, x, ball->r2, o);
     }
 
     /// Regions a segment may pass through (SegmentIsClear).
@@ -116,9 +128,9 @@ class BoundingBallGrid {
     };
     Census Count() const;
 
-    std::size_t CellsX() const { return nx_; }
-    std::size_t CellsY() const { return ny_; }
-    std::size_t CellsZ() const { return nz_; }
+    std::size_t CellsX() const { return grid_.nx; }
+    std::size_t CellsY() const { return grid_.ny; }
+    std::size_t CellsZ() const { return grid_.nz; }
     /// The reach's radius rho (mm).
     double Reach() const { return radius_; }
 
@@ -126,17 +138,10 @@ class BoundingBallGrid {
     struct Ball;
     /// The ball of p's cell and the cell's centre o; false outside the grid.
     bool Locate(const Vec3& p, const Ball*& ball, Vec3& o) const {
-        const double fx = (p.x - lo_.x) * inv_h_.x;
-        const double fy = (p.y - lo_.y) * inv_h_.y;
-        const double fz = (p.z - lo_.z) * inv_h_.z;
-        if (!(fx >= 0.0 && fy >= 0.0 && fz >= 0.0 && fx < nx_f_ && fy < ny_f_ && fz < nz_f_))
-            return false;
-        const auto ix = static_cast<std::size_t>(fx), iy = static_cast<std::size_t>(fy),
-                   iz = static_cast<std::size_t>(fz);
-        ball = &balls_[(iz * ny_ + iy) * nx_ + ix];
-        o = {lo_.x + (static_cast<double>(ix) + 0.5) * h_.x,
-             lo_.y + (static_cast<double>(iy) + 0.5) * h_.y,
-             lo_.z + (static_cast<double>(iz) + 0.5) * h_.z};
+        std::size_t ix, iy, iz;
+        if (!grid_.Locate(p, ix, iy, iz)) return false;
+        ball = &balls_[grid_.Index(ix, iy, iz)];
+        o = grid_.Centre(ix, iy, iz);
         return true;
     }
     /// Whether q lies in the safe ball (x, r2) and in the reach of the cell centred on o (shrunk
@@ -157,12 +162,11 @@ class BoundingBallGrid {
         float nx = 0.0f, ny = 0.0f, nz = 0.0f;  ///< the facing cone's axis
         float spread = 2.0f;  ///< max |n_T - axis| over the faces within reach, + slack
     };
-    Vec3 lo_, h_, inv_h_;
-    double nx_f_ = 1.0, ny_f_ = 1.0, nz_f_ = 1.0;  ///< the cell counts as doubles
-    std::size_t nx_ = 1, ny_ = 1, nz_ = 1;
+    static_assert(sizeof(Ball) == 32, "two records per cache line");
+    GridLayout grid_;
     double radius_ = 0.0;         ///< rho
     double inner_radius2_ = 0.0;  ///< (rho - m)^2
-    std::vector<Ball> balls_;
+    CellVector<Ball> balls_;
 };
 
 }  // namespace sssval::scene

@@ -54,44 +54,14 @@ void TransformLine(float* f, std::size_t n, std::size_t stride, double h, std::v
 
 }  // namespace
 
-ClearanceGrid::ClearanceGrid(const TriangleMesh& mesh) {
-    const double inf = std::numeric_limits<double>::infinity();
-    Vec3 lo{inf, inf, inf}, hi{-inf, -inf, -inf};
-    for (const auto& t : mesh.triangles)
-        for (const std::uint32_t v : t) {
-            const Vec3& p = mesh.vertices[v];
-            lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-            hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-        }
-    const Vec3 extent = hi - lo;
-    const double scale =
-        std::max({extent.x, extent.y, extent.z, std::fabs(lo.x), std::fabs(lo.y), std::fabs(lo.z),
-                  std::fabs(hi.x), std::fabs(hi.y), std::fabs(hi.z)});
-    // Widen the box a little so that no vertex sits on its far faces.
-    const double pad = 1e-9 * scale + std::numeric_limits<double>::min();
-    lo = lo - Vec3{pad, pad, pad};
-    const Vec3 size = extent + Vec3{2 * pad, 2 * pad, 2 * pad};
-    // Cells as cubic as the box allows: side h from the volume, at least one cell per axis.
-    const double volume =
-        std::max(size.x, 1e-300) * std::max(size.y, 1e-300) * std::max(size.z, 1e-300);
-    const double h = std::cbrt(volume / kTargetCells);
-    auto cells = [&](double length) {
-        return static_cast<std::size_t>(
-            std::clamp(std::ceil(length / h), 1.0, double{kMaxCellsPerAxis}));
-    };
-    nx_ = cells(size.x);
-    ny_ = cells(size.y);
-    nz_ = cells(size.z);
-    nx_f_ = static_cast<double>(nx_);
-    ny_f_ = static_cast<double>(ny_);
-    nz_f_ = static_cast<double>(nz_);
-    const Vec3 cell{size.x / nx_f_, size.y / ny_f_, size.z / nz_f_};
-    lo_ = lo;
-    inv_h_ = {1.0 / cell.x, 1.0 / cell.y, 1.0 / cell.z};
+ClearanceGrid::ClearanceGrid(const TriangleMesh& mesh)
+    : grid_(GridLayout::Over(mesh, kTargetCells, kMaxCellsPerAxis)) {
+    const Vec3 cell = grid_.h;
+    const Vec3 lo = grid_.lo, inv_h = grid_.inv_h;
     unit_ = 0.5 * std::min({cell.x, cell.y, cell.z});
 
-    const std::size_t nx = nx_, ny = ny_, nz = nz_;
-    auto index = [&](std::size_t x, std::size_t y, std::size_t z) { return (z * ny + y) * nx + x; };
+    const std::size_t nx = grid_.nx, ny = grid_.ny, nz = grid_.nz;
+    auto index = [&](std::size_t x, std::size_t y, std::size_t z) { return grid_.Index(x, y, z); };
     std::vector<float> f(nx * ny * nz, static_cast<float>(kFar));  // squared distance (mm^2)
 
     // Surface cells: the cells of each triangle's bounding box that the triangle passes through
@@ -109,19 +79,16 @@ ClearanceGrid::ClearanceGrid(const TriangleMesh& mesh) {
         const Vec3 thi{std::max({a.x, b.x, c.x}), std::max({a.y, b.y, c.y}),
                        std::max({a.z, b.z, c.z})};
         const double eps = 1e-6;  // of a cell
-        const std::size_t x0 = clamp_cell((tlo.x - lo_.x) * inv_h_.x - eps, nx),
-                          x1 = clamp_cell((thi.x - lo_.x) * inv_h_.x + eps, nx);
-        const std::size_t y0 = clamp_cell((tlo.y - lo_.y) * inv_h_.y - eps, ny),
-                          y1 = clamp_cell((thi.y - lo_.y) * inv_h_.y + eps, ny);
-        const std::size_t z0 = clamp_cell((tlo.z - lo_.z) * inv_h_.z - eps, nz),
-                          z1 = clamp_cell((thi.z - lo_.z) * inv_h_.z + eps, nz);
+        const std::size_t x0 = clamp_cell((tlo.x - lo.x) * inv_h.x - eps, nx),
+                          x1 = clamp_cell((thi.x - lo.x) * inv_h.x + eps, nx);
+        const std::size_t y0 = clamp_cell((tlo.y - lo.y) * inv_h.y - eps, ny),
+                          y1 = clamp_cell((thi.y - lo.y) * inv_h.y + eps, ny);
+        const std::size_t z0 = clamp_cell((tlo.z - lo.z) * inv_h.z - eps, nz),
+                          z1 = clamp_cell((thi.z - lo.z) * inv_h.z + eps, nz);
         for (std::size_t z = z0; z <= z1; ++z)
             for (std::size_t y = y0; y <= y1; ++y)
                 for (std::size_t x = x0; x <= x1; ++x) {
-                    const Vec3 centre{lo_.x + (static_cast<double>(x) + 0.5) * cell.x,
-                                      lo_.y + (static_cast<double>(y) + 0.5) * cell.y,
-                                      lo_.z + (static_cast<double>(z) + 0.5) * cell.z};
-                    if (TriangleOverlapsBox(a, b, c, centre, widened_half))
+                    if (TriangleOverlapsBox(a, b, c, grid_.Centre(x, y, z), widened_half))
                         f[index(x, y, z)] = 0.0f;
                 }
     }
@@ -142,15 +109,20 @@ ClearanceGrid::ClearanceGrid(const TriangleMesh& mesh) {
 
     // Bound = D - one cell diagonal - margin; the margin covers the float rounding of D^2
     // (relative 1e-6 is generous for a few float operations) and a position rounded into the
-    // neighbouring cell (1e-9 of the scene).
+    // neighbouring cell (the layout's pad, 1e-9 of the scene).
     const double diagonal = Length(cell);
-    q_.resize(f.size());
-    for (std::size_t c = 0; c < f.size(); ++c) {
-        const double d = std::sqrt(static_cast<double>(f[c]));
-        const double bound = d * (1.0 - 1e-6) - diagonal - 1e-9 * scale;
-        const double units = bound > 0.0 ? std::floor(bound / unit_) : 0.0;
-        q_[c] = static_cast<std::uint8_t>(std::min(units, 255.0));
-    }
+    auto bricks = [](std::size_t n) { return (n + kBrick - 1) / kBrick; };
+    bricks_x_ = bricks(nx);
+    bricks_y_ = bricks(ny);
+    q_.assign(bricks_x_ * bricks_y_ * bricks(nz) * kBrick * kBrick * kBrick, 0);
+    for (std::size_t k = 0; k < nz; ++k)
+        for (std::size_t j = 0; j < ny; ++j)
+            for (std::size_t i = 0; i < nx; ++i) {
+                const double d = std::sqrt(static_cast<double>(f[index(i, j, k)]));
+                const double bound = d * (1.0 - 1e-6) - diagonal - grid_.pad;
+                const double units = bound > 0.0 ? std::floor(bound / unit_) : 0.0;
+                q_[Stored(i, j, k)] = static_cast<std::uint8_t>(std::min(units, 255.0));
+            }
 }
 
 }  // namespace sssval::scene

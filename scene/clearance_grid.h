@@ -17,7 +17,8 @@
 //      each within half a diagonal of their centres), less a rounding margin, floored to a
 //      multiple of h_min / 2 and stored in one byte (capped at 127.5 h_min): 1 MiB in all, small
 //      enough to stay in cache (measured: 2^18 to 2^23 cells run at about the same speed, the finer
-//      grids skipping more queries but missing the cache more).
+//      grids skipping more queries but missing the cache more), in bricks of 4 x 4 x 4 cells, one
+//      cache line each (kBrick).
 // Every point of the surface lies in a surface cell, so this is a lower bound on the distance
 // from any point of c to the surface.
 //
@@ -27,6 +28,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "scene/grid_layout.h"
 #include "scene/triangle_mesh.h"
 
 namespace sssval::scene {
@@ -43,14 +45,9 @@ class ClearanceGrid {
     /// \brief A lower bound on the distance from p to the mesh's surface (mm); 0 outside the
     /// grid.
     double Clearance(const Vec3& p) const {
-        const double fx = (p.x - lo_.x) * inv_h_.x;
-        const double fy = (p.y - lo_.y) * inv_h_.y;
-        const double fz = (p.z - lo_.z) * inv_h_.z;
-        if (!(fx >= 0.0 && fy >= 0.0 && fz >= 0.0 && fx < nx_f_ && fy < ny_f_ && fz < nz_f_))
-            return 0.0;
-        const auto ix = static_cast<std::size_t>(fx), iy = static_cast<std::size_t>(fy),
-                   iz = static_cast<std::size_t>(fz);
-        return unit_ * q_[(iz * ny_ + iy) * nx_ + ix];
+        std::size_t ix, iy, iz;
+        if (!grid_.Locate(p, ix, iy, iz)) return 0.0;
+        return unit_ * q_[Stored(ix, iy, iz)];
     }
 
     /// \brief Whether the segment from p to p + length d (d a unit vector) certainly meets no
@@ -63,16 +60,28 @@ class ClearanceGrid {
         return length < from_start + Clearance(p + length * d);
     }
 
-    std::size_t CellsX() const { return nx_; }
-    std::size_t CellsY() const { return ny_; }
-    std::size_t CellsZ() const { return nz_; }
+    std::size_t CellsX() const { return grid_.nx; }
+    std::size_t CellsY() const { return grid_.ny; }
+    std::size_t CellsZ() const { return grid_.nz; }
+
+    /// The side of a brick, in cells: the cells are stored brick by brick, 4 x 4 x 4 cells (64
+    /// bytes, one cache line) each, so that a step's start and end, about a cell or two apart
+    /// in any direction, mostly read one line (row by row, a step along y or z reads another
+    /// line each cell).
+    static constexpr std::size_t kBrick = 4;
 
   private:
-    Vec3 lo_, inv_h_;
-    double unit_ = 0.0;                            ///< h_min / 2
-    double nx_f_ = 1.0, ny_f_ = 1.0, nz_f_ = 1.0;  ///< the cell counts as doubles
-    std::size_t nx_ = 1, ny_ = 1, nz_ = 1;
-    std::vector<std::uint8_t> q_;  ///< clearance in units of unit_, floored, <= 255
+    /// Where cell (ix, iy, iz) is stored: its brick's 64 bytes, then its place in the brick.
+    std::size_t Stored(std::size_t ix, std::size_t iy, std::size_t iz) const {
+        const std::size_t brick =
+            ((iz / kBrick) * bricks_y_ + iy / kBrick) * bricks_x_ + ix / kBrick;
+        return brick * (kBrick * kBrick * kBrick) +
+               ((iz % kBrick) * kBrick + iy % kBrick) * kBrick + ix % kBrick;
+    }
+    GridLayout grid_;
+    std::size_t bricks_x_ = 1, bricks_y_ = 1;  ///< bricks along x and y
+    double unit_ = 0.0;                        ///< h_min / 2
+    CellVector<std::uint8_t> q_;  ///< clearance in units of unit_, floored, <= 255, by bricks
 };
 
 }  // namespace sssval::scene
