@@ -7,7 +7,8 @@
 //   - BM_MeshSphereClearanceOnly/R: the same without the bounding balls
 //     (scene/bounding_ball_grid.h), the clearance grid alone skipping queries.
 // The mesh cases also report queries_per_step: the Embree ray queries per collision step,
-// counted on an untimed pass over the first 2,000 photons.
+// counted on an untimed pass over the first 2,000 photons (an entry query counts when its ray
+// differs from the previous photon's: the mesh geometry's entry memo answers the others).
 // Both run the same kernel loop (mc/transport.h's TracePhoton, weighted, Fresnel split).
 //
 // Run: build-dir/bench/bench_scene --benchmark_repetitions=3
@@ -77,8 +78,15 @@ void Run(benchmark::State& state, const G& geometry, const SimulationConfig& con
 struct CountingMesh {
     const scene::MeshGeometry& mesh;
     mutable std::uint64_t queries = 0;
+    mutable Vec3 last_origin{kInfinity, 0.0, 0.0};
+    mutable Vec3 last_direction{};
     Interface NextInterface(const Vec3& o, const Vec3& d, int region) const {
-        ++queries;
+        const bool same = o.x == last_origin.x && o.y == last_origin.y && o.z == last_origin.z &&
+                          d.x == last_direction.x && d.y == last_direction.y &&
+                          d.z == last_direction.z;
+        if (!same) ++queries;
+        last_origin = o;
+        last_direction = d;
         return mesh.NextInterface(o, d, region);
     }
     Interface NextInterfaceWithin(const Vec3& o, const Vec3& d, int region, double l) const {

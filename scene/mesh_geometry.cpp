@@ -1,5 +1,7 @@
 #include "scene/mesh_geometry.h"
 
+#include <array>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 
@@ -39,6 +41,26 @@ const TriangleMesh& Validated(const TriangleMesh& mesh) {
     return mesh;
 }
 
+// Every MeshGeometry's number, so that a memo cannot mistake a new geometry built at a freed
+// one's address for the old one.
+std::atomic<std::uint64_t> next_geometry_id{1};
+
+// The last entry query of this thread: a beam's photons all enter along one ray (a pencil beam:
+// the same origin and direction, bit for bit), and Embree's answer to the same ray on the same
+// scene is the same, so the memo answers what the query would.
+struct EntryMemo {
+    std::uint64_t geometry = 0;  ///< MeshGeometry::id_; 0: nothing held
+    std::array<std::uint64_t, 6> ray{};
+    SurfaceHit hit;
+};
+thread_local EntryMemo entry_memo;
+
+std::array<std::uint64_t, 6> RayBits(const Vec3& origin, const Vec3& direction) {
+    return {std::bit_cast<std::uint64_t>(origin.x),    std::bit_cast<std::uint64_t>(origin.y),
+            std::bit_cast<std::uint64_t>(origin.z),    std::bit_cast<std::uint64_t>(direction.x),
+            std::bit_cast<std::uint64_t>(direction.y), std::bit_cast<std::uint64_t>(direction.z)};
+}
+
 }  // namespace
 
 MeshGeometry::MeshGeometry(const TriangleMesh& mesh, const Medium& medium, const Vec3& up,
@@ -47,7 +69,8 @@ MeshGeometry::MeshGeometry(const TriangleMesh& mesh, const Medium& medium, const
       shortcuts_(shortcuts),
       medium_(CheckedKernelMedium(medium)),
       up_(UnitUp(up)),
-      n_outside_(n_outside) {
+      n_outside_(n_outside),
+      id_(next_geometry_id.fetch_add(1, std::memory_order_relaxed)) {
     if (!std::isfinite(n_outside) || !(n_outside > 0.0))
         RejectValue("n_outside", n_outside, "must be finite and > 0");
     scene_.AddMesh(mesh);
@@ -63,18 +86,29 @@ const BoundingBallGrid& MeshGeometry::BuildBalls() const {
     return *built_;
 }
 
-mc::Interface MeshGeometry::NextInterfaceWithin(const Vec3& origin, const Vec3& direction,
-                                                int region, double max_distance) const {
-    if (region < 0) {  // outside: the face where the ray enters
-        const SurfaceHit hit = scene_.Intersect(origin, direction, kInfinity, Facing::kEntering);
-        if (!hit.Found()) return {kInfinity, {0.0, 0.0, 1.0}, n_outside_, n_outside_, region};
-        return {hit.distance, -hit.normal, n_outside_, medium_.n, 0};
-    }
-    // No face within the free path: the query's own answer, without the query.
-    const mc::Interface none{kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
-    if (SkipsQuery(origin, direction, max_distance)) return none;
+SurfaceHit MeshGeometry::EnteringHit(const Vec3& origin, const Vec3& direction) const {
+    if (shortcuts_ == QueryShortcuts::kNone)
+        return scene_.Intersect(origin, direction, kInfinity, Facing::kEntering);
+    // Bit for bit the same ray (a -0 is not a +0 to Embree's reciprocal direction).
+    const std::array<std::uint64_t, 6> ray = RayBits(origin, direction);
+    EntryMemo& memo = entry_memo;
+    if (memo.geometry == id_ && memo.ray == ray) return memo.hit;
+    memo.hit = scene_.Intersect(origin, direction, kInfinity, Facing::kEntering);
+    memo.geometry = id_;
+    memo.ray = ray;
+    return memo.hit;
+}
+
+mc::Interface MeshGeometry::Entering(const Vec3& origin, const Vec3& direction, int region) const {
+    const SurfaceHit hit = EnteringHit(origin, direction);  // the face where the ray enters
+    if (!hit.Found()) return {kInfinity, {0.0, 0.0, 1.0}, n_outside_, n_outside_, region};
+    return {hit.distance, -hit.normal, n_outside_, medium_.n, 0};
+}
+
+mc::Interface MeshGeometry::Leaving(const Vec3& origin, const Vec3& direction, int region,
+                                    double max_distance) const {
     const SurfaceHit hit = scene_.Intersect(origin, direction, max_distance, Facing::kLeaving);
-    if (!hit.Found()) return none;
+    if (!hit.Found()) return {kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
     const int beyond = Dot(hit.normal, up_) >= 0.0 ? mc::kOutsideTop : mc::kOutsideBottom;
     return {hit.distance, hit.normal, medium_.n, n_outside_, beyond};
 }

@@ -21,8 +21,10 @@
 // and none when the free path ends before the nearest face could be reached, by a conservative
 // distance field (clearance_grid.h): the common step deep inside costs a table lookup; nor when
 // the step near the surface stays inside its cell's safe ball, or leaves the surface facing
-// away from every face near it (bounding_ball_grid.h). Both shortcuts are exact (they answer what
-// the query would), so results do not depend on them (docs/rendering.md#mesh-query-shortcuts).
+// away from every face near it (bounding_ball_grid.h); and a photon's entry query is answered from
+// the thread's memo of the last one when the ray is bit for bit the same (a pencil beam). The
+// shortcuts are exact (they answer what the query would), so results do not depend on them
+// (docs/rendering.md#mesh-query-shortcuts).
 // Distances are double on the double mesh.
 //
 // Thread safety: every member is const after construction but for the safe balls, built once
@@ -30,6 +32,7 @@
 // MeshGeometry at once.
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 
@@ -49,6 +52,8 @@ enum class QueryShortcuts {
     kClearance,          ///< the clearance grid only
     kClearanceAndBalls,  ///< the clearance grid, then the safe balls and facing cones
 };
+// Every value but kNone also answers a photon's entry query from the thread's memo of the
+// last one (the same ray: the same answer).
 
 class MeshGeometry {
   public:
@@ -73,7 +78,14 @@ class MeshGeometry {
     /// \brief As NextInterface, but {kInfinity, ...} when no face is reached within
     /// max_distance (the free path).
     mc::Interface NextInterfaceWithin(const Vec3& origin, const Vec3& direction, int region,
-                                      double max_distance) const;
+                                      double max_distance) const {
+        // Inline up to the shortcuts, so that a skipped step (most of them) costs no call and
+        // its "no face" stays in registers; the queries are out of line.
+        if (region < 0) return Entering(origin, direction, region);
+        if (SkipsQuery(origin, direction, max_distance))
+            return {kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
+        return Leaving(origin, direction, region, max_distance);
+    }
 
     /// \brief Whether the shortcuts answer the step inside the mesh from origin along direction
     /// over max_distance without a ray query: then no face lies within it (the query would
@@ -103,6 +115,12 @@ class MeshGeometry {
     EmbreeScene scene_;
     ClearanceGrid clearance_;
     const BoundingBallGrid& BuildBalls() const;
+    /// The entering query from outside, through the thread's memo of the last one.
+    SurfaceHit EnteringHit(const Vec3& origin, const Vec3& direction) const;
+    /// NextInterfaceWithin from outside (region < 0), and from inside by the ray query.
+    mc::Interface Entering(const Vec3& origin, const Vec3& direction, int region) const;
+    mc::Interface Leaving(const Vec3& origin, const Vec3& direction, int region,
+                          double max_distance) const;
     mutable std::mutex balls_mutex_;                         ///< guards the building
     mutable std::unique_ptr<const BoundingBallGrid> built_;  ///< owns what balls_ points to
     mutable std::atomic<const BoundingBallGrid*> balls_{nullptr};
@@ -110,6 +128,7 @@ class MeshGeometry {
     mc::KernelMedium medium_;
     Vec3 up_;
     double n_outside_;
+    std::uint64_t id_;  ///< this geometry's number (the entry memo's key)
 };
 
 static_assert(mc::Geometry<MeshGeometry>);

@@ -282,3 +282,37 @@ TEST_CASE("query shortcuts change no tally: bitwise the same with and without", 
         CHECK(a.events() > 5000u);  // the photons did walk inside
     }
 }
+
+TEST_CASE("entry memo: every entry query gets the query's own answer", "[scene]") {
+    // The memo of the last entry ray is per thread and per geometry: two geometries asked the
+    // same ray in turn, and geometries built one after another (perhaps at one address), must
+    // each answer as their own Embree query does.
+    const TriangleMesh big = Sphere(5.0, {0.0, 0.0, 5.0});    // top at z = 0
+    const TriangleMesh small = Sphere(2.0, {0.0, 0.0, 7.0});  // top at z = 5
+    const Vec3 origin{0.0, 0.0, -1.0};
+    const Vec3 down{0.0, 0.0, 1.0};
+    const Vec3 down_minus_zero{-0.0, 0.0, 1.0};  // another ray to the memo, the same to Embree
+    auto expect_query = [&](const MeshGeometry& g, const Vec3& d) {
+        const SurfaceHit want = g.Scene().Intersect(origin, d, kInfinity, Facing::kEntering);
+        const mc::Interface got = g.NextInterface(origin, d, mc::kOutsideTop);
+        REQUIRE(want.Found());
+        CHECK(got.distance == want.distance);
+        CHECK(got.normal.z == -want.normal.z);
+        CHECK(got.beyond == 0);
+    };
+    const MeshGeometry a(big, Rendering(), kUp);
+    const MeshGeometry b(small, Rendering(), kUp);
+    for (int round = 0; round < 2; ++round) {
+        expect_query(a, down);
+        expect_query(a, down);
+        expect_query(b, down);
+        expect_query(a, down_minus_zero);
+        expect_query(b, down_minus_zero);
+    }
+    CHECK(a.NextInterface(origin, down, mc::kOutsideTop).distance == Approx(1.0).epsilon(1e-3));
+    CHECK(b.NextInterface(origin, down, mc::kOutsideTop).distance == Approx(6.0).epsilon(1e-3));
+    for (int i = 0; i < 4; ++i) {  // built and freed in turn: a new geometry is not the old one
+        const MeshGeometry g(i % 2 == 0 ? big : small, Rendering(), kUp);
+        expect_query(g, down);
+    }
+}
