@@ -11,7 +11,8 @@
 // docs/rendering.md#mesh-query-shortcuts states it, docs/guide/speed.md the effect.
 //
 // Construction:
-//   1. cells of side h_x, h_y, h_z, as cubic as the box allows, about kTargetCells in all;
+//   1. cells of side h_x, h_y, h_z, as cubic as the box allows, about kTargetCells in all
+//      (GridLayout, grid_layout.h, as the clearance grid);
 //   2. the reach of cell c: the ball about its centre o of radius rho = half its diagonal plus
 //      kReachCells h_min, so that a step of up to kReachCells h_min from the cell ends in it;
 //   3. the triangles within rho + m of o (m the margin below; exact closest-point distance in

@@ -6,8 +6,8 @@
 // so the shortcut changes speed only, never a result.
 //
 // Construction, linear in the mesh and the grid:
-//   1. cells of side h_x, h_y, h_z, as cubic as the box allows (about 2^20 cells in all, at
-//      most 2048 per axis);
+//   1. cells of side h_x, h_y, h_z, as cubic as the box allows (GridLayout, grid_layout.h;
+//      about 2^20 cells in all, at most 2048 per axis);
 //   2. "surface cells": every cell some triangle passes through (triangle_box_overlap.h,
 //      each cell widened by a hair);
 //   3. D(c) = the Euclidean distance between the centre of c and the nearest centre of a
