@@ -28,7 +28,8 @@
 namespace sssval::cli {
 
 struct RenderMcSettings {
-    std::string spp, target, time_limit, checkpoint_every, resume, long_flights;
+    std::string spp, target, time_limit, checkpoint_every, resume, long_flights, lights_inside,
+        straight;
 };
 
 namespace {
@@ -71,6 +72,8 @@ void WriteOutputs(const Plan& plan, const render::McRenderOutcome& outcome) {
     summary["height"] = outcome.sums.height;
     summary["spp"] = outcome.sums.samples;
     summary["seed"] = plan.options.seed;
+    summary["area_lights_from_inside"] = plan.options.area_lights_from_inside;
+    summary["straight_through_expected"] = plan.options.straight_through_expected;
     summary["wall_seconds"] = outcome.wall_seconds;
     summary["prepare_seconds"] = outcome.prepare_seconds;
     summary["paths"] = outcome.sums.paths;
@@ -138,6 +141,15 @@ std::shared_ptr<RenderMcSettings> AddRenderMcOptions(CLI::App& render) {
                       "mc: inside a chromatic medium, favour the channels of longer free flights "
                       "by (sigma_t,min / sigma_t,c)^K when choosing each flight's channel, K in "
                       "[0, 4]; 0 is Cycles' rule (docs/guide/rendering.md) [default 0]");
+    render.add_option("--area-lights-from-inside", s->lights_inside,
+                      "mc: on = also reach quad and disc lights by next-event estimation from "
+                      "every scattering event inside a medium; off = only by the paths that "
+                      "leave the medium and hit them (docs/guide/rendering.md) [default off]");
+    render.add_option("--straight-through", s->straight,
+                      "mc: expected = inside a chromatic medium, the light seen straight through "
+                      "it (no scattering) by its expectation where the exit ray meets only "
+                      "emission; sampled = by the paths that pass (docs/guide/rendering.md) "
+                      "[default sampled]");
     render.add_option("--resume", s->resume,
                       "mc: continue the render in DIR to the spp, target and time limit it was "
                       "started with (--spp, --target-rel-error, --time-limit replace them; "
@@ -171,6 +183,12 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                 if (c.header.contains("chromatic_long_flights"))
                     plan.options.chromatic_long_flights =
                         c.header.at("chromatic_long_flights").get<double>();
+                if (c.header.contains("area_lights_from_inside"))
+                    plan.options.area_lights_from_inside =
+                        c.header.at("area_lights_from_inside").get<bool>();
+                if (c.header.contains("straight_through_expected"))
+                    plan.options.straight_through_expected =
+                        c.header.at("straight_through_expected").get<bool>();
             } catch (const nlohmann::json::exception& e) {
                 throw UsageError(path + ": bad checkpoint header: " + e.what());
             }
@@ -197,10 +215,11 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
             plan.start = c.sums;
             plan.start_wall = c.wall_seconds;
             if (!common.scene.empty() || !common.width.empty() || !common.height.empty() ||
-                !common.seed.empty() || !s.long_flights.empty())
+                !common.seed.empty() || !s.long_flights.empty() || !s.lights_inside.empty() ||
+                !s.straight.empty())
                 throw UsageError(
-                    "--resume: the scene, size, seed and --chromatic-long-flights are the "
-                    "checkpoint's");
+                    "--resume: the scene, size, seed, --chromatic-long-flights, "
+                    "--area-lights-from-inside and --straight-through are the checkpoint's");
             if (!(plan.options.chromatic_long_flights >= 0.0 &&
                   plan.options.chromatic_long_flights <= render::kMaxChromaticLongFlights))
                 throw UsageError(path +
@@ -218,6 +237,18 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                       plan.options.chromatic_long_flights <= render::kMaxChromaticLongFlights))
                     throw UsageError(DescribeBadValue("--chromatic-long-flights", s.long_flights,
                                                       "must be in [0, 4]"));
+            }
+            if (!s.lights_inside.empty()) {
+                if (s.lights_inside != "on" && s.lights_inside != "off")
+                    throw UsageError(DescribeBadValue("--area-lights-from-inside", s.lights_inside,
+                                                      "must be on or off"));
+                plan.options.area_lights_from_inside = s.lights_inside == "on";
+            }
+            if (!s.straight.empty()) {
+                if (s.straight != "expected" && s.straight != "sampled")
+                    throw UsageError(DescribeBadValue("--straight-through", s.straight,
+                                                      "must be expected or sampled"));
+                plan.options.straight_through_expected = s.straight == "expected";
             }
         }
         CheckRenderMemory(plan.scene, true, false);  // before the sums are allocated
@@ -264,6 +295,8 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
     header["scene_source"] = plan.scene.source;
     header["seed"] = plan.options.seed;
     header["chromatic_long_flights"] = plan.options.chromatic_long_flights;
+    header["area_lights_from_inside"] = plan.options.area_lights_from_inside;
+    header["straight_through_expected"] = plan.options.straight_through_expected;
     header["version"] = kVersion;
     header["git"] = kGitRevision;
     header["stop"] = StopJson(plan.stop);

@@ -125,6 +125,19 @@ EmitterPoint AreaLights::SamplePoint(int i, double u1, double u2) const {
     return EmitterPoint{PointOn(e, u1, u2), e.normal, e.area, e.light.radiance};
 }
 
+double AreaLights::Support(int i, const Vec3& n) const {
+    const Emitter& e = lights_[static_cast<std::size_t>(i)];
+    const scene::Light& l = e.light;
+    if (l.kind == scene::Light::Kind::kQuad) {
+        // A linear function is largest over a parallelogram at one of its corners.
+        const double a = Dot(n, l.position), u = Dot(n, l.edge_u), v = Dot(n, l.edge_v);
+        return a + std::max(u, 0.0) + std::max(v, 0.0);
+    }
+    // A disc of centre c, unit normal m and radius r: n . c + r |n - (n . m) m|.
+    const double along = Dot(n, e.normal);
+    return Dot(n, l.position) + l.radius * std::sqrt(std::max(0.0, Dot(n, n) - along * along));
+}
+
 std::optional<LightSample> AreaLights::Sample(const Vec3& x, double choice, double u1,
                                               double u2) const {
     if (lights_.empty()) return std::nullopt;

@@ -62,6 +62,10 @@ class AreaLights {
     /// \brief A point uniform in the area of quad or disc light i (u1, u2 uniform in [0, 1),
     ///        the same maps as Sample).
     EmitterPoint SamplePoint(int i, double u1, double u2) const;
+    /// \brief The largest n . y over the points y of quad or disc light i (its support function
+    ///        in direction n, mm): a plane {x : n . x = c} with c above it has the whole light on
+    ///        its inner side (render/delta_lights.h culls such planes). Rounded as computed.
+    double Support(int i, const Vec3& n) const;
 
   private:
     struct Emitter {

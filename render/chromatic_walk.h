@@ -188,8 +188,68 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
         }
         if (!pick()) break;  // no weight left in any channel
         const mc::KernelMedium& mj = m[static_cast<std::size_t>(j)];
-        const double free_path = mj.sigma_t > 0.0 ? draw.tau * mj.inv_sigma_t : kInfinity;
-        const mc::Interface hit = geometry.NextInterfaceWithin(pos, dir, region, free_path);
+        double free_path = mj.sigma_t > 0.0 ? draw.tau * mj.inv_sigma_t : kInfinity;
+        mc::Interface hit;
+        // Z_c: the probability of the outcomes left to sampling by channel c's flight (1 but
+        // for a flight whose straight-through exit is taken by its expectation).
+        scene::Rgb left{1.0, 1.0, 1.0};
+        bool expected = false, have_hit = false;
+        if constexpr (requires(scene::Rgb & e) { record.SeenDirectly(pos, dir, e); }) {
+            // Before the first scattering, a flight that would pass the medium and leave it
+            // into a ray that meets only emission (a light or the environment) has that outcome
+            // added by its expectation and the others sampled
+            // (docs/rendering.md#27-light-straight-through-by-its-expectation).
+            if (scatters == 0 && record.StraightThroughExpected()) {
+                hit = geometry.NextInterfaceWithin(pos, dir, region, kInfinity);
+                have_hit = true;
+                if (hit.distance < kInfinity && hit.beyond < 0) {
+                    const mc::FresnelEvent f =
+                        mc::EvaluateFresnel(dir, hit.normal, hit.n_here, hit.n_beyond);
+                    const double out = 1.0 - f.reflectance;
+                    scene::Rgb radiance;
+                    const Vec3 exit = pos + hit.distance * dir;
+                    if (out > 0.0 &&
+                        record.SeenDirectly(exit, mc::RefractDirection(dir, hit.normal, f),
+                                            radiance)) {
+                        expected = true;
+                        scene::Rgb through, value;
+                        for (std::size_t c = 0; c < 3; ++c) {
+                            through[c] = std::exp(-m[c].sigma_t * hit.distance);
+                            left[c] = 1.0 - through[c] * out;
+                            value[c] = w[c] * through[c] * out * radiance[c];
+                        }
+                        record.StraightThrough(exit, hit.normal, value);
+                        const std::size_t jj = static_cast<std::size_t>(j);
+                        // One uniform (1 - e^-tau) over channel j's outcomes left: a collision
+                        // on [0, d) with probability 1 - T_j, a reflection at the exit T_j R.
+                        const double x = -std::expm1(-draw.tau) * left[jj];
+                        if (!(left[jj] > 0.0)) break;  // nothing left: all was added
+                        if (x < 1.0 - through[jj] || !(f.reflectance > 0.0)) {
+                            free_path = mj.sigma_t > 0.0
+                                            ? std::min(-std::log1p(-x) * mj.inv_sigma_t,
+                                                       std::nextafter(hit.distance, 0.0))
+                                            : 0.0;
+                        } else {
+                            // The reflection: f_c = T_c R, p_k = T_k R / Z_k (0 for a channel
+                            // with nothing left, which ends the walk when chosen).
+                            scene::Rgb p;
+                            for (std::size_t c = 0; c < 3; ++c)
+                                p[c] = left[c] > 0.0 ? through[c] / left[c] : 0.0;
+                            if (!weigh(through, p)) {
+                                record.Lost();
+                                break;
+                            }
+                            pos = exit;
+                            draw = rng.Next();
+                            dir = mc::ReflectDirection(dir, hit.normal, f.cos_i);
+                            continue;
+                        }
+                    }
+                }
+            }
+        }
+        // (A full query made above answers as this one: the first boundary on the ray.)
+        if (!have_hit) hit = geometry.NextInterfaceWithin(pos, dir, region, free_path);
 
         if (free_path < hit.distance) {
             pos = pos + free_path * dir;
@@ -198,7 +258,7 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
             for (std::size_t c = 0; c < 3; ++c) {
                 const double e = std::exp(-m[c].sigma_t * free_path);
                 f[c] = m[c].sigma_s * e;
-                p[c] = m[c].sigma_t * e;
+                p[c] = left[c] > 0.0 ? m[c].sigma_t * e / left[c] : 0.0;
             }
             draw = rng.Next();
             if (!weigh(f, p)) {

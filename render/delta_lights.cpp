@@ -26,7 +26,11 @@ constexpr int kMaxReflections = 64;
 // refraction point at r from the light's foot towards v's solves
 //   f(r) = r / sqrt(r^2 + h_l^2) - eta (D - r) / sqrt((D - r)^2 + h_v^2) = 0,
 // f increasing on [0, D] with f(0) <= 0 <= f(D): one root, found by Newton's method kept inside
-// the bracket (bisection when a step would leave it).
+// the bracket (bisection when a step would leave it). It stops when a step is below 1e-15 of
+// D + h_l + h_v or f is within its own rounding (a few epsilon of its two terms, at most 1 and
+// eta): below that the steps only follow rounding noise (v near the face, the root near D, took
+// ~50 steps of bisection), and the root is then known to its conditioning, |f| / f'.
+constexpr double kEpsilon = 2.220446049250313e-16;
 double RefractionRadius(double h_l, double h_v, double d, double eta) {
     if (!(d > 0.0)) return 0.0;
     double lo = 0.0, hi = d;
@@ -35,7 +39,7 @@ double RefractionRadius(double h_l, double h_v, double d, double eta) {
     for (int iteration = 0; iteration < 200; ++iteration) {
         const double a = std::sqrt(r * r + h_l * h_l), b = std::sqrt((d - r) * (d - r) + h_v * h_v);
         const double f = r / a - eta * (d - r) / b;
-        if (f == 0.0) return r;
+        if (std::abs(f) <= 4.0 * kEpsilon * (1.0 + eta)) return r;
         if (f < 0.0)
             lo = r;
         else
@@ -43,7 +47,7 @@ double RefractionRadius(double h_l, double h_v, double d, double eta) {
         const double slope = h_l * h_l / (a * a * a) + eta * h_v * h_v / (b * b * b);
         double next = r - f / slope;
         if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-        if (std::abs(next - r) <= 1e-15 * d || hi - lo <= 1e-15 * d) return next;
+        if (std::abs(next - r) <= 1e-15 * (d + h_l + h_v) || hi - lo <= 1e-15 * d) return next;
         r = next;
     }
     return r;
@@ -69,6 +73,53 @@ bool SegmentNearSphere(const Vec3& light, const Vec3& v, const Plane& plane) {
     const double s = length2 > 0.0 ? std::clamp(Dot(q, ab) / length2, 0.0, 1.0) : 0.0;
     const Vec3 nearest = q - s * ab;
     return Dot(nearest, nearest) <= plane.radius * plane.radius;
+}
+
+// Whether p lies in triangle t (barycentric coordinates of its projection, each >= -slack).
+bool InTriangle(const scene::TriangleMesh& mesh, std::uint32_t t, const Vec3& p, double slack) {
+    const auto& tri = mesh.triangles[t];
+    const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+    const Vec3 e1 = b - a, e2 = c - a, q = p - a;
+    const double d11 = Dot(e1, e1), d12 = Dot(e1, e2), d22 = Dot(e2, e2);
+    const double q1 = Dot(q, e1), q2 = Dot(q, e2);
+    const double det = d11 * d22 - d12 * d12;
+    const double s = (d22 * q1 - d12 * q2) / det, u = (d11 * q2 - d12 * q1) / det;
+    return s >= -slack && u >= -slack && s + u <= 1.0 + slack;
+}
+
+// A plane's triangles with more than this many get a grid (InGroupTriangle).
+constexpr std::size_t kGridTriangles = 8;
+
+// Whether the 2-D triangle (a, b, c) comes within `margin` of the box [lo, hi] (per axis):
+// separating axes of the box (its bounding box against the box grown by margin) and of the
+// triangle's three edges (the grown box's nearest corner beyond an edge's outward side). The
+// margin is far above the rounding of these few operations, so no cell the triangle reaches
+// is missed.
+bool TriangleNearBox(const std::array<double, 2> p[3], const std::array<double, 2>& lo,
+                     const std::array<double, 2>& hi, double margin) {
+    for (int k = 0; k < 2; ++k) {
+        const double tmin = std::min({p[0][k], p[1][k], p[2][k]});
+        const double tmax = std::max({p[0][k], p[1][k], p[2][k]});
+        if (tmin > hi[k] + margin || tmax < lo[k] - margin) return false;
+    }
+    const double area =
+        (p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) - (p[1][1] - p[0][1]) * (p[2][0] - p[0][0]);
+    if (area == 0.0) return true;  // degenerate: keep it (the exact test decides)
+    for (int e = 0; e < 3; ++e) {
+        const auto& a = p[e];
+        const auto& b = p[(e + 1) % 3];
+        // Outward normal of edge a -> b for a triangle of this orientation.
+        double nx = b[1] - a[1], ny = -(b[0] - a[0]);
+        if (area < 0.0) nx = -nx, ny = -ny;
+        const double length = std::hypot(nx, ny);
+        if (!(length > 0.0)) continue;
+        nx /= length;
+        ny /= length;
+        // The box corner least far along the normal.
+        const double x = nx > 0.0 ? lo[0] : hi[0], y = ny > 0.0 ? lo[1] : hi[1];
+        if (nx * (x - a[0]) + ny * (y - a[1]) > margin) return false;
+    }
+    return true;
 }
 
 }  // namespace
@@ -116,7 +167,8 @@ std::optional<RefractedBeam> RefractPoint(const Vec3& light, const Vec3& v, cons
     return beam;
 }
 
-DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights) : scene_(scene) {
+DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights, bool shortcuts)
+    : scene_(scene) {
     for (const scene::Light& l : scene.Scene().lights)
         if (l.IsDelta()) {
             lights_.push_back(l);
@@ -146,7 +198,12 @@ DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights) : scene_(
                                                   std::llround(offset / scale * 1e9)};
             const auto [it, fresh] =
                 index.emplace(key, static_cast<std::uint32_t>(planes.planes.size()));
-            if (fresh) planes.planes.push_back({n, offset, {}, {}, 0.0});
+            if (fresh) {
+                Plane plane;
+                plane.normal = n;
+                plane.offset = offset;
+                planes.planes.push_back(plane);
+            }
             planes.planes[it->second].triangles.push_back(t);
             planes.plane_of[t] = it->second;
         }
@@ -177,6 +234,84 @@ DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights) : scene_(
             for (const Plane& p : planes.planes)
                 planes.beams[l].push_back(RefractDirectional(lights_[l].direction, p.normal, eta));
         }
+        // The planes each light can reach (docs/rendering.md#26-area-lights-from-inside): a
+        // light whose every point lies on a plane's inner side gives no beam through it
+        // (RefractPoint needs h_l > 0; a directional light a beam), so the construction skips
+        // it without a change to any sum.
+        const auto count = static_cast<std::uint32_t>(planes.planes.size());
+        planes.lit.resize(lights_.size());
+        for (std::size_t l = 0; l < lights_.size(); ++l)
+            for (std::uint32_t k = 0; k < count; ++k) {
+                const Plane& p = planes.planes[k];
+                const bool reaches = lights_[l].kind == Kind::kDirectional
+                                         ? planes.beams[l][k].has_value()
+                                         // The same expression as RefractPoint's h_l.
+                                         : Dot(p.normal, lights_[l].position) - p.offset > 0.0;
+                if (reaches || !shortcuts) planes.lit[l].push_back(k);
+            }
+        planes.planar_lit.resize(planar_.size());
+        for (std::size_t j = 0; j < planar_.size(); ++j)
+            for (std::uint32_t k = 0; k < count; ++k) {
+                const Plane& p = planes.planes[k];
+                // A sampled point y is the light's corner or centre plus at most its extent,
+                // rounded within ~1e-15 of those magnitudes: n . y - offset stays below 0
+                // when the support is below the offset by 1e-9 of them.
+                const double high = scene.Lights().Support(planar_[j], p.normal);
+                const double low = -scene.Lights().Support(planar_[j], -1.0 * p.normal);
+                const double margin =
+                    1e-9 * (std::abs(high) + std::abs(low) + std::abs(p.offset)) + 1e-300;
+                if (high - p.offset > -margin || !shortcuts) planes.planar_lit[j].push_back(k);
+            }
+        if (!shortcuts) continue;
+        // A grid over each plane of many triangles, so that InGroupTriangle tests the few
+        // triangles near the point instead of all (a disc's cap has 128).
+        for (Plane& p : planes.planes) {
+            if (p.triangles.size() <= kGridTriangles) continue;
+            OrthonormalBasis(p.normal, p.axis_u, p.axis_w);
+            std::vector<std::array<std::array<double, 2>, 3>> flat;
+            double lo[2] = {kInfinity, kInfinity}, hi[2] = {-kInfinity, -kInfinity};
+            for (std::uint32_t t : p.triangles) {
+                std::array<std::array<double, 2>, 3> q;
+                for (int k = 0; k < 3; ++k) {
+                    const Vec3& x = mesh.vertices[mesh.triangles[t][static_cast<std::size_t>(k)]];
+                    q[static_cast<std::size_t>(k)] = {Dot(x, p.axis_u), Dot(x, p.axis_w)};
+                    for (int a = 0; a < 2; ++a) {
+                        lo[a] = std::min(lo[a], q[static_cast<std::size_t>(k)][a]);
+                        hi[a] = std::max(hi[a], q[static_cast<std::size_t>(k)][a]);
+                    }
+                }
+                flat.push_back(q);
+            }
+            const double extent = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+            // A point the exact test accepts lies within its slack (1e-9 of a triangle's
+            // size) of the triangle, and its projection within rounding of that: a margin
+            // of 1e-7 of the plane's extent covers both (and 1e-12 of the scene for a tiny
+            // plane).
+            p.margin = 1e-7 * extent + 1e-12 * scale;
+            p.cells = std::clamp(static_cast<int>(std::ceil(
+                                     2.0 * std::sqrt(static_cast<double>(p.triangles.size())))),
+                                 1, 64);
+            p.min_u = lo[0];
+            p.min_w = lo[1];
+            p.cell = std::max(extent, 1e-300) / p.cells;
+            std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(p.cells) *
+                                                          static_cast<std::size_t>(p.cells));
+            for (int cu = 0; cu < p.cells; ++cu)
+                for (int cw = 0; cw < p.cells; ++cw) {
+                    const std::array<double, 2> box_lo = {p.min_u + cu * p.cell,
+                                                          p.min_w + cw * p.cell};
+                    const std::array<double, 2> box_hi = {box_lo[0] + p.cell, box_lo[1] + p.cell};
+                    for (std::size_t t = 0; t < flat.size(); ++t)
+                        if (TriangleNearBox(flat[t].data(), box_lo, box_hi, p.margin))
+                            cells[static_cast<std::size_t>(cu * p.cells + cw)].push_back(
+                                p.triangles[t]);
+                }
+            p.cell_start.push_back(0);
+            for (const auto& c : cells) {
+                p.cell_triangles.insert(p.cell_triangles.end(), c.begin(), c.end());
+                p.cell_start.push_back(static_cast<std::uint32_t>(p.cell_triangles.size()));
+            }
+        }
     }
 }
 
@@ -185,18 +320,26 @@ DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights) : scene_(
 // query decides. Without it (convex), none, so that no point counts in two planes.
 bool DeltaLights::InGroupTriangle(int object, const Plane& plane, const Vec3& p) const {
     const scene::TriangleMesh& mesh = scene_.Surfaces().Mesh(object);
-    for (std::uint32_t t : plane.triangles) {
-        const auto& tri = mesh.triangles[t];
-        const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]],
-                   &c = mesh.vertices[tri[2]];
-        const Vec3 e1 = b - a, e2 = c - a, q = p - a;
-        const double d11 = Dot(e1, e1), d12 = Dot(e1, e2), d22 = Dot(e2, e2);
-        const double q1 = Dot(q, e1), q2 = Dot(q, e2);
-        const double det = d11 * d22 - d12 * d12;
-        const double s = (d22 * q1 - d12 * q2) / det, u = (d11 * q2 - d12 * q1) / det;
-        const double slack = objects_[static_cast<std::size_t>(object)].convex ? 0.0 : 1e-9;
-        if (s >= -slack && u >= -slack && s + u <= 1.0 + slack) return true;
+    const double slack = objects_[static_cast<std::size_t>(object)].convex ? 0.0 : 1e-9;
+    if (plane.cells == 0) {
+        for (std::uint32_t t : plane.triangles)
+            if (InTriangle(mesh, t, p, slack)) return true;
+        return false;
     }
+    // The grid's cell of p (clamped: a point the exact test accepts lies within the margin of
+    // its triangle, which reaches within the margin of the clamped cell). The answer is the
+    // same as over every triangle: it does not depend on the order, and the cell lists every
+    // triangle that can accept p.
+    auto cell_of = [&](double x, double min) {
+        const double f = std::floor((x - min) / plane.cell);
+        if (!(f > 0.0)) return 0;  // (and NaN)
+        return f < plane.cells - 1 ? static_cast<int>(f) : plane.cells - 1;
+    };
+    const int cu = cell_of(Dot(p, plane.axis_u), plane.min_u);
+    const int cw = cell_of(Dot(p, plane.axis_w), plane.min_w);
+    const auto c = static_cast<std::size_t>(cu * plane.cells + cw);
+    for (std::uint32_t i = plane.cell_start[c]; i < plane.cell_start[c + 1]; ++i)
+        if (InTriangle(mesh, plane.cell_triangles[i], p, slack)) return true;
     return false;
 }
 
@@ -254,7 +397,8 @@ bool AnyPositive(const scene::Rgb& x) {
 }  // namespace
 
 void DeltaLights::AddDirect(int object, const std::vector<scene::Light>& lights,
-                            const std::vector<scene::SpotCone>* cones, bool area, const Vec3& v,
+                            const std::vector<scene::SpotCone>* cones, bool area,
+                            const std::vector<std::vector<std::uint32_t>>& lit, const Vec3& v,
                             const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
     const double eta = scene_.Scene().objects[static_cast<std::size_t>(object)].translucent->Eta();
@@ -262,7 +406,7 @@ void DeltaLights::AddDirect(int object, const std::vector<scene::Light>& lights,
     for (std::size_t l = 0; l < lights.size(); ++l) {
         const scene::Light& light = lights[l];
         const scene::SpotCone& cone = cones ? (*cones)[l] : point;
-        for (std::uint32_t k = 0; k < planes.planes.size(); ++k) {
+        for (const std::uint32_t k : lit[l]) {
             const Plane& plane = planes.planes[k];
             if (light.kind == Kind::kDirectional) {
                 if (!AnyPositive(light.irradiance) || !planes.beams[l][k]) continue;
@@ -306,15 +450,15 @@ void DeltaLights::InScattered(int object, const Vec3& v, const Vec3& incident, s
         for (std::size_t c = 0; c < 3; ++c) point.intensity[c] = e.radiance[c] * e.area;
         points.push_back(point);
     }
-    AddDirect(object, lights_, &cones_, false, v, incident, out, rays);
-    AddDirect(object, points, nullptr, true, v, incident, out, rays);
+    const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
+    AddDirect(object, lights_, &cones_, false, planes.lit, v, incident, out, rays);
+    AddDirect(object, points, nullptr, true, planes.planar_lit, v, incident, out, rays);
     // Light reflected inside before it reaches v: chains of k >= 1 specular reflections, the
     // planes B_k (nearest v), ..., B_1 drawn backwards from v, each uniformly among the P planes,
     // and the chain continued with probability kContinue: a chain has probability
     // (kContinue / P)^k and weight its inverse, so that the sum over all chains is estimated
     // without bias (docs/rendering.md#25-delta-lights). Unfolded, the light path to v is the
     // straight refraction to v's mirror image in B_k, ..., B_1: the direct construction applies.
-    const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
     const double count = static_cast<double>(planes.planes.size());
     std::vector<std::uint32_t> chain;
     Vec3 image = v;
@@ -327,13 +471,16 @@ void DeltaLights::InScattered(int object, const Vec3& v, const Vec3& incident, s
         weight *= count / kContinue;
         image = image - (2.0 * (Dot(plane.normal, image) - plane.offset)) * plane.normal;
         chain.push_back(b);
-        AddChain(object, lights_, &cones_, false, image, chain, weight, incident, out, rays);
-        AddChain(object, points, nullptr, true, image, chain, weight, incident, out, rays);
+        AddChain(object, lights_, &cones_, false, planes.lit, image, chain, weight, incident, out,
+                 rays);
+        AddChain(object, points, nullptr, true, planes.planar_lit, image, chain, weight, incident,
+                 out, rays);
     }
 }
 
 void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights,
-                           const std::vector<scene::SpotCone>* cones, bool area, const Vec3& image,
+                           const std::vector<scene::SpotCone>* cones, bool area,
+                           const std::vector<std::vector<std::uint32_t>>& lit, const Vec3& image,
                            const std::vector<std::uint32_t>& chain, double weight,
                            const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const {
     const ObjectPlanes& planes = objects_[static_cast<std::size_t>(object)];
@@ -346,7 +493,7 @@ void DeltaLights::AddChain(int object, const std::vector<scene::Light>& lights,
         const bool directional = light.kind == Kind::kDirectional;
         const scene::Rgb& power = directional ? light.irradiance : light.intensity;
         if (!AnyPositive(power)) continue;
-        for (std::uint32_t k = 0; k < planes.planes.size(); ++k) {
+        for (const std::uint32_t k : lit[l]) {
             const Plane& entry = planes.planes[k];
             // The straight refraction through the entry plane to the image.
             std::optional<RefractedBeam> beam;

@@ -75,7 +75,12 @@ class DeltaLights {
     /// \brief The scene's point, spot and directional lights, and the face planes of every
     ///        translucent object (nothing when the scene has no delta light).
     /// \param planar_lights also reach the quad and disc lights from inside (InScattered)
-    explicit DeltaLights(const RenderScene& scene, bool planar_lights = false);
+    /// \param shortcuts visit per light only the planes it can lie above, and find a point's
+    ///        triangle of a plane through the plane's grid
+    ///        (docs/rendering.md#26-area-lights-from-inside); false visits every plane and every
+    ///        triangle, the same results bitwise, slower (for tests)
+    explicit DeltaLights(const RenderScene& scene, bool planar_lights = false,
+                         bool shortcuts = true);
 
     /// No delta light and no quad or disc light: nothing to do at a scattering event.
     bool Empty() const { return lights_.empty() && planar_.empty(); }
@@ -109,10 +114,25 @@ class DeltaLights {
         std::vector<std::uint32_t> triangles;
         Vec3 centre;        ///< of a sphere holding the plane's triangles
         double radius = 0;  ///< (a cheap test before the exact ones)
+        /// A plane of many triangles: a grid of cells x cells over their extent in the plane's
+        /// axes (u, w), each cell listing the triangles that reach within `margin` of it
+        /// (InGroupTriangle tests only those). Empty: test every triangle.
+        Vec3 axis_u, axis_w;
+        double min_u = 0, min_w = 0, cell = 0, margin = 0;
+        int cells = 0;
+        std::vector<std::uint32_t> cell_start;  ///< cells^2 + 1 offsets into cell_triangles
+        std::vector<std::uint32_t> cell_triangles;
     };
     struct ObjectPlanes {
         std::vector<Plane> planes;
         std::vector<std::uint32_t> plane_of;  ///< per triangle
+        /// [light of lights_][i]: the planes that light can lie strictly outside of, in
+        /// increasing order (a point or spot light above the plane, a directional light's
+        /// refracted beam; every plane without shortcuts). The others give it no beam.
+        std::vector<std::vector<std::uint32_t>> lit;
+        /// [i of planar_][j]: the same for the quad and disc lights (some point of the light
+        /// above the plane, by its support function with a margin).
+        std::vector<std::vector<std::uint32_t>> planar_lit;
         /// [light][plane]: the refracted beam of a directional light (nullopt: faces away)
         std::vector<std::vector<std::optional<RefractedBeam>>> beams;
         /// Every vertex on the inner side of every plane: a segment from inside to the boundary
@@ -123,11 +143,14 @@ class DeltaLights {
     // `area`: the lights are points sampled on area lights (intensity L A in `intensity`, the
     // emitting side in `normal`; weighted by cos theta_y, and shadowed by other area lights).
     // `cones`: the spot cone of each light (nullptr: none, the area lights' points).
+    // `lit`: per light, the planes to visit (ObjectPlanes::lit or planar_lit).
     void AddDirect(int object, const std::vector<scene::Light>& lights,
-                   const std::vector<scene::SpotCone>* cones, bool area, const Vec3& v,
+                   const std::vector<scene::SpotCone>* cones, bool area,
+                   const std::vector<std::vector<std::uint32_t>>& lit, const Vec3& v,
                    const Vec3& incident, scene::Rgb out[2], std::uint64_t& rays) const;
     void AddChain(int object, const std::vector<scene::Light>& lights,
-                  const std::vector<scene::SpotCone>* cones, bool area, const Vec3& image,
+                  const std::vector<scene::SpotCone>* cones, bool area,
+                  const std::vector<std::vector<std::uint32_t>>& lit, const Vec3& image,
                   const std::vector<std::uint32_t>& chain, double weight, const Vec3& incident,
                   scene::Rgb out[2], std::uint64_t& rays) const;
     void Add(int object, const Plane& plane, std::uint32_t plane_index, const RefractedBeam& beam,

@@ -70,6 +70,36 @@ struct WalkRecord {
         scatters = scatters_so_far;
     }
 
+    // The light seen straight through a chromatic medium by its expectation
+    // (render/chromatic_walk.h, docs/rendering.md#27-light-straight-through-by-its-expectation):
+    // set to the scene when on. straight[front][channel]: W x T x (1 - R) x the emission the exit
+    // ray meets, per channel, summed over the walk's unscattered flights.
+    const RenderScene* straight_scene = nullptr;
+    scene::Rgb straight[2] = {};
+    std::uint64_t straight_rays = 0;
+    bool StraightThroughExpected() const { return straight_scene != nullptr; }
+    // Whether the ray from the exit point x along d (outside) meets only emission, and which:
+    // an area light before any surface (counted, as a path that leaves a medium without
+    // scattering counts it), or nothing (the environment). As the path tracer's next vertex.
+    bool SeenDirectly(const Vec3& x, const Vec3& d, scene::Rgb& radiance) {
+        ++straight_rays;
+        const scene::SurfaceHit hit =
+            straight_scene->Surfaces().Intersect(x, d, kInfinity, Facing::kEntering);
+        const std::optional<LightHit> light =
+            straight_scene->Lights().Intersect(x, d, hit.Found() ? hit.distance : kInfinity);
+        if (light) {
+            radiance = light->radiance;
+            return true;
+        }
+        if (hit.Found()) return false;
+        radiance = straight_scene->Environment().Radiance(d);
+        return true;
+    }
+    void StraightThrough(const Vec3& x, const Vec3& normal, const scene::Rgb& value) {
+        scene::Rgb& sum = straight[straight_scene->Camera().IsFront(x, normal) ? 0 : 1];
+        for (std::size_t c = 0; c < 3; ++c) sum[c] += value[c];
+    }
+
     // Next-event estimation to the delta lights at every scattering event (render/delta_lights.h):
     // sums of weight x in-scattered light, [single scattering on the whole path][front][channel].
     const DeltaLights* delta = nullptr;
@@ -216,6 +246,10 @@ class PathTracer {
                     record.scatters_before = scatters;
                 }
                 const ChromaticMedium& medium = *media_[static_cast<std::size_t>(hit.object)];
+                // The expectation replaces the analog straight-through exit, so the path must
+                // have a vertex left for it (an exit at kMaxBounces would be lost).
+                if (options_.straight_through_expected && vertex + 1 < kMaxBounces)
+                    record.straight_scene = &scene_;
                 if (medium.Grey())
                     counters.steps += mc::TracePhoton<true, false>(object->channels[0], controls_,
                                                                    mc::Entry{o, d}, walk, record);
@@ -223,7 +257,10 @@ class PathTracer {
                     counters.steps +=
                         TraceChromatic(*object->mesh, medium, controls_, mc::Entry{o, d},
                                        throughput, walk, choices, record);
-                counters.rays += record.delta_rays;
+                counters.rays += record.delta_rays + record.straight_rays;
+                for (int side = 0; side < 2; ++side)
+                    if (AnyPositive(record.straight[side]))
+                        add_as(times(throughput, record.straight[side]), true, scatters, side == 0);
                 for (int single = 0; single < 2; ++single)
                     for (int side = 0; side < 2; ++side)
                         if (AnyPositive(record.delta_light[single][side]))

@@ -104,6 +104,13 @@ struct McRenderOptions {
     /// than it saves variance (measured in the docs); off, the paths that leave the medium and
     /// hit the lights count them.
     bool area_lights_from_inside = false;
+    /// Inside a chromatic medium, before the walk's first scattering, a flight that would
+    /// pass straight through and leave into a ray meeting only emission (an area light, the
+    /// environment) adds that light by its expectation W T (1 - R) L and samples only the other
+    /// outcomes, a collision on [0, exit) or the reflection at the exit
+    /// (docs/rendering.md#27-light-straight-through-by-its-expectation). A grey medium's kernel
+    /// walk does not.
+    bool straight_through_expected = false;
     /// k in [0, 4]: inside a chromatic medium each free flight's channel is chosen with
     /// probability proportional to throughput x albedo x (sigma_t,min / sigma_t,c)^k
     /// (render/chromatic_walk.h; docs/rendering.md#21-one-path-for-all-channels). 0 is Cycles'

@@ -15,7 +15,7 @@ The machine may be shared: each repetition renders Cycles, then sssval, alternat
 ratio is the median of the per-repetition ratios. The load average is printed with it.
 
 Usage: cycles_efficiency.py SSSVAL_CLI SCENE [--cycles-spp N] [--mc-spp N] [--repeats N]
-       [--work DIR] [--mc-only]
+       [--work DIR] [--mc-only] [--mc-arg=ARG ...]
 Needs `blender` on PATH (Debian's 3.4.1) and the sssval Python module (PYTHONPATH=build/python).
 """
 import argparse
@@ -73,6 +73,9 @@ def main():
     parser.add_argument("--mc-spp", type=int, default=256)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--work", default="cycles_efficiency_work")
+    parser.add_argument("--mc-arg", action="append", default=[],
+                        help="an extra argument of sssval render (repeat it: --mc-arg=--flag "
+                        "--mc-arg=value)")
     parser.add_argument("--mc-only", action="store_true",
                         help="sssval alone (its efficiency, no ratio)")
     args = parser.parse_args()
@@ -88,7 +91,7 @@ def main():
         cy_eff = None
         mc_dir = os.path.join(args.work, "mc%d" % rep)
         run([args.cli, "render", args.scene, "--method", "mc", "--spp", args.mc_spp,
-             "--threads", 2, "--seed", 11 + rep, "--out", mc_dir, "--quiet"])
+             "--threads", 2, "--seed", 11 + rep, "--out", mc_dir, "--quiet"] + args.mc_arg)
         with open(os.path.join(mc_dir, "summary.json")) as f:
             mc_time = json.load(f)["wall_seconds"]
         mc = sssval.load_exr(os.path.join(mc_dir, "render.exr"))["layers"]

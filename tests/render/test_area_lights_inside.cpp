@@ -5,8 +5,11 @@
 // reproducibility.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numbers>
 #include <string>
 
+#include "mc/rng.h"
+#include "render/delta_lights.h"
 #include "tests/render/render_test_scenes.h"
 
 using namespace sssval;
@@ -94,4 +97,74 @@ TEST_CASE("Area lights from inside: bitwise the same for any thread count and sp
     CHECK(one.odd_sum == two.odd_sum);
     CHECK(one.sum == split.sum);
     CHECK(one.rays == split.rays);
+}
+
+namespace {
+
+// A skin-like disc (radius 6, 2 mm thick, axis z: its caps are fans of 48 triangles, which
+// get a grid) with a Lambert block beside it (so shadow rays are traced), lit by a quad light
+// behind it, a disc light beside it (its side facets can then carry light), a point light and
+// a directional light at oblique angles.
+scene::Scene LitDisc(bool convex_alone) {
+    std::string json = R"({"camera": {"type": "pinhole", "position": [0, 0, 30],
+        "look_at": [0, 0, 0], "up": [0, 1, 0], "fov_deg": 30, "width": 4, "height": 4},
+      "lights": [
+        {"type": "quad", "corner": [-4, -3, -6], "edge_u": [8, 0, 0], "edge_v": [0, 7, 0],
+         "radiance": [6, 5, 4]},
+        {"type": "disc", "position": [9, 1, 0.5], "radius": 2, "normal": [-1, -0.2, 0],
+         "radiance": 3},
+        {"type": "point", "position": [-3, 5, 8], "intensity": [40, 30, 20]},
+        {"type": "directional", "direction": [0.3, -0.2, -0.93], "irradiance": 2}],
+      "objects": [{"name": "disc", "shape": {"type": "disc", "radius": 6, "thickness": 2,
+                                            "resolution": 48},
+        "transform": {"rotate_deg": [90, 0, 0]},
+        "material": {"type": "translucent", "mua": [0.03, 0.1, 0.3], "mus": [1.2, 1.5, 2.0],
+                     "g": 0.2, "eta": 1.4}})";
+    if (!convex_alone)
+        json += R"(, {"name": "block", "shape": {"type": "box", "size": [2, 2, 2]},
+        "transform": {"translate": [-9, 0, 3]}, "material": {"type": "lambert", "albedo": 0.5}})";
+    json += "]}";
+    return scene::ParseScene(json, "lit-disc.json");
+}
+
+}  // namespace
+
+TEST_CASE("Inside next events: the light and grid shortcuts change no sum",
+          "[render][mc][area-lights]") {
+    // DeltaLights with its shortcuts (per light only the planes it can lie above, the caps'
+    // triangle grids; docs/rendering.md#26-area-lights-from-inside) against the same
+    // construction visiting every plane and every triangle: at seeded points throughout the
+    // disc (many near its faces and rim, where refraction points fall near triangle edges),
+    // the in-scattered light of every light, the reflection chains included, must be bitwise
+    // the same, and so must the rays traced.
+    for (const bool alone : {true, false}) {
+        const RenderScene scene(LitDisc(alone));
+        const DeltaLights fast(scene, true, true), every(scene, true, false);
+        mc::PhotonRng points(7, alone ? 1 : 2, 0);
+        int lit = 0;
+        for (int i = 0; i < 4000; ++i) {
+            // Radius and height skewed towards the rim and the faces.
+            const double r = 6.0 * std::sqrt(1.0 - std::pow(points.Uniform(), 3.0));
+            const double phi = 2.0 * std::numbers::pi * points.Uniform();
+            const double z =
+                (1.0 - std::pow(points.Uniform(), 3.0)) * (points.Uniform() < 0.5 ? -1.0 : 1.0);
+            const Vec3 v{0.999 * r * std::cos(phi), 0.999 * r * std::sin(phi), 0.999 * z};
+            const Vec3 incident = Normalized(
+                Vec3{points.Uniform() - 0.5, points.Uniform() - 0.5, points.Uniform() - 0.5});
+            scene::Rgb a[2], b[2];
+            std::uint64_t rays_a = 0, rays_b = 0;
+            mc::PhotonRng rng_a(3, static_cast<std::uint64_t>(i), kReflectionStreamBlock);
+            mc::PhotonRng rng_b(3, static_cast<std::uint64_t>(i), kReflectionStreamBlock);
+            fast.InScattered(0, v, incident, a, rng_a, rays_a);
+            every.InScattered(0, v, incident, b, rng_b, rays_b);
+            INFO("point " << i << " (" << v.x << ", " << v.y << ", " << v.z << ")");
+            for (int side = 0; side < 2; ++side)
+                for (std::size_t c = 0; c < 3; ++c) REQUIRE(a[side][c] == b[side][c]);
+            REQUIRE(rays_a == rays_b);
+            REQUIRE(rng_a.Uniform() == rng_b.Uniform());  // the same draws
+            if (a[0][0] > 0.0 && a[1][0] > 0.0) ++lit;
+        }
+        // Power: most points receive light from both sides' lights.
+        CHECK(lit > 2000);
+    }
 }
