@@ -50,7 +50,19 @@ nlohmann::ordered_json Triple(const std::array<double, 3>& v) {
     return nlohmann::ordered_json::array({v[0], v[1], v[2]});
 }
 
-void WriteOutputs(const Plan& plan, const render::McRenderOutcome& outcome) {
+// --area-lights-from-inside's value and back: on, off, auto (nullopt: the scene decides).
+std::optional<bool> InsideOption(const std::string& text) {
+    if (text == "auto") return std::nullopt;
+    if (text != "on" && text != "off")
+        throw BadInput("area_lights_from_inside '" + text + "': must be on, off or auto");
+    return text == "on";
+}
+
+std::string InsideText(const std::optional<bool>& option) {
+    return option ? (*option ? "on" : "off") : "auto";
+}
+
+void WriteOutputs(const Plan& plan, const render::McRenderOutcome& outcome, bool used_inside) {
     const render::AovImage image = render::McRenderImage(outcome.sums);
     const std::string hash = scene::SourceHash(plan.scene.source);
     const render::ExrAttributes attributes = {{"program", "sssval render"},
@@ -72,7 +84,8 @@ void WriteOutputs(const Plan& plan, const render::McRenderOutcome& outcome) {
     summary["height"] = outcome.sums.height;
     summary["spp"] = outcome.sums.samples;
     summary["seed"] = plan.options.seed;
-    summary["area_lights_from_inside"] = plan.options.area_lights_from_inside;
+    summary["area_lights_from_inside"] = {
+        {"option", InsideText(plan.options.area_lights_from_inside)}, {"used", used_inside}};
     summary["straight_through_expected"] = plan.options.straight_through_expected;
     summary["wall_seconds"] = outcome.wall_seconds;
     summary["prepare_seconds"] = outcome.prepare_seconds;
@@ -144,12 +157,14 @@ std::shared_ptr<RenderMcSettings> AddRenderMcOptions(CLI::App& render) {
     render.add_option("--area-lights-from-inside", s->lights_inside,
                       "mc: on = also reach quad and disc lights by next-event estimation from "
                       "every scattering event inside a medium; off = only by the paths that "
-                      "leave the medium and hit them (docs/guide/rendering.md) [default off]");
+                      "leave the medium and hit them; auto = on where every translucent object "
+                      "has at most one face plane such a light can lie above "
+                      "(docs/guide/rendering.md) [default auto]");
     render.add_option("--straight-through", s->straight,
                       "mc: expected = inside a chromatic medium, the light seen straight through "
                       "it (no scattering) by its expectation where the exit ray meets only "
                       "emission; sampled = by the paths that pass (docs/guide/rendering.md) "
-                      "[default sampled]");
+                      "[default expected]");
     render.add_option("--resume", s->resume,
                       "mc: continue the render in DIR to the spp, target and time limit it was "
                       "started with (--spp, --target-rel-error, --time-limit replace them; "
@@ -183,13 +198,18 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                 if (c.header.contains("chromatic_long_flights"))
                     plan.options.chromatic_long_flights =
                         c.header.at("chromatic_long_flights").get<double>();
-                if (c.header.contains("area_lights_from_inside"))
-                    plan.options.area_lights_from_inside =
-                        c.header.at("area_lights_from_inside").get<bool>();
-                if (c.header.contains("straight_through_expected"))
-                    plan.options.straight_through_expected =
-                        c.header.at("straight_through_expected").get<bool>();
+                // Checkpoints from before these two settings were written by the plain
+                // estimators: the render continues with them.
+                plan.options.area_lights_from_inside =
+                    c.header.contains("area_lights_from_inside")
+                        ? InsideOption(c.header.at("area_lights_from_inside").get<std::string>())
+                        : std::optional<bool>(false);
+                plan.options.straight_through_expected =
+                    c.header.contains("straight_through_expected") &&
+                    c.header.at("straight_through_expected").get<bool>();
             } catch (const nlohmann::json::exception& e) {
+                throw UsageError(path + ": bad checkpoint header: " + e.what());
+            } catch (const BadInput& e) {
                 throw UsageError(path + ": bad checkpoint header: " + e.what());
             }
             // The sums must be of the image the checkpoint's scene renders; the renderer's
@@ -239,10 +259,11 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                                                       "must be in [0, 4]"));
             }
             if (!s.lights_inside.empty()) {
-                if (s.lights_inside != "on" && s.lights_inside != "off")
+                if (s.lights_inside != "on" && s.lights_inside != "off" &&
+                    s.lights_inside != "auto")
                     throw UsageError(DescribeBadValue("--area-lights-from-inside", s.lights_inside,
-                                                      "must be on or off"));
-                plan.options.area_lights_from_inside = s.lights_inside == "on";
+                                                      "must be on, off or auto"));
+                plan.options.area_lights_from_inside = InsideOption(s.lights_inside);
             }
             if (!s.straight.empty()) {
                 if (s.straight != "expected" && s.straight != "sampled")
@@ -295,7 +316,7 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
     header["scene_source"] = plan.scene.source;
     header["seed"] = plan.options.seed;
     header["chromatic_long_flights"] = plan.options.chromatic_long_flights;
-    header["area_lights_from_inside"] = plan.options.area_lights_from_inside;
+    header["area_lights_from_inside"] = InsideText(plan.options.area_lights_from_inside);
     header["straight_through_expected"] = plan.options.straight_through_expected;
     header["version"] = kVersion;
     header["git"] = kGitRevision;
@@ -307,7 +328,7 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
         std::fprintf(stderr, "sssval: render: stopped before the first pass; nothing written\n");
         return outcome.signal ? 128 + outcome.signal : 1;
     }
-    WriteOutputs(plan, outcome);
+    WriteOutputs(plan, outcome, render::AreaLightsFromInside(prepared, plan.options));
     if (!common.quiet) {
         const render::AovMean m = render::MaskedMean(outcome.sums, render::kBeauty);
         std::printf("beauty (mask mean) %.6g %.6g %.6g +- %.2g %.2g %.2g; %llu spp, %.3g s\n",

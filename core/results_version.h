@@ -26,6 +26,11 @@ inline constexpr int kMcResultsVersion = 1;
 ///    proportion to throughput x albedo, with MIS per event, instead of one hero channel per walk
 ///    (docs/rendering.md#21-one-path-for-all-channels): chromatic renders change; grey ones do
 ///    not.
-inline constexpr int kRenderResultsVersion = 4;
+/// 5: the MC renderer takes the light seen straight through a chromatic medium by its
+///    expectation and reaches quad and disc lights from inside where few face planes face them
+///    (docs/rendering.md#27-light-straight-through-by-its-expectation,
+///    docs/rendering.md#26-area-lights-from-inside), and a point light's refraction point stops
+///    at its rounding (last bits): chromatic renders and point-light renders change.
+inline constexpr int kRenderResultsVersion = 5;
 
 }  // namespace sssval

@@ -57,6 +57,11 @@ namespace sssval::render {
 inline constexpr std::uint64_t kChannelStreamBlock =
     mc::kSourceStreamBlock + (std::uint64_t{1} << 61);
 
+/// A flight's straight-through exit is taken by its expectation only where at least this much
+/// light passes in some channel (T (1 - F_r)); below it the flight is sampled as usual (the
+/// same expectation; the outside ray would cost more than its variance).
+inline constexpr double kStraightThroughMin = 1e-6;
+
 /// The largest preference for long flights. The weights' bound, sum_k q_k beta_k / (q_c
 /// beta_c), grows as (sigma_t,c / sigma_t,min)^k: at k = 8 a channel of 8x the smallest
 /// sigma_t is chosen ~1e-7 of the time and its estimate is heavy-tailed (a test's comment).
@@ -113,7 +118,12 @@ inline int PickChannel(const scene::Rgb& q, double s, double u) {
 /// \tparam Record has Specular() (reflected at the entry: nothing entered), Lost(), Exit(pos,
 ///         direction outside, outward normal, weight W per channel, scatters) and Collision(pos,
 ///         incident, W, n) at every scattering event (W after the collision, n the event's
-///         number on this walk), as the kernel's records do
+///         number on this walk), as the kernel's records do; one that also has
+///         StraightThroughExpected(), SeenDirectly(exit, direction, radiance&) and
+///         StraightThrough(exit, normal, value) has, while it asks for it, the straight-through
+///         exits of the flights before the first scattering added by their expectation where
+///         the exit ray meets only emission
+///         (docs/rendering.md#27-light-straight-through-by-its-expectation)
 /// \param throughput the path's throughput per channel at the entry (>= 0, sum > 0; a channel
 ///        of 0 is never chosen and gets weight 0: give 0 only to a channel whose light does not
 ///        matter)
@@ -206,15 +216,19 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
                     const mc::FresnelEvent f =
                         mc::EvaluateFresnel(dir, hit.normal, hit.n_here, hit.n_beyond);
                     const double out = 1.0 - f.reflectance;
-                    scene::Rgb radiance;
+                    scene::Rgb radiance, through;
+                    for (std::size_t c = 0; c < 3; ++c)
+                        through[c] = std::exp(-m[c].sigma_t * hit.distance);
                     const Vec3 exit = pos + hit.distance * dir;
-                    if (out > 0.0 &&
+                    // Where hardly any light passes (a thick object) the flight is sampled:
+                    // either way is the same expectation, and this saves the outside ray.
+                    if (out * std::max({through[0], through[1], through[2]}) >=
+                            kStraightThroughMin &&
                         record.SeenDirectly(exit, mc::RefractDirection(dir, hit.normal, f),
                                             radiance)) {
                         expected = true;
-                        scene::Rgb through, value;
+                        scene::Rgb value;
                         for (std::size_t c = 0; c < 3; ++c) {
-                            through[c] = std::exp(-m[c].sigma_t * hit.distance);
                             left[c] = 1.0 - through[c] * out;
                             value[c] = w[c] * through[c] * out * radiance[c];
                         }

@@ -167,14 +167,15 @@ std::optional<RefractedBeam> RefractPoint(const Vec3& light, const Vec3& v, cons
     return beam;
 }
 
-DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights, bool shortcuts)
+DeltaLights::DeltaLights(const RenderScene& scene, std::optional<bool> planar_lights,
+                         bool shortcuts)
     : scene_(scene) {
     for (const scene::Light& l : scene.Scene().lights)
         if (l.IsDelta()) {
             lights_.push_back(l);
             cones_.push_back(scene::SpotCone::Of(l));
         }
-    for (int i = 0; planar_lights && i < scene.Lights().Count(); ++i)
+    for (int i = 0; planar_lights.value_or(true) && i < scene.Lights().Count(); ++i)
         if (scene.Lights().IsPlanar(i)) planar_.push_back(i);
     if (Empty()) return;
     const scene::EmbreeScene& surfaces = scene.Surfaces();
@@ -311,6 +312,17 @@ DeltaLights::DeltaLights(const RenderScene& scene, bool planar_lights, bool shor
                 p.cell_triangles.insert(p.cell_triangles.end(), c.begin(), c.end());
                 p.cell_start.push_back(static_cast<std::uint32_t>(p.cell_triangles.size()));
             }
+        }
+    }
+    // By default the quad and disc lights are reached from inside only where the planes they
+    // can lie above are few (kAutoInsidePlanes): each costs a construction per event.
+    if (!planar_lights.has_value()) {
+        bool few = true;
+        for (const ObjectPlanes& o : objects_)
+            for (const auto& lit : o.planar_lit) few = few && lit.size() <= kAutoInsidePlanes;
+        if (!few) {
+            planar_.clear();
+            for (ObjectPlanes& o : objects_) o.planar_lit.clear();
         }
     }
 }

@@ -41,6 +41,11 @@
 
 namespace sssval::render {
 
+/// The most face planes a quad or disc light may lie above, in any translucent object, for the
+/// area lights to be reached from inside by default (DeltaLights; the measurements in
+/// docs/rendering.md#26-area-lights-from-inside).
+inline constexpr std::size_t kAutoInsidePlanes = 1;
+
 /// First block of a camera path's stream for the reflection chains (InScattered): after the
 /// kernel's (0, 1, ...) and the outside stream's (mc::kSourceStreamBlock, ...), far from both.
 inline constexpr std::uint64_t kReflectionStreamBlock =
@@ -74,13 +79,19 @@ class DeltaLights {
   public:
     /// \brief The scene's point, spot and directional lights, and the face planes of every
     ///        translucent object (nothing when the scene has no delta light).
-    /// \param planar_lights also reach the quad and disc lights from inside (InScattered)
+    /// \param planar_lights also reach the quad and disc lights from inside (InScattered); nullopt:
+    ///        when it pays, i.e. every translucent object has at most kAutoInsidePlanes face
+    ///        planes that some quad or disc light can lie above (the cost per scattering event
+    ///        grows with them; docs/rendering.md#26-area-lights-from-inside)
     /// \param shortcuts visit per light only the planes it can lie above, and find a point's
     ///        triangle of a plane through the plane's grid
     ///        (docs/rendering.md#26-area-lights-from-inside); false visits every plane and every
     ///        triangle, the same results bitwise, slower (for tests)
-    explicit DeltaLights(const RenderScene& scene, bool planar_lights = false,
+    explicit DeltaLights(const RenderScene& scene, std::optional<bool> planar_lights = false,
                          bool shortcuts = true);
+
+    /// \brief Whether the quad and disc lights are reached from inside (see the constructor).
+    bool AreaLightsFromInside() const { return !planar_.empty(); }
 
     /// No delta light and no quad or disc light: nothing to do at a scattering event.
     bool Empty() const { return lights_.empty() && planar_.empty(); }

@@ -337,6 +337,10 @@ class PathTracer {
 
 }  // namespace
 
+bool AreaLightsFromInside(const RenderScene& scene, const McRenderOptions& options) {
+    return DeltaLights(scene, options.area_lights_from_inside).AreaLightsFromInside();
+}
+
 const char* AovName(RadianceAov aov) {
     static constexpr const char* kNames[kRadianceAovs] = {
         "beauty", "surface", "subsurface", "single",         "multiple",     "unscattered",

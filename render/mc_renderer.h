@@ -56,6 +56,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -99,18 +100,19 @@ struct McRenderOptions {
     mc::Roulette roulette;                  ///< inside media, as `sssval mc`
     std::uint64_t max_steps = 100'000'000;  ///< per medium visit, as `sssval mc`
     /// Quad and disc lights also by next-event estimation from every scattering event inside a
-    /// medium (docs/rendering.md#26-area-lights-from-inside). Off by default: unbiased and
-    /// tested, but on a curved mesh (a construction per face plane per event) it costs more time
-    /// than it saves variance (measured in the docs); off, the paths that leave the medium and
-    /// hit the lights count them.
-    bool area_lights_from_inside = false;
+    /// medium (docs/rendering.md#26-area-lights-from-inside; off: the paths that leave the
+    /// medium and hit the lights count them). nullopt (the default): on where it pays, when
+    /// every translucent object has at most kAutoInsidePlanes face planes a quad or disc light
+    /// can lie above (render/delta_lights.h): the cost per event grows with those planes, and
+    /// on a curved mesh it costs more time than it saves variance (measured in the docs).
+    std::optional<bool> area_lights_from_inside;
     /// Inside a chromatic medium, before the walk's first scattering, a flight that would
     /// pass straight through and leave into a ray meeting only emission (an area light, the
     /// environment) adds that light by its expectation W T (1 - R) L and samples only the other
     /// outcomes, a collision on [0, exit) or the reflection at the exit
     /// (docs/rendering.md#27-light-straight-through-by-its-expectation). A grey medium's kernel
     /// walk does not.
-    bool straight_through_expected = false;
+    bool straight_through_expected = true;
     /// k in [0, 4]: inside a chromatic medium each free flight's channel is chosen with
     /// probability proportional to throughput x albedo x (sigma_t,min / sigma_t,c)^k
     /// (render/chromatic_walk.h; docs/rendering.md#21-one-path-for-all-channels). 0 is Cycles'
@@ -119,6 +121,10 @@ struct McRenderOptions {
     /// reflected light (measured in the docs).
     double chromatic_long_flights = 0.0;
 };
+
+/// \brief Whether a render of `scene` with `options` reaches the quad and disc lights from
+///        inside (McRenderOptions::area_lights_from_inside, its default decided for the scene).
+bool AreaLightsFromInside(const RenderScene& scene, const McRenderOptions& options);
 
 /// The exact running sums of a render: per pixel, per radiance AOV and channel, the sum of the
 /// per-sample values and of their squares (double, in sample order), and the sums of the

@@ -157,6 +157,58 @@ TEST_CASE("render --chromatic-long-flights: its own image, kept by --resume, not
     }
 }
 
+TEST_CASE("render --area-lights-from-inside, --straight-through: kept by --resume, in the summary",
+          "[cli][render]") {
+    // backlit-disc (skin1, a quad light behind): auto reaches the light from inside (it lies
+    // above one face plane, docs/rendering.md#26-area-lights-from-inside); `off` and
+    // `--straight-through sampled` are other unbiased estimates, so other images. The
+    // checkpoint keeps both settings and a resumed render equals the uninterrupted one bitwise.
+    ScratchDir scratch("render-inside");
+    const std::vector<std::string> common = {"--width", "6", "--height", "6", "--quiet"};
+    auto args = [&](std::vector<std::string> a) {
+        a.insert(a.end(), common.begin(), common.end());
+        return a;
+    };
+    REQUIRE(RunSssval(scratch, args({"render", "backlit-disc", "--spp", "4", "--out", "auto"}))
+                .status == 0);
+    const std::vector<std::string> plain = {"--area-lights-from-inside", "off",
+                                            "--straight-through", "sampled"};
+    auto with_plain = [&](std::vector<std::string> a) {
+        a.insert(a.end(), plain.begin(), plain.end());
+        return args(a);
+    };
+    REQUIRE(
+        RunSssval(scratch, with_plain({"render", "backlit-disc", "--spp", "4", "--out", "whole"}))
+            .status == 0);
+    REQUIRE(
+        RunSssval(scratch, with_plain({"render", "backlit-disc", "--spp", "2", "--out", "part"}))
+            .status == 0);
+    const auto refused = RunSssval(scratch, {"render", "--resume", "part", "--spp", "4",
+                                             "--straight-through", "expected", "--quiet"});
+    CHECK(refused.status == 2);
+    CHECK(refused.err.find("--straight-through") != std::string::npos);
+    REQUIRE(RunSssval(scratch, {"render", "--resume", "part", "--spp", "4", "--quiet"}).status ==
+            0);
+    const nlohmann::json summary_auto =
+        nlohmann::json::parse(sssval::test::ReadWhole(scratch / "auto/summary.json"));
+    const nlohmann::json summary_part =
+        nlohmann::json::parse(sssval::test::ReadWhole(scratch / "part/summary.json"));
+    CHECK(summary_auto["area_lights_from_inside"]["option"] == "auto");
+    CHECK(summary_auto["area_lights_from_inside"]["used"] == true);
+    CHECK(summary_auto["straight_through_expected"] == true);
+    CHECK(summary_part["area_lights_from_inside"]["option"] == "off");
+    CHECK(summary_part["area_lights_from_inside"]["used"] == false);
+    CHECK(summary_part["straight_through_expected"] == false);
+    const render::ExrFile automatic = render::ReadExr(scratch / "auto/render.exr");
+    const render::ExrFile a = render::ReadExr(scratch / "whole/render.exr");
+    const render::ExrFile b = render::ReadExr(scratch / "part/render.exr");
+    CHECK(automatic.image.Layer("beauty").mean != a.image.Layer("beauty").mean);
+    for (const render::AovLayer& layer : a.image.Layers()) {
+        INFO(layer.name);
+        CHECK(layer.mean == b.image.Layer(layer.name).mean);
+    }
+}
+
 // Issue 23, item 11: --resume without --spp stopped at the default 16 spp instead of the spp the
 // render was started with; it continues to the render's own stop rule, as `mc --resume` does.
 TEST_CASE("render --resume without --spp continues to the spp the render was started with",
@@ -264,6 +316,8 @@ TEST_CASE("render rejects bad input with exit 2, one line and nothing written", 
         {{"render", "furnace", "--chromatic-long-flights", "5"}, "--chromatic-long-flights"},
         {{"render", "furnace", "--chromatic-long-flights", "-1"}, "--chromatic-long-flights"},
         {{"render", "furnace", "--chromatic-long-flights", "nan"}, "--chromatic-long-flights"},
+        {{"render", "furnace", "--area-lights-from-inside", "yes"}, "--area-lights-from-inside"},
+        {{"render", "furnace", "--straight-through", "on"}, "--straight-through"},
         {{"render", "open.json"}, "open.obj"},
         {{"render", "furnace", "--out", "a_file/sub"}, "--out"},
         {{"render", "--resume", "nowhere"}, "checkpoint"},

@@ -153,8 +153,16 @@ TEST_CASE("A chromatic albedo-1 furnace: every sample's channel sum is 3 L, each
         Num(radiance) + R"(},
             "objects": [{"name": "ball", "shape": {"type": "sphere", "radius": 2}, "material": )" +
         ChromaticMaterial({0, 0, 0}, {1.0, 2.5, 4.0}, {0.0, 0.6, 0.9}, 1.5) + "}]}";
+    // With the straight-through light by its expectation (on by default) the identity holds in
+    // expectation only: the scored part and the renormalised collisions split the channels
+    // differently per sample (docs/rendering.md#27-light-straight-through-by-its-expectation);
+    // it is the plain walk's property.
     const RenderScene scene(Parse(json));
-    const McRenderSums sums = Render(scene, 16, 3, 0);
+    McRenderOptions options;
+    options.seed = 3;
+    options.straight_through_expected = false;
+    McRenderSums sums(scene.Camera().Width(), scene.Camera().Height());
+    RenderMcPass(scene, options, 16, sums);
     CHECK(sums.lost_paths == 0);
     const double n = static_cast<double>(sums.samples);
     for (std::size_t p = 0; p < static_cast<std::size_t>(sums.width * sums.height); ++p) {

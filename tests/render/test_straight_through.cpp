@@ -68,16 +68,15 @@ TEST_CASE("Straight-through light by its expectation equals the paths that pass"
             const std::uint64_t n_expected = 512, n_sampled = 1024;
             const McRenderSums a = RenderWith(scene, true, inside, n_expected, 41, 0);
             const McRenderSums b = RenderWith(scene, false, inside, n_sampled, 42, 0);
-            for (const RadianceAov aov : {kBeauty, kUnscattered, kSubsurface, kSingle, kMultiple,
-                                          kFront, kBack}) {
+            for (const RadianceAov aov :
+                 {kBeauty, kUnscattered, kSubsurface, kSingle, kMultiple, kFront, kBack}) {
                 const AovMean x = MaskedMean(a, aov), y = MaskedMean(b, aov);
                 for (std::size_t c = 0; c < 3; ++c) {
                     const double se = std::hypot(x.std_error[c], y.std_error[c]);
-                    INFO((plate ? "plate, " : "") << (inside ? "lights from inside, " : "")
-                                                  << AovName(aov) << " channel " << c
-                                                  << ": expected " << x.mean[c] << " +- "
-                                                  << x.std_error[c] << ", sampled " << y.mean[c]
-                                                  << " +- " << y.std_error[c]);
+                    INFO((plate ? "plate, " : "")
+                         << (inside ? "lights from inside, " : "") << AovName(aov) << " channel "
+                         << c << ": expected " << x.mean[c] << " +- " << x.std_error[c]
+                         << ", sampled " << y.mean[c] << " +- " << y.std_error[c]);
                     CHECK(std::abs(x.mean[c] - y.mean[c]) <= 4.0 * se);
                     // Power: a 10 % difference of the whole and of the unscattered light.
                     if (aov == kBeauty || aov == kUnscattered) CHECK(4.0 * se < 0.10 * y.mean[c]);
@@ -91,9 +90,10 @@ TEST_CASE("Straight-through light by its expectation equals the paths that pass"
         }
 }
 
-TEST_CASE("Straight-through light by its expectation: bitwise the same for any thread count and "
-          "split into passes",
-          "[render][mc][straight-through]") {
+TEST_CASE(
+    "Straight-through light by its expectation: bitwise the same for any thread count and "
+    "split into passes",
+    "[render][mc][straight-through]") {
     const RenderScene scene(ThinSlab(6, true));
     const McRenderSums one = RenderWith(scene, true, true, 4, 5, 1);
     const McRenderSums two = RenderWith(scene, true, true, 4, 5, 2);
