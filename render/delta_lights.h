@@ -5,8 +5,10 @@
 //
 // At every scattering event v of a camera path inside a translucent object (the MC kernel's
 // Collision hook, mc/transport.h), for every delta light and every plane of the object's faces
-// (coplanar triangles grouped), the unique refracted ray from the light through that plane to v
-// is constructed:
+// (coplanar triangles grouped) that the light can lie above (the others give no beam: skipped
+// from a per-light list; a plane's triangles found through its grid when it has many;
+// docs/rendering.md#26-area-lights-from-inside), the unique refracted ray from the light
+// through that plane to v is constructed:
 //   directional light (travels along w): the refracted direction d_T is the same for every point
 //     of the plane (Snell's law on a constant normal); trace from v along -d_T;
 //   point or spot light at L: the refraction point x on the plane solves Snell's law in the plane

@@ -11,7 +11,10 @@
 //     an exit through the boundary with a weight per channel: a grey object's walk is the
 //     kernel's, traced once for all channels; a chromatic object's picks a channel for every
 //     free flight and weights every channel by MIS over the channels (render/chromatic_walk.h);
-//     the path goes on outside from the exit point, in the refracted direction;
+//     the path goes on outside from the exit point, in the refracted direction; inside a
+//     chromatic object the light seen straight through it, where the exit ray meets only
+//     emission, is added by its expectation before the first scattering
+//     (docs/rendering.md#27-light-straight-through-by-its-expectation);
 //   - meets an opaque Lambert surface: next-event estimation towards one area light (shadow
 //     ray), then a cosine-sampled bounce with weight albedo; area lights found by a bounce from
 //     a Lambert surface are not counted again (they were sampled);
