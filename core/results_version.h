@@ -9,6 +9,10 @@
 // tests/cli/test_results_version.cpp holds each number to a fingerprint of results (a layered
 // slab, a mesh run, renders of the built-in scenes by both methods) recorded in
 // data/results_fingerprints.json: change a result without a new number and it fails.
+// Checkpoints record these numbers and a build of other numbers refuses to resume them, so a new
+// number also needs the checkpoint seeds of the fuzz corpus written again
+// (fuzz/corpus/checkpoint/ for the MC's, fuzz/corpus/render_checkpoint/ for the render's:
+// tests/fuzz/test_fuzz_corpus.cpp wants each seed corpus to hold an accepted input).
 
 namespace sssval {
 
