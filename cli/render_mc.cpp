@@ -194,18 +194,13 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                                                c.header.at("scene").get<std::string>());
                 plan.scene.name = c.header.at("scene").get<std::string>();
                 plan.options.seed = c.header.at("seed").get<std::uint64_t>();
-                // Older checkpoints have none: the default.
-                if (c.header.contains("chromatic_long_flights"))
-                    plan.options.chromatic_long_flights =
-                        c.header.at("chromatic_long_flights").get<double>();
-                // Checkpoints from before these two settings were written by the plain
-                // estimators: the render continues with them.
+                // Every header the results versions let through (ReadMcRenderCheckpoint) has
+                // the settings the render continues with.
+                plan.options.chromatic_long_flights =
+                    c.header.at("chromatic_long_flights").get<double>();
                 plan.options.area_lights_from_inside =
-                    c.header.contains("area_lights_from_inside")
-                        ? InsideOption(c.header.at("area_lights_from_inside").get<std::string>())
-                        : std::optional<bool>(false);
+                    InsideOption(c.header.at("area_lights_from_inside").get<std::string>());
                 plan.options.straight_through_expected =
-                    c.header.contains("straight_through_expected") &&
                     c.header.at("straight_through_expected").get<bool>();
             } catch (const nlohmann::json::exception& e) {
                 throw UsageError(path + ": bad checkpoint header: " + e.what());
@@ -223,14 +218,11 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                                  std::to_string(plan.scene.camera.height));
             // The render continues to the stop rule it was started with (as `sssval mc
             // --resume` continues to its own photon count); --spp, --target-rel-error and
-            // --time-limit below replace it. A checkpoint without one (older versions) has
-            // the defaults.
-            if (c.header.contains("stop")) {
-                try {
-                    plan.stop = StopFromJson(c.header.at("stop"));
-                } catch (const std::exception& e) {
-                    throw UsageError(path + ": bad checkpoint header: key 'stop': " + e.what());
-                }
+            // --time-limit below replace it.
+            try {
+                plan.stop = StopFromJson(c.header.at("stop"));
+            } catch (const std::exception& e) {
+                throw UsageError(path + ": bad checkpoint header: key 'stop': " + e.what());
             }
             plan.start = c.sums;
             plan.start_wall = c.wall_seconds;
