@@ -167,6 +167,53 @@ std::optional<RefractedBeam> RefractPoint(const Vec3& light, const Vec3& v, cons
     return beam;
 }
 
+// A grid over a plane of many triangles, so that InGroupTriangle tests the few triangles near
+// the point instead of all (a disc's cap has 128). scale: the scene's (EmbreeScene::SceneScale).
+void DeltaLights::BuildGrid(Plane& p, const scene::TriangleMesh& mesh, double scale) {
+    OrthonormalBasis(p.normal, p.axis_u, p.axis_w);
+    std::vector<std::array<std::array<double, 2>, 3>> flat;
+    double lo[2] = {kInfinity, kInfinity}, hi[2] = {-kInfinity, -kInfinity};
+    for (std::uint32_t t : p.triangles) {
+        std::array<std::array<double, 2>, 3> q;
+        for (int k = 0; k < 3; ++k) {
+            const Vec3& x = mesh.vertices[mesh.triangles[t][static_cast<std::size_t>(k)]];
+            q[static_cast<std::size_t>(k)] = {Dot(x, p.axis_u), Dot(x, p.axis_w)};
+            for (int a = 0; a < 2; ++a) {
+                lo[a] = std::min(lo[a], q[static_cast<std::size_t>(k)][a]);
+                hi[a] = std::max(hi[a], q[static_cast<std::size_t>(k)][a]);
+            }
+        }
+        flat.push_back(q);
+    }
+    const double extent = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+    // A point the exact test accepts lies within its slack (1e-9 of a triangle's
+    // size) of the triangle, and its projection within rounding of that: a margin
+    // of 1e-7 of the plane's extent covers both (and 1e-12 of the scene for a tiny
+    // plane).
+    p.margin = 1e-7 * extent + 1e-12 * scale;
+    p.cells = std::clamp(
+        static_cast<int>(std::ceil(2.0 * std::sqrt(static_cast<double>(p.triangles.size())))), 1,
+        64);
+    p.min_u = lo[0];
+    p.min_w = lo[1];
+    p.cell = std::max(extent, 1e-300) / p.cells;
+    std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(p.cells) *
+                                                  static_cast<std::size_t>(p.cells));
+    for (int cu = 0; cu < p.cells; ++cu)
+        for (int cw = 0; cw < p.cells; ++cw) {
+            const std::array<double, 2> box_lo = {p.min_u + cu * p.cell, p.min_w + cw * p.cell};
+            const std::array<double, 2> box_hi = {box_lo[0] + p.cell, box_lo[1] + p.cell};
+            for (std::size_t t = 0; t < flat.size(); ++t)
+                if (TriangleNearBox(flat[t].data(), box_lo, box_hi, p.margin))
+                    cells[static_cast<std::size_t>(cu * p.cells + cw)].push_back(p.triangles[t]);
+        }
+    p.cell_start.push_back(0);
+    for (const auto& c : cells) {
+        p.cell_triangles.insert(p.cell_triangles.end(), c.begin(), c.end());
+        p.cell_start.push_back(static_cast<std::uint32_t>(p.cell_triangles.size()));
+    }
+}
+
 DeltaLights::DeltaLights(const RenderScene& scene, std::optional<bool> planar_lights,
                          bool shortcuts)
     : scene_(scene) {
@@ -264,55 +311,8 @@ DeltaLights::DeltaLights(const RenderScene& scene, std::optional<bool> planar_li
                 if (high - p.offset > -margin || !shortcuts) planes.planar_lit[j].push_back(k);
             }
         if (!shortcuts) continue;
-        // A grid over each plane of many triangles, so that InGroupTriangle tests the few
-        // triangles near the point instead of all (a disc's cap has 128).
-        for (Plane& p : planes.planes) {
-            if (p.triangles.size() <= kGridTriangles) continue;
-            OrthonormalBasis(p.normal, p.axis_u, p.axis_w);
-            std::vector<std::array<std::array<double, 2>, 3>> flat;
-            double lo[2] = {kInfinity, kInfinity}, hi[2] = {-kInfinity, -kInfinity};
-            for (std::uint32_t t : p.triangles) {
-                std::array<std::array<double, 2>, 3> q;
-                for (int k = 0; k < 3; ++k) {
-                    const Vec3& x = mesh.vertices[mesh.triangles[t][static_cast<std::size_t>(k)]];
-                    q[static_cast<std::size_t>(k)] = {Dot(x, p.axis_u), Dot(x, p.axis_w)};
-                    for (int a = 0; a < 2; ++a) {
-                        lo[a] = std::min(lo[a], q[static_cast<std::size_t>(k)][a]);
-                        hi[a] = std::max(hi[a], q[static_cast<std::size_t>(k)][a]);
-                    }
-                }
-                flat.push_back(q);
-            }
-            const double extent = std::max(hi[0] - lo[0], hi[1] - lo[1]);
-            // A point the exact test accepts lies within its slack (1e-9 of a triangle's
-            // size) of the triangle, and its projection within rounding of that: a margin
-            // of 1e-7 of the plane's extent covers both (and 1e-12 of the scene for a tiny
-            // plane).
-            p.margin = 1e-7 * extent + 1e-12 * scale;
-            p.cells = std::clamp(static_cast<int>(std::ceil(
-                                     2.0 * std::sqrt(static_cast<double>(p.triangles.size())))),
-                                 1, 64);
-            p.min_u = lo[0];
-            p.min_w = lo[1];
-            p.cell = std::max(extent, 1e-300) / p.cells;
-            std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(p.cells) *
-                                                          static_cast<std::size_t>(p.cells));
-            for (int cu = 0; cu < p.cells; ++cu)
-                for (int cw = 0; cw < p.cells; ++cw) {
-                    const std::array<double, 2> box_lo = {p.min_u + cu * p.cell,
-                                                          p.min_w + cw * p.cell};
-                    const std::array<double, 2> box_hi = {box_lo[0] + p.cell, box_lo[1] + p.cell};
-                    for (std::size_t t = 0; t < flat.size(); ++t)
-                        if (TriangleNearBox(flat[t].data(), box_lo, box_hi, p.margin))
-                            cells[static_cast<std::size_t>(cu * p.cells + cw)].push_back(
-                                p.triangles[t]);
-                }
-            p.cell_start.push_back(0);
-            for (const auto& c : cells) {
-                p.cell_triangles.insert(p.cell_triangles.end(), c.begin(), c.end());
-                p.cell_start.push_back(static_cast<std::uint32_t>(p.cell_triangles.size()));
-            }
-        }
+        for (Plane& p : planes.planes)
+            if (p.triangles.size() > kGridTriangles) BuildGrid(p, mesh, scale);
     }
     // By default the quad and disc lights are reached from inside only where the planes they
     // can lie above are few (kAutoInsidePlanes): each costs a construction per event.

@@ -166,6 +166,7 @@ class DeltaLights {
                   const std::vector<std::vector<std::uint32_t>>& lit, const Vec3& image,
                   const std::vector<std::uint32_t>& chain, double weight, const Vec3& incident,
                   scene::Rgb out[2], std::uint64_t& rays) const;
+    static void BuildGrid(Plane& plane, const scene::TriangleMesh& mesh, double scale);
     void Add(int object, const Plane& plane, std::uint32_t plane_index, const RefractedBeam& beam,
              const Vec3& v, const Vec3& incident, const scene::Light& light,
              const scene::SpotCone& cone, bool area, const Vec3& to_light, double light_distance,
