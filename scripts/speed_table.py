@@ -19,7 +19,10 @@ before and after it.
 
 The peer MCML comes from the environment: SSSVAL_MCML=/path/to/mcml (MCML 1.2.2 built by hand,
 docs/guide/speed.md#building-mcml-122); unset, the MCML rows measure sssval alone and say "MCML
-not given". The script never downloads or builds MCML. Cycles is Debian's `blender` on PATH;
+not given". An MCML that prints its per-photon moments of Rd (a `MOMENTS photons=N rd_s1=...`
+line per run on stderr, docs/guide/speed.md#mcmls-per-photon-variance) gives the rendering row
+MCML's exact per-photon variance; otherwise it comes from the spread of the sub-runs (+-13 %
+over 3 rounds). The script never downloads or builds MCML. Cycles is Debian's `blender` on PATH;
 without it the Cycles rows say so.
 
 Outputs: the Markdown table between the markers of --doc (default docs/guide/speed.md) and every
@@ -128,7 +131,8 @@ def run(cmd, cwd=None, env=None, timeout=1800):
         last = (proc.stderr.strip().splitlines() or proc.stdout.strip().splitlines() or [""])[-1]
         raise RowFailed("%s exited %d: %s" % (shlex.join(cmd), proc.returncode, last))
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return {"wall_s": round(wall, 4), "cpu_s": round(cpu, 4), "stdout": proc.stdout}
+    return {"wall_s": round(wall, 4), "cpu_s": round(cpu, 4), "stdout": proc.stdout,
+            "stderr": proc.stderr}
 
 
 def median(values):
@@ -181,6 +185,38 @@ def read_rat(path):
                 raise RowFailed("%s line %d: RAT needs four numbers after it" % (path, i + 1))
             return dict(zip(("Rsp", "Rd", "A", "Tt"), values))
     raise RowFailed("%s: no RAT section" % path)
+
+
+MOMENT_KEYS = ("photons", "rd_s1", "rd_s2", "rd_s3", "rd_s4")
+
+
+def read_moments(text):
+    """The per-run moment lines of an instrumented MCML
+    (docs/guide/speed.md#mcmls-per-photon-variance):
+    `MOMENTS photons=N rd_s1=S1 rd_s2=S2 rd_s3=S3 rd_s4=S4`, the sums over the run's
+    photons of each photon's escaping weight w (its Rd contribution) and of w^2, w^3, w^4. A
+    pristine MCML prints none: []. A line that names the keys but cannot be read is an error."""
+    found = []
+    for line in text.splitlines():
+        if not line.startswith("MOMENTS "):
+            continue
+        fields = dict(f.split("=", 1) for f in line.split()[1:] if "=" in f)
+        try:
+            found.append({k: float(fields[k]) for k in MOMENT_KEYS})
+        except (KeyError, ValueError):
+            raise RowFailed("MCML's moment line needs %s: %s" % (", ".join(
+                k + "=" for k in MOMENT_KEYS), line.strip()))
+    return found
+
+
+def pooled_variance(moments):
+    """Per-photon variance of Rd over the pooled photons of `moments` (read_moments' dicts), and
+    its standard error sqrt((m4 - var^2) / N) from the central fourth moment."""
+    n = sum(m["photons"] for m in moments)
+    mean, m2, m3, m4 = (sum(m[k] for m in moments) / n for k in MOMENT_KEYS[1:])
+    var = (m2 - mean * mean) * n / (n - 1)
+    c4 = m4 - 4 * mean * m3 + 6 * mean * mean * m2 - 3 * mean ** 4
+    return var, (max(c4 - var * var, 0.0) / n) ** 0.5, n
 
 
 # The rendering case (bench/bench_mc.cpp's RenderingCase): semi-infinite, mu_a 0.01, mu_s 0.99
@@ -246,10 +282,17 @@ def row_rendering(ctx):
         t = run([ctx.mcml, mci], cwd=cwd)
         rds = [read_rat(os.path.join(cwd, n))["Rd"] for n in names]
         # The sub-runs continue one random stream: independent estimates of Rd.
-        return {"side": "mcml", "round": r, "photons": sub * len(names), "sub_runs": len(names),
-                "wall_s": t["wall_s"], "cpu_s": t["cpu_s"],
-                "photons_per_cpu_s": sub * len(names) / t["cpu_s"], "Rd_sub_runs": rds,
-                "Rd": statistics.fmean(rds), "var_rd_per_photon": sub * statistics.variance(rds)}
+        x = {"side": "mcml", "round": r, "photons": sub * len(names), "sub_runs": len(names),
+             "wall_s": t["wall_s"], "cpu_s": t["cpu_s"],
+             "photons_per_cpu_s": sub * len(names) / t["cpu_s"], "Rd_sub_runs": rds,
+             "Rd": statistics.fmean(rds), "var_rd_per_photon": sub * statistics.variance(rds)}
+        moments = read_moments(t["stderr"])
+        if moments:
+            if len(moments) != len(names):
+                raise RowFailed("%s printed %d moment lines for %d runs" % (
+                    ctx.mcml, len(moments), len(names)))
+            x["rd_moments"] = moments
+        return x
 
     for r in range(ctx.rounds):
         for side in order(r, sssval, mcml):
@@ -270,17 +313,25 @@ def row_rendering(ctx):
         return dict(row, peer=mcml_missing(ctx), figure="—", met=None)
     theirs = [x for x in runs if x["side"] == "mcml"]
     their_rate = median([x["photons_per_cpu_s"] for x in theirs])
-    # MCML writes no standard errors: its per-photon variance is pooled over the sub-runs of
-    # every round (sub_runs - 1 degrees of freedom each), with its relative uncertainty.
-    dof = sum(x["sub_runs"] - 1 for x in theirs)
-    their_var = sum(x["var_rd_per_photon"] * (x["sub_runs"] - 1) for x in theirs) / dof
     ratio = median([a["photons_per_cpu_s"] / b["photons_per_cpu_s"]
                     for a, b in pairs(ours, theirs)])
     photons = sum(x["photons"] for x in theirs)
     their_rd = sum(x["Rd"] * x["photons"] for x in theirs) / photons
-    row["peer"] = ("%s photons/CPU s; per-photon var(Rd) %.4f ± %.0f %% (%d sub-runs); "
-                   "Rd %.5f ± %.5f" % (fmt_rate(their_rate), their_var, 100 * (2.0 / dof) ** 0.5,
-                                       dof + len(theirs), their_rd, (their_var / photons) ** 0.5))
+    if all("rd_moments" in x for x in theirs):
+        # An instrumented MCML: its per-photon variance from every photon's weight, pooled
+        # over the rounds (independent seeds), with its standard error.
+        their_var, var_se, n = pooled_variance([m for x in theirs for m in x["rd_moments"]])
+        how = "± %.4f (per-photon moments, %s photons)" % (var_se, fmt_rate(n))
+    else:
+        # MCML writes no standard errors: its per-photon variance is pooled over the sub-runs
+        # of every round (sub_runs - 1 degrees of freedom each), with its relative uncertainty.
+        # Unbiased (the instrumented MCML's batch means agree with its per-photon variance,
+        # docs/guide/speed.md#mcmls-per-photon-variance) but only as good as its +-13 %.
+        dof = sum(x["sub_runs"] - 1 for x in theirs)
+        their_var = sum(x["var_rd_per_photon"] * (x["sub_runs"] - 1) for x in theirs) / dof
+        how = "± %.0f %% (spread of %d sub-runs)" % (100 * (2.0 / dof) ** 0.5, dof + len(theirs))
+    row["peer"] = ("%s photons/CPU s; per-photon var(Rd) %.4f %s; Rd %.5f ± %.5f" % (
+        fmt_rate(their_rate), their_var, how, their_rd, (their_var / photons) ** 0.5))
     if their_var > 0:
         row["figure"] = "%s photons per CPU s at %.2f× MCML's variance" % (fmt_ratio(ratio),
                                                                              var / their_var)
@@ -502,8 +553,8 @@ CASES = {
 # Where each row's time goes (the profiles behind a goal not met), relative to docs/guide/: the
 # generated table links them, and docs_fast checks the links once the table is in speed.md.
 PROFILES = {
-    "rendering": "../../mc/README.md#speed",
-    "skin": "#mcmls-tallies-issue-28-goal-1",
+    "rendering": "#where-sssvals-time-goes-and-what-20-would-need",
+    "skin": "#where-sssvals-time-goes-and-what-20-would-need",
     "cycles-grey": "rendering.md#efficiency-against-cycles",
     "cycles-disc": "rendering.md#efficiency-against-cycles",
     "mesh": "#where-the-mesh-kernels-time-goes-issue-28-goal-3",

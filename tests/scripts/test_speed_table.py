@@ -45,6 +45,18 @@ for k in range(runs):
     at += 7 + layers
 """ % sys.executable
 
+# The same, instrumented as docs/guide/speed.md#mcmls-per-photon-variance describes: one moment
+# line per run on stderr, as if every photon escaped with weight 1 or 0 (probability 0.6), so
+# the per-photon variance is 0.24 N / (N - 1) and the fourth central moment 0.0672.
+FAKE_MCML_MOMENTS = FAKE_MCML + r"""
+at = 2
+for k in range(runs):
+    n, layers = int(lines[at + 1]), int(lines[at + 4])
+    sys.stderr.write("MOMENTS photons=%d rd_s1=%r rd_s2=%r rd_s3=%r rd_s4=%r\n" %
+                     ((n,) + (0.6 * n,) * 4))
+    at += 7 + layers
+"""
+
 
 def row(**kw):
     base = {"when": "2026-12-24 15:00 UTC", "nproc": 2, "cpu": "AMD EPYC", "rounds": 3,
@@ -175,6 +187,20 @@ def test_mci_text_has_one_block_per_run():
     assert lines[10].split() == ["b.mco", "A"] and lines[11] == "20"
 
 
+def test_read_moments_and_their_pooled_variance():
+    text = ("progress line\nMOMENTS photons=10 rd_s1=6 rd_s2=6 rd_s3=6 rd_s4=6\n"
+            "MOMENTS photons=30 rd_s1=18 rd_s2=18 rd_s3=18 rd_s4=18\n")
+    moments = speed_table.read_moments(text)
+    assert [m["photons"] for m in moments] == [10, 30]
+    var, se, n = speed_table.pooled_variance(moments)
+    # 40 photons, 24 of weight 1: the unbiased sample variance and sqrt((c4 - var^2) / n)
+    assert n == 40 and var == pytest.approx(0.24 * 40 / 39, rel=1e-12)
+    assert se == pytest.approx(((0.0672 - var * var) / 40) ** 0.5, rel=1e-12)
+    assert speed_table.read_moments("no moments here\n") == []
+    with pytest.raises(speed_table.RowFailed, match="moment line needs photons=, rd_s1="):
+        speed_table.read_moments("MOMENTS photons=10 rd_s1=6 rd_s2=x\n")
+
+
 def fake_mcml(tmp_path, body=FAKE_MCML):
     path = tmp_path / "mcml"
     path.write_text(body)
@@ -210,6 +236,24 @@ def test_quick_mcml_rows_against_a_fake_peer(files, tmp_path):
     assert 0.5 < ours["Rd"] < 0.65 and ours["Rsp"] == pytest.approx(0.0438845, abs=1e-6)
     text = doc.read_text()
     assert "(quick)" in text and "Text after." in text
+
+
+@needs_build
+def test_quick_rendering_row_uses_mcmls_moments(files, tmp_path):
+    doc, data = files
+    env = dict(os.environ, SSSVAL_MCML=str(fake_mcml(tmp_path, FAKE_MCML_MOMENTS)))
+    proc = run("--quick", "--only", "rendering", "--build", BUILD, "--doc", doc, "--json", data,
+               env=env)
+    assert proc.returncode == 0, proc.stderr
+    rendering = json.loads(data.read_text())["rows"]["rendering"]
+    mcml = next(r for r in rendering["runs"] if r["side"] == "mcml")
+    assert len(mcml["rd_moments"]) == 8
+    n = mcml["photons"]
+    assert "per-photon var(Rd) %.4f ± " % (0.24 * n / (n - 1)) in rendering["peer"]
+    assert "per-photon moments" in rendering["peer"] and "sub-runs" not in rendering["peer"]
+    ours = next(r for r in rendering["runs"] if r["side"] == "sssval")
+    assert "at %.2f× MCML's variance" % (ours["var_rd_per_photon"] / (0.24 * n / (n - 1))) \
+        in rendering["figure"]
 
 
 @needs_build
