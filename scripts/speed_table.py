@@ -20,9 +20,9 @@ before and after it.
 The peer MCML comes from the environment: SSSVAL_MCML=/path/to/mcml (MCML 1.2.2 built by hand,
 docs/guide/speed.md#building-mcml-122); unset, the MCML rows measure sssval alone and say "MCML
 not given". An MCML that prints its per-photon moments of Rd (a `MOMENTS photons=N rd_s1=...`
-line per run on stderr, docs/guide/speed.md#mcmls-per-photon-variance) gives the rendering row
-MCML's exact per-photon variance; otherwise it comes from the spread of the sub-runs (+-13 %
-over 3 rounds). The script never downloads or builds MCML. Cycles is Debian's `blender` on PATH;
+line per run on stderr, docs/guide/speed.md#mcmls-per-photon-variance) gives both MCML rows
+MCML's exact per-photon variance; otherwise the rendering row's comes from the spread of the
+sub-runs (+-13 % over 3 rounds) and the skin row gives none. The script never downloads or builds MCML. Cycles is Debian's `blender` on PATH;
 without it the Cycles rows say so.
 
 Outputs: the Markdown table between the markers of --doc (default docs/guide/speed.md) and every
@@ -366,8 +366,12 @@ def row_skin(ctx):
     def mcml(r):
         cwd = ctx.dir("skin_mcml%d" % r)
         t = run([ctx.mcml, mci], cwd=cwd)
-        return dict(side="mcml", round=r, photons=n, wall_s=t["wall_s"], cpu_s=t["cpu_s"],
-                    photons_per_cpu_s=n / t["cpu_s"], **read_rat(os.path.join(cwd, "skin.mco")))
+        x = dict(side="mcml", round=r, photons=n, wall_s=t["wall_s"], cpu_s=t["cpu_s"],
+                 photons_per_cpu_s=n / t["cpu_s"], **read_rat(os.path.join(cwd, "skin.mco")))
+        moments = read_moments(t["stderr"])
+        if moments:
+            x["rd_moments"] = moments
+        return x
 
     for r in range(ctx.rounds):
         for side in order(r, sssval, mcml):
@@ -381,8 +385,8 @@ def row_skin(ctx):
         return "Rd %.4f, A %.4f, Tt %.5f" % tuple(median([x[k] for x in xs])
                                                    for k in ("Rd", "A", "Tt"))
 
-    # MCML's per-photon variance is not estimated here: sub-runs would each write the 1.5 MB
-    # .mco of this grid, inside its timing.
+    # MCML's per-photon variance only from an instrumented MCML's moment lines: sub-runs would
+    # each write the 1.5 MB .mco of this grid, inside its timing.
     row = {"sssval": "%s photons/CPU s; per-photon var(Rd) %.4f; %s" % (
         fmt_rate(rate), median([x["var_rd_per_photon"] for x in ours]), totals(ours)),
         "goal_text": "≥ 20× MCML", "runs": runs}
@@ -391,8 +395,12 @@ def row_skin(ctx):
     theirs = [x for x in runs if x["side"] == "mcml"]
     ratio = median([a["photons_per_cpu_s"] / b["photons_per_cpu_s"]
                     for a, b in pairs(ours, theirs)])
-    row["peer"] = "%s photons/CPU s; %s" % (
-        fmt_rate(median([x["photons_per_cpu_s"] for x in theirs])), totals(theirs))
+    variance = ""
+    if all("rd_moments" in x for x in theirs):
+        their_var, var_se, _ = pooled_variance([m for x in theirs for m in x["rd_moments"]])
+        variance = "per-photon var(Rd) %.4f ± %.4f; " % (their_var, var_se)
+    row["peer"] = "%s photons/CPU s; %s%s" % (
+        fmt_rate(median([x["photons_per_cpu_s"] for x in theirs])), variance, totals(theirs))
     row["figure"] = "%s photons per CPU s" % fmt_ratio(ratio)
     row["ratio"] = ratio
     row["met"] = ratio >= 20.0

@@ -239,13 +239,17 @@ def test_quick_mcml_rows_against_a_fake_peer(files, tmp_path):
 
 
 @needs_build
-def test_quick_rendering_row_uses_mcmls_moments(files, tmp_path):
+def test_quick_mcml_rows_use_mcmls_moments(files, tmp_path):
     doc, data = files
     env = dict(os.environ, SSSVAL_MCML=str(fake_mcml(tmp_path, FAKE_MCML_MOMENTS)))
-    proc = run("--quick", "--only", "rendering", "--build", BUILD, "--doc", doc, "--json", data,
-               env=env)
+    proc = run("--quick", "--only", "rendering,skin", "--build", BUILD, "--doc", doc, "--json",
+               data, env=env)
     assert proc.returncode == 0, proc.stderr
-    rendering = json.loads(data.read_text())["rows"]["rendering"]
+    rows = json.loads(data.read_text())["rows"]
+    skin = rows["skin"]
+    n = next(r for r in skin["runs"] if r["side"] == "mcml")["photons"]
+    assert "per-photon var(Rd) %.4f ± " % (0.24 * n / (n - 1)) in skin["peer"]
+    rendering = rows["rendering"]
     mcml = next(r for r in rendering["runs"] if r["side"] == "mcml")
     assert len(mcml["rd_moments"]) == 8
     n = mcml["photons"]
