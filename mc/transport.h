@@ -26,6 +26,7 @@
 // References: [Wang1995] MCML manual, L. Wang, S. L. Jacques, 1992/1995.
 
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 
 #include "mc/direction_sampling.h"
@@ -54,7 +55,8 @@ struct TransportControls {
 /// \tparam Record PhotonRecord, or any type with its Specular, Absorbed, RouletteGain, Lost
 ///         and Exit members; one that also has ExitDirection(incident, normal, fresnel) is told
 ///         the refraction at every exit (a renderer continues the path outside), and one
-///         that has Collision(pos, incident, w, n) every scattering event.
+///         that has Collision(pos, incident, w, n) every scattering event; one that has
+///         SplitEntry(reflectance) -> bool may take the entry's Fresnel reflection itself.
 /// \tparam kAbsorptionAt also report every absorption with its position to
 ///         record.AbsorbAt(pos, dw) (the A(z), A(r, z) tallies); false compiles it out, so the
 ///         kernel costs nothing when those tallies are off.
@@ -76,7 +78,17 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
     EventDraws draw = rng.Next();  // the entry's event
     {
         const FresnelEvent f = EvaluateFresnel(dir, first.normal, first.n_here, first.n_beyond);
-        if constexpr (kSplit) {
+        // A record with SplitEntry(R) may take the entry's reflection itself (a renderer traces
+        // the reflected ray with weight R and scales this walk by 1 - R): when it returns true the
+        // walk goes on with the whole weight w, refracted. Compiled out for other records.
+        bool taken = false;
+        if constexpr (requires {
+                          { record.SplitEntry(f.reflectance) } -> std::same_as<bool>;
+                      })
+            taken = record.SplitEntry(f.reflectance);
+        if (taken) {
+            if (!(f.reflectance < 1.0)) return 0;  // total reflection: nothing enters
+        } else if constexpr (kSplit) {
             record.Specular(w * f.reflectance);
             w -= w * f.reflectance;
             if (!(w > 0.0)) return 0;

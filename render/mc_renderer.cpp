@@ -60,6 +60,17 @@ struct WalkRecord {
     // The chromatic walk's.
     void Specular() { reflected = true; }
     void Lost() {}
+
+    // Splitting at the first refraction (both walks): when split_entry is set the walk takes
+    // the refraction with its whole weight and leaves the reflection, F_r, to the path, which
+    // traces both (docs/rendering.md#28-splitting-at-the-first-refraction).
+    bool split_entry = false;
+    double entry_reflectance = -1.0;  // F_r when split (>= 0), else -1
+    bool SplitEntry(double reflectance) {
+        if (!split_entry) return false;
+        entry_reflectance = reflectance;
+        return true;
+    }
     void Exit(const Vec3& pos, const Vec3& direction, const Vec3& normal, const scene::Rgb& t,
               int scatters_so_far) {
         exited = true;
@@ -136,6 +147,11 @@ bool AnyPositive(const scene::Rgb& x) {
 
 static_assert(kMaxChromaticLongFlights == kMaxLongFlights);
 
+// On the reflected branch of a split (docs/rendering.md#28-splitting-at-the-first-refraction) a
+// walk, and a bounce before kMinBounces, survive with probability min(1, this x the largest
+// channel's throughput).
+constexpr double kReflectedBranchSurvival = 10.0;
+
 class PathTracer {
   public:
     PathTracer(const RenderScene& scene, const McRenderOptions& options)
@@ -206,11 +222,51 @@ class PathTracer {
         auto times = [](const scene::Rgb& a, const scene::Rgb& b) {
             return scene::Rgb{a[0] * b[0], a[1] * b[1], a[2] * b[2]};
         };
+        auto scale = [](const scene::Rgb& a, double k) {
+            return scene::Rgb{a[0] * k, a[1] * k, a[2] * k};
+        };
+
+        // Splitting at the first refraction
+        // (docs/rendering.md#28-splitting-at-the-first-refraction): the path's first entry into a
+        // translucent object is taken by both outcomes, the walk inside with weight 1 - F_r and the
+        // mirror reflection with weight F_r, which waits here while the walk's branch is traced to
+        // its end and then goes on with the same streams.
+        struct Pending {
+            Vec3 o, d;
+            scene::Rgb throughput;
+            bool visited, front;
+            int scatters, vertex;
+        };
+        std::optional<Pending> pending;
+        bool split = !options_.split_first_refraction, lost = false;
+        // On the reflected branch a walk (the reflection seen on a surface that sees the object
+        // again) and an opaque bounce are taken by Russian roulette (kReflectedBranchSurvival):
+        // its weight is F_r times what it met, mostly small, and without it the split took 6 %
+        // more steps and 8 % more rays on the grey sphere for 1 % less variance.
+        bool reflected_branch = false;
+        // Ends a branch: true when the reflected one is left, now restored (its next vertex is
+        // vertex + 1, as an unsplit reflection's).
+        auto resume = [&](int& vertex) {
+            if (!pending) return false;
+            o = pending->o;
+            d = pending->d;
+            throughput = pending->throughput;
+            visited = pending->visited;
+            front = pending->front;
+            scatters = pending->scatters;
+            vertex = pending->vertex;
+            count_lights = true;
+            left_scattered = false;
+            reflected_branch = true;
+            pending.reset();
+            return true;
+        };
 
         for (int vertex = 0;; ++vertex) {
             if (vertex == kMaxBounces) {
-                ++counters.lost;
-                return;
+                lost = true;
+                if (resume(vertex)) continue;
+                break;
             }
             ++counters.rays;
             const scene::SurfaceHit hit =
@@ -220,11 +276,13 @@ class PathTracer {
             if (light) {
                 if (count_lights && !(left_scattered && delta_.CoversAreaLight(light->light)))
                     add(times(throughput, light->radiance));
-                return;
+                if (resume(vertex)) continue;
+                break;
             }
             if (!hit.Found()) {
                 add(times(throughput, scene_.Environment().Radiance(d)));
-                return;
+                if (resume(vertex)) continue;
+                break;
             }
             const Vec3 x = o + hit.distance * d;
             const TranslucentObject* object = scene_.Translucent(hit.object);
@@ -237,6 +295,16 @@ class PathTracer {
                 out.geometry[4] = hit.distance;
             }
             if (object) {
+                if (reflected_branch) {
+                    const double survive = std::min(
+                        1.0, kReflectedBranchSurvival *
+                                 std::max(throughput[0], std::max(throughput[1], throughput[2])));
+                    if (!(outside.Uniform() < survive)) {
+                        if (resume(vertex)) continue;
+                        break;
+                    }
+                    for (double& t : throughput) t /= survive;
+                }
                 // The medium visit (random Fresnel choices: one path).
                 WalkRecord record;
                 if (!delta_.Empty()) {
@@ -250,6 +318,7 @@ class PathTracer {
                 // have a vertex left for it (an exit at kMaxBounces would be lost).
                 if (options_.straight_through_expected && vertex + 1 < kMaxBounces)
                     record.straight_scene = &scene_;
+                record.split_entry = !split;
                 if (medium.Grey())
                     counters.steps += mc::TracePhoton<true, false>(object->channels[0], controls_,
                                                                    mc::Entry{o, d}, walk, record);
@@ -258,6 +327,19 @@ class PathTracer {
                         TraceChromatic(*object->mesh, medium, controls_, mc::Entry{o, d},
                                        throughput, walk, choices, record);
                 counters.rays += record.delta_rays + record.straight_rays;
+                if (record.entry_reflectance >= 0.0) {  // split: the walk's share is 1 - F_r
+                    split = true;
+                    const double r = record.entry_reflectance;
+                    if (r > 0.0)
+                        pending = Pending{x,
+                                          mc::ReflectDirection(d, -hit.normal, -Dot(d, hit.normal)),
+                                          scale(throughput, r),
+                                          visited,
+                                          front,
+                                          scatters,
+                                          vertex};
+                    throughput = scale(throughput, 1.0 - r);
+                }
                 for (int side = 0; side < 2; ++side)
                     if (AnyPositive(record.straight[side]))
                         add_as(times(throughput, record.straight[side]), true, scatters, side == 0);
@@ -273,7 +355,10 @@ class PathTracer {
                     left_scattered = false;
                     continue;
                 }
-                if (!record.exited) return;  // absorbed (roulette), or the step cap
+                if (!record.exited) {  // absorbed (roulette), or the step cap
+                    if (resume(vertex)) continue;
+                    break;
+                }
                 visited = true;
                 scatters += record.scatters;
                 throughput = times(throughput, record.weight);
@@ -311,20 +396,30 @@ class PathTracer {
             }
             throughput = times(throughput, albedo);
             const double b1 = outside.Uniform(), b2 = outside.Uniform(), r = outside.Uniform();
-            if (vertex + 1 >= kMinBounces) {
+            if (vertex + 1 >= kMinBounces || reflected_branch) {
                 // Survival by the largest channel, so that no channel's weight grows by more
-                // than 1 / 0.95 per bounce.
-                const double survive =
-                    std::min(0.95, std::max(throughput[0], std::max(throughput[1], throughput[2])));
-                if (!(r < survive)) return;
+                // than 1 / 0.95 per bounce (on a reflected branch's first bounces: above 0.1).
+                const double largest =
+                    std::max(throughput[0], std::max(throughput[1], throughput[2]));
+                const double survive = vertex + 1 >= kMinBounces
+                                           ? std::min(0.95, largest)
+                                           : std::min(1.0, kReflectedBranchSurvival * largest);
+                if (!(r < survive)) {
+                    if (resume(vertex)) continue;
+                    break;
+                }
                 for (double& t : throughput) t /= survive;
             }
-            if (!AnyPositive(throughput)) return;
+            if (!AnyPositive(throughput)) {
+                if (resume(vertex)) continue;
+                break;
+            }
             o = x;
             d = CosineHemisphere(hit.normal, b1, b2);
             count_lights = false;  // area lights were sampled at this vertex
             left_scattered = false;
         }
+        if (lost) ++counters.lost;  // once per path, whichever branch was cut
     }
 
   private:

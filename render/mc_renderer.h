@@ -123,6 +123,13 @@ struct McRenderOptions {
     /// light transmitted through a thin object and raises the short-flight channels' of
     /// reflected light (measured in the docs).
     double chromatic_long_flights = 0.0;
+    /// Where a camera path first enters a translucent object it traces both outcomes of the
+    /// Fresnel choice: the mirror reflection with weight F_r and the walk inside with weight
+    /// 1 - F_r, instead of one by a random draw
+    /// (docs/rendering.md#28-splitting-at-the-first-refraction). Off by default: on the grey
+    /// sphere it lowers the per-sample variance 0.87x but costs more time than that (the walk
+    /// at every sample, the reflected branch's rays), measured in the docs.
+    bool split_first_refraction = false;
 };
 
 /// \brief Whether a render of `scene` with `options` reaches the quad and disc lights from
