@@ -7,7 +7,8 @@
 //
 // A camera path serves all three colour channels with a throughput per channel
 // (docs/rendering.md#21-one-path-for-all-channels):
-//   - meets a translucent object: reflection (probability F_r) or refraction, a walk inside and
+//   - meets a translucent object: reflection (probability F_r) or refraction (or, at the first
+//     entry with McRenderOptions::split_first_refraction, both with weights), a walk inside and
 //     an exit through the boundary with a weight per channel: a grey object's walk is the
 //     kernel's, traced once for all channels; a chromatic object's picks a channel for every
 //     free flight and weights every channel by MIS over the channels (render/chromatic_walk.h);
@@ -127,7 +128,7 @@ struct McRenderOptions {
     /// Fresnel choice: the mirror reflection with weight F_r and the walk inside with weight
     /// 1 - F_r, instead of one by a random draw
     /// (docs/rendering.md#28-splitting-at-the-first-refraction). Off by default: on the grey
-    /// sphere it lowers the per-sample variance 0.87x but costs more time than that (the walk
+    /// sphere it lowers the per-sample variance 0.89x but costs more time than that (the walk
     /// at every sample, the reflected branch's rays), measured in the docs.
     bool split_first_refraction = false;
 };
