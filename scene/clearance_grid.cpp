@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 
 #include "scene/triangle_box_overlap.h"
 
@@ -112,9 +113,24 @@ ClearanceGrid::ClearanceGrid(const TriangleMesh& mesh)
     // neighbouring cell (the layout's pad, 1e-9 of the scene).
     const double diagonal = Length(cell);
     auto bricks = [](std::size_t n) { return (n + kBrick - 1) / kBrick; };
-    bricks_x_ = bricks(nx);
-    bricks_y_ = bricks(ny);
-    q_.assign(bricks_x_ * bricks_y_ * bricks(nz) * kBrick * kBrick * kBrick, 0);
+    const std::size_t bricks_x = bricks(nx), bricks_y = bricks(ny);
+    const std::size_t brick_cells = kBrick * kBrick * kBrick;
+    // Stored's terms: x picks the brick along x and the place in its row, y the row of bricks
+    // and the row in the brick, z the layer of bricks and the layer in the brick.
+    auto terms = [](std::size_t n, std::size_t brick_stride, std::size_t inner_stride) {
+        std::vector<std::uint32_t> t(n);
+        for (std::size_t i = 0; i < n; ++i)
+            t[i] = static_cast<std::uint32_t>((i / kBrick) * brick_stride +
+                                              (i % kBrick) * inner_stride);
+        return t;
+    };
+    const std::size_t total = bricks_x * bricks_y * bricks(nz) * brick_cells;
+    if (total > std::numeric_limits<std::uint32_t>::max())  // 2^20 cells by design: a bug
+        throw std::logic_error("ClearanceGrid: more cells than 32-bit offsets address");
+    stored_x_ = terms(nx, brick_cells, 1);
+    stored_y_ = terms(ny, bricks_x * brick_cells, kBrick);
+    stored_z_ = terms(nz, bricks_y * bricks_x * brick_cells, kBrick * kBrick);
+    q_.assign(total, 0);
     for (std::size_t k = 0; k < nz; ++k)
         for (std::size_t j = 0; j < ny; ++j)
             for (std::size_t i = 0; i < nx; ++i) {

@@ -71,16 +71,16 @@ class ClearanceGrid {
     static constexpr std::size_t kBrick = 4;
 
   private:
-    /// Where cell (ix, iy, iz) is stored: its brick's 64 bytes, then its place in the brick.
+    /// Where cell (ix, iy, iz) is stored: its brick's 64 bytes, then its place in the brick,
+    /// ((iz / 4 * bricks_y + iy / 4) * bricks_x + ix / 4) * 64 + (iz % 4 * 4 + iy % 4) * 4 +
+    /// ix % 4. That sum separates into one term per axis, tabulated (a few hundred bytes, in
+    /// L1): three loads and two additions instead of the divisions and products per lookup.
     std::size_t Stored(std::size_t ix, std::size_t iy, std::size_t iz) const {
-        const std::size_t brick =
-            ((iz / kBrick) * bricks_y_ + iy / kBrick) * bricks_x_ + ix / kBrick;
-        return brick * (kBrick * kBrick * kBrick) +
-               ((iz % kBrick) * kBrick + iy % kBrick) * kBrick + ix % kBrick;
+        return std::size_t{stored_x_[ix]} + stored_y_[iy] + stored_z_[iz];
     }
     GridLayout grid_;
-    std::size_t bricks_x_ = 1, bricks_y_ = 1;  ///< bricks along x and y
-    double unit_ = 0.0;                        ///< h_min / 2
+    double unit_ = 0.0;                                          ///< h_min / 2
+    std::vector<std::uint32_t> stored_x_, stored_y_, stored_z_;  ///< Stored's terms per axis
     CellVector<std::uint8_t> q_;  ///< clearance in units of unit_, floored, <= 255, by bricks
 };
 

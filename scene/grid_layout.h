@@ -12,6 +12,7 @@
 // radii were computed about).
 
 #include <cstddef>
+#include <cstdint>
 #include <new>
 #include <vector>
 
@@ -49,11 +50,18 @@ struct GridLayout {
         const double fx = (p.x - lo.x) * inv_h.x;
         const double fy = (p.y - lo.y) * inv_h.y;
         const double fz = (p.z - lo.z) * inv_h.z;
-        if (!(fx >= 0.0 && fy >= 0.0 && fz >= 0.0 && fx < nx_f && fy < ny_f && fz < nz_f))
-            return false;
-        ix = static_cast<std::size_t>(fx);
-        iy = static_cast<std::size_t>(fy);
-        iz = static_cast<std::size_t>(fz);
+        // The six comparisons as data, one branch (a NaN fails each): every collision step
+        // locates its start, so the short-circuit chain's six branches were a tenth of the mesh
+        // kernel's instructions
+        // (docs/guide/speed.md#where-the-mesh-kernels-time-goes-issue-28-goal-3).
+        const bool inside =
+            (fx >= 0.0) & (fy >= 0.0) & (fz >= 0.0) & (fx < nx_f) & (fy < ny_f) & (fz < nz_f);
+        if (!inside) return false;
+        // Truncation through a signed integer (the values are in [0, 2048)): the same cell as
+        // a direct conversion to size_t, without its branch for values >= 2^63.
+        ix = static_cast<std::size_t>(static_cast<std::int64_t>(fx));
+        iy = static_cast<std::size_t>(static_cast<std::int64_t>(fy));
+        iz = static_cast<std::size_t>(static_cast<std::int64_t>(fz));
         return true;
     }
 };
