@@ -69,8 +69,12 @@ class BoundingBallGrid {
     /// About this many cells in all (32 bytes each: 4 MiB).
     static constexpr double kTargetCells = 131072.0;  // 2^17
     static constexpr int kMaxCellsPerAxis = 512;
-    /// The reach beyond the cell, in units of the shortest cell side.
-    static constexpr double kReachCells = 2.0;
+    /// The reach beyond the cell, in units of the shortest cell side. 3 rather than 2: fewer
+    /// steps leave the reach (hops, ray queries), at the cost of more faces per cell to build;
+    /// measured on the 20-mfp sphere of bench_scene, 6 % more steps per second and 0.6 s more to
+    /// build; 4 gained no more, 6 and 8 lost (the safe balls shrink as the reach grows)
+    /// (docs/guide/speed.md#where-the-mesh-kernels-time-goes-issue-28-goal-3).
+    static constexpr double kReachCells = 3.0;
 
     /// \brief The balls of a mesh with at least one triangle, indices in range.
     explicit BoundingBallGrid(const TriangleMesh& mesh);
