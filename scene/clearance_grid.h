@@ -56,7 +56,9 @@ class ClearanceGrid {
     bool SegmentIsClear(const Vec3& p, const Vec3& d, double length) const {
         const double from_start = Clearance(p);
         if (length < from_start) return true;
-        if (!(from_start > 0.0)) return false;
+        // With no clearance at p (a cell next to the surface) the end's ball alone may hold
+        // the segment: no test of from_start here, whose outcome, data rather than a pattern,
+        // mispredicted a tenth of the time (measured: 1-2 % more steps per second).
         return length < from_start + Clearance(p + length * d);
     }
 
