@@ -58,8 +58,11 @@ class ClearanceGrid {
         if (length < from_start) return true;
         // With no clearance at p (a cell next to the surface) the end's ball alone may hold
         // the segment: no test of from_start here, whose outcome, data rather than a pattern,
-        // mispredicted a tenth of the time (measured: 1-2 % more steps per second).
-        return length < from_start + Clearance(p + length * d);
+        // mispredicted a tenth of the time (measured: 1-2 % more steps per second). The
+        // margin covers what the ray query tests beyond the segment's ends (its origin backed
+        // up by 2^-20 of the scene scale, embree_scene.h, and the float rounding): p may lie
+        // on the surface here, so the end's ball must also hold the backed-up origin.
+        return length + margin_ < from_start + Clearance(p + length * d);
     }
 
     std::size_t CellsX() const { return grid_.nx; }
@@ -81,7 +84,8 @@ class ClearanceGrid {
         return std::size_t{stored_x_[ix]} + stored_y_[iy] + stored_z_[iz];
     }
     GridLayout grid_;
-    double unit_ = 0.0;                                          ///< h_min / 2
+    double unit_ = 0.0;    ///< h_min / 2
+    double margin_ = 0.0;  ///< 2^-14 of the scene scale (bounding_ball_grid.h's margin m)
     std::vector<std::uint32_t> stored_x_, stored_y_, stored_z_;  ///< Stored's terms per axis
     CellVector<std::uint8_t> q_;  ///< clearance in units of unit_, floored, <= 255, by bricks
 };
