@@ -1,9 +1,11 @@
 # dist: the processes of a run under an MPI launcher (mpi_context.h), the only target that links
 # MPI. Without MPI (SSSVAL_MPI=OFF) the same interface, one process (mpi_context_stub.cpp).
+# mca_defaults.cpp (the OpenMPI settings chosen before MPI_Init) is in both, so that its test
+# runs in either build.
 if(SSSVAL_MPI)
-    add_library(sssval_dist STATIC mpi_context.cpp)
+    add_library(sssval_dist STATIC mpi_context.cpp mca_defaults.cpp)
     target_link_libraries(sssval_dist PUBLIC sssval_core PRIVATE MPI::MPI_CXX)
 else()
-    add_library(sssval_dist STATIC mpi_context_stub.cpp)
+    add_library(sssval_dist STATIC mpi_context_stub.cpp mca_defaults.cpp)
     target_link_libraries(sssval_dist PUBLIC sssval_core)
 endif()

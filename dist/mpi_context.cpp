@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "dist/mca_defaults.h"
+
 namespace sssval::dist {
 namespace {
 
@@ -101,6 +103,9 @@ class MpiCounter final : public SharedCounter {
 
 MpiContext::MpiContext(int& argc, char**& argv) {
     if (!StartedByLauncher()) return;
+    // Read by MPI_Init (mca_defaults.h); setenv does not replace a variable already set.
+    for (const auto& [name, value] : OpenMpiDefaults([](const char* n) { return std::getenv(n); }))
+        ::setenv(name.c_str(), value.c_str(), 0);
     int provided = 0;
     Check(MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided), "MPI_Init_thread");
     initialized_ = true;
