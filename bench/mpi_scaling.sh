@@ -11,8 +11,14 @@
 # every run's wall time (scripts/speed_table.py reads it).
 # Usage: bench/mpi_scaling.sh [BUILD_DIR] [PHOTONS] [RUNS] [JSON_OUT]   (scripts/bench.sh runs it)
 #
-# 8 * 10^6 photons (about 20 s on one core): mpirun's start-up (0.15-0.4 s here, in the
-# 2-process time) must be small against the run for the speedup to show the run's scaling.
+# What is compared: the 1-process run is `sssval` started directly, as a user runs one process
+# (no mpirun, MPI not initialized); the 2-process run is `mpirun -np 2 sssval`, timed from
+# mpirun's start to its exit, so mpirun's launch and teardown and MPI_Init/MPI_Finalize are in
+# it. Each round also times one process with `--threads 2` (the same two cores without MPI),
+# and the fixed cost of a 2-process run is timed alone: `mpirun -np 2 true` (the launcher) and
+# `mpirun -np 2 sssval mc` of one chunk (launcher, MPI start-up and finish, no transport).
+# 8 * 10^6 photons (about 16 s on one core): that fixed cost (0.3-0.5 s here) must be small
+# against the run for the speedup to show the run's scaling.
 set -euo pipefail
 
 build_dir=${1:-build}
@@ -33,8 +39,7 @@ mkdir -p "$(dirname "$json_out")"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 # The semi-infinite skin-like case of bench_mc: albedo 0.99, so photons are long.
-run=(mc --mua 0.01 --mus 0.99 --g 0.8 --eta 1.4 --photons "$photons" --seed 3 --threads 1
-     --quiet)
+run=(mc --mua 0.01 --mus 0.99 --g 0.8 --eta 1.4 --photons "$photons" --seed 3 --quiet)
 
 seconds() {  # wall seconds of a command; its stderr (the accounting lines) to $work/err
     local start end
@@ -60,23 +65,37 @@ load_before=$(cut -d' ' -f1-3 /proc/loadavg)
 # mpirun's own start-up is part of what a user waits for, so it is in the 2-process time; it
 # is also measured alone (`mpirun -np 2 true`) to show how much of the time it is.
 t_start=$(seconds "$mpirun" -q --oversubscribe -np 2 true)
-ones=() twos=()
+t_fixed=$(seconds "$mpirun" -q --oversubscribe -np 2 "$sssval" mc --mua 0.01 --mus 0.99 --g 0.8 \
+    --eta 1.4 --photons 4096 --seed 3 --threads 1 --quiet --out "$work/fixed")
+ones=() twos=() threads=()
 same=true
 for i in $(seq "$runs"); do
     rm -rf "$work/one" "$work/two"
-    ones+=("$(seconds "$sssval" "${run[@]}" --out "$work/one")")
+    ones+=("$(seconds "$sssval" "${run[@]}" --threads 1 --out "$work/one")")
     keep_accounting "run $i, 1 process"
-    twos+=("$(seconds "$mpirun" -q --oversubscribe -np 2 "$sssval" "${run[@]}" --out "$work/two")")
+    twos+=("$(seconds "$mpirun" -q --oversubscribe -np 2 "$sssval" "${run[@]}" --threads 1 \
+                  --out "$work/two")")
     keep_accounting "run $i, 2 processes"
-    for f in rd.csv; do cmp -s "$work/one/$f" "$work/two/$f" || same=false; done
+    rm -rf "$work/threads"
+    threads+=("$(seconds "$sssval" "${run[@]}" --threads 2 --out "$work/threads")")
+    for f in rd.csv; do
+        cmp -s "$work/one/$f" "$work/two/$f" || same=false
+        cmp -s "$work/one/$f" "$work/threads/$f" || same=false
+    done
 done
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 t1=$(median "${ones[@]}")
 t2=$(median "${twos[@]}")
+tt=$(median "${threads[@]}")
 speedup=$(printf '%.4f' "$(echo "$t1 / $t2" | bc -l)")
+speedup_threads=$(printf '%.4f' "$(echo "$t1 / $tt" | bc -l)")
 printf 'mpi_scaling: %s photons, 1 thread per process, median of %s runs\n' "$photons" "$runs"
 printf '  1 process   %8.2f s (runs: %s)\n' "$t1" "${ones[*]}"
-printf '  2 processes %8.2f s (runs: %s; mpirun start-up alone %.2f s)\n' "$t2" "${twos[*]}" "$t_start"
+printf '  2 processes %8.2f s (runs: %s)\n' "$t2" "${twos[*]}"
+printf '    fixed cost: mpirun -np 2 true %.2f s, mpirun -np 2 sssval mc of one chunk %.2f s\n' \
+    "$t_start" "$t_fixed"
+printf '  1 process, --threads 2 %8.2f s (runs: %s): %.2f x\n' "$tt" "${threads[*]}" \
+    "$speedup_threads"
 printf '  speedup     %8.2f x (goal >= 1.9); outputs bitwise equal: %s\n' "$speedup" "$same"
 printf '  load average before %s, after %s (2 cores)\n' "$load_before" "$load_after"
 printf '  accounting per process (wall/cpu seconds; idle: the wait for the slowest process):\n'
@@ -84,10 +103,14 @@ printf '    %s\n' "${accounting[@]}"
 json_lines=$(printf '"%s",' "${accounting[@]}")
 ones_json=$(printf '%s,' "${ones[@]}")
 twos_json=$(printf '%s,' "${twos[@]}")
+threads_json=$(printf '%s,' "${threads[@]}")
 cat >"$json_out.tmp" <<JSON
 {"photons": $photons, "runs": $runs, "seconds_1_process": $t1, "seconds_2_processes": $t2,
  "runs_1_process": [${ones_json%,}], "runs_2_processes": [${twos_json%,}],
- "mpirun_startup_seconds": $t_start, "speedup": $speedup, "bitwise_equal": $same,
+ "runs_1_process_2_threads": [${threads_json%,}], "seconds_1_process_2_threads": $tt,
+ "speedup_threads": $speedup_threads,
+ "mpirun_startup_seconds": $t_start, "fixed_2_process_seconds": $t_fixed,
+ "speedup": $speedup, "bitwise_equal": $same,
  "load_before": "$load_before", "load_after": "$load_after",
  "accounting": [${json_lines%,}]}
 JSON
