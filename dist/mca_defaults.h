@@ -12,7 +12,9 @@
 // what a run needs (its messages are a few per second). Between nodes nothing is chosen: the
 // network's own layer (UCX, PSM2) is OpenMPI's to pick. A user's choice always stands: any
 // OMPI_MCA_pml or OMPI_MCA_mtl in the environment (`mpirun --mca pml X` sets it too) leaves
-// everything as it is.
+// everything as it is. (A choice in an MCA parameter file is not looked at: the system's own,
+// Debian's /etc/openmpi/openmpi-mca-params.conf, has pml and mtl lines that only exclude, and
+// the environment wins over a file; the guide says so.)
 
 #include <functional>
 #include <string>
