@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "dist/mca_defaults.h"
+#include "dist/tcp_no_delay.h"
 
 namespace sssval::dist {
 namespace {
@@ -114,7 +115,9 @@ MpiContext::MpiContext(int& argc, char**& argv) {
 }
 
 MpiContext::~MpiContext() {
-    if (initialized_) MPI_Finalize();
+    if (!initialized_) return;
+    SetTcpNoDelayOnAllSockets();  // PMIx's connection to mpirun: no Nagle delay (tcp_no_delay.h)
+    MPI_Finalize();
 }
 
 void MpiContext::SumExact(std::span<std::uint64_t> values) const {
