@@ -137,7 +137,9 @@ struct SampleValues {
     double geometry[5] = {};  // mask, normal x, y, z, depth
 };
 
-struct PathCounters {
+// One cache line per worker: the counters are written at every ray and walk, and two workers'
+// counters in one line made the cores fight over it (2 threads ran 1.70x one, not 2x).
+struct alignas(64) PathCounters {
     std::uint64_t rays = 0, steps = 0, lost = 0;
 };
 
