@@ -40,7 +40,12 @@ constexpr char kMagicFormat4[8] = {'S', 'S', 'S', 'V', 'R', 'N', 'D', '4'};
 // Doubles per pixel in the sums: four radiance arrays and the geometry.
 constexpr std::uint64_t kSumsPerPixel = 4 * kRadianceAovs * 3 + 5;
 constexpr std::size_t kDigestChars = 64;
-constexpr std::uint64_t kLongestPass = 16;
+// A pass after the first ones is 16 samples per pixel, or more for a small image, so that it
+// holds at least kPassPaths paths: each pass ends with its slowest row (the workers wait), and
+// a 32 x 32 image's 16-spp pass was 15 ms, its end a few per cent of it.
+constexpr std::uint64_t kShortestLongPass = 16;
+constexpr std::uint64_t kLongestPass = 1024;
+constexpr std::uint64_t kPassPaths = std::uint64_t{1} << 18;
 /// Most bytes a checkpoint header may have (a bound on what a foreign file can make us read).
 constexpr std::uint64_t kMaxHeaderBytes = std::uint64_t{1} << 26;
 
@@ -48,10 +53,12 @@ double Seconds(Clock::duration d) {
     return std::chrono::duration<double>(d).count();
 }
 
-// The end of the pass that starts after `done` samples (see the header's schedule).
-std::uint64_t PassEnd(std::uint64_t done, std::uint64_t goal) {
-    const std::uint64_t step = done == 0 ? 1 : std::min(done, kLongestPass);
-    return std::min(goal, done + step);
+// The length L of the long passes for an image of `pixels` pixels: a power of two, so that
+// the passes 1, 2, 4, ..., L, then every L end at every power of two (the target's checks).
+std::uint64_t LongPass(std::uint64_t pixels) {
+    std::uint64_t longest = kShortestLongPass;
+    while (longest < kLongestPass && pixels * longest < kPassPaths) longest *= 2;
+    return longest;
 }
 
 bool IsPowerOfTwo(std::uint64_t n) {
@@ -164,6 +171,11 @@ class ProgressLine {
 
 }  // namespace
 
+std::uint64_t McRenderPassEnd(std::uint64_t done, std::uint64_t goal, std::uint64_t pixels) {
+    const std::uint64_t step = done == 0 ? 1 : std::min(done, LongPass(pixels));
+    return std::min(goal, done + step);
+}
+
 McRenderOutcome RunMcRender(const RenderScene& scene, const McRenderOptions& options,
                             const McRenderStop& stop, McRenderSums start, double start_wall,
                             const McRenderControl& control, const nlohmann::json& header) {
@@ -187,6 +199,8 @@ McRenderOutcome RunMcRender(const RenderScene& scene, const McRenderOptions& opt
     out.stop_reason = "spp";
     const ProcessGroup& group = control.processes ? *control.processes : SingleProcess();
     const bool distributed = group.Size() > 1;
+    const std::uint64_t pixels =
+        static_cast<std::uint64_t>(out.sums.width) * static_cast<std::uint64_t>(out.sums.height);
     while (out.sums.samples < stop.spp) {
         // Under several processes rank 0 decides the time limit and the checkpoint, and a
         // signal to any process stops all: one maximum before each pass.
@@ -206,7 +220,7 @@ McRenderOutcome RunMcRender(const RenderScene& scene, const McRenderOptions& opt
             break;
         }
         if (decision[2] != 0 && out.sums.samples > 0) checkpoint();
-        const std::uint64_t end = PassEnd(out.sums.samples, stop.spp);
+        const std::uint64_t end = McRenderPassEnd(out.sums.samples, stop.spp, pixels);
         const double error = out.sums.samples > 0 ? MaskedRelativeError(out.sums) : kInfinity;
         auto keep_going = [&](int rows) {
             progress.Show(out.sums.samples, rows, out.sums.height, wall(), error);

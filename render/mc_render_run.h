@@ -2,8 +2,10 @@
 // Running an MC render to its stop rule (`sssval render --method mc`), with progress,
 // checkpoints and signals, as `sssval mc` runs transport (mc/run/run_loop.h).
 //
-// The render advances in passes that end at 1, 2, 4, 8 and 16 samples per pixel, then every 16
-// (RenderMcPass is all-or-nothing per pass, and bitwise independent of the pass split), so:
+// The render advances in passes that end at 1, 2, 4, ..., L samples per pixel, then every L,
+// L = 16 or, for an image of fewer than 2^14 pixels, the power of two up to 1024 that gives a
+// pass 2^18 paths (RenderMcPass is all-or-nothing per pass, and bitwise independent of the
+// pass split), so:
 //   - a target error (relative standard error of the beauty's image mean over the object mask,
 //     worst channel) is checked at powers of two from 4 spp: where a target run stops depends
 //     only on the scene, the seed and the target, never on timing or threads;
@@ -50,6 +52,10 @@ struct McRenderOutcome {
     int signal = 0;
     double worst_rel_error = 0.0;  ///< MaskedRelativeError at the end
 };
+
+/// \brief The end of the pass that starts after `done` samples per pixel of a `goal`-spp render
+///        of `pixels` pixels (the schedule above).
+std::uint64_t McRenderPassEnd(std::uint64_t done, std::uint64_t goal, std::uint64_t pixels);
 
 /// \brief Renders from `start` (empty sums, or a checkpoint's) to the stop rule.
 /// \param header the checkpoint header to write (scene, options, provenance); wall and
