@@ -26,8 +26,8 @@ render::McRenderOutcome Render(const render::RenderScene& prepared, const scene:
     render::McRenderControl control;
     control.handle_signals = false;
     return render::RunMcRender(prepared, options, stop,
-                               render::McRenderSums(s.camera.width, s.camera.height), 0.0,
-                               control, nlohmann::json::object());
+                               render::McRenderSums(s.camera.width, s.camera.height), 0.0, control,
+                               nlohmann::json::object());
 }
 
 bool IsPowerOfTwo(std::uint64_t n) {
@@ -38,8 +38,8 @@ bool IsPowerOfTwo(std::uint64_t n) {
 
 TEST_CASE("Render passes end at every power of two and hold 2^18 paths once long") {
     constexpr std::uint64_t kGoal = 5000;  // not a power of two: the last pass is cut short
-    for (const std::uint64_t pixels : {1ull, 64ull, 512ull, 1000ull, 4096ull, 16384ull,
-                                       20000ull, 1ull << 20}) {
+    for (const std::uint64_t pixels :
+         {1ull, 64ull, 512ull, 1000ull, 4096ull, 16384ull, 20000ull, 1ull << 20}) {
         CAPTURE(pixels);
         std::uint64_t done = 0, passes = 0, longest = 0;
         while (done < kGoal) {
