@@ -1,6 +1,7 @@
 #pragma once
 // Scenes for the renderer tests, written as scene-file JSON (so they also exercise the reader).
 
+#include <catch2/catch.hpp>
 #include <cstdio>
 #include <string>
 
@@ -30,6 +31,34 @@ inline McRenderSums Render(const RenderScene& scene, std::uint64_t spp, std::uin
     McRenderSums sums(scene.Camera().Width(), scene.Camera().Height());
     RenderMcPass(scene, options, spp, sums);
     return sums;
+}
+
+/// \brief Renders `spp` samples with `options` into fresh sums.
+inline McRenderSums RenderWithOptions(const RenderScene& scene, const McRenderOptions& options,
+                                      std::uint64_t spp) {
+    McRenderSums sums(scene.Camera().Width(), scene.Camera().Height());
+    RenderMcPass(scene, options, spp, sums);
+    return sums;
+}
+
+/// \brief Checks the renderer's reproducibility for `options` (its estimator switches; the
+///        seed and threads are set here): 4 samples on 1 thread, on 2 threads and in passes of
+///        3 + 1 samples give the same sums and counters, bit for bit.
+inline void CheckBitwiseOverThreadsAndPasses(const RenderScene& scene, McRenderOptions options) {
+    options.seed = 5;
+    options.threads = 1;
+    const McRenderSums one = RenderWithOptions(scene, options, 4);
+    options.threads = 2;
+    const McRenderSums two = RenderWithOptions(scene, options, 4);
+    McRenderSums passes = RenderWithOptions(scene, options, 3);
+    RenderMcPass(scene, options, 1, passes);
+    CHECK(one.sum == two.sum);
+    CHECK(one.sum2 == two.sum2);
+    CHECK(one.odd_sum == two.odd_sum);
+    CHECK(one.steps == two.steps);
+    CHECK(one.sum == passes.sum);
+    CHECK(one.sum2 == passes.sum2);
+    CHECK(one.rays == passes.rays);
 }
 
 }  // namespace sssval::render::test

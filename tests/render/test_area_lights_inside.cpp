@@ -14,6 +14,7 @@
 
 using namespace sssval;
 using namespace sssval::render;
+using namespace sssval::render::test;
 
 namespace {
 
@@ -82,21 +83,9 @@ TEST_CASE("Quad and disc lights from inside equal the paths that leave and hit t
 
 TEST_CASE("Area lights from inside: bitwise the same for any thread count and split into passes",
           "[render][mc][area-lights]") {
-    const RenderScene scene(BackLitSlab(6));
-    const McRenderSums one = RenderWith(scene, true, 4, 5, 1);
-    const McRenderSums two = RenderWith(scene, true, 4, 5, 2);
     McRenderOptions options;
-    options.seed = 5;
-    options.threads = 2;
     options.area_lights_from_inside = true;
-    McRenderSums split(6, 6);
-    RenderMcPass(scene, options, 3, split);
-    RenderMcPass(scene, options, 1, split);
-    CHECK(one.sum == two.sum);
-    CHECK(one.sum2 == two.sum2);
-    CHECK(one.odd_sum == two.odd_sum);
-    CHECK(one.sum == split.sum);
-    CHECK(one.rays == split.rays);
+    CheckBitwiseOverThreadsAndPasses(RenderScene(BackLitSlab(6)), options);
 }
 
 namespace {

@@ -11,6 +11,7 @@
 
 using namespace sssval;
 using namespace sssval::render;
+using namespace sssval::render::test;
 
 namespace {
 
@@ -110,22 +111,8 @@ TEST_CASE(
     "Splitting at the first refraction: bitwise the same for any thread count and split into "
     "passes",
     "[render][mc][split-refraction]") {
-    for (const bool chromatic : {false, true}) {
-        const RenderScene scene(SphereOverFloor(6, chromatic));
-        const McRenderSums one = RenderWith(scene, true, 4, 5, 1);
-        const McRenderSums two = RenderWith(scene, true, 4, 5, 2);
-        McRenderOptions options;
-        options.seed = 5;
-        options.threads = 2;
-        options.split_first_refraction = true;
-        McRenderSums passes(6, 6);
-        RenderMcPass(scene, options, 3, passes);
-        RenderMcPass(scene, options, 1, passes);
-        CHECK(one.sum == two.sum);
-        CHECK(one.sum2 == two.sum2);
-        CHECK(one.odd_sum == two.odd_sum);
-        CHECK(one.sum == passes.sum);
-        CHECK(one.rays == passes.rays);
-        CHECK(one.steps == two.steps);
-    }
+    McRenderOptions options;
+    options.split_first_refraction = true;
+    for (const bool chromatic : {false, true})
+        CheckBitwiseOverThreadsAndPasses(RenderScene(SphereOverFloor(6, chromatic)), options);
 }

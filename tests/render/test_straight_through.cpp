@@ -12,6 +12,7 @@
 
 using namespace sssval;
 using namespace sssval::render;
+using namespace sssval::render::test;
 
 namespace {
 
@@ -94,20 +95,8 @@ TEST_CASE(
     "Straight-through light by its expectation: bitwise the same for any thread count and "
     "split into passes",
     "[render][mc][straight-through]") {
-    const RenderScene scene(ThinSlab(6, true));
-    const McRenderSums one = RenderWith(scene, true, true, 4, 5, 1);
-    const McRenderSums two = RenderWith(scene, true, true, 4, 5, 2);
     McRenderOptions options;
-    options.seed = 5;
-    options.threads = 2;
     options.straight_through_expected = true;
     options.area_lights_from_inside = true;
-    McRenderSums split(6, 6);
-    RenderMcPass(scene, options, 3, split);
-    RenderMcPass(scene, options, 1, split);
-    CHECK(one.sum == two.sum);
-    CHECK(one.sum2 == two.sum2);
-    CHECK(one.odd_sum == two.odd_sum);
-    CHECK(one.sum == split.sum);
-    CHECK(one.rays == split.rays);
+    CheckBitwiseOverThreadsAndPasses(RenderScene(ThinSlab(6, true)), options);
 }
