@@ -144,6 +144,10 @@ CachedRender RunOrLoadMcRender(const scene::Scene& scene, const render::RenderSc
     render::McRenderControl mc;
     mc.progress = control.progress;
     const fs::path partial = fs::path(entry.string() + ".partial");
+    // The walk geometry first (RunMcRender would build it first thing anyway; about a second
+    // for a 10^4-triangle mesh): an entry's .partial/ then means samples under way, and a
+    // signal once it exists finds a pass to keep, not the build.
+    prepared.PrepareWalks();
     if (control.use_cache) {
         CreateCacheDir(partial);
         mc.checkpoint_path = (partial / kCheckpointFile).string();

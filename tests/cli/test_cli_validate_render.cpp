@@ -264,8 +264,9 @@ TEST_CASE("image gate: SIGINT during the MC render exits 130 and keeps the check
     const pid_t pid = sssval::test::StartProcess(
         {SSSVAL_CLI, "gate", spec, "--cache-dir", cache, "--threads", "1"}, out, err,
         scratch.dir.string());
-    // The render cache creates ENTRY.partial/ just before the MC render starts (and installs
-    // its signal handlers); wait for it, then give the render a moment to be under way.
+    // The render cache creates ENTRY.partial/ just before the MC render starts (after building
+    // the walk geometry; the render then installs its signal handlers): wait for it, then give
+    // the render a moment to be under way.
     namespace fs = std::filesystem;
     auto partial_dir = [&]() -> std::string {
         std::error_code ec;
