@@ -48,6 +48,20 @@ struct TransportControls {
     std::uint64_t max_steps;  ///< collisions + interface hits
 };
 
+/// \brief Whether `record` takes the entry's Fresnel reflection itself: a record with
+///        SplitEntry(reflectance) -> bool (a renderer that traces the reflected ray with weight
+///        R and scales the walk by 1 - R) returning true; false, compiled out, for any other.
+///        The walk then enters refracted with its whole weight.
+template <class Record>
+bool RecordTakesEntryReflection(Record& record, double reflectance) {
+    if constexpr (requires {
+                      { record.SplitEntry(reflectance) } -> std::same_as<bool>;
+                  })
+        return record.SplitEntry(reflectance);
+    else
+        return false;
+}
+
 /// \brief Traces one photon entering along `entry` from outside (region kOutsideTop).
 /// \tparam kWeighted implicit absorption (true) or analog absorption (false)
 /// \tparam kSplit deterministic Fresnel splitting at exits (true) or one random choice
@@ -78,15 +92,7 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
     EventDraws draw = rng.Next();  // the entry's event
     {
         const FresnelEvent f = EvaluateFresnel(dir, first.normal, first.n_here, first.n_beyond);
-        // A record with SplitEntry(R) may take the entry's reflection itself (a renderer traces
-        // the reflected ray with weight R and scales this walk by 1 - R): when it returns true the
-        // walk goes on with the whole weight w, refracted. Compiled out for other records.
-        bool taken = false;
-        if constexpr (requires {
-                          { record.SplitEntry(f.reflectance) } -> std::same_as<bool>;
-                      })
-            taken = record.SplitEntry(f.reflectance);
-        if (taken) {
+        if (RecordTakesEntryReflection(record, f.reflectance)) {
             if (!(f.reflectance < 1.0)) return 0;  // total reflection: nothing enters
         } else if constexpr (kSplit) {
             record.Specular(w * f.reflectance);

@@ -34,7 +34,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <concepts>
 #include <cstdint>
 #include <stdexcept>
 
@@ -147,14 +146,7 @@ std::uint64_t TraceChromatic(const G& geometry, const ChromaticMedium& medium,
     {
         const mc::FresnelEvent f =
             mc::EvaluateFresnel(dir, first.normal, first.n_here, first.n_beyond);
-        // A record with SplitEntry(R) may take the entry's reflection itself, as the kernel's
-        // (mc/transport.h): the walk then enters with its whole weight.
-        bool taken = false;
-        if constexpr (requires {
-                          { record.SplitEntry(f.reflectance) } -> std::same_as<bool>;
-                      })
-            taken = record.SplitEntry(f.reflectance);
-        if (taken) {
+        if (mc::RecordTakesEntryReflection(record, f.reflectance)) {
             if (!(f.reflectance < 1.0)) return 0;  // total reflection: nothing enters
         } else if (f.reflectance > 0.0 && draw.aux < f.reflectance) {
             record.Specular();
