@@ -55,9 +55,12 @@ inline void CheckBitwiseOverThreadsAndPasses(const RenderScene& scene, McRenderO
     CHECK(one.sum == two.sum);
     CHECK(one.sum2 == two.sum2);
     CHECK(one.odd_sum == two.odd_sum);
+    CHECK(one.odd_sum2 == two.odd_sum2);
+    CHECK(one.geometry == two.geometry);
     CHECK(one.steps == two.steps);
     CHECK(one.sum == passes.sum);
     CHECK(one.sum2 == passes.sum2);
+    CHECK(one.odd_sum == passes.odd_sum);
     CHECK(one.rays == passes.rays);
 }
 

@@ -44,9 +44,7 @@ McRenderSums RenderWith(const RenderScene& scene, bool inside, std::uint64_t spp
     options.seed = seed;
     options.threads = threads;
     options.area_lights_from_inside = inside;
-    McRenderSums sums(scene.Camera().Width(), scene.Camera().Height());
-    RenderMcPass(scene, options, spp, sums);
-    return sums;
+    return RenderWithOptions(scene, options, spp);
 }
 
 }  // namespace

@@ -44,9 +44,7 @@ McRenderSums RenderWith(const RenderScene& scene, bool split, std::uint64_t spp,
     options.seed = seed;
     options.threads = threads;
     options.split_first_refraction = split;
-    McRenderSums sums(scene.Camera().Width(), scene.Camera().Height());
-    RenderMcPass(scene, options, spp, sums);
-    return sums;
+    return RenderWithOptions(scene, options, spp);
 }
 
 // The mean over the object's pixels of each pixel's per-sample variance.

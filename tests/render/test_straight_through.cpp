@@ -45,9 +45,7 @@ McRenderSums RenderWith(const RenderScene& scene, bool expected, bool inside, st
     options.threads = threads;
     options.straight_through_expected = expected;
     options.area_lights_from_inside = inside;
-    McRenderSums sums(scene.Camera().Width(), scene.Camera().Height());
-    RenderMcPass(scene, options, spp, sums);
-    return sums;
+    return RenderWithOptions(scene, options, spp);
 }
 
 double PerSampleVariance(const McRenderSums& s, RadianceAov aov, std::size_t c) {
