@@ -16,3 +16,8 @@ foreach(source IN LISTS SSSVAL_BENCH_SOURCES)
     endif()
     set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endforeach()
+if(SSSVAL_BUILD_TESTS)
+    # The SIMD-lanes study's kernel must stay bitwise equal to the scalar one (docs/guide/speed.md).
+    add_test(NAME bench_lanes_fast COMMAND study_photon_lanes --benchmark_filter=Lanes
+                                           --benchmark_min_time=0.01)
+endif()

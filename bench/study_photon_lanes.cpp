@@ -22,6 +22,7 @@
 #include <immintrin.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <ctime>
 #include <stdexcept>
 #include <vector>
@@ -64,7 +65,8 @@ struct Case {
           layout(LayoutFor(c.tallies, geometry.Regions())),
           controls{c.roulette.threshold, c.roulette.survival, c.max_steps} {
         if (c.stack.layers.size() != 1 || c.stack.layers[0].thickness != kInfinity ||
-            c.stack.layers[0].g != 0.0 || c.estimator != Estimator::kWeighted ||
+            c.stack.layers[0].g != 0.0 || c.stack.layers[0].n == c.stack.n_above ||
+            !(c.stack.layers[0].SigmaT() > 0.0) || c.estimator != Estimator::kWeighted ||
             c.boundary != BoundaryMode::kSplit || c.tallies.z_bins != 0)
             throw std::logic_error("the lanes study runs one semi-infinite isotropic layer");
     }
@@ -94,6 +96,10 @@ Tally RunScalar(const Case& c, std::uint64_t first, std::uint64_t count, std::ui
 
 constexpr int kLanes = 8;
 constexpr int kEvents = EventRng::kEventsPerRefill;
+// Events a lane's column holds: one of EventRng's refills (two, refilled every 32 rounds, made
+// the lanes 3 % slower: the larger columns' stores and footprint cost more than the refill
+// branch's fewer mispredictions saved).
+constexpr int kColumn = kEvents;
 
 // The lanes' photons, stored between the vector steps (the vector loop holds them in registers).
 struct alignas(64) LaneState {
@@ -106,9 +112,17 @@ struct alignas(64) LaneState {
     // takes in round r sits in slot r mod 16 of its column, and the 8 lanes' draws of a round
     // are one aligned vector load. A lane whose photon entered in round r0 refills its column
     // in the rounds r0 + 16 k, rotated by its phase r0 mod 16.
-    double tau_of[kEvents][kLanes], mu_of[kEvents][kLanes], cos_of[kEvents][kLanes];
-    double sin_of[kEvents][kLanes], aux_of[kEvents][kLanes];
+    double tau_of[kColumn][kLanes], mu_of[kColumn][kLanes], cos_of[kColumn][kLanes];
+    double sin_of[kColumn][kLanes], aux_of[kColumn][kLanes];
 };
+
+// An exit found by the vector step, kept until the lane's photon next runs scalar code or ends:
+// PhotonRecord::Exit then sees every photon's exits in the order the scalar kernel makes them.
+struct PendingExit {
+    double x, y, z, cos_exit, w, path;
+    std::int64_t scatters;
+};
+constexpr int kPendingExits = 32;
 
 class LaneKernel {
   public:
@@ -123,26 +137,31 @@ class LaneKernel {
   private:
     // The event of lane l in this round: what EventRng::Next (mc/event_rng.h) would give.
     EventDraws NextEvent(int l) {
-        const std::size_t slot = round_ % kEvents;
+        const std::size_t slot = round_ % kColumn;
         ++s_.taken[l];
-        return {s_.tau_of[slot][l], s_.mu_of[slot][l], {s_.cos_of[slot][l], s_.sin_of[slot][l]},
+        return {s_.tau_of[slot][l],
+                s_.mu_of[slot][l],
+                {s_.cos_of[slot][l], s_.sin_of[slot][l]},
                 s_.aux_of[slot][l]};
     }
     // EventRng::Refill, the 16 events written to the lane's column from its phase on.
     void Refill(int l) {
-        alignas(64) double u[2 * PhotonRng::kBlocksPerRefill], sin_phi[kEvents];
-        PhiloxUniforms(c_.config.seed, s_.photon[l], s_.refills[l] * PhotonRng::kBlocksPerRefill,
-                       u);
-        TransformEventUniformsVia(BestPhiloxPath(), u, sin_phi);
-        for (int i = 0; i < kEvents; ++i) {
-            const std::size_t slot = static_cast<std::size_t>((s_.phase[l] + i) % kEvents);
-            s_.tau_of[slot][l] = u[i];
-            s_.mu_of[slot][l] = u[16 + i];
-            s_.cos_of[slot][l] = u[32 + i];
-            s_.aux_of[slot][l] = u[48 + i];
-            s_.sin_of[slot][l] = sin_phi[i];
+        for (int half = 0; half < kColumn / kEvents; ++half) {
+            alignas(64) double u[2 * PhotonRng::kBlocksPerRefill], sin_phi[kEvents];
+            PhiloxUniforms(c_.config.seed, s_.photon[l],
+                           s_.refills[l] * PhotonRng::kBlocksPerRefill, u);
+            TransformEventUniformsVia(BestPhiloxPath(), u, sin_phi);
+            for (int i = 0; i < kEvents; ++i) {
+                const std::size_t slot =
+                    static_cast<std::size_t>((s_.phase[l] + kEvents * half + i) % kColumn);
+                s_.tau_of[slot][l] = u[i];
+                s_.mu_of[slot][l] = u[16 + i];
+                s_.cos_of[slot][l] = u[32 + i];
+                s_.aux_of[slot][l] = u[48 + i];
+                s_.sin_of[slot][l] = sin_phi[i];
+            }
+            ++s_.refills[l];
         }
-        ++s_.refills[l];
     }
     bool SurvivesRoulette(int l, double aux);
     bool Enter(int l);
@@ -155,6 +174,9 @@ class LaneKernel {
     Tally& tally_;
     std::vector<PhotonRecord> records_;
     LaneState s_{};
+    PendingExit pending_[kLanes][kPendingExits];
+    int pending_count_[kLanes] = {};
+    void FlushExits(int l);
     std::uint64_t next_photon_ = 0, end_photon_ = 0, events_ = 0;
     std::uint64_t round_ = 0;  ///< the loop's round (NextEvent)
 };
@@ -180,7 +202,7 @@ bool LaneKernel::Enter(int l) {
     PhotonRng source_rng(c_.config.seed, photon, kSourceStreamBlock);
     const Entry entry = SampleSourceEntry(c_.source, source_rng);
     s_.refills[l] = s_.taken[l] = 0;
-    s_.phase[l] = static_cast<std::int64_t>(round_ % kEvents);
+    s_.phase[l] = static_cast<std::int64_t>(round_ % kColumn);
     Refill(l);  // the entry takes this round's event
     s_.absorbed[l] = s_.roulette[l] = s_.path[l] = 0.0;
     s_.scatters[l] = s_.collisions[l] = s_.steps[l] = 0;
@@ -209,6 +231,7 @@ bool LaneKernel::Enter(int l) {
 // One pass of TracePhoton's loop for lane l (kWeighted, kSplit, one region, g = 0); false when
 // the photon ends.
 bool LaneKernel::Iterate(int l) {
+    FlushExits(l);
     PhotonRecord& record = records_[static_cast<std::size_t>(l)];
     double& w = s_.w[l];
     if (++s_.steps[l] > static_cast<std::int64_t>(c_.controls.max_steps)) {
@@ -260,7 +283,17 @@ bool LaneKernel::Iterate(int l) {
 }
 
 // The end of TracePhoton (flush the absorption) and RunPhotonChunk's Finish.
+void LaneKernel::FlushExits(int l) {
+    PhotonRecord& record = records_[static_cast<std::size_t>(l)];
+    for (int i = 0; i < pending_count_[l]; ++i) {
+        const PendingExit& e = pending_[l][i];
+        record.Exit(false, {e.x, e.y, e.z}, e.cos_exit, e.w, static_cast<int>(e.scatters), e.path);
+    }
+    pending_count_[l] = 0;
+}
+
 void LaneKernel::Finish(int l) {
+    FlushExits(l);
     PhotonRecord& record = records_[static_cast<std::size_t>(l)];
     record.Absorbed(0) += s_.absorbed[l];
     record.RouletteGain(s_.roulette[l]);
@@ -283,7 +316,7 @@ bool LaneKernel::StartNext(int l) {
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 __attribute__((target("avx512f,avx512dq"))) void LaneKernel::Run(std::uint64_t first,
-                                                                  std::uint64_t count) {
+                                                                 std::uint64_t count) {
     next_photon_ = first;
     end_photon_ = first + count;
     round_ = 0;  // the entries of the first photons are round 0's scalar part
@@ -292,7 +325,12 @@ __attribute__((target("avx512f,avx512dq"))) void LaneKernel::Run(std::uint64_t f
         if (StartNext(l)) active |= static_cast<__mmask8>(1u << l);
     ++round_;
 
-    const __m512d top = _mm512_setzero_pd();  // the layer's top plane z = 0; no bottom plane
+    const __m512d zero = _mm512_setzero_pd();  // the layer's top plane z = 0; no bottom plane
+    const __m512d sigma_t = _mm512_set1_pd(medium_.sigma_t);
+    const __m512d half = _mm512_set1_pd(0.5), minus_one = _mm512_set1_pd(-1.0);
+    // EvaluateFresnel's n_here / n_beyond at the top plane, and its square.
+    const double n_ratio = medium_.n / c_.config.stack.n_above;
+    const __m512d ratio = _mm512_set1_pd(n_ratio), ratio2 = _mm512_set1_pd(n_ratio * n_ratio);
     const __m512d inv_sigma_t = _mm512_set1_pd(medium_.inv_sigma_t);
     const __m512d albedo = _mm512_set1_pd(medium_.albedo);
     const __m512d threshold = _mm512_set1_pd(c_.controls.roulette_threshold);
@@ -312,9 +350,13 @@ __attribute__((target("avx512f,avx512dq"))) void LaneKernel::Run(std::uint64_t f
         __m512i steps = _mm512_load_si512(s_.steps), taken = _mm512_load_si512(s_.taken);
         const __m512i phase = _mm512_load_si512(s_.phase);
         __mmask8 scalar = 0, ended = 0;
+        // Lanes whose pending exits have room for one more (else the scalar code flushes them).
+        __mmask8 room = 0;
+        for (int l = 0; l < kLanes; ++l)
+            if (pending_count_[l] < kPendingExits) room |= static_cast<__mmask8>(1u << l);
         // The vector steps, a round each, until a lane needs the scalar code.
         for (;; ++round_) {
-            const std::size_t slot = round_ % kEvents;
+            const std::size_t slot = round_ % kColumn;
             // Lanes whose column is used up refill it first (the rest of the state stays in
             // registers, but for the calls' spills).
             const __mmask8 refill = _mm512_mask_cmpeq_epi64_mask(
@@ -324,54 +366,126 @@ __attribute__((target("avx512f,avx512dq"))) void LaneKernel::Run(std::uint64_t f
                     if (refill & (1u << l)) Refill(l);
             }
             const __m512d free_path = _mm512_mul_pd(tau, inv_sigma_t);
-            // LayerGeometry::NextInterfaceWithin: the flight ends strictly below the top plane
-            // (z < +inf always holds in the half-space): no interface, a collision.
+            // LayerGeometry::NextInterfaceWithin: a flight that ends strictly below the top plane
+            // (z < +inf always holds in the half-space) meets no interface: a collision.
             const __m512d z_end = _mm512_add_pd(z, _mm512_mul_pd(free_path, uz));
-            const __mmask8 collide = _mm512_mask_cmp_pd_mask(active, z_end, top, _CMP_GT_OQ) &
-                                     _mm512_cmp_epi64_mask(steps, max_steps, _MM_CMPINT_LT);
-            scalar = active & static_cast<__mmask8>(~collide);
+            const __mmask8 go =
+                active & _mm512_cmp_epi64_mask(steps, max_steps, _MM_CMPINT_LT);  // ++steps <= cap
+            const __mmask8 collide = _mm512_mask_cmp_pd_mask(go, z_end, zero, _CMP_GT_OQ);
+            // The others going up reach the top plane at (0 - z) / uz (LayerGeometry::
+            // NextInterface, clamped at 0) unless the collision comes first after all.
+            const __mmask8 up =
+                _mm512_mask_cmp_pd_mask(go & static_cast<__mmask8>(~collide), uz, zero, _CMP_LT_OQ);
+            __mmask8 hit = 0;
+            __m512d distance = zero;
+            if (up) {
+                distance = _mm512_div_pd(_mm512_sub_pd(zero, z), uz);
+                distance = _mm512_mask_mov_pd(zero, _mm512_cmp_pd_mask(distance, zero, _CMP_GT_OQ),
+                                              distance);
+                hit = _mm512_mask_cmp_pd_mask(up & room, free_path, distance, _CMP_NLT_UQ);
+            }
+            scalar = active & static_cast<__mmask8>(~(collide | hit));
+            const __mmask8 event = collide | hit;
             const __m512d d_tau = _mm512_load_pd(s_.tau_of[slot]);
             const __m512d mu_u = _mm512_load_pd(s_.mu_of[slot]);
             const __m512d cos_phi = _mm512_load_pd(s_.cos_of[slot]);
             const __m512d sin_phi = _mm512_load_pd(s_.sin_of[slot]);
             const __m512d aux = _mm512_load_pd(s_.aux_of[slot]);
-            taken = _mm512_mask_add_epi64(taken, collide, taken, one_i);
-            steps = _mm512_mask_add_epi64(steps, collide, steps, one_i);
+            taken = _mm512_mask_add_epi64(taken, event, taken, one_i);
+            steps = _mm512_mask_add_epi64(steps, event, steps, one_i);
             collisions = _mm512_mask_add_epi64(collisions, collide, collisions, one_i);
-            // pos + free_path dir, path += free_path: as Vec3's operators, no contraction.
-            x = _mm512_mask_add_pd(x, collide, x, _mm512_mul_pd(free_path, ux));
-            y = _mm512_mask_add_pd(y, collide, y, _mm512_mul_pd(free_path, uy));
+            // The flight: pos + length dir, path += length (Vec3's operators, no contraction).
+            const __m512d length = _mm512_mask_mov_pd(free_path, hit, distance);
+            x = _mm512_mask_add_pd(x, event, x, _mm512_mul_pd(length, ux));
+            y = _mm512_mask_add_pd(y, event, y, _mm512_mul_pd(length, uy));
             z = _mm512_mask_mov_pd(z, collide, z_end);
-            path = _mm512_mask_add_pd(path, collide, path, free_path);
+            z = _mm512_mask_add_pd(z, hit, z, _mm512_mul_pd(distance, uz));
+            path = _mm512_mask_add_pd(path, event, path, length);
             // Implicit capture [Wang1995 sec. 3.5]: kept = w albedo, absorbed += w - kept.
             const __m512d kept = _mm512_mul_pd(w, albedo);
             absorbed = _mm512_mask_add_pd(absorbed, collide, absorbed, _mm512_sub_pd(w, kept));
             w = _mm512_mask_mov_pd(w, collide, kept);
-            const __mmask8 empty = _mm512_mask_cmp_pd_mask(collide, w, _mm512_setzero_pd(),
-                                                           _CMP_NGT_UQ);  // !(w > 0)
+            __mmask8 empty = _mm512_mask_cmp_pd_mask(collide, w, zero, _CMP_NGT_UQ);  // !(w > 0)
             const __mmask8 scatter = collide & static_cast<__mmask8>(~empty);
             // IsotropicDirection (mc/direction_sampling.h).
             const __m512d cos_theta = _mm512_sub_pd(_mm512_mul_pd(two, mu_u), one);
-            const __m512d sin_theta = _mm512_mul_pd(
-                two, _mm512_sqrt_pd(_mm512_mul_pd(mu_u, _mm512_sub_pd(one, mu_u))));
+            const __m512d sin_theta =
+                _mm512_mul_pd(two, _mm512_sqrt_pd(_mm512_mul_pd(mu_u, _mm512_sub_pd(one, mu_u))));
             ux = _mm512_mask_mov_pd(ux, scatter, _mm512_mul_pd(sin_theta, cos_phi));
             uy = _mm512_mask_mov_pd(uy, scatter, _mm512_mul_pd(sin_theta, sin_phi));
             uz = _mm512_mask_mov_pd(uz, scatter, cos_theta);
             scatters = _mm512_mask_add_epi64(scatters, scatter, scatters, one_i);
-            // Russian roulette below the threshold [Wang1995 sec. 3.6].
-            const __mmask8 play = _mm512_mask_cmp_pd_mask(scatter, w, threshold, _CMP_LT_OQ);
-            ended = empty;
-            if (play) {  // about one step in 20 of a lane: the division only then
-                const __mmask8 survive = _mm512_mask_cmp_pd_mask(play, aux, survival, _CMP_LT_OQ);
-                const __mmask8 die = play & static_cast<__mmask8>(~survive);
-                const __m512d boosted = _mm512_div_pd(w, survival);
-                roulette =
-                    _mm512_mask_add_pd(roulette, survive, roulette, _mm512_sub_pd(boosted, w));
-                roulette = _mm512_mask_sub_pd(roulette, die, roulette, w);
-                w = _mm512_mask_mov_pd(w, survive, boosted);
-                ended |= die;
-            }
             tau = _mm512_mask_mov_pd(tau, scatter, d_tau);
+            __mmask8 reflected = 0;
+            if (hit) {  // the top plane, normal (0, 0, -1) into the air
+                // tau -= distance sigma_t, clamped at 0 (rounding at a collision on the plane).
+                tau = _mm512_mask_sub_pd(tau, hit, tau, _mm512_mul_pd(distance, sigma_t));
+                tau = _mm512_mask_mov_pd(tau, _mm512_mask_cmp_pd_mask(hit, tau, zero, _CMP_LT_OQ),
+                                         zero);
+                // EvaluateFresnel: cos_i = d . n = -uz exactly (the zero products add nothing),
+                // clamped to [0, 1]; core/fresnel.h's FresnelReflectance and RefractedCosine,
+                // each in its own order of operations.
+                const __m512d cos_i =
+                    _mm512_min_pd(_mm512_max_pd(_mm512_sub_pd(zero, uz), zero), one);
+                const __m512d one_minus = _mm512_sub_pd(one, cos_i);
+                const __m512d one_plus = _mm512_add_pd(one, cos_i);
+                const __m512d sin2_t_r = _mm512_mul_pd(_mm512_mul_pd(ratio2, one_minus), one_plus);
+                const __mmask8 total = _mm512_mask_cmp_pd_mask(hit, sin2_t_r, one, _CMP_GE_OQ);
+                const __m512d cos_t_r = _mm512_sqrt_pd(_mm512_sub_pd(one, sin2_t_r));
+                const __m512d r_s =
+                    _mm512_div_pd(_mm512_sub_pd(_mm512_mul_pd(ratio, cos_i), cos_t_r),
+                                  _mm512_add_pd(_mm512_mul_pd(ratio, cos_i), cos_t_r));
+                const __m512d r_p =
+                    _mm512_div_pd(_mm512_sub_pd(cos_i, _mm512_mul_pd(ratio, cos_t_r)),
+                                  _mm512_add_pd(cos_i, _mm512_mul_pd(ratio, cos_t_r)));
+                __m512d reflectance = _mm512_mul_pd(
+                    half, _mm512_add_pd(_mm512_mul_pd(r_s, r_s), _mm512_mul_pd(r_p, r_p)));
+                reflectance = _mm512_mask_mov_pd(reflectance, total, one);
+                const __m512d sin2_t = _mm512_mul_pd(ratio2, _mm512_mul_pd(one_minus, one_plus));
+                __m512d cos_t = _mm512_sqrt_pd(_mm512_sub_pd(one, sin2_t));
+                cos_t = _mm512_mask_mov_pd(
+                    cos_t,
+                    _mm512_cmp_pd_mask(sin2_t, one, _CMP_GE_OQ) |
+                        _mm512_cmp_pd_mask(reflectance, one, _CMP_NLT_UQ),
+                    zero);  // RefractedCosine's 0, and EvaluateFresnel's 0 when R = 1
+                // kSplit: the transmitted part leaves, the rest reflects.
+                const __m512d out = _mm512_sub_pd(w, _mm512_mul_pd(w, reflectance));
+                const __mmask8 leaves = _mm512_mask_cmp_pd_mask(hit, out, zero, _CMP_GT_OQ);
+                if (leaves) {
+                    alignas(64) double ex[kLanes], ey[kLanes], ez[kLanes], ec[kLanes], ew[kLanes],
+                        ep[kLanes];
+                    alignas(64) std::int64_t es[kLanes];
+                    _mm512_store_pd(ex, x), _mm512_store_pd(ey, y), _mm512_store_pd(ez, z);
+                    _mm512_store_pd(ec, cos_t), _mm512_store_pd(ew, out);
+                    _mm512_store_pd(ep, path), _mm512_store_si512(es, scatters);
+                    for (int l = 0; l < kLanes; ++l) {
+                        if (!(leaves & (1u << l))) continue;
+                        pending_[l][pending_count_[l]++] = {ex[l], ey[l], ez[l], ec[l],
+                                                            ew[l], ep[l], es[l]};
+                        if (pending_count_[l] == kPendingExits)
+                            room &= static_cast<__mmask8>(~(1u << l));
+                    }
+                }
+                w = _mm512_mask_sub_pd(w, hit, w, out);
+                const __mmask8 gone = _mm512_mask_cmp_pd_mask(hit, w, zero, _CMP_NGT_UQ);
+                empty |= gone;
+                reflected = hit & static_cast<__mmask8>(~gone);
+                // ReflectDirection: d - (2 cos_i) n; only uz changes (n's zeros subtract 0).
+                uz = _mm512_mask_sub_pd(uz, reflected, uz,
+                                        _mm512_mul_pd(_mm512_mul_pd(two, cos_i), minus_one));
+            }
+            // Russian roulette below the threshold [Wang1995 sec. 3.6], after a scattering or a
+            // reflection.
+            const __mmask8 play =
+                _mm512_mask_cmp_pd_mask(scatter | reflected, w, threshold, _CMP_LT_OQ);
+            // Branch-free: some lane plays in about 3 rounds out of 10, in no pattern.
+            const __mmask8 survive = _mm512_mask_cmp_pd_mask(play, aux, survival, _CMP_LT_OQ);
+            const __mmask8 die = play & static_cast<__mmask8>(~survive);
+            const __m512d boosted = _mm512_div_pd(w, survival);
+            roulette = _mm512_mask_add_pd(roulette, survive, roulette, _mm512_sub_pd(boosted, w));
+            roulette = _mm512_mask_sub_pd(roulette, die, roulette, w);
+            w = _mm512_mask_mov_pd(w, survive, boosted);
+            ended = empty | die;
             if (scalar | ended) break;
         }
 
@@ -409,24 +523,24 @@ const Case& Rendering() {
     return c;
 }
 
-// The two kernels must agree bit for bit before either is timed.
-void CheckLanesEqualScalar() {
-    static const bool checked = [] {
-        std::uint64_t scalar_events = 0, lane_events = 0;
-        const Tally scalar = RunScalar(Rendering(), 1000, 20'000, scalar_events);
-        const Tally lanes = RunLanes(Rendering(), 1000, 20'000, lane_events);
-        return scalar == lanes && scalar_events == lane_events;
-    }();
-    if (!checked) throw std::logic_error("the lanes' tallies differ from the scalar kernel's");
+bool HasAvx512() {
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+}
+
+// The two kernels must agree bit for bit (tallies and events drawn) before either is timed.
+bool LanesEqualScalar() {
+    std::uint64_t scalar_events = 0, lane_events = 0;
+    const Tally scalar = RunScalar(Rendering(), 1000, 20'000, scalar_events);
+    const Tally lanes = RunLanes(Rendering(), 1000, 20'000, lane_events);
+    return scalar == lanes && scalar_events == lane_events;
 }
 
 template <Tally (*kRun)(const Case&, std::uint64_t, std::uint64_t, std::uint64_t&)>
 void Measure(benchmark::State& state) {
-    if (!__builtin_cpu_supports("avx512f") || !__builtin_cpu_supports("avx512dq")) {
+    if (!HasAvx512()) {
         state.SkipWithError("this CPU has no AVX-512");
         return;
     }
-    CheckLanesEqualScalar();
     constexpr std::uint64_t kPhotons = 200'000;
     std::uint64_t photons = 0, events = 0, first = 0;
     const double cpu_start = ProcessCpuSeconds();
@@ -453,4 +567,19 @@ void BM_RenderingLanes(benchmark::State& state) {
 
 BENCHMARK(BM_RenderingScalar)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderingLanes)->Unit(benchmark::kMillisecond);
-BENCHMARK_MAIN();
+
+// The bitwise check first (ctest bench_lanes_fast runs it with a short timing): a lanes kernel
+// that differs from the scalar one measures nothing.
+int main(int argc, char** argv) {
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
+    if (HasAvx512() && !LanesEqualScalar()) {
+        std::fprintf(stderr,
+                     "study_photon_lanes: the lanes' tallies differ from the scalar "
+                     "kernel's on photons 1000-20999\n");
+        return 1;
+    }
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
