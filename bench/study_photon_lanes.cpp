@@ -3,14 +3,17 @@
 // kernel (mc/transport.h, as `sssval mc` runs it) and by a study kernel that keeps 8 photons in
 // the 8 double lanes of AVX-512 registers, on the same photons, with the same tallies.
 //
-// The lanes take the common step in vector form: a free flight that ends inside the layer
-// (LayerGeometry's own test), the collision's absorption, the isotropic direction and the
-// roulette, with the draws gathered from each lane's refill (the same per-photon Philox events,
-// mc/event_rng.h). Everything else (the entry, a flight that may reach the surface, the Fresnel
-// exit, a photon's end) is done for its lane by scalar code that follows TracePhoton line by
-// line. Every photon therefore makes the same arithmetic in the same order as in the scalar
-// kernel, and the tallies are exact sums (mc/tally.h), so the two runs must give bitwise equal
-// tallies: the study checks that before it measures, and refuses to measure otherwise.
+// The lanes take every step in vector form that the half-space allows: a free flight that ends
+// inside the layer (LayerGeometry's own test) with its collision (absorption, the isotropic
+// direction), a flight that reaches the top plane with its Fresnel split (core/fresnel.h's
+// operations, in their order), and the roulette after either, with each round's draws one
+// aligned load from the lanes' columns of the same per-photon Philox events (mc/event_rng.h).
+// The exits wait per lane, in order, for the photon's end (or 32 of them for the scalar code).
+// Only the entry, a photon's end and the rare step the vector test cannot decide (a collision
+// on the plane, the step cap) run as per-lane scalar code that follows TracePhoton line by line.
+// Every photon therefore makes the same arithmetic in the same order as in the scalar kernel, and
+// the tallies are exact sums (mc/tally.h), so the two runs must give bitwise equal tallies: main()
+// checks that before it measures, and refuses to measure otherwise.
 //
 // What it leaves out (a product kernel would need them): the stop request's poll, media with
 // g != 0 (RotateAbout in lanes), layer stacks, the random-boundary and analog modes, the
