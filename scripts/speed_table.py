@@ -571,6 +571,21 @@ PROFILES = {
 }
 
 
+# Goals shown, with their profiles, not to be reachable on this machine (issue 28: "or the README
+# shows, with profiles, why a goal cannot be met"): a row of them that misses says so and links
+# the argument.
+NOT_ON_THIS_MACHINE = {
+    "rendering": "#photons-in-simd-lanes",
+    "skin": "#where-sssvals-time-goes-and-what-20-would-need",
+}
+
+
+def met_cell(row_id, met):
+    if met is False and row_id in NOT_ON_THIS_MACHINE:
+        return "no: cannot be met on this machine ([why](%s))" % NOT_ON_THIS_MACHINE[row_id]
+    return {True: "**yes**", False: "no", None: "—"}[met]
+
+
 def measure(ctx, row_id):
     if row_id == "rendering":
         return row_rendering(ctx)
@@ -612,9 +627,8 @@ def table_markdown(rows):
         if "skipped" in row:
             cells = ["not measured: " + row["skipped"], "", "—", "", "—"]
         else:
-            met = {True: "**yes**", False: "no", None: "—"}[row["met"]]
             cells = [row["sssval"], row["peer"], "%s (%s)" % (row["figure"], rounds),
-                     row["goal_text"], met]
+                     row["goal_text"], met_cell(row_id, row["met"])]
         out.append("| " + " | ".join(cell(c) for c in [goal, case, *cells, when, machine, load])
                    + " |")
     return "\n".join(out)

@@ -108,7 +108,8 @@ def test_table_only_rewrites_between_the_markers(files):
     table = [line for line in text.splitlines() if line.startswith("| ")]
     # Header, then the rows in the script's order: rendering, cycles-grey, diffusion.
     assert len(table) == 4
-    assert table[1].startswith("| 1 | rendering case") and "| no |" in table[1]
+    assert table[1].startswith("| 1 | rendering case")
+    assert "| no: cannot be met on this machine ([why](#photons-in-simd-lanes)) |" in table[1]
     assert "10.8× photons per CPU s (3 rounds)" in table[1]
     assert "1.00 → 1.50" in table[1] and "2 × AMD EPYC" in table[1]
     assert table[2].startswith("| 2 |") and "not measured: blender not on PATH" in table[2]
