@@ -250,9 +250,14 @@ SKIN_LAYERS = [
 # "runs", every raw run.
 
 
-def order(round_index, a, b):
-    """The two sides of a round, the first side alternating between rounds."""
-    return (a, b) if round_index % 2 == 0 else (b, a)
+def alternate(ctx, ours, theirs, with_theirs=True):
+    """Every round's runs of both sides, the side that goes first alternating between rounds
+    (without the peer, with_theirs False, sssval's side alone)."""
+    runs = []
+    for r in range(ctx.rounds):
+        sides = (ours, theirs) if r % 2 == 0 else (theirs, ours)
+        runs += [side(r) for side in sides if side is ours or with_theirs]
+    return runs
 
 
 def mcml_missing(ctx):
@@ -266,7 +271,6 @@ def row_rendering(ctx):
     mci = ctx.write("rendering.mci", mci_text(
         [(n, sub, 0.01, 0.001, 1, 2000, 1) for n in names], [RENDERING_LAYER], 1.0, 1.0))
     n_sssval = s["rendering_sssval_photons"]
-    runs = []
 
     def sssval(r):
         out = ctx.dir("rendering_sssval%d" % r)
@@ -294,11 +298,7 @@ def row_rendering(ctx):
             x["rd_moments"] = moments
         return x
 
-    for r in range(ctx.rounds):
-        for side in order(r, sssval, mcml):
-            if side is mcml and not ctx.mcml:
-                continue
-            runs.append(side(r))
+    runs = alternate(ctx, sssval, mcml, with_theirs=bool(ctx.mcml))
     ours = [x for x in runs if x["side"] == "sssval"]
     rate = median([x["photons_per_cpu_s"] for x in ours])
     var = median([x["var_rd_per_photon"] for x in ours])
@@ -352,7 +352,6 @@ def row_skin(ctx):
     n = ctx.sizes["skin_photons"]
     mci = ctx.write("skin.mci", mci_text([("skin.mco", n, 0.002, 0.01, 500, 200, 30)],
                                          SKIN_LAYERS, 1.0, 1.0))
-    runs = []
 
     def sssval(r):
         out = ctx.dir("skin_sssval%d" % r)
@@ -373,11 +372,7 @@ def row_skin(ctx):
             x["rd_moments"] = moments
         return x
 
-    for r in range(ctx.rounds):
-        for side in order(r, sssval, mcml):
-            if side is mcml and not ctx.mcml:
-                continue
-            runs.append(side(r))
+    runs = alternate(ctx, sssval, mcml, with_theirs=bool(ctx.mcml))
     ours = [x for x in runs if x["side"] == "sssval"]
     rate = median([x["photons_per_cpu_s"] for x in ours])
 
@@ -411,7 +406,6 @@ def row_mesh(ctx):
     program = os.path.join(ctx.build, "bench", "bench_scene")
     if not os.access(program, os.X_OK):
         return skipped("no %s (built with -DSSSVAL_BUILD_BENCH=ON)" % program)
-    runs = []
 
     def bench(name):
         def measure(r):
@@ -425,9 +419,7 @@ def row_mesh(ctx):
         return measure
 
     mesh, plane = bench("BM_MeshSphere/20"), bench("BM_PlaneParallel")
-    for r in range(ctx.rounds):
-        for side in order(r, mesh, plane):
-            runs.append(side(r))
+    runs = alternate(ctx, mesh, plane)
     ours = [x for x in runs if x["side"] == "BM_MeshSphere/20"]
     theirs = [x for x in runs if x["side"] == "BM_PlaneParallel"]
     ratio = median([a["steps_per_cpu_s"] / b["steps_per_cpu_s"] for a, b in pairs(ours, theirs)])
