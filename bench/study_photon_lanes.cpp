@@ -98,11 +98,10 @@ Tally RunScalar(const Case& c, std::uint64_t first, std::uint64_t count, std::ui
 }
 
 constexpr int kLanes = 8;
-constexpr int kEvents = EventRng::kEventsPerRefill;
-// Events a lane's column holds: one of EventRng's refills (two, refilled every 32 rounds, made
+// Events a lane's column holds: one of EventRng's refills. (Two, refilled every 32 rounds, made
 // the lanes 3 % slower: the larger columns' stores and footprint cost more than the refill
-// branch's fewer mispredictions saved).
-constexpr int kColumn = kEvents;
+// branch's fewer mispredictions saved.)
+constexpr int kEvents = EventRng::kEventsPerRefill;
 
 // The lanes' photons, stored between the vector steps (the vector loop holds them in registers).
 struct alignas(64) LaneState {
@@ -115,8 +114,8 @@ struct alignas(64) LaneState {
     // takes in round r sits in slot r mod 16 of its column, and the 8 lanes' draws of a round
     // are one aligned vector load. A lane whose photon entered in round r0 refills its column
     // in the rounds r0 + 16 k, rotated by its phase r0 mod 16.
-    double tau_of[kColumn][kLanes], mu_of[kColumn][kLanes], cos_of[kColumn][kLanes];
-    double sin_of[kColumn][kLanes], aux_of[kColumn][kLanes];
+    double tau_of[kEvents][kLanes], mu_of[kEvents][kLanes], cos_of[kEvents][kLanes];
+    double sin_of[kEvents][kLanes], aux_of[kEvents][kLanes];
 };
 
 // An exit found by the vector step, kept until the lane's photon next runs scalar code or ends:
@@ -140,7 +139,7 @@ class LaneKernel {
   private:
     // The event of lane l in this round: what EventRng::Next (mc/event_rng.h) would give.
     EventDraws NextEvent(int l) {
-        const std::size_t slot = round_ % kColumn;
+        const std::size_t slot = round_ % kEvents;
         ++s_.taken[l];
         return {s_.tau_of[slot][l],
                 s_.mu_of[slot][l],
@@ -149,22 +148,19 @@ class LaneKernel {
     }
     // EventRng::Refill, the 16 events written to the lane's column from its phase on.
     void Refill(int l) {
-        for (int half = 0; half < kColumn / kEvents; ++half) {
-            alignas(64) double u[2 * PhotonRng::kBlocksPerRefill], sin_phi[kEvents];
-            PhiloxUniforms(c_.config.seed, s_.photon[l],
-                           s_.refills[l] * PhotonRng::kBlocksPerRefill, u);
-            TransformEventUniformsVia(BestPhiloxPath(), u, sin_phi);
-            for (int i = 0; i < kEvents; ++i) {
-                const std::size_t slot =
-                    static_cast<std::size_t>((s_.phase[l] + kEvents * half + i) % kColumn);
-                s_.tau_of[slot][l] = u[i];
-                s_.mu_of[slot][l] = u[16 + i];
-                s_.cos_of[slot][l] = u[32 + i];
-                s_.aux_of[slot][l] = u[48 + i];
-                s_.sin_of[slot][l] = sin_phi[i];
-            }
-            ++s_.refills[l];
+        alignas(64) double u[2 * PhotonRng::kBlocksPerRefill], sin_phi[kEvents];
+        PhiloxUniforms(c_.config.seed, s_.photon[l], s_.refills[l] * PhotonRng::kBlocksPerRefill,
+                       u);
+        TransformEventUniformsVia(BestPhiloxPath(), u, sin_phi);
+        for (int i = 0; i < kEvents; ++i) {
+            const std::size_t slot = static_cast<std::size_t>((s_.phase[l] + i) % kEvents);
+            s_.tau_of[slot][l] = u[i];
+            s_.mu_of[slot][l] = u[16 + i];
+            s_.cos_of[slot][l] = u[32 + i];
+            s_.aux_of[slot][l] = u[48 + i];
+            s_.sin_of[slot][l] = sin_phi[i];
         }
+        ++s_.refills[l];
     }
     bool SurvivesRoulette(int l, double aux);
     bool Enter(int l);
@@ -205,7 +201,7 @@ bool LaneKernel::Enter(int l) {
     PhotonRng source_rng(c_.config.seed, photon, kSourceStreamBlock);
     const Entry entry = SampleSourceEntry(c_.source, source_rng);
     s_.refills[l] = s_.taken[l] = 0;
-    s_.phase[l] = static_cast<std::int64_t>(round_ % kColumn);
+    s_.phase[l] = static_cast<std::int64_t>(round_ % kEvents);
     Refill(l);  // the entry takes this round's event
     s_.absorbed[l] = s_.roulette[l] = s_.path[l] = 0.0;
     s_.scatters[l] = s_.collisions[l] = s_.steps[l] = 0;
@@ -285,7 +281,7 @@ bool LaneKernel::Iterate(int l) {
     return goes_on;
 }
 
-// The end of TracePhoton (flush the absorption) and RunPhotonChunk's Finish.
+// The lane's pending exits to its record, in the order they were made.
 void LaneKernel::FlushExits(int l) {
     PhotonRecord& record = records_[static_cast<std::size_t>(l)];
     for (int i = 0; i < pending_count_[l]; ++i) {
@@ -295,6 +291,7 @@ void LaneKernel::FlushExits(int l) {
     pending_count_[l] = 0;
 }
 
+// The end of TracePhoton (flush the absorption) and RunPhotonChunk's Finish.
 void LaneKernel::Finish(int l) {
     FlushExits(l);
     PhotonRecord& record = records_[static_cast<std::size_t>(l)];
@@ -359,7 +356,7 @@ __attribute__((target("avx512f,avx512dq"))) void LaneKernel::Run(std::uint64_t f
             if (pending_count_[l] < kPendingExits) room |= static_cast<__mmask8>(1u << l);
         // The vector steps, a round each, until a lane needs the scalar code.
         for (;; ++round_) {
-            const std::size_t slot = round_ % kColumn;
+            const std::size_t slot = round_ % kEvents;
             // Lanes whose column is used up refill it first (the rest of the state stays in
             // registers, but for the calls' spills).
             const __mmask8 refill = _mm512_mask_cmpeq_epi64_mask(
