@@ -553,7 +553,7 @@ CASES = {
 # Where each row's time goes (the profiles behind a goal not met), relative to docs/guide/: the
 # generated table links them, and docs_fast checks the links once the table is in speed.md.
 PROFILES = {
-    "rendering": "#where-sssvals-time-goes-and-what-20-would-need",
+    "rendering": "#photons-in-simd-lanes",
     "skin": "#where-sssvals-time-goes-and-what-20-would-need",
     "cycles-grey": "rendering.md#efficiency-against-cycles",
     "cycles-disc": "rendering.md#efficiency-against-cycles",
@@ -565,9 +565,9 @@ PROFILES = {
 
 # Goals shown, with their profiles, not to be reachable on this machine (issue 28: "or the README
 # shows, with profiles, why a goal cannot be met"): a row of them that misses says so and links
-# the argument.
+# the argument. (The rendering case is not among them: what it would take is measured, but not
+# shown impossible; its row links the measurement, PROFILES.)
 NOT_ON_THIS_MACHINE = {
-    "rendering": "#photons-in-simd-lanes",
     "skin": "#where-sssvals-time-goes-and-what-20-would-need",
 }
 

@@ -70,6 +70,8 @@ def canned():
     return {"rows": {
         "rendering": row(sssval="1.3 M photons/CPU s", peer="120 k photons/CPU s",
                          figure="10.8× photons per CPU s", goal_text="≥ 20×", met=False),
+        "skin": row(sssval="110 k photons/CPU s", peer="30 k photons/CPU s",
+                    figure="3.7× photons per CPU s", goal_text="≥ 20× MCML", met=False),
         "diffusion": row(sssval="map + tables", peer="—", figure="0.34 s CPU",
                          goal_text="≤ 1 s", met=True),
         "cycles-grey": row(skipped="blender not on PATH"),
@@ -106,14 +108,18 @@ def test_table_only_rewrites_between_the_markers(files):
     assert "old table" not in text
     assert "[`speed_table.json`](speed_table.json)" in text
     table = [line for line in text.splitlines() if line.startswith("| ")]
-    # Header, then the rows in the script's order: rendering, cycles-grey, diffusion.
-    assert len(table) == 4
-    assert table[1].startswith("| 1 | rendering case")
-    assert "| no: cannot be met on this machine ([why](#photons-in-simd-lanes)) |" in table[1]
+    # Header, then the rows in the script's order: rendering, skin, cycles-grey, diffusion.
+    assert len(table) == 5
+    assert table[1].startswith("| 1 | rendering case") and "| no |" in table[1]
+    assert "([where the time goes](#photons-in-simd-lanes))" in table[1]
+    # A goal shown out of reach on this machine says so and links the argument.
+    assert table[2].startswith("| 1 | 7-layer skin") and ("| no: cannot be met on this machine "
+                                                          "([why](#where-sssvals-time-goes-and-what"
+                                                          "-20-would-need)) |") in table[2]
     assert "10.8× photons per CPU s (3 rounds)" in table[1]
     assert "1.00 → 1.50" in table[1] and "2 × AMD EPYC" in table[1]
-    assert table[2].startswith("| 2 |") and "not measured: blender not on PATH" in table[2]
-    assert table[3].startswith("| 5 |") and "| **yes** |" in table[3]
+    assert table[3].startswith("| 2 |") and "not measured: blender not on PATH" in table[3]
+    assert table[4].startswith("| 5 |") and "| **yes** |" in table[4]
     # Running it again changes nothing.
     run("--table-only", "--doc", doc, "--json", data)
     assert doc.read_text() == text
