@@ -17,8 +17,8 @@
 
 #include <chrono>
 #include <cstdint>
-#include <ctime>
 
+#include "bench/bench_cases.h"
 #include "mc/results.h"
 #include "mc/simulation.h"
 
@@ -26,20 +26,8 @@ using namespace sssval::mc;
 
 namespace {
 
-// CPU time of the whole process (all threads), seconds: on a shared machine this, not the
-// wall time, shows what a core achieves.
-double ProcessCpuSeconds() {
-    timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-SimulationConfig RenderingCase() {
-    SimulationConfig c;
-    c.stack.layers = {Layer{0.01, 0.99, 0.0, 1.3, sssval::kInfinity}};
-    c.tallies.radial = {20.0, 2000};
-    return c;
-}
+using sssval::bench::ProcessCpuSeconds;
+using sssval::bench::RenderingCase;
 
 SimulationConfig VanDeHulstCase() {
     SimulationConfig c;

@@ -26,10 +26,10 @@
 
 #include <cstdint>
 #include <cstdio>
-#include <ctime>
 #include <stdexcept>
 #include <vector>
 
+#include "bench/bench_cases.h"
 #include "mc/direction_sampling.h"
 #include "mc/event_rng.h"
 #include "mc/fresnel_boundary.h"
@@ -46,18 +46,8 @@ using namespace sssval::mc;
 
 namespace {
 
-double ProcessCpuSeconds() {
-    timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-SimulationConfig RenderingCase() {
-    SimulationConfig c;
-    c.stack.layers = {Layer{0.01, 0.99, 0.0, 1.3, kInfinity}};
-    c.tallies.radial = {20.0, 2000};
-    return c;
-}
+using sssval::bench::ProcessCpuSeconds;
+using sssval::bench::RenderingCase;
 
 // What both kernels share: the geometry, the source, the controls and the tally layout.
 struct Case {
