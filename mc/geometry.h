@@ -11,6 +11,7 @@
 // transmitted (kOutsideBottom).
 
 #include <concepts>
+#include <type_traits>
 
 #include "core/medium.h"
 #include "core/vec3.h"
@@ -70,5 +71,42 @@ concept Geometry = requires(const G& geometry, const Vec3& origin, const Vec3& d
     /// Number of medium regions (absorption is tallied per region).
     { geometry.Regions() } -> std::same_as<int>;
 };
+
+/// Per-photon geometry state (optional). A geometry may keep what it learnt on a photon's
+/// earlier steps (the mesh geometry: a lower bound on the photon's distance to the surface,
+/// scene/mesh_geometry.h) in a type G::PhotonState, default-constructed for each photon as it
+/// enters, and answer through an overload NextInterfaceWithin(origin, direction, region,
+/// max_distance, PhotonState&). Its answer must be the stateless member's; the state it leaves
+/// must describe the photon after the step as the kernel moves it: to the collision at
+/// max_distance when no interface is returned, onto the interface otherwise. A geometry
+/// without one (the layers) gets NoPhotonState, an empty type the kernel never touches, so its
+/// code is what it was.
+struct NoPhotonState {};
+
+template <class G>
+struct PhotonStateOf {
+    using type = NoPhotonState;
+};
+template <class G>
+requires requires {
+    typename G::PhotonState;
+}
+struct PhotonStateOf<G> {
+    using type = typename G::PhotonState;
+};
+
+/// \brief The kernel's step query: NextInterfaceWithin with the photon's state when the
+/// geometry keeps one, without it otherwise.
+template <Geometry G>
+Interface NextInterfaceOnPath(const G& geometry, const Vec3& origin, const Vec3& direction,
+                              int region, double max_distance,
+                              typename PhotonStateOf<G>::type& state) {
+    if constexpr (std::is_same_v<typename PhotonStateOf<G>::type, NoPhotonState>) {
+        static_cast<void>(state);
+        return geometry.NextInterfaceWithin(origin, direction, region, max_distance);
+    } else {
+        return geometry.NextInterfaceWithin(origin, direction, region, max_distance, state);
+    }
+}
 
 }  // namespace sssval::mc

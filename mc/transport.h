@@ -120,6 +120,9 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
     std::uint64_t collisions = 0;
     std::uint64_t steps = 0;
     double tau = draw.tau;  // optical depth to the next collision
+    // What the geometry keeps about this photon between steps (mc/geometry.h; empty for the
+    // layers).
+    typename PhotonStateOf<G>::type geometry_state{};
 
     // Roulette after any loss of weight, with the event's aux uniform; returns false when the
     // photon ends.
@@ -150,7 +153,8 @@ std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, 
         const KernelMedium& medium = geometry.MediumOf(region);
         const double free_path = medium.sigma_t > 0.0 ? tau * medium.inv_sigma_t : kInfinity;
         // Only an interface nearer than the collision matters (a mesh would set tfar to it).
-        const Interface hit = geometry.NextInterfaceWithin(pos, dir, region, free_path);
+        const Interface hit =
+            NextInterfaceOnPath(geometry, pos, dir, region, free_path, geometry_state);
 
         if (free_path < hit.distance) {
             // Collision inside the region.
