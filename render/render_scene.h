@@ -36,6 +36,11 @@ class ChannelGeometry {
                                       double max_distance) const {
         return mesh_->NextInterfaceWithin(origin, direction, region, max_distance);
     }
+    using PhotonState = scene::MeshGeometry::PhotonState;  // the carried bound (mc/geometry.h)
+    mc::Interface NextInterfaceWithin(const Vec3& origin, const Vec3& direction, int region,
+                                      double max_distance, PhotonState& state) const {
+        return mesh_->NextInterfaceWithin(origin, direction, region, max_distance, state);
+    }
     const mc::KernelMedium& MediumOf(int /*region*/) const { return medium_; }
     int Regions() const { return 1; }
 

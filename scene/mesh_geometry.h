@@ -21,7 +21,9 @@
 // and none when the free path ends before the nearest face could be reached, by a conservative
 // distance field (clearance_grid.h): the common step deep inside costs a table lookup; nor when
 // the step near the surface stays inside its cell's safe ball, or leaves the surface facing
-// away from every face near it (bounding_ball_grid.h); and a photon's entry query is answered from
+// away from every face near it (bounding_ball_grid.h); in the kernel, most steps first by a
+// bound on the distance to the surface the photon carries from its last lookup (PhotonState,
+// docs/rendering.md#the-carried-bound); and a photon's entry query is answered from
 // the thread's memo of the last one when the ray is bit for bit the same (a pencil beam). The
 // shortcuts are exact (they answer what the query would), so results do not depend on them
 // (docs/rendering.md#mesh-query-shortcuts).
@@ -31,6 +33,7 @@
 // under a mutex on first use; any number of threads may trace photons through one
 // MeshGeometry at once.
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -87,6 +90,48 @@ class MeshGeometry {
         return Leaving(origin, direction, region, max_distance);
     }
 
+    /// \brief What the geometry carries along a photon's path (mc/geometry.h): a lower bound
+    /// on its distance to the surface, less the margin m (docs/rendering.md#the-carried-bound);
+    /// 0, no bound, on entry and on a face.
+    struct PhotonState {
+        double clear = 0.0;
+    };
+
+    /// \brief As NextInterfaceWithin, and first by the photon's carried bound, which answers
+    /// the step in registers when it ends well within it; every lookup the shortcuts make
+    /// refreshes the bound. The same answers as the stateless member.
+    mc::Interface NextInterfaceWithin(const Vec3& origin, const Vec3& direction, int region,
+                                      double max_distance, PhotonState& state) const {
+        if (region < 0 || shortcuts_ == QueryShortcuts::kNone) {
+            state.clear = 0.0;
+            return NextInterfaceWithin(origin, direction, region, max_distance);
+        }
+        // The end's clearance is looked up on every step, for the next one: this step decides
+        // on the bound carried from the last, in a register, while the load completes.
+        const double used = CarriedStep(max_distance);
+        const double end = clearance_.Clearance(origin + max_distance * direction);
+        const double carried = state.clear;
+        state.clear = std::max(carried - used, end - carry_margin_);  // if it ends in a collision
+        const mc::Interface none{kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
+        if (used < carried) return none;  // the step ends inside the carried bound
+        if (used + carry_margin_ < carried + end) return none;  // the two balls cover it
+        if (shortcuts_ == QueryShortcuts::kClearanceAndBalls &&
+            Balls().LeavingQueryFindsNothing(origin, direction, max_distance))
+            return none;
+        const mc::Interface hit = Leaving(origin, direction, region, max_distance);
+        if (hit.distance != kInfinity) state.clear = 0.0;  // the photon stops on a face
+        return hit;
+    }
+
+    /// \brief The length a step of `length` takes off the carried bound: its length with a
+    /// relative and an absolute margin for the rounding of the position and direction
+    /// (docs/rendering.md#the-carried-bound). Whether a step is answered by the carried bound
+    /// alone: CarriedStep(length) < state.clear.
+    double CarriedStep(double length) const { return length * kCarrySlope + carry_per_step_; }
+
+    /// The factor of CarriedStep: 1 + 2^-20.
+    static constexpr double kCarrySlope = 1.0 + 1.0 / 1048576.0;
+
     /// \brief Whether the shortcuts answer the step inside the mesh from origin along direction
     /// over max_distance without a ray query: then no face lies within it (the query would
     /// find none).
@@ -103,6 +148,7 @@ class MeshGeometry {
     int Regions() const { return 1; }
 
     const EmbreeScene& Scene() const { return scene_; }
+    const ClearanceGrid& Clearance() const { return clearance_; }
     /// The safe balls, built on the first call (by the first step that gets past the clearance
     /// grid): a renderer that never walks inside, the diffusion pipeline, does not pay for them.
     const BoundingBallGrid& Balls() const {
@@ -128,7 +174,9 @@ class MeshGeometry {
     mc::KernelMedium medium_;
     Vec3 up_;
     double n_outside_;
-    std::uint64_t id_;  ///< this geometry's number (the entry memo's key)
+    double carry_margin_ = 0.0;    ///< m: 2^-14 of the scene scale
+    double carry_per_step_ = 0.0;  ///< CarriedStep's absolute margin: 2^-40 of the scene scale
+    std::uint64_t id_;             ///< this geometry's number (the entry memo's key)
 };
 
 static_assert(mc::Geometry<MeshGeometry>);

@@ -25,6 +25,11 @@ class EntryFrameGeometry {
                                       double max_distance) const {
         return mesh.NextInterfaceWithin(o, d, region, max_distance);
     }
+    using PhotonState = MeshGeometry::PhotonState;  // the carried bound (mc/geometry.h)
+    mc::Interface NextInterfaceWithin(const Vec3& o, const Vec3& d, int region, double max_distance,
+                                      PhotonState& state) const {
+        return mesh.NextInterfaceWithin(o, d, region, max_distance, state);
+    }
     const mc::KernelMedium& MediumOf(int region) const { return mesh.MediumOf(region); }
     int Regions() const { return 1; }
     Vec3 RadialCenter() const { return {0.0, 0.0, 0.0}; }

@@ -316,3 +316,94 @@ TEST_CASE("entry memo: every entry query gets the query's own answer", "[scene]"
         expect_query(g, down);
     }
 }
+
+namespace {
+
+// The kernel's walk through `fast` with its carried bound (MeshGeometry::PhotonState), every
+// step's answer set against the query's own (a kNone geometry of the same mesh): the kernel must
+// decide the same (a collision when the free path ends before the answer's distance; a face
+// found within it bitwise the same), and a step the carried bound answers alone must be clear of
+// every face (no query of any facing finds one within it).
+struct CheckingGeometry {
+    const MeshGeometry& fast;
+    const MeshGeometry& none;
+    mutable int steps = 0, by_carried = 0, wrong = 0;
+    using PhotonState = MeshGeometry::PhotonState;
+    mc::Interface NextInterface(const Vec3& o, const Vec3& d, int region) const {
+        return fast.NextInterface(o, d, region);
+    }
+    mc::Interface NextInterfaceWithin(const Vec3& o, const Vec3& d, int region, double l) const {
+        return fast.NextInterfaceWithin(o, d, region, l);
+    }
+    mc::Interface NextInterfaceWithin(const Vec3& o, const Vec3& d, int region, double l,
+                                      PhotonState& state) const {
+        ++steps;
+        const bool carried = region >= 0 && fast.CarriedStep(l) < state.clear;
+        const mc::Interface got = fast.NextInterfaceWithin(o, d, region, l, state);
+        const mc::Interface want = none.NextInterfaceWithin(o, d, region, l);
+        bool same = (l < got.distance) == (l < want.distance);
+        if (same && !(l < want.distance))
+            same = got.distance == want.distance && got.normal.x == want.normal.x &&
+                   got.normal.y == want.normal.y && got.normal.z == want.normal.z &&
+                   got.beyond == want.beyond;
+        if (carried) {
+            ++by_carried;
+            const EmbreeScene& scene = none.Scene();
+            same = same && !scene.Intersect(o, d, l, Facing::kLeaving).Found() &&
+                   !scene.Intersect(o, d, l, Facing::kEntering).Found() &&
+                   !scene.Intersect(o, d, l, Facing::kAny).Found();
+        }
+        if (!same) {
+            ++wrong;
+            UNSCOPED_INFO("step " << steps << (carried ? " (carried)" : "") << ": p (" << o.x
+                                  << ", " << o.y << ", " << o.z << ") d (" << d.x << ", " << d.y
+                                  << ", " << d.z << ") L " << l << ": " << got.distance
+                                  << " against the query's " << want.distance);
+        }
+        return got;
+    }
+    const mc::KernelMedium& MediumOf(int region) const { return fast.MediumOf(region); }
+    int Regions() const { return 1; }
+};
+
+}  // namespace
+
+TEST_CASE("carried bound: every step it answers is one the query answers the same", "[scene]") {
+    // Random walks of the kernel (pencil beam at the origin, 1500 photons each) in a deep sphere
+    // (most steps far from the surface: the carried bound answers most), a thin torus (concave,
+    // a tube of radius 0.6 mm: the bound is short and refreshed often), a thin slab (no
+    // clearance at all) and a forward-scattering medium (g = 0.9: long straight runs at the
+    // bound's edge). Exact assertions: no statistics, no false failures.
+    mc::SimulationConfig config;
+    config.stack.layers = {mc::Layer{0.01, 0.99, 0.0, 1.3, kInfinity}};
+    config.tallies.radial = {5.0, 50};
+    const Medium forward{0.01, 0.99, 0.9, 1.3};
+    struct Case {
+        const char* name;
+        TriangleMesh mesh;
+        Medium medium;
+        double min_carried;  // the fraction of steps the bound must answer alone
+    };
+    const Case cases[] = {
+        {"sphere R 20", Sphere(20.0, {0.0, 0.0, 20.0}), Rendering(), 0.4},
+        {"sphere R 20, g 0.9", Sphere(20.0, {0.0, 0.0, 20.0}), forward, 0.4},
+        {"thin torus (concave)", Torus(4.0, 0.6), Rendering(), 0.0},
+        {"thin slab 0.05 x 20", Slab(20.0, 0.05), Rendering(), 0.0},
+        {"slab 1 x 20", Slab(20.0, 1.0), forward, 0.0},
+    };
+    for (const Case& c : cases) {
+        INFO(c.name);
+        const MeshGeometry fast(c.mesh, c.medium, kUp);
+        const MeshGeometry none(c.mesh, c.medium, kUp, 1.0, QueryShortcuts::kNone);
+        const CheckingGeometry checking{fast, none};
+        const mc::Tally walked = test::RunKernel(checking, config, 0, 1500);
+        CHECK(checking.wrong == 0);
+        CHECK(checking.steps > 3000);  // the photons did walk inside
+        CHECK(checking.by_carried >= c.min_carried * checking.steps);
+        // The tallies of the kernel on the plain geometry (its own carried bound) are the
+        // checked walk's, bitwise.
+        CHECK(test::RunKernel(fast, config, 0, 1500) == walked);
+        WARN(c.name << ": " << checking.by_carried << " of " << checking.steps
+                    << " steps answered by the carried bound");
+    }
+}
