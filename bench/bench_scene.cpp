@@ -6,6 +6,10 @@
 //     icosphere), MeshGeometry (scene/mesh_geometry.h), the beam entering at its top;
 //   - BM_MeshSphereClearanceOnly/R: the same without the bounding balls
 //     (scene/bounding_ball_grid.h), the clearance grid alone skipping queries.
+//   - BM_AnalyticSphere/R: the same sphere as the exact ray-sphere intersection, a step that
+//     ends inside answered by one product-sum as the layers' (no grids, no memory): what the
+//     kernel's own costs in a sphere (more surface hits per collision, fewer collisions per
+//     photon) leave of the plane's speed, the ceiling of any geometry of that shape.
 // The mesh cases also report queries_per_step: the Embree ray queries per collision step,
 // counted on an untimed pass over the first 2,000 photons (an entry query counts when its ray
 // differs from the previous photon's: the mesh geometry's entry memo answers the others).
@@ -16,6 +20,8 @@
 // process CPU time (one core, robust on a shared machine); photons_per_cpu_s likewise.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <ctime>
 
@@ -141,6 +147,50 @@ void MeshSphere(benchmark::State& state, scene::QueryShortcuts shortcuts) {
     state.counters["queries_per_step"] = QueriesPerStep(geometry, config);
 }
 
+// A sphere of radius R centred at (0, 0, R), exactly: |o + t d - c| = R, the far root from inside,
+// the near one from outside (b = d.(o - c), t = -b -+ sqrt(b^2 - |o - c|^2 + R^2)); up = -z as
+// the mesh cases. A benchmark's reference geometry only: the mesh is its polyhedral image.
+struct AnalyticSphere {
+    double radius;
+    Vec3 centre;
+    KernelMedium medium;
+    Interface Hit(const Vec3& o, const Vec3& d, int region, double within) const {
+        const Vec3 oc = o - centre;
+        const double b = Dot(d, oc);
+        const double disc = b * b - (Dot(oc, oc) - radius * radius);
+        if (region < 0) {
+            if (!(disc > 0.0) || b > 0.0) return {kInfinity, {0.0, 0.0, 1.0}, 1.0, 1.0, region};
+            const double t = std::max(-b - std::sqrt(disc), 0.0);
+            const Vec3 n = (1.0 / radius) * (o + t * d - centre);
+            return {t, -n, 1.0, medium.n, 0};
+        }
+        const double t = -b + std::sqrt(std::max(disc, 0.0));
+        if (!(t <= within)) return {kInfinity, {0.0, 0.0, 1.0}, medium.n, medium.n, region};
+        const Vec3 n = (1.0 / radius) * (o + t * d - centre);
+        return {t, n, medium.n, 1.0, n.z <= 0.0 ? kOutsideTop : kOutsideBottom};
+    }
+    Interface NextInterface(const Vec3& o, const Vec3& d, int region) const {
+        return Hit(o, d, region, kInfinity);
+    }
+    Interface NextInterfaceWithin(const Vec3& o, const Vec3& d, int region, double l) const {
+        // A convex body holds the segment when it holds the end: one product-sum, as the
+        // layers' test of the end's z (the borderline roundings aside, the exact root's answer).
+        const Vec3 q = o + l * d - centre;
+        if (region >= 0 && Dot(q, q) < radius * radius)
+            return {kInfinity, {0.0, 0.0, 1.0}, medium.n, medium.n, region};
+        return Hit(o, d, region, l);
+    }
+    const KernelMedium& MediumOf(int /*region*/) const { return medium; }
+    int Regions() const { return 1; }
+};
+
+void BM_AnalyticSphere(benchmark::State& state) {
+    const SimulationConfig config = RenderingCase();
+    const double radius = static_cast<double>(state.range(0));
+    const AnalyticSphere sphere{radius, {0.0, 0.0, radius}, KernelMedium(config.stack.layers[0])};
+    Run(state, sphere, config, 20'000);
+}
+
 void BM_MeshSphere(benchmark::State& state) {
     MeshSphere(state, scene::QueryShortcuts::kClearanceAndBalls);
 }
@@ -154,5 +204,6 @@ void BM_MeshSphereClearanceOnly(benchmark::State& state) {
 BENCHMARK(BM_PlaneParallel)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeshSphere)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeshSphereClearanceOnly)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AnalyticSphere)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
