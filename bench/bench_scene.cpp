@@ -23,8 +23,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <ctime>
 
+#include "bench/bench_cases.h"
 #include "mc/layer_geometry.h"
 #include "mc/photon_record.h"
 #include "mc/simulation.h"
@@ -37,19 +37,8 @@ using namespace sssval::mc;
 
 namespace {
 
-double ProcessCpuSeconds() {
-    timespec t;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-SimulationConfig RenderingCase() {
-    SimulationConfig c;
-    c.stack.layers = {Layer{0.01, 0.99, 0.0, 1.3, kInfinity}};
-    c.tallies.radial = {20.0, 2000};
-    c.Validate();
-    return c;
-}
+using bench::ProcessCpuSeconds;
+using bench::RenderingCase;
 
 template <class G>
 void Run(benchmark::State& state, const G& geometry, const SimulationConfig& config,
