@@ -513,8 +513,9 @@ const Case& Rendering() {
     return c;
 }
 
+// The lanes need what mc/rng.cpp's AVX-512 path needs (avx512f, avx512dq).
 bool HasAvx512() {
-    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+    return PhiloxPathAvailable(PhiloxPath::kAvx512);
 }
 
 // The two kernels must agree bit for bit (tallies and events drawn) before either is timed.
