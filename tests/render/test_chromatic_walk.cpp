@@ -16,6 +16,7 @@
 
 using namespace sssval;
 using namespace sssval::render;
+using render::test::CheckBitwiseOverThreadsAndPasses;
 using render::test::MediumJson;
 using render::test::Num;
 using render::test::Render;
@@ -187,21 +188,8 @@ TEST_CASE("A chromatic render is bitwise the same for any thread count and split
             CubeOnFloor(ChromaticMaterial({0.02, 0.08, 0.3}, {1.2, 2.0, 2.6}, {0.0, 0.5, 0.8}, 1.4),
                         "[0.7, 0.5, 0.3]", 0.7, 7)),
         {3.0, 2.0, 1.0}));
-    const McRenderSums one = Render(scene, 4, 9, 1);
-    const McRenderSums two = Render(scene, 4, 9, 2);
-    McRenderSums split(7, 7);
-    McRenderOptions options;
-    options.seed = 9;
-    options.threads = 2;
-    RenderMcPass(scene, options, 1, split);
-    RenderMcPass(scene, options, 3, split);
-    CHECK(one.sum == two.sum);
-    CHECK(one.sum2 == two.sum2);
-    CHECK(one.odd_sum == two.odd_sum);
-    CHECK(one.geometry == two.geometry);
-    CHECK(one.sum == split.sum);
-    CHECK(one.sum2 == split.sum2);
-    CHECK(one.steps == split.steps);
+    CheckBitwiseOverThreadsAndPasses(scene, McRenderOptions{});
+    const McRenderSums one = Render(scene, 4, 9, 2);
     CHECK(one.paths == 4u * 7u * 7u);  // one path per sample and pixel
     CHECK(Render(scene, 4, 10, 2).sum != one.sum);
 }
