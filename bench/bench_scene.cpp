@@ -10,6 +10,9 @@
 //     ends inside answered by one product-sum as the layers' (no grids, no memory): what the
 //     kernel's own costs in a sphere (more surface hits per collision, fewer collisions per
 //     photon) leave of the plane's speed, the ceiling of any geometry of that shape.
+//   - BM_MeshSphereExactQueries/R: the mesh's shortcuts, every step they leave answered by the
+//     exact sphere instead of Embree: the mesh kernel if its queries cost nothing (its photons
+//     walk the analytic sphere's; docs/guide/speed.md).
 // The mesh cases also report queries_per_step: the Embree ray queries per collision step,
 // counted by the scene (EmbreeScene::QueriesOnThisThread) on an untimed pass over the first
 // 2,000 photons through the kernel's own path (its carried bound; the entry memo answers every
@@ -97,9 +100,8 @@ void BM_PlaneParallel(benchmark::State& state) {
     Run(state, geometry, config, 20'000);
 }
 
-void MeshSphere(benchmark::State& state, scene::QueryShortcuts shortcuts) {
-    const SimulationConfig config = RenderingCase();
-    const double radius = static_cast<double>(state.range(0));
+// The sphere of radius R mm of the mesh cases, its top at the origin, up = -z.
+scene::MeshGeometry SphereMesh(double radius, scene::QueryShortcuts shortcuts) {
     scene::Shape sphere;
     sphere.kind = scene::Shape::Kind::kSphere;
     sphere.radius = radius;
@@ -109,8 +111,13 @@ void MeshSphere(benchmark::State& state, scene::QueryShortcuts shortcuts) {
     medium.sigma_a = 0.01;
     medium.sigma_s = 0.99;
     medium.n = 1.3;
-    const scene::MeshGeometry geometry(scene::BuildShape(sphere, place), medium, {0.0, 0.0, -1.0},
-                                       1.0, shortcuts);
+    return scene::MeshGeometry(scene::BuildShape(sphere, place), medium, {0.0, 0.0, -1.0}, 1.0,
+                               shortcuts);
+}
+
+void MeshSphere(benchmark::State& state, scene::QueryShortcuts shortcuts) {
+    const SimulationConfig config = RenderingCase();
+    const scene::MeshGeometry geometry = SphereMesh(static_cast<double>(state.range(0)), shortcuts);
     // The safe balls are built on the first step that needs them: build them before the clock.
     if (shortcuts == scene::QueryShortcuts::kClearanceAndBalls)
         benchmark::DoNotOptimize(geometry.Balls());
@@ -155,11 +162,65 @@ struct AnalyticSphere {
     int Regions() const { return 1; }
 };
 
+// The mesh's shortcuts, in the kernel's order (MeshGeometry's stateful NextInterfaceWithin), with
+// every step they leave answered by the exact sphere instead of an Embree query: a few dozen
+// instructions for the query's 1,200 or so. What the mesh kernel would run at if its queries cost
+// (nearly) nothing: the bound of any faster way to answer them (a face list, packets). Not a
+// geometry for results: the mesh is the sphere's inscribed polyhedron, so a segment the
+// shortcuts clear of faces stays inside the sphere too, and the photons walk the analytic
+// sphere's (the same collisions), the shortcuts' cost added to each step.
+struct MeshShortcutsExactQueries {
+    const scene::MeshGeometry& mesh;
+    AnalyticSphere sphere;
+    using PhotonState = scene::MeshGeometry::PhotonState;
+
+    Interface None(int region) const {
+        return {kInfinity, {0.0, 0.0, 1.0}, sphere.medium.n, sphere.medium.n, region};
+    }
+    Interface NextInterface(const Vec3& o, const Vec3& d, int region) const {
+        return sphere.NextInterface(o, d, region);
+    }
+    Interface NextInterfaceWithin(const Vec3& o, const Vec3& d, int region, double l) const {
+        if (region >= 0 && mesh.SkipsQuery(o, d, l)) return None(region);
+        return sphere.Hit(o, d, region, l);
+    }
+    Interface NextInterfaceWithin(const Vec3& o, const Vec3& d, int region, double l,
+                                  PhotonState& state) const {
+        if (region < 0) {
+            state.clear = 0.0;
+            return sphere.Hit(o, d, region, l);
+        }
+        const double margin = mesh.Clearance().Margin();
+        const double used = mesh.CarriedStep(l);
+        const double end = mesh.Clearance().Clearance(o + l * d);
+        const double carried = state.clear;
+        state.clear = std::max(carried - used, end - margin);
+        if (used < carried || used + margin < carried + end ||
+            mesh.Balls().LeavingQueryFindsNothing(o, d, l))
+            return None(region);
+        const Interface hit = sphere.Hit(o, d, region, l);
+        if (hit.distance != kInfinity) state.clear = 0.0;
+        return hit;
+    }
+    const KernelMedium& MediumOf(int /*region*/) const { return sphere.medium; }
+    int Regions() const { return 1; }
+};
+
 void BM_AnalyticSphere(benchmark::State& state) {
     const SimulationConfig config = RenderingCase();
     const double radius = static_cast<double>(state.range(0));
     const AnalyticSphere sphere{radius, {0.0, 0.0, radius}, KernelMedium(config.stack.layers[0])};
     Run(state, sphere, config, 20'000);
+}
+
+void BM_MeshSphereExactQueries(benchmark::State& state) {
+    const SimulationConfig config = RenderingCase();
+    const double radius = static_cast<double>(state.range(0));
+    const scene::MeshGeometry mesh = SphereMesh(radius, scene::QueryShortcuts::kClearanceAndBalls);
+    benchmark::DoNotOptimize(mesh.Balls());
+    const MeshShortcutsExactQueries hybrid{
+        mesh, {radius, {0.0, 0.0, radius}, KernelMedium(config.stack.layers[0])}};
+    Run(state, hybrid, config, 20'000);
 }
 
 void BM_MeshSphere(benchmark::State& state) {
@@ -189,6 +250,7 @@ BENCHMARK(BM_PlaneParallel)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeshSphere)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MeshSphereClearanceOnly)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AnalyticSphere)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MeshSphereExactQueries)->Arg(5)->Arg(20)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BallGridBuild)
     ->Args({20, 1})
     ->Args({20, 2})
