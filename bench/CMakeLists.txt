@@ -20,5 +20,5 @@ if(SSSVAL_BUILD_TESTS)
     # The SIMD-lanes study's kernel must stay bitwise equal to the scalar one (docs/guide/speed.md).
     add_test(NAME bench_lanes_fast COMMAND study_photon_lanes --benchmark_filter=Lanes
                                            --benchmark_min_time=0.01)
-    set_tests_properties(bench_lanes_fast PROPERTIES LABELS fast)
+    set_tests_properties(bench_lanes_fast PROPERTIES LABELS fast SKIP_RETURN_CODE 77)
 endif()

@@ -527,11 +527,7 @@ bool LanesEqualScalar() {
 }
 
 template <Tally (*kRun)(const Case&, std::uint64_t, std::uint64_t, std::uint64_t&)>
-void Measure(benchmark::State& state) {
-    if (!HasAvx512()) {
-        state.SkipWithError("this CPU has no AVX-512");
-        return;
-    }
+void Measure(benchmark::State& state) {  // main has checked for AVX-512
     constexpr std::uint64_t kPhotons = 200'000;
     std::uint64_t photons = 0, events = 0, first = 0;
     const double cpu_start = ProcessCpuSeconds();
@@ -564,7 +560,13 @@ BENCHMARK(BM_RenderingLanes)->Unit(benchmark::kMillisecond);
 int main(int argc, char** argv) {
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
-    if (HasAvx512() && !LanesEqualScalar()) {
+    // Without AVX-512 there are no lanes to check: say so, and tell ctest the test was skipped
+    // (its SKIP_RETURN_CODE) rather than passed.
+    if (!HasAvx512()) {
+        std::fprintf(stderr, "study_photon_lanes: this CPU has no AVX-512; nothing to check\n");
+        return 77;
+    }
+    if (!LanesEqualScalar()) {
         std::fprintf(stderr,
                      "study_photon_lanes: the lanes' tallies differ from the scalar "
                      "kernel's on photons 1000-20999\n");

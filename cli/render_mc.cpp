@@ -51,10 +51,11 @@ nlohmann::ordered_json Triple(const std::array<double, 3>& v) {
 }
 
 // --area-lights-from-inside's value and back: on, off, auto (nullopt: the scene decides).
-std::optional<bool> InsideOption(const std::string& text) {
+// The one check of its values, for the option and for a checkpoint's header alike.
+std::optional<bool> InsideOption(const std::string& text, const std::string& what) {
     if (text == "auto") return std::nullopt;
     if (text != "on" && text != "off")
-        throw BadInput("area_lights_from_inside '" + text + "': must be on, off or auto");
+        throw UsageError(DescribeBadValue(what, text, "must be on, off or auto"));
     return text == "on";
 }
 
@@ -204,7 +205,8 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                 plan.options.chromatic_long_flights =
                     c.header.at("chromatic_long_flights").get<double>();
                 plan.options.area_lights_from_inside =
-                    InsideOption(c.header.at("area_lights_from_inside").get<std::string>());
+                    InsideOption(c.header.at("area_lights_from_inside").get<std::string>(),
+                                 "area_lights_from_inside");
                 plan.options.straight_through_expected =
                     c.header.at("straight_through_expected").get<bool>();
                 // Checkpoints written before the option existed rendered without the split.
@@ -259,13 +261,9 @@ int RunRenderMc(const RenderCommon& common, const RenderMcSettings& s) {
                     throw UsageError(DescribeBadValue("--chromatic-long-flights", s.long_flights,
                                                       "must be in [0, 4]"));
             }
-            if (!s.lights_inside.empty()) {
-                if (s.lights_inside != "on" && s.lights_inside != "off" &&
-                    s.lights_inside != "auto")
-                    throw UsageError(DescribeBadValue("--area-lights-from-inside", s.lights_inside,
-                                                      "must be on, off or auto"));
-                plan.options.area_lights_from_inside = InsideOption(s.lights_inside);
-            }
+            if (!s.lights_inside.empty())
+                plan.options.area_lights_from_inside =
+                    InsideOption(s.lights_inside, "--area-lights-from-inside");
             if (!s.straight.empty()) {
                 if (s.straight != "expected" && s.straight != "sampled")
                     throw UsageError(DescribeBadValue("--straight-through", s.straight,

@@ -100,7 +100,8 @@ void CheckObjText(const std::string& path, std::string_view text) {
                                : std::to_string(lo) + " to " + std::to_string(hi)));
             for (std::size_t i = 1; i < tokens.size(); ++i)
                 if (!IsFiniteNumber(tokens[i]))
-                    fail("'" + std::string(tokens[i]) + "' is not a finite number");
+                    // append(): GCC 12 warns falsely on "literal" + std::string&& (bug 105329)
+                    fail(std::string("'").append(tokens[i]).append("' is not a finite number"));
         } else if (kind == "f") {
             if (n < 3) fail(std::to_string(n) + " corners, expected at least 3");
             for (std::size_t i = 1; i < tokens.size(); ++i)

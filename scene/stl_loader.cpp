@@ -53,9 +53,11 @@ TriangleMesh ReadAscii(const std::string& path, const std::string& bytes, const 
     };
     auto expect = [&](std::string_view word) {
         const std::string_view got = words.Next();
+        // Appended: "literal" + std::string&& trips GCC 12's false -Wrestrict (GCC bug 105329).
         if (got != word)
             fail("expected '" + std::string(word) + "', found " +
-                 (got.empty() ? std::string("the end of the file") : "'" + std::string(got) + "'"));
+                 (got.empty() ? std::string("the end of the file")
+                              : std::string("'").append(got).append("'")));
     };
     // The rest of a "solid NAME" or "endsolid NAME" line is its name.
     auto skip_name = [&] {

@@ -24,7 +24,14 @@ using render::test::Render;
 namespace {
 
 std::string Triple(const scene::Rgb& v) {
-    return "[" + Num(v[0]) + ", " + Num(v[1]) + ", " + Num(v[2]) + "]";
+    // Appended: "literal" + std::string&& trips GCC 12's false -Wrestrict (GCC bug 105329).
+    return std::string("[")
+        .append(Num(v[0]))
+        .append(", ")
+        .append(Num(v[1]))
+        .append(", ")
+        .append(Num(v[2]))
+        .append("]");
 }
 
 std::string ChromaticMaterial(const scene::Rgb& mua, const scene::Rgb& mus, const scene::Rgb& g,

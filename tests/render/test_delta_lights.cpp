@@ -33,7 +33,14 @@ struct Medium1 {
 };
 
 std::string Vec(const Vec3& v) {
-    return "[" + test::Num(v.x) + ", " + test::Num(v.y) + ", " + test::Num(v.z) + "]";
+    // Appended: "literal" + std::string&& trips GCC 12's false -Wrestrict (GCC bug 105329).
+    return std::string("[")
+        .append(test::Num(v.x))
+        .append(", ")
+        .append(test::Num(v.y))
+        .append(", ")
+        .append(test::Num(v.z))
+        .append("]");
 }
 
 // A box of width 60 mm and the given thickness, top face at y = 0; an orthographic camera

@@ -48,7 +48,7 @@ McRenderSums RenderWith(const RenderScene& scene, bool split, std::uint64_t spp,
 }
 
 // The mean over the object's pixels of each pixel's per-sample variance.
-double PerSampleVariance(const McRenderSums& s, RadianceAov aov, std::size_t c) {
+double MeanPixelVariancePerSample(const McRenderSums& s, RadianceAov aov, std::size_t c) {
     const AovMean m = MaskedMean(s, aov);
     std::size_t covered = 0;
     for (std::size_t p = 0; p < static_cast<std::size_t>(s.width) * s.height; ++p)
@@ -94,13 +94,15 @@ TEST_CASE("Splitting at the first refraction equals the random Fresnel choice",
         for (std::size_t c = 0; c < 3; ++c) {
             INFO((chromatic ? "chromatic" : "grey")
                  << " channel " << c << ": per-sample variance of beauty split "
-                 << PerSampleVariance(a, kBeauty, c) << ", random choice "
-                 << PerSampleVariance(b, kBeauty, c) << "; of surface split "
-                 << PerSampleVariance(a, kSurface, c) << ", random choice "
-                 << PerSampleVariance(b, kSurface, c));
-            CHECK(PerSampleVariance(a, kSurface, c) < 0.25 * PerSampleVariance(b, kSurface, c));
+                 << MeanPixelVariancePerSample(a, kBeauty, c) << ", random choice "
+                 << MeanPixelVariancePerSample(b, kBeauty, c) << "; of surface split "
+                 << MeanPixelVariancePerSample(a, kSurface, c) << ", random choice "
+                 << MeanPixelVariancePerSample(b, kSurface, c));
+            CHECK(MeanPixelVariancePerSample(a, kSurface, c) <
+                  0.25 * MeanPixelVariancePerSample(b, kSurface, c));
             if (!chromatic)
-                CHECK(PerSampleVariance(a, kBeauty, c) < 0.93 * PerSampleVariance(b, kBeauty, c));
+                CHECK(MeanPixelVariancePerSample(a, kBeauty, c) <
+                      0.93 * MeanPixelVariancePerSample(b, kBeauty, c));
         }
     }
 }

@@ -39,7 +39,14 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 std::string Vec(const Vec3& v) {
-    return "[" + test::Num(v.x) + ", " + test::Num(v.y) + ", " + test::Num(v.z) + "]";
+    // Appended: "literal" + std::string&& trips GCC 12's false -Wrestrict (GCC bug 105329).
+    return std::string("[")
+        .append(test::Num(v.x))
+        .append(", ")
+        .append(test::Num(v.y))
+        .append(", ")
+        .append(test::Num(v.z))
+        .append("]");
 }
 
 std::string Spot(const Vec3& at, const Vec3& axis, double intensity, double width, double start) {

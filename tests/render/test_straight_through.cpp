@@ -48,7 +48,9 @@ McRenderSums RenderWith(const RenderScene& scene, bool expected, bool inside, st
     return RenderWithOptions(scene, options, spp);
 }
 
-double PerSampleVariance(const McRenderSums& s, RadianceAov aov, std::size_t c) {
+// The variance of the object's mean (MaskedMean) times the samples per pixel: what one sample
+// per pixel would give that mean (test_split_refraction.cpp's measure is per pixel instead).
+double ImageMeanVariancePerSample(const McRenderSums& s, RadianceAov aov, std::size_t c) {
     const AovMean m = MaskedMean(s, aov);
     return m.std_error[c] * m.std_error[c] * static_cast<double>(s.samples);
 }
@@ -84,8 +86,8 @@ TEST_CASE("Straight-through light by its expectation equals the paths that pass"
             // What it is for: the unscattered light's per-sample variance falls (measured
             // 20-100x without the plate; asked: 4x, and 1.5x with the plate over half).
             for (std::size_t c = 0; c < 3; ++c)
-                CHECK(PerSampleVariance(a, kUnscattered, c) <
-                      (plate ? 1.0 / 1.5 : 0.25) * PerSampleVariance(b, kUnscattered, c));
+                CHECK(ImageMeanVariancePerSample(a, kUnscattered, c) <
+                      (plate ? 1.0 / 1.5 : 0.25) * ImageMeanVariancePerSample(b, kUnscattered, c));
         }
 }
 
