@@ -87,6 +87,55 @@ Tally RunScalar(const Case& c, std::uint64_t first, std::uint64_t count, std::ui
     return tally;
 }
 
+// The scalar kernel with random numbers that cost (nearly) nothing: each event's draws read in
+// order from a table of 8,192 real events (EventRng's, of photons 0, 1, ...), a photon starting at
+// its own place in it. The histories are not independent (only a bound on time, not a result),
+// but the events have the right distributions, so the photons take as many steps as the real
+// ones (steps_per_photon says so): what the transport, Fresnel and tallies alone cost.
+class TableDraws {
+  public:
+    static constexpr std::uint64_t kEvents = 8192;
+    TableDraws(const std::vector<EventDraws>& table, std::uint64_t photon)
+        : table_(table.data()), next_(photon * 4099) {}
+    EventDraws Next() { return table_[next_++ & (kEvents - 1)]; }
+    std::uint64_t Events(std::uint64_t start) const { return next_ - start; }
+
+  private:
+    const EventDraws* table_;
+    std::uint64_t next_;
+};
+
+const std::vector<EventDraws>& DrawTable() {
+    static const std::vector<EventDraws> table = [] {
+        std::vector<EventDraws> t;
+        for (std::uint64_t photon = 0; t.size() < TableDraws::kEvents; ++photon) {
+            EventRng rng(RenderingCase().seed, photon);
+            for (int i = 0; i < 64 && t.size() < TableDraws::kEvents; ++i) t.push_back(rng.Next());
+        }
+        return t;
+    }();
+    return table;
+}
+
+Tally RunTableDraws(const Case& c, std::uint64_t first, std::uint64_t count,
+                    std::uint64_t& events) {
+    Tally tally(c.layout);
+    PhotonRecord record(c.layout, c.config.tallies);
+    const std::vector<EventDraws>& table = DrawTable();
+    events = 0;
+    for (std::uint64_t photon = first; photon < first + count; ++photon) {
+        PhotonRng source_rng(c.config.seed, photon, kSourceStreamBlock);
+        const Entry entry = SampleSourceEntry(c.source, source_rng);
+        TableDraws rng(table, photon);
+        const std::uint64_t collisions =
+            TracePhoton<true, true, LayerGeometry, PhotonRecord, false, TableDraws>(
+                c.geometry, c.controls, entry, rng, record);
+        record.Finish(tally, collisions);
+        events += rng.Events(photon * 4099);
+    }
+    return tally;
+}
+
 constexpr int kLanes = 8;
 // Events a lane's column holds: one of EventRng's refills. (Two, refilled every 32 rounds, made
 // the lanes 3 % slower: the larger columns' stores and footprint cost more than the refill
@@ -541,6 +590,8 @@ void Measure(benchmark::State& state) {  // main has checked for AVX-512
     const double cpu = ProcessCpuSeconds() - cpu_start;
     state.counters["photons_per_cpu_s"] = static_cast<double>(photons) / cpu;
     state.counters["events_per_cpu_s"] = static_cast<double>(events) / cpu;
+    state.counters["events_per_photon"] =
+        static_cast<double>(events) / static_cast<double>(photons);
 }
 
 void BM_RenderingScalar(benchmark::State& state) {
@@ -549,11 +600,15 @@ void BM_RenderingScalar(benchmark::State& state) {
 void BM_RenderingLanes(benchmark::State& state) {
     Measure<RunLanes>(state);
 }
+void BM_RenderingTableDraws(benchmark::State& state) {
+    Measure<RunTableDraws>(state);
+}
 
 }  // namespace
 
 BENCHMARK(BM_RenderingScalar)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RenderingLanes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderingTableDraws)->Unit(benchmark::kMillisecond);
 
 // The bitwise check first (ctest bench_lanes_fast runs it with a short timing): a lanes kernel
 // that differs from the scalar one measures nothing.

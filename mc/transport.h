@@ -74,10 +74,12 @@ bool RecordTakesEntryReflection(Record& record, double reflectance) {
 /// \tparam kAbsorptionAt also report every absorption with its position to
 ///         record.AbsorbAt(pos, dw) (the A(z), A(r, z) tallies); false compiles it out, so the
 ///         kernel costs nothing when those tallies are off.
+/// \tparam Draws EventRng; a type with its Next() -> EventDraws stands in for it only in a
+///         measurement (bench/study_photon_lanes.cpp: the kernel with its draws from a table).
 template <bool kWeighted, bool kSplit, Geometry G, class Record = PhotonRecord,
-          bool kAbsorptionAt = false>
+          bool kAbsorptionAt = false, class Draws = EventRng>
 std::uint64_t TracePhoton(const G& geometry, const TransportControls& controls, const Entry& entry,
-                          EventRng& rng, Record& record) {
+                          Draws& rng, Record& record) {
     Vec3 pos = entry.position;
     Vec3 dir = entry.direction;
     double w = 1.0;
