@@ -88,6 +88,17 @@ nlohmann::ordered_json McRenderSettingsJson(const render::McRenderOptions& optio
     j["max_steps"] = options.max_steps;
     j["spp"] = stop.spp;
     j["target_rel_error"] = stop.target_rel_error;
+    // The estimator options enter only when not at their defaults, so that the keys of the
+    // renders cached before they existed (always at the defaults) stay what they were.
+    const render::McRenderOptions defaults;
+    if (options.area_lights_from_inside != defaults.area_lights_from_inside)
+        j["area_lights_from_inside"] = *options.area_lights_from_inside ? "on" : "off";
+    if (options.straight_through_expected != defaults.straight_through_expected)
+        j["straight_through_expected"] = options.straight_through_expected;
+    if (options.chromatic_long_flights != defaults.chromatic_long_flights)
+        j["chromatic_long_flights"] = options.chromatic_long_flights;
+    if (options.split_first_refraction != defaults.split_first_refraction)
+        j["split_first_refraction"] = options.split_first_refraction;
     return j;
 }
 

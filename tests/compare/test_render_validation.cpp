@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "compare/image/render_cache.h"
 #include "compare/image/render_validation.h"
@@ -195,6 +197,18 @@ TEST_CASE("render cache key: changes with the scene and the settings, not with t
     CHECK(base != RenderCacheKeyText("mc", a, McRenderSettingsJson(seed, stop)));
     CHECK(RenderCacheKey(base) !=
           RenderCacheKey(RenderCacheKeyText("mc", a, McRenderSettingsJson(seed, stop))));
+    // Each estimator option that changes the image changes the key.
+    std::vector<render::McRenderOptions> others(5, o);
+    others[0].area_lights_from_inside = true;
+    others[1].area_lights_from_inside = false;
+    others[2].straight_through_expected = false;
+    others[3].chromatic_long_flights = 2.0;
+    others[4].split_first_refraction = true;
+    std::vector<std::string> keys{base};
+    for (const render::McRenderOptions& other : others) {
+        keys.push_back(RenderCacheKeyText("mc", a, McRenderSettingsJson(other, stop)));
+        for (std::size_t k = 0; k + 1 < keys.size(); ++k) CHECK(keys[k] != keys.back());
+    }
 
     render::DiffusionRenderOptions d;
     const std::string bd = RenderCacheKeyText("diffusion", a, DiffusionRenderSettingsJson("bd", d));
