@@ -565,16 +565,25 @@ PROFILES = {
 
 # Goals shown, with their profiles, not to be reachable on this machine (issue 28: "or the README
 # shows, with profiles, why a goal cannot be met"): a row of them that misses says so and links
-# the argument. (The rendering case is not among them: what it would take is measured, but not
-# shown impossible; its row links the measurement, PROFILES.)
+# the argument.
 NOT_ON_THIS_MACHINE = {
     "skin": "#where-sssvals-time-goes-and-what-20-would-need",
+}
+# Goals not shown impossible, but measured out of reach of the largest single saving: the same
+# kernel with that part costing nothing still misses (bench/study_photon_lanes.cpp's table draws,
+# bench/bench_scene.cpp's exact queries). A row of them that misses names the bound and links it.
+BEYOND_A_FREE_PART = {
+    "rendering": ("random numbers", "#photons-in-simd-lanes"),
+    "mesh": ("queries", "#third-round-the-carried-bound-and-the-ceiling-of-any-geometry"),
 }
 
 
 def met_cell(row_id, met):
     if met is False and row_id in NOT_ON_THIS_MACHINE:
         return "no: cannot be met on this machine ([why](%s))" % NOT_ON_THIS_MACHINE[row_id]
+    if met is False and row_id in BEYOND_A_FREE_PART:
+        part, anchor = BEYOND_A_FREE_PART[row_id]
+        return "no, nor with free %s ([bound](%s))" % (part, anchor)
     return {True: "**yes**", False: "no", None: "—"}[met]
 
 

@@ -110,7 +110,9 @@ def test_table_only_rewrites_between_the_markers(files):
     table = [line for line in text.splitlines() if line.startswith("| ")]
     # Header, then the rows in the script's order: rendering, skin, cycles-grey, diffusion.
     assert len(table) == 5
-    assert table[1].startswith("| 1 | rendering case") and "| no |" in table[1]
+    assert table[1].startswith("| 1 | rendering case")
+    # A goal the same kernel misses with its largest part free names that bound.
+    assert "| no, nor with free random numbers ([bound](#photons-in-simd-lanes)) |" in table[1]
     assert "([where the time goes](#photons-in-simd-lanes))" in table[1]
     # A goal shown out of reach on this machine says so and links the argument.
     assert table[2].startswith("| 1 | 7-layer skin") and ("| no: cannot be met on this machine "
