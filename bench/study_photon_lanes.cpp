@@ -90,19 +90,20 @@ Tally RunScalar(const Case& c, std::uint64_t first, std::uint64_t count, std::ui
 // The scalar kernel with random numbers that cost (nearly) nothing: each event's draws read in
 // order from a table of 8,192 real events (EventRng's, of photons 0, 1, ...), a photon starting at
 // its own place in it. The histories are not independent (only a bound on time, not a result),
-// but the events have the right distributions, so the photons take as many steps as the real
-// ones (steps_per_photon says so): what the transport, Fresnel and tallies alone cost.
+// but the events have the right distributions, so the photons take about as many events as the
+// real ones (events_per_photon: 61.7 against 61.2): what the transport, Fresnel and tallies alone
+// cost, per event.
 class TableDraws {
   public:
     static constexpr std::uint64_t kEvents = 8192;
     TableDraws(const std::vector<EventDraws>& table, std::uint64_t photon)
-        : table_(table.data()), next_(photon * 4099) {}
+        : table_(table.data()), start_(photon * 4099), next_(start_) {}
     EventDraws Next() { return table_[next_++ & (kEvents - 1)]; }
-    std::uint64_t Events(std::uint64_t start) const { return next_ - start; }
+    std::uint64_t Events() const { return next_ - start_; }
 
   private:
     const EventDraws* table_;
-    std::uint64_t next_;
+    std::uint64_t start_, next_;
 };
 
 const std::vector<EventDraws>& DrawTable() {
@@ -131,7 +132,7 @@ Tally RunTableDraws(const Case& c, std::uint64_t first, std::uint64_t count,
             TracePhoton<true, true, LayerGeometry, PhotonRecord, false, TableDraws>(
                 c.geometry, c.controls, entry, rng, record);
         record.Finish(tally, collisions);
-        events += rng.Events(photon * 4099);
+        events += rng.Events();
     }
     return tally;
 }

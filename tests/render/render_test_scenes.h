@@ -16,6 +16,18 @@ inline std::string Num(double v) {
     return text;
 }
 
+/// \brief A JSON array of three numbers, "[a, b, c]" (a point, a direction or a colour).
+inline std::string NumArray(double a, double b, double c) {
+    // Appended: "literal" + std::string&& trips GCC 12's false -Wrestrict (GCC bug 105329).
+    return std::string("[")
+        .append(Num(a))
+        .append(", ")
+        .append(Num(b))
+        .append(", ")
+        .append(Num(c))
+        .append("]");
+}
+
 /// \brief A translucent object's material JSON with one medium in every channel.
 inline std::string MediumJson(double mua, double mus, double g, double eta) {
     return R"({"type": "translucent", "mua": )" + Num(mua) + R"(, "mus": )" + Num(mus) +

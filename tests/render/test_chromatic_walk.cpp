@@ -24,14 +24,7 @@ using render::test::Render;
 namespace {
 
 std::string Triple(const scene::Rgb& v) {
-    // Appended: "literal" + std::string&& trips GCC 12's false -Wrestrict (GCC bug 105329).
-    return std::string("[")
-        .append(Num(v[0]))
-        .append(", ")
-        .append(Num(v[1]))
-        .append(", ")
-        .append(Num(v[2]))
-        .append("]");
+    return render::test::NumArray(v[0], v[1], v[2]);
 }
 
 std::string ChromaticMaterial(const scene::Rgb& mua, const scene::Rgb& mus, const scene::Rgb& g,

@@ -33,14 +33,7 @@ struct Medium1 {
 };
 
 std::string Vec(const Vec3& v) {
-    // Appended: "literal" + std::string&& trips GCC 12's false -Wrestrict (GCC bug 105329).
-    return std::string("[")
-        .append(test::Num(v.x))
-        .append(", ")
-        .append(test::Num(v.y))
-        .append(", ")
-        .append(test::Num(v.z))
-        .append("]");
+    return test::NumArray(v.x, v.y, v.z);
 }
 
 // A box of width 60 mm and the given thickness, top face at y = 0; an orthographic camera

@@ -39,14 +39,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 std::string Vec(const Vec3& v) {
-    // Appended: "literal" + std::string&& trips GCC 12's false -Wrestrict (GCC bug 105329).
-    return std::string("[")
-        .append(test::Num(v.x))
-        .append(", ")
-        .append(test::Num(v.y))
-        .append(", ")
-        .append(test::Num(v.z))
-        .append("]");
+    return test::NumArray(v.x, v.y, v.z);
 }
 
 std::string Spot(const Vec3& at, const Vec3& axis, double intensity, double width, double start) {
