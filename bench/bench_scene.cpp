@@ -168,7 +168,8 @@ struct AnalyticSphere {
 // (nearly) nothing: the bound of any faster way to answer them (a face list, packets). Not a
 // geometry for results: the mesh is the sphere's inscribed polyhedron, so a segment the
 // shortcuts clear of faces stays inside the sphere too, and the photons walk the analytic
-// sphere's (the same collisions), the shortcuts' cost added to each step.
+// sphere's (the same collisions), the shortcuts' cost added to each step. Its stateful member
+// copies MeshGeometry's order of tests by hand: a change there must be made here too.
 struct MeshShortcutsExactQueries {
     const scene::MeshGeometry& mesh;
     AnalyticSphere sphere;
