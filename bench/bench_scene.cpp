@@ -168,8 +168,8 @@ struct AnalyticSphere {
 // (nearly) nothing: the bound of any faster way to answer them (a face list, packets). Not a
 // geometry for results: the mesh is the sphere's inscribed polyhedron, so a segment the
 // shortcuts clear of faces stays inside the sphere too, and the photons walk the analytic
-// sphere's (the same collisions), the shortcuts' cost added to each step. Its stateful member
-// copies MeshGeometry's order of tests by hand: a change there must be made here too.
+// sphere's (the same collisions), the shortcuts' cost added to each step. The shortcuts are
+// MeshGeometry's own (StepIsClear, as its stateful NextInterfaceWithin runs them).
 struct MeshShortcutsExactQueries {
     const scene::MeshGeometry& mesh;
     AnalyticSphere sphere;
@@ -191,14 +191,7 @@ struct MeshShortcutsExactQueries {
             state.clear = 0.0;
             return sphere.Hit(o, d, region, l);
         }
-        const double margin = mesh.Clearance().Margin();
-        const double used = mesh.CarriedStep(l);
-        const double end = mesh.Clearance().Clearance(o + l * d);
-        const double carried = state.clear;
-        state.clear = std::max(carried - used, end - margin);
-        if (used < carried || used + margin < carried + end ||
-            mesh.Balls().LeavingQueryFindsNothing(o, d, l))
-            return None(region);
+        if (mesh.StepIsClear(o, d, l, state)) return None(region);
         const Interface hit = sphere.Hit(o, d, region, l);
         if (hit.distance != kInfinity) state.clear = 0.0;
         return hit;

@@ -106,21 +106,30 @@ class MeshGeometry {
             state.clear = 0.0;
             return NextInterfaceWithin(origin, direction, region, max_distance);
         }
+        if (StepIsClear(origin, direction, max_distance, state))
+            return {kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
+        const mc::Interface hit = Leaving(origin, direction, region, max_distance);
+        if (hit.distance != kInfinity) state.clear = 0.0;  // the photon stops on a face
+        return hit;
+    }
+
+    /// \brief The shortcuts of the stateful member, in its order, for a step from inside
+    /// (region >= 0, shortcuts not kNone): whether they answer "no face" (the query would find
+    /// none). Leaves in `state` the bound the photon carries if the step ends in a collision;
+    /// whoever then finds a face sets it to 0. (bench_scene's exact-query measurement runs the
+    /// same shortcuts through it.)
+    bool StepIsClear(const Vec3& origin, const Vec3& direction, double max_distance,
+                     PhotonState& state) const {
         // The end's clearance is looked up on every step, for the next one: this step decides
         // on the bound carried from the last, in a register, while the load completes.
         const double used = CarriedStep(max_distance);
         const double end = clearance_.Clearance(origin + max_distance * direction);
         const double carried = state.clear;
-        state.clear = std::max(carried - used, end - carry_margin_);  // if it ends in a collision
-        const mc::Interface none{kInfinity, {0.0, 0.0, 1.0}, medium_.n, medium_.n, region};
-        if (used < carried) return none;  // the step ends inside the carried bound
-        if (used + carry_margin_ < carried + end) return none;  // the two balls cover it
-        if (shortcuts_ == QueryShortcuts::kClearanceAndBalls &&
-            Balls().LeavingQueryFindsNothing(origin, direction, max_distance))
-            return none;
-        const mc::Interface hit = Leaving(origin, direction, region, max_distance);
-        if (hit.distance != kInfinity) state.clear = 0.0;  // the photon stops on a face
-        return hit;
+        state.clear = std::max(carried - used, end - carry_margin_);
+        if (used < carried) return true;                        // inside the carried bound
+        if (used + carry_margin_ < carried + end) return true;  // the two balls cover it
+        return shortcuts_ == QueryShortcuts::kClearanceAndBalls &&
+               Balls().LeavingQueryFindsNothing(origin, direction, max_distance);
     }
 
     /// \brief The length a step of `length` takes off the carried bound: its length with a

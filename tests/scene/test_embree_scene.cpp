@@ -100,10 +100,8 @@ TEST_CASE("box: exact double distances and outward normals, by facing", "[scene]
 }
 
 TEST_CASE("the thread's query count: one per query that reaches Embree", "[scene]") {
-    Shape s;
-    s.kind = Shape::Kind::kBox;
     EmbreeScene scene;
-    scene.AddMesh(BuildShape(s, {}));
+    scene.AddMesh(Make(Shape::Kind::kBox));
     scene.Commit();
     const std::uint64_t before = EmbreeScene::QueriesOnThisThread();
     const Vec3 down{0.0, 0.0, 1.0};
